@@ -1,0 +1,69 @@
+cmake_minimum_required(VERSION 3.25)
+project(csmfrac VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(CSMFRAC_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(CSMFRAC_WERROR "Treat warnings as errors" OFF)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_path(TETGEN_INCLUDE_DIR tetgen.h REQUIRED)
+find_library(TETGEN_LIBRARY NAMES tet REQUIRED)
+
+add_library(csmfrac_warnings INTERFACE)
+target_compile_options(csmfrac_warnings INTERFACE -Wall -Wextra -Wpedantic)
+if(CSMFRAC_WERROR)
+  target_compile_options(csmfrac_warnings INTERFACE -Werror)
+endif()
+
+# One library; sources are grouped by folder (core, mesh, sim, io), one
+# concept per file. The glob re-runs at build time so new files are picked up.
+file(GLOB_RECURSE CSMFRAC_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(csmfrac STATIC ${CSMFRAC_SOURCES})
+target_include_directories(csmfrac
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${TETGEN_INCLUDE_DIR})
+target_compile_definitions(csmfrac PRIVATE TETLIBRARY)
+target_link_libraries(csmfrac
+  PUBLIC OpenMP::OpenMP_CXX
+  PRIVATE csmfrac_warnings Eigen3::Eigen nlohmann_json::nlohmann_json ${TETGEN_LIBRARY})
+
+file(GLOB CSMFRAC_APP_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/apps/csmfrac/*.cpp)
+add_executable(csmfrac_cli ${CSMFRAC_APP_SOURCES})
+set_target_properties(csmfrac_cli PROPERTIES OUTPUT_NAME csmfrac)
+target_include_directories(csmfrac_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(csmfrac_cli PRIVATE csmfrac csmfrac_warnings CLI11::CLI11
+  nlohmann_json::nlohmann_json)
+
+add_executable(hello_fracture examples/hello_fracture.cpp)
+target_link_libraries(hello_fracture PRIVATE csmfrac csmfrac_warnings)
+
+if(CSMFRAC_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  file(GLOB_RECURSE CSMFRAC_TEST_SOURCES CONFIGURE_DEPENDS
+    ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cpp)
+  add_executable(csmfrac_tests ${CSMFRAC_TEST_SOURCES})
+  target_include_directories(csmfrac_tests PRIVATE
+    ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  target_compile_definitions(csmfrac_tests PRIVATE
+    CSMFRAC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+    CSMFRAC_CLI_PATH="$<TARGET_FILE:csmfrac_cli>")
+  target_link_libraries(csmfrac_tests PRIVATE csmfrac csmfrac_warnings
+    GTest::gtest_main Eigen3::Eigen nlohmann_json::nlohmann_json)
+  add_dependencies(csmfrac_tests csmfrac_cli)
+  include(GoogleTest)
+  gtest_discover_tests(csmfrac_tests DISCOVERY_TIMEOUT 60)
+  add_test(NAME example_hello_fracture COMMAND hello_fracture)
+endif()
