@@ -29,12 +29,14 @@ endif()
 # concept per file. The glob re-runs at build time so new files are picked up.
 file(GLOB_RECURSE CSMFRAC_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(csmfrac STATIC ${CSMFRAC_SOURCES})
-target_include_directories(csmfrac
+add_library(csmfrac_lib STATIC ${CSMFRAC_SOURCES})
+set_target_properties(csmfrac_lib PROPERTIES OUTPUT_NAME csmfrac)
+add_library(csmfrac::csmfrac ALIAS csmfrac_lib)
+target_include_directories(csmfrac_lib
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${TETGEN_INCLUDE_DIR})
-target_compile_definitions(csmfrac PRIVATE TETLIBRARY)
-target_link_libraries(csmfrac
+target_compile_definitions(csmfrac_lib PRIVATE TETLIBRARY)
+target_link_libraries(csmfrac_lib
   PUBLIC OpenMP::OpenMP_CXX
   PRIVATE csmfrac_warnings Eigen3::Eigen nlohmann_json::nlohmann_json ${TETGEN_LIBRARY})
 
@@ -43,11 +45,11 @@ file(GLOB CSMFRAC_APP_SOURCES CONFIGURE_DEPENDS
 add_executable(csmfrac_cli ${CSMFRAC_APP_SOURCES})
 set_target_properties(csmfrac_cli PROPERTIES OUTPUT_NAME csmfrac)
 target_include_directories(csmfrac_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(csmfrac_cli PRIVATE csmfrac csmfrac_warnings CLI11::CLI11
+target_link_libraries(csmfrac_cli PRIVATE csmfrac::csmfrac csmfrac_warnings CLI11::CLI11
   nlohmann_json::nlohmann_json)
 
 add_executable(hello_fracture examples/hello_fracture.cpp)
-target_link_libraries(hello_fracture PRIVATE csmfrac csmfrac_warnings)
+target_link_libraries(hello_fracture PRIVATE csmfrac::csmfrac csmfrac_warnings)
 
 if(CSMFRAC_BUILD_TESTS)
   enable_testing()
@@ -60,7 +62,7 @@ if(CSMFRAC_BUILD_TESTS)
   target_compile_definitions(csmfrac_tests PRIVATE
     CSMFRAC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     CSMFRAC_CLI_PATH="$<TARGET_FILE:csmfrac_cli>")
-  target_link_libraries(csmfrac_tests PRIVATE csmfrac csmfrac_warnings
+  target_link_libraries(csmfrac_tests PRIVATE csmfrac::csmfrac csmfrac_warnings
     GTest::gtest_main Eigen3::Eigen nlohmann_json::nlohmann_json)
   add_dependencies(csmfrac_tests csmfrac_cli)
   include(GoogleTest)

@@ -1,0 +1,16 @@
+// Sub-commands of the csmfrac tool. Each registers its options on the
+// CLI11 app and returns the action to run once parsing succeeded.
+#pragma once
+
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace csmfrac::cli {
+
+using Action = std::function<int()>;
+
+void addRunCommand(CLI::App& app, Action& action);
+void addMeshCommands(CLI::App& app, Action& action);
+
+}  // namespace csmfrac::cli

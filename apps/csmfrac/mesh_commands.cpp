@@ -1,0 +1,97 @@
+// `csmfrac mesh info FILE` and `csmfrac mesh tetrahedralize SURFACE -o OUT.node`.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <string>
+
+#include "commands.hpp"
+#include "csmfrac/mesh_io.hpp"
+
+namespace csmfrac::cli {
+
+namespace {
+
+struct MeshArgs {
+  std::string file;
+  std::string out;
+  std::string switches = kDefaultTetGenSwitches;
+};
+
+int meshInfo(const MeshArgs& args) {
+  BuildReport report;
+  TetMesh mesh = buildTetMesh(readMeshFile(args.file, args.switches), 1.0, &report);
+  Vec3f lo{std::numeric_limits<float>::max(), std::numeric_limits<float>::max(), std::numeric_limits<float>::max()};
+  Vec3f hi = -lo;
+  for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
+    if (!mesh.vertexValid[v]) continue;
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], mesh.restPos[v][k]);
+      hi[k] = std::max(hi[k], mesh.restPos[v][k]);
+    }
+  }
+  double minVol = std::numeric_limits<double>::max(), maxVol = 0.0;
+  double minEdge = std::numeric_limits<double>::max(), maxEdge = 0.0;
+  for (std::size_t t = 0; t < mesh.tetCount(); ++t) {
+    minVol = std::min(minVol, mesh.tetRestVolume[t]);
+    maxVol = std::max(maxVol, mesh.tetRestVolume[t]);
+    const Tet& tet = mesh.tets[t];
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j) {
+        double e = norm(mesh.restPos[tet[i]] - mesh.restPos[tet[j]]);
+        minEdge = std::min(minEdge, e);
+        maxEdge = std::max(maxEdge, e);
+      }
+  }
+  BoundarySurface surface = extractBoundary(mesh);
+  uint32_t pieces = 0;
+  computePieces(mesh, &pieces);
+  bool closed = isClosedOriented(surface.triangles);
+  double enclosed = enclosedVolume(mesh.restPos, surface.triangles);
+
+  std::printf("file:               %s\n", args.file.c_str());
+  std::printf("vertices:           %zu (%zu unused)\n", mesh.vertexCount(), report.unusedVertices);
+  std::printf("tets:               %zu (%zu re-oriented)\n", mesh.tetCount(), report.reorientedTets);
+  std::printf("pieces:             %u\n", pieces);
+  std::printf("volume:             %.9g (enclosed by boundary: %.9g)\n", totalRestVolume(mesh), enclosed);
+  std::printf("bounding box:       [%g %g %g] - [%g %g %g]\n", lo.x, lo.y, lo.z, hi.x, hi.y, hi.z);
+  std::printf("boundary triangles: %zu (%s)\n", surface.triangles.size(),
+              closed ? "closed, consistently oriented" : "NOT closed or not consistently oriented");
+  std::printf("tet volume:         min %.3g, max %.3g\n", minVol, maxVol);
+  std::printf("edge length:        min %.3g, max %.3g\n", minEdge, maxEdge);
+  return 0;
+}
+
+int meshTetrahedralize(const MeshArgs& args) {
+  TriangleSurface surface = readSurface(args.file);
+  RawTetMesh raw = tetrahedralize(surface, args.switches);
+  raw.source = args.file;
+  TetMesh mesh = buildTetMesh(raw);  // validate before writing anything
+  writeTetGen(mesh, args.out);
+  std::printf("%s: %zu surface triangles -> %zu vertices, %zu tets (switches \"%s\"), volume %.9g, written to %s\n",
+              args.file.c_str(), surface.triangles.size(), mesh.validVertexCount(), mesh.validTetCount(),
+              args.switches.c_str(), totalRestVolume(mesh), args.out.c_str());
+  return 0;
+}
+
+}  // namespace
+
+void addMeshCommands(CLI::App& app, Action& action) {
+  CLI::App* mesh = app.add_subcommand("mesh", "Inspect and tetrahedralize meshes");
+  mesh->require_subcommand(1);
+
+  auto infoArgs = std::make_shared<MeshArgs>();
+  CLI::App* info = mesh->add_subcommand("info", "Print counts, volume and checks of a mesh or surface file");
+  info->add_option("file", infoArgs->file, ".node/.ele, .msh, or a surface (.obj/.stl/.ply)")->required();
+  info->add_option("--switches", infoArgs->switches, "TetGen switches for surface files");
+  info->callback([infoArgs, &action] { action = [infoArgs] { return meshInfo(*infoArgs); }; });
+
+  auto tetArgs = std::make_shared<MeshArgs>();
+  CLI::App* tet = mesh->add_subcommand("tetrahedralize", "Tetrahedralize a closed surface with TetGen");
+  tet->add_option("surface", tetArgs->file, "Surface file (.obj, .stl, .ply)")->required();
+  tet->add_option("-o,--out", tetArgs->out, "Output .node (the .ele is written beside it)")->required();
+  tet->add_option("--switches", tetArgs->switches, "TetGen switches (default pq1.414)");
+  tet->callback([tetArgs, &action] { action = [tetArgs] { return meshTetrahedralize(*tetArgs); }; });
+}
+
+}  // namespace csmfrac::cli

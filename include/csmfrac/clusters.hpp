@@ -1,0 +1,58 @@
+// Clusters for Clustered Shape Matching: one per vertex, made of the vertex
+// and its 1-ring (thesis §4.2). Stored as compressed rows so the sweeps walk
+// contiguous member arrays; clusters appended by fracture go at the end.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "csmfrac/tet_mesh.hpp"
+
+namespace csmfrac {
+
+// Member weights. Gauss-Seidel writes every goal straight back (p = g), so
+// each cluster must preserve sum(m p) of its members: weight = mass.
+// Jacobi averages a vertex's goals over its n clusters, which preserves the
+// total momentum when each cluster weighs a member by mass / n.
+enum class WeightMode { Mass, MassOverClusterCount };
+
+struct RestQuat {  // warm-start rotation, stored as plain floats (w, x, y, z)
+  float w = 1, x = 0, y = 0, z = 0;
+};
+
+struct ClusterSet {
+  // Members (hot): rows offsets[c] .. offsets[c + 1].
+  std::vector<uint32_t> offsets{0};
+  std::vector<uint32_t> memberVertex;
+  std::vector<float> memberWeight;
+  std::vector<Vec3f> memberRestOffset;  // q = x0 - c0
+  std::vector<uint32_t> memberCluster;  // owning cluster of each member slot
+
+  // Per cluster.
+  std::vector<uint32_t> centerVertex;
+  std::vector<Vec3f> restCentroid;              // c0
+  std::vector<float> invTotalWeight;            // 1 / sum(w)
+  std::vector<std::array<float, 9>> invAqq;     // column-major (sum w q q^T)^-1
+  std::vector<RestQuat> rotation;               // warm start
+  std::vector<uint8_t> rotationWarm;            // rotation holds a previous result
+  std::vector<uint8_t> valid;
+  std::vector<int32_t> cooldown;                // steps left before it may break
+
+  // Written on the last sweep of each step, read by fracture.
+  std::vector<float> lambdaMax;        // largest principal stretch
+  std::vector<Vec3f> crackNormalRest;  // its eigenvector, rest frame
+  std::vector<Vec3f> centroid;         // current centroid c
+
+  // vertex -> member slots that hold it (ascending), for the Jacobi gather.
+  Csr vertexSlots;
+
+  std::size_t size() const { return centerVertex.size(); }
+  std::size_t memberCount() const { return memberVertex.size(); }
+  std::size_t validCount() const;
+};
+
+// Builds one cluster per valid vertex from its 1-ring. Clusters with fewer
+// than 4 members or a flat rest shape (singular Aqq) are left out.
+ClusterSet buildClusters(const TetMesh& mesh, const Csr& oneRing, WeightMode mode);
+
+}  // namespace csmfrac

@@ -1,0 +1,31 @@
+// The one error type the library throws. Its message already names the file,
+// line, key or element at fault, so the CLI prints it as one line.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace csmfrac {
+
+enum class ErrorKind {
+  Io,        // a file could not be opened, read or written
+  Parse,     // malformed file contents (mesh, surface, scene syntax)
+  Mesh,      // a mesh that parses but is unusable (degenerate tets, empty, ...)
+  Scene,     // scene validation: unknown key, wrong type, out-of-range value
+  Usage,     // wrong use of the API or CLI
+  Simulation,  // the simulation itself failed (diverged)
+};
+
+class Error : public std::runtime_error {
+ public:
+  Error(ErrorKind kind, const std::string& message) : std::runtime_error(message), m_kind(kind) {}
+  ErrorKind kind() const { return m_kind; }
+
+ private:
+  ErrorKind m_kind;
+};
+
+// "file:line: message" (line omitted when 0).
+std::string locate(const std::string& file, std::size_t line, const std::string& message);
+
+}  // namespace csmfrac

@@ -1,0 +1,53 @@
+// Reading and writing meshes: TetGen .node/.ele, Gmsh .msh (2.2 and 4.1
+// ASCII), triangle surfaces (OBJ, STL ascii/binary, PLY ascii/binary) and
+// their tetrahedralization through the TetGen library, plus the generators.
+// Every reader throws csmfrac::Error naming the file and line at fault.
+#pragma once
+
+#include <string>
+
+#include "csmfrac/tet_mesh.hpp"
+
+namespace csmfrac {
+
+// A triangle soup read from a surface file (vertices merged where a format
+// repeats them, e.g. STL).
+struct TriangleSurface {
+  std::vector<Vec3d> points;
+  std::vector<Tri> triangles;
+  std::string source;
+};
+
+// TetGen: `path` may name the .node, the .ele, or the common base name.
+// Indices may be 0- or 1-based (taken from the first node index).
+RawTetMesh readTetGen(const std::string& path);
+// Writes base.node and base.ele (0-based) from the valid part of `mesh`.
+// `path` may end in .node or be the base name.
+void writeTetGen(const TetMesh& mesh, const std::string& path);
+
+// Gmsh ASCII 2.2 or 4.1; tetrahedra (4-node, and corners of 10-node) kept,
+// all other elements ignored.
+RawTetMesh readGmsh(const std::string& path);
+
+// OBJ, STL (ascii or binary) or PLY (ascii, binary little/big endian).
+TriangleSurface readSurface(const std::string& path);
+
+// Tetrahedralizes a closed surface with the TetGen library.
+// `switches` as for the tetgen program (e.g. "pq1.414a0.01"); "Q" is added.
+RawTetMesh tetrahedralize(const TriangleSurface& surface, const std::string& switches);
+
+inline constexpr const char* kDefaultTetGenSwitches = "pq1.414";
+
+// Any supported tet mesh or surface file, chosen by extension
+// (.node/.ele, .msh, .obj/.stl/.ply -> tetrahedralized with `switches`).
+RawTetMesh readMeshFile(const std::string& path, const std::string& switches = kDefaultTetGenSwitches);
+
+// Generators.
+RawTetMesh makeSingleTet(double edgeLength = 1.0);  // regular tet standing on a face, apex up (+y)
+// Structured grid box without TetGen: nx*ny*nz cells of 6 tets each,
+// spanning [origin, origin + size].
+RawTetMesh makeGridBox(const Vec3d& origin, const Vec3d& size, int nx, int ny, int nz);
+// Box [origin, origin + size] tetrahedralized by TetGen with `switches`.
+RawTetMesh makeTetGenBox(const Vec3d& origin, const Vec3d& size, const std::string& switches);
+
+}  // namespace csmfrac

@@ -1,0 +1,50 @@
+// Running a scene to an output directory (what `csmfrac run` does):
+// step the world frame by frame, write the files of DESIGN.md §4 and the
+// timing statistics. Shared by the CLI, the tests and the examples.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "csmfrac/scene.hpp"
+
+namespace csmfrac {
+
+struct TimingStats {
+  double mean = 0.0, p95 = 0.0, max = 0.0;
+};
+TimingStats timingStats(std::vector<double> samples);
+
+struct RunSummary {
+  std::string scene;
+  std::string outputDir;
+  int frames = 0;
+  uint64_t steps = 0;
+  std::size_t vertices = 0, tets = 0, clusters = 0;
+  uint32_t pieces = 0;
+  uint64_t fractureEvents = 0;
+  double restVolumeInitial = 0.0, restVolumeFinal = 0.0;
+  double massInitial = 0.0, massFinal = 0.0;
+  double maxSpeed = 0.0;  // largest vertex speed in the last frame
+  TimingStats msPerFrame;
+  double msPerFrameBeforeFirstFracture = 0.0;
+  std::vector<std::pair<std::string, TimingStats>> stages;  // per-step stage times
+  int framesWritten = 0;
+  double outputSeconds = 0.0;  // time spent writing files (not in msPerFrame)
+};
+
+struct RunOptions {
+  std::string outDir;  // empty: the scene's output.dir
+  // Called after every frame with (frame index starting at 1, frame count).
+  std::function<void(int, int)> onFrame;
+};
+
+// Builds the mesh and world first, so bad input fails before anything is
+// written; then creates the output directory and writes as it goes.
+RunSummary runScene(const Scene& scene, const RunOptions& options = {});
+
+// The summary as written to summary.json.
+std::string summaryJsonText(const RunSummary& summary);
+
+}  // namespace csmfrac

@@ -1,0 +1,52 @@
+// Scene files (JSON, docs/scenes.md): parsed into plain description structs
+// first, validated with errors that name the key path, and turned into a
+// mesh and a World second.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "csmfrac/settings.hpp"
+#include "csmfrac/tet_mesh.hpp"
+
+namespace csmfrac {
+
+struct MeshSource {
+  enum class Kind { File, SingleTet, GridBox, TetGenBox };
+  Kind kind = Kind::File;
+  std::string file;      // File: resolved against the scene's folder
+  std::string switches;  // File (surfaces) and TetGenBox
+  double edgeLength = 1.0;              // SingleTet
+  Vec3d origin{0, 0, 0}, size{1, 1, 1};  // GridBox, TetGenBox
+  int cells[3] = {4, 4, 4};              // GridBox
+};
+
+struct OutputSettings {
+  std::string dir;         // default: out/<scene name>, relative to the working directory
+  int every = 1;           // write every Nth frame (the last frame always)
+  bool surfaceObj = true;  // frames/surface_NNNNN.obj
+  bool restObj = true;     // frames/rest_surface_NNNNN.obj
+  bool vtu = true;         // frames/tets_NNNNN.vtu + series.pvd
+};
+
+struct Scene {
+  std::string path;  // file the scene came from ("" for text)
+  std::string name;
+  std::string description;
+  MeshSource mesh;
+  WorldSettings world;
+  int frames = 300;
+  OutputSettings output;
+};
+
+// Overrides are "key.path=value"; the value is read as JSON when it parses
+// (numbers, true/false, arrays, quoted strings) and as a bare string otherwise.
+// Array elements are addressed by index: "handles.1.keyframes.0.t=0.5".
+Scene loadScene(const std::string& path, const std::vector<std::string>& overrides = {});
+Scene parseScene(const std::string& jsonText, const std::string& sourceName,
+                 const std::string& baseDir, const std::vector<std::string>& overrides = {});
+
+// Builds the raw mesh the scene asks for (reads the file or runs the generator).
+RawTetMesh loadSceneMesh(const Scene& scene);
+
+}  // namespace csmfrac

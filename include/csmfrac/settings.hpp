@@ -1,0 +1,82 @@
+// Immutable simulation settings. A World copies these at construction and
+// never changes them; everything that changes per step lives in its state.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "csmfrac/vec3.hpp"
+
+namespace csmfrac {
+
+enum class SweepType { GaussSeidel, Jacobi };
+enum class FractureMode { Thesis, Multi };
+
+const char* toString(SweepType s);
+const char* toString(FractureMode m);
+
+// A set of vertices chosen in the rest frame.
+struct Selection {
+  enum class Kind { Box, Sphere, Ids };
+  Kind kind = Kind::Box;
+  Vec3d boxMin{}, boxMax{};   // Box: inclusive bounds
+  Vec3d center{};             // Sphere
+  double radius = 0.0;        // Sphere: inclusive
+  std::vector<uint32_t> ids;  // Ids
+};
+
+struct Keyframe {
+  double timeSeconds = 0.0;
+  Vec3d offset{};  // displacement from the rest position
+};
+
+// Fixed: held at the rest position. Scripted: rest position + an offset path
+// (keyframes, linear interpolation, held at the ends). Force: a total force
+// in newtons spread over the selection by mass, active in [start, end).
+struct HandleSpec {
+  enum class Type { Fixed, Scripted, Force };
+  std::string name;
+  Type type = Type::Fixed;
+  Selection select;
+  std::vector<Keyframe> keyframes;  // Scripted
+  Vec3d force{};                    // Force
+  double startSeconds = 0.0;        // Force
+  double endSeconds = std::numeric_limits<double>::infinity();
+};
+
+struct MaterialSettings {
+  double density = 1000.0;  // kg/m^3
+  double alpha = 0.9;       // stiffness in (0, 1] (thesis eq. 4.16)
+  int iterations = 100;     // sweeps per step (thesis "反復回数")
+};
+
+struct SolverSettings {
+  SweepType sweep = SweepType::GaussSeidel;
+  std::string backend = "cpu";
+  double dtSeconds = 1.0 / 60.0;
+  Vec3d gravity{0.0, -9.81, 0.0};
+  int threads = 1;
+  int substeps = 1;               // steps per output frame
+  int rotationIterations = 2;     // Müller iterations per cluster per sweep (warm-started)
+  int coldRotationIterations = 30;  // iterations when a cluster has no warm start
+  double damping = 0.0;           // fraction of velocity removed per second
+};
+
+struct FractureSettings {
+  bool enabled = true;
+  FractureMode mode = FractureMode::Thesis;
+  int maxPerStep = 1;        // multi mode only
+  int cooldownSteps = 10;
+  double threshold = 1.5;    // gamma: principal stretch that breaks a cluster
+};
+
+struct WorldSettings {
+  MaterialSettings material;
+  SolverSettings solver;
+  FractureSettings fracture;
+  std::vector<HandleSpec> handles;
+};
+
+}  // namespace csmfrac

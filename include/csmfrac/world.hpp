@@ -1,0 +1,75 @@
+// The simulation world: a tet mesh, its clusters and handles, stepped in
+// time. Settings are fixed at construction; the state changes each step.
+// A step is an ordered list of timed stages (see stageNames()).
+#pragma once
+
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "csmfrac/clusters.hpp"
+#include "csmfrac/settings.hpp"
+#include "csmfrac/tet_mesh.hpp"
+
+namespace csmfrac {
+
+// A cluster whose largest principal stretch passed the threshold on the
+// last sweep of the step and is not cooling down (thesis §4.3).
+struct FractureCandidate {
+  uint32_t cluster = 0;
+  float lambdaMax = 0.0f;
+  Vec3f restNormal{};    // crack normal, rest frame
+  Vec3f restCentroid{};  // crack plane point, rest frame
+  Vec3f centroid{};      // current centroid
+};
+
+struct StageTiming {
+  const char* name = "";
+  double ms = 0.0;
+};
+
+class World {
+ public:
+  // Takes the mesh (masses are recomputed from `settings.material.density`).
+  // Throws csmfrac::Error when a handle selects no vertex or names a vertex
+  // that does not exist.
+  World(TetMesh mesh, WorldSettings settings);
+  ~World();
+  World(World&&) noexcept;
+  World& operator=(World&&) noexcept;
+
+  // Advances one time step of settings().solver.dtSeconds.
+  void step();
+
+  const WorldSettings& settings() const;
+  const TetMesh& mesh() const;
+  const ClusterSet& clusters() const;
+  std::span<const Vec3f> positions() const;
+  std::span<const Vec3f> velocities() const;
+  std::span<const Vec3f> restPositions() const;
+  double time() const;
+  uint64_t stepCount() const;
+
+  // Boundary of the current mesh (cached until the topology changes).
+  const BoundarySurface& surface() const;
+  uint32_t pieceCount() const;
+
+  // Candidates found by the last step, largest lambdaMax first.
+  const std::vector<FractureCandidate>& candidates() const;
+  // Fracture events applied so far (cuts arrive with the fracture stage).
+  uint64_t fractureEvents() const;
+
+  // Stages of a step, in order, and their times in the last step.
+  static std::span<const char* const> stageNames();
+  std::span<const StageTiming> lastStageTimings() const;
+
+  // Vertices each handle selected, in handle order (for tools and tests).
+  const std::vector<std::vector<uint32_t>>& handleVertices() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> m_state;
+};
+
+}  // namespace csmfrac

@@ -1,0 +1,32 @@
+// Atomic file replacement: write next to the target, then rename over it.
+// rename() within one directory is atomic on POSIX file systems.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "csmfrac/error.hpp"
+#include "csmfrac/export.hpp"
+
+namespace csmfrac {
+
+void writeFileAtomic(const std::string& path, const std::string& content) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw Error(ErrorKind::Io, path + ": cannot open for writing");
+    out.write(content.data(), std::streamsize(content.size()));
+    out.flush();
+    if (!out) {
+      std::remove(tmp.c_str());
+      throw Error(ErrorKind::Io, path + ": write failed (disk full?)");
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::remove(tmp.c_str());
+    throw Error(ErrorKind::Io, path + ": cannot replace file: " + ec.message());
+  }
+}
+
+}  // namespace csmfrac

@@ -1,0 +1,65 @@
+// Surface OBJ output. Vertices are written once (only those the surface
+// uses, in ascending id order); faces are grouped by piece and, inside a
+// piece, by origin, so viewers can colour crack faces apart from the skin.
+#include <algorithm>
+#include <cstdio>
+#include <limits>
+
+#include "csmfrac/export.hpp"
+
+namespace csmfrac {
+
+std::string surfaceObjText(const BoundarySurface& surface, std::span<const Vec3f> positions,
+                           const std::string& mtllib, const std::string& comment) {
+  constexpr uint32_t kUnused = std::numeric_limits<uint32_t>::max();
+  std::vector<uint32_t> objIndex(positions.size(), kUnused);
+  for (const Tri& tri : surface.triangles)
+    for (uint32_t v : tri) objIndex[v] = 0;
+
+  std::string out;
+  out.reserve(surface.triangles.size() * 40 + 256);
+  if (!comment.empty()) out += "# " + comment + "\n";
+  if (!mtllib.empty()) out += "mtllib " + mtllib + "\n";
+  char buf[128];
+  uint32_t next = 1;
+  for (std::size_t v = 0; v < positions.size(); ++v) {
+    if (objIndex[v] == kUnused) continue;
+    objIndex[v] = next++;
+    std::snprintf(buf, sizeof buf, "v %.7g %.7g %.7g\n", positions[v].x, positions[v].y, positions[v].z);
+    out += buf;
+  }
+
+  // Order: piece, then tag (surface before fracture), then original order.
+  std::vector<uint32_t> order(surface.triangles.size());
+  for (uint32_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+    if (surface.piece[a] != surface.piece[b]) return surface.piece[a] < surface.piece[b];
+    return surface.tags[a] < surface.tags[b];
+  });
+  uint32_t piece = kUnused;
+  int tag = -1;
+  for (uint32_t i : order) {
+    if (surface.piece[i] != piece) {
+      piece = surface.piece[i];
+      tag = -1;
+      std::snprintf(buf, sizeof buf, "o piece_%u\n", piece);
+      out += buf;
+    }
+    if (int(surface.tags[i]) != tag) {
+      tag = int(surface.tags[i]);
+      out += surface.tags[i] == FaceTag::Crack ? "usemtl fracture\n" : "usemtl surface\n";
+    }
+    const Tri& t = surface.triangles[i];
+    std::snprintf(buf, sizeof buf, "f %u %u %u\n", objIndex[t[0]], objIndex[t[1]], objIndex[t[2]]);
+    out += buf;
+  }
+  return out;
+}
+
+std::string surfaceMtlText() {
+  return "# csmfrac materials: original surface and crack faces\n"
+         "newmtl surface\nKd 0.70 0.72 0.78\nKa 0.1 0.1 0.1\n\n"
+         "newmtl fracture\nKd 0.85 0.35 0.20\nKa 0.1 0.1 0.1\n";
+}
+
+}  // namespace csmfrac

@@ -1,0 +1,184 @@
+// The frame loop behind `csmfrac run`. Simulation time (the world's steps)
+// is measured apart from output time, so ms_per_frame is what a real-time
+// user would pay per frame; file writing is reported separately.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "csmfrac/error.hpp"
+#include "csmfrac/export.hpp"
+#include "csmfrac/run.hpp"
+#include "csmfrac/world.hpp"
+
+namespace csmfrac {
+
+namespace fs = std::filesystem;
+
+TimingStats timingStats(std::vector<double> samples) {
+  TimingStats s;
+  if (samples.empty()) return s;
+  double sum = 0.0;
+  for (double x : samples) sum += x;
+  s.mean = sum / double(samples.size());
+  std::sort(samples.begin(), samples.end());
+  s.max = samples.back();
+  std::size_t k = std::size_t(std::ceil(0.95 * double(samples.size()))) - 1;
+  s.p95 = samples[std::min(k, samples.size() - 1)];
+  return s;
+}
+
+namespace {
+
+std::string frameName(const char* prefix, int frame, const char* ext) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%s_%05d.%s", prefix, frame, ext);
+  return buf;
+}
+
+// Removes frame files of an earlier run so the directory shows this run only.
+void clearOldFrames(const fs::path& framesDir) {
+  std::error_code ec;
+  if (!fs::exists(framesDir, ec)) return;
+  for (const auto& entry : fs::directory_iterator(framesDir, ec)) {
+    std::string name = entry.path().filename().string();
+    bool ours = (name.rfind("surface_", 0) == 0 || name.rfind("rest_surface_", 0) == 0 ||
+                 name.rfind("tets_", 0) == 0);
+    if (ours && entry.is_regular_file()) fs::remove(entry.path(), ec);
+  }
+}
+
+}  // namespace
+
+RunSummary runScene(const Scene& scene, const RunOptions& options) {
+  // Everything that can fail on bad input happens before the first write.
+  RawTetMesh raw = loadSceneMesh(scene);
+  World world(buildTetMesh(raw, scene.world.material.density), scene.world);
+
+  RunSummary summary;
+  summary.scene = scene.name;
+  summary.outputDir = options.outDir.empty() ? scene.output.dir : options.outDir;
+  summary.frames = scene.frames;
+  summary.restVolumeInitial = totalRestVolume(world.mesh());
+  summary.massInitial = totalMass(world.mesh());
+
+  const fs::path outDir(summary.outputDir);
+  const fs::path framesDir = outDir / "frames";
+  std::error_code ec;
+  fs::create_directories(framesDir, ec);
+  if (ec) throw Error(ErrorKind::Io, summary.outputDir + ": cannot create output directory: " + ec.message());
+  clearOldFrames(framesDir);
+  writeFileAtomic((outDir / "materials.mtl").string(), surfaceMtlText());
+
+  const auto stageNames = World::stageNames();
+  std::vector<std::vector<double>> stageSamples(stageNames.size());
+  std::vector<double> frameMs;
+  std::vector<std::pair<double, std::string>> pvdEntries;
+  std::string csv = "frame,time_s,frame_ms";
+  for (const char* name : stageNames) csv += std::string(",") + name + "_ms";
+  csv += ",fracture_events,pieces\n";
+
+  double beforeFractureSum = 0.0;
+  int beforeFractureFrames = 0;
+  const int substeps = scene.world.solver.substeps;
+  for (int frame = 1; frame <= scene.frames; ++frame) {
+    std::vector<double> stageMs(stageNames.size(), 0.0);
+    auto t0 = std::chrono::steady_clock::now();
+    for (int s = 0; s < substeps; ++s) {
+      world.step();
+      auto timings = world.lastStageTimings();
+      for (std::size_t i = 0; i < timings.size(); ++i) {
+        stageMs[i] += timings[i].ms;
+        stageSamples[i].push_back(timings[i].ms);
+      }
+    }
+    double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    frameMs.push_back(ms);
+    if (world.fractureEvents() == 0) {
+      beforeFractureSum += ms;
+      ++beforeFractureFrames;
+    }
+
+    auto w0 = std::chrono::steady_clock::now();
+    const bool write = frame % scene.output.every == 0 || frame == scene.frames;
+    if (write) {
+      const BoundarySurface& surface = world.surface();
+      std::string comment = "csmfrac " + scene.name + " frame " + std::to_string(frame);
+      if (scene.output.surfaceObj)
+        writeFileAtomic((framesDir / frameName("surface", frame, "obj")).string(),
+                        surfaceObjText(surface, world.positions(), "../materials.mtl", comment));
+      if (scene.output.restObj)
+        writeFileAtomic((framesDir / frameName("rest_surface", frame, "obj")).string(),
+                        surfaceObjText(surface, world.restPositions(), "../materials.mtl", comment + " (rest)"));
+      if (scene.output.vtu) {
+        std::string name = frameName("tets", frame, "vtu");
+        writeFileAtomic((framesDir / name).string(), tetsVtuText(world.mesh(), world.positions(), world.velocities()));
+        pvdEntries.emplace_back(world.time(), "frames/" + name);
+        writeFileAtomic((outDir / "series.pvd").string(), pvdText(pvdEntries));
+      }
+      ++summary.framesWritten;
+    }
+    char line[256];
+    std::snprintf(line, sizeof line, "%d,%.6f,%.6f", frame, world.time(), ms);
+    csv += line;
+    for (double s : stageMs) {
+      std::snprintf(line, sizeof line, ",%.6f", s);
+      csv += line;
+    }
+    std::snprintf(line, sizeof line, ",%llu,%u\n", static_cast<unsigned long long>(world.fractureEvents()),
+                  world.pieceCount());
+    csv += line;
+    summary.outputSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+    if (options.onFrame) options.onFrame(frame, scene.frames);
+  }
+
+  summary.steps = world.stepCount();
+  summary.vertices = world.mesh().validVertexCount();
+  summary.tets = world.mesh().validTetCount();
+  summary.clusters = world.clusters().validCount();
+  summary.pieces = world.pieceCount();
+  summary.fractureEvents = world.fractureEvents();
+  summary.restVolumeFinal = totalRestVolume(world.mesh());
+  summary.massFinal = totalMass(world.mesh());
+  for (std::size_t v = 0; v < world.mesh().vertexCount(); ++v)
+    if (world.mesh().vertexValid[v]) summary.maxSpeed = std::max(summary.maxSpeed, double(norm(world.velocities()[v])));
+  summary.msPerFrame = timingStats(frameMs);
+  summary.msPerFrameBeforeFirstFracture = beforeFractureFrames > 0 ? beforeFractureSum / beforeFractureFrames : 0.0;
+  for (std::size_t i = 0; i < stageNames.size(); ++i)
+    summary.stages.emplace_back(stageNames[i], timingStats(stageSamples[i]));
+
+  writeFileAtomic((outDir / "timings.csv").string(), csv);
+  writeFileAtomic((outDir / "summary.json").string(), summaryJsonText(summary));
+  return summary;
+}
+
+std::string summaryJsonText(const RunSummary& s) {
+  auto stats = [](const TimingStats& t) { return nlohmann::json{{"mean", t.mean}, {"p95", t.p95}, {"max", t.max}}; };
+  nlohmann::json j;
+  j["scene"] = s.scene;
+  j["frames"] = s.frames;
+  j["steps"] = s.steps;
+  j["vertices"] = s.vertices;
+  j["tets"] = s.tets;
+  j["clusters"] = s.clusters;
+  j["pieces"] = s.pieces;
+  j["fracture_events"] = s.fractureEvents;
+  j["rest_volume_initial"] = s.restVolumeInitial;
+  j["rest_volume_final"] = s.restVolumeFinal;
+  j["mass_initial"] = s.massInitial;
+  j["mass_final"] = s.massFinal;
+  j["max_speed"] = s.maxSpeed;
+  j["ms_per_frame"] = stats(s.msPerFrame);
+  j["ms_per_frame_before_first_fracture"] = s.msPerFrameBeforeFirstFracture;
+  nlohmann::json stages = nlohmann::json::object();
+  for (const auto& [name, t] : s.stages) stages[name] = stats(t);
+  j["stages_ms_per_step"] = stages;
+  j["frames_written"] = s.framesWritten;
+  j["output_seconds"] = s.outputSeconds;
+  return j.dump(2) + "\n";
+}
+
+}  // namespace csmfrac

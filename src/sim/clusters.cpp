@@ -1,0 +1,90 @@
+// Cluster construction (thesis §4.2). Per member we store what the sweeps
+// need without a second lookup: vertex id, weight and rest offset from the
+// cluster's weighted rest centroid; per cluster Aqq^-1 for the deformation
+// gradient F = Apq Aqq^-1 used by fracture detection.
+#include <algorithm>
+
+#include "core/mat3.hpp"
+#include "csmfrac/clusters.hpp"
+
+namespace csmfrac {
+
+std::size_t ClusterSet::validCount() const {
+  return std::size_t(std::count(valid.begin(), valid.end(), uint8_t(1)));
+}
+
+ClusterSet buildClusters(const TetMesh& mesh, const Csr& oneRing, WeightMode mode) {
+  const std::size_t nv = mesh.vertexCount();
+  // Number of clusters each vertex belongs to: itself plus each neighbour.
+  std::vector<uint32_t> clusterCount(nv, 0);
+  for (std::size_t v = 0; v < nv; ++v) {
+    if (!mesh.vertexValid[v]) continue;
+    clusterCount[v] += 1;
+    for (const uint32_t* u = oneRing.begin(v); u != oneRing.end(v); ++u) clusterCount[*u] += 1;
+  }
+
+  ClusterSet cs;
+  std::vector<uint32_t> members;
+  for (std::size_t v = 0; v < nv; ++v) {
+    if (!mesh.vertexValid[v] || oneRing.rowSize(v) < 3) continue;
+    members.assign(1, uint32_t(v));
+    members.insert(members.end(), oneRing.begin(v), oneRing.end(v));
+    std::sort(members.begin(), members.end());
+
+    double wsum = 0.0;
+    Vec3d c0{};
+    std::vector<float> weights(members.size());
+    for (std::size_t i = 0; i < members.size(); ++i) {
+      uint32_t m = members[i];
+      double w = mesh.mass[m];
+      if (mode == WeightMode::MassOverClusterCount) w /= double(clusterCount[m]);
+      weights[i] = float(w);
+      wsum += weights[i];
+      c0 += mesh.restPos[m].cast<double>() * double(weights[i]);
+    }
+    if (!(wsum > 0.0)) continue;
+    c0 = c0 / wsum;
+
+    Mat3d aqq = Mat3d::zero();
+    for (std::size_t i = 0; i < members.size(); ++i) {
+      Vec3d q = mesh.restPos[members[i]].cast<double>() - c0;
+      aqq.addOuter(q * double(weights[i]), q);
+    }
+    Mat3d inv;
+    if (!invert(aqq, inv, 1e-9)) continue;  // flat cluster: cannot define F
+
+    uint32_t c = uint32_t(cs.size());
+    for (std::size_t i = 0; i < members.size(); ++i) {
+      cs.memberVertex.push_back(members[i]);
+      cs.memberWeight.push_back(weights[i]);
+      cs.memberRestOffset.push_back((mesh.restPos[members[i]].cast<double>() - c0).cast<float>());
+      cs.memberCluster.push_back(c);
+    }
+    cs.offsets.push_back(uint32_t(cs.memberVertex.size()));
+    cs.centerVertex.push_back(uint32_t(v));
+    cs.restCentroid.push_back(c0.cast<float>());
+    cs.invTotalWeight.push_back(float(1.0 / wsum));
+    Mat3f invf = inv.cast<float>();
+    cs.invAqq.push_back({invf.c0.x, invf.c0.y, invf.c0.z, invf.c1.x, invf.c1.y, invf.c1.z, invf.c2.x,
+                         invf.c2.y, invf.c2.z});
+    cs.rotation.push_back(RestQuat{});
+    cs.rotationWarm.push_back(0);
+    cs.valid.push_back(1);
+    cs.cooldown.push_back(0);
+    cs.lambdaMax.push_back(1.0f);
+    cs.crackNormalRest.push_back(Vec3f{1, 0, 0});
+    cs.centroid.push_back(c0.cast<float>());
+  }
+
+  // vertex -> slots, ascending by slot (so by cluster id): fixed gather order.
+  cs.vertexSlots.offsets.assign(nv + 1, 0);
+  for (uint32_t v : cs.memberVertex) ++cs.vertexSlots.offsets[v + 1];
+  for (std::size_t v = 0; v < nv; ++v) cs.vertexSlots.offsets[v + 1] += cs.vertexSlots.offsets[v];
+  cs.vertexSlots.items.resize(cs.memberVertex.size());
+  std::vector<uint32_t> cursor(cs.vertexSlots.offsets.begin(), cs.vertexSlots.offsets.end() - 1);
+  for (std::size_t s = 0; s < cs.memberVertex.size(); ++s)
+    cs.vertexSlots.items[cursor[cs.memberVertex[s]]++] = uint32_t(s);
+  return cs;
+}
+
+}  // namespace csmfrac

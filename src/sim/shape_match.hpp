@@ -1,0 +1,69 @@
+// The per-cluster kernel shared by both sweeps (thesis eq. 4.4–4.8, 4.18):
+// weighted centroid c, Apq = sum w (p - c) q^T, rotation R by warm-started
+// extraction, goals g = R q + c. Also the stretch analysis of §4.3 done on
+// the last sweep: F = Apq Aqq^-1, S = sym(R^T F), largest eigenpair of S.
+#pragma once
+
+#include "core/mat3.hpp"
+#include "core/rotation_extraction.hpp"
+#include "core/sym_eigen3.hpp"
+#include "csmfrac/clusters.hpp"
+
+namespace csmfrac {
+
+struct ClusterFit {
+  Vec3f centroid;
+  Mat3f apq;
+  Mat3f rotation;
+};
+
+inline Quatf loadQuat(const RestQuat& q) { return {q.w, q.x, q.y, q.z}; }
+inline RestQuat storeQuat(const Quatf& q) { return {q.w, q.x, q.y, q.z}; }
+
+inline Mat3f loadMat(const std::array<float, 9>& m) {
+  return {{m[0], m[1], m[2]}, {m[3], m[4], m[5]}, {m[6], m[7], m[8]}};
+}
+
+// Fits cluster c to the working positions p and updates its warm start.
+inline ClusterFit fitCluster(ClusterSet& cs, uint32_t c, const Vec3f* p, int warmIterations, int coldIterations) {
+  const uint32_t begin = cs.offsets[c], end = cs.offsets[c + 1];
+  const uint32_t* vid = cs.memberVertex.data();
+  const float* w = cs.memberWeight.data();
+  const Vec3f* q = cs.memberRestOffset.data();
+
+  Vec3f sum{};
+  for (uint32_t s = begin; s < end; ++s) sum += p[vid[s]] * w[s];
+  ClusterFit fit;
+  fit.centroid = sum * cs.invTotalWeight[c];
+  // Relative to c so that float keeps its precision far from the origin.
+  Mat3f apq = Mat3f::zero();
+  for (uint32_t s = begin; s < end; ++s) apq.addOuter((p[vid[s]] - fit.centroid) * w[s], q[s]);
+  fit.apq = apq;
+
+  Quatf rot;
+  int iterations;
+  if (cs.rotationWarm[c]) {
+    rot = loadQuat(cs.rotation[c]);
+    iterations = warmIterations;
+  } else {
+    rot = coldStartRotation(apq);
+    iterations = coldIterations;
+    cs.rotationWarm[c] = 1;
+  }
+  extractRotation(apq, rot, iterations);
+  cs.rotation[c] = storeQuat(rot);
+  fit.rotation = rot.toMatrix();
+  return fit;
+}
+
+// Largest principal stretch and its rest-frame direction (thesis §4.3).
+inline void analyzeStretch(ClusterSet& cs, uint32_t c, const ClusterFit& fit) {
+  Mat3f f = fit.apq * loadMat(cs.invAqq[c]);
+  Mat3f rtf = fit.rotation.transposed() * f;
+  SymEigen3<float> eig = symmetricEigen(rtf);
+  cs.lambdaMax[c] = eig.values.x;
+  cs.crackNormalRest[c] = eig.maxVector;
+  cs.centroid[c] = fit.centroid;
+}
+
+}  // namespace csmfrac

@@ -1,0 +1,31 @@
+// Gauss-Seidel style sweep (thesis §4.2, Fig. 4.4): later clusters see the
+// goals written by earlier ones, so a deformation travels across the object
+// within one sweep and more sweeps make the object stiffer. Inherently
+// sequential; it is the thesis's CPU method and our reference.
+#include "sim/shape_match.hpp"
+#include "sim/sweeps.hpp"
+
+namespace csmfrac {
+
+void sweepGaussSeidel(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_t>& pinned,
+                      const SweepParams& params) {
+  const uint32_t n = uint32_t(cs.size());
+  Vec3f* pos = p.data();
+  const uint8_t* pin = pinned.data();
+  const uint32_t* vid = cs.memberVertex.data();
+  const Vec3f* q = cs.memberRestOffset.data();
+  for (int it = 0; it < params.iterations; ++it) {
+    const bool last = params.analyze && it + 1 == params.iterations;
+    for (uint32_t c = 0; c < n; ++c) {
+      if (!cs.valid[c]) continue;
+      ClusterFit fit = fitCluster(cs, c, pos, params.warmRotationIterations, params.coldRotationIterations);
+      if (last) analyzeStretch(cs, c, fit);
+      for (uint32_t s = cs.offsets[c]; s < cs.offsets[c + 1]; ++s) {
+        uint32_t v = vid[s];
+        if (!pin[v]) pos[v] = fit.rotation * q[s] + fit.centroid;
+      }
+    }
+  }
+}
+
+}  // namespace csmfrac

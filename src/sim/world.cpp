@@ -1,0 +1,230 @@
+// World step (thesis §4.1–4.3), read top to bottom:
+//   handles   kinematic vertices move to their scripted place for t + dt;
+//             force handles set this step's external accelerations
+//   sweeps    shape matching: Gauss-Seidel or Jacobi over all clusters;
+//             the last sweep stores each cluster's stretch analysis
+//   integrate v += alpha (g - x) / dt + dt f / m ;  x += dt v   (eq. 4.16-4.17)
+//   detect    clusters past the threshold and not cooling down -> candidates
+// Each stage is timed into lastStageTimings().
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+
+#include "csmfrac/error.hpp"
+#include "csmfrac/world.hpp"
+#include "sim/handles.hpp"
+#include "sim/sweeps.hpp"
+
+namespace csmfrac {
+
+namespace {
+
+enum Stage { kStageHandles, kStageSweeps, kStageIntegrate, kStageDetect, kStageCount };
+constexpr std::array<const char*, kStageCount> kStageNames = {"handles", "sweeps", "integrate", "detect"};
+
+WeightMode weightModeFor(SweepType sweep) {
+  return sweep == SweepType::Jacobi ? WeightMode::MassOverClusterCount : WeightMode::Mass;
+}
+
+class StageTimer {
+ public:
+  explicit StageTimer(StageTiming& slot) : m_slot(slot), m_start(std::chrono::steady_clock::now()) {}
+  ~StageTimer() {
+    m_slot.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - m_start).count();
+  }
+
+ private:
+  StageTiming& m_slot;
+  std::chrono::steady_clock::time_point m_start;
+};
+
+}  // namespace
+
+struct World::State {
+  WorldSettings settings;
+  TetMesh mesh;
+  ClusterSet clusters;
+  std::vector<Vec3f> work;             // working positions p of the sweeps
+  std::vector<uint8_t> pinned;         // held by a fixed or scripted handle
+  std::vector<int32_t> kinematicHandle;  // handle index per vertex, -1 if free
+  std::vector<Vec3f> externalAccel;    // from force handles, this step
+  std::vector<std::vector<uint32_t>> handleVertices;
+  std::vector<double> handleMass;
+  JacobiScratch jacobi;
+  double time = 0.0;
+  uint64_t steps = 0;
+  uint64_t fractureEvents = 0;
+  std::vector<FractureCandidate> candidates;
+  std::array<StageTiming, kStageCount> timings{};
+  mutable BoundarySurface surface;
+  mutable uint32_t pieces = 0;
+  mutable bool surfaceDirty = true;
+
+  void stageHandles(double tNext);
+  void stageSweeps();
+  void stageIntegrate();
+  void stageDetect();
+};
+
+World::World(TetMesh mesh, WorldSettings settings) : m_state(std::make_unique<State>()) {
+  State& s = *m_state;
+  s.settings = std::move(settings);
+  s.mesh = std::move(mesh);
+  computeRestVolumesAndMasses(s.mesh, s.settings.material.density);
+  if (s.mesh.validTetCount() == 0) throw Error(ErrorKind::Mesh, s.mesh.source + ": mesh has no valid tetrahedra");
+
+  Csr vertexTets = buildVertexTets(s.mesh);
+  Csr oneRing = buildOneRing(s.mesh, vertexTets);
+  s.clusters = buildClusters(s.mesh, oneRing, weightModeFor(s.settings.solver.sweep));
+
+  const std::size_t nv = s.mesh.vertexCount();
+  s.pinned.assign(nv, 0);
+  s.kinematicHandle.assign(nv, -1);
+  s.externalAccel.assign(nv, Vec3f{});
+  for (std::size_t h = 0; h < s.settings.handles.size(); ++h) {
+    const HandleSpec& spec = s.settings.handles[h];
+    std::string name = spec.name.empty() ? "handle" + std::to_string(h) : spec.name;
+    s.handleVertices.push_back(selectVertices(s.mesh, spec.select, name));
+    double m = 0.0;
+    for (uint32_t v : s.handleVertices.back()) m += s.mesh.mass[v];
+    s.handleMass.push_back(m);
+    if (spec.type == HandleSpec::Type::Force) continue;
+    // A later kinematic handle overrides an earlier one on shared vertices.
+    for (uint32_t v : s.handleVertices.back()) {
+      s.pinned[v] = 1;
+      s.kinematicHandle[v] = int32_t(h);
+    }
+  }
+  s.work = s.mesh.pos;
+}
+
+World::~World() = default;
+World::World(World&&) noexcept = default;
+World& World::operator=(World&&) noexcept = default;
+
+void World::State::stageHandles(double tNext) {
+  const float dt = float(settings.solver.dtSeconds);
+  for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
+    int32_t h = kinematicHandle[v];
+    if (h < 0 || !mesh.vertexValid[v]) continue;
+    const HandleSpec& spec = settings.handles[std::size_t(h)];
+    Vec3f target = mesh.restPos[v];
+    if (spec.type == HandleSpec::Type::Scripted) target += keyframeOffset(spec.keyframes, tNext).cast<float>();
+    mesh.vel[v] = (target - mesh.pos[v]) / dt;
+    mesh.pos[v] = target;
+  }
+  std::fill(externalAccel.begin(), externalAccel.end(), Vec3f{});
+  for (std::size_t h = 0; h < settings.handles.size(); ++h) {
+    const HandleSpec& spec = settings.handles[h];
+    if (spec.type != HandleSpec::Type::Force) continue;
+    if (!(time >= spec.startSeconds && time < spec.endSeconds) || handleMass[h] <= 0.0) continue;
+    // The total force is spread by mass: every selected vertex gets F / M.
+    Vec3f accel = (spec.force / handleMass[h]).cast<float>();
+    for (uint32_t v : handleVertices[h]) externalAccel[v] += accel;
+  }
+}
+
+void World::State::stageSweeps() {
+  work = mesh.pos;
+  SweepParams params;
+  params.iterations = settings.material.iterations;
+  params.warmRotationIterations = settings.solver.rotationIterations;
+  params.coldRotationIterations = settings.solver.coldRotationIterations;
+  params.threads = settings.solver.threads;
+  if (settings.solver.sweep == SweepType::GaussSeidel)
+    sweepGaussSeidel(clusters, work, pinned, params);
+  else
+    sweepJacobi(clusters, work, pinned, params, jacobi);
+}
+
+void World::State::stageIntegrate() {
+  const float dt = float(settings.solver.dtSeconds);
+  const float alphaOverDt = float(settings.material.alpha) / dt;
+  const Vec3f gravity = settings.solver.gravity.cast<float>();
+  const float keep = float(std::max(0.0, 1.0 - settings.solver.damping * settings.solver.dtSeconds));
+  for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
+    if (pinned[v] || !mesh.vertexValid[v]) continue;
+    Vec3f vel = mesh.vel[v] + (work[v] - mesh.pos[v]) * alphaOverDt + (gravity + externalAccel[v]) * dt;
+    vel *= keep;
+    mesh.vel[v] = vel;
+    mesh.pos[v] += vel * dt;
+    if (!isFinite(mesh.pos[v]))
+      throw Error(ErrorKind::Simulation, "simulation diverged at step " + std::to_string(steps) + ": vertex " +
+                                        std::to_string(v) + " has a non-finite position (try a smaller dt)");
+  }
+}
+
+void World::State::stageDetect() {
+  candidates.clear();
+  const float threshold = float(settings.fracture.threshold);
+  for (uint32_t c = 0; c < clusters.size(); ++c) {
+    if (!clusters.valid[c]) continue;
+    if (clusters.cooldown[c] > 0) {
+      --clusters.cooldown[c];
+      continue;
+    }
+    if (clusters.lambdaMax[c] > threshold)
+      candidates.push_back({c, clusters.lambdaMax[c], clusters.crackNormalRest[c], clusters.restCentroid[c],
+                            clusters.centroid[c]});
+  }
+  std::sort(candidates.begin(), candidates.end(), [](const FractureCandidate& a, const FractureCandidate& b) {
+    return a.lambdaMax != b.lambdaMax ? a.lambdaMax > b.lambdaMax : a.cluster < b.cluster;
+  });
+}
+
+void World::step() {
+  State& s = *m_state;
+  const double tNext = s.time + s.settings.solver.dtSeconds;
+  {
+    StageTimer timer(s.timings[kStageHandles]);
+    s.stageHandles(tNext);
+  }
+  {
+    StageTimer timer(s.timings[kStageSweeps]);
+    s.stageSweeps();
+  }
+  {
+    StageTimer timer(s.timings[kStageIntegrate]);
+    s.stageIntegrate();
+  }
+  {
+    StageTimer timer(s.timings[kStageDetect]);
+    s.stageDetect();
+  }
+  for (int i = 0; i < kStageCount; ++i) s.timings[i].name = kStageNames[i];
+  s.time = tNext;
+  ++s.steps;
+}
+
+const WorldSettings& World::settings() const { return m_state->settings; }
+const TetMesh& World::mesh() const { return m_state->mesh; }
+const ClusterSet& World::clusters() const { return m_state->clusters; }
+std::span<const Vec3f> World::positions() const { return m_state->mesh.pos; }
+std::span<const Vec3f> World::velocities() const { return m_state->mesh.vel; }
+std::span<const Vec3f> World::restPositions() const { return m_state->mesh.restPos; }
+double World::time() const { return m_state->time; }
+uint64_t World::stepCount() const { return m_state->steps; }
+const std::vector<FractureCandidate>& World::candidates() const { return m_state->candidates; }
+uint64_t World::fractureEvents() const { return m_state->fractureEvents; }
+const std::vector<std::vector<uint32_t>>& World::handleVertices() const { return m_state->handleVertices; }
+
+const BoundarySurface& World::surface() const {
+  if (m_state->surfaceDirty) {
+    m_state->surface = extractBoundary(m_state->mesh);
+    computePieces(m_state->mesh, &m_state->pieces);
+    m_state->surfaceDirty = false;
+  }
+  return m_state->surface;
+}
+
+uint32_t World::pieceCount() const {
+  surface();
+  return m_state->pieces;
+}
+
+std::span<const char* const> World::stageNames() { return kStageNames; }
+
+std::span<const StageTiming> World::lastStageTimings() const { return m_state->timings; }
+
+}  // namespace csmfrac
