@@ -36,8 +36,8 @@ int runMain(const RunArgs& args) {
   progress.finish();
 
   if (!args.quiet) {
-    std::printf("csmfrac: %s: %d frames written to %s (frames/, series.pvd, summary.json, timings.csv)\n",
-                s.scene.c_str(), s.framesWritten, s.outputDir.c_str());
+    std::printf("csmfrac: %s: %d frames simulated, %d written to %s (frames/, series.pvd, summary.json, timings.csv)\n",
+                s.scene.c_str(), s.frames, s.framesWritten, s.outputDir.c_str());
     std::printf("  %zu vertices, %zu tets, %zu clusters, %u piece%s, %llu fracture events\n", s.vertices, s.tets,
                 s.clusters, s.pieces, s.pieces == 1 ? "" : "s", static_cast<unsigned long long>(s.fractureEvents));
     std::printf("  %.3f ms/frame mean (p95 %.3f, max %.3f), %.3f before first fracture; rest volume %.6g -> %.6g\n",

@@ -72,6 +72,8 @@ CSM_HD inline SymEigen3<T> symmetricEigen(const Mat3<T>& s) {
   T e1 = q + T(2) * p * std::cos(phi);
   T e3 = q + T(2) * p * std::cos(phi + kTwoThirdsPi);
   T e2 = T(3) * q - e1 - e3;
+  // At a double root the trace identity can put e2 an ulp outside [e3, e1].
+  e2 = e2 > e1 ? e1 : (e2 < e3 ? e3 : e2);
   out.values = {e1, e2, e3};
 
   Vec3<T> v;

@@ -1,0 +1,362 @@
+// Scene schema: the one place that says which keys a scene file has, their
+// types, defaults and ranges; docs/scenes.md mirrors it key for key.
+// Reading goes text -> JSON document -> --set overrides -> these checks ->
+// plain structs (the PositionBasedDynamics pattern), so no struct ever holds
+// an unchecked value and every message names the key path at fault.
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "csmfrac/error.hpp"
+#include "csmfrac/mesh_io.hpp"
+#include "csmfrac/scene.hpp"
+#include "io/scene_document.hpp"
+#include "io/scene_node.hpp"
+#include "io/scene_overrides.hpp"
+
+namespace csmfrac {
+namespace {
+
+using Json = nlohmann::json;
+namespace fs = std::filesystem;
+using namespace scene_io;
+
+constexpr RealRange kStiffnessRange{0.0, 1.0, true, false};   // alpha: (0, 1]
+constexpr RealRange kTimeStepRange{0.0, 1.0, true, false};    // dt: (0, 1]
+constexpr RealRange kDampingRange{0.0, 1000.0, false, true};  // [0, 1000)
+constexpr RealRange kThresholdRange{1.0, kInf, true, true};   // gamma: (1, inf)
+constexpr std::int64_t kIntMax = std::numeric_limits<int>::max();
+constexpr int kMaxGridCells = 1000;  // per axis; keeps a typo from allocating 10^10 tets
+
+const char* const kTetMeshExtensions[] = {".node", ".ele", ".msh"};
+const char* const kSurfaceExtensions[] = {".obj", ".stl", ".ply"};
+
+std::string lowerExtension(const std::string& file) {
+  std::string ext = fs::path(file).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return ext;
+}
+
+template <std::size_t N>
+bool isOneOf(const std::string& ext, const char* const (&list)[N]) {
+  return std::any_of(std::begin(list), std::end(list), [&](const char* e) { return ext == e; });
+}
+
+std::string resolveAgainst(const std::string& baseDir, const std::string& file) {
+  const fs::path path(file);
+  if (path.is_absolute() || baseDir.empty()) return path.lexically_normal().string();
+  return (fs::path(baseDir) / path).lexically_normal().string();
+}
+
+// ---- mesh ------------------------------------------------------------------
+
+void readMeshFileSource(const SceneNode& node, const std::string& baseDir, MeshSource& mesh) {
+  const SceneNode file = node.required("file");
+  const std::string name = file.nonEmptyString();
+  const std::string ext = lowerExtension(name);
+  const bool surface = isOneOf(ext, kSurfaceExtensions);
+  if (!surface && !isOneOf(ext, kTetMeshExtensions)) {
+    file.fail("\"" + name + "\" has no supported extension (.node, .ele, .msh, .obj, .stl or .ply)");
+  }
+  if (auto switches = node.find("switches")) {
+    if (!surface) switches->fail("only used when \"file\" is a surface (.obj, .stl, .ply) to tetrahedralize");
+    mesh.switches = switches->string();
+  }
+  mesh.kind = MeshSource::Kind::File;
+  mesh.file = resolveAgainst(baseDir, name);
+}
+
+void readBoxExtent(const SceneNode& node, MeshSource& mesh) {
+  if (auto origin = node.find("origin")) mesh.origin = origin->vec3();
+  if (auto size = node.find("size")) mesh.size = size->vec3(kPositive);
+}
+
+MeshSource readMesh(const SceneNode& node, const std::string& baseDir) {
+  node.expectObject({"file", "switches", "generator", "edge", "origin", "size", "cells"});
+  const bool hasFile = node.has("file");
+  const bool hasGenerator = node.has("generator");
+  if (hasFile == hasGenerator) {
+    node.fail(hasFile ? "give either \"file\" or \"generator\", not both"
+                      : "needs \"file\" or \"generator\" (\"single_tet\", \"grid_box\" or \"tetgen_box\")");
+  }
+  MeshSource mesh;
+  if (hasFile) {
+    for (const char* key : {"edge", "origin", "size", "cells"}) {
+      node.rejectKey(key, "only used with \"generator\", not with \"file\"");
+    }
+    readMeshFileSource(node, baseDir, mesh);
+    return mesh;
+  }
+  const SceneNode generator = node.required("generator");
+  mesh.kind = generator.choice<MeshSource::Kind>({{"single_tet", MeshSource::Kind::SingleTet},
+                                                  {"grid_box", MeshSource::Kind::GridBox},
+                                                  {"tetgen_box", MeshSource::Kind::TetGenBox}});
+  const std::string why = "is not used by generator \"" + generator.string() + "\"";
+  switch (mesh.kind) {
+    case MeshSource::Kind::SingleTet:
+      for (const char* key : {"origin", "size", "cells", "switches"}) node.rejectKey(key, why);
+      if (auto edge = node.find("edge")) mesh.edgeLength = edge->real(kPositive);
+      break;
+    case MeshSource::Kind::GridBox:
+      for (const char* key : {"edge", "switches"}) node.rejectKey(key, why);
+      readBoxExtent(node, mesh);
+      if (auto cells = node.find("cells")) {
+        if (!cells->json().is_array() || cells->json().size() != 3) {
+          cells->fail("expected an array of 3 integers, got " + describeJsonValue(cells->json()));
+        }
+        const std::vector<SceneNode> counts = cells->elements();
+        for (int axis = 0; axis < 3; ++axis) mesh.cells[axis] = counts[axis].integer(1, kMaxGridCells);
+      }
+      break;
+    case MeshSource::Kind::TetGenBox:
+      for (const char* key : {"edge", "cells"}) node.rejectKey(key, why);
+      readBoxExtent(node, mesh);
+      mesh.switches = kDefaultTetGenSwitches;
+      if (auto switches = node.find("switches")) mesh.switches = switches->string();
+      break;
+    case MeshSource::Kind::File:
+      break;
+  }
+  return mesh;
+}
+
+// ---- simulation settings -----------------------------------------------------
+
+MaterialSettings readMaterial(const SceneNode& node) {
+  node.expectObject({"density", "alpha", "iterations"});
+  MaterialSettings material;
+  if (auto v = node.find("density")) material.density = v->real(kPositive);
+  if (auto v = node.find("alpha")) material.alpha = v->real(kStiffnessRange);
+  if (auto v = node.find("iterations")) material.iterations = v->integer(1, 10000);
+  return material;
+}
+
+std::string readBackend(const SceneNode& node) {
+  const std::string backend = node.string();
+  if (backend == "cpu") return backend;
+  if (backend == "cuda") node.fail("the CUDA backend is not built yet; use \"cpu\"");
+  node.fail("\"" + backend + "\" is not a known backend (only \"cpu\" is available)");
+}
+
+SolverSettings readSolver(const SceneNode& node) {
+  node.expectObject({"sweep", "backend", "dt", "gravity", "threads", "substeps", "rotation_iterations",
+                     "cold_rotation_iterations", "damping"});
+  SolverSettings solver;
+  if (auto v = node.find("sweep")) {
+    solver.sweep = v->choice<SweepType>({{toString(SweepType::GaussSeidel), SweepType::GaussSeidel},
+                                         {toString(SweepType::Jacobi), SweepType::Jacobi}});
+  }
+  if (auto v = node.find("backend")) solver.backend = readBackend(*v);
+  if (auto v = node.find("dt")) solver.dtSeconds = v->real(kTimeStepRange);
+  if (auto v = node.find("gravity")) solver.gravity = v->vec3();
+  if (auto v = node.find("threads")) solver.threads = v->integer(1, 256);
+  if (auto v = node.find("substeps")) solver.substeps = v->integer(1, 1000);
+  if (auto v = node.find("rotation_iterations")) solver.rotationIterations = v->integer(1, 100);
+  if (auto v = node.find("cold_rotation_iterations")) solver.coldRotationIterations = v->integer(1, 1000);
+  if (auto v = node.find("damping")) solver.damping = v->real(kDampingRange);
+  return solver;
+}
+
+FractureSettings readFracture(const SceneNode& node) {
+  node.expectObject({"enabled", "mode", "max_per_step", "cooldown_steps", "threshold"});
+  FractureSettings fracture;
+  if (auto v = node.find("enabled")) fracture.enabled = v->boolean();
+  if (auto v = node.find("mode")) {
+    fracture.mode = v->choice<FractureMode>({{toString(FractureMode::Thesis), FractureMode::Thesis},
+                                             {toString(FractureMode::Multi), FractureMode::Multi}});
+  }
+  if (auto v = node.find("max_per_step")) fracture.maxPerStep = v->integer(1, 1000);
+  if (auto v = node.find("cooldown_steps")) fracture.cooldownSteps = v->integer(0, 100000);
+  if (auto v = node.find("threshold")) fracture.threshold = v->real(kThresholdRange);
+  return fracture;
+}
+
+// ---- handles -------------------------------------------------------------------
+
+Selection readSelection(const SceneNode& node) {
+  node.expectObject({"box", "sphere", "ids"});
+  if (node.json().size() != 1) {
+    node.fail("needs exactly one of \"box\", \"sphere\" or \"ids\", got " + std::to_string(node.json().size()));
+  }
+  Selection select;
+  if (auto box = node.find("box")) {
+    box->expectObject({"min", "max"});
+    select.kind = Selection::Kind::Box;
+    const SceneNode min = box->required("min");
+    const SceneNode max = box->required("max");
+    select.boxMin = min.vec3();
+    select.boxMax = max.vec3();
+    for (int axis = 0; axis < 3; ++axis) {
+      if (select.boxMin[axis] > select.boxMax[axis]) {
+        min.fail(min.json().dump() + " exceeds max " + max.json().dump() + " in " + "xyz"[axis] +
+                 " (min must be <= max in every component)");
+      }
+    }
+  } else if (auto sphere = node.find("sphere")) {
+    sphere->expectObject({"center", "radius"});
+    select.kind = Selection::Kind::Sphere;
+    select.center = sphere->required("center").vec3();
+    select.radius = sphere->required("radius").real(kPositive);
+  } else {
+    const SceneNode ids = node.required("ids");
+    select.kind = Selection::Kind::Ids;
+    for (const SceneNode& id : ids.elements()) select.ids.push_back(id.index());
+    if (select.ids.empty()) ids.fail("must list at least one vertex id");
+  }
+  return select;
+}
+
+std::vector<Keyframe> readKeyframes(const SceneNode& node) {
+  std::vector<Keyframe> keyframes;
+  for (const SceneNode& element : node.elements()) {
+    element.expectObject({"t", "offset"});
+    Keyframe key;
+    const SceneNode t = element.required("t");
+    key.timeSeconds = t.real(kNonNegative);
+    key.offset = element.required("offset").vec3();
+    if (!keyframes.empty() && key.timeSeconds <= keyframes.back().timeSeconds) {
+      t.fail(t.json().dump() + " must be greater than the previous keyframe's t (" +
+             formatNumber(keyframes.back().timeSeconds) + ")");
+    }
+    keyframes.push_back(key);
+  }
+  if (keyframes.empty()) node.fail("must list at least one keyframe");
+  return keyframes;
+}
+
+HandleSpec readHandle(const SceneNode& node, std::size_t index) {
+  node.expectObject({"name", "type", "select", "keyframes", "force", "start", "end"});
+  HandleSpec handle;
+  handle.name = "handle" + std::to_string(index);
+  if (auto name = node.find("name")) handle.name = name->nonEmptyString();
+  const SceneNode type = node.required("type", "\"fixed\", \"scripted\" or \"force\"");
+  handle.type = type.choice<HandleSpec::Type>({{"fixed", HandleSpec::Type::Fixed},
+                                               {"scripted", HandleSpec::Type::Scripted},
+                                               {"force", HandleSpec::Type::Force}});
+  const std::string thisOne = " (this one is \"" + type.string() + "\")";
+  handle.select = readSelection(node.required("select", "\"box\", \"sphere\" or \"ids\""));
+
+  if (handle.type == HandleSpec::Type::Scripted) {
+    handle.keyframes = readKeyframes(node.required("keyframes", "a scripted handle needs keyframes"));
+  } else {
+    node.rejectKey("keyframes", "only allowed for \"scripted\" handles" + thisOne);
+  }
+  if (handle.type == HandleSpec::Type::Force) {
+    handle.force = node.required("force", "the total force in newtons, [x, y, z]").vec3();
+    if (auto start = node.find("start")) handle.startSeconds = start->real(kNonNegative);
+    if (auto end = node.find("end")) {
+      handle.endSeconds = end->real();
+      if (handle.endSeconds <= handle.startSeconds) {
+        end->fail(end->json().dump() + " must be greater than start (" + formatNumber(handle.startSeconds) + ")");
+      }
+    }
+  } else {
+    for (const char* key : {"force", "start", "end"}) {
+      node.rejectKey(key, "only allowed for \"force\" handles" + thisOne);
+    }
+  }
+  return handle;
+}
+
+std::vector<HandleSpec> readHandles(const SceneNode& node) {
+  std::vector<HandleSpec> handles;
+  const std::vector<SceneNode> elements = node.elements();
+  for (std::size_t i = 0; i < elements.size(); ++i) {
+    HandleSpec handle = readHandle(elements[i], i);
+    for (std::size_t j = 0; j < handles.size(); ++j) {
+      if (handles[j].name == handle.name) {
+        elements[i].failAt("name", "\"" + handle.name + "\" is already the name of " +
+                                       node.childPath(std::to_string(j)));
+      }
+    }
+    handles.push_back(std::move(handle));
+  }
+  return handles;
+}
+
+// ---- scene -------------------------------------------------------------------
+
+std::string defaultOutputDir(const std::string& sceneName) { return "out/" + sceneName; }
+
+OutputSettings readOutput(const SceneNode& node, const std::string& sceneName) {
+  node.expectObject({"dir", "every", "surface_obj", "rest_obj", "vtu"});
+  OutputSettings output;
+  output.dir = defaultOutputDir(sceneName);
+  if (auto v = node.find("dir")) output.dir = v->nonEmptyString();
+  if (auto v = node.find("every")) output.every = v->integer(1, kIntMax);
+  if (auto v = node.find("surface_obj")) output.surfaceObj = v->boolean();
+  if (auto v = node.find("rest_obj")) output.restObj = v->boolean();
+  if (auto v = node.find("vtu")) output.vtu = v->boolean();
+  return output;
+}
+
+// The name becomes the default output folder "out/<name>", so it must be one
+// path component.
+std::string readName(const SceneNode& node) {
+  const std::string name = node.nonEmptyString();
+  if (name.find_first_of("/\\") != std::string::npos || name == "." || name == "..") {
+    node.fail("\"" + name + "\" must be a single folder name (no '/', '\\', \".\" or \"..\")");
+  }
+  return name;
+}
+
+std::string defaultName(const std::string& sourceName) {
+  const std::string stem = fs::path(sourceName).stem().string();
+  return stem.empty() ? "scene" : stem;
+}
+
+Scene readScene(const Json& document, const std::string& sourceName, const std::string& baseDir) {
+  const SceneNode root(document, "", sourceName);
+  if (!document.is_object()) root.fail("expected a JSON object at the top level, got " + describeJsonValue(document));
+  root.expectObject({"name", "description", "frames", "mesh", "material", "solver", "fracture", "handles", "output"});
+  Scene scene;
+  scene.name = defaultName(sourceName);
+  if (auto v = root.find("name")) scene.name = readName(*v);
+  if (auto v = root.find("description")) scene.description = v->string();
+  if (auto v = root.find("frames")) scene.frames = v->integer(1, kIntMax);
+  scene.mesh = readMesh(root.required("mesh", "give \"file\" or \"generator\""), baseDir);
+  if (auto v = root.find("material")) scene.world.material = readMaterial(*v);
+  if (auto v = root.find("solver")) scene.world.solver = readSolver(*v);
+  if (auto v = root.find("fracture")) scene.world.fracture = readFracture(*v);
+  if (auto v = root.find("handles")) scene.world.handles = readHandles(*v);
+  scene.output.dir = defaultOutputDir(scene.name);
+  if (auto v = root.find("output")) scene.output = readOutput(*v, scene.name);
+  return scene;
+}
+
+std::string readSceneText(const std::string& path) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) {
+    throw Error(ErrorKind::Io, path + ": cannot read the scene file: it is a directory");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(ErrorKind::Io, path + ": cannot open the scene file: " + std::strerror(errno));
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw Error(ErrorKind::Io, path + ": cannot read the scene file: " + std::strerror(errno));
+  return text.str();
+}
+
+}  // namespace
+
+Scene parseScene(const std::string& jsonText, const std::string& sourceName, const std::string& baseDir,
+                 const std::vector<std::string>& overrides) {
+  Json document = scene_io::parseSceneDocument(jsonText, sourceName);
+  scene_io::applySceneOverrides(document, overrides, sourceName);
+  return readScene(document, sourceName, baseDir);
+}
+
+Scene loadScene(const std::string& path, const std::vector<std::string>& overrides) {
+  const std::string baseDir = fs::path(path).parent_path().string();
+  Scene scene = parseScene(readSceneText(path), path, baseDir, overrides);
+  scene.path = path;
+  return scene;
+}
+
+}  // namespace csmfrac

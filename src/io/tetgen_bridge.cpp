@@ -1,0 +1,271 @@
+// The bridge to the TetGen library (H. Si, "TetGen, a Delaunay-based quality
+// tetrahedral mesh generator", ACM TOMS 41(2), 2015).
+//
+// Why TetGen runs in a child process: TetGen 1.5.0 reports failure by
+// throwing an int from terminatetetgen(), which first frees the mesh's memory
+// pools; the tetgenmesh destructor frees them again while that exception
+// unwinds, so catching the int crashes with a double free instead of
+// returning an error. The child calls TetGen on a thread with no exception
+// handler above it, so an uncaught throw goes straight to the terminate
+// handler, without unwinding; the handler sends the code back through a pipe
+// and exits. On success the child sends the mesh. Any other crash inside
+// TetGen likewise ends only the child, and the caller gets a csmfrac::Error.
+#include "io/tetgen_bridge.hpp"
+
+#include <fcntl.h>
+#include <pthread.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <climits>
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <string>
+
+#include <tetgen.h>
+
+#include "csmfrac/error.hpp"
+
+namespace csmfrac::io {
+namespace {
+
+// TetGen's failure codes (see terminatetetgen() in tetgen.h), worded for a
+// user rather than a developer.
+std::string describeTetGenFailure(int code) {
+  switch (code) {
+    case 1: return "out of memory";
+    case 2: return "internal error in TetGen";
+    case 3: return "the surface intersects itself";
+    case 4: return "an input feature is too small for TetGen's tolerance";
+    case 5: return "two input facets are too close to each other";
+    case 10: return "invalid input (bad switches, or a surface that is not a closed polyhedron)";
+    default: return "unknown failure";
+  }
+}
+
+[[noreturn]] void failMesh(const std::string& source, const std::string& message) {
+  throw Error(ErrorKind::Mesh, locate(source, 0, message));
+}
+
+// What the child sends first; the arrays follow on success.
+struct ResultHeader {
+  enum Status : int32_t { kOk = 0, kThrewInt = 1, kFailed = 2 };
+  int32_t status = kFailed;
+  int32_t code = 0;
+  uint64_t pointCount = 0;
+  uint64_t tetCount = 0;
+};
+
+// Set in the child only, before TetGen runs, for the terminate handler.
+int g_childResultFd = -1;
+
+bool writeAll(int fd, const void* data, std::size_t size) {
+  const char* bytes = static_cast<const char*>(data);
+  while (size > 0) {
+    const ssize_t written = ::write(fd, bytes, size);
+    if (written < 0 && errno == EINTR) continue;
+    if (written <= 0) return false;
+    bytes += written;
+    size -= static_cast<std::size_t>(written);
+  }
+  return true;
+}
+
+[[noreturn]] void childExit(int32_t status, int32_t code) {
+  ResultHeader header;
+  header.status = status;
+  header.code = code;
+  writeAll(g_childResultFd, &header, sizeof header);
+  std::fflush(stdout);  // whatever TetGen printed, not the parent's buffer
+  ::_exit(status == ResultHeader::kOk ? 0 : 1);
+}
+
+void onChildTerminate() {
+  if (std::exception_ptr thrown = std::current_exception()) {
+    try {
+      std::rethrow_exception(thrown);
+    } catch (int code) {
+      childExit(ResultHeader::kThrewInt, code);
+    } catch (...) {
+    }
+  }
+  childExit(ResultHeader::kFailed, 0);
+}
+
+struct TetGenCall {
+  tetgenio* in;
+  tetgenio* out;
+  char* switches;
+};
+
+// Deliberately not noexcept and without any try block: see the file comment.
+void* runTetGen(void* arg) {
+  auto* call = static_cast<TetGenCall*>(arg);
+  tetrahedralize(call->switches, call->in, call->out);
+  return nullptr;
+}
+
+[[noreturn]] void childMain(int fd, tetgenio& in, char* switches) {
+  g_childResultFd = fd;
+  std::set_terminate(onChildTerminate);
+  tetgenio out;
+  TetGenCall call{&in, &out, switches};
+  pthread_attr_t attributes;
+  pthread_attr_init(&attributes);
+  pthread_attr_setstacksize(&attributes, std::size_t{64} << 20);  // TetGen recurses in places
+  pthread_t thread;
+  if (pthread_create(&thread, &attributes, runTetGen, &call) != 0) childExit(ResultHeader::kFailed, 0);
+  pthread_join(thread, nullptr);
+
+  ResultHeader header;
+  header.status = ResultHeader::kOk;
+  header.pointCount = out.numberofpoints > 0 ? static_cast<uint64_t>(out.numberofpoints) : 0;
+  header.tetCount = out.numberoftetrahedra > 0 ? static_cast<uint64_t>(out.numberoftetrahedra) : 0;
+  std::vector<uint32_t> tets(4 * header.tetCount);
+  const auto stride = static_cast<std::size_t>(out.numberofcorners);  // 10 with the o2 switch
+  for (std::size_t t = 0; t < header.tetCount; ++t) {
+    for (std::size_t k = 0; k < 4; ++k) {
+      tets[4 * t + k] = static_cast<uint32_t>(out.tetrahedronlist[stride * t + k] - out.firstnumber);
+    }
+  }
+  const bool sent = writeAll(fd, &header, sizeof header) &&
+                    writeAll(fd, out.pointlist, 3 * header.pointCount * sizeof(REAL)) &&
+                    writeAll(fd, tets.data(), tets.size() * sizeof(uint32_t));
+  std::fflush(stdout);
+  ::_exit(sent ? 0 : 1);
+}
+
+// Forks, runs TetGen in the child, and returns everything the child sent.
+std::string runInChild(tetgenio& in, char* switches, const std::string& source, int& waitStatus) {
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0) failMesh(source, std::string("cannot start TetGen: pipe: ") + std::strerror(errno));
+  std::fflush(stdout);
+  std::fflush(stderr);
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    const int error = errno;
+    ::close(fds[0]);
+    ::close(fds[1]);
+    failMesh(source, std::string("cannot start TetGen: fork: ") + std::strerror(error));
+  }
+  if (pid == 0) {
+    ::close(fds[0]);
+    childMain(fds[1], in, switches);
+  }
+  ::close(fds[1]);
+  std::string bytes;
+  char buffer[1 << 16];
+  while (true) {
+    const ssize_t got = ::read(fds[0], buffer, sizeof buffer);
+    if (got < 0 && errno == EINTR) continue;
+    if (got <= 0) break;
+    bytes.append(buffer, static_cast<std::size_t>(got));
+  }
+  ::close(fds[0]);
+  waitStatus = 0;
+  while (::waitpid(pid, &waitStatus, 0) < 0 && errno == EINTR) {
+  }
+  return bytes;
+}
+
+}  // namespace
+
+RawTetMesh tetrahedralizePolygons(const std::vector<Vec3d>& points,
+                                  const std::vector<std::vector<uint32_t>>& facets, const std::string& switches,
+                                  const std::string& source) {
+  if (points.empty() || facets.empty()) failMesh(source, "nothing to tetrahedralize: no points or no facets");
+  if (points.size() > static_cast<std::size_t>(INT_MAX) || facets.size() > static_cast<std::size_t>(INT_MAX)) {
+    failMesh(source, "too many points or facets for TetGen");
+  }
+
+  // tetgenio frees its arrays with delete[] in its destructor, so they are
+  // allocated with new[] here and handed over.
+  tetgenio in;
+  in.firstnumber = 0;
+  in.numberofpoints = static_cast<int>(points.size());
+  in.pointlist = new REAL[3 * points.size()];
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (!isFinite(points[i])) failMesh(source, "point " + std::to_string(i) + " has a non-finite coordinate");
+    in.pointlist[3 * i] = points[i].x;
+    in.pointlist[3 * i + 1] = points[i].y;
+    in.pointlist[3 * i + 2] = points[i].z;
+  }
+  in.numberoffacets = static_cast<int>(facets.size());
+  in.facetlist = new tetgenio::facet[facets.size()];
+  for (std::size_t f = 0; f < facets.size(); ++f) tetgenio::init(&in.facetlist[f]);
+  for (std::size_t f = 0; f < facets.size(); ++f) {
+    const std::vector<uint32_t>& corners = facets[f];
+    if (corners.size() < 3) failMesh(source, "facet " + std::to_string(f) + " has fewer than 3 corners");
+    tetgenio::facet& facet = in.facetlist[f];
+    facet.numberofpolygons = 1;
+    facet.polygonlist = new tetgenio::polygon[1];
+    tetgenio::init(&facet.polygonlist[0]);
+    facet.polygonlist[0].numberofvertices = static_cast<int>(corners.size());
+    facet.polygonlist[0].vertexlist = new int[corners.size()];
+    for (std::size_t k = 0; k < corners.size(); ++k) {
+      if (corners[k] >= points.size()) {
+        failMesh(source, "facet " + std::to_string(f) + " uses point " + std::to_string(corners[k]) +
+                             " out of range (" + std::to_string(points.size()) + " points)");
+      }
+      facet.polygonlist[0].vertexlist[k] = static_cast<int>(corners[k]);
+    }
+  }
+
+  // Quiet, because TetGen otherwise prints its progress report to stdout.
+  std::string allSwitches = switches;
+  if (allSwitches.find('Q') == std::string::npos) allSwitches += 'Q';
+  std::vector<char> commandLine(allSwitches.begin(), allSwitches.end());
+  commandLine.push_back('\0');
+
+  int waitStatus = 0;
+  const std::string bytes = runInChild(in, commandLine.data(), source, waitStatus);
+  const std::string failed = "TetGen failed with switches \"" + allSwitches + "\": ";
+  ResultHeader header;
+  if (bytes.size() < sizeof header) {
+    if (WIFSIGNALED(waitStatus)) {
+      failMesh(source, failed + "TetGen crashed (" + strsignal(WTERMSIG(waitStatus)) + ")");
+    }
+    failMesh(source, failed + "the TetGen process ended without a result");
+  }
+  std::memcpy(&header, bytes.data(), sizeof header);
+  if (header.status == ResultHeader::kThrewInt) {
+    failMesh(source, failed + describeTetGenFailure(header.code) + " (TetGen code " + std::to_string(header.code) + ")");
+  }
+  if (header.status != ResultHeader::kOk) failMesh(source, failed + "TetGen stopped abnormally");
+  const std::size_t pointBytes = 3 * header.pointCount * sizeof(double);
+  const std::size_t tetBytes = 4 * header.tetCount * sizeof(uint32_t);
+  if (bytes.size() != sizeof header + pointBytes + tetBytes) {
+    failMesh(source, failed + "incomplete result from the TetGen process");
+  }
+  if (header.tetCount == 0) failMesh(source, failed + "no tetrahedra produced");
+
+  RawTetMesh raw;
+  raw.source = source;
+  raw.points.resize(header.pointCount);
+  const char* cursor = bytes.data() + sizeof header;
+  for (Vec3d& p : raw.points) {
+    std::memcpy(&p.x, cursor, sizeof(double));
+    std::memcpy(&p.y, cursor + sizeof(double), sizeof(double));
+    std::memcpy(&p.z, cursor + 2 * sizeof(double), sizeof(double));
+    cursor += 3 * sizeof(double);
+  }
+  raw.tets.resize(header.tetCount);
+  std::memcpy(raw.tets.data(), cursor, tetBytes);
+  raw.tetLine.assign(raw.tets.size(), 0);
+  for (Tet& tet : raw.tets) {
+    for (uint32_t v : tet) {
+      if (v >= raw.points.size()) failMesh(source, failed + "TetGen returned an out-of-range vertex index");
+    }
+    // TetGen 1.5 already emits tets positive in the kTetFaces convention;
+    // the check is cheap and keeps that a guarantee of this function rather
+    // than an accident of one TetGen version.
+    if (signedTetVolume(raw.points[tet[0]], raw.points[tet[1]], raw.points[tet[2]], raw.points[tet[3]]) < 0.0) {
+      std::swap(tet[2], tet[3]);
+    }
+  }
+  return raw;
+}
+
+}  // namespace csmfrac::io

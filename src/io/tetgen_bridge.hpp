@@ -1,0 +1,21 @@
+// The one place that talks to the TetGen library. Both the surface path
+// (tetrahedralize) and the box generator feed it a piecewise linear complex;
+// the generator needs real quad facets, which TriangleSurface cannot express
+// (splitting a box face into triangles would pin the diagonal as a segment).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "csmfrac/tet_mesh.hpp"
+
+namespace csmfrac::io {
+
+// Tetrahedralizes the volume bounded by `facets` (each one planar polygon of
+// indices into `points`) with TetGen `switches` ("Q" is added). Tets come out
+// positively oriented. Throws Error(Mesh) naming `source` when TetGen fails.
+RawTetMesh tetrahedralizePolygons(const std::vector<Vec3d>& points,
+                                  const std::vector<std::vector<uint32_t>>& facets, const std::string& switches,
+                                  const std::string& source);
+
+}  // namespace csmfrac::io

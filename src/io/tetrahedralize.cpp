@@ -1,0 +1,35 @@
+// Surface -> tet mesh through the TetGen library (see tetgen_bridge.cpp), and
+// the reader that picks a format from a file's extension.
+#include <filesystem>
+#include <string>
+
+#include "csmfrac/error.hpp"
+#include "csmfrac/mesh_io.hpp"
+#include "io/tetgen_bridge.hpp"
+#include "io/text_lines.hpp"
+
+namespace csmfrac {
+
+RawTetMesh tetrahedralize(const TriangleSurface& surface, const std::string& switches) {
+  std::vector<std::vector<uint32_t>> facets;
+  facets.reserve(surface.triangles.size());
+  for (const Tri& tri : surface.triangles) facets.push_back({tri[0], tri[1], tri[2]});
+  return io::tetrahedralizePolygons(surface.points, facets, switches, surface.source);
+}
+
+RawTetMesh readMeshFile(const std::string& path, const std::string& switches) {
+  const std::string extension = io::fileExtension(path);
+  if (extension == ".node" || extension == ".ele") return readTetGen(path);
+  if (extension == ".msh") return readGmsh(path);
+  if (extension == ".obj" || extension == ".stl" || extension == ".ply") {
+    return tetrahedralize(readSurface(path), switches);
+  }
+  // readTetGen accepts a base name ("cube.1" as tetgen names its output);
+  // allow it here too when the .node file exists.
+  if (std::filesystem::exists(path + ".node")) return readTetGen(path);
+  throw Error(ErrorKind::Usage,
+              locate(path, 0, "unsupported mesh file extension '" + extension +
+                                  "' (supported: .node, .ele, .msh, .obj, .stl, .ply)"));
+}
+
+}  // namespace csmfrac

@@ -1,0 +1,190 @@
+// End to end: the csmfrac binary on small scenes, checking every output file
+// parses and agrees with summary.json, and that bad input fails cleanly.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CommandResult {
+  int exitCode = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+CommandResult runCli(const std::string& args, const fs::path& dir) {
+  fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
+  std::string cmd = std::string(CSMFRAC_CLI_PATH) + " " + args + " >" + out.string() + " 2>" + err.string();
+  int status = std::system(cmd.c_str());
+  CommandResult r;
+  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+fs::path freshDir(const std::string& name) {
+  fs::path dir = fs::temp_directory_path() / ("csmfrac_cli_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+void writeText(const fs::path& p, const std::string& text) {
+  std::ofstream(p) << text;
+}
+
+const char* kBarScene = R"({
+  "name": "bar",
+  "frames": 12,
+  "mesh": {"generator": "grid_box", "origin": [0, 0, 0], "size": [1, 0.25, 0.25], "cells": [4, 1, 1]},
+  "material": {"density": 1000, "alpha": 0.9, "iterations": 10},
+  "handles": [
+    {"name": "left", "type": "fixed", "select": {"box": {"min": [-0.01, -1, -1], "max": [0.01, 1, 1]}}},
+    {"name": "right", "type": "scripted", "select": {"box": {"min": [0.99, -1, -1], "max": [1.01, 1, 1]}},
+     "keyframes": [{"t": 0, "offset": [0, 0, 0]}, {"t": 0.2, "offset": [0.1, 0, 0]}]}
+  ],
+  "output": {"every": 5}
+})";
+
+int countMatches(const std::string& text, const std::regex& re) {
+  return int(std::distance(std::sregex_iterator(text.begin(), text.end(), re), std::sregex_iterator()));
+}
+
+}  // namespace
+
+TEST(AppsCli, RunWritesEveryFileAndTheyAgreeWithSummary) {
+  fs::path dir = freshDir("run");
+  writeText(dir / "bar.json", kBarScene);
+  CommandResult r = runCli("run " + (dir / "bar.json").string() + " --out " + (dir / "out").string(), dir);
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.out.find("12 frames simulated, 3 written to"), std::string::npos) << r.out;
+
+  nlohmann::json s = nlohmann::json::parse(slurp(dir / "out" / "summary.json"));
+  EXPECT_EQ(s["frames"], 12);
+  EXPECT_EQ(s["vertices"], 5 * 2 * 2);
+  EXPECT_EQ(s["tets"], 4 * 6);
+  EXPECT_EQ(s["clusters"], 20);
+  EXPECT_EQ(s["pieces"], 1);
+  EXPECT_EQ(s["fracture_events"], 0);
+  EXPECT_NEAR(double(s["rest_volume_initial"]), 0.0625, 1e-7);
+  EXPECT_DOUBLE_EQ(double(s["rest_volume_final"]), double(s["rest_volume_initial"]));
+  EXPECT_NEAR(double(s["mass_initial"]), 62.5, 1e-4);
+  for (const char* key : {"mean", "p95", "max"}) EXPECT_GE(double(s["ms_per_frame"][key]), 0.0);
+  EXPECT_LE(double(s["ms_per_frame"]["mean"]), double(s["ms_per_frame"]["max"]));
+  for (const char* stage : {"handles", "sweeps", "integrate", "detect"})
+    EXPECT_TRUE(s["stages_ms_per_step"].contains(stage)) << stage;
+  // every 5th frame plus the last: 5, 10, 12
+  EXPECT_EQ(s["frames_written"], 3);
+
+  for (int frame : {5, 10, 12}) {
+    char name[64];
+    std::snprintf(name, sizeof name, "surface_%05d.obj", frame);
+    std::string obj = slurp(dir / "out" / "frames" / name);
+    EXPECT_EQ(countMatches(obj, std::regex("\no piece_")), 1) << name;
+    // the 4x1x1 box surface: 2*(4*1 + 4*1 + 1*1) quads = 18 quads = 36 triangles
+    EXPECT_EQ(countMatches(obj, std::regex("\nf ")), 36) << name;
+    EXPECT_EQ(countMatches(obj, std::regex("\nv ")), 20) << name;
+    EXPECT_NE(obj.find("usemtl surface"), std::string::npos);
+    std::snprintf(name, sizeof name, "rest_surface_%05d.obj", frame);
+    EXPECT_EQ(countMatches(slurp(dir / "out" / "frames" / name), std::regex("\nf ")), 36) << name;
+    std::snprintf(name, sizeof name, "tets_%05d.vtu", frame);
+    std::string vtu = slurp(dir / "out" / "frames" / name);
+    EXPECT_NE(vtu.find("NumberOfPoints=\"20\" NumberOfCells=\"24\""), std::string::npos) << name;
+  }
+  EXPECT_FALSE(fs::exists(dir / "out" / "frames" / "surface_00001.obj"));
+  std::string pvd = slurp(dir / "out" / "series.pvd");
+  EXPECT_EQ(countMatches(pvd, std::regex("<DataSet ")), 3);
+
+  std::string csv = slurp(dir / "out" / "timings.csv");
+  EXPECT_EQ(countMatches(csv, std::regex("\n")), 13);  // header + 12 frames
+  EXPECT_EQ(csv.rfind("frame,time_s,frame_ms,handles_ms,sweeps_ms,integrate_ms,detect_ms", 0), 0u);
+
+  // The last frame's scripted end moved by the keyframed 0.1 in x.
+  std::string last = slurp(dir / "out" / "frames" / "surface_00012.obj");
+  EXPECT_NE(last.find("v 1.1 "), std::string::npos);
+}
+
+TEST(AppsCli, OverridesAndShorthandsApply) {
+  fs::path dir = freshDir("overrides");
+  writeText(dir / "bar.json", kBarScene);
+  CommandResult r = runCli("run " + (dir / "bar.json").string() + " --out " + (dir / "out").string() +
+                               " --frames 3 --threads 2 --set solver.sweep=jacobi --set output.every=1 --quiet",
+                           dir);
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(r.out, "");  // --quiet
+  nlohmann::json s = nlohmann::json::parse(slurp(dir / "out" / "summary.json"));
+  EXPECT_EQ(s["frames"], 3);
+  EXPECT_EQ(s["frames_written"], 3);
+}
+
+TEST(AppsCli, BadInputGivesOneLineAndLeavesEarlierOutputAlone) {
+  fs::path dir = freshDir("bad");
+  writeText(dir / "bar.json", kBarScene);
+  ASSERT_EQ(runCli("run " + (dir / "bar.json").string() + " --out " + (dir / "out").string() + " -q", dir).exitCode, 0);
+  const std::string summaryBefore = slurp(dir / "out" / "summary.json");
+
+  CommandResult r = runCli("run " + (dir / "bar.json").string() + " --out " + (dir / "out").string() +
+                               " --set material.alhpa=0.5",
+                           dir);
+  EXPECT_NE(r.exitCode, 0);
+  EXPECT_NE(r.err.find("material.alhpa"), std::string::npos) << r.err;
+  EXPECT_EQ(countMatches(r.err, std::regex("\n")), 1) << r.err;
+
+  r = runCli("run " + (dir / "missing.json").string() + " --out " + (dir / "out").string(), dir);
+  EXPECT_NE(r.exitCode, 0);
+  EXPECT_NE(r.err.find("missing.json"), std::string::npos) << r.err;
+  EXPECT_EQ(countMatches(r.err, std::regex("\n")), 1) << r.err;
+
+  writeText(dir / "badmesh.json", R"({"mesh": {"file": "nope.node"}})");
+  r = runCli("run " + (dir / "badmesh.json").string() + " --out " + (dir / "out").string(), dir);
+  EXPECT_NE(r.exitCode, 0);
+  EXPECT_NE(r.err.find("nope"), std::string::npos) << r.err;
+
+  EXPECT_EQ(slurp(dir / "out" / "summary.json"), summaryBefore);
+
+  r = runCli("run", dir);
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.err.find("scene"), std::string::npos) << r.err;
+}
+
+TEST(AppsCli, MeshInfoAndTetrahedralize) {
+  fs::path dir = freshDir("mesh");
+  // A unit cube as OBJ quads.
+  writeText(dir / "cube.obj",
+            "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+            "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n");
+  CommandResult r = runCli("mesh tetrahedralize " + (dir / "cube.obj").string() + " -o " +
+                               (dir / "cube.node").string() + " --switches pq1.414a0.01",
+                           dir);
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir / "cube.node"));
+  EXPECT_TRUE(fs::exists(dir / "cube.ele"));
+
+  r = runCli("mesh info " + (dir / "cube.node").string(), dir);
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.out.find("volume:             1 "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("closed, consistently oriented"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("pieces:             1"), std::string::npos) << r.out;
+
+  writeText(dir / "broken.node", "3 3 0 0\n0 0 0 0\n1 1 0 0\n");
+  r = runCli("mesh info " + (dir / "broken.node").string(), dir);
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.err.find("broken.node"), std::string::npos) << r.err;
+  EXPECT_EQ(countMatches(r.err, std::regex("\n")), 1) << r.err;
+}

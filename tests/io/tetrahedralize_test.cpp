@@ -1,0 +1,95 @@
+#include "csmfrac/mesh_io.hpp"
+#include "io/io_test_support.hpp"
+
+namespace csmfrac {
+namespace {
+
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+using test::errorMessage;
+using test::expectConsistentMesh;
+using test::freshTempDir;
+using test::writeFile;
+
+// Closed unit cube [0,1]^3 plus an optional offset, as a triangle surface.
+TriangleSurface cubeSurface(const Vec3d& offset = {0, 0, 0}) {
+  TriangleSurface s;
+  for (uint32_t c = 0; c < 8; ++c) {
+    s.points.push_back(Vec3d{double(c & 1), double((c >> 1) & 1), double((c >> 2) & 1)} + offset);
+  }
+  const uint32_t quads[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
+  for (const auto& q : quads) {
+    s.triangles.push_back({q[0], q[1], q[2]});
+    s.triangles.push_back({q[0], q[2], q[3]});
+  }
+  s.source = "test cube";
+  return s;
+}
+
+TEST(IoTetrahedralize, UnitCubeIsFilledQuietlyAndPositively) {
+  testing::internal::CaptureStdout();
+  const RawTetMesh raw = tetrahedralize(cubeSurface(), "pq1.414a0.02");
+  const std::string printed = testing::internal::GetCapturedStdout();
+  EXPECT_EQ(printed, "");  // "Q" was added
+  EXPECT_EQ(raw.source, "test cube");
+  EXPECT_GT(raw.tets.size(), 50u);
+  BuildReport report;
+  const TetMesh mesh = buildTetMesh(raw, 5.0, &report);
+  EXPECT_EQ(report.reorientedTets, 0u);
+  expectConsistentMesh(mesh, 5.0, 1.0, 1e-9);
+}
+
+TEST(IoTetrahedralize, SelfIntersectingSurfaceGivesANamedError) {
+  TriangleSurface a = cubeSurface();
+  const TriangleSurface b = cubeSurface({0.5, 0.5, 0.5});
+  const auto shift = static_cast<uint32_t>(a.points.size());
+  a.points.insert(a.points.end(), b.points.begin(), b.points.end());
+  for (Tri t : b.triangles) a.triangles.push_back({t[0] + shift, t[1] + shift, t[2] + shift});
+  ErrorKind kind{};
+  EXPECT_THAT(errorMessage([&] { tetrahedralize(a, "pq"); }, &kind),
+              AllOf(HasSubstr("test cube: TetGen failed with switches \"pqQ\": "), HasSubstr("intersects itself")));
+  EXPECT_EQ(kind, ErrorKind::Mesh);
+}
+
+TEST(IoTetrahedralize, RejectsBadInputBeforeCallingTetGen) {
+  TriangleSurface s = cubeSurface();
+  s.triangles.push_back({0, 1, 8});
+  EXPECT_THAT(errorMessage([&] { tetrahedralize(s, "pq"); }),
+              HasSubstr("test cube: facet 12 uses point 8 out of range (8 points)"));
+  TriangleSurface empty;
+  empty.source = "nothing";
+  EXPECT_THAT(errorMessage([&] { tetrahedralize(empty, "pq"); }), HasSubstr("nothing: nothing to tetrahedralize"));
+}
+
+TEST(IoReadMeshFile, DispatchesOnExtensionIgnoringCase) {
+  const auto dir = freshTempDir("read_mesh_file");
+  const std::string msh = writeFile(dir, "tet.MSH",
+                                    "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n4\n"
+                                    "1 0 0 0\n2 1 0 0\n3 0 1 0\n4 0 0 1\n$EndNodes\n"
+                                    "$Elements\n1\n1 4 0 1 2 3 4\n$EndElements\n");
+  EXPECT_EQ(readMeshFile(msh).tets.size(), 1u);
+
+  writeTetGen(buildTetMesh(makeGridBox({0, 0, 0}, {1, 1, 1}, 1, 1, 1)), (dir / "box.1").string());
+  EXPECT_EQ(readMeshFile((dir / "box.1.ele").string()).tets.size(), 6u);
+  EXPECT_EQ(readMeshFile((dir / "box.1").string()).tets.size(), 6u);  // base name, as tetgen names output
+
+  const std::string obj = writeFile(dir, "cube.Obj",
+                                    "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 0 0 1\nv 1 0 1\nv 0 1 1\nv 1 1 1\n"
+                                    "f 1 5 7 3\nf 2 4 8 6\nf 1 2 6 5\nf 3 7 8 4\nf 1 3 4 2\nf 5 6 8 7\n");
+  const RawTetMesh fromObj = readMeshFile(obj, "pq1.2a0.01");
+  EXPECT_EQ(fromObj.source, obj);
+  expectConsistentMesh(buildTetMesh(fromObj, 1.0), 1.0, 1.0, 1e-9);
+  // The switches reach TetGen: a tighter volume bound gives more tets.
+  EXPECT_GT(fromObj.tets.size(), readMeshFile(obj, "pq1.414").tets.size());
+}
+
+TEST(IoReadMeshFile, UnknownExtensionListsSupportedOnes) {
+  ErrorKind kind{};
+  EXPECT_THAT(errorMessage([] { readMeshFile("/tmp/some/mesh.vtk"); }, &kind),
+              AllOf(HasSubstr("/tmp/some/mesh.vtk: "),
+                    HasSubstr("unsupported mesh file extension '.vtk' (supported: .node, .ele, .msh, .obj, .stl, .ply)")));
+  EXPECT_EQ(kind, ErrorKind::Usage);
+}
+
+}  // namespace
+}  // namespace csmfrac

@@ -1,0 +1,200 @@
+// Handles: rest-frame selections (exact counts on a grid whose coordinates
+// are exact in float), keyframe paths, kinematic vertices that sit exactly
+// where the script puts them, force handles, and errors that name the handle.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "csmfrac/error.hpp"
+#include "csmfrac/world.hpp"
+#include "sim/handles.hpp"
+#include "test_meshes.hpp"
+
+namespace csmfrac {
+namespace {
+
+using test::toEigen;
+
+// [0, 1]^3 in 4 x 4 x 4 cells: 125 vertices on multiples of 0.25.
+TetMesh unitGrid() { return test::gridBox({0, 0, 0}, {1, 1, 1}, 4, 4, 4); }
+
+Selection box(const Vec3d& lo, const Vec3d& hi) {
+  Selection s;
+  s.kind = Selection::Kind::Box;
+  s.boxMin = lo;
+  s.boxMax = hi;
+  return s;
+}
+
+Selection sphere(const Vec3d& c, double r) {
+  Selection s;
+  s.kind = Selection::Kind::Sphere;
+  s.center = c;
+  s.radius = r;
+  return s;
+}
+
+Selection ids(std::vector<uint32_t> list) {
+  Selection s;
+  s.kind = Selection::Kind::Ids;
+  s.ids = std::move(list);
+  return s;
+}
+
+TEST(SimHandles, SelectionCountsOnGrid) {
+  TetMesh mesh = unitGrid();
+  ASSERT_EQ(mesh.vertexCount(), 125u);
+  // Inclusive bounds: the corner cell's 8 vertices.
+  EXPECT_EQ(selectVertices(mesh, box({0, 0, 0}, {0.25, 0.25, 0.25}), "b").size(), 8u);
+  EXPECT_EQ(selectVertices(mesh, box({-1, -1, -1}, {0.0, 2, 2}), "b").size(), 25u);           // x = 0 face
+  EXPECT_EQ(selectVertices(mesh, box({-1, 0.4, -1}, {2, 0.6, 2}), "b").size(), 25u);          // y = 0.5 plane
+  EXPECT_EQ(selectVertices(mesh, box({0.2, 0.2, 0.2}, {0.8, 0.8, 0.8}), "b").size(), 27u);    // inner 3^3
+  EXPECT_EQ(selectVertices(mesh, box({-1, -1, -1}, {2, 2, 2}), "b").size(), 125u);
+  // Sphere about the centre: itself, + 6 face neighbours at 0.25 (inclusive),
+  // + 12 at 0.354, + 8 at 0.433.
+  const Vec3d c{0.5, 0.5, 0.5};
+  EXPECT_EQ(selectVertices(mesh, sphere(c, 0.1), "s").size(), 1u);
+  EXPECT_EQ(selectVertices(mesh, sphere(c, 0.25), "s").size(), 7u);
+  EXPECT_EQ(selectVertices(mesh, sphere(c, 0.36), "s").size(), 19u);
+  EXPECT_EQ(selectVertices(mesh, sphere(c, 0.44), "s").size(), 27u);
+  // Ids: sorted, duplicates removed.
+  EXPECT_EQ(selectVertices(mesh, ids({7, 3, 1, 3}), "i"), (std::vector<uint32_t>{1, 3, 7}));
+
+  // Selected vertices really are the ones inside.
+  for (uint32_t v : selectVertices(mesh, sphere(c, 0.36), "s"))
+    EXPECT_LE((toEigen(mesh.restPos[v]) - Eigen::Vector3d(0.5, 0.5, 0.5)).norm(), 0.36);
+}
+
+TEST(SimHandles, KeyframeOffsetInterpolates) {
+  const std::vector<Keyframe> keys = {{0.0, {0, 0, 0}}, {1.0, {1, 2, 0}}, {3.0, {1, 2, 4}}};
+  auto at = [&](double t) { return toEigen(keyframeOffset(keys, t)); };
+  EXPECT_EQ(at(-1.0), Eigen::Vector3d(0, 0, 0));  // held before the first key
+  EXPECT_EQ(at(0.0), Eigen::Vector3d(0, 0, 0));
+  EXPECT_EQ(at(0.5), Eigen::Vector3d(0.5, 1.0, 0));
+  EXPECT_EQ(at(1.0), Eigen::Vector3d(1, 2, 0));
+  EXPECT_EQ(at(2.0), Eigen::Vector3d(1, 2, 2));
+  EXPECT_LT((at(2.5) - Eigen::Vector3d(1, 2, 3)).norm(), 1e-15);
+  EXPECT_EQ(at(3.0), Eigen::Vector3d(1, 2, 4));
+  EXPECT_EQ(at(10.0), Eigen::Vector3d(1, 2, 4));  // held after the last
+  EXPECT_EQ(toEigen(keyframeOffset({}, 0.3)), Eigen::Vector3d(0, 0, 0));
+  EXPECT_EQ(toEigen(keyframeOffset({{2.0, {3, 4, 5}}}, 0.0)), Eigen::Vector3d(3, 4, 5));
+}
+
+WorldSettings pullSettings() {
+  WorldSettings settings;
+  settings.material.iterations = 10;
+  settings.fracture.enabled = false;
+  HandleSpec left;
+  left.name = "left";
+  left.type = HandleSpec::Type::Fixed;
+  left.select = box({-1, -1, -1}, {0.0, 2, 2});
+  HandleSpec right;
+  right.name = "right";
+  right.type = HandleSpec::Type::Scripted;
+  right.select = box({1.0, -1, -1}, {2, 2, 2});
+  right.keyframes = {{0.0, {0, 0, 0}}, {1.0, {0.2, 0.0, 0.0}}};
+  settings.handles = {left, right};
+  return settings;
+}
+
+TEST(WorldHandles, KinematicVerticesAreExactlyOnScript) {
+  WorldSettings settings = pullSettings();
+  World world(unitGrid(), settings);
+  ASSERT_EQ(world.handleVertices().size(), 2u);
+  ASSERT_EQ(world.handleVertices()[0].size(), 25u);
+  ASSERT_EQ(world.handleVertices()[1].size(), 25u);
+  const std::vector<Keyframe>& keys = settings.handles[1].keyframes;
+  for (int i = 0; i < 30; ++i) {
+    world.step();
+    const Vec3f offset = keyframeOffset(keys, world.time()).cast<float>();
+    for (uint32_t v : world.handleVertices()[0]) EXPECT_EQ(world.positions()[v], world.restPositions()[v]);
+    for (uint32_t v : world.handleVertices()[1]) EXPECT_EQ(world.positions()[v], world.restPositions()[v] + offset);
+    if (i > 0) {
+      // Kinematic velocity: the scripted 0.2 m/s.
+      for (uint32_t v : world.handleVertices()[1])
+        EXPECT_NEAR(world.velocities()[v].x, 0.2, 1e-4) << "step " << i;
+      for (uint32_t v : world.handleVertices()[0]) EXPECT_EQ(world.velocities()[v], Vec3f{});
+    }
+  }
+  // The free vertices in between were pulled along (and sagged under gravity).
+  const uint32_t middle = 2 + 5 * (2 + 5 * 2);
+  EXPECT_GT(world.positions()[middle].x, world.restPositions()[middle].x + 0.01f);
+  EXPECT_LT(world.positions()[middle].y, world.restPositions()[middle].y);
+}
+
+TEST(WorldHandles, ForceHandleAddsImpulse) {
+  // 1000 kg object: 2000 N gives 2 m/s^2, far above the float noise of the
+  // sweeps (~1e-6 m/s per sweep, i.e. ~0.01 kg m/s here each step).
+  const Eigen::Vector3d force(2000.0, 0.0, -1000.0);
+  WorldSettings settings = test::freeSettings(SweepType::GaussSeidel, 10, 0.9);
+  HandleSpec push;
+  push.name = "push";
+  push.type = HandleSpec::Type::Force;
+  push.select = box({0.7, -1, -1}, {2, 2, 2});
+  push.force = {force.x(), force.y(), force.z()};
+  push.endSeconds = 0.04;  // active for the steps starting at t = 0, 1/60, 2/60
+  settings.handles = {push};
+  World world(unitGrid(), settings);
+  ASSERT_EQ(world.handleVertices()[0].size(), 50u);
+  const double dt = settings.solver.dtSeconds;
+  double worst = 0.0;
+  for (int i = 0; i < 10; ++i) {
+    world.step();
+    test::Momentum m = test::momentum(world.mesh(), world.positions(), world.velocities());
+    const double expectedSteps = std::min(i + 1, 3);
+    const double error = (m.linear - force * dt * expectedSteps).norm() / (force.norm() * dt * expectedSteps);
+    worst = std::max(worst, error);
+    EXPECT_LT(error, 2e-3) << "step " << i;  // measured worst 7.3e-4
+  }
+  test::measured("worst relative impulse error", worst);
+}
+
+TEST(WorldHandles, EmptySelectionThrowsNamingHandle) {
+  WorldSettings settings = pullSettings();
+  HandleSpec nothing;
+  nothing.name = "grip-between-vertices";
+  nothing.select = box({0.3, 0.3, 0.3}, {0.45, 0.45, 0.45});
+  settings.handles.push_back(nothing);
+  try {
+    World world(unitGrid(), settings);
+    FAIL() << "a handle that selects nothing must throw";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Scene);
+    EXPECT_NE(std::string(e.what()).find("grip-between-vertices"), std::string::npos) << e.what();
+  }
+
+  // An unnamed handle is named by its index; a sphere that misses, too.
+  settings = pullSettings();
+  HandleSpec unnamed;
+  unnamed.select = sphere({5, 5, 5}, 0.5);
+  settings.handles.push_back(unnamed);
+  try {
+    World world(unitGrid(), settings);
+    FAIL() << "a handle that selects nothing must throw";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("handle2"), std::string::npos) << e.what();
+  }
+}
+
+TEST(WorldHandles, UnknownVertexIdThrowsNamingHandleAndId) {
+  WorldSettings settings = pullSettings();
+  HandleSpec bad;
+  bad.name = "pin";
+  bad.select = ids({3, 125});
+  settings.handles.push_back(bad);
+  try {
+    World world(unitGrid(), settings);
+    FAIL() << "vertex id 125 of a 125-vertex mesh must throw";
+  } catch (const Error& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("pin"), std::string::npos) << message;
+    EXPECT_NE(message.find("125"), std::string::npos) << message;
+  }
+}
+
+}  // namespace
+}  // namespace csmfrac

@@ -1,0 +1,185 @@
+// Shape matching moves working positions without external forces, so a step
+// without gravity or handles must keep linear and angular momentum (DESIGN
+// §5). Gauss-Seidel keeps sum(m p) per cluster when members weigh their
+// mass; Jacobi averages a vertex over its n clusters, so members weigh m / n
+// (clusters.hpp, WeightMode).
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "csmfrac/world.hpp"
+#include "sim/sweeps.hpp"
+#include "test_meshes.hpp"
+
+namespace csmfrac {
+namespace {
+
+using test::toEigen;
+using test::toVec3f;
+
+// Grid box off the origin (so sum m x cross v has a c cross P part) with
+// every vertex moved by up to `amplitude` (relative to the cell size).
+TetMesh perturbedBox(double amplitude, unsigned seed) {
+  TetMesh mesh = test::gridBox({-0.3, -0.1, 0.2}, {1.0, 0.75, 0.5}, 4, 3, 2);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-amplitude * 0.25, amplitude * 0.25);
+  for (Vec3f& p : mesh.pos) p += toVec3f({u(rng), u(rng), u(rng)});
+  return mesh;
+}
+
+Eigen::Vector3d massWeightedSum(const TetMesh& mesh, const std::vector<Vec3f>& p) {
+  Eigen::Vector3d s = Eigen::Vector3d::Zero();
+  for (std::size_t v = 0; v < p.size(); ++v) s += double(mesh.mass[v]) * toEigen(p[v]);
+  return s;
+}
+
+struct MomentumCase {
+  const char* name;
+  SweepType sweep;
+  int iterations;          // sweeps per step
+  int rotationIterations;  // warm Müller updates per cluster per later sweep
+  double linearLimit, angularLimit;
+};
+
+// One step of a 1%-perturbed, spinning (|omega| = 2.3 rad/s) and translating
+// (0.6 m/s) object. In exact arithmetic with exact polar rotations both
+// sweeps conserve both momenta. What is left:
+// - linear: float round-off of the goals, amplified by alpha / dt: about
+//   1e-6 m/s per sweep of the step (so ~1e-5 relative at 10 sweeps here);
+// - angular: a rotation that stops short of the polar one leaves a torque
+//   imbalance of |omega_update| tr(R^T Apq) in its cluster. The stop rule
+//   |omega| < 1e-6 alone gives ~1e-4 for Gauss-Seidel, where every cluster
+//   writes its goals at full mass weight (Jacobi weighs m / n: ~3e-6);
+//   with 2 warm updates per sweep the rotations lag the shape as it is
+//   being corrected, which dominates at 10 sweeps. So the 1e-5 bound holds
+//   for Jacobi with converged rotations and for linear momentum up to a
+//   few sweeps; the other limits are the measured behaviour (x ~2).
+TEST(WorldMomentum, OneStepConservesLinearAndAngularMomentum) {
+  const MomentumCase cases[] = {
+      // One sweep: rotations converged (cold start), the cleanest case.
+      {"gauss-seidel 1 sweep", SweepType::GaussSeidel, 1, 2, 1e-5, 2e-4},  // measured 3.0e-6, 8.6e-5
+      {"jacobi 1 sweep", SweepType::Jacobi, 1, 2, 1e-5, 1e-5},             // measured 1.2e-6, 2.6e-6
+      // Ten sweeps with enough warm updates to converge each sweep.
+      {"gauss-seidel 10 sweeps, 20 updates", SweepType::GaussSeidel, 10, 20, 4e-5, 3e-4},  // 1.5e-5, 1.0e-4
+      {"jacobi 10 sweeps, 20 updates", SweepType::Jacobi, 10, 20, 4e-5, 5e-5},             // 1.9e-5, 1.9e-5
+      // Defaults: 2 warm updates per sweep.
+      {"gauss-seidel 10 sweeps, 2 updates", SweepType::GaussSeidel, 10, 2, 5e-5, 1.5e-3},  // 2.4e-5, 6.0e-4
+      {"jacobi 10 sweeps, 2 updates", SweepType::Jacobi, 10, 2, 5e-5, 1e-3},               // 1.5e-5, 4.4e-4
+  };
+  for (const MomentumCase& k : cases) {
+    TetMesh mesh = perturbedBox(0.01, 17);
+    test::setRigidVelocity(mesh, {0.5, -0.2, 0.3}, {1.0, -0.5, 2.0}, test::restCentroid(mesh));
+    WorldSettings settings = test::freeSettings(k.sweep, k.iterations, 0.9);
+    settings.solver.rotationIterations = k.rotationIterations;
+    World world(std::move(mesh), settings);
+    test::Momentum before = test::momentum(world.mesh(), world.positions(), world.velocities());
+    const std::vector<Vec3f> startPos(world.positions().begin(), world.positions().end());
+    world.step();
+    test::Momentum after = test::momentum(world.mesh(), world.positions(), world.velocities());
+    const double linearError = (after.linear - before.linear).norm() / before.linear.norm();
+    const double angularError = (after.angular - before.angular).norm() / before.angular.norm();
+    test::measured(std::string(k.name) + " linear momentum relative change", linearError);
+    test::measured(std::string(k.name) + " angular momentum relative change", angularError);
+    EXPECT_LT(linearError, k.linearLimit) << k.name;
+    EXPECT_LT(angularError, k.angularLimit) << k.name;
+    // The step did something: the perturbation was partly matched away.
+    EXPECT_LT(test::fitRigid(world.mesh(), world.positions()).maxResidual,
+              0.9 * test::fitRigid(world.mesh(), startPos).maxResidual)
+        << k.name;
+  }
+}
+
+// A free, undeformed cube spinning about its 3-fold axis keeps its angular
+// momentum. Before the first sweep of each step converged its rotations
+// (it was capped at 2 warm updates, which cannot resolve a 0.025 rad
+// increment), every step dragged the working positions back toward last
+// step's rotation: |L| fell to 1e-4 (Gauss-Seidel) or 0.24 (Jacobi) of its
+// value within one second.
+TEST(WorldMomentum, FreeSpinKeepsAngularMomentum) {
+  for (SweepType sweep : {SweepType::GaussSeidel, SweepType::Jacobi}) {
+    TetMesh mesh = test::gridBox({-0.5, -0.5, -0.5}, {1.0, 1.0, 1.0}, 3, 3, 3);
+    test::setRigidVelocity(mesh, {0, 0, 0}, Eigen::Vector3d(1, 1, 1).normalized() * 1.5, test::restCentroid(mesh));
+    World world(std::move(mesh), test::freeSettings(sweep, 10, 1.0));
+    test::Momentum before = test::momentum(world.mesh(), world.positions(), world.velocities());
+    for (int i = 0; i < 60; ++i) world.step();
+    test::Momentum after = test::momentum(world.mesh(), world.positions(), world.velocities());
+    const double kept = after.angular.norm() / before.angular.norm();
+    const double turned = std::acos(std::clamp(after.angular.normalized().dot(before.angular.normalized()), -1.0, 1.0));
+    test::measured(std::string(toString(sweep)) + " |L| kept over 1 s", kept);
+    test::measured(std::string(toString(sweep)) + " L direction change (rad)", turned);
+    // The remaining loss is the |omega| < 1e-6 stop: each step the rotation
+    // falls short by up to ~4e-6 rad, a deceleration of ~0.015 rad/s^2.
+    EXPECT_GT(kept, 0.99) << toString(sweep);  // measured 0.9959 / 0.9982
+    EXPECT_LT(kept, 1.0 + 1e-3) << toString(sweep);
+    EXPECT_LT(turned, 2e-3) << toString(sweep);  // measured 1.1e-3 / 1.0e-5
+  }
+}
+
+// Many steps of a free, strongly deformed (5% of a cell), vibrating object
+// at alpha 0.5: the one-step errors above accumulate. Measured over 60
+// steps: linear 3.5e-4 / 8.2e-4, angular 1.3e-2 / 1.6e-2 (GS / Jacobi);
+// with the original 2-update first sweep the angular change was ~1.
+TEST(WorldMomentum, ManyStepsKeepMomentum) {
+  for (SweepType sweep : {SweepType::GaussSeidel, SweepType::Jacobi}) {
+    TetMesh mesh = perturbedBox(0.05, 23);
+    test::setRigidVelocity(mesh, {0.5, -0.2, 0.3}, {1.0, -0.5, 2.0}, test::restCentroid(mesh));
+    World world(std::move(mesh), test::freeSettings(sweep, 10, 0.5));
+    test::Momentum before = test::momentum(world.mesh(), world.positions(), world.velocities());
+    for (int i = 0; i < 60; ++i) world.step();
+    test::Momentum after = test::momentum(world.mesh(), world.positions(), world.velocities());
+    const double linearError = (after.linear - before.linear).norm() / before.linear.norm();
+    const double angularError = (after.angular - before.angular).norm() / before.angular.norm();
+    const std::string label = toString(sweep);
+    test::measured(label + " 60 steps linear change", linearError);
+    test::measured(label + " 60 steps angular change", angularError);
+    EXPECT_LT(linearError, 2e-3) << label;
+    EXPECT_LT(angularError, 3e-2) << label;
+  }
+}
+
+// The sweeps alone: sum(m p) is unchanged by either sweep with its own
+// weight mode, and Jacobi with plain mass weights would break it (which is
+// why the World picks MassOverClusterCount for Jacobi).
+TEST(SimSweeps, PreserveMassWeightedSum) {
+  TetMesh mesh = perturbedBox(0.2, 5);
+  const double scale = test::restDiagonal(mesh) * totalMass(mesh);
+  std::vector<uint8_t> pinned(mesh.vertexCount(), 0);
+  SweepParams params;
+  params.iterations = 5;
+  const Eigen::Vector3d start = massWeightedSum(mesh, mesh.pos);
+
+  struct Case {
+    const char* name;
+    SweepType sweep;
+    WeightMode mode;
+  };
+  for (const Case& k : {Case{"gauss-seidel/mass", SweepType::GaussSeidel, WeightMode::Mass},
+                        Case{"jacobi/mass-over-count", SweepType::Jacobi, WeightMode::MassOverClusterCount},
+                        Case{"jacobi/mass", SweepType::Jacobi, WeightMode::Mass}}) {
+    ClusterSet cs = test::clustersOf(mesh, k.mode);
+    std::vector<Vec3f> p = mesh.pos;
+    JacobiScratch scratch;
+    if (k.sweep == SweepType::GaussSeidel)
+      sweepGaussSeidel(cs, p, pinned, params);
+    else
+      sweepJacobi(cs, p, pinned, params, scratch);
+    const double drift = (massWeightedSum(mesh, p) - start).norm() / scale;
+    double moved = 0.0;
+    for (std::size_t v = 0; v < p.size(); ++v) moved = std::max(moved, (toEigen(p[v]) - toEigen(mesh.pos[v])).norm());
+    test::measured(std::string(k.name) + " drift of sum(m p)", drift);
+    ASSERT_GT(moved, 1e-3) << k.name;  // the sweep really moved the vertices
+    if (k.mode == WeightMode::Mass && k.sweep == SweepType::Jacobi)
+      EXPECT_GT(drift, 1e-4) << k.name;  // measured 1.9e-3
+    else
+      EXPECT_LT(drift, 5e-7) << k.name;  // measured 5.0e-8 (GS), 8.3e-8 (Jacobi)
+  }
+}
+
+}  // namespace
+}  // namespace csmfrac

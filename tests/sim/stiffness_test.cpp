@@ -1,0 +1,135 @@
+// The iteration count is the stiffness (thesis §4.2, Fig. 4.4): more sweeps
+// per step let a deformation travel further through the clusters, so a
+// cantilever sags less. And shape matching pulls any deformation back to
+// the rest shape.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+
+#include <random>
+#include <string>
+#include <vector>
+
+#include "csmfrac/world.hpp"
+#include "test_meshes.hpp"
+
+namespace csmfrac {
+namespace {
+
+using test::toEigen;
+using test::toVec3f;
+
+struct Sag {
+  double final = 0.0;    // tip sag at the end
+  double average = 0.0;  // mean over the second half of the run
+};
+
+// A 4 x 1 x 1 beam of 4 x 1 x 1 cells along x; the x = 0 face is held.
+Sag cantileverSag(SweepType sweep, int iterations, int steps) {
+  TetMesh mesh = test::gridBox({0, 0, 0}, {4.0, 1.0, 1.0}, 4, 1, 1);
+  WorldSettings settings;
+  settings.material.alpha = 0.9;
+  settings.material.iterations = iterations;
+  settings.solver.sweep = sweep;
+  settings.solver.damping = 2.0;
+  settings.fracture.enabled = false;
+  HandleSpec wall;
+  wall.name = "wall";
+  wall.type = HandleSpec::Type::Fixed;
+  wall.select.kind = Selection::Kind::Box;
+  wall.select.boxMin = {-0.01, -1.0, -1.0};
+  wall.select.boxMax = {0.01, 2.0, 2.0};
+  settings.handles.push_back(wall);
+  World world(std::move(mesh), settings);
+  EXPECT_EQ(world.handleVertices()[0].size(), 4u);
+
+  std::vector<uint32_t> tip;
+  for (uint32_t v = 0; v < world.mesh().vertexCount(); ++v)
+    if (world.restPositions()[v].x > 3.99f) tip.push_back(v);
+  EXPECT_EQ(tip.size(), 4u);
+  auto sagNow = [&] {
+    double s = 0.0;
+    for (uint32_t v : tip) s += double(world.restPositions()[v].y) - double(world.positions()[v].y);
+    return s / double(tip.size());
+  };
+  Sag out;
+  for (int i = 0; i < steps; ++i) {
+    world.step();
+    if (2 * i >= steps) out.average += sagNow();
+  }
+  out.average /= double(steps - steps / 2);
+  out.final = sagNow();
+  return out;
+}
+
+// Two seconds (120 steps) under gravity, alpha 0.9, damping 2/s. Measured tip
+// sag at the end, iterations 1 / 2 / 5 / 10 / 20:
+//   Gauss-Seidel 0.200 / 0.103 / 0.053 / 0.023 / 0.0136 m
+//   Jacobi       1.31  / 0.730 / 0.289 / 0.159 / 0.069 m
+// (Jacobi is the softer sweep: an update reaches only the 1-ring per sweep.)
+// Each step up cuts the sag by at least 40%; the test asks for 20%.
+TEST(WorldStiffness, MoreIterationsLessSag) {
+  const int iterationCounts[] = {1, 2, 5, 10, 20};
+  std::vector<Sag> previousSweep;
+  for (SweepType sweep : {SweepType::GaussSeidel, SweepType::Jacobi}) {
+    std::vector<Sag> sags;
+    for (int n : iterationCounts) {
+      sags.push_back(cantileverSag(sweep, n, 120));
+      test::measured(std::string(toString(sweep)) + " iterations " + std::to_string(n) + " final sag",
+                     sags.back().final);
+      test::measured(std::string(toString(sweep)) + " iterations " + std::to_string(n) + " mean sag",
+                     sags.back().average);
+    }
+    for (std::size_t i = 0; i < sags.size(); ++i) {
+      EXPECT_GT(sags[i].final, 0.0) << toString(sweep) << " iterations " << iterationCounts[i];
+      if (i == 0) continue;
+      EXPECT_LT(sags[i].final, 0.8 * sags[i - 1].final)
+          << toString(sweep) << ": " << iterationCounts[i] << " iterations vs " << iterationCounts[i - 1];
+      EXPECT_LT(sags[i].average, 0.8 * sags[i - 1].average)
+          << toString(sweep) << ": " << iterationCounts[i] << " iterations vs " << iterationCounts[i - 1];
+    }
+    // Gauss-Seidel (run first) is stiffer than Jacobi at every iteration count.
+    for (std::size_t i = 0; i < previousSweep.size(); ++i)
+      EXPECT_LT(previousSweep[i].final, sags[i].final) << "iterations " << iterationCounts[i];
+    previousSweep = sags;
+  }
+}
+
+// A randomly perturbed free object (no gravity, no handles, damping 3/s)
+// returns to its rest shape up to a rigid motion: from 36% edge strain to
+// float round-off in 9 s (540 steps). Measured at the end: rigid-fit
+// residual 2.9e-7 / 3.6e-7 of the box diagonal and edge strain 1.4e-6 /
+// 1.8e-6 (Gauss-Seidel / Jacobi); after 180 steps they are still ~6e-4 and
+// ~4e-3, so the decay is exponential and nothing is left stuck.
+TEST(WorldStiffness, PerturbedObjectReturnsToRest) {
+  for (SweepType sweep : {SweepType::GaussSeidel, SweepType::Jacobi}) {
+    TetMesh mesh = test::gridBox({0, 0, 0}, {1.0, 0.5, 0.5}, 4, 2, 2);
+    std::mt19937 rng(8);
+    std::uniform_real_distribution<double> u(-0.05, 0.05);  // 20% of a 0.25 m cell
+    for (Vec3f& p : mesh.pos) p += toVec3f({u(rng), u(rng), u(rng)});
+    const double size = test::restDiagonal(mesh);
+    const double startResidual = test::fitRigid(mesh, mesh.pos).maxResidual / size;
+    const double startStrain = test::maxEdgeStrain(mesh, mesh.pos);
+    WorldSettings settings = test::freeSettings(sweep, 10, 0.5);
+    settings.solver.damping = 3.0;
+    World world(std::move(mesh), settings);
+    for (int i = 0; i < 270; ++i) world.step();
+    const double halfwayResidual = test::fitRigid(world.mesh(), world.positions()).maxResidual / size;
+    for (int i = 0; i < 270; ++i) world.step();
+    const double residual = test::fitRigid(world.mesh(), world.positions()).maxResidual / size;
+    const double strain = test::maxEdgeStrain(world.mesh(), world.positions());
+    const std::string label = toString(sweep);
+    test::measured(label + " start residual", startResidual);
+    test::measured(label + " start strain", startStrain);
+    test::measured(label + " end residual", residual);
+    test::measured(label + " end strain", strain);
+    EXPECT_GT(startResidual, 0.02) << label;
+    test::measured(label + " halfway residual", halfwayResidual);
+    EXPECT_LT(residual, 2e-6) << label;
+    EXPECT_LT(strain, 1e-5) << label;
+    EXPECT_LT(residual, 0.1 * halfwayResidual) << label;
+  }
+}
+
+}  // namespace
+}  // namespace csmfrac
