@@ -7,6 +7,12 @@
 // Started from last step's rotation (warm start) it needs one or two
 // iterations per sweep; started cold it begins from the quaternion of A.
 //
+// One change to Müller's update: the step is divided by the exact Hessian
+// H = tr(N) I - sym(N), N = A R^T, instead of by tr(N) alone. Müller's step
+// shrinks the error only by about a third per update (it converges
+// linearly: a 0.05 rad change needs ~12 updates to reach 1e-6), the Newton
+// step squares it, so warm starts converge in two or three updates.
+//
 // The plain iteration stalls when the estimate is exactly 180 degrees away
 // from the answer (every r_i x a_i vanishes), and it can settle on such a
 // saddle from other starts too. At a stationary point M = R^T A is
@@ -17,10 +23,6 @@
 // (Checking only the coordinate pairs r_j.a_j + r_k.a_k misses saddles whose
 // eigenvectors are not the axes of R.) A Gershgorin bound settles the usual
 // case without the eigen solve.
-//
-// The guard against a zero denominator is relative to the size of A: cluster
-// matrices scale with mass * length^2 (~1e-12 for a millimetre object), and
-// an absolute 1e-9 would shrink every step there.
 #pragma once
 
 #include "core/mat3.hpp"
@@ -34,31 +36,59 @@ struct RotationExtraction {
 };
 
 template <typename T>
-CSM_HD inline RotationExtraction extractRotation(const Mat3<T>& a, Quat<T>& q, int maxIterations,
+CSM_HD inline RotationExtraction extractRotation(const Mat3<T>& input, Quat<T>& q, int maxIterations,
                                                  T tolerance = T(1e-6)) {
   RotationExtraction result;
+  // The rotation does not change when A is scaled, so work on A / |A|:
+  // cluster matrices scale with mass * length^2 (1e-12 for a millimetre
+  // object in float), and every threshold below is then relative.
   T scale = T(0);
-  for (int j = 0; j < 3; ++j) scale += std::abs(a.col(j).x) + std::abs(a.col(j).y) + std::abs(a.col(j).z);
-  const T guard = T(1e-9) * scale + T(1e-30);
+  for (int j = 0; j < 3; ++j)
+    scale += std::abs(input.col(j).x) + std::abs(input.col(j).y) + std::abs(input.col(j).z);
+  if (!(scale > T(1e-30))) {  // zero (or denormal) matrix: every rotation is optimal
+    result.converged = true;
+    return result;
+  }
+  const Mat3<T> a = input * (T(1) / scale);
+  const T guard = T(1e-9);
+  const T minorEps = T(1e-6);
   int flips = 0;
   for (;;) {
     Mat3<T> r = q.toMatrix();
-    T d0 = dot(r.c0, a.c0), d1 = dot(r.c1, a.c1), d2 = dot(r.c2, a.c2);
-    Vec3<T> omega = (cross(r.c0, a.c0) + cross(r.c1, a.c1) + cross(r.c2, a.c2)) / (std::abs(d0 + d1 + d2) + guard);
+    Vec3<T> g = cross(r.c0, a.c0) + cross(r.c1, a.c1) + cross(r.c2, a.c2);
+    T tr = dot(r.c0, a.c0) + dot(r.c1, a.c1) + dot(r.c2, a.c2);
+    // sym(A R^T), the world-frame form of sym(R^T A): same eigenvalues.
+    Mat3<T> n = Mat3<T>::zero();
+    n.addOuter(a.c0, r.c0);
+    n.addOuter(a.c1, r.c1);
+    n.addOuter(a.c2, r.c2);
+    T s00 = n(0, 0), s11 = n(1, 1), s22 = n(2, 2);
+    T s01 = T(0.5) * (n(0, 1) + n(1, 0)), s02 = T(0.5) * (n(0, 2) + n(2, 0)), s12 = T(0.5) * (n(1, 2) + n(2, 1));
+
+    // Newton step: H = tr I - sym(A R^T) is the Hessian of tr(R^T A) in
+    // the rotation vector; Müller's step is the same with H ~ tr I. Where H
+    // is not positive definite (far from the answer) Müller's step is used.
+    Mat3<T> h{{tr - s00, -s01, -s02}, {-s01, tr - s11, -s12}, {-s02, -s12, tr - s22}};
+    T minor1 = h(0, 0);
+    T minor2 = h(0, 0) * h(1, 1) - s01 * s01;
+    T det = h.determinant();
+    Vec3<T> omega;
+    Mat3<T> hInv;
+    if (minor1 > minorEps && minor2 > minorEps * minorEps && det > minorEps * minorEps * minorEps && invert(h, hInv)) {
+      omega = hInv * g;
+    } else {
+      omega = g / (std::abs(tr) + guard);
+    }
     T w = norm(omega);
     if (w < tolerance) {
-      // Stationary: a maximum unless lambda_max(sym(R^T A)) > tr(R^T A).
-      T tr = d0 + d1 + d2;
-      T slack = T(1e-4) * scale;
-      T m01 = T(0.5) * (dot(r.c0, a.c1) + dot(r.c1, a.c0));
-      T m02 = T(0.5) * (dot(r.c0, a.c2) + dot(r.c2, a.c0));
-      T m12 = T(0.5) * (dot(r.c1, a.c2) + dot(r.c2, a.c1));
-      T bound = std::max(d0 + std::abs(m01) + std::abs(m02),
-                         std::max(d1 + std::abs(m01) + std::abs(m12), d2 + std::abs(m02) + std::abs(m12)));
+      // Stationary: a maximum unless lambda_max(sym) > tr, a saddle.
+      T slack = T(1e-4);
+      T bound = std::max(s00 + std::abs(s01) + std::abs(s02),
+                         std::max(s11 + std::abs(s01) + std::abs(s12), s22 + std::abs(s02) + std::abs(s12)));
       if (flips < 2 && bound > tr + slack) {
-        SymEigen3<T> e = symmetricEigen(Mat3<T>{{d0, m01, m02}, {m01, d1, m12}, {m02, m12, d2}});
+        SymEigen3<T> e = symmetricEigen(Mat3<T>{{s00, s01, s02}, {s01, s11, s12}, {s02, s12, s22}});
         if (e.values.x > tr + slack) {
-          q = (q * Quat<T>::fromAxisAngle(e.maxVector, T(3.14159265358979323846))).normalized();
+          q = (Quat<T>::fromAxisAngle(e.maxVector, T(3.14159265358979323846)) * q).normalized();
           ++flips;
           continue;
         }
@@ -67,6 +97,13 @@ CSM_HD inline RotationExtraction extractRotation(const Mat3<T>& a, Quat<T>& q, i
       return result;
     }
     if (result.iterations >= maxIterations) return result;
+    // A Newton step can overshoot far from the answer; a quarter turn per
+    // update is plenty and keeps the iteration monotone there.
+    const T kMaxStep = T(1.5707963267948966);
+    if (w > kMaxStep) {
+      omega = omega * (kMaxStep / w);
+      w = kMaxStep;
+    }
     q = (Quat<T>::fromAxisAngle(omega / w, w) * q).normalized();
     ++result.iterations;
   }

@@ -16,10 +16,9 @@ void sweepGaussSeidel(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<u
   const Vec3f* q = cs.memberRestOffset.data();
   for (int it = 0; it < params.iterations; ++it) {
     const bool last = params.analyze && it + 1 == params.iterations;
-    const int warm = it == 0 ? params.coldRotationIterations : params.warmRotationIterations;
     for (uint32_t c = 0; c < n; ++c) {
       if (!cs.valid[c]) continue;
-      ClusterFit fit = fitCluster(cs, c, pos, warm, params.coldRotationIterations);
+      ClusterFit fit = fitCluster(cs, c, pos, params.warmRotationIterations, params.coldRotationIterations);
       if (last) analyzeStretch(cs, c, fit);
       for (uint32_t s = cs.offsets[c]; s < cs.offsets[c + 1]; ++s) {
         uint32_t v = vid[s];

@@ -24,11 +24,10 @@ void sweepJacobi(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_
   for (int it = 0; it < params.iterations; ++it) {
     const bool last = params.analyze && it + 1 == params.iterations;
     const Vec3f* pos = p.data();
-    const int warm = it == 0 ? params.coldRotationIterations : params.warmRotationIterations;
 #pragma omp parallel for schedule(static) num_threads(params.threads)
     for (int64_t c = 0; c < nc; ++c) {
       if (!valid[c]) continue;
-      ClusterFit fit = fitCluster(cs, uint32_t(c), pos, warm, params.coldRotationIterations);
+      ClusterFit fit = fitCluster(cs, uint32_t(c), pos, params.warmRotationIterations, params.coldRotationIterations);
       if (last) analyzeStretch(cs, uint32_t(c), fit);
       scratch.rotation[c] = fit.rotation;
       scratch.centroid[c] = fit.centroid;

@@ -10,13 +10,9 @@ namespace csmfrac {
 
 struct SweepParams {
   int iterations = 1;
-  // Cap on Müller updates per cluster fit. The first sweep of a step sees the
-  // whole rotation the object made since the last step, and the update is
-  // only linearly convergent (error x lambda_max(S)/tr(S), >= 1/3, per
-  // update), so that sweep iterates to convergence up to the cold cap; a
-  // 2-update cap there dragged the shape back toward last step's rotation
-  // and stopped free spins within a second. Later sweeps see small changes
-  // and use the warm cap.
+  // Caps on rotation updates per cluster fit: warm (from the cluster's last
+  // rotation; the Newton-scaled update converges in two or three) and cold
+  // (a cluster fitted for the first time).
   int warmRotationIterations = 2;
   int coldRotationIterations = 30;
   int threads = 1;

@@ -80,10 +80,10 @@ TEST(CoreRotation, ColdStartMatchesSvdPolarDouble) {
   }
   test::measured("worst angle", worst);
   test::measured("most iterations", maxIterations);
-  // Measured: 4.1e-6 rad with the default |omega| < 1e-6 stop (the iteration
-  // converges linearly, at a rate up to lambda_max(S)/tr(S) = 10/12 here).
+  // Measured: 1.0e-6 rad with the default |omega| < 1e-6 stop, in at most 7
+  // updates (Müller's plain step needed 52 on the same matrices).
   EXPECT_LT(worst, 1e-5);
-  EXPECT_LE(maxIterations, 80);  // measured 52
+  EXPECT_LE(maxIterations, 10);  // measured 7
 }
 
 // With a tighter stop the same iteration reaches the SVD answer to near
@@ -149,17 +149,14 @@ TEST(CoreRotation, ScaleInvariant) {
 
 // Warm start, as in the simulation: last step's rotation, then a small
 // rotation increment (<= 0.05 rad) and a small stretch change (<= 0.01).
-//
-// The iteration is linearly convergent: near the answer the remaining error
-// contracts by S / tr(S) per update (1/3 for S = I). So a 0.05 rad increment
-// is not resolved to |omega| < 1e-6 in 3 updates (that would need a start
-// within ~4e-5 rad); what 3 updates do achieve is measured here, and the
-// update count to convergence is bounded for near-isotropic stretch.
+// With the Newton-scaled step the error is squared by every update, so
+// three updates reach |omega| < 1e-6 (Müller's plain step, which contracts
+// the error by only ~1/3 per update, needed up to 12 here).
 TEST(CoreRotation, WarmStartSmallIncrement) {
   std::mt19937 rng(4242);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  double worstAfter3 = 0.0, worstRatioAfter3 = 0.0;
-  int maxToConverge = 0;
+  double worst = 0.0;
+  int most = 0;
   for (int k = 0; k < 1000; ++k) {
     Eigen::Matrix3d r0 = randomRotation(rng);
     Eigen::Matrix3d s0 = randomSpd(rng, 1.5);
@@ -171,28 +168,17 @@ TEST(CoreRotation, WarmStartSmallIncrement) {
     Eigen::Matrix3d r1 = Eigen::AngleAxisd(increment, randomUnit(rng)).toRotationMatrix() * r0;
     Eigen::Matrix3d a1 = r1 * (s0 + randomSymmetric(rng, 0.01));
     Eigen::Matrix3d reference = polarRotation(a1);
-    double startError = rotationAngle(toEigen(previous.toMatrix()), reference);
-
-    Quatd q3 = previous;
-    extractRotation(fromEigen(a1), q3, 3);
-    double after3 = rotationAngle(toEigen(q3.toMatrix()), reference);
-    worstAfter3 = std::max(worstAfter3, after3);
-    if (startError > 1e-3) worstRatioAfter3 = std::max(worstRatioAfter3, after3 / startError);
 
     Quatd q = previous;
-    RotationExtraction full = extractRotation(fromEigen(a1), q, 100);
-    ASSERT_TRUE(full.converged) << "sample " << k;
-    maxToConverge = std::max(maxToConverge, full.iterations);
-    EXPECT_LT(rotationAngle(toEigen(q.toMatrix()), reference), 1e-5);
+    RotationExtraction r = extractRotation(fromEigen(a1), q, 3);
+    ASSERT_TRUE(r.converged) << "sample " << k << " increment " << increment;
+    most = std::max(most, r.iterations);
+    worst = std::max(worst, rotationAngle(toEigen(q.toMatrix()), reference));
   }
-  // 3 updates remove at least ~90% of the start error (measured worst ratio
-  // 0.065 = (contraction ~0.40)^3, worst absolute 2.9e-3 rad).
-  test::measured("worst ratio after 3", worstRatioAfter3);
-  test::measured("worst angle after 3", worstAfter3);
-  test::measured("most updates to converge", maxToConverge);
-  EXPECT_LT(worstRatioAfter3, 0.1);
-  EXPECT_LT(worstAfter3, 4e-3);
-  EXPECT_LE(maxToConverge, 14);  // measured 12
+  test::measured("most updates to converge", most);
+  test::measured("worst angle", worst);
+  EXPECT_LE(most, 3);  // measured 2
+  EXPECT_LT(worst, 1e-5);
 }
 
 // The increments for which "converged within 3 updates" does hold: a step

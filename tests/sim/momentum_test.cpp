@@ -48,29 +48,25 @@ struct MomentumCase {
 };
 
 // One step of a 1%-perturbed, spinning (|omega| = 2.3 rad/s) and translating
-// (0.6 m/s) object. In exact arithmetic with exact polar rotations both
-// sweeps conserve both momenta. What is left:
+// (0.6 m/s) object. In exact arithmetic with exact polar rotations Jacobi
+// conserves both momenta exactly. What is left:
 // - linear: float round-off of the goals, amplified by alpha / dt: about
 //   1e-6 m/s per sweep of the step (so ~1e-5 relative at 10 sweeps here);
-// - angular: a rotation that stops short of the polar one leaves a torque
-//   imbalance of |omega_update| tr(R^T Apq) in its cluster. The stop rule
-//   |omega| < 1e-6 alone gives ~1e-4 for Gauss-Seidel, where every cluster
-//   writes its goals at full mass weight (Jacobi weighs m / n: ~3e-6);
-//   with 2 warm updates per sweep the rotations lag the shape as it is
-//   being corrected, which dominates at 10 sweeps. So the 1e-5 bound holds
-//   for Jacobi with converged rotations and for linear momentum up to a
-//   few sweeps; the other limits are the measured behaviour (x ~2).
+// - angular, Jacobi: the |omega| < 1e-6 stop of the rotation extraction;
+// - angular, Gauss-Seidel: each cluster conserves sum(m p x dp) about the
+//   positions it saw, which later clusters have already moved, so the
+//   step's torque is second order in the correction (~3e-5 at 1%).
+// So the 1e-5 bound holds for Jacobi and for linear momentum with one
+// sweep; the other limits are the measured behaviour (x ~2.5).
 TEST(WorldMomentum, OneStepConservesLinearAndAngularMomentum) {
   const MomentumCase cases[] = {
-      // One sweep: rotations converged (cold start), the cleanest case.
-      {"gauss-seidel 1 sweep", SweepType::GaussSeidel, 1, 2, 1e-5, 2e-4},  // measured 3.0e-6, 8.6e-5
-      {"jacobi 1 sweep", SweepType::Jacobi, 1, 2, 1e-5, 1e-5},             // measured 1.2e-6, 2.6e-6
-      // Ten sweeps with enough warm updates to converge each sweep.
-      {"gauss-seidel 10 sweeps, 20 updates", SweepType::GaussSeidel, 10, 20, 4e-5, 3e-4},  // 1.5e-5, 1.0e-4
-      {"jacobi 10 sweeps, 20 updates", SweepType::Jacobi, 10, 20, 4e-5, 5e-5},             // 1.9e-5, 1.9e-5
-      // Defaults: 2 warm updates per sweep.
-      {"gauss-seidel 10 sweeps, 2 updates", SweepType::GaussSeidel, 10, 2, 5e-5, 1.5e-3},  // 2.4e-5, 6.0e-4
-      {"jacobi 10 sweeps, 2 updates", SweepType::Jacobi, 10, 2, 5e-5, 1e-3},               // 1.5e-5, 4.4e-4
+      {"gauss-seidel 1 sweep", SweepType::GaussSeidel, 1, 2, 1e-5, 8e-5},  // measured 3.7e-6, 3.0e-5
+      {"jacobi 1 sweep", SweepType::Jacobi, 1, 2, 1e-5, 1e-5},             // measured 1.4e-6, 8.6e-7
+      // Ten sweeps with more warm updates than needed, and with the default 2.
+      {"gauss-seidel 10 sweeps, 20 updates", SweepType::GaussSeidel, 10, 20, 4e-5, 1.2e-4},  // 1.1e-5, 4.5e-5
+      {"jacobi 10 sweeps, 20 updates", SweepType::Jacobi, 10, 20, 4e-5, 4e-5},               // 1.6e-5, 1.3e-5
+      {"gauss-seidel 10 sweeps, 2 updates", SweepType::GaussSeidel, 10, 2, 4e-5, 1.2e-4},    // 1.1e-5, 4.5e-5
+      {"jacobi 10 sweeps, 2 updates", SweepType::Jacobi, 10, 2, 4e-5, 4e-5},                 // 1.6e-5, 1.3e-5
   };
   for (const MomentumCase& k : cases) {
     TetMesh mesh = perturbedBox(0.01, 17);
@@ -96,11 +92,11 @@ TEST(WorldMomentum, OneStepConservesLinearAndAngularMomentum) {
 }
 
 // A free, undeformed cube spinning about its 3-fold axis keeps its angular
-// momentum. Before the first sweep of each step converged its rotations
-// (it was capped at 2 warm updates, which cannot resolve a 0.025 rad
-// increment), every step dragged the working positions back toward last
-// step's rotation: |L| fell to 1e-4 (Gauss-Seidel) or 0.24 (Jacobi) of its
-// value within one second.
+// momentum. With Müller's plain update capped at 2 warm updates (which
+// cannot resolve the 0.025 rad turn per step) every step dragged the shape
+// back toward last step's rotation: |L| fell to 1e-4 (Gauss-Seidel) or 0.24
+// (Jacobi) of its value within one second. The Newton-scaled update
+// resolves it in two.
 TEST(WorldMomentum, FreeSpinKeepsAngularMomentum) {
   for (SweepType sweep : {SweepType::GaussSeidel, SweepType::Jacobi}) {
     TetMesh mesh = test::gridBox({-0.5, -0.5, -0.5}, {1.0, 1.0, 1.0}, 3, 3, 3);
@@ -113,18 +109,16 @@ TEST(WorldMomentum, FreeSpinKeepsAngularMomentum) {
     const double turned = std::acos(std::clamp(after.angular.normalized().dot(before.angular.normalized()), -1.0, 1.0));
     test::measured(std::string(toString(sweep)) + " |L| kept over 1 s", kept);
     test::measured(std::string(toString(sweep)) + " L direction change (rad)", turned);
-    // The remaining loss is the |omega| < 1e-6 stop: each step the rotation
-    // falls short by up to ~4e-6 rad, a deceleration of ~0.015 rad/s^2.
-    EXPECT_GT(kept, 0.99) << toString(sweep);  // measured 0.9959 / 0.9982
+    EXPECT_GT(kept, 0.999) << toString(sweep);  // measured 1.0000 / 1.0000
     EXPECT_LT(kept, 1.0 + 1e-3) << toString(sweep);
-    EXPECT_LT(turned, 2e-3) << toString(sweep);  // measured 1.1e-3 / 1.0e-5
+    EXPECT_LT(turned, 5e-4) << toString(sweep);  // measured 1.0e-4 / 4.3e-6
   }
 }
 
 // Many steps of a free, strongly deformed (5% of a cell), vibrating object
 // at alpha 0.5: the one-step errors above accumulate. Measured over 60
-// steps: linear 3.5e-4 / 8.2e-4, angular 1.3e-2 / 1.6e-2 (GS / Jacobi);
-// with the original 2-update first sweep the angular change was ~1.
+// steps: linear 3.3e-4 / 8.1e-4, angular 3.4e-3 / 1.5e-3 (GS / Jacobi);
+// with Müller's plain 2-update step the angular change was ~1.
 TEST(WorldMomentum, ManyStepsKeepMomentum) {
   for (SweepType sweep : {SweepType::GaussSeidel, SweepType::Jacobi}) {
     TetMesh mesh = perturbedBox(0.05, 23);
@@ -139,7 +133,7 @@ TEST(WorldMomentum, ManyStepsKeepMomentum) {
     test::measured(label + " 60 steps linear change", linearError);
     test::measured(label + " 60 steps angular change", angularError);
     EXPECT_LT(linearError, 2e-3) << label;
-    EXPECT_LT(angularError, 3e-2) << label;
+    EXPECT_LT(angularError, 1e-2) << label;
   }
 }
 
