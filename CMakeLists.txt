@@ -68,4 +68,20 @@ if(CSMFRAC_BUILD_TESTS)
   include(GoogleTest)
   gtest_discover_tests(csmfrac_tests DISCOVERY_TIMEOUT 60)
   add_test(NAME example_hello_fracture COMMAND hello_fracture)
+
+  # The math in src/core must stay valid CUDA device code. Where nvcc is
+  # installed (no GPU needed) ctest compiles it; elsewhere the test reports
+  # itself skipped with the reason.
+  find_program(CSMFRAC_NVCC nvcc PATHS /usr/local/cuda/bin)
+  if(CSMFRAC_NVCC)
+    add_test(NAME core_math_compiles_for_device
+      COMMAND ${CSMFRAC_NVCC} -std=c++20 --expt-relaxed-constexpr
+        -I${CMAKE_CURRENT_SOURCE_DIR}/src -I${CMAKE_CURRENT_SOURCE_DIR}/include
+        -c ${CMAKE_CURRENT_SOURCE_DIR}/tests/gpu/device_math_check.cu
+        -o ${CMAKE_CURRENT_BINARY_DIR}/device_math_check.o)
+  else()
+    add_test(NAME core_math_compiles_for_device
+      COMMAND ${CMAKE_COMMAND} -E echo "SKIPPED: nvcc not found, device compile check not run")
+    set_tests_properties(core_math_compiles_for_device PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED")
+  endif()
 endif()

@@ -34,6 +34,9 @@ int runMain(const RunArgs& args) {
   options.onFrame = [&](int frame, int frames) { progress.update(frame, frames); };
   RunSummary s = runScene(scene, options);
   progress.finish();
+  if (s.reorientedTets > 0)
+    std::fprintf(stderr, "csmfrac: note: %s: %zu inverted tets in the mesh were re-oriented\n", scene.path.c_str(),
+                 s.reorientedTets);
 
   if (!args.quiet) {
     std::printf("csmfrac: %s: %d frames simulated, %d written to %s (frames/, series.pvd, summary.json, timings.csv)\n",

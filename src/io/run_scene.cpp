@@ -56,9 +56,11 @@ void clearOldFrames(const fs::path& framesDir) {
 RunSummary runScene(const Scene& scene, const RunOptions& options) {
   // Everything that can fail on bad input happens before the first write.
   RawTetMesh raw = loadSceneMesh(scene);
-  World world(buildTetMesh(raw, scene.world.material.density), scene.world);
+  BuildReport report;
+  World world(buildTetMesh(raw, scene.world.material.density, &report), scene.world);
 
   RunSummary summary;
+  summary.reorientedTets = report.reorientedTets;
   summary.scene = scene.name;
   summary.outputDir = options.outDir.empty() ? scene.output.dir : options.outDir;
   summary.frames = scene.frames;
@@ -164,6 +166,7 @@ std::string summaryJsonText(const RunSummary& s) {
   j["vertices"] = s.vertices;
   j["tets"] = s.tets;
   j["clusters"] = s.clusters;
+  j["mesh_reoriented_tets"] = s.reorientedTets;
   j["pieces"] = s.pieces;
   j["fracture_events"] = s.fractureEvents;
   j["rest_volume_initial"] = s.restVolumeInitial;

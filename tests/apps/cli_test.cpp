@@ -106,13 +106,21 @@ TEST(AppsCli, RunWritesEveryFileAndTheyAgreeWithSummary) {
     std::snprintf(name, sizeof name, "tets_%05d.vtu", frame);
     std::string vtu = slurp(dir / "out" / "frames" / name);
     EXPECT_NE(vtu.find("NumberOfPoints=\"20\" NumberOfCells=\"24\""), std::string::npos) << name;
+    // and the same counts as summary.json
+    EXPECT_NE(vtu.find("NumberOfCells=\"" + std::to_string(int(s["tets"])) + "\""), std::string::npos) << name;
+    EXPECT_EQ(countMatches(obj, std::regex("\no piece_")), int(s["pieces"])) << name;
   }
   EXPECT_FALSE(fs::exists(dir / "out" / "frames" / "surface_00001.obj"));
   std::string pvd = slurp(dir / "out" / "series.pvd");
-  EXPECT_EQ(countMatches(pvd, std::regex("<DataSet ")), 3);
+  EXPECT_EQ(countMatches(pvd, std::regex("<DataSet ")), int(s["frames_written"]));
 
   std::string csv = slurp(dir / "out" / "timings.csv");
-  EXPECT_EQ(countMatches(csv, std::regex("\n")), 13);  // header + 12 frames
+  EXPECT_EQ(countMatches(csv, std::regex("\n")), 1 + int(s["frames"]));  // header + one row per frame
+  // last row: fracture events and pieces agree with the summary
+  std::string lastRow = csv.substr(csv.rfind('\n', csv.size() - 2) + 1);
+  EXPECT_NE(lastRow.find("," + std::to_string(int(s["fracture_events"])) + "," + std::to_string(int(s["pieces"])) + "\n"),
+            std::string::npos)
+      << lastRow;
   EXPECT_EQ(csv.rfind("frame,time_s,frame_ms,handles_ms,sweeps_ms,integrate_ms,detect_ms", 0), 0u);
 
   // The last frame's scripted end moved by the keyframed 0.1 in x.
@@ -161,6 +169,22 @@ TEST(AppsCli, BadInputGivesOneLineAndLeavesEarlierOutputAlone) {
   r = runCli("run", dir);
   EXPECT_EQ(r.exitCode, 2);
   EXPECT_NE(r.err.find("scene"), std::string::npos) << r.err;
+}
+
+TEST(AppsCli, InvertedTetsAreReorientedAndReported) {
+  fs::path dir = freshDir("inverted");
+  // Two tets sharing a face; the second is listed with negative orientation.
+  writeText(dir / "two.node", "5 3 0 0\n0 0 0 0\n1 1 0 0\n2 0 1 0\n3 0 0 1\n4 0 0 -1\n");
+  writeText(dir / "two.ele", "2 4 0\n0 0 1 2 3\n1 0 1 2 4\n");
+  writeText(dir / "two.json", R"({"frames": 2, "mesh": {"file": "two.node"},
+    "handles": [{"type": "fixed", "select": {"ids": [0]}}]})");
+  CommandResult r = runCli("run " + (dir / "two.json").string() + " --out " + (dir / "out").string(), dir);
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.err.find("1 inverted tets in the mesh were re-oriented"), std::string::npos) << r.err;
+  nlohmann::json s = nlohmann::json::parse(slurp(dir / "out" / "summary.json"));
+  EXPECT_EQ(s["mesh_reoriented_tets"], 1);
+  EXPECT_EQ(s["tets"], 2);
+  EXPECT_NEAR(double(s["rest_volume_initial"]), 2.0 / 6.0, 1e-7);
 }
 
 TEST(AppsCli, MeshInfoAndTetrahedralize) {
