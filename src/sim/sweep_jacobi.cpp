@@ -21,10 +21,19 @@ void sweepJacobi(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_
   const uint32_t* slots = cs.vertexSlots.items.data();
   const uint8_t* valid = cs.valid.data();
 
-  for (int it = 0; it < params.iterations; ++it) {
-    const bool last = params.analyze && it + 1 == params.iterations;
-    const Vec3f* pos = p.data();
-#pragma omp parallel for schedule(static) num_threads(params.threads)
+  const Mat3f* rot = scratch.rotation.data();
+  const Vec3f* cen = scratch.centroid.data();
+  const uint8_t* pin = pinned.data();
+  // Ping-pong between p and scratch.next inside one parallel region: a
+  // region per phase would pay a thread fork/join 2 * iterations times.
+  Vec3f* buffers[2] = {p.data(), scratch.next.data()};
+  const int iterations = params.iterations;
+#pragma omp parallel num_threads(params.threads)
+  for (int it = 0; it < iterations; ++it) {
+    const bool last = params.analyze && it + 1 == iterations;
+    const Vec3f* pos = buffers[it & 1];
+    Vec3f* next = buffers[(it + 1) & 1];
+#pragma omp for schedule(static)
     for (int64_t c = 0; c < nc; ++c) {
       if (!valid[c]) continue;
       ClusterFit fit = fitCluster(cs, uint32_t(c), pos, params.warmRotationIterations, params.coldRotationIterations);
@@ -32,11 +41,8 @@ void sweepJacobi(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_
       scratch.rotation[c] = fit.rotation;
       scratch.centroid[c] = fit.centroid;
     }
-    Vec3f* next = scratch.next.data();
-    const Mat3f* rot = scratch.rotation.data();
-    const Vec3f* cen = scratch.centroid.data();
-    const uint8_t* pin = pinned.data();
-#pragma omp parallel for schedule(static) num_threads(params.threads)
+    // (implicit barrier: every cluster is fitted before any vertex gathers)
+#pragma omp for schedule(static)
     for (int64_t v = 0; v < nv; ++v) {
       Vec3f sum{};
       uint32_t count = 0;
@@ -51,8 +57,8 @@ void sweepJacobi(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_
       }
       next[v] = count > 0 ? sum * (1.0f / float(count)) : pos[v];
     }
-    p.swap(scratch.next);
   }
+  if (iterations % 2 == 1) p.swap(scratch.next);
 }
 
 }  // namespace csmfrac
