@@ -11,6 +11,8 @@ ProgressBar::ProgressBar(bool enabled)
     : m_enabled(enabled), m_tty(isatty(fileno(stderr)) != 0), m_start(std::chrono::steady_clock::now()),
       m_lastDraw(m_start) {}
 
+ProgressBar::~ProgressBar() { finish(); }
+
 void ProgressBar::update(int frame, int frames) {
   if (!m_enabled) return;
   auto now = std::chrono::steady_clock::now();

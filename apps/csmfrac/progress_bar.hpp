@@ -10,6 +10,7 @@ namespace csmfrac::cli {
 class ProgressBar {
  public:
   explicit ProgressBar(bool enabled);
+  ~ProgressBar();  // ends the bar's line, so an error message starts on its own
   void update(int frame, int frames);
   void finish();
 

@@ -30,7 +30,7 @@ struct RunSummary {
   double maxSpeed = 0.0;  // largest vertex speed in the last frame
   TimingStats msPerFrame;
   double msPerFrameBeforeFirstFracture = 0.0;
-  std::vector<std::pair<std::string, TimingStats>> stages;  // per-step stage times
+  std::vector<std::pair<std::string, TimingStats>> stages;  // stage times per frame (substeps added up)
   int framesWritten = 0;
   double outputSeconds = 0.0;  // time spent writing files (not in msPerFrame)
 };

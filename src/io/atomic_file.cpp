@@ -3,6 +3,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <string>
+
+#include <unistd.h>
 
 #include "csmfrac/error.hpp"
 #include "csmfrac/export.hpp"
@@ -10,13 +13,15 @@
 namespace csmfrac {
 
 void writeFileAtomic(const std::string& path, const std::string& content) {
-  const std::string tmp = path + ".tmp";
+  // The process id keeps two runs writing into one folder off each other's
+  // temporary files.
+  const std::string tmp = path + ".tmp" + std::to_string(::getpid());
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw Error(ErrorKind::Io, path + ": cannot open for writing");
     out.write(content.data(), std::streamsize(content.size()));
-    out.flush();
-    if (!out) {
+    out.close();
+    if (out.fail()) {
       std::remove(tmp.c_str());
       throw Error(ErrorKind::Io, path + ": write failed (disk full?)");
     }

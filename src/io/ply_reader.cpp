@@ -77,6 +77,43 @@ struct PlyHeader {
   std::size_t lineCount = 0;  // lines up to and including end_header
 };
 
+// Fewest bytes one entry of `element` can take: binary, each value at its
+// type's size and each list empty; ascii, one token per property (the values
+// or list length), and each token needs a character plus a separator.
+std::size_t minimumEntryBytes(const PlyElement& element, PlyFormat format) {
+  std::size_t bytes = 0;
+  for (const PlyProperty& property : element.properties) {
+    bytes += format == PlyFormat::Ascii ? 2 : plyTypeSize(property.isList ? property.countType : property.type);
+  }
+  return bytes;
+}
+
+// Checked after the header's own rules, before any element is read or any
+// memory reserved for it: a count the rest of the file cannot hold means a
+// truncated file (or a corrupt header), and an entry without properties
+// takes no bytes at all, so its count would bound nothing.
+void checkCountsFitBody(const std::string& path, const PlyHeader& header, std::size_t bodyBytes) {
+  // Ascii: the last token needs no separator after it.
+  std::size_t room = header.format == PlyFormat::Ascii ? bodyBytes + 1 : bodyBytes;
+  for (const PlyElement& element : header.elements) {
+    if (element.count == 0) continue;
+    if (element.properties.empty()) {
+      failAt(path, element.headerLine,
+             "element '" + element.name + "' declares " + std::to_string(element.count) +
+                 " entries but has no properties");
+    }
+    const std::size_t entryBytes = minimumEntryBytes(element, header.format);
+    const std::size_t fit = room / entryBytes;
+    if (element.count > fit) {
+      failAt(path, element.headerLine,
+             "truncated file: element '" + element.name + "' declares " + std::to_string(element.count) +
+                 " entries, but the " + std::to_string(bodyBytes) + " bytes after the header have room for at most " +
+                 std::to_string(fit));
+    }
+    room -= element.count * entryBytes;
+  }
+}
+
 PlyHeader readPlyHeader(const std::string& path, const std::string& bytes) {
   PlyHeader header;
   bool haveFormat = false;
@@ -263,9 +300,11 @@ TriangleSurface readPly(const std::string& path) {
     }
   }
 
+  checkCountsFitBody(path, header, bytes.size() - header.bodyOffset);
+
   TriangleSurface surface;
   surface.source = path;
-  surface.points.reserve(vertexCount);
+  surface.points.reserve(vertexCount);  // now bounded by the file size
   PlyValues values(path, bytes, header);
   std::vector<uint32_t> polygon;
   for (std::size_t e = 0; e < header.elements.size(); ++e) {

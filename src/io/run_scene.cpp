@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <filesystem>
 
+#include <unistd.h>
+
 #include <nlohmann/json.hpp>
 
 #include "csmfrac/error.hpp"
@@ -72,41 +74,53 @@ RunSummary runScene(const Scene& scene, const RunOptions& options) {
   std::error_code ec;
   fs::create_directories(framesDir, ec);
   if (ec) throw Error(ErrorKind::Io, summary.outputDir + ": cannot create output directory: " + ec.message());
+  // An earlier run's results go first: should this run fail half way, the
+  // folder holds its frames so far and no summary, never a mix of two runs.
+  for (const char* name : {"summary.json", "timings.csv", "series.pvd"}) fs::remove(outDir / name, ec);
   clearOldFrames(framesDir);
   writeFileAtomic((outDir / "materials.mtl").string(), surfaceMtlText());
 
+  // timings.csv is streamed to a temporary file and renamed at the end.
+  const fs::path csvPath = outDir / "timings.csv";
+  const fs::path csvTmp = outDir / ("timings.csv.tmp" + std::to_string(::getpid()));
+  std::FILE* csv = std::fopen(csvTmp.c_str(), "w");
+  if (!csv) throw Error(ErrorKind::Io, csvPath.string() + ": cannot open for writing");
+  struct CloseFile {
+    std::FILE*& f;
+    ~CloseFile() {
+      if (f) std::fclose(f);
+    }
+  } closeCsv{csv};
   const auto stageNames = World::stageNames();
-  std::vector<std::vector<double>> stageSamples(stageNames.size());
-  std::vector<double> frameMs;
-  std::vector<std::pair<double, std::string>> pvdEntries;
-  std::string csv = "frame,time_s,frame_ms";
-  for (const char* name : stageNames) csv += std::string(",") + name + "_ms";
-  csv += ",fracture_events,pieces\n";
+  std::fprintf(csv, "frame,time_s,frame_ms");
+  for (const char* name : stageNames) std::fprintf(csv, ",%s_ms", name);
+  std::fprintf(csv, ",fracture_events,pieces\n");
 
+  std::vector<std::vector<float>> stageSamples(stageNames.size());
+  std::vector<float> frameMs;
+  std::vector<std::pair<double, std::string>> pvdEntries;
   double beforeFractureSum = 0.0;
   int beforeFractureFrames = 0;
   const int substeps = scene.world.solver.substeps;
+  std::vector<double> stageMs(stageNames.size());
   for (int frame = 1; frame <= scene.frames; ++frame) {
-    std::vector<double> stageMs(stageNames.size(), 0.0);
+    std::fill(stageMs.begin(), stageMs.end(), 0.0);
     auto t0 = std::chrono::steady_clock::now();
     for (int s = 0; s < substeps; ++s) {
       world.step();
       auto timings = world.lastStageTimings();
-      for (std::size_t i = 0; i < timings.size(); ++i) {
-        stageMs[i] += timings[i].ms;
-        stageSamples[i].push_back(timings[i].ms);
-      }
+      for (std::size_t i = 0; i < timings.size(); ++i) stageMs[i] += timings[i].ms;
     }
     double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    frameMs.push_back(ms);
+    frameMs.push_back(float(ms));
+    for (std::size_t i = 0; i < stageMs.size(); ++i) stageSamples[i].push_back(float(stageMs[i]));
     if (world.fractureEvents() == 0) {
       beforeFractureSum += ms;
       ++beforeFractureFrames;
     }
 
     auto w0 = std::chrono::steady_clock::now();
-    const bool write = frame % scene.output.every == 0 || frame == scene.frames;
-    if (write) {
+    if (frame % scene.output.every == 0 || frame == scene.frames) {
       const BoundarySurface& surface = world.surface();
       std::string comment = "csmfrac " + scene.name + " frame " + std::to_string(frame);
       if (scene.output.surfaceObj)
@@ -119,20 +133,12 @@ RunSummary runScene(const Scene& scene, const RunOptions& options) {
         std::string name = frameName("tets", frame, "vtu");
         writeFileAtomic((framesDir / name).string(), tetsVtuText(world.mesh(), world.positions(), world.velocities()));
         pvdEntries.emplace_back(world.time(), "frames/" + name);
-        writeFileAtomic((outDir / "series.pvd").string(), pvdText(pvdEntries));
       }
       ++summary.framesWritten;
     }
-    char line[256];
-    std::snprintf(line, sizeof line, "%d,%.6f,%.6f", frame, world.time(), ms);
-    csv += line;
-    for (double s : stageMs) {
-      std::snprintf(line, sizeof line, ",%.6f", s);
-      csv += line;
-    }
-    std::snprintf(line, sizeof line, ",%llu,%u\n", static_cast<unsigned long long>(world.fractureEvents()),
-                  world.pieceCount());
-    csv += line;
+    std::fprintf(csv, "%d,%.6f,%.6f", frame, world.time(), ms);
+    for (double stage : stageMs) std::fprintf(csv, ",%.6f", stage);
+    std::fprintf(csv, ",%llu,%u\n", static_cast<unsigned long long>(world.fractureEvents()), world.pieceCount());
     summary.outputSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
     if (options.onFrame) options.onFrame(frame, scene.frames);
   }
@@ -147,12 +153,18 @@ RunSummary runScene(const Scene& scene, const RunOptions& options) {
   summary.massFinal = totalMass(world.mesh());
   for (std::size_t v = 0; v < world.mesh().vertexCount(); ++v)
     if (world.mesh().vertexValid[v]) summary.maxSpeed = std::max(summary.maxSpeed, double(norm(world.velocities()[v])));
-  summary.msPerFrame = timingStats(frameMs);
+  summary.msPerFrame = timingStats({frameMs.begin(), frameMs.end()});
   summary.msPerFrameBeforeFirstFracture = beforeFractureFrames > 0 ? beforeFractureSum / beforeFractureFrames : 0.0;
   for (std::size_t i = 0; i < stageNames.size(); ++i)
-    summary.stages.emplace_back(stageNames[i], timingStats(stageSamples[i]));
+    summary.stages.emplace_back(stageNames[i], timingStats({stageSamples[i].begin(), stageSamples[i].end()}));
 
-  writeFileAtomic((outDir / "timings.csv").string(), csv);
+  const bool csvOk = std::fclose(csv) == 0;
+  csv = nullptr;
+  if (!csvOk) throw Error(ErrorKind::Io, csvPath.string() + ": write failed (disk full?)");
+  fs::rename(csvTmp, csvPath, ec);
+  if (ec) throw Error(ErrorKind::Io, csvPath.string() + ": cannot replace file: " + ec.message());
+  if (scene.output.vtu) writeFileAtomic((outDir / "series.pvd").string(), pvdText(pvdEntries));
+  // Last, so its presence means the run finished.
   writeFileAtomic((outDir / "summary.json").string(), summaryJsonText(summary));
   return summary;
 }
@@ -178,7 +190,7 @@ std::string summaryJsonText(const RunSummary& s) {
   j["ms_per_frame_before_first_fracture"] = s.msPerFrameBeforeFirstFracture;
   nlohmann::json stages = nlohmann::json::object();
   for (const auto& [name, t] : s.stages) stages[name] = stats(t);
-  j["stages_ms_per_step"] = stages;
+  j["stages_ms_per_frame"] = stages;
   j["frames_written"] = s.framesWritten;
   j["output_seconds"] = s.outputSeconds;
   return j.dump(2) + "\n";

@@ -31,8 +31,13 @@ constexpr RealRange kStiffnessRange{0.0, 1.0, true, false};   // alpha: (0, 1]
 constexpr RealRange kTimeStepRange{0.0, 1.0, true, false};    // dt: (0, 1]
 constexpr RealRange kDampingRange{0.0, 1000.0, false, true};  // [0, 1000)
 constexpr RealRange kThresholdRange{1.0, kInf, true, true};   // gamma: (1, inf)
+// kg/m^3, from aerogel-light to well past osmium; masses are floats, so 1e300
+// would become inf and 1e-300 zero.
+constexpr RealRange kDensityRange{1e-6, 1e9, false, false};
 constexpr std::int64_t kIntMax = std::numeric_limits<int>::max();
 constexpr int kMaxGridCells = 1000;  // per axis; keeps a typo from allocating 10^10 tets
+// In all: 2^26 tets (~1 GB of tets, 32-bit indices); makeGridBox has the same limit.
+constexpr std::int64_t kMaxGridTets = std::int64_t{1} << 26;
 
 const char* const kTetMeshExtensions[] = {".node", ".ele", ".msh"};
 const char* const kSurfaceExtensions[] = {".obj", ".stl", ".ply"};
@@ -112,6 +117,11 @@ MeshSource readMesh(const SceneNode& node, const std::string& baseDir) {
         }
         const std::vector<SceneNode> counts = cells->elements();
         for (int axis = 0; axis < 3; ++axis) mesh.cells[axis] = counts[axis].integer(1, kMaxGridCells);
+        const std::int64_t tets = std::int64_t{6} * mesh.cells[0] * mesh.cells[1] * mesh.cells[2];
+        if (tets > kMaxGridTets) {
+          cells->fail(cells->json().dump() + " gives " + std::to_string(tets) +
+                      " tetrahedra (6 per cell), more than the limit of " + std::to_string(kMaxGridTets));
+        }
       }
       break;
     case MeshSource::Kind::TetGenBox:
@@ -131,7 +141,7 @@ MeshSource readMesh(const SceneNode& node, const std::string& baseDir) {
 MaterialSettings readMaterial(const SceneNode& node) {
   node.expectObject({"density", "alpha", "iterations"});
   MaterialSettings material;
-  if (auto v = node.find("density")) material.density = v->real(kPositive);
+  if (auto v = node.find("density")) material.density = v->real(kDensityRange);
   if (auto v = node.find("alpha")) material.alpha = v->real(kStiffnessRange);
   if (auto v = node.find("iterations")) material.iterations = v->integer(1, 10000);
   return material;

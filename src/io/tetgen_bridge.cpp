@@ -10,6 +10,10 @@
 // handler, without unwinding; the handler sends the code back through a pipe
 // and exits. On success the child sends the mesh. Any other crash inside
 // TetGen likewise ends only the child, and the caller gets a csmfrac::Error.
+// The child's stdout and stderr go to /dev/null: TetGen prints some failures
+// ("Exception: All vertices are coplanar", failed asserts) even with "Q",
+// and the user should see only the one-line error. Flat input, which trips
+// such an assert in TetGen's predicates, is refused before forking.
 #include "io/tetgen_bridge.hpp"
 
 #include <fcntl.h>
@@ -17,6 +21,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <climits>
 #include <cstdio>
@@ -152,6 +157,12 @@ std::string runInChild(tetgenio& in, char* switches, const std::string& source, 
   }
   if (pid == 0) {
     ::close(fds[0]);
+    const int devNull = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
+    if (devNull >= 0) {
+      ::dup2(devNull, STDOUT_FILENO);
+      ::dup2(devNull, STDERR_FILENO);
+      ::close(devNull);
+    }
     childMain(fds[1], in, switches);
   }
   ::close(fds[1]);
@@ -170,6 +181,41 @@ std::string runInChild(tetgenio& in, char* switches, const std::string& source, 
   return bytes;
 }
 
+// A closed surface around a volume needs at least 4 points that do not all
+// lie in one axis plane. TetGen aborts on a zero bounding-box extent (an
+// assert in its exact predicates) instead of reporting it, so it is caught
+// here; a flat but tilted surface TetGen does report (code 10).
+void requireVolume(const std::vector<Vec3d>& points, const std::string& source) {
+  if (points.size() < 4) {
+    failMesh(source, "surface is flat: " + std::to_string(points.size()) +
+                         " points cannot enclose a volume (at least 4 needed)");
+  }
+  Vec3d low = points[0];
+  Vec3d high = points[0];
+  for (const Vec3d& p : points) {
+    for (int axis = 0; axis < 3; ++axis) {
+      low[axis] = std::min(low[axis], p[axis]);
+      high[axis] = std::max(high[axis], p[axis]);
+    }
+  }
+  const Vec3d extent = high - low;
+  const double diagonal = norm(extent);
+  if (!(diagonal > 0.0)) {
+    failMesh(source, "surface is flat: all " + std::to_string(points.size()) +
+                         " points are at the same place, so it encloses no volume");
+  }
+  // Relative, so the check does not depend on the units of the model.
+  constexpr double kFlatTolerance = 1e-9;
+  for (int axis = 0; axis < 3; ++axis) {
+    if (extent[axis] <= kFlatTolerance * diagonal) {
+      char size[128];
+      std::snprintf(size, sizeof size, "%g x %g x %g", extent.x, extent.y, extent.z);
+      failMesh(source, std::string("surface is flat: its bounding box is ") + size + " (no extent in " +
+                           "xyz"[axis] + "), so it encloses no volume");
+    }
+  }
+}
+
 }  // namespace
 
 RawTetMesh tetrahedralizePolygons(const std::vector<Vec3d>& points,
@@ -179,6 +225,10 @@ RawTetMesh tetrahedralizePolygons(const std::vector<Vec3d>& points,
   if (points.size() > static_cast<std::size_t>(INT_MAX) || facets.size() > static_cast<std::size_t>(INT_MAX)) {
     failMesh(source, "too many points or facets for TetGen");
   }
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (!isFinite(points[i])) failMesh(source, "point " + std::to_string(i) + " has a non-finite coordinate");
+  }
+  requireVolume(points, source);
 
   // tetgenio frees its arrays with delete[] in its destructor, so they are
   // allocated with new[] here and handed over.
@@ -187,7 +237,6 @@ RawTetMesh tetrahedralizePolygons(const std::vector<Vec3d>& points,
   in.numberofpoints = static_cast<int>(points.size());
   in.pointlist = new REAL[3 * points.size()];
   for (std::size_t i = 0; i < points.size(); ++i) {
-    if (!isFinite(points[i])) failMesh(source, "point " + std::to_string(i) + " has a non-finite coordinate");
     in.pointlist[3 * i] = points[i].x;
     in.pointlist[3 * i + 1] = points[i].y;
     in.pointlist[3 * i + 2] = points[i].z;

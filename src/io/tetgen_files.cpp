@@ -4,13 +4,12 @@
 // the header is wrong, so it is reported at the line where it shows rather
 // than silently reading shifted columns.
 #include <algorithm>
-#include <cerrno>
+#include <cstdarg>
 #include <cstdio>
-#include <cstring>
-#include <memory>
 #include <string>
 
 #include "csmfrac/error.hpp"
+#include "csmfrac/export.hpp"
 #include "csmfrac/mesh_io.hpp"
 #include "io/text_lines.hpp"
 
@@ -20,6 +19,14 @@ namespace {
 // TetGen output files commonly hold hundreds of thousands of lines; reserving
 // from the header helps, but a corrupt header must not allocate gigabytes.
 constexpr std::size_t kMaxReserve = std::size_t{1} << 20;
+// Far more than any real file carries; keeps the per-line value count
+// ("4 + attributes + markers") from overflowing.
+constexpr int64_t kMaxAttributes = 1000000;
+
+std::string attributeCountProblem(int64_t attributes) {
+  return "bad attribute count " + std::to_string(attributes) + " in header (must be 0 to " +
+         std::to_string(kMaxAttributes) + ")";
+}
 
 std::string tetGenBase(const std::string& path) {
   const std::string extension = io::fileExtension(path);
@@ -46,7 +53,7 @@ NodeFile readNodeFile(const std::string& path) {
   const int64_t markers = in.size() > 3 ? in.integer(3, "boundary marker flag") : 0;
   if (count < 0 || count > int64_t{UINT32_MAX}) in.fail("bad point count " + std::to_string(count) + " in header");
   if (dimension != 3) in.fail("wrong dimension " + std::to_string(dimension) + " in header, only 3 is supported");
-  if (attributes < 0) in.fail("bad attribute count " + std::to_string(attributes) + " in header");
+  if (attributes < 0 || attributes > kMaxAttributes) in.fail(attributeCountProblem(attributes));
   if (markers != 0 && markers != 1) {
     in.fail("bad boundary marker flag " + std::to_string(markers) + " in header (must be 0 or 1)");
   }
@@ -95,7 +102,7 @@ void readEleFile(const std::string& path, const NodeFile& nodes, RawTetMesh& raw
   if (corners != 4 && corners != 10) {
     in.fail("unsupported " + std::to_string(corners) + " nodes per tetrahedron in header (must be 4 or 10)");
   }
-  if (attributes < 0) in.fail("bad attribute count " + std::to_string(attributes) + " in header");
+  if (attributes < 0 || attributes > kMaxAttributes) in.fail(attributeCountProblem(attributes));
 
   const std::size_t expected = 1 + static_cast<std::size_t>(corners + attributes);
   const int64_t first = nodes.firstIndex;
@@ -132,24 +139,16 @@ void readEleFile(const std::string& path, const NodeFile& nodes, RawTetMesh& raw
   }
 }
 
-// Closes on every path; the explicit close() in the writer checks the result,
-// because a full disk shows up only there.
-struct FileCloser {
-  void operator()(std::FILE* f) const { std::fclose(f); }
-};
-using FilePtr = std::unique_ptr<std::FILE, FileCloser>;
-
-FilePtr openForWriting(const std::string& path) {
-  FilePtr file(std::fopen(path.c_str(), "w"));
-  if (!file) {
-    throw Error(ErrorKind::Io, locate(path, 0, std::string("cannot open file for writing: ") + std::strerror(errno)));
-  }
-  return file;
-}
-
-void closeWritten(FilePtr file, const std::string& path) {
-  const bool failed = std::ferror(file.get()) != 0;
-  if (std::fclose(file.release()) != 0 || failed) throw Error(ErrorKind::Io, locate(path, 0, "error writing file"));
+// printf-style append, so the in-memory text matches what fprintf wrote.
+// printf-style append, so the text built in memory reads exactly as the
+// files the tetgen program writes (and as this writer always wrote them).
+[[gnu::format(printf, 2, 3)]] void appendFormatted(std::string& text, const char* format, ...) {
+  char line[160];
+  std::va_list args;
+  va_start(args, format);
+  const int length = std::vsnprintf(line, sizeof line, format, args);
+  va_end(args);
+  if (length > 0) text.append(line, std::min(static_cast<std::size_t>(length), sizeof line - 1));
 }
 
 }  // namespace
@@ -191,22 +190,26 @@ void writeTetGen(const TetMesh& mesh, const std::string& path) {
     tets.push_back(out);
   }
 
-  FilePtr node = openForWriting(base + ".node");
-  std::fprintf(node.get(), "%zu 3 0 0\n", vertexCount);
+  std::string nodeText;
+  appendFormatted(nodeText, "%zu 3 0 0\n", vertexCount);
   for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
     if (newIndex[v] == UINT32_MAX) continue;
     // %.9g is enough digits for any float to read back bit for bit.
     const Vec3f& p = mesh.restPos[v];
-    std::fprintf(node.get(), "%u %.9g %.9g %.9g\n", newIndex[v], double(p.x), double(p.y), double(p.z));
+    appendFormatted(nodeText, "%u %.9g %.9g %.9g\n", newIndex[v], double(p.x), double(p.y), double(p.z));
   }
-  closeWritten(std::move(node), base + ".node");
-
-  FilePtr ele = openForWriting(base + ".ele");
-  std::fprintf(ele.get(), "%zu 4 0\n", tets.size());
+  std::string eleText;
+  appendFormatted(eleText, "%zu 4 0\n", tets.size());
   for (std::size_t t = 0; t < tets.size(); ++t) {
-    std::fprintf(ele.get(), "%zu %u %u %u %u\n", t, tets[t][0], tets[t][1], tets[t][2], tets[t][3]);
+    appendFormatted(eleText, "%zu %u %u %u %u\n", t, tets[t][0], tets[t][1], tets[t][2], tets[t][3]);
   }
-  closeWritten(std::move(ele), base + ".ele");
+
+  // Each file is replaced atomically, .ele first. If the .ele cannot be
+  // written, both old files stay as they were. Only if the .ele was replaced
+  // and the .node then fails does the pair mismatch (new .ele, old .node);
+  // the error names the .node, and writing again repairs it.
+  writeFileAtomic(base + ".ele", eleText);
+  writeFileAtomic(base + ".node", nodeText);
 }
 
 }  // namespace csmfrac

@@ -6,31 +6,10 @@
 #include <unordered_map>
 
 #include "csmfrac/tet_mesh.hpp"
+#include "mesh/face_key.hpp"
 
 namespace csmfrac {
 
-namespace {
-
-struct FaceKey {
-  uint32_t a, b, c;
-  bool operator==(const FaceKey&) const = default;
-};
-
-struct FaceKeyHash {
-  std::size_t operator()(const FaceKey& k) const {
-    uint64_t h = (uint64_t(k.a) * 73856093ull) ^ (uint64_t(k.b) * 19349663ull) ^ (uint64_t(k.c) * 83492791ull);
-    return std::size_t(h ^ (h >> 29));
-  }
-};
-
-FaceKey sortedKey(uint32_t a, uint32_t b, uint32_t c) {
-  if (a > b) std::swap(a, b);
-  if (b > c) std::swap(b, c);
-  if (a > b) std::swap(a, b);
-  return {a, b, c};
-}
-
-}  // namespace
 
 BoundarySurface extractBoundary(const TetMesh& mesh) {
   // Count each face; the value keeps the first owner (tet * 4 + face).
@@ -41,7 +20,7 @@ BoundarySurface extractBoundary(const TetMesh& mesh) {
     const Tet& tet = mesh.tets[t];
     for (int f = 0; f < 4; ++f) {
       const auto& fi = kTetFaces[f];
-      FaceKey key = sortedKey(tet[fi[0]], tet[fi[1]], tet[fi[2]]);
+      FaceKey key = sortedFaceKey(tet[fi[0]], tet[fi[1]], tet[fi[2]]);
       auto [it, inserted] = faces.try_emplace(key, uint32_t(t * 4 + f), 0u);
       ++it->second.second;
     }

@@ -15,6 +15,10 @@
 namespace csmfrac {
 namespace {
 
+// 2^26 tets: ~1 GB of tets, far inside the 32-bit vertex and tet indices.
+// The scene reader (mesh.cells) checks the same limit.
+constexpr std::uint64_t kMaxGridTets = std::uint64_t{1} << 26;
+
 void requirePositiveSize(const Vec3d& size, const char* generator) {
   if (!isFinite(size) || size.x <= 0.0 || size.y <= 0.0 || size.z <= 0.0) {
     throw Error(ErrorKind::Usage, std::string(generator) + ": box size must be finite and positive on every axis");
@@ -83,6 +87,16 @@ RawTetMesh makeGridBox(const Vec3d& origin, const Vec3d& size, int nx, int ny, i
   requirePositiveSize(size, "makeGridBox");
   if (!isFinite(origin)) throw Error(ErrorKind::Usage, "makeGridBox: origin must be finite");
   if (nx < 1 || ny < 1 || nz < 1) throw Error(ErrorKind::Usage, "makeGridBox: cell counts must be at least 1");
+  // In double: exact up to 2^53, and 6 * INT_MAX^3 cannot overflow it.
+  const double tetCount = 6.0 * double(nx) * double(ny) * double(nz);
+  if (tetCount > double(kMaxGridTets)) {
+    char count[64];
+    std::snprintf(count, sizeof count, "%.0f", tetCount);
+    throw Error(ErrorKind::Usage, "makeGridBox: " + std::to_string(nx) + "x" + std::to_string(ny) + "x" +
+                                      std::to_string(nz) + " cells give " + count +
+                                      " tetrahedra (6 per cell), more than the limit of " +
+                                      std::to_string(kMaxGridTets));
+  }
   const auto px = static_cast<std::size_t>(nx) + 1;
   const auto py = static_cast<std::size_t>(ny) + 1;
   const auto pz = static_cast<std::size_t>(nz) + 1;

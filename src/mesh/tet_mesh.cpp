@@ -6,10 +6,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <unordered_map>
 #include <unordered_set>
 
 #include "csmfrac/error.hpp"
 #include "csmfrac/tet_mesh.hpp"
+#include "mesh/face_key.hpp"
 
 namespace csmfrac {
 
@@ -27,6 +29,36 @@ struct TetKeyHash {
     return std::size_t(h);
   }
 };
+
+// A tet mesh is a 3-manifold: a face belongs to at most two tets, and two
+// tets that share one lie on opposite sides of it (so they wind it in
+// opposite directions). Otherwise tets overlap, and no boundary is closed.
+void checkFaces(const RawTetMesh& raw, const std::vector<Tet>& tets) {
+  struct Use {
+    uint32_t tet;
+    bool odd;
+    int count;
+  };
+  std::unordered_map<FaceKey, Use, FaceKeyHash> faces;
+  faces.reserve(tets.size() * 3);
+  for (std::size_t t = 0; t < tets.size(); ++t) {
+    for (const auto& f : kTetFaces) {
+      bool odd = false;
+      FaceKey key = sortedFaceKey(tets[t][f[0]], tets[t][f[1]], tets[t][f[2]], &odd);
+      auto [it, inserted] = faces.try_emplace(key, Use{uint32_t(t), odd, 0});
+      Use& use = it->second;
+      ++use.count;
+      if (inserted) continue;
+      char face[80];
+      std::snprintf(face, sizeof face, "(%u, %u, %u)", key.a, key.b, key.c);
+      if (use.count > 2)
+        throw Error(ErrorKind::Mesh, where(raw, t) + "is the third tet on face " + std::string(face) + " (a face joins at most two)");
+      if (use.odd == odd)
+        throw Error(ErrorKind::Mesh, where(raw, t) + "overlaps tet " + std::to_string(use.tet) +
+                                         ": both lie on the same side of their shared face " + std::string(face));
+    }
+  }
+}
 
 }  // namespace
 
@@ -104,7 +136,12 @@ TetMesh buildTetMesh(const RawTetMesh& raw, double density, BuildReport* report)
   }
 
   mesh.restPos.resize(n);
-  for (std::size_t i = 0; i < n; ++i) mesh.restPos[i] = raw.points[i].cast<float>();
+  for (std::size_t i = 0; i < n; ++i) {
+    mesh.restPos[i] = raw.points[i].cast<float>();
+    if (!isFinite(mesh.restPos[i]))
+      throw Error(ErrorKind::Mesh, source + ": vertex " + std::to_string(i) +
+                                       " has a coordinate beyond single-precision range");
+  }
   mesh.pos = mesh.restPos;
   mesh.vel.assign(n, Vec3f{});
   mesh.tetValid.assign(mesh.tets.size(), 1);
@@ -113,9 +150,10 @@ TetMesh buildTetMesh(const RawTetMesh& raw, double density, BuildReport* report)
   // Float rounding of coordinates can flip a barely valid tet; check again.
   for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
     const Tet& tet = mesh.tets[t];
-    if (signedTetVolume(mesh.restPos[tet[0]], mesh.restPos[tet[1]], mesh.restPos[tet[2]], mesh.restPos[tet[3]]) <= 0.0)
-      throw Error(ErrorKind::Mesh, where(raw, t) + "is degenerate in single precision");
+    double vol = signedTetVolume(mesh.restPos[tet[0]], mesh.restPos[tet[1]], mesh.restPos[tet[2]], mesh.restPos[tet[3]]);
+    if (!(vol > 0.0)) throw Error(ErrorKind::Mesh, where(raw, t) + "is degenerate in single precision");
   }
+  checkFaces(raw, mesh.tets);
 
   computeRestVolumesAndMasses(mesh, density);
   localReport.unusedVertices = n - mesh.validVertexCount();

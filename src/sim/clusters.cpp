@@ -15,53 +15,83 @@ std::size_t ClusterSet::validCount() const {
 
 ClusterSet buildClusters(const TetMesh& mesh, const Csr& oneRing, WeightMode mode) {
   const std::size_t nv = mesh.vertexCount();
-  // Number of clusters each vertex belongs to: itself plus each neighbour.
-  std::vector<uint32_t> clusterCount(nv, 0);
-  for (std::size_t v = 0; v < nv; ++v) {
-    if (!mesh.vertexValid[v]) continue;
-    clusterCount[v] += 1;
-    for (const uint32_t* u = oneRing.begin(v); u != oneRing.end(v); ++u) clusterCount[*u] += 1;
-  }
 
-  ClusterSet cs;
+  // Pass 1: member lists of the clusters we keep. A cluster needs 4 members
+  // and a rest shape that is not flat; flatness does not depend on the
+  // (positive) weights, so mass weights decide it here.
+  std::vector<uint32_t> keptCenter;
+  std::vector<uint32_t> keptOffsets{0};
+  std::vector<uint32_t> keptMembers;
   std::vector<uint32_t> members;
   for (std::size_t v = 0; v < nv; ++v) {
     if (!mesh.vertexValid[v] || oneRing.rowSize(v) < 3) continue;
     members.assign(1, uint32_t(v));
     members.insert(members.end(), oneRing.begin(v), oneRing.end(v));
     std::sort(members.begin(), members.end());
-
     double wsum = 0.0;
     Vec3d c0{};
-    std::vector<float> weights(members.size());
-    for (std::size_t i = 0; i < members.size(); ++i) {
-      uint32_t m = members[i];
-      double w = mesh.mass[m];
-      if (mode == WeightMode::MassOverClusterCount) w /= double(clusterCount[m]);
-      weights[i] = float(w);
-      wsum += weights[i];
-      c0 += mesh.restPos[m].cast<double>() * double(weights[i]);
+    for (uint32_t m : members) {
+      wsum += mesh.mass[m];
+      c0 += mesh.restPos[m].cast<double>() * double(mesh.mass[m]);
     }
     if (!(wsum > 0.0)) continue;
     c0 = c0 / wsum;
-
     Mat3d aqq = Mat3d::zero();
-    for (std::size_t i = 0; i < members.size(); ++i) {
-      Vec3d q = mesh.restPos[members[i]].cast<double>() - c0;
-      aqq.addOuter(q * double(weights[i]), q);
+    for (uint32_t m : members) {
+      Vec3d q = mesh.restPos[m].cast<double>() - c0;
+      aqq.addOuter(q * double(mesh.mass[m]), q);
     }
     Mat3d inv;
     if (!invert(aqq, inv, 1e-9)) continue;  // flat cluster: cannot define F
+    keptCenter.push_back(uint32_t(v));
+    keptMembers.insert(keptMembers.end(), members.begin(), members.end());
+    keptOffsets.push_back(uint32_t(keptMembers.size()));
+  }
+
+  // How many kept clusters each vertex belongs to (for MassOverClusterCount,
+  // which must match the Jacobi gather's divisor exactly).
+  std::vector<uint32_t> clusterCount(nv, 0);
+  for (uint32_t m : keptMembers) ++clusterCount[m];
+  // A member's weight depends only on its vertex.
+  std::vector<float> weight(nv, 0.0f);
+  for (std::size_t v = 0; v < nv; ++v) {
+    double w = mesh.mass[v];
+    if (mode == WeightMode::MassOverClusterCount && clusterCount[v] > 0) w /= double(clusterCount[v]);
+    weight[v] = float(w);
+  }
+
+  // Pass 2: weights, rest offsets and Aqq^-1 with the final weights.
+  ClusterSet cs;
+  cs.memberVertex.reserve(keptMembers.size());
+  for (std::size_t k = 0; k < keptCenter.size(); ++k) {
+    const uint32_t begin = keptOffsets[k], end = keptOffsets[k + 1];
+    double wsum = 0.0;
+    Vec3d c0{};
+    for (uint32_t i = begin; i < end; ++i) {
+      uint32_t m = keptMembers[i];
+      wsum += weight[m];
+      c0 += mesh.restPos[m].cast<double>() * double(weight[m]);
+    }
+    c0 = c0 / wsum;
+    Mat3d aqq = Mat3d::zero();
+    for (uint32_t i = begin; i < end; ++i) {
+      uint32_t m = keptMembers[i];
+      Vec3d q = mesh.restPos[m].cast<double>() - c0;
+      aqq.addOuter(q * double(weight[m]), q);
+    }
+    Mat3d inv;
+    invert(aqq, inv, 0.0);  // non-singular: pass 1 checked the same shape
 
     uint32_t c = uint32_t(cs.size());
-    for (std::size_t i = 0; i < members.size(); ++i) {
-      cs.memberVertex.push_back(members[i]);
-      cs.memberWeight.push_back(weights[i]);
-      cs.memberRestOffset.push_back((mesh.restPos[members[i]].cast<double>() - c0).cast<float>());
+    for (uint32_t i = begin; i < end; ++i) {
+      uint32_t m = keptMembers[i];
+      cs.memberVertex.push_back(m);
+      cs.memberWeight.push_back(weight[m]);
+      cs.memberRestOffset.push_back((mesh.restPos[m].cast<double>() - c0).cast<float>());
       cs.memberCluster.push_back(c);
     }
     cs.offsets.push_back(uint32_t(cs.memberVertex.size()));
-    cs.centerVertex.push_back(uint32_t(v));
+    cs.centerVertex.push_back(keptCenter[k]);
     cs.restCentroid.push_back(c0.cast<float>());
     cs.invTotalWeight.push_back(float(1.0 / wsum));
     Mat3f invf = inv.cast<float>();

@@ -74,9 +74,16 @@ World::World(TetMesh mesh, WorldSettings settings) : m_state(std::make_unique<St
   computeRestVolumesAndMasses(s.mesh, s.settings.material.density);
   if (s.mesh.validTetCount() == 0) throw Error(ErrorKind::Mesh, s.mesh.source + ": mesh has no valid tetrahedra");
 
+  for (std::size_t v = 0; v < s.mesh.vertexCount(); ++v) {
+    if (s.mesh.vertexValid[v] && !std::isnormal(s.mesh.mass[v]))
+      throw Error(ErrorKind::Usage, s.mesh.source + ": density " + std::to_string(s.settings.material.density) +
+                                        " gives vertex masses outside single-precision range");
+  }
   Csr vertexTets = buildVertexTets(s.mesh);
   Csr oneRing = buildOneRing(s.mesh, vertexTets);
   s.clusters = buildClusters(s.mesh, oneRing, weightModeFor(s.settings.solver.sweep));
+  if (s.clusters.validCount() == 0)
+    throw Error(ErrorKind::Mesh, s.mesh.source + ": no cluster could be built (every 1-ring is flat or too small)");
 
   const std::size_t nv = s.mesh.vertexCount();
   s.pinned.assign(nv, 0);

@@ -88,7 +88,7 @@ TEST(AppsCli, RunWritesEveryFileAndTheyAgreeWithSummary) {
   for (const char* key : {"mean", "p95", "max"}) EXPECT_GE(double(s["ms_per_frame"][key]), 0.0);
   EXPECT_LE(double(s["ms_per_frame"]["mean"]), double(s["ms_per_frame"]["max"]));
   for (const char* stage : {"handles", "sweeps", "integrate", "detect"})
-    EXPECT_TRUE(s["stages_ms_per_step"].contains(stage)) << stage;
+    EXPECT_TRUE(s["stages_ms_per_frame"].contains(stage)) << stage;
   // every 5th frame plus the last: 5, 10, 12
   EXPECT_EQ(s["frames_written"], 3);
 
@@ -165,6 +165,16 @@ TEST(AppsCli, BadInputGivesOneLineAndLeavesEarlierOutputAlone) {
   EXPECT_NE(r.err.find("nope"), std::string::npos) << r.err;
 
   EXPECT_EQ(slurp(dir / "out" / "summary.json"), summaryBefore);
+
+  // A run that fails half way (it diverges) leaves no summary of another run.
+  r = runCli("run " + (dir / "bar.json").string() + " --out " + (dir / "out").string() +
+                 " --set solver.dt=1 --set \"solver.gravity=[0,-1e37,0]\"",
+             dir);
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.err.find("simulation diverged at step"), std::string::npos) << r.err;
+  EXPECT_EQ(countMatches(r.err, std::regex("\n")), 1) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "out" / "summary.json"));
+  EXPECT_FALSE(fs::exists(dir / "out" / "timings.csv"));
 
   r = runCli("run", dir);
   EXPECT_EQ(r.exitCode, 2);

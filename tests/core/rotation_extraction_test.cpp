@@ -279,6 +279,55 @@ TEST(CoreRotation, EscapesSaddleNotAlignedWithAxes) {
   }
 }
 
+// Inverted clusters (det A < 0) from arbitrary starts: the best rotation
+// maximizes tr(R^T A) = s1 + s2 - s3 (SVD with the smallest singular value
+// flipped). Plain Müller steps swung between two states here for ~1% of
+// such matrices; with the half-turn escape every start gets there quickly.
+TEST(CoreRotation, InvertedMatricesFromRandomStarts) {
+  std::mt19937 rng(99);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  int far = 0, mostUpdates = 0;
+  double worstGap = 0.0;
+  for (int k = 0; k < 20000; ++k) {
+    Eigen::Matrix3d m;
+    for (int i = 0; i < 9; ++i) m.data()[i] = gauss(rng);
+    if (m.determinant() > 0) m.col(0) = -m.col(0);
+    Eigen::JacobiSVD<Eigen::Matrix3d> svd(m);
+    Eigen::Vector3d sv = svd.singularValues();
+    const double best = sv(0) + sv(1) - sv(2);
+    Eigen::Quaterniond start = Eigen::Quaterniond::UnitRandom();
+    Quatd q{start.w(), start.x(), start.y(), start.z()};
+    Mat3d a = fromEigen(m);
+    RotationExtraction res = extractRotation(a, q, 200);
+    ASSERT_TRUE(res.converged) << "sample " << k;
+    mostUpdates = std::max(mostUpdates, res.iterations);
+    Mat3d r = q.toMatrix();
+    double gap = (best - (dot(r.c0, a.c0) + dot(r.c1, a.c1) + dot(r.c2, a.c2))) / best;
+    worstGap = std::max(worstGap, gap);
+    if (gap > 1e-9) ++far;
+  }
+  test::measured("worst relative gap", worstGap);
+  test::measured("most updates", mostUpdates);
+  EXPECT_EQ(far, 0);
+  EXPECT_LT(worstGap, 1e-9);   // measured 4e-13
+  EXPECT_LE(mostUpdates, 12);  // measured 9
+}
+
+// The case the review found cycling: two states, tr(R^T A) up and down.
+TEST(CoreRotation, ReviewCycleCaseConverges) {
+  Eigen::Matrix3d m;
+  m << -1.6373, -0.7802, 0.3425, 1.8832, -0.7131, 1.9238, -0.2004, -1.0206, -1.2400;
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(m);
+  Eigen::Vector3d sv = svd.singularValues();
+  const double best = m.determinant() < 0 ? sv(0) + sv(1) - sv(2) : sv.sum();
+  Quatd q = Quatd{0.0427, 0.1930, 0.6668, -0.7186}.normalized();
+  Mat3d a = fromEigen(m);
+  RotationExtraction res = extractRotation(a, q, 100);
+  Mat3d r = q.toMatrix();
+  EXPECT_TRUE(res.converged);
+  EXPECT_NEAR(dot(r.c0, a.c0) + dot(r.c1, a.c1) + dot(r.c2, a.c2), best, 1e-6 * best);
+}
+
 TEST(CoreRotation, ZeroMatrixLeavesStartUnchanged) {
   Quatd q = Quatd::fromAxisAngle({0.0, 0.6, 0.8}, 0.3);
   Quatd start = q;

@@ -280,6 +280,25 @@ TEST(SceneMesh, Errors) {
   expectSceneError(R"({"mesh": {"file": "cube.stl", "switches": 1.4}})", "mesh.switches", "expected a string");
 }
 
+// Each axis is within [1, 1000], but the product is not: 6e9 tets would
+// overflow the 32-bit indices and ask for ~96 GB.
+TEST(SceneMesh, GridBoxTotalTetCountIsLimited) {
+  const Failure huge = failureOf(R"({"mesh": {"generator": "grid_box", "cells": [1000, 1000, 1000]}})");
+  ASSERT_TRUE(huge.thrown);
+  EXPECT_EQ(huge.kind, ErrorKind::Scene);
+  EXPECT_EQ(huge.message,
+            "t.json: mesh.cells: [1000,1000,1000] gives 6000000000 tetrahedra (6 per cell), more than the limit "
+            "of 67108864");
+  const Failure viaSet = failureOf(R"({"mesh": {"generator": "grid_box"}})", {"mesh.cells=[1000,1000,12]"});
+  ASSERT_TRUE(viaSet.thrown);
+  EXPECT_EQ(viaSet.message,
+            "t.json: mesh.cells: [1000,1000,12] gives 72000000 tetrahedra (6 per cell), more than the limit "
+            "of 67108864");
+  // 66,000,000 tets is within the limit (parsed only; no mesh is built).
+  const Scene edge = parseScene(R"({"mesh": {"generator": "grid_box", "cells": [1000, 1000, 11]}})", kSource, "");
+  EXPECT_EQ(edge.mesh.cells[2], 11);
+}
+
 // ---- top level, material, solver, fracture, output ----------------------------
 
 TEST(SceneErrors, TopLevel) {
@@ -335,8 +354,12 @@ struct RangeCase {
 // an override, and both must give the same message.
 TEST(SceneErrors, OutOfRangeNamesPathValueAndRange) {
   const RangeCase cases[] = {
-      {"material.density", "0", "(0, inf)"},
-      {"material.density", "-1", "(0, inf)"},
+      {"material.density", "0", "[1e-06, 1e+09]"},
+      {"material.density", "-1", "[1e-06, 1e+09]"},
+      // Beyond float range: 1e300 became inf and 1e-300 zero in the masses.
+      {"material.density", "1e+300", "[1e-06, 1e+09]"},
+      {"material.density", "1e-300", "[1e-06, 1e+09]"},
+      {"material.density", "1000000001", "[1e-06, 1e+09]"},
       {"material.alpha", "0", "(0, 1]"},
       {"material.alpha", "1.5", "(0, 1]"},
       {"material.iterations", "0", "[1, 10000]"},
@@ -381,10 +404,13 @@ TEST(SceneErrors, OutOfRangeNamesPathValueAndRange) {
 
 TEST(SceneErrors, ValuesAtTheEdgeOfTheirRangeAreAccepted) {
   const Scene scene = parseScene(kMinimal, kSource, "",
-                                 {"material.alpha=1", "material.iterations=10000", "solver.dt=1",
+                                 {"material.alpha=1", "material.density=1e9", "material.iterations=10000",
+                                  "solver.dt=1",
                                   "solver.threads=256", "solver.damping=0", "fracture.cooldown_steps=0",
                                   "fracture.threshold=1.000001", "frames=2147483647", "solver.substeps=1000"});
   EXPECT_EQ(scene.world.material.alpha, 1.0);
+  EXPECT_EQ(scene.world.material.density, 1e9);
+  EXPECT_EQ(parseScene(kMinimal, kSource, "", {"material.density=1e-6"}).world.material.density, 1e-6);
   EXPECT_EQ(scene.world.material.iterations, 10000);
   EXPECT_EQ(scene.world.solver.dtSeconds, 1.0);
   EXPECT_EQ(scene.world.solver.threads, 256);

@@ -368,6 +368,51 @@ TEST(SurfacePly, MalformedFiles) {
                     HasSubstr("vertex index 9 out of range (8 vertices)")));
 }
 
+// A header count far beyond what the file can hold is a truncated file, found
+// before anything is reserved for it (this one asked for 96 GB).
+TEST(SurfacePly, CountLargerThanTheFileIsATruncatedFile) {
+  const std::string head =
+      "ply\nformat ascii 1.0\nelement vertex 4000000000\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  const std::string ascii = head + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  ErrorKind kind{};
+  EXPECT_EQ(surfaceError("ply_huge", "m.ply", ascii, &kind),
+            surfacePath("ply_huge", "m.ply") +
+                ":3: truncated file: element 'vertex' declares 4000000000 entries, but the 26 bytes after the "
+                "header have room for at most 4");
+  EXPECT_EQ(kind, ErrorKind::Parse);
+
+  // Binary: 12 bytes per vertex, so the 3 vertices written fit and the
+  // 4000000000 declared do not; the face is counted after the vertices.
+  PlyBytes out;
+  out.bytes =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 4000000000\nproperty list uchar int vertex_indices\nend_header\n";
+  for (int i = 0; i < 9; ++i) out.f32(float(i == 3 || i == 7));
+  out.u8(3);
+  for (int32_t v = 0; v < 3; ++v) out.i32(v);
+  EXPECT_EQ(surfaceError("ply_huge_binary", "m.ply", out.bytes),
+            surfacePath("ply_huge_binary", "m.ply") +
+                ":7: truncated file: element 'face' declares 4000000000 entries, but the 49 bytes after the "
+                "header have room for at most 13");
+}
+
+// An element with no properties takes no bytes, so its count bounds nothing:
+// this one looped four billion times.
+TEST(SurfacePly, ElementWithoutPropertiesMustBeEmpty) {
+  const std::string text =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+      "element junk 4000000000\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  EXPECT_EQ(surfaceError("ply_junk", "m.ply", text),
+            surfacePath("ply_junk", "m.ply") + ":7: element 'junk' declares 4000000000 entries but has no properties");
+  // Zero entries of a property-less element are harmless and still accepted.
+  std::string empty = text;
+  empty.replace(empty.find("junk 4000000000"), 15, "junk 0");
+  const auto dir = freshTempDir("ply_junk_empty");
+  EXPECT_EQ(readSurface(writeFile(dir, "m.ply", empty)).triangles.size(), 1u);
+}
+
 TEST(SurfaceFiles, UnknownExtensionListsSupportedOnes) {
   ErrorKind kind{};
   EXPECT_THAT(surfaceError("ext", "m.off", "OFF\n", &kind),

@@ -1,4 +1,7 @@
+#include <fstream>
 #include <random>
+#include <set>
+#include <sstream>
 
 #include "csmfrac/mesh_io.hpp"
 #include "io/io_test_support.hpp"
@@ -117,8 +120,44 @@ TEST(TetGenFiles, WritesOnlyTheValidPartWithRemappedIndices) {
 
 TEST(TetGenFiles, WriteFailsOnUnwritablePath) {
   const TetMesh mesh = buildTetMesh(makeSingleTet());
-  const std::string message = errorMessage([&] { writeTetGen(mesh, "/nonexistent_dir_csmfrac/x"); });
-  EXPECT_THAT(message, AllOf(HasSubstr("/nonexistent_dir_csmfrac/x.node"), HasSubstr("cannot open file for writing")));
+  ErrorKind kind{};
+  const std::string message = errorMessage([&] { writeTetGen(mesh, "/nonexistent_dir_csmfrac/x"); }, &kind);
+  EXPECT_EQ(message, "/nonexistent_dir_csmfrac/x.ele: cannot open for writing");  // .ele is written first
+  EXPECT_EQ(kind, ErrorKind::Io);
+}
+
+std::string fileText(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// The pair must never mismatch: .ele is replaced first, so when it cannot be
+// written the old .node (and everything else) is left exactly as it was.
+TEST(TetGenFiles, FailedWriteLeavesTheOldPairUntouched) {
+  const auto dir = freshTempDir("tetgen_write_atomic");
+  const std::string oldNode = "4 3 0 0\n0 0 0 0\n1 1 0 0\n2 0 1 0\n3 0 0 1\n";
+  const std::string node = writeFile(dir, "out.node", oldNode);
+  std::filesystem::create_directory(dir / "out.ele");
+  std::filesystem::create_directory(dir / "out.ele" / "keep");  // rename() cannot put a file over a directory
+  const TetMesh mesh = buildTetMesh(makeGridBox({0, 0, 0}, {1, 1, 1}, 1, 1, 1));
+  ErrorKind kind{};
+  const std::string message = errorMessage([&] { writeTetGen(mesh, (dir / "out").string()); }, &kind);
+  EXPECT_THAT(message, AllOf(HasSubstr((dir / "out.ele").string() + ": "), HasSubstr("cannot replace file")));
+  EXPECT_EQ(kind, ErrorKind::Io);
+  EXPECT_EQ(fileText(node), oldNode);
+  EXPECT_TRUE(std::filesystem::is_directory(dir / "out.ele" / "keep"));
+  std::set<std::string> left;  // no temporary file stays behind
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) left.insert(entry.path().filename().string());
+  EXPECT_EQ(left, (std::set<std::string>{"out.ele", "out.node"}));
+
+  // Once the obstacle is gone the same call writes a matching pair.
+  std::filesystem::remove_all(dir / "out.ele");
+  writeTetGen(mesh, (dir / "out").string());
+  const RawTetMesh back = readTetGen((dir / "out").string());
+  EXPECT_EQ(back.points.size(), 8u);
+  EXPECT_EQ(back.tets.size(), 6u);
 }
 
 // Writes `node` and `ele` and returns the message readTetGen + buildTetMesh throw.
@@ -175,6 +214,27 @@ TEST(TetGenFiles, BadCountsInHeader) {
                     HasSubstr("unexpected data after the 4 points declared in the header")));
   EXPECT_THAT(loadError("long_header", "4 3 0 0 0\n", kGoodEle),
               AllOf(HasSubstr(nodePath("long_header") + ":1: "), HasSubstr("bad .node header")));
+}
+
+// "4 + attributes + markers" used to overflow and report a line of
+// 9223372036854775812 expected values; the header itself is now at fault.
+TEST(TetGenFiles, HugeAttributeCountsAreRejectedAtTheHeader) {
+  ErrorKind kind{};
+  EXPECT_EQ(loadError("huge_node_attributes", "4 3 9223372036854775807 1\n0 0 0 0 1\n", kGoodEle, &kind),
+            nodePath("huge_node_attributes") +
+                ":1: bad attribute count 9223372036854775807 in header (must be 0 to 1000000)");
+  EXPECT_EQ(kind, ErrorKind::Parse);
+  EXPECT_EQ(loadError("many_node_attributes", "4 3 1000001 0\n", kGoodEle),
+            nodePath("many_node_attributes") + ":1: bad attribute count 1000001 in header (must be 0 to 1000000)");
+  EXPECT_EQ(loadError("huge_ele_attributes", kGoodNode, "1 4 9223372036854775807\n0 0 1 2 3\n"),
+            elePath("huge_ele_attributes") +
+                ":1: bad attribute count 9223372036854775807 in header (must be 0 to 1000000)");
+  EXPECT_EQ(loadError("negative_ele_attributes", kGoodNode, "1 4 -9223372036854775807\n0 0 1 2 3\n"),
+            elePath("negative_ele_attributes") +
+                ":1: bad attribute count -9223372036854775807 in header (must be 0 to 1000000)");
+  EXPECT_EQ(loadError("huge_markers", "4 3 0 9223372036854775807\n", kGoodEle),
+            nodePath("huge_markers") +
+                ":1: bad boundary marker flag 9223372036854775807 in header (must be 0 or 1)");
 }
 
 TEST(TetGenFiles, WrongDimension) {

@@ -61,6 +61,73 @@ TEST(IoTetrahedralize, RejectsBadInputBeforeCallingTetGen) {
   EXPECT_THAT(errorMessage([&] { tetrahedralize(empty, "pq"); }), HasSubstr("nothing: nothing to tetrahedralize"));
 }
 
+// A square listed twice, once per side: closed, but with no volume inside.
+// `lift` tilts it out of the z = 0 plane.
+TriangleSurface flatSquare(double lift) {
+  TriangleSurface s;
+  s.points = {{0, 0, 0}, {1, 0, lift}, {1, 1, lift}, {0, 1, 0}};
+  s.triangles = {{0, 1, 2}, {0, 2, 3}, {0, 2, 1}, {0, 3, 2}};
+  s.source = "flat.obj";
+  return s;
+}
+
+// Runs `f` and returns what reached the process's stdout and stderr (file
+// descriptors 1 and 2, so a forked child's output is caught too).
+template <typename F>
+std::string printedBy(F&& f) {
+  testing::internal::CaptureStdout();
+  testing::internal::CaptureStderr();
+  f();
+  const std::string out = testing::internal::GetCapturedStdout();
+  return out + testing::internal::GetCapturedStderr();
+}
+
+// TetGen used to abort on these with its own "Assertion `maxz > 0' failed"
+// on stderr before our message; they are now refused before TetGen runs.
+TEST(IoTetrahedralize, FlatOrTooSmallSurfacesAreRejectedBeforeTetGen) {
+  std::string message;
+  ErrorKind kind{};
+  EXPECT_EQ(printedBy([&] { message = errorMessage([] { tetrahedralize(flatSquare(0.0), "pq"); }, &kind); }), "");
+  EXPECT_EQ(message, "flat.obj: surface is flat: its bounding box is 1 x 1 x 0 (no extent in z), so it encloses "
+                     "no volume");
+  EXPECT_EQ(kind, ErrorKind::Mesh);
+
+  // Near-zero counts as zero: 1e-12 of a unit diagonal.
+  TriangleSurface thin = flatSquare(0.0);
+  thin.points[0].z = 1e-12;
+  EXPECT_THAT(errorMessage([&] { tetrahedralize(thin, "pq"); }),
+              HasSubstr("flat.obj: surface is flat: its bounding box is 1 x 1 x 1e-12 (no extent in z)"));
+
+  TriangleSurface point = flatSquare(0.0);
+  for (Vec3d& p : point.points) p = {2, 3, 4};
+  EXPECT_EQ(errorMessage([&] { tetrahedralize(point, "pq"); }),
+            "flat.obj: surface is flat: all 4 points are at the same place, so it encloses no volume");
+
+  TriangleSurface three;
+  three.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  three.triangles = {{0, 1, 2}, {0, 2, 1}};
+  three.source = "tri.stl";
+  EXPECT_EQ(errorMessage([&] { tetrahedralize(three, "pq"); }),
+            "tri.stl: surface is flat: 3 points cannot enclose a volume (at least 4 needed)");
+
+  // Through the file reader, as `csmfrac mesh tetrahedralize` calls it.
+  const auto dir = freshTempDir("flat_obj");
+  const std::string obj =
+      writeFile(dir, "flat.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\nf 1 3 4\nf 1 3 2\nf 1 4 3\n");
+  EXPECT_EQ(printedBy([&] { message = errorMessage([&] { readMeshFile(obj); }); }), "");
+  EXPECT_EQ(message, obj + ": surface is flat: its bounding box is 1 x 1 x 0 (no extent in z), so it encloses "
+                           "no volume");
+}
+
+// A tilted flat square passes the bounding-box check, so TetGen itself
+// refuses it, printing "All vertices are coplanar" on stdout; only our
+// one-line error may reach the user.
+TEST(IoTetrahedralize, TetGenPrintsNothingWhenItFails) {
+  std::string message;
+  EXPECT_EQ(printedBy([&] { message = errorMessage([] { tetrahedralize(flatSquare(1.0), "pq"); }); }), "");
+  EXPECT_THAT(message, AllOf(HasSubstr("flat.obj: TetGen failed with switches \"pqQ\": "), HasSubstr("code 10")));
+}
+
 TEST(IoReadMeshFile, DispatchesOnExtensionIgnoringCase) {
   const auto dir = freshTempDir("read_mesh_file");
   const std::string msh = writeFile(dir, "tet.MSH",

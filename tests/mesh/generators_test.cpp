@@ -109,5 +109,20 @@ TEST(Generators, RejectBadArguments) {
               HasSubstr("makeTetGenBox: box size must be finite and positive"));
 }
 
+// 6e9 tets would overflow the 32-bit tet indices and reserve ~96 GB; the
+// limit is checked before anything is allocated.
+TEST(Generators, GridBoxRejectsMoreThanTheTetLimit) {
+  ErrorKind kind{};
+  EXPECT_EQ(errorMessage([] { makeGridBox({0, 0, 0}, {1, 1, 1}, 1000, 1000, 1000); }, &kind),
+            "makeGridBox: 1000x1000x1000 cells give 6000000000 tetrahedra (6 per cell), more than the limit of "
+            "67108864");
+  EXPECT_EQ(kind, ErrorKind::Usage);
+  EXPECT_THAT(errorMessage([] { makeGridBox({0, 0, 0}, {1, 1, 1}, 2147483647, 2147483647, 2147483647); }),
+              HasSubstr("more than the limit of 67108864"));
+  // Just over the limit: 6 * 4096 * 2731 = 67,117,056.
+  EXPECT_THAT(errorMessage([] { makeGridBox({0, 0, 0}, {1, 1, 1}, 4096, 2731, 1); }),
+              HasSubstr("4096x2731x1 cells give 67117056 tetrahedra"));
+}
+
 }  // namespace
 }  // namespace csmfrac
