@@ -35,6 +35,9 @@ constexpr RealRange kThresholdRange{1.0, kInf, true, true};   // gamma: (1, inf)
 // would become inf and 1e-300 zero.
 constexpr RealRange kDensityRange{1e-6, 1e9, false, false};
 constexpr std::int64_t kIntMax = std::numeric_limits<int>::max();
+// A run keeps a few bytes of timing per frame; ten million frames (46 hours
+// of simulated time at 60 fps) bounds that to well under a gigabyte.
+constexpr std::int64_t kMaxFrames = 10'000'000;
 constexpr int kMaxGridCells = 1000;  // per axis; keeps a typo from allocating 10^10 tets
 // In all: 2^26 tets (~1 GB of tets, 32-bit indices); makeGridBox has the same limit.
 constexpr std::int64_t kMaxGridTets = std::int64_t{1} << 26;
@@ -329,7 +332,7 @@ Scene readScene(const Json& document, const std::string& sourceName, const std::
   scene.name = defaultName(sourceName);
   if (auto v = root.find("name")) scene.name = readName(*v);
   if (auto v = root.find("description")) scene.description = v->string();
-  if (auto v = root.find("frames")) scene.frames = v->integer(1, kIntMax);
+  if (auto v = root.find("frames")) scene.frames = int(v->integer(1, kMaxFrames));
   scene.mesh = readMesh(root.required("mesh", "give \"file\" or \"generator\""), baseDir);
   if (auto v = root.find("material")) scene.world.material = readMaterial(*v);
   if (auto v = root.find("solver")) scene.world.solver = readSolver(*v);

@@ -322,8 +322,8 @@ TEST(SceneErrors, TopLevel) {
   expectSceneError(withMesh(R"("name": "a/b")"), "name", "must be a single folder name");
   expectSceneError(withMesh(R"("name": "..")"), "name", "must be a single folder name");
   expectSceneError(withMesh(R"("description": ["x"])"), "description", "expected a string, got an array");
-  expectSceneError(withMesh(R"("frames": 0)"), "frames", "0 is out of range [1, 2147483647]");
-  expectSceneError(withMesh(R"("frames": 3000000000)"), "frames", "3000000000 is out of range [1, 2147483647]");
+  expectSceneError(withMesh(R"("frames": 0)"), "frames", "0 is out of range [1, 10000000]");
+  expectSceneError(withMesh(R"("frames": 10000001)"), "frames", "10000001 is out of range [1, 10000000]");
   expectSceneError(withMesh(R"("frames": 18446744073709551615)"), "frames", "is out of range");
   expectSceneError(withMesh(R"("frames": 1e30)"), "frames", "expected an integer");
   expectSceneError(withMesh(R"("frames": 10.0)"), "frames", "expected an integer, got 10.0");
@@ -407,7 +407,7 @@ TEST(SceneErrors, ValuesAtTheEdgeOfTheirRangeAreAccepted) {
                                  {"material.alpha=1", "material.density=1e9", "material.iterations=10000",
                                   "solver.dt=1",
                                   "solver.threads=256", "solver.damping=0", "fracture.cooldown_steps=0",
-                                  "fracture.threshold=1.000001", "frames=2147483647", "solver.substeps=1000"});
+                                  "fracture.threshold=1.000001", "frames=10000000", "solver.substeps=1000"});
   EXPECT_EQ(scene.world.material.alpha, 1.0);
   EXPECT_EQ(scene.world.material.density, 1e9);
   EXPECT_EQ(parseScene(kMinimal, kSource, "", {"material.density=1e-6"}).world.material.density, 1e-6);
@@ -416,7 +416,7 @@ TEST(SceneErrors, ValuesAtTheEdgeOfTheirRangeAreAccepted) {
   EXPECT_EQ(scene.world.solver.threads, 256);
   EXPECT_EQ(scene.world.fracture.cooldownSteps, 0);
   EXPECT_EQ(scene.world.fracture.threshold, 1.000001);
-  EXPECT_EQ(scene.frames, 2147483647);
+  EXPECT_EQ(scene.frames, 10000000);
   EXPECT_EQ(scene.world.solver.substeps, 1000);
 }
 
