@@ -57,7 +57,7 @@ void addRunCommand(CLI::App& app, Action& action) {
   CLI::App* run = app.add_subcommand("run", "Simulate a scene and write frames, summary.json and timings.csv");
   run->add_option("scene", args->scene, "Scene file (JSON, see docs/scenes.md)")->required();
   run->add_option("--out,-o", args->out, "Output directory (default: the scene's output.dir)");
-  run->add_option("--frames", args->frames, "Number of frames (overrides the scene)")->check(CLI::Range(1, 100000000));
+  run->add_option("--frames", args->frames, "Number of frames (overrides the scene)")->check(CLI::Range(1, 10000000));
   run->add_option("--threads", args->threads, "Worker threads (overrides solver.threads)")->check(CLI::Range(1, 256));
   run->add_option("--set", args->sets, "Override a scene value: key.path=value (repeatable)");
   run->add_flag("--quiet,-q", args->quiet, "No progress bar and no summary");
