@@ -11,6 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "io/io_test_support.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -38,15 +40,10 @@ CommandResult runCli(const std::string& args, const fs::path& dir) {
   return r;
 }
 
-fs::path freshDir(const std::string& name) {
-  fs::path dir = fs::temp_directory_path() / ("csmfrac_cli_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path freshDir(const std::string& name) { return csmfrac::test::freshTempDir("cli_" + name); }
 
 void writeText(const fs::path& p, const std::string& text) {
-  std::ofstream(p) << text;
+  csmfrac::test::writeFile(p.parent_path(), p.filename().string(), text);
 }
 
 const char* kBarScene = R"({

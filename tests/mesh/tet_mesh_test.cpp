@@ -3,8 +3,8 @@
 
 #include <string>
 
-#include "csmfrac/error.hpp"
 #include "csmfrac/tet_mesh.hpp"
+#include "io/io_test_support.hpp"
 
 namespace csmfrac {
 namespace {
@@ -19,12 +19,7 @@ RawTetMesh rawOf(std::vector<Vec3d> points, std::vector<Tet> tets) {
 }
 
 std::string buildError(const RawTetMesh& raw) {
-  try {
-    buildTetMesh(raw);
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
+  return test::errorMessage([&] { buildTetMesh(raw); });
 }
 
 const std::vector<Vec3d> kPoints = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {0, 0, -1}, {0.2, 0.2, 0.5}};
