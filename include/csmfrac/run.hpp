@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "csmfrac/scene.hpp"
+#include "csmfrac/world.hpp"
 
 namespace csmfrac {
 
@@ -31,6 +32,8 @@ struct RunSummary {
   TimingStats msPerFrame;
   double msPerFrameBeforeFirstFracture = 0.0;
   std::vector<std::pair<std::string, TimingStats>> stages;  // stage times per frame (substeps added up)
+  std::vector<FractureEvent> events;
+  int substeps = 1;
   int framesWritten = 0;
   double outputSeconds = 0.0;  // time spent writing files (not in msPerFrame)
 };

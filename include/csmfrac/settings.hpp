@@ -70,6 +70,7 @@ struct FractureSettings {
   int maxPerStep = 1;        // multi mode only
   int cooldownSteps = 10;
   double threshold = 1.5;    // gamma: principal stretch that breaks a cluster
+  double snap = 0.05;        // vertices nearer the crack plane than snap * edge length are put on it
 };
 
 struct WorldSettings {

@@ -24,6 +24,22 @@ struct FractureCandidate {
   Vec3f centroid{};      // current centroid
 };
 
+// One cut of the mesh (thesis §4.3, §5): which cluster broke, along which
+// rest-frame plane, and what it did to the mesh.
+struct FractureEvent {
+  uint64_t step = 0;  // step index (0-based) in which it happened
+  double timeSeconds = 0.0;
+  uint32_t centerVertex = 0;  // the broken cluster's centre vertex
+  float lambdaMax = 0.0f;
+  Vec3f restNormal{};
+  Vec3f restPoint{};
+  uint32_t tetsCut = 0;        // tets invalidated by the edge splits
+  uint32_t tetsAdded = 0;
+  uint32_t verticesAdded = 0;  // edge vertices and separation copies
+  uint32_t crackFaces = 0;
+  uint32_t snappedVertices = 0;  // vertices taken onto the plane instead of splitting near them
+};
+
 struct StageTiming {
   const char* name = "";
   double ms = 0.0;
@@ -57,8 +73,9 @@ class World {
 
   // Candidates found by the last step, largest lambdaMax first.
   const std::vector<FractureCandidate>& candidates() const;
-  // Fracture events applied so far (cuts arrive with the fracture stage).
+  // Fracture events applied so far, and their log.
   uint64_t fractureEvents() const;
+  const std::vector<FractureEvent>& fractureLog() const;
 
   // Stages of a step, in order, and their times in the last step.
   static std::span<const char* const> stageNames();

@@ -149,6 +149,8 @@ RunSummary runScene(const Scene& scene, const RunOptions& options) {
   summary.clusters = world.clusters().validCount();
   summary.pieces = world.pieceCount();
   summary.fractureEvents = world.fractureEvents();
+  summary.events = world.fractureLog();
+  summary.substeps = substeps;
   summary.restVolumeFinal = totalRestVolume(world.mesh());
   summary.massFinal = totalMass(world.mesh());
   for (std::size_t v = 0; v < world.mesh().vertexCount(); ++v)
@@ -181,6 +183,23 @@ std::string summaryJsonText(const RunSummary& s) {
   j["mesh_reoriented_tets"] = s.reorientedTets;
   j["pieces"] = s.pieces;
   j["fracture_events"] = s.fractureEvents;
+  nlohmann::json events = nlohmann::json::array();
+  for (const FractureEvent& e : s.events) {
+    auto vec = [](const Vec3f& v) { return nlohmann::json::array({v.x, v.y, v.z}); };
+    events.push_back({{"frame", e.step / uint64_t(std::max(1, s.substeps)) + 1},
+                      {"step", e.step},
+                      {"time", e.timeSeconds},
+                      {"center_vertex", e.centerVertex},
+                      {"lambda_max", e.lambdaMax},
+                      {"normal", vec(e.restNormal)},
+                      {"point", vec(e.restPoint)},
+                      {"tets_cut", e.tetsCut},
+                      {"tets_added", e.tetsAdded},
+                      {"vertices_added", e.verticesAdded},
+                      {"crack_faces", e.crackFaces},
+                      {"snapped_vertices", e.snappedVertices}});
+  }
+  j["events"] = events;
   j["rest_volume_initial"] = s.restVolumeInitial;
   j["rest_volume_final"] = s.restVolumeFinal;
   j["mass_initial"] = s.massInitial;

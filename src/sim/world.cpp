@@ -5,6 +5,7 @@
 //             the last sweep stores each cluster's stretch analysis
 //   integrate v += alpha (g - x) / dt + dt f / m ;  x += dt v   (eq. 4.16-4.17)
 //   detect    clusters past the threshold and not cooling down -> candidates
+//   fracture  selected candidates cut the mesh (src/fracture/fracture_stage.cpp)
 // Each stage is timed into lastStageTimings().
 #include <algorithm>
 #include <array>
@@ -14,18 +15,13 @@
 #include "csmfrac/error.hpp"
 #include "csmfrac/world.hpp"
 #include "sim/handles.hpp"
-#include "sim/sweeps.hpp"
+#include "sim/world_state.hpp"
 
 namespace csmfrac {
 
 namespace {
 
-enum Stage { kStageHandles, kStageSweeps, kStageIntegrate, kStageDetect, kStageCount };
-constexpr std::array<const char*, kStageCount> kStageNames = {"handles", "sweeps", "integrate", "detect"};
-
-WeightMode weightModeFor(SweepType sweep) {
-  return sweep == SweepType::Jacobi ? WeightMode::MassOverClusterCount : WeightMode::Mass;
-}
+constexpr std::array<const char*, kStageCount> kStageNames = {"handles", "sweeps", "integrate", "detect", "fracture"};
 
 class StageTimer {
  public:
@@ -41,31 +37,9 @@ class StageTimer {
 
 }  // namespace
 
-struct World::State {
-  WorldSettings settings;
-  TetMesh mesh;
-  ClusterSet clusters;
-  std::vector<Vec3f> work;             // working positions p of the sweeps
-  std::vector<uint8_t> pinned;         // held by a fixed or scripted handle
-  std::vector<int32_t> kinematicHandle;  // handle index per vertex, -1 if free
-  std::vector<Vec3f> externalAccel;    // from force handles, this step
-  std::vector<std::vector<uint32_t>> handleVertices;
-  std::vector<double> handleMass;
-  JacobiScratch jacobi;
-  double time = 0.0;
-  uint64_t steps = 0;
-  uint64_t fractureEvents = 0;
-  std::vector<FractureCandidate> candidates;
-  std::array<StageTiming, kStageCount> timings{};
-  mutable BoundarySurface surface;
-  mutable uint32_t pieces = 0;
-  mutable bool surfaceDirty = true;
-
-  void stageHandles(double tNext);
-  void stageSweeps();
-  void stageIntegrate();
-  void stageDetect();
-};
+WeightMode weightModeFor(SweepType sweep) {
+  return sweep == SweepType::Jacobi ? WeightMode::MassOverClusterCount : WeightMode::Mass;
+}
 
 World::World(TetMesh mesh, WorldSettings settings) : m_state(std::make_unique<State>()) {
   State& s = *m_state;
@@ -79,8 +53,8 @@ World::World(TetMesh mesh, WorldSettings settings) : m_state(std::make_unique<St
       throw Error(ErrorKind::Usage, s.mesh.source + ": density " + std::to_string(s.settings.material.density) +
                                         " gives vertex masses outside single-precision range");
   }
-  Csr vertexTets = buildVertexTets(s.mesh);
-  Csr oneRing = buildOneRing(s.mesh, vertexTets);
+  s.vertexTets = buildVertexTets(s.mesh);
+  Csr oneRing = buildOneRing(s.mesh, s.vertexTets);
   s.clusters = buildClusters(s.mesh, oneRing, weightModeFor(s.settings.solver.sweep));
   if (s.clusters.validCount() == 0)
     throw Error(ErrorKind::Mesh, s.mesh.source + ": no cluster could be built (every 1-ring is flat or too small)");
@@ -199,6 +173,10 @@ void World::step() {
     StageTimer timer(s.timings[kStageDetect]);
     s.stageDetect();
   }
+  {
+    StageTimer timer(s.timings[kStageFracture]);
+    s.stageFracture();
+  }
   for (int i = 0; i < kStageCount; ++i) s.timings[i].name = kStageNames[i];
   s.time = tNext;
   ++s.steps;
@@ -213,7 +191,8 @@ std::span<const Vec3f> World::restPositions() const { return m_state->mesh.restP
 double World::time() const { return m_state->time; }
 uint64_t World::stepCount() const { return m_state->steps; }
 const std::vector<FractureCandidate>& World::candidates() const { return m_state->candidates; }
-uint64_t World::fractureEvents() const { return m_state->fractureEvents; }
+uint64_t World::fractureEvents() const { return m_state->fractureLog.size(); }
+const std::vector<FractureEvent>& World::fractureLog() const { return m_state->fractureLog; }
 const std::vector<std::vector<uint32_t>>& World::handleVertices() const { return m_state->handleVertices; }
 
 const BoundarySurface& World::surface() const {

@@ -1,0 +1,241 @@
+// The fracture stage of a world step (thesis §4.3 selection, §5 cutting).
+//
+// Selection. Thesis mode: one cluster per step, the candidate with the
+// largest stretch, except that a candidate ahead of the last crack (the
+// priority list of §4.3 step 6) goes first. Multi mode: up to max_per_step
+// clusters, largest first, each at least a cluster radius from the cracks
+// made earlier in the step, with its stretch and direction measured again
+// on the current mesh before it breaks (the thesis's §7.2 stretching
+// problem is the reason to offer it).
+//
+// A cut: region = tets around the cluster's members; plane through the
+// cluster's rest centroid with the stretch direction as normal; cut,
+// separate, then bring everything that indexes vertices up to date
+// (handles, masses, adjacency, clusters with inherited warm starts and
+// cooldowns). Rebuilding adjacency and clusters is O(mesh) per event for
+// now; it is simple and exactly right, and cheap at the sizes we run.
+#include <algorithm>
+#include <cmath>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "fracture/plane_cut.hpp"
+#include "fracture/separation.hpp"
+#include "sim/shape_match.hpp"
+#include "sim/world_state.hpp"
+
+namespace csmfrac {
+
+namespace {
+
+float clusterRadius(const ClusterSet& cs, uint32_t c) {
+  float r = 0.0f;
+  for (uint32_t s = cs.offsets[c]; s < cs.offsets[c + 1]; ++s) r = std::max(r, norm(cs.memberRestOffset[s]));
+  return r;
+}
+
+}  // namespace
+
+void World::State::stageFracture() {
+  if (!settings.fracture.enabled || candidates.empty()) return;
+  const FractureSettings& fs = settings.fracture;
+
+  if (fs.mode == FractureMode::Thesis) {
+    // A priority cluster continues the last crack on the same plane, so one
+    // crack grows into one flat surface instead of a staircase of facets
+    // (the thesis reuses the broken cluster's direction for its neighbours).
+    const FractureCandidate* pick = &candidates.front();
+    bool continues = false;
+    if (!priorityVertices.empty()) {
+      for (const FractureCandidate& c : candidates) {  // largest first
+        if (std::binary_search(priorityVertices.begin(), priorityVertices.end(), clusters.centerVertex[c.cluster])) {
+          pick = &c;
+          continues = true;
+          break;
+        }
+      }
+    }
+    CutPlane plane = continues ? crackPlanes.back() : crackPlaneFor(pick->cluster, pick->restNormal);
+    if (!applyFracture(pick->cluster, pick->lambdaMax, plane)) clusters.cooldown[pick->cluster] = fs.cooldownSteps;
+    return;
+  }
+
+  // Multi mode: candidates by centre vertex, since cluster ids change with
+  // every rebuild.
+  struct Pending {
+    uint32_t center;
+    Vec3f restCentroid;
+    float radius;
+  };
+  std::vector<Pending> pending;
+  for (const FractureCandidate& c : candidates)
+    pending.push_back({clusters.centerVertex[c.cluster], c.restCentroid, clusterRadius(clusters, c.cluster)});
+  std::vector<std::pair<Vec3f, float>> cracks;  // rest centroid and radius of the cuts made this step
+  int made = 0;
+  for (const Pending& p : pending) {
+    if (made >= fs.maxPerStep) break;
+    bool near = false;
+    for (const auto& [point, radius] : cracks) near = near || norm(point - p.restCentroid) < std::max(radius, p.radius);
+    if (near) continue;
+    // The cluster around this vertex now (it may have been rebuilt).
+    uint32_t c = UINT32_MAX;
+    for (uint32_t k = 0; k < clusters.size(); ++k)
+      if (clusters.valid[k] && clusters.centerVertex[k] == p.center) c = k;
+    if (c == UINT32_MAX || clusters.cooldown[c] > 0) continue;
+    ClusterFit fit = fitCluster(clusters, c, mesh.pos.data(), settings.solver.rotationIterations,
+                                settings.solver.coldRotationIterations);
+    analyzeStretch(clusters, c, fit);
+    if (!(clusters.lambdaMax[c] > float(fs.threshold))) continue;
+    cracks.emplace_back(clusters.restCentroid[c], p.radius);
+    if (applyFracture(c, clusters.lambdaMax[c], crackPlaneFor(c, clusters.crackNormalRest[c])))
+      ++made;
+    else
+      clusters.cooldown[c] = fs.cooldownSteps;
+  }
+}
+
+CutPlane World::State::crackPlaneFor(uint32_t c, const Vec3f& restNormal) const {
+  // Cracks that start a little apart in the same direction would otherwise
+  // leave parallel slivers between them that never join; putting the new cut
+  // on the existing plane makes them one surface. 25 degrees and one cluster
+  // radius decide "the same crack".
+  const Vec3d point = clusters.restCentroid[c].cast<double>();
+  const Vec3d normal = normalized(restNormal.cast<double>());
+  const double radius = clusterRadius(clusters, c);
+  const double kSameDirection = std::cos(25.0 * 3.14159265358979323846 / 180.0);
+  const CutPlane* best = nullptr;
+  double bestDistance = radius;
+  for (const CutPlane& p : crackPlanes) {
+    if (std::abs(dot(p.normal, normal)) < kSameDirection) continue;
+    double d = std::abs(dot(point - p.point, p.normal));
+    if (d < bestDistance) {
+      bestDistance = d;
+      best = &p;
+    }
+  }
+  return best ? *best : CutPlane{point, normal};
+}
+
+bool World::State::applyFracture(uint32_t c, float lambdaMax, const CutPlane& plane) {
+  const FractureSettings& fs = settings.fracture;
+  const uint32_t centerVertex = clusters.centerVertex[c];
+  const RestQuat brokenRotation = clusters.rotation[c];
+
+  std::vector<uint32_t> region;
+  for (uint32_t s = clusters.offsets[c]; s < clusters.offsets[c + 1]; ++s) {
+    uint32_t v = clusters.memberVertex[s];
+    region.insert(region.end(), vertexTets.begin(v), vertexTets.end(v));
+  }
+  std::sort(region.begin(), region.end());
+  region.erase(std::unique(region.begin(), region.end()), region.end());
+  std::vector<uint32_t> regionVertices;
+  for (uint32_t t : region) regionVertices.insert(regionVertices.end(), mesh.tets[t].begin(), mesh.tets[t].end());
+
+  CutOptions options;
+  options.snap = fs.snap;
+  CutResult cut = cutMesh(mesh, plane, region, options);
+  if (cut.crackFaces.empty() && cut.newVertices.empty()) return false;
+  SeparationResult sep = separateAlongCrack(mesh, cut.crackFaces);
+
+  // Per-vertex state for the new vertices. An edge vertex joins a handle
+  // that holds both ends of its edge; a copy belongs where its original does.
+  const std::size_t oldCount = pinned.size(), nv = mesh.vertexCount();
+  pinned.resize(nv, 0);
+  kinematicHandle.resize(nv, -1);
+  externalAccel.resize(nv, Vec3f{});
+  std::vector<uint32_t> parentA(nv - oldCount), parentB(nv - oldCount);
+  for (std::size_t i = 0; i < cut.newVertices.size(); ++i) {
+    parentA[cut.newVertices[i] - oldCount] = cut.newVertexEdge[i][0];
+    parentB[cut.newVertices[i] - oldCount] = cut.newVertexEdge[i][1];
+  }
+  // A copy's parents are its original's: the original vertex, or the two
+  // ends of the edge an edge vertex came from.
+  for (std::size_t i = 0; i < sep.copies.size(); ++i) {
+    uint32_t o = sep.copyOf[i];
+    parentA[sep.copies[i] - oldCount] = o < oldCount ? o : parentA[o - oldCount];
+    parentB[sep.copies[i] - oldCount] = o < oldCount ? o : parentB[o - oldCount];
+  }
+  for (std::size_t v = oldCount; v < nv; ++v) {
+    uint32_t a = parentA[v - oldCount], b = parentB[v - oldCount];
+    if (kinematicHandle[a] >= 0 && kinematicHandle[a] == kinematicHandle[b]) {
+      kinematicHandle[v] = kinematicHandle[a];
+      pinned[v] = 1;
+    }
+  }
+  for (std::vector<uint32_t>& list : handleVertices) {
+    std::size_t before = list.size();
+    for (std::size_t v = oldCount; v < nv; ++v) {
+      uint32_t a = parentA[v - oldCount], b = parentB[v - oldCount];
+      if (std::binary_search(list.begin(), list.begin() + long(before), a) &&
+          std::binary_search(list.begin(), list.begin() + long(before), b))
+        list.push_back(uint32_t(v));
+    }
+  }
+
+  computeRestVolumesAndMasses(mesh, settings.material.density);
+  for (std::size_t h = 0; h < handleVertices.size(); ++h) {
+    double m = 0.0;
+    for (uint32_t v : handleVertices[h]) m += mesh.vertexValid[v] ? mesh.mass[v] : 0.0f;
+    handleMass[h] = m;
+  }
+
+  // Rebuild adjacency and clusters; carry warm starts and cooldowns over by
+  // centre vertex. New vertices start from the broken cluster's rotation
+  // (copies from their original's), and every cluster around the cut cools down.
+  std::unordered_map<uint32_t, uint32_t> oldCluster;
+  for (uint32_t k = 0; k < clusters.size(); ++k)
+    if (clusters.valid[k]) oldCluster[clusters.centerVertex[k]] = k;
+  ClusterSet old = std::move(clusters);
+  vertexTets = buildVertexTets(mesh);
+  Csr oneRing = buildOneRing(mesh, vertexTets);
+  clusters = buildClusters(mesh, oneRing, weightModeFor(settings.solver.sweep));
+  std::unordered_set<uint32_t> touched(regionVertices.begin(), regionVertices.end());
+  for (std::size_t v = oldCount; v < nv; ++v) touched.insert(uint32_t(v));
+  for (uint32_t k = 0; k < clusters.size(); ++k) {
+    const uint32_t v = clusters.centerVertex[k];
+    const bool fromEdge = v >= oldCount && parentA[v - oldCount] != parentB[v - oldCount];
+    auto it = oldCluster.find(v < oldCount ? v : parentA[v - oldCount]);
+    if (fromEdge) {
+      clusters.rotation[k] = brokenRotation;
+      clusters.rotationWarm[k] = 1;
+    } else if (it != oldCluster.end()) {
+      clusters.rotation[k] = old.rotation[it->second];
+      clusters.rotationWarm[k] = old.rotationWarm[it->second];
+      clusters.cooldown[k] = old.cooldown[it->second];
+    }
+    if (touched.count(v)) clusters.cooldown[k] = fs.cooldownSteps;
+  }
+
+  // Priority list (thesis §4.3 step 6): vertices next to the region, near
+  // the plane, whose clusters the crack would run into next.
+  priorityVertices.clear();
+  const float reach = clusterRadius(old, c);
+  for (uint32_t v : touched) {
+    for (const uint32_t* u = oneRing.begin(v); u != oneRing.end(v); ++u) {
+      if (touched.count(*u)) continue;
+      double d = dot(mesh.restPos[*u].cast<double>() - plane.point, plane.normal);
+      if (std::abs(d) <= reach) priorityVertices.push_back(*u);
+    }
+  }
+  std::sort(priorityVertices.begin(), priorityVertices.end());
+  priorityVertices.erase(std::unique(priorityVertices.begin(), priorityVertices.end()), priorityVertices.end());
+
+  FractureEvent event;
+  event.step = steps;
+  event.timeSeconds = time + settings.solver.dtSeconds;
+  event.centerVertex = centerVertex;
+  event.lambdaMax = lambdaMax;
+  event.restNormal = plane.normal.cast<float>();
+  event.restPoint = plane.point.cast<float>();
+  event.tetsCut = uint32_t(cut.killedTets.size());
+  event.tetsAdded = uint32_t(cut.newTets.size());
+  event.verticesAdded = uint32_t(nv - oldCount);
+  event.crackFaces = uint32_t(cut.crackFaces.size());
+  event.snappedVertices = uint32_t(cut.snappedVertices);
+  fractureLog.push_back(event);
+  crackPlanes.push_back(plane);
+  surfaceDirty = true;
+  return true;
+}
+
+}  // namespace csmfrac

@@ -1,0 +1,196 @@
+// Plane cut of a tet mesh (thesis §5.1–5.3), done in the rest frame so that
+// every decision is made once, on geometry that never distorts.
+//
+// 1. Classify the region's vertices by signed distance to the plane, with
+//    snapping (CutOptions::snap) so no edge is cut next to its ends.
+// 2. Every region edge whose ends are strictly on opposite sides gets one new
+//    vertex (thesis §5.2: shared by every tet on the edge, so the crack is
+//    continuous). Edges are split one at a time in sorted order, each in
+//    every valid tet that holds it at that moment, inside the region or not:
+//    the mesh stays conforming. Bisecting tet (a, b, c, d) at m on edge ab
+//    gives (a, m, c, d) and (m, b, c, d), both positive. A 1|3 tet becomes 4
+//    tets and a 2|2 tet 6, and afterwards no tet has vertices strictly on
+//    both sides, so the plane is tiled by faces.
+// 3. Crack faces: faces with all three vertices on the plane, shared by two
+//    region tets on opposite sides. Both tets tag that face FaceTag::Crack.
+#include "fracture/plane_cut.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "mesh/face_key.hpp"
+
+namespace csmfrac {
+
+namespace {
+
+uint64_t edgeKey(uint32_t a, uint32_t b) { return (uint64_t(std::min(a, b)) << 32) | std::max(a, b); }
+
+int indexOf(const Tet& t, uint32_t v) {
+  for (int i = 0; i < 4; ++i)
+    if (t[i] == v) return i;
+  return -1;
+}
+
+uint32_t appendTet(TetMesh& mesh, const Tet& tet, const std::array<FaceTag, 4>& tags) {
+  const Vec3f* x = mesh.restPos.data();
+  mesh.tets.push_back(tet);
+  mesh.tetRestVolume.push_back(signedTetVolume(x[tet[0]], x[tet[1]], x[tet[2]], x[tet[3]]));
+  mesh.tetValid.push_back(1);
+  mesh.faceTag.push_back(tags);
+  return uint32_t(mesh.tets.size() - 1);
+}
+
+}  // namespace
+
+CutResult cutMesh(TetMesh& mesh, const CutPlane& plane, const std::vector<uint32_t>& regionTets,
+                  const CutOptions& options) {
+  CutResult result;
+
+  // 1. Signed distances and sides of the region's vertices.
+  std::unordered_map<uint32_t, double> shortestEdge;
+  for (uint32_t t : regionTets) {
+    if (!mesh.tetValid[t]) continue;
+    const Tet& tet = mesh.tets[t];
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j) {
+        double len = norm(mesh.restPos[tet[i]].cast<double>() - mesh.restPos[tet[j]].cast<double>());
+        for (uint32_t v : {tet[i], tet[j]}) {
+          auto [it, inserted] = shortestEdge.try_emplace(v, len);
+          if (!inserted) it->second = std::min(it->second, len);
+        }
+      }
+  }
+  std::unordered_map<uint32_t, double> distance;
+  std::unordered_map<uint32_t, int> side;
+  for (const auto& [v, edge] : shortestEdge) {
+    double d = dot(mesh.restPos[v].cast<double>() - plane.point, plane.normal);
+    distance[v] = d;
+    if (std::abs(d) <= options.snap * edge) {
+      side[v] = 0;
+      if (d != 0.0) ++result.snappedVertices;
+    } else {
+      side[v] = d > 0.0 ? 1 : -1;
+    }
+  }
+
+  // 2. Crossing edges of region tets, in sorted order.
+  std::vector<uint64_t> crossing;
+  std::unordered_set<uint32_t> region(regionTets.begin(), regionTets.end());
+  for (uint32_t t : regionTets) {
+    if (!mesh.tetValid[t]) continue;
+    const Tet& tet = mesh.tets[t];
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j)
+        if (side[tet[i]] * side[tet[j]] < 0) crossing.push_back(edgeKey(tet[i], tet[j]));
+  }
+  std::sort(crossing.begin(), crossing.end());
+  crossing.erase(std::unique(crossing.begin(), crossing.end()), crossing.end());
+  result.splitEdges = crossing.size();
+
+  // Incident valid tets of every crossing-edge end, kept current while
+  // splitting (the tets holding edge ab are those incident to both a and b).
+  std::unordered_map<uint32_t, std::vector<uint32_t>> incident;
+  for (uint64_t e : crossing) {
+    incident.try_emplace(uint32_t(e >> 32));
+    incident.try_emplace(uint32_t(e & 0xffffffffu));
+  }
+  if (!crossing.empty()) {
+    for (uint32_t t = 0; t < mesh.tetCount(); ++t) {
+      if (!mesh.tetValid[t]) continue;
+      for (uint32_t v : mesh.tets[t]) {
+        auto it = incident.find(v);
+        if (it != incident.end()) it->second.push_back(t);
+      }
+    }
+  }
+
+  for (uint64_t e : crossing) {
+    const uint32_t a = uint32_t(e >> 32), b = uint32_t(e & 0xffffffffu);
+    const double da = distance[a], db = distance[b];
+    const double s = da / (da - db);  // in (0, 1): a and b are strictly apart
+    const uint32_t m = uint32_t(mesh.vertexCount());
+    auto lerp = [s](const Vec3f& p, const Vec3f& q) {
+      return (p.cast<double>() + (q.cast<double>() - p.cast<double>()) * s).cast<float>();
+    };
+    mesh.restPos.push_back(lerp(mesh.restPos[a], mesh.restPos[b]));
+    mesh.pos.push_back(lerp(mesh.pos[a], mesh.pos[b]));
+    mesh.vel.push_back(lerp(mesh.vel[a], mesh.vel[b]));
+    mesh.mass.push_back(0.0f);
+    mesh.vertexValid.push_back(1);
+    result.newVertices.push_back(m);
+    result.newVertexEdge.push_back({a, b});
+    side[m] = 0;
+
+    std::vector<uint32_t> holders;
+    for (uint32_t t : incident[a])
+      if (mesh.tetValid[t] && indexOf(mesh.tets[t], b) >= 0) holders.push_back(t);
+    std::sort(holders.begin(), holders.end());
+    std::vector<uint32_t>& mIncident = incident[m];
+    for (uint32_t t : holders) {
+      const Tet tet = mesh.tets[t];
+      const std::array<FaceTag, 4> tags = mesh.faceTag[t];
+      const int ia = indexOf(tet, a), ib = indexOf(tet, b);
+      Tet t1 = tet, t2 = tet;
+      t1[ib] = m;  // keeps a
+      t2[ia] = m;  // keeps b
+      std::array<FaceTag, 4> tags1 = tags, tags2 = tags;
+      tags1[ia] = FaceTag::Surface;  // the new inner face (m, c, d)
+      tags2[ib] = FaceTag::Surface;
+      mesh.tetValid[t] = 0;
+      result.killedTets.push_back(t);
+      const uint32_t n1 = appendTet(mesh, t1, tags1);
+      const uint32_t n2 = appendTet(mesh, t2, tags2);
+      result.newTets.push_back(n1);
+      result.newTets.push_back(n2);
+      if (region.count(t)) {
+        region.insert(n1);
+        region.insert(n2);
+      }
+      for (uint32_t u : tet) {
+        auto it = incident.find(u);
+        if (it == incident.end()) continue;
+        std::vector<uint32_t>& list = it->second;
+        list.erase(std::remove(list.begin(), list.end(), t), list.end());
+        if (u != b) list.push_back(n1);
+        if (u != a) list.push_back(n2);
+      }
+      mIncident.push_back(n1);
+      mIncident.push_back(n2);
+    }
+  }
+
+  // 3. Crack faces between region tets on opposite sides of the plane.
+  struct FaceUse {
+    uint32_t tet;
+    int face;
+    int side;
+  };
+  std::unordered_map<FaceKey, FaceUse, FaceKeyHash> planeFaces;
+  std::vector<uint32_t> regionNow(region.begin(), region.end());
+  std::sort(regionNow.begin(), regionNow.end());
+  for (uint32_t t : regionNow) {
+    if (!mesh.tetValid[t]) continue;
+    const Tet& tet = mesh.tets[t];
+    int tetSide = 0;
+    for (uint32_t v : tet) tetSide = tetSide != 0 ? tetSide : side[v];
+    for (int f = 0; f < 4; ++f) {
+      if (side[tet[f]] == 0) continue;  // the face opposite f is on the plane only if f is off it
+      const auto& fi = kTetFaces[f];
+      if (side[tet[fi[0]]] != 0 || side[tet[fi[1]]] != 0 || side[tet[fi[2]]] != 0) continue;
+      FaceKey key = sortedFaceKey(tet[fi[0]], tet[fi[1]], tet[fi[2]]);
+      auto [it, inserted] = planeFaces.try_emplace(key, FaceUse{t, f, tetSide});
+      if (inserted || it->second.side == tetSide) continue;
+      mesh.faceTag[t][f] = FaceTag::Crack;
+      mesh.faceTag[it->second.tet][it->second.face] = FaceTag::Crack;
+      result.crackFaces.push_back({key.a, key.b, key.c});
+    }
+  }
+  std::sort(result.crackFaces.begin(), result.crackFaces.end());
+  return result;
+}
+
+}  // namespace csmfrac

@@ -1,0 +1,41 @@
+// Cutting a tet mesh by a plane, in the rest frame (thesis §5.1–5.3,
+// DESIGN.md §2 "Cutting the mesh").
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "csmfrac/tet_mesh.hpp"
+
+namespace csmfrac {
+
+struct CutPlane {
+  Vec3d point;   // rest frame
+  Vec3d normal;  // unit
+};
+
+struct CutOptions {
+  // A vertex closer to the plane than snap * (its shortest region edge) is
+  // taken to lie on it: no edge is split within that distance of its end,
+  // so no sliver tets and no crowded new vertices (thesis §7.2).
+  double snap = 0.05;
+};
+
+struct CutResult {
+  std::vector<uint32_t> newVertices;    // one per split edge
+  std::vector<std::array<uint32_t, 2>> newVertexEdge;  // the edge each came from
+  std::vector<uint32_t> newTets;        // tets appended by the splits
+  std::vector<uint32_t> killedTets;     // tets invalidated by the splits
+  std::vector<Tri> crackFaces;          // faces on the plane between opposite region tets (sorted ids)
+  std::size_t snappedVertices = 0;      // region vertices moved onto the plane by snapping
+  std::size_t splitEdges = 0;
+};
+
+// Splits every region edge that the plane crosses (each once, in sorted
+// order, in every valid tet holding it, so the mesh stays conforming) and
+// finds the crack faces. New vertices get positions and velocities
+// interpolated with the rest-frame edge parameter. Does not separate.
+CutResult cutMesh(TetMesh& mesh, const CutPlane& plane, const std::vector<uint32_t>& regionTets,
+                  const CutOptions& options);
+
+}  // namespace csmfrac

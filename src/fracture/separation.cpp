@@ -1,0 +1,166 @@
+// Separation by vertex duplication. Components are found per crack vertex
+// with a small union-find over its incident tets; two tets are joined when
+// they share a face through the vertex that is not a crack face. Vertices
+// are processed in ascending order and copies replace the vertex only in
+// their component's tets, so later vertices see the faces already opened
+// (a face holding a copy no longer matches its partner across the crack).
+#include "fracture/separation.hpp"
+
+#include <algorithm>
+#include <numeric>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "mesh/face_key.hpp"
+
+namespace csmfrac {
+
+namespace {
+
+uint32_t findRoot(std::vector<uint32_t>& parent, uint32_t x) {
+  while (parent[x] != x) x = parent[x] = parent[parent[x]];
+  return x;
+}
+
+}  // namespace
+
+namespace {
+
+// Components of the tets around vertex v (ascending ids in `tets`), joined
+// through faces that hold v and are not crack faces. Returns a label per tet.
+std::vector<uint32_t> vertexComponents(const TetMesh& mesh, uint32_t v, const std::vector<uint32_t>& tets,
+                                       const std::unordered_set<FaceKey, FaceKeyHash>& crack) {
+  std::vector<uint32_t> parent(tets.size());
+  std::iota(parent.begin(), parent.end(), 0u);
+  std::unordered_map<FaceKey, uint32_t, FaceKeyHash> seen;  // face through v -> local tet index
+  for (uint32_t i = 0; i < tets.size(); ++i) {
+    const Tet& tet = mesh.tets[tets[i]];
+    for (int f = 0; f < 4; ++f) {
+      if (tet[f] == v) continue;  // the face opposite v does not hold v
+      const auto& fi = kTetFaces[f];
+      FaceKey key = sortedFaceKey(tet[fi[0]], tet[fi[1]], tet[fi[2]]);
+      if (crack.count(key)) continue;
+      auto [it, inserted] = seen.try_emplace(key, i);
+      if (inserted) continue;
+      uint32_t ra = findRoot(parent, it->second), rb = findRoot(parent, i);
+      if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+    }
+  }
+  for (uint32_t i = 0; i < tets.size(); ++i) parent[i] = findRoot(parent, i);
+  return parent;
+}
+
+uint32_t labelOf(const std::vector<uint32_t>& tets, const std::vector<uint32_t>& labels, uint32_t tet) {
+  auto it = std::lower_bound(tets.begin(), tets.end(), tet);
+  return labels[std::size_t(it - tets.begin())];
+}
+
+}  // namespace
+
+SeparationResult separateAlongCrack(TetMesh& mesh, const std::vector<Tri>& crackFaces) {
+  SeparationResult result;
+  if (crackFaces.empty()) return result;
+  std::unordered_set<FaceKey, FaceKeyHash> crack;
+  std::vector<uint32_t> crackVertices;
+  for (const Tri& f : crackFaces) {
+    crack.insert(sortedFaceKey(f[0], f[1], f[2]));
+    crackVertices.insert(crackVertices.end(), f.begin(), f.end());
+  }
+  std::sort(crackVertices.begin(), crackVertices.end());
+  crackVertices.erase(std::unique(crackVertices.begin(), crackVertices.end()), crackVertices.end());
+
+  std::unordered_map<uint32_t, std::vector<uint32_t>> incident;
+  for (uint32_t v : crackVertices) incident.try_emplace(v);
+  for (uint32_t t = 0; t < mesh.tetCount(); ++t) {
+    if (!mesh.tetValid[t]) continue;
+    for (uint32_t v : mesh.tets[t]) {
+      auto it = incident.find(v);
+      if (it != incident.end()) it->second.push_back(t);
+    }
+  }
+
+  // Where two crack sheets end on a common edge, the tets around that edge
+  // can fall apart while each end vertex stays connected the long way round:
+  // separating would leave a boundary edge shared by four faces. Such crack
+  // faces are glued back (the crack stops one edge short there) until every
+  // edge either stays whole or has an end vertex that is split.
+  for (bool changed = true; changed;) {
+    changed = false;
+    std::unordered_map<uint32_t, std::vector<uint32_t>> labels;
+    for (uint32_t v : crackVertices) labels[v] = vertexComponents(mesh, v, incident[v], crack);
+    std::vector<std::array<uint32_t, 2>> edges;
+    for (const FaceKey& f : crack) {
+      edges.push_back({f.a, f.b});
+      edges.push_back({f.a, f.c});
+      edges.push_back({f.b, f.c});
+    }
+    std::sort(edges.begin(), edges.end());
+    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+    std::vector<FaceKey> glue;
+    for (const auto& [a, b] : edges) {
+      std::vector<uint32_t> around;
+      const std::vector<uint32_t>& ta = incident[a];
+      for (uint32_t t : incident[b])
+        if (std::binary_search(ta.begin(), ta.end(), t)) around.push_back(t);
+      // Components around the edge, through non-crack faces holding a and b.
+      std::vector<uint32_t> parent(around.size());
+      std::iota(parent.begin(), parent.end(), 0u);
+      std::unordered_map<FaceKey, uint32_t, FaceKeyHash> seen;
+      for (uint32_t i = 0; i < around.size(); ++i) {
+        const Tet& tet = mesh.tets[around[i]];
+        for (int f = 0; f < 4; ++f) {
+          if (tet[f] == a || tet[f] == b) continue;
+          const auto& fi = kTetFaces[f];
+          FaceKey key = sortedFaceKey(tet[fi[0]], tet[fi[1]], tet[fi[2]]);
+          if (crack.count(key)) continue;
+          auto [it, inserted] = seen.try_emplace(key, i);
+          if (inserted) continue;
+          uint32_t ra = findRoot(parent, it->second), rb = findRoot(parent, i);
+          if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+        }
+      }
+      std::vector<uint32_t> reps;
+      for (uint32_t i = 0; i < around.size(); ++i)
+        if (findRoot(parent, i) == i) reps.push_back(around[i]);
+      bool pinched = false;
+      for (std::size_t i = 0; i < reps.size() && !pinched; ++i)
+        for (std::size_t j = i + 1; j < reps.size() && !pinched; ++j)
+          pinched = labelOf(ta, labels[a], reps[i]) == labelOf(ta, labels[a], reps[j]) &&
+                    labelOf(incident[b], labels[b], reps[i]) == labelOf(incident[b], labels[b], reps[j]);
+      if (!pinched) continue;
+      for (const FaceKey& f : crack)
+        if ((f.a == a || f.b == a || f.c == a) && (f.a == b || f.b == b || f.c == b)) glue.push_back(f);
+    }
+    for (const FaceKey& f : glue) changed = crack.erase(f) > 0 || changed;
+  }
+  result.crackFaces = crack.size();
+
+  for (uint32_t v : crackVertices) {
+    const std::vector<uint32_t>& tets = incident[v];  // ascending tet ids
+    std::vector<uint32_t> parent = vertexComponents(mesh, v, tets, crack);
+    // Component of the smallest tet (local index 0) keeps v.
+    std::unordered_map<uint32_t, uint32_t> copyOfRoot;
+    const uint32_t keeper = parent[0];
+    for (uint32_t i = 0; i < tets.size(); ++i) {
+      uint32_t root = parent[i];
+      if (root == keeper) continue;
+      auto [it, inserted] = copyOfRoot.try_emplace(root, 0u);
+      if (inserted) {
+        it->second = uint32_t(mesh.vertexCount());
+        mesh.restPos.push_back(mesh.restPos[v]);
+        mesh.pos.push_back(mesh.pos[v]);
+        mesh.vel.push_back(mesh.vel[v]);
+        mesh.mass.push_back(0.0f);
+        mesh.vertexValid.push_back(1);
+        result.copies.push_back(it->second);
+        result.copyOf.push_back(v);
+      }
+      Tet& tet = mesh.tets[tets[i]];
+      for (uint32_t& u : tet)
+        if (u == v) u = it->second;
+    }
+  }
+  return result;
+}
+
+}  // namespace csmfrac

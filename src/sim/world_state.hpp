@@ -1,0 +1,53 @@
+// The mutable state behind csmfrac::World, shared by the world's stage
+// files (src/sim/world.cpp and src/fracture/fracture_stage.cpp).
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "csmfrac/world.hpp"
+#include "fracture/plane_cut.hpp"
+#include "sim/sweeps.hpp"
+
+namespace csmfrac {
+
+enum Stage { kStageHandles, kStageSweeps, kStageIntegrate, kStageDetect, kStageFracture, kStageCount };
+
+WeightMode weightModeFor(SweepType sweep);
+
+struct World::State {
+  WorldSettings settings;
+  TetMesh mesh;
+  Csr vertexTets;                        // valid tets per vertex, current
+  ClusterSet clusters;
+  std::vector<Vec3f> work;               // working positions p of the sweeps
+  std::vector<uint8_t> pinned;           // held by a fixed or scripted handle
+  std::vector<int32_t> kinematicHandle;  // handle index per vertex, -1 if free
+  std::vector<Vec3f> externalAccel;      // from force handles, this step
+  std::vector<std::vector<uint32_t>> handleVertices;
+  std::vector<double> handleMass;
+  JacobiScratch jacobi;
+  double time = 0.0;
+  uint64_t steps = 0;
+  std::vector<FractureCandidate> candidates;
+  std::vector<FractureEvent> fractureLog;
+  std::vector<uint32_t> priorityVertices;  // thesis §4.3 step 6: centres of clusters ahead of the last crack
+  std::vector<CutPlane> crackPlanes;       // planes cut so far; the last one is continued by priority clusters
+  std::array<StageTiming, kStageCount> timings{};
+  mutable BoundarySurface surface;
+  mutable uint32_t pieces = 0;
+  mutable bool surfaceDirty = true;
+
+  void stageHandles(double tNext);
+  void stageSweeps();
+  void stageIntegrate();
+  void stageDetect();
+  void stageFracture();
+  // Cuts the region of cluster c along `plane`; false when it cut nothing.
+  bool applyFracture(uint32_t c, float lambdaMax, const CutPlane& plane);
+  // The cluster's own crack plane, or an earlier crack's plane when that one
+  // passes through the cluster in nearly the same direction.
+  CutPlane crackPlaneFor(uint32_t c, const Vec3f& restNormal) const;
+};
+
+}  // namespace csmfrac

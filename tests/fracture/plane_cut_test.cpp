@@ -1,0 +1,187 @@
+// Cutting and separation: exact counts on single tets, and the mesh
+// invariants (DESIGN.md §5) after many random cuts of cube494.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <random>
+
+#include "csmfrac/mesh_io.hpp"
+#include "fracture/plane_cut.hpp"
+#include "fracture/separation.hpp"
+#include "mesh/face_key.hpp"
+#include "test_meshes.hpp"
+
+namespace csmfrac {
+namespace {
+
+std::vector<uint32_t> allValidTets(const TetMesh& mesh) {
+  std::vector<uint32_t> out;
+  for (uint32_t t = 0; t < mesh.tetCount(); ++t)
+    if (mesh.tetValid[t]) out.push_back(t);
+  return out;
+}
+
+// Every invariant a cut must keep; `label` names the cut in failures.
+void expectInvariants(TetMesh& mesh, double volume0, double mass0, double density, const std::string& label) {
+  computeRestVolumesAndMasses(mesh, density);
+  EXPECT_NEAR(totalRestVolume(mesh), volume0, 1e-6 * volume0) << label;
+  EXPECT_NEAR(totalMass(mesh), mass0, 1e-6 * mass0) << label;
+  std::unordered_map<FaceKey, int, FaceKeyHash> faceUse;
+  for (uint32_t t = 0; t < mesh.tetCount(); ++t) {
+    if (!mesh.tetValid[t]) continue;
+    EXPECT_GT(mesh.tetRestVolume[t], 0.0) << label << " tet " << t;
+    for (const auto& f : kTetFaces) ++faceUse[sortedFaceKey(mesh.tets[t][f[0]], mesh.tets[t][f[1]], mesh.tets[t][f[2]])];
+  }
+  for (const auto& [key, count] : faceUse) EXPECT_LE(count, 2) << label;
+  BoundarySurface surface = extractBoundary(mesh);
+  uint32_t pieces = 0;
+  std::vector<uint32_t> tetPiece = computePieces(mesh, &pieces);
+  std::vector<double> pieceVolume(pieces, 0.0);
+  for (uint32_t t = 0; t < mesh.tetCount(); ++t)
+    if (mesh.tetValid[t]) pieceVolume[tetPiece[t]] += mesh.tetRestVolume[t];
+  std::vector<std::vector<Tri>> pieceTris(pieces);
+  for (std::size_t i = 0; i < surface.triangles.size(); ++i) pieceTris[surface.piece[i]].push_back(surface.triangles[i]);
+  for (uint32_t p = 0; p < pieces; ++p) {
+    EXPECT_TRUE(isClosedOriented(pieceTris[p])) << label << " piece " << p;
+    EXPECT_NEAR(enclosedVolume(mesh.restPos, pieceTris[p]), pieceVolume[p], 1e-5 * volume0) << label << " piece " << p;
+  }
+}
+
+struct CutAndSplit {
+  CutResult cut;
+  SeparationResult sep;
+};
+
+CutAndSplit cutAll(TetMesh& mesh, const CutPlane& plane) {
+  CutAndSplit r;
+  r.cut = cutMesh(mesh, plane, allValidTets(mesh), CutOptions{});
+  r.sep = separateAlongCrack(mesh, r.cut.crackFaces);
+  return r;
+}
+
+TetMesh unitTet() {
+  RawTetMesh raw;
+  raw.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  raw.tets = {{0, 1, 2, 3}};
+  return buildTetMesh(raw);
+}
+
+TEST(FractureCut, OneThreeSplitGivesFourTetsAndTwoPieces) {
+  TetMesh mesh = unitTet();
+  // x = 0.4 separates vertex 1 from the other three.
+  CutAndSplit r = cutAll(mesh, {{0.4, 0, 0}, {1, 0, 0}});
+  EXPECT_EQ(r.cut.splitEdges, 3u);
+  EXPECT_EQ(r.cut.newVertices.size(), 3u);
+  EXPECT_EQ(mesh.validTetCount(), 4u);
+  EXPECT_EQ(r.cut.crackFaces.size(), 1u);
+  EXPECT_EQ(r.sep.copies.size(), 3u);
+  uint32_t pieces = 0;
+  computePieces(mesh, &pieces);
+  EXPECT_EQ(pieces, 2u);
+  expectInvariants(mesh, 1.0 / 6.0, 1.0 / 6.0, 1.0, "1|3");
+  BoundarySurface s = extractBoundary(mesh);
+  EXPECT_EQ(std::count(s.tags.begin(), s.tags.end(), FaceTag::Crack), 2);  // one crack face on each side
+}
+
+TEST(FractureCut, TwoTwoSplitGivesSixTetsAndTwoPieces) {
+  TetMesh mesh = unitTet();
+  // x + y = 0.5 puts vertices 0, 3 on one side and 1, 2 on the other.
+  CutAndSplit r = cutAll(mesh, {{0.25, 0.25, 0}, normalized(Vec3d{1, 1, 0})});
+  EXPECT_EQ(r.cut.splitEdges, 4u);
+  EXPECT_EQ(mesh.validTetCount(), 6u);
+  EXPECT_EQ(r.cut.crackFaces.size(), 2u);
+  EXPECT_EQ(r.sep.copies.size(), 4u);
+  uint32_t pieces = 0;
+  computePieces(mesh, &pieces);
+  EXPECT_EQ(pieces, 2u);
+  expectInvariants(mesh, 1.0 / 6.0, 1.0 / 6.0, 1.0, "2|2");
+}
+
+TEST(FractureCut, PlanesThroughAVertexEdgeOrFaceSnapInsteadOfSlivers) {
+  struct Case {
+    const char* name;
+    CutPlane plane;
+    std::size_t splits, tets;
+  };
+  const Case cases[] = {
+      // through vertex 0 and splitting the opposite edges: 2 crossing edges? x = y
+      {"through vertex 0 and 3 (x = y)", {{0, 0, 0}, normalized(Vec3d{1, -1, 0})}, 1, 2},
+      {"through a face (z = 0) does nothing", {{0, 0, 0}, {0, 0, 1}}, 0, 1},
+      {"1e-12 off vertex 1 snaps to it", {{1 - 1e-12, 0, 0}, {1, 0, 0}}, 0, 1},
+      {"1e-12 off the face snaps to it", {{0, 0, 1e-12}, {0, 0, 1}}, 0, 1},
+  };
+  for (const Case& k : cases) {
+    TetMesh mesh = unitTet();
+    CutResult cut = cutMesh(mesh, k.plane, allValidTets(mesh), CutOptions{});
+    EXPECT_EQ(cut.splitEdges, k.splits) << k.name;
+    EXPECT_EQ(mesh.validTetCount(), k.tets) << k.name;
+    expectInvariants(mesh, 1.0 / 6.0, 1.0 / 6.0, 1.0, k.name);
+  }
+}
+
+TEST(FractureCut, CrossingCutsRefractureSubTets) {
+  TetMesh mesh = unitTet();
+  cutAll(mesh, {{0.4, 0, 0}, {1, 0, 0}});
+  cutAll(mesh, {{0, 0.3, 0}, {0, 1, 0}});
+  cutAll(mesh, {{0, 0, 0.2}, normalized(Vec3d{0.3, 0.2, 1})});
+  uint32_t pieces = 0;
+  computePieces(mesh, &pieces);
+  EXPECT_GE(pieces, 4u);
+  expectInvariants(mesh, 1.0 / 6.0, 1.0 / 6.0, 1.0, "three crossing cuts");
+}
+
+TEST(FractureCut, PartialCutKeepsOnePieceAndAClosedSurface) {
+  TetMesh mesh = test::gridBox({0, 0, 0}, {1, 1, 1}, 4, 4, 4);
+  // Only the tets near one corner are cut: the crack ends inside the box.
+  std::vector<uint32_t> region;
+  for (uint32_t t = 0; t < mesh.tetCount(); ++t) {
+    Vec3f c{};
+    for (uint32_t v : mesh.tets[t]) c += mesh.restPos[v] * 0.25f;
+    if (c.x < 0.5f && c.z < 0.5f) region.push_back(t);
+  }
+  const double v0 = totalRestVolume(mesh), m0 = totalMass(mesh);
+  CutResult cut = cutMesh(mesh, {{0, 0.55, 0}, {0, 1, 0}}, region, CutOptions{});
+  SeparationResult sep = separateAlongCrack(mesh, cut.crackFaces);
+  EXPECT_GT(cut.crackFaces.size(), 0u);
+  EXPECT_GT(sep.copies.size(), 0u);
+  uint32_t pieces = 0;
+  computePieces(mesh, &pieces);
+  EXPECT_EQ(pieces, 1u);
+  expectInvariants(mesh, v0, m0, 1000.0, "partial");
+
+  // The same plane through the whole box separates it.
+  CutAndSplit r = cutAll(mesh, {{0, 0.55, 0}, {0, 1, 0}});
+  computePieces(mesh, &pieces);
+  EXPECT_EQ(pieces, 2u);
+  expectInvariants(mesh, v0, m0, 1000.0, "through");
+}
+
+TEST(FractureCut, RandomPlanesOnCube494KeepEveryInvariant) {
+  if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
+  TetMesh mesh = buildTetMesh(readTetGen(test::cube494Path()), 1000.0);
+  const double v0 = totalRestVolume(mesh), m0 = totalMass(mesh);
+  std::mt19937 rng(2019);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::normal_distribution<double> g(0.0, 1.0);
+  for (int k = 0; k < 100; ++k) {
+    Vec3d point{u(rng), u(rng), u(rng)};
+    Vec3d normal = normalized(Vec3d{g(rng), g(rng), g(rng)});
+    // Region: the tets within 0.15 of the point, about a cluster and its neighbours.
+    std::vector<uint32_t> region;
+    for (uint32_t t = 0; t < mesh.tetCount(); ++t) {
+      if (!mesh.tetValid[t]) continue;
+      Vec3d c{};
+      for (uint32_t v : mesh.tets[t]) c += mesh.restPos[v].cast<double>() * 0.25;
+      if (norm(c - point) < 0.15) region.push_back(t);
+    }
+    CutResult cut = cutMesh(mesh, {point, normal}, region, CutOptions{});
+    separateAlongCrack(mesh, cut.crackFaces);
+    expectInvariants(mesh, v0, m0, 1000.0, "cut " + std::to_string(k));
+    if (HasFailure()) break;
+  }
+}
+
+}  // namespace
+}  // namespace csmfrac
