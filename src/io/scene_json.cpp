@@ -34,6 +34,7 @@ constexpr RealRange kThresholdRange{1.0, kInf, true, true};   // gamma: (1, inf)
 // kg/m^3, from aerogel-light to well past osmium; masses are floats, so 1e300
 // would become inf and 1e-300 zero.
 constexpr RealRange kDensityRange{1e-6, 1e9, false, false};
+constexpr RealRange kSnapRange{0.0, 0.45, false, false};    // snap: [0, 0.45]
 constexpr std::int64_t kIntMax = std::numeric_limits<int>::max();
 // A run keeps a few bytes of timing per frame; ten million frames (46 hours
 // of simulated time at 60 fps) bounds that to well under a gigabyte.
@@ -177,7 +178,7 @@ SolverSettings readSolver(const SceneNode& node) {
 }
 
 FractureSettings readFracture(const SceneNode& node) {
-  node.expectObject({"enabled", "mode", "max_per_step", "cooldown_steps", "threshold"});
+  node.expectObject({"enabled", "mode", "max_per_step", "cooldown_steps", "threshold", "snap"});
   FractureSettings fracture;
   if (auto v = node.find("enabled")) fracture.enabled = v->boolean();
   if (auto v = node.find("mode")) {
@@ -187,6 +188,7 @@ FractureSettings readFracture(const SceneNode& node) {
   if (auto v = node.find("max_per_step")) fracture.maxPerStep = v->integer(1, 1000);
   if (auto v = node.find("cooldown_steps")) fracture.cooldownSteps = v->integer(0, 100000);
   if (auto v = node.find("threshold")) fracture.threshold = v->real(kThresholdRange);
+  if (auto v = node.find("snap")) fracture.snap = v->real(kSnapRange);
   return fracture;
 }
 

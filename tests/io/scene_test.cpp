@@ -383,6 +383,7 @@ TEST(SceneErrors, OutOfRangeNamesPathValueAndRange) {
       {"fracture.threshold", "1", "(1, inf)"},
       {"fracture.threshold", "0.5", "(1, inf)"},
       {"output.every", "0", "[1, 2147483647]"},
+      {"fracture.snap", "0.5", "[0, 0.45]"},
   };
   for (const RangeCase& c : cases) {
     const std::string path = c.path;

@@ -1,0 +1,85 @@
+// Fracture inside a running world: the shipped thesis scenes break, keep
+// their invariants, and give the same result every time.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <string>
+
+#include "csmfrac/scene.hpp"
+#include "csmfrac/world.hpp"
+#include "test_meshes.hpp"
+
+namespace csmfrac {
+namespace {
+
+World sceneWorld(const std::string& name, int frames, const std::vector<std::string>& overrides = {}) {
+  Scene scene = loadScene(std::string(CSMFRAC_SOURCE_DIR) + "/scenes/" + name + ".json", overrides);
+  World world(buildTetMesh(loadSceneMesh(scene), scene.world.material.density), scene.world);
+  for (int i = 0; i < frames * scene.world.solver.substeps; ++i) world.step();
+  return world;
+}
+
+// Volume and mass conserved, each piece closed, and no cluster has members
+// in two pieces (clusters are rebuilt from connectivity after every cut).
+void expectWorldInvariants(const World& world, double volume0, double mass0) {
+  const TetMesh& mesh = world.mesh();
+  EXPECT_NEAR(totalRestVolume(mesh), volume0, 1e-6 * volume0);
+  EXPECT_NEAR(totalMass(mesh), mass0, 1e-6 * mass0);
+  uint32_t pieces = 0;
+  std::vector<uint32_t> tetPiece = computePieces(mesh, &pieces);
+  EXPECT_EQ(pieces, world.pieceCount());
+  std::vector<uint32_t> vertexPiece(mesh.vertexCount(), UINT32_MAX);
+  for (uint32_t t = 0; t < mesh.tetCount(); ++t)
+    if (mesh.tetValid[t])
+      for (uint32_t v : mesh.tets[t]) vertexPiece[v] = tetPiece[t];
+  const ClusterSet& cs = world.clusters();
+  for (uint32_t c = 0; c < cs.size(); ++c) {
+    if (!cs.valid[c]) continue;
+    for (uint32_t s = cs.offsets[c]; s < cs.offsets[c + 1]; ++s)
+      EXPECT_EQ(vertexPiece[cs.memberVertex[s]], vertexPiece[cs.centerVertex[c]]) << "cluster " << c;
+  }
+  const BoundarySurface& surface = world.surface();
+  std::vector<std::vector<Tri>> byPiece(pieces);
+  for (std::size_t i = 0; i < surface.triangles.size(); ++i) byPiece[surface.piece[i]].push_back(surface.triangles[i]);
+  for (uint32_t p = 0; p < pieces; ++p) EXPECT_TRUE(isClosedOriented(byPiece[p])) << "piece " << p;
+  for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
+    if (mesh.vertexValid[v]) {
+      EXPECT_TRUE(isFinite(world.positions()[v])) << "vertex " << v;
+    }
+  }
+}
+
+TEST(FractureWorld, SingleTetBreaksInTwo) {
+  World world = sceneWorld("single_tet", 150);
+  EXPECT_EQ(world.fractureEvents(), 1u);
+  EXPECT_EQ(world.pieceCount(), 2u);
+  const double volume0 = std::sqrt(2.0) / 12.0;  // regular tet, edge 1
+  expectWorldInvariants(world, volume0, 1000.0 * volume0);
+  const BoundarySurface& s = world.surface();
+  EXPECT_GT(std::count(s.tags.begin(), s.tags.end(), FaceTag::Crack), 0);
+}
+
+TEST(FractureWorld, CubePullSeparatesAndKeepsInvariants) {
+  if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
+  World world = sceneWorld("cube_pull", 60);
+  EXPECT_GE(world.fractureEvents(), 5u);
+  EXPECT_GE(world.pieceCount(), 2u);
+  expectWorldInvariants(world, 1.0, 1000.0);
+  // bounded speed: nothing flies off
+  float fastest = 0.0f;
+  for (std::size_t v = 0; v < world.mesh().vertexCount(); ++v)
+    if (world.mesh().vertexValid[v]) fastest = std::max(fastest, norm(world.velocities()[v]));
+  EXPECT_LT(fastest, 100.0f);
+}
+
+TEST(FractureWorld, SameSceneTwiceGivesTheSameBits) {
+  if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
+  World a = sceneWorld("cube_pull", 40);
+  World b = sceneWorld("cube_pull", 40);
+  ASSERT_EQ(a.positions().size(), b.positions().size());
+  EXPECT_EQ(std::memcmp(a.positions().data(), b.positions().data(), a.positions().size_bytes()), 0);
+  EXPECT_EQ(a.fractureEvents(), b.fractureEvents());
+}
+
+}  // namespace
+}  // namespace csmfrac
