@@ -810,32 +810,39 @@ TEST(SceneShipped, SingleTetMatchesThesisTable72) {
   EXPECT_EQ(scene.world.solver.dtSeconds, 1.0 / 60.0);
   EXPECT_EQ(scene.world.solver.sweep, SweepType::GaussSeidel);
 
+  // Protocol of §7.1: apex fixed, base pulled down 0.6 over 1 s; then one
+  // base corner is pulled 0.6 to +x over 1 s while the other two stay.
   const std::vector<HandleSpec>& h = scene.world.handles;
-  ASSERT_EQ(h.size(), 2u);
+  ASSERT_EQ(h.size(), 3u);
   EXPECT_EQ(h[0].name, "top");
   EXPECT_EQ(h[0].type, HandleSpec::Type::Fixed);
-  EXPECT_EQ(h[1].name, "bottom");
+  EXPECT_EQ(h[1].name, "bottom_left");
   EXPECT_EQ(h[1].type, HandleSpec::Type::Scripted);
-  ASSERT_EQ(h[1].keyframes.size(), 3u);
-  EXPECT_EQ(h[1].keyframes[0].timeSeconds, 0.0);
-  EXPECT_EQ(h[1].keyframes[0].offset, (Vec3d{0, 0, 0}));
+  ASSERT_EQ(h[1].keyframes.size(), 2u);
   EXPECT_EQ(h[1].keyframes[1].timeSeconds, 1.0);
   EXPECT_EQ(h[1].keyframes[1].offset, (Vec3d{0, -0.6, 0}));
-  EXPECT_EQ(h[1].keyframes[2].timeSeconds, 2.0);
-  EXPECT_EQ(h[1].keyframes[2].offset, (Vec3d{0.6, -0.6, 0}));
+  EXPECT_EQ(h[2].name, "bottom_right");
+  ASSERT_EQ(h[2].keyframes.size(), 3u);
+  EXPECT_EQ(h[2].keyframes[0].offset, (Vec3d{0, 0, 0}));
+  EXPECT_EQ(h[2].keyframes[1].offset, (Vec3d{0, -0.6, 0}));
+  EXPECT_EQ(h[2].keyframes[2].timeSeconds, 2.0);
+  EXPECT_EQ(h[2].keyframes[2].offset, (Vec3d{0.6, -0.6, 0}));
 }
 
 TEST(SceneShipped, SingleTetHandlesSelectApexAndBase) {
   const Scene scene = loadScene((sourceDir() / "scenes" / "single_tet.json").string());
   const RawTetMesh mesh = loadSceneMesh(scene);
   ASSERT_EQ(mesh.points.size(), 4u);
-  int top = 0, bottom = 0;
+  int top = 0, bottom = 0, right = 0;
   for (const Vec3d& p : mesh.points) {
     const bool inTop = inBox(p, scene.world.handles[0].select);
-    const bool inBottom = inBox(p, scene.world.handles[1].select);
-    EXPECT_FALSE(inTop && inBottom);
+    const bool inLeft = inBox(p, scene.world.handles[1].select);
+    const bool inRight = inBox(p, scene.world.handles[2].select);
+    EXPECT_LE(int(inTop) + int(inLeft) + int(inRight), 1);
+    const bool inBottom = inLeft || inRight;
     top += inTop;
     bottom += inBottom;
+    right += inRight;
     if (inTop) {
       EXPECT_NEAR(p.y, std::sqrt(2.0 / 3.0), 1e-9);  // apex of the unit regular tet
     }
@@ -845,6 +852,7 @@ TEST(SceneShipped, SingleTetHandlesSelectApexAndBase) {
   }
   EXPECT_EQ(top, 1);
   EXPECT_EQ(bottom, 3);
+  EXPECT_EQ(right, 1);  // the corner at +x
 }
 
 TEST(SceneShipped, CubePullMatchesThesisTable73) {
