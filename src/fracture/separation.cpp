@@ -11,43 +11,36 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "core/union_find.hpp"
 #include "mesh/face_key.hpp"
 
 namespace csmfrac {
 
 namespace {
 
-uint32_t findRoot(std::vector<uint32_t>& parent, uint32_t x) {
-  while (parent[x] != x) x = parent[x] = parent[parent[x]];
-  return x;
-}
+using CrackSet = std::unordered_set<FaceKey, FaceKeyHash>;
 
-}  // namespace
-
-namespace {
-
-// Components of the tets around vertex v (ascending ids in `tets`), joined
-// through faces that hold v and are not crack faces. Returns a label per tet.
-std::vector<uint32_t> vertexComponents(const TetMesh& mesh, uint32_t v, const std::vector<uint32_t>& tets,
-                                       const std::unordered_set<FaceKey, FaceKeyHash>& crack) {
-  std::vector<uint32_t> parent(tets.size());
-  std::iota(parent.begin(), parent.end(), 0u);
-  std::unordered_map<FaceKey, uint32_t, FaceKeyHash> seen;  // face through v -> local tet index
+// Components of `tets` (ascending ids) joined through shared faces that hold
+// both a and b and are not crack faces; a == b gives the components around
+// one vertex, a != b those around an edge. Returns a label per tet.
+std::vector<uint32_t> componentsThroughFaces(const TetMesh& mesh, const std::vector<uint32_t>& tets, uint32_t a,
+                                             uint32_t b, const CrackSet& crack) {
+  UnionFind sets(tets.size());
+  std::unordered_map<FaceKey, uint32_t, FaceKeyHash> seen;  // face -> first local tet holding it
   for (uint32_t i = 0; i < tets.size(); ++i) {
     const Tet& tet = mesh.tets[tets[i]];
     for (int f = 0; f < 4; ++f) {
-      if (tet[f] == v) continue;  // the face opposite v does not hold v
+      if (tet[f] == a || tet[f] == b) continue;  // the face opposite a or b does not hold it
       const auto& fi = kTetFaces[f];
       FaceKey key = sortedFaceKey(tet[fi[0]], tet[fi[1]], tet[fi[2]]);
       if (crack.count(key)) continue;
       auto [it, inserted] = seen.try_emplace(key, i);
-      if (inserted) continue;
-      uint32_t ra = findRoot(parent, it->second), rb = findRoot(parent, i);
-      if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+      if (!inserted) sets.unite(it->second, i);
     }
   }
-  for (uint32_t i = 0; i < tets.size(); ++i) parent[i] = findRoot(parent, i);
-  return parent;
+  std::vector<uint32_t> labels(tets.size());
+  for (uint32_t i = 0; i < tets.size(); ++i) labels[i] = sets.find(i);
+  return labels;
 }
 
 uint32_t labelOf(const std::vector<uint32_t>& tets, const std::vector<uint32_t>& labels, uint32_t tet) {
@@ -60,7 +53,7 @@ uint32_t labelOf(const std::vector<uint32_t>& tets, const std::vector<uint32_t>&
 SeparationResult separateAlongCrack(TetMesh& mesh, const std::vector<Tri>& crackFaces) {
   SeparationResult result;
   if (crackFaces.empty()) return result;
-  std::unordered_set<FaceKey, FaceKeyHash> crack;
+  CrackSet crack;
   std::vector<uint32_t> crackVertices;
   for (const Tri& f : crackFaces) {
     crack.insert(sortedFaceKey(f[0], f[1], f[2]));
@@ -87,7 +80,7 @@ SeparationResult separateAlongCrack(TetMesh& mesh, const std::vector<Tri>& crack
   for (bool changed = true; changed;) {
     changed = false;
     std::unordered_map<uint32_t, std::vector<uint32_t>> labels;
-    for (uint32_t v : crackVertices) labels[v] = vertexComponents(mesh, v, incident[v], crack);
+    for (uint32_t v : crackVertices) labels[v] = componentsThroughFaces(mesh, incident[v], v, v, crack);
     std::vector<std::array<uint32_t, 2>> edges;
     for (const FaceKey& f : crack) {
       edges.push_back({f.a, f.b});
@@ -102,26 +95,10 @@ SeparationResult separateAlongCrack(TetMesh& mesh, const std::vector<Tri>& crack
       const std::vector<uint32_t>& ta = incident[a];
       for (uint32_t t : incident[b])
         if (std::binary_search(ta.begin(), ta.end(), t)) around.push_back(t);
-      // Components around the edge, through non-crack faces holding a and b.
-      std::vector<uint32_t> parent(around.size());
-      std::iota(parent.begin(), parent.end(), 0u);
-      std::unordered_map<FaceKey, uint32_t, FaceKeyHash> seen;
-      for (uint32_t i = 0; i < around.size(); ++i) {
-        const Tet& tet = mesh.tets[around[i]];
-        for (int f = 0; f < 4; ++f) {
-          if (tet[f] == a || tet[f] == b) continue;
-          const auto& fi = kTetFaces[f];
-          FaceKey key = sortedFaceKey(tet[fi[0]], tet[fi[1]], tet[fi[2]]);
-          if (crack.count(key)) continue;
-          auto [it, inserted] = seen.try_emplace(key, i);
-          if (inserted) continue;
-          uint32_t ra = findRoot(parent, it->second), rb = findRoot(parent, i);
-          if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
-        }
-      }
+      std::vector<uint32_t> edgeLabels = componentsThroughFaces(mesh, around, a, b, crack);
       std::vector<uint32_t> reps;
       for (uint32_t i = 0; i < around.size(); ++i)
-        if (findRoot(parent, i) == i) reps.push_back(around[i]);
+        if (edgeLabels[i] == i) reps.push_back(around[i]);
       bool pinched = false;
       for (std::size_t i = 0; i < reps.size() && !pinched; ++i)
         for (std::size_t j = i + 1; j < reps.size() && !pinched; ++j)
@@ -137,7 +114,7 @@ SeparationResult separateAlongCrack(TetMesh& mesh, const std::vector<Tri>& crack
 
   for (uint32_t v : crackVertices) {
     const std::vector<uint32_t>& tets = incident[v];  // ascending tet ids
-    std::vector<uint32_t> parent = vertexComponents(mesh, v, tets, crack);
+    std::vector<uint32_t> parent = componentsThroughFaces(mesh, tets, v, v, crack);
     // Component of the smallest tet (local index 0) keeps v.
     std::unordered_map<uint32_t, uint32_t> copyOfRoot;
     const uint32_t keeper = parent[0];
