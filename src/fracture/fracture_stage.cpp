@@ -26,15 +26,11 @@
 
 namespace csmfrac {
 
-namespace {
-
 float clusterRadius(const ClusterSet& cs, uint32_t c) {
   float r = 0.0f;
   for (uint32_t s = cs.offsets[c]; s < cs.offsets[c + 1]; ++s) r = std::max(r, norm(cs.memberRestOffset[s]));
   return r;
 }
-
-}  // namespace
 
 void World::State::stageFracture() {
   if (!settings.fracture.enabled || candidates.empty()) return;

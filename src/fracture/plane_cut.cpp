@@ -77,18 +77,35 @@ CutResult cutMesh(TetMesh& mesh, const CutPlane& plane, const std::vector<uint32
     }
   }
 
-  // 2. Crossing edges of region tets, in sorted order.
+  // 2. Crossing edges of region tets, in sorted order. An edge the plane
+  // would cut within `snap` of one end puts that end on the plane instead
+  // (relative to this edge: the vertex test above is relative to its
+  // shortest edge, which a refined neighbourhood can make tiny), so no edge
+  // parameter comes near 0 or 1 and no sliver tet is made.
   std::vector<uint64_t> crossing;
   std::unordered_set<uint32_t> region(regionTets.begin(), regionTets.end());
-  for (uint32_t t : regionTets) {
-    if (!mesh.tetValid[t]) continue;
-    const Tet& tet = mesh.tets[t];
-    for (int i = 0; i < 4; ++i)
-      for (int j = i + 1; j < 4; ++j)
-        if (side[tet[i]] * side[tet[j]] < 0) crossing.push_back(edgeKey(tet[i], tet[j]));
+  for (bool changed = true; changed;) {
+    changed = false;
+    crossing.clear();
+    for (uint32_t t : regionTets) {
+      if (!mesh.tetValid[t]) continue;
+      const Tet& tet = mesh.tets[t];
+      for (int i = 0; i < 4; ++i)
+        for (int j = i + 1; j < 4; ++j)
+          if (side[tet[i]] * side[tet[j]] < 0) crossing.push_back(edgeKey(tet[i], tet[j]));
+    }
+    std::sort(crossing.begin(), crossing.end());
+    crossing.erase(std::unique(crossing.begin(), crossing.end()), crossing.end());
+    for (uint64_t e : crossing) {
+      const uint32_t a = uint32_t(e >> 32), b = uint32_t(e & 0xffffffffu);
+      if (side[a] == 0 || side[b] == 0) continue;  // snapped by an earlier edge this pass
+      const double s = distance[a] / (distance[a] - distance[b]);
+      if (s >= options.snap && s <= 1.0 - options.snap) continue;
+      side[s < options.snap ? a : b] = 0;
+      ++result.snappedVertices;
+      changed = true;
+    }
   }
-  std::sort(crossing.begin(), crossing.end());
-  crossing.erase(std::unique(crossing.begin(), crossing.end()), crossing.end());
   result.splitEdges = crossing.size();
 
   // Incident valid tets of every crossing-edge end, kept current while
@@ -116,7 +133,30 @@ CutResult cutMesh(TetMesh& mesh, const CutPlane& plane, const std::vector<uint32
     auto lerp = [s](const Vec3f& p, const Vec3f& q) {
       return (p.cast<double>() + (q.cast<double>() - p.cast<double>()) * s).cast<float>();
     };
-    mesh.restPos.push_back(lerp(mesh.restPos[a], mesh.restPos[b]));
+    const Vec3f restM = lerp(mesh.restPos[a], mesh.restPos[b]);
+    std::vector<uint32_t> holders;
+    for (uint32_t t : incident[a])
+      if (mesh.tetValid[t] && indexOf(mesh.tets[t], b) >= 0) holders.push_back(t);
+    std::sort(holders.begin(), holders.end());
+    // In float, a new vertex in a tiny, thin tet can round to the wrong side
+    // of a face; such an edge is left whole (in every tet, so the mesh stays
+    // conforming) rather than make an inverted tet.
+    bool positive = true;
+    for (uint32_t t : holders) {
+      Tet t1 = mesh.tets[t], t2 = mesh.tets[t];
+      t1[indexOf(t1, b)] = m;
+      t2[indexOf(t2, a)] = m;
+      for (const Tet& sub : {t1, t2}) {
+        Vec3f x[4];
+        for (int k = 0; k < 4; ++k) x[k] = sub[k] == m ? restM : mesh.restPos[sub[k]];
+        positive = positive && signedTetVolume(x[0], x[1], x[2], x[3]) > 0.0;
+      }
+    }
+    if (!positive) {
+      ++result.skippedEdges;
+      continue;
+    }
+    mesh.restPos.push_back(restM);
     mesh.pos.push_back(lerp(mesh.pos[a], mesh.pos[b]));
     mesh.vel.push_back(lerp(mesh.vel[a], mesh.vel[b]));
     mesh.mass.push_back(0.0f);
@@ -125,10 +165,6 @@ CutResult cutMesh(TetMesh& mesh, const CutPlane& plane, const std::vector<uint32
     result.newVertexEdge.push_back({a, b});
     side[m] = 0;
 
-    std::vector<uint32_t> holders;
-    for (uint32_t t : incident[a])
-      if (mesh.tetValid[t] && indexOf(mesh.tets[t], b) >= 0) holders.push_back(t);
-    std::sort(holders.begin(), holders.end());
     std::vector<uint32_t>& mIncident = incident[m];
     for (uint32_t t : holders) {
       const Tet tet = mesh.tets[t];
@@ -175,8 +211,13 @@ CutResult cutMesh(TetMesh& mesh, const CutPlane& plane, const std::vector<uint32
   for (uint32_t t : regionNow) {
     if (!mesh.tetValid[t]) continue;
     const Tet& tet = mesh.tets[t];
-    int tetSide = 0;
-    for (uint32_t v : tet) tetSide = tetSide != 0 ? tetSide : side[v];
+    int lo = 0, hi = 0;
+    for (uint32_t v : tet) {
+      lo = std::min(lo, side[v]);
+      hi = std::max(hi, side[v]);
+    }
+    if (lo < 0 && hi > 0) continue;  // still spans the plane (an edge was left whole)
+    const int tetSide = lo + hi;
     for (int f = 0; f < 4; ++f) {
       if (side[tet[f]] == 0) continue;  // the face opposite f is on the plane only if f is off it
       const auto& fi = kTetFaces[f];

@@ -29,6 +29,7 @@ struct CutResult {
   std::vector<Tri> crackFaces;          // faces on the plane between opposite region tets (sorted ids)
   std::size_t snappedVertices = 0;      // region vertices moved onto the plane by snapping
   std::size_t splitEdges = 0;
+  std::size_t skippedEdges = 0;         // crossing edges left whole: splitting would invert a tet in float
 };
 
 // Splits every region edge that the plane crosses (each once, in sorted

@@ -56,6 +56,15 @@ World::World(TetMesh mesh, WorldSettings settings) : m_state(std::make_unique<St
   s.vertexTets = buildVertexTets(s.mesh);
   Csr oneRing = buildOneRing(s.mesh, s.vertexTets);
   s.clusters = buildClusters(s.mesh, oneRing, weightModeFor(s.settings.solver.sweep));
+  // Dense points (thesis §7.2, §8): cutting a cut region again and again
+  // makes ever smaller clusters that destabilise the step. A cluster under a
+  // quarter of the mesh's median cluster size does not break any more.
+  std::vector<float> radii;
+  for (uint32_t c = 0; c < s.clusters.size(); ++c) radii.push_back(clusterRadius(s.clusters, c));
+  if (!radii.empty()) {
+    std::nth_element(radii.begin(), radii.begin() + long(radii.size() / 2), radii.end());
+    s.minBreakRadius = 0.25f * radii[radii.size() / 2];
+  }
   if (s.clusters.validCount() == 0)
     throw Error(ErrorKind::Mesh, s.mesh.source + ": no cluster could be built (every 1-ring is flat or too small)");
 
@@ -145,7 +154,7 @@ void World::State::stageDetect() {
       --clusters.cooldown[c];
       continue;
     }
-    if (clusters.lambdaMax[c] > threshold)
+    if (clusters.lambdaMax[c] > threshold && clusterRadius(clusters, c) >= minBreakRadius)
       candidates.push_back({c, clusters.lambdaMax[c], clusters.crackNormalRest[c], clusters.restCentroid[c],
                             clusters.centroid[c]});
   }
