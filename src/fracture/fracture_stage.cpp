@@ -128,7 +128,9 @@ bool World::State::applyFracture(uint32_t c, float lambdaMax, const CutPlane& pl
   for (uint32_t t : region) regionVertices.insert(regionVertices.end(), mesh.tets[t].begin(), mesh.tets[t].end());
 
   CutOptions options;
-  options.snap = fs.snap;
+  // A small cluster (a refined neighbourhood) is cut with the widest snap,
+  // so the crack follows its existing faces and adds few or no vertices.
+  options.snap = clusterRadius(clusters, c) < minBreakRadius ? 0.45 : fs.snap;
   CutResult cut = cutMesh(mesh, plane, region, options);
   if (cut.crackFaces.empty() && cut.newVertices.empty()) return false;
   SeparationResult sep = separateAlongCrack(mesh, cut.crackFaces);

@@ -217,6 +217,7 @@ CutResult cutMesh(TetMesh& mesh, const CutPlane& plane, const std::vector<uint32
       hi = std::max(hi, side[v]);
     }
     if (lo < 0 && hi > 0) continue;  // still spans the plane (an edge was left whole)
+    if (lo == 0 && hi == 0) continue;  // every vertex snapped: no side to be on
     const int tetSide = lo + hi;
     for (int f = 0; f < 4; ++f) {
       if (side[tet[f]] == 0) continue;  // the face opposite f is on the plane only if f is off it

@@ -57,8 +57,9 @@ World::World(TetMesh mesh, WorldSettings settings) : m_state(std::make_unique<St
   Csr oneRing = buildOneRing(s.mesh, s.vertexTets);
   s.clusters = buildClusters(s.mesh, oneRing, weightModeFor(s.settings.solver.sweep));
   // Dense points (thesis §7.2, §8): cutting a cut region again and again
-  // makes ever smaller clusters that destabilise the step. A cluster under a
-  // quarter of the mesh's median cluster size does not break any more.
+  // makes ever smaller tets and clusters that destabilise the step. A
+  // cluster under a quarter of the mesh's median cluster size still breaks,
+  // but along the faces it has (see applyFracture) instead of adding vertices.
   std::vector<float> radii;
   for (uint32_t c = 0; c < s.clusters.size(); ++c) radii.push_back(clusterRadius(s.clusters, c));
   if (!radii.empty()) {
@@ -154,7 +155,7 @@ void World::State::stageDetect() {
       --clusters.cooldown[c];
       continue;
     }
-    if (clusters.lambdaMax[c] > threshold && clusterRadius(clusters, c) >= minBreakRadius)
+    if (clusters.lambdaMax[c] > threshold)
       candidates.push_back({c, clusters.lambdaMax[c], clusters.crackNormalRest[c], clusters.restCentroid[c],
                             clusters.centroid[c]});
   }

@@ -33,7 +33,7 @@ struct World::State {
   double time = 0.0;
   uint64_t steps = 0;
   std::vector<FractureCandidate> candidates;
-  float minBreakRadius = 0.0f;             // smaller clusters never break (dense points)
+  float minBreakRadius = 0.0f;             // smaller clusters break along existing faces (dense points)
   std::vector<FractureEvent> fractureLog;
   std::vector<uint32_t> priorityVertices;  // thesis §4.3 step 6: centres of clusters ahead of the last crack
   std::vector<CutPlane> crackPlanes;       // planes cut so far; the last one is continued by priority clusters

@@ -64,13 +64,22 @@ TEST(FractureWorld, SingleTetBreaksAndAPieceBreaksAgain) {
   EXPECT_GT(std::count(s.tags.begin(), s.tags.end(), FaceTag::Crack), 0);
 }
 
-// cube_pull cracks keep every invariant. (Whether the crack runs through
-// the cube is not asserted yet: today it chips slivers off near the fixed
-// face instead, see the fracture issue's notes.)
-TEST(FractureWorld, CubePullCracksAndKeepsInvariants) {
+// Thesis §7.1.2, first part: cube494 pulled down breaks in two below the
+// fixed top face (the slab above the crack holds 7.6% of the volume), and
+// every invariant holds. (The re-fracture of the lower piece is not there
+// yet; see the fracture issue's notes.)
+TEST(FractureWorld, CubePullBreaksInTwoAndKeepsInvariants) {
   if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
-  World world = sceneWorld("cube_pull", 60);
-  EXPECT_GE(world.fractureEvents(), 5u);
+  World world = sceneWorld("cube_pull", 80);
+  EXPECT_EQ(world.fractureEvents(), 27u);
+  EXPECT_EQ(world.pieceCount(), 2u);
+  uint32_t pieces = 0;
+  std::vector<uint32_t> tetPiece = computePieces(world.mesh(), &pieces);
+  std::vector<double> volume(pieces, 0.0);
+  for (uint32_t t = 0; t < world.mesh().tetCount(); ++t)
+    if (world.mesh().tetValid[t]) volume[tetPiece[t]] += world.mesh().tetRestVolume[t];
+  std::sort(volume.begin(), volume.end());
+  EXPECT_GT(volume.front(), 0.05);  // a real slab, not a sliver
   expectWorldInvariants(world, 1.0, 1000.0);
   // bounded speed: nothing flies off
   float fastest = 0.0f;
