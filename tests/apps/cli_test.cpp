@@ -178,6 +178,31 @@ TEST(AppsCli, BadInputGivesOneLineAndLeavesEarlierOutputAlone) {
   EXPECT_NE(r.err.find("scene"), std::string::npos) << r.err;
 }
 
+// The same scene twice: identical summary.json (timings aside) and
+// identical OBJ bytes, fracture included.
+TEST(AppsCli, SameSceneTwiceGivesIdenticalOutput) {
+  fs::path dir = freshDir("twice");
+  const std::string scene = std::string(CSMFRAC_SOURCE_DIR) + "/scenes/single_tet.json";
+  for (const char* out : {"a", "b"})
+    ASSERT_EQ(runCli("run " + scene + " -q --set output.vtu=false --out " + (dir / out).string(), dir).exitCode, 0);
+  nlohmann::json a = nlohmann::json::parse(slurp(dir / "a" / "summary.json"));
+  nlohmann::json b = nlohmann::json::parse(slurp(dir / "b" / "summary.json"));
+  for (nlohmann::json* j : {&a, &b})
+    for (const char* key : {"ms_per_frame", "ms_per_frame_before_first_fracture", "stages_ms_per_frame", "output_seconds"})
+      j->erase(key);
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(a["fracture_events"], 2);
+  EXPECT_EQ(a["pieces"], 3);
+  for (int frame : {1, 75, 150}) {
+    char name[64];
+    std::snprintf(name, sizeof name, "frames/surface_%05d.obj", frame);
+    EXPECT_EQ(slurp(dir / "a" / name), slurp(dir / "b" / name)) << name;
+  }
+  std::string last = slurp(dir / "a" / "frames" / "surface_00150.obj");
+  EXPECT_EQ(countMatches(last, std::regex("\no piece_")), 3);
+  EXPECT_NE(last.find("usemtl fracture"), std::string::npos);
+}
+
 TEST(AppsCli, InvertedTetsAreReorientedAndReported) {
   fs::path dir = freshDir("inverted");
   // Two tets sharing a face; the second is listed with negative orientation.
