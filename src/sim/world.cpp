@@ -15,6 +15,7 @@
 #include "csmfrac/error.hpp"
 #include "csmfrac/world.hpp"
 #include "sim/handles.hpp"
+#include "sim/momentum_projection.hpp"
 #include "sim/world_state.hpp"
 
 namespace csmfrac {
@@ -134,6 +135,7 @@ void World::State::stageIntegrate() {
   const float alphaOverDt = float(settings.material.alpha) / dt;
   const Vec3f gravity = settings.solver.gravity.cast<float>();
   const float keep = float(std::max(0.0, 1.0 - settings.solver.damping * settings.solver.dtSeconds));
+  projectMomentum(mesh, pinned, work);
   for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
     if (pinned[v] || !mesh.vertexValid[v]) continue;
     Vec3f vel = mesh.vel[v] + (work[v] - mesh.pos[v]) * alphaOverDt + (gravity + externalAccel[v]) * dt;

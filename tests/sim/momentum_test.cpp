@@ -48,25 +48,19 @@ struct MomentumCase {
 };
 
 // One step of a 1%-perturbed, spinning (|omega| = 2.3 rad/s) and translating
-// (0.6 m/s) object. In exact arithmetic with exact polar rotations Jacobi
-// conserves both momenta exactly. What is left:
-// - linear: float round-off of the goals, amplified by alpha / dt: about
-//   1e-6 m/s per sweep of the step (so ~1e-5 relative at 10 sweeps here);
-// - angular, Jacobi: the |omega| < 1e-6 stop of the rotation extraction;
-// - angular, Gauss-Seidel: each cluster conserves sum(m p x dp) about the
-//   positions it saw, which later clusters have already moved, so the
-//   step's torque is second order in the correction (~3e-5 at 1%).
-// So the 1e-5 bound holds for Jacobi and for linear momentum with one
-// sweep; the other limits are the measured behaviour (x ~2.5).
+// (0.6 m/s) object. Each cluster fit conserves its members' momenta, but a
+// Gauss-Seidel sweep leaves a second-order net torque (~3e-5 here) and both
+// sweeps drift by float round-off amplified by alpha / dt (~1e-6 per
+// sweep); the World projects both out of every free piece after the sweeps
+// (src/sim/momentum_projection.cpp), so 1e-5 holds for every case.
 TEST(WorldMomentum, OneStepConservesLinearAndAngularMomentum) {
   const MomentumCase cases[] = {
-      {"gauss-seidel 1 sweep", SweepType::GaussSeidel, 1, 2, 1e-5, 8e-5},  // measured 3.7e-6, 3.0e-5
-      {"jacobi 1 sweep", SweepType::Jacobi, 1, 2, 1e-5, 1e-5},             // measured 1.4e-6, 8.6e-7
-      // Ten sweeps with more warm updates than needed, and with the default 2.
-      {"gauss-seidel 10 sweeps, 20 updates", SweepType::GaussSeidel, 10, 20, 4e-5, 1.2e-4},  // 1.1e-5, 4.5e-5
-      {"jacobi 10 sweeps, 20 updates", SweepType::Jacobi, 10, 20, 4e-5, 4e-5},               // 1.6e-5, 1.3e-5
-      {"gauss-seidel 10 sweeps, 2 updates", SweepType::GaussSeidel, 10, 2, 4e-5, 1.2e-4},    // 1.1e-5, 4.5e-5
-      {"jacobi 10 sweeps, 2 updates", SweepType::Jacobi, 10, 2, 4e-5, 4e-5},                 // 1.6e-5, 1.3e-5
+      {"gauss-seidel 1 sweep", SweepType::GaussSeidel, 1, 2, 1e-5, 1e-5},  // measured 2.4e-7, 2.9e-7
+      {"jacobi 1 sweep", SweepType::Jacobi, 1, 2, 1e-5, 1e-5},
+      {"gauss-seidel 10 sweeps, 20 updates", SweepType::GaussSeidel, 10, 20, 1e-5, 1e-5},
+      {"jacobi 10 sweeps, 20 updates", SweepType::Jacobi, 10, 20, 1e-5, 1e-5},
+      {"gauss-seidel 10 sweeps, 2 updates", SweepType::GaussSeidel, 10, 2, 1e-5, 1e-5},
+      {"jacobi 10 sweeps, 2 updates", SweepType::Jacobi, 10, 2, 1e-5, 1e-5},
   };
   for (const MomentumCase& k : cases) {
     TetMesh mesh = perturbedBox(0.01, 17);
@@ -116,9 +110,10 @@ TEST(WorldMomentum, FreeSpinKeepsAngularMomentum) {
 }
 
 // Many steps of a free, strongly deformed (5% of a cell), vibrating object
-// at alpha 0.5: the one-step errors above accumulate. Measured over 60
-// steps: linear 3.3e-4 / 8.1e-4, angular 3.4e-3 / 1.5e-3 (GS / Jacobi);
-// with Müller's plain 2-update step the angular change was ~1.
+// at alpha 0.5. Without the momentum projection the one-step errors
+// accumulated to linear 3.3e-4 / 8.1e-4, angular 3.4e-3 / 1.5e-3 over 60
+// steps (GS / Jacobi); with Müller's plain 2-update step the angular change
+// was ~1. Now both stay at float round-off.
 TEST(WorldMomentum, ManyStepsKeepMomentum) {
   for (SweepType sweep : {SweepType::GaussSeidel, SweepType::Jacobi}) {
     TetMesh mesh = perturbedBox(0.05, 23);
@@ -132,8 +127,8 @@ TEST(WorldMomentum, ManyStepsKeepMomentum) {
     const std::string label = toString(sweep);
     test::measured(label + " 60 steps linear change", linearError);
     test::measured(label + " 60 steps angular change", angularError);
-    EXPECT_LT(linearError, 2e-3) << label;
-    EXPECT_LT(angularError, 1e-2) << label;
+    EXPECT_LT(linearError, 1e-5) << label;
+    EXPECT_LT(angularError, 1e-5) << label;
   }
 }
 

@@ -1,0 +1,80 @@
+// Momentum projection after the sweeps (DESIGN.md §5: the sweeps conserve
+// linear and angular momentum).
+//
+// Every cluster fit conserves the linear and angular momentum of its own
+// members about the positions it was given, but in a Gauss-Seidel sweep
+// those positions were already moved by the clusters before it, so the
+// sweep as a whole leaves a small net torque (second order in the
+// correction: ~3e-5 of |L| per step on a 1%-deformed spinning object); and
+// in either sweep float round-off of the goals, amplified by alpha / dt,
+// drifts the impulse by ~1e-6 per sweep. We remove both from each piece
+// that no handle holds: subtract the rigid motion a + w x r that carries the
+// sweep's total impulse and torque. The shape correction itself is
+// unchanged to first order. Pieces held by a handle exchange momentum with
+// it anyway and are left alone.
+#include "sim/momentum_projection.hpp"
+
+#include <limits>
+
+#include "core/mat3.hpp"
+
+namespace csmfrac {
+
+void projectMomentum(const TetMesh& mesh, const std::vector<uint8_t>& pinned, std::vector<Vec3f>& goals) {
+  uint32_t pieceCount = 0;
+  std::vector<uint32_t> tetPiece = computePieces(mesh, &pieceCount);
+  constexpr uint32_t kNone = std::numeric_limits<uint32_t>::max();
+  std::vector<uint32_t> vertexPiece(mesh.vertexCount(), kNone);
+  for (uint32_t t = 0; t < mesh.tetCount(); ++t)
+    if (mesh.tetValid[t])
+      for (uint32_t v : mesh.tets[t]) vertexPiece[v] = tetPiece[t];
+
+  struct Sums {
+    double mass = 0.0;
+    Vec3d moment{}, impulse{};
+    bool held = false;
+  };
+  std::vector<Sums> piece(pieceCount);
+  for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
+    uint32_t p = vertexPiece[v];
+    if (p == kNone) continue;
+    piece[p].held = piece[p].held || pinned[v];
+    double m = mesh.mass[v];
+    piece[p].mass += m;
+    piece[p].moment += mesh.pos[v].cast<double>() * m;
+    piece[p].impulse += (goals[v] - mesh.pos[v]).cast<double>() * m;
+  }
+  std::vector<Vec3d> center(pieceCount);
+  std::vector<Vec3d> torque(pieceCount);
+  std::vector<Mat3d> inertia(pieceCount, Mat3d::zero());
+  for (uint32_t p = 0; p < pieceCount; ++p) center[p] = piece[p].mass > 0.0 ? piece[p].moment / piece[p].mass : Vec3d{};
+  for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
+    uint32_t p = vertexPiece[v];
+    if (p == kNone || piece[p].held) continue;
+    double m = mesh.mass[v];
+    Vec3d r = mesh.pos[v].cast<double>() - center[p];
+    torque[p] += cross(r, (goals[v] - mesh.pos[v]).cast<double>()) * m;
+    double rr = dot(r, r);
+    inertia[p] += Mat3d::diagonal(rr * m, rr * m, rr * m);
+    Mat3d outer = Mat3d::zero();
+    outer.addOuter(r * (-m), r);
+    inertia[p] += outer;
+  }
+  std::vector<Vec3d> shift(pieceCount), spin(pieceCount);
+  std::vector<uint8_t> apply(pieceCount, 0);
+  for (uint32_t p = 0; p < pieceCount; ++p) {
+    Mat3d inv;
+    if (piece[p].held || !(piece[p].mass > 0.0) || !invert(inertia[p], inv)) continue;
+    shift[p] = piece[p].impulse / piece[p].mass;
+    spin[p] = inv * torque[p];
+    apply[p] = 1;
+  }
+  for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
+    uint32_t p = vertexPiece[v];
+    if (p == kNone || !apply[p]) continue;
+    Vec3d r = mesh.pos[v].cast<double>() - center[p];
+    goals[v] = (goals[v].cast<double>() - shift[p] - cross(spin[p], r)).cast<float>();
+  }
+}
+
+}  // namespace csmfrac
