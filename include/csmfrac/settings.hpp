@@ -59,7 +59,7 @@ struct SolverSettings {
   Vec3d gravity{0.0, -9.81, 0.0};
   int threads = 1;
   int substeps = 1;               // steps per output frame
-  int rotationIterations = 2;     // Müller iterations per cluster per sweep (warm-started)
+  int rotationIterations = 2;     // rotation updates per cluster per sweep (warm-started, Newton-scaled)
   int coldRotationIterations = 30;  // iterations when a cluster has no warm start
   double damping = 0.0;           // fraction of velocity removed per second
 };
