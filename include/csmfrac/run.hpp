@@ -26,6 +26,7 @@ struct RunSummary {
   std::size_t reorientedTets = 0;  // inverted input tets flipped when the mesh was built
   uint32_t pieces = 0;
   uint64_t fractureEvents = 0;
+  uint64_t compactions = 0;
   double restVolumeInitial = 0.0, restVolumeFinal = 0.0;
   double massInitial = 0.0, massFinal = 0.0;
   double maxSpeed = 0.0;  // largest vertex speed in the last frame

@@ -76,6 +76,9 @@ class World {
   // Fracture events applied so far, and their log.
   uint64_t fractureEvents() const;
   const std::vector<FractureEvent>& fractureLog() const;
+  // Compactions of dead tets and vertices so far (vertex ids change then;
+  // FractureEvent::centerVertex keeps the id it had at the time of its cut).
+  uint64_t compactions() const;
 
   // Stages of a step, in order, and their times in the last step.
   static std::span<const char* const> stageNames();

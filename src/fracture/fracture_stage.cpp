@@ -19,6 +19,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "fracture/compaction.hpp"
 #include "fracture/plane_cut.hpp"
 #include "fracture/separation.hpp"
 #include "sim/shape_match.hpp"
@@ -233,7 +234,52 @@ bool World::State::applyFracture(uint32_t c, float lambdaMax, const CutPlane& pl
   fractureLog.push_back(event);
   crackPlanes.push_back(plane);
   surfaceDirty = true;
+  if (deadTetFraction(mesh) > kCompactDeadFraction) compact();
   return true;
+}
+
+void World::State::compact() {
+  CompactionMap map = compactMesh(mesh);
+  const std::size_t nv = mesh.vertexCount();
+  auto keep = [&map, nv](auto& array) {
+    for (std::size_t i = 0; i < map.vertex.size(); ++i)
+      if (map.vertex[i] != kRemoved) array[map.vertex[i]] = array[i];
+    array.resize(nv);
+  };
+  keep(pinned);
+  keep(kinematicHandle);
+  keep(externalAccel);
+  work = mesh.pos;
+  auto remapList = [&map](std::vector<uint32_t>& list) {
+    std::size_t n = 0;
+    for (uint32_t v : list)
+      if (map.vertex[v] != kRemoved) list[n++] = map.vertex[v];
+    list.resize(n);
+  };
+  for (std::vector<uint32_t>& list : handleVertices) remapList(list);
+  remapList(priorityVertices);
+
+  // Clusters are rebuilt from the compacted mesh, as after a cut; warm
+  // starts and cooldowns follow their centre vertex.
+  ClusterSet old = std::move(clusters);
+  vertexTets = buildVertexTets(mesh);
+  Csr oneRing = buildOneRing(mesh, vertexTets);
+  clusters = buildClusters(mesh, oneRing, weightModeFor(settings.solver.sweep));
+  std::vector<uint32_t> newCluster(mesh.vertexCount(), kRemoved);
+  for (uint32_t k = 0; k < clusters.size(); ++k) newCluster[clusters.centerVertex[k]] = k;
+  for (uint32_t k = 0; k < old.size(); ++k) {
+    uint32_t v = map.vertex[old.centerVertex[k]];
+    if (v == kRemoved || newCluster[v] == kRemoved) continue;
+    uint32_t n = newCluster[v];
+    clusters.rotation[n] = old.rotation[k];
+    clusters.rotationWarm[n] = old.rotationWarm[k];
+    clusters.cooldown[n] = old.cooldown[k];
+    clusters.lambdaMax[n] = old.lambdaMax[k];
+    clusters.crackNormalRest[n] = old.crackNormalRest[k];
+    clusters.centroid[n] = old.centroid[k];
+  }
+  ++compactions;
+  surfaceDirty = true;
 }
 
 }  // namespace csmfrac

@@ -150,6 +150,7 @@ RunSummary runScene(const Scene& scene, const RunOptions& options) {
   summary.pieces = world.pieceCount();
   summary.fractureEvents = world.fractureEvents();
   summary.events = world.fractureLog();
+  summary.compactions = world.compactions();
   summary.substeps = substeps;
   summary.restVolumeFinal = totalRestVolume(world.mesh());
   summary.massFinal = totalMass(world.mesh());
@@ -200,6 +201,7 @@ std::string summaryJsonText(const RunSummary& s) {
                       {"snapped_vertices", e.snappedVertices}});
   }
   j["events"] = events;
+  j["compactions"] = s.compactions;
   j["rest_volume_initial"] = s.restVolumeInitial;
   j["rest_volume_final"] = s.restVolumeFinal;
   j["mass_initial"] = s.massInitial;

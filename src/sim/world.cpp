@@ -205,6 +205,7 @@ uint64_t World::stepCount() const { return m_state->steps; }
 const std::vector<FractureCandidate>& World::candidates() const { return m_state->candidates; }
 uint64_t World::fractureEvents() const { return m_state->fractureLog.size(); }
 const std::vector<FractureEvent>& World::fractureLog() const { return m_state->fractureLog; }
+uint64_t World::compactions() const { return m_state->compactions; }
 const std::vector<std::vector<uint32_t>>& World::handleVertices() const { return m_state->handleVertices; }
 
 const BoundarySurface& World::surface() const {

@@ -11,6 +11,8 @@
 
 namespace csmfrac {
 
+inline constexpr double kCompactDeadFraction = 0.25;
+
 enum Stage { kStageHandles, kStageSweeps, kStageIntegrate, kStageDetect, kStageFracture, kStageCount };
 
 WeightMode weightModeFor(SweepType sweep);
@@ -33,6 +35,7 @@ struct World::State {
   double time = 0.0;
   uint64_t steps = 0;
   std::vector<FractureCandidate> candidates;
+  uint64_t compactions = 0;
   float minBreakRadius = 0.0f;             // smaller clusters break along existing faces (dense points)
   std::vector<FractureEvent> fractureLog;
   std::vector<uint32_t> priorityVertices;  // thesis §4.3 step 6: centres of clusters ahead of the last crack
@@ -52,6 +55,10 @@ struct World::State {
   // The cluster's own crack plane, or an earlier crack's plane when that one
   // passes through the cluster in nearly the same direction.
   CutPlane crackPlaneFor(uint32_t c, const Vec3f& restNormal) const;
+  // Drops invalid tets and vertices and remaps everything that holds a
+  // vertex index; runs when more than kCompactDeadFraction of the stored
+  // tets are invalid, so its O(mesh) cost is spread over many cuts.
+  void compact();
 };
 
 }  // namespace csmfrac

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "csmfrac/mesh_io.hpp"
+#include "fracture/compaction.hpp"
 #include "fracture/plane_cut.hpp"
 #include "fracture/separation.hpp"
 #include "mesh/face_key.hpp"
@@ -179,6 +180,19 @@ TEST(FractureCut, RandomPlanesOnCube494KeepEveryInvariant) {
     CutResult cut = cutMesh(mesh, {point, normal}, region, CutOptions{});
     separateAlongCrack(mesh, cut.crackFaces);
     expectInvariants(mesh, v0, m0, 1000.0, "cut " + std::to_string(k));
+    if (k % 20 == 19) {
+      const std::size_t validTets = mesh.validTetCount(), validVertices = mesh.validVertexCount();
+      uint32_t piecesBefore = 0;
+      computePieces(mesh, &piecesBefore);
+      CompactionMap map = compactMesh(mesh);
+      EXPECT_EQ(mesh.tetCount(), validTets);
+      EXPECT_EQ(mesh.vertexCount(), validVertices);
+      EXPECT_EQ(map.tet.size() - std::count(map.tet.begin(), map.tet.end(), kRemoved), validTets);
+      uint32_t piecesAfter = 0;
+      computePieces(mesh, &piecesAfter);
+      EXPECT_EQ(piecesAfter, piecesBefore);
+      expectInvariants(mesh, v0, m0, 1000.0, "compaction after cut " + std::to_string(k));
+    }
     if (HasFailure()) break;
   }
 }

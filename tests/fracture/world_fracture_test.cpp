@@ -73,6 +73,8 @@ TEST(FractureWorld, CubePullBreaksInTwoAndKeepsInvariants) {
   World world = sceneWorld("cube_pull", 80);
   EXPECT_EQ(world.fractureEvents(), 27u);
   EXPECT_EQ(world.pieceCount(), 2u);
+  EXPECT_GE(world.compactions(), 1u);  // and it changed nothing: compaction keeps every order (see compaction.hpp)
+  EXPECT_LE(world.mesh().tetCount(), 3 * world.mesh().validTetCount());  // dead tets do not pile up
   uint32_t pieces = 0;
   std::vector<uint32_t> tetPiece = computePieces(world.mesh(), &pieces);
   std::vector<double> volume(pieces, 0.0);

@@ -1,0 +1,27 @@
+// Compaction of a mesh whose cuts left invalid tets and vertices behind
+// (thesis §5.4, §6.2: invalidate, don't delete; compact now and then).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "csmfrac/tet_mesh.hpp"
+
+namespace csmfrac {
+
+inline constexpr uint32_t kRemoved = UINT32_MAX;
+
+struct CompactionMap {
+  std::vector<uint32_t> vertex;  // old vertex id -> new id, or kRemoved
+  std::vector<uint32_t> tet;     // old tet id -> new id, or kRemoved
+};
+
+// Drops invalid tets and vertices. New ids keep the old order (the maps are
+// monotonic), so everything that depends only on order (cluster order, the
+// sorted edge splits of the next cut, piece numbering) is unchanged.
+CompactionMap compactMesh(TetMesh& mesh);
+
+// Fraction of stored tets that are invalid.
+double deadTetFraction(const TetMesh& mesh);
+
+}  // namespace csmfrac
