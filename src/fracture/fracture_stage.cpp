@@ -68,26 +68,37 @@ void World::State::stageFracture() {
   for (const FractureCandidate& c : candidates)
     pending.push_back({clusters.centerVertex[c.cluster], c.restCentroid, clusterRadius(clusters, c.cluster)});
   std::vector<std::pair<Vec3f, float>> cracks;  // rest centroid and radius of the cuts made this step
+  std::vector<uint32_t> clusterOf;               // centre vertex -> cluster, after the latest rebuild
+  auto indexClusters = [&] {
+    clusterOf.assign(mesh.vertexCount(), UINT32_MAX);
+    for (uint32_t k = 0; k < clusters.size(); ++k)
+      if (clusters.valid[k]) clusterOf[clusters.centerVertex[k]] = k;
+  };
+  indexClusters();
   int made = 0;
   for (const Pending& p : pending) {
     if (made >= fs.maxPerStep) break;
     bool near = false;
     for (const auto& [point, radius] : cracks) near = near || norm(point - p.restCentroid) < std::max(radius, p.radius);
     if (near) continue;
-    // The cluster around this vertex now (it may have been rebuilt).
-    uint32_t c = UINT32_MAX;
-    for (uint32_t k = 0; k < clusters.size(); ++k)
-      if (clusters.valid[k] && clusters.centerVertex[k] == p.center) c = k;
+    // The cluster around this vertex now (it may have been rebuilt, and a
+    // compaction may have renumbered the vertices: then stop for this step).
+    if (p.center >= clusterOf.size()) break;
+    uint32_t c = clusterOf[p.center];
     if (c == UINT32_MAX || clusters.cooldown[c] > 0) continue;
     ClusterFit fit = fitCluster(clusters, c, mesh.pos.data(), settings.solver.rotationIterations,
                                 settings.solver.coldRotationIterations);
     analyzeStretch(clusters, c, fit);
     if (!(clusters.lambdaMax[c] > float(fs.threshold))) continue;
     cracks.emplace_back(clusters.restCentroid[c], p.radius);
-    if (applyFracture(c, clusters.lambdaMax[c], crackPlaneFor(c, clusters.crackNormalRest[c])))
+    const uint64_t compactionsBefore = compactions;
+    if (applyFracture(c, clusters.lambdaMax[c], crackPlaneFor(c, clusters.crackNormalRest[c]))) {
       ++made;
-    else
+      if (compactions != compactionsBefore) break;  // vertex ids in `pending` are stale
+      indexClusters();
+    } else {
       clusters.cooldown[c] = fs.cooldownSteps;
+    }
   }
 }
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <map>
 #include <string>
 
 #include "csmfrac/scene.hpp"
@@ -88,6 +89,20 @@ TEST(FractureWorld, CubePullBreaksInTwoAndKeepsInvariants) {
   for (std::size_t v = 0; v < world.mesh().vertexCount(); ++v)
     if (world.mesh().vertexValid[v]) fastest = std::max(fastest, norm(world.velocities()[v]));
   EXPECT_LT(fastest, 100.0f);
+}
+
+// Multi mode: several well-separated cuts per step, each measured again on
+// the current mesh before it is made; every invariant still holds.
+TEST(FractureWorld, MultiModeCutsSeveralPerStepAndKeepsInvariants) {
+  if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
+  World world = sceneWorld("cube_pull", 40, {"fracture.mode=multi", "fracture.max_per_step=4"});
+  std::map<uint64_t, int> perStep;
+  for (const FractureEvent& e : world.fractureLog()) ++perStep[e.step];
+  int most = 0;
+  for (const auto& [step, count] : perStep) most = std::max(most, count);
+  EXPECT_GT(most, 1);
+  EXPECT_LE(most, 4);
+  expectWorldInvariants(world, 1.0, 1000.0);
 }
 
 TEST(FractureWorld, SameSceneTwiceGivesTheSameBits) {
