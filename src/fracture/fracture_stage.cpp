@@ -245,6 +245,7 @@ bool World::State::applyFracture(uint32_t c, float lambdaMax, const CutPlane& pl
   fractureLog.push_back(event);
   crackPlanes.push_back(plane);
   surfaceDirty = true;
+  piecesDirty = true;
   if (deadTetFraction(mesh) > kCompactDeadFraction) compact();
   return true;
 }
@@ -291,6 +292,7 @@ void World::State::compact() {
   }
   ++compactions;
   surfaceDirty = true;
+  piecesDirty = true;
 }
 
 }  // namespace csmfrac

@@ -14,20 +14,13 @@
 // it anyway and are left alone.
 #include "sim/momentum_projection.hpp"
 
-#include <limits>
-
 #include "core/mat3.hpp"
 
 namespace csmfrac {
 
-void projectMomentum(const TetMesh& mesh, const std::vector<uint8_t>& pinned, std::vector<Vec3f>& goals) {
-  uint32_t pieceCount = 0;
-  std::vector<uint32_t> tetPiece = computePieces(mesh, &pieceCount);
-  constexpr uint32_t kNone = std::numeric_limits<uint32_t>::max();
-  std::vector<uint32_t> vertexPiece(mesh.vertexCount(), kNone);
-  for (uint32_t t = 0; t < mesh.tetCount(); ++t)
-    if (mesh.tetValid[t])
-      for (uint32_t v : mesh.tets[t]) vertexPiece[v] = tetPiece[t];
+void projectMomentum(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, uint32_t pieceCount,
+                     const std::vector<uint8_t>& pinned, std::vector<Vec3f>& goals) {
+  constexpr uint32_t kNone = kNoPiece;
 
   struct Sums {
     double mass = 0.0;

@@ -2,12 +2,17 @@
 // from every piece that no handle holds (see the .cpp for why).
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "csmfrac/tet_mesh.hpp"
 
 namespace csmfrac {
 
-void projectMomentum(const TetMesh& mesh, const std::vector<uint8_t>& pinned, std::vector<Vec3f>& goals);
+inline constexpr uint32_t kNoPiece = UINT32_MAX;
+
+// `vertexPiece` gives each vertex's piece (kNoPiece when in no valid tet).
+void projectMomentum(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, uint32_t pieceCount,
+                     const std::vector<uint8_t>& pinned, std::vector<Vec3f>& goals);
 
 }  // namespace csmfrac

@@ -135,7 +135,8 @@ void World::State::stageIntegrate() {
   const float alphaOverDt = float(settings.material.alpha) / dt;
   const Vec3f gravity = settings.solver.gravity.cast<float>();
   const float keep = float(std::max(0.0, 1.0 - settings.solver.damping * settings.solver.dtSeconds));
-  projectMomentum(mesh, pinned, work);
+  refreshPieces();
+  projectMomentum(mesh, vertexPiece, pieces, pinned, work);
   for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
     if (pinned[v] || !mesh.vertexValid[v]) continue;
     Vec3f vel = mesh.vel[v] + (work[v] - mesh.pos[v]) * alphaOverDt + (gravity + externalAccel[v]) * dt;
@@ -208,17 +209,26 @@ const std::vector<FractureEvent>& World::fractureLog() const { return m_state->f
 uint64_t World::compactions() const { return m_state->compactions; }
 const std::vector<std::vector<uint32_t>>& World::handleVertices() const { return m_state->handleVertices; }
 
+void World::State::refreshPieces() const {
+  if (!piecesDirty) return;
+  std::vector<uint32_t> tetPiece = computePieces(mesh, &pieces);
+  vertexPiece.assign(mesh.vertexCount(), kNoPiece);
+  for (uint32_t t = 0; t < mesh.tetCount(); ++t)
+    if (mesh.tetValid[t])
+      for (uint32_t v : mesh.tets[t]) vertexPiece[v] = tetPiece[t];
+  piecesDirty = false;
+}
+
 const BoundarySurface& World::surface() const {
   if (m_state->surfaceDirty) {
     m_state->surface = extractBoundary(m_state->mesh);
-    computePieces(m_state->mesh, &m_state->pieces);
     m_state->surfaceDirty = false;
   }
   return m_state->surface;
 }
 
 uint32_t World::pieceCount() const {
-  surface();
+  m_state->refreshPieces();
   return m_state->pieces;
 }
 

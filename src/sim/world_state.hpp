@@ -44,6 +44,11 @@ struct World::State {
   mutable BoundarySurface surface;
   mutable uint32_t pieces = 0;
   mutable bool surfaceDirty = true;
+  // Piece of every vertex (kNoPiece when in no valid tet); changes only
+  // with the topology, so it is kept, not recomputed every step.
+  mutable std::vector<uint32_t> vertexPiece;
+  mutable bool piecesDirty = true;
+  void refreshPieces() const;
 
   void stageHandles(double tNext);
   void stageSweeps();
