@@ -25,6 +25,7 @@ struct RunSummary {
   std::size_t vertices = 0, tets = 0, clusters = 0;
   std::size_t reorientedTets = 0;  // inverted input tets flipped when the mesh was built
   uint32_t pieces = 0;
+  std::vector<double> pieceRestVolumes;  // largest first
   uint64_t fractureEvents = 0;
   uint64_t compactions = 0;
   double restVolumeInitial = 0.0, restVolumeFinal = 0.0;

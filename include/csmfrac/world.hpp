@@ -38,6 +38,9 @@ struct FractureEvent {
   uint32_t verticesAdded = 0;  // edge vertices and separation copies
   uint32_t crackFaces = 0;
   uint32_t snappedVertices = 0;  // vertices taken onto the plane instead of splitting near them
+  // The plane cut nothing, so the crack followed existing faces nearest the
+  // plane (a neighbourhood refined by earlier cracks).
+  bool alongFaces = false;
 };
 
 struct StageTiming {

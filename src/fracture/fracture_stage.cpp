@@ -1,15 +1,19 @@
 // The fracture stage of a world step (thesis §4.3 selection, §5 cutting).
 //
-// Selection. Thesis mode: one cluster per step, the candidate with the
-// largest stretch, except that a candidate ahead of the last crack (the
-// priority list of §4.3 step 6) goes first. Multi mode: up to max_per_step
-// clusters, largest first, each at least a cluster radius from the cracks
-// made earlier in the step, with its stretch and direction measured again
-// on the current mesh before it breaks (the thesis's §7.2 stretching
-// problem is the reason to offer it).
+// Selection. Thesis mode: one cut per step, the candidate with the largest
+// stretch, except that a candidate ahead of the last crack (the priority
+// list of §4.3 step 6) goes first while it is stretched at least
+// priority_ratio times as much. A pick that cuts nothing is not the end of
+// the step: the next one is tried, a few at most. Multi mode: up to
+// max_per_step clusters, largest first, each at least a cluster radius from
+// the cracks made earlier in the step, with its stretch and direction
+// measured again on the current mesh before it breaks (the thesis's §7.2
+// stretching problem is the reason to offer it).
 //
-// A cut: region = tets around the cluster's members; plane through the
-// cluster's rest centroid with the stretch direction as normal; cut,
+// A cut: region = tets around the members of the broken cluster and of the
+// clusters its crack runs through (crackRun); plane through the cluster's
+// rest centroid with the stretch direction as normal; cut (or, where the
+// plane cuts nothing, follow the faces nearest it), keep crumbs joined,
 // separate, then bring everything that indexes vertices up to date
 // (handles, masses, adjacency, clusters with inherited warm starts and
 // cooldowns). Rebuilding adjacency and clusters is O(mesh) per event for
@@ -22,10 +26,13 @@
 #include "fracture/compaction.hpp"
 #include "fracture/plane_cut.hpp"
 #include "fracture/separation.hpp"
+#include "fracture/small_pieces.hpp"
 #include "sim/shape_match.hpp"
 #include "sim/world_state.hpp"
 
 namespace csmfrac {
+
+constexpr double kPi = 3.14159265358979323846;
 
 float clusterRadius(const ClusterSet& cs, uint32_t c) {
   float r = 0.0f;
@@ -41,19 +48,35 @@ void World::State::stageFracture() {
     // A priority cluster continues the last crack on the same plane, so one
     // crack grows into one flat surface instead of a staircase of facets
     // (the thesis reuses the broken cluster's direction for its neighbours).
-    const FractureCandidate* pick = &candidates.front();
-    bool continues = false;
-    if (!priorityVertices.empty()) {
-      for (const FractureCandidate& c : candidates) {  // largest first
-        if (std::binary_search(priorityVertices.begin(), priorityVertices.end(), clusters.centerVertex[c.cluster])) {
-          pick = &c;
-          continues = true;
-          break;
-        }
+    // It wins while it is stretched at least priority_ratio times as much as
+    // the largest candidate; past that the largest goes first (the thesis's
+    // §7.1.2 clusters that stretch on while the front is served). A pick
+    // that cuts nothing does not end the step: the front has stopped there,
+    // so its vertex leaves the priority list, and the next pick is tried,
+    // up to kAttempts picks. Still at most one cut per step.
+    constexpr int kAttempts = 4;
+    const float strongest = candidates.front().lambdaMax;
+    std::vector<std::pair<const FractureCandidate*, bool>> order;  // candidate, continues the last crack
+    if (!priorityVertices.empty())
+      for (const FractureCandidate& c : candidates)  // largest first
+        if (c.lambdaMax >= float(fs.priorityRatio) * strongest &&
+            std::binary_search(priorityVertices.begin(), priorityVertices.end(), clusters.centerVertex[c.cluster]))
+          order.emplace_back(&c, true);
+    for (const FractureCandidate& c : candidates) order.emplace_back(&c, false);
+    int attempts = 0;
+    for (const auto& [c, continues] : order) {
+      if (attempts == kAttempts) break;
+      if (clusters.cooldown[c->cluster] > 0) continue;  // failed earlier in this step
+      ++attempts;
+      if (continues) {
+        if (applyFracture(c->cluster, c->lambdaMax, crackPlanes.back(), false)) return;
+        auto it = std::lower_bound(priorityVertices.begin(), priorityVertices.end(), clusters.centerVertex[c->cluster]);
+        priorityVertices.erase(it);
+      } else {
+        if (applyFracture(c->cluster, c->lambdaMax, crackPlaneFor(c->cluster, c->restNormal), true)) return;
+        clusters.cooldown[c->cluster] = fs.cooldownSteps;
       }
     }
-    CutPlane plane = continues ? crackPlanes.back() : crackPlaneFor(pick->cluster, pick->restNormal);
-    if (!applyFracture(pick->cluster, pick->lambdaMax, plane)) clusters.cooldown[pick->cluster] = fs.cooldownSteps;
     return;
   }
 
@@ -92,7 +115,7 @@ void World::State::stageFracture() {
     if (!(clusters.lambdaMax[c] > float(fs.threshold))) continue;
     cracks.emplace_back(clusters.restCentroid[c], p.radius);
     const uint64_t compactionsBefore = compactions;
-    if (applyFracture(c, clusters.lambdaMax[c], crackPlaneFor(c, clusters.crackNormalRest[c]))) {
+    if (applyFracture(c, clusters.lambdaMax[c], crackPlaneFor(c, clusters.crackNormalRest[c]), true)) {
       ++made;
       if (compactions != compactionsBefore) break;  // vertex ids in `pending` are stale
       indexClusters();
@@ -110,7 +133,7 @@ CutPlane World::State::crackPlaneFor(uint32_t c, const Vec3f& restNormal) const 
   const Vec3d point = clusters.restCentroid[c].cast<double>();
   const Vec3d normal = normalized(restNormal.cast<double>());
   const double radius = clusterRadius(clusters, c);
-  const double kSameDirection = std::cos(25.0 * 3.14159265358979323846 / 180.0);
+  const double kSameDirection = std::cos(25.0 * kPi / 180.0);
   const CutPlane* best = nullptr;
   double bestDistance = radius;
   for (const CutPlane& p : crackPlanes) {
@@ -124,15 +147,53 @@ CutPlane World::State::crackPlaneFor(uint32_t c, const Vec3f& restNormal) const 
   return best ? *best : CutPlane{point, normal};
 }
 
-bool World::State::applyFracture(uint32_t c, float lambdaMax, const CutPlane& plane) {
+// A crack runs (DESIGN.md §2 differs from the thesis here). Cutting one
+// cluster per step, a crack crosses a 1-unit cube in some 20 steps while the
+// handles keep pulling; the ligament left ahead of it stretches, its
+// clusters turn their stretch directions and start cracks of their own, and
+// the result is a staircase of facets or a neck that never breaks (the
+// thesis's Fig. 7.5). A brittle crack runs at the speed of sound instead,
+// and the stress at its tip is far above what the coarse clusters there
+// measure. So a crack goes on, in the same step and on the same plane,
+// through every neighbouring cluster that is stretched past
+// 1 + run_fraction * (threshold - 1) in nearly the plane's direction and is
+// centred within its radius of the plane.
+std::vector<uint32_t> World::State::crackRun(uint32_t c, const CutPlane& plane) const {
+  std::vector<uint32_t> run{c};
+  if (!settings.fracture.run) return run;
+  std::unordered_map<uint32_t, uint32_t> clusterOf;
+  for (uint32_t k = 0; k < clusters.size(); ++k)
+    if (clusters.valid[k]) clusterOf[clusters.centerVertex[k]] = k;
+  const double cosMax = std::cos(45.0 * kPi / 180.0);  // stretched along the plane's normal: within 45 degrees
+  const float threshold = float(1.0 + settings.fracture.runFraction * (settings.fracture.threshold - 1.0));
+  std::unordered_set<uint32_t> seen{c};
+  for (std::size_t i = 0; i < run.size(); ++i) {
+    const uint32_t k = run[i];
+    for (uint32_t s = clusters.offsets[k]; s < clusters.offsets[k + 1]; ++s) {
+      auto it = clusterOf.find(clusters.memberVertex[s]);
+      if (it == clusterOf.end() || !seen.insert(it->second).second) continue;
+      const uint32_t n = it->second;
+      if (clusters.cooldown[n] > 0 || !(clusters.lambdaMax[n] > threshold)) continue;
+      if (std::abs(dot(normalized(clusters.crackNormalRest[n].cast<double>()), plane.normal)) < cosMax) continue;
+      if (std::abs(dot(clusters.restCentroid[n].cast<double>() - plane.point, plane.normal)) > clusterRadius(clusters, n)) continue;
+      run.push_back(n);
+    }
+  }
+  return run;
+}
+
+bool World::State::applyFracture(uint32_t c, float lambdaMax, const CutPlane& plane, bool alongFaces) {
   const FractureSettings& fs = settings.fracture;
   const uint32_t centerVertex = clusters.centerVertex[c];
   const RestQuat brokenRotation = clusters.rotation[c];
 
   std::vector<uint32_t> region;
-  for (uint32_t s = clusters.offsets[c]; s < clusters.offsets[c + 1]; ++s) {
-    uint32_t v = clusters.memberVertex[s];
-    region.insert(region.end(), vertexTets.begin(v), vertexTets.end(v));
+  const std::vector<uint32_t> runClusters = crackRun(c, plane);
+  for (uint32_t k : runClusters) {
+    for (uint32_t s = clusters.offsets[k]; s < clusters.offsets[k + 1]; ++s) {
+      uint32_t v = clusters.memberVertex[s];
+      region.insert(region.end(), vertexTets.begin(v), vertexTets.end(v));
+    }
   }
   std::sort(region.begin(), region.end());
   region.erase(std::unique(region.begin(), region.end()), region.end());
@@ -144,6 +205,13 @@ bool World::State::applyFracture(uint32_t c, float lambdaMax, const CutPlane& pl
   // so the crack follows its existing faces and adds few or no vertices.
   options.snap = clusterRadius(clusters, c) < minBreakRadius ? 0.45 : fs.snap;
   CutResult cut = cutMesh(mesh, plane, region, options);
+  bool followedFaces = false;
+  if (cut.crackFaces.empty() && alongFaces) {
+    cut.crackFaces = crackAlongFaces(mesh, plane, region);
+    followedFaces = !cut.crackFaces.empty();
+  }
+  if (!cut.newVertices.empty()) vertexTets = buildVertexTets(mesh);
+  keepCrumbsJoined(mesh, vertexTets, cut.crackFaces, minPieceVolume);
   if (cut.crackFaces.empty() && cut.newVertices.empty()) return false;
   SeparationResult sep = separateAlongCrack(mesh, cut.crackFaces);
 
@@ -242,6 +310,7 @@ bool World::State::applyFracture(uint32_t c, float lambdaMax, const CutPlane& pl
   event.verticesAdded = uint32_t(nv - oldCount);
   event.crackFaces = uint32_t(cut.crackFaces.size());
   event.snappedVertices = uint32_t(cut.snappedVertices);
+  event.alongFaces = followedFaces;
   fractureLog.push_back(event);
   crackPlanes.push_back(plane);
   surfaceDirty = true;

@@ -235,4 +235,36 @@ CutResult cutMesh(TetMesh& mesh, const CutPlane& plane, const std::vector<uint32
   return result;
 }
 
+std::vector<Tri> crackAlongFaces(TetMesh& mesh, const CutPlane& plane, const std::vector<uint32_t>& regionTets) {
+  struct FaceUse {
+    uint32_t tet;
+    int face;
+    bool positive;
+  };
+  std::vector<uint32_t> region(regionTets);
+  std::sort(region.begin(), region.end());
+  region.erase(std::unique(region.begin(), region.end()), region.end());
+  std::unordered_map<FaceKey, FaceUse, FaceKeyHash> faces;
+  std::vector<Tri> crack;
+  for (uint32_t t : region) {
+    if (!mesh.tetValid[t]) continue;
+    const Tet& tet = mesh.tets[t];
+    Vec3d centroid{};
+    for (uint32_t v : tet) centroid += mesh.restPos[v].cast<double>();
+    const bool positive = dot(centroid * 0.25 - plane.point, plane.normal) >= 0.0;
+    for (int f = 0; f < 4; ++f) {
+      const auto& fi = kTetFaces[f];
+      FaceKey key = sortedFaceKey(tet[fi[0]], tet[fi[1]], tet[fi[2]]);
+      auto [it, inserted] = faces.try_emplace(key, FaceUse{t, f, positive});
+      if (inserted || it->second.positive == positive) continue;
+      if (mesh.faceTag[t][f] == FaceTag::Crack) continue;
+      mesh.faceTag[t][f] = FaceTag::Crack;
+      mesh.faceTag[it->second.tet][it->second.face] = FaceTag::Crack;
+      crack.push_back({key.a, key.b, key.c});
+    }
+  }
+  std::sort(crack.begin(), crack.end());
+  return crack;
+}
+
 }  // namespace csmfrac

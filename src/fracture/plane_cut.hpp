@@ -39,4 +39,13 @@ struct CutResult {
 CutResult cutMesh(TetMesh& mesh, const CutPlane& plane, const std::vector<uint32_t>& regionTets,
                   const CutOptions& options);
 
+// A crack that follows the faces already there: each valid region tet goes
+// to the side of the plane its rest centroid is on, and every face shared by
+// two region tets on opposite sides becomes a crack face (tagged, returned
+// as sorted vertex triples). No vertex is added. This is the fallback for a
+// cluster that is stretched past the threshold but whose plane cuts no edge
+// and meets no face, typically a neighbourhood already refined by earlier
+// cracks: without it such a cluster could never break.
+std::vector<Tri> crackAlongFaces(TetMesh& mesh, const CutPlane& plane, const std::vector<uint32_t>& regionTets);
+
 }  // namespace csmfrac

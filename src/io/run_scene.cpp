@@ -148,6 +148,14 @@ RunSummary runScene(const Scene& scene, const RunOptions& options) {
   summary.tets = world.mesh().validTetCount();
   summary.clusters = world.clusters().validCount();
   summary.pieces = world.pieceCount();
+  {
+    uint32_t pieces = 0;
+    const std::vector<uint32_t> tetPiece = computePieces(world.mesh(), &pieces);
+    summary.pieceRestVolumes.assign(pieces, 0.0);
+    for (uint32_t t = 0; t < world.mesh().tetCount(); ++t)
+      if (world.mesh().tetValid[t]) summary.pieceRestVolumes[tetPiece[t]] += world.mesh().tetRestVolume[t];
+    std::sort(summary.pieceRestVolumes.rbegin(), summary.pieceRestVolumes.rend());
+  }
   summary.fractureEvents = world.fractureEvents();
   summary.events = world.fractureLog();
   summary.compactions = world.compactions();
@@ -183,6 +191,7 @@ std::string summaryJsonText(const RunSummary& s) {
   j["clusters"] = s.clusters;
   j["mesh_reoriented_tets"] = s.reorientedTets;
   j["pieces"] = s.pieces;
+  j["piece_rest_volumes"] = s.pieceRestVolumes;
   j["fracture_events"] = s.fractureEvents;
   nlohmann::json events = nlohmann::json::array();
   for (const FractureEvent& e : s.events) {
@@ -198,7 +207,8 @@ std::string summaryJsonText(const RunSummary& s) {
                       {"tets_added", e.tetsAdded},
                       {"vertices_added", e.verticesAdded},
                       {"crack_faces", e.crackFaces},
-                      {"snapped_vertices", e.snappedVertices}});
+                      {"snapped_vertices", e.snappedVertices},
+                      {"along_faces", e.alongFaces}});
   }
   j["events"] = events;
   j["compactions"] = s.compactions;

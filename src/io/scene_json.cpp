@@ -35,6 +35,8 @@ constexpr RealRange kThresholdRange{1.0, kInf, true, true};   // gamma: (1, inf)
 // would become inf and 1e-300 zero.
 constexpr RealRange kDensityRange{1e-6, 1e9, false, false};
 constexpr RealRange kSnapRange{0.0, 0.45, false, false};    // snap: [0, 0.45]
+constexpr RealRange kUnitRange{0.0, 1.0, false, false};     // priority_ratio, run_fraction: [0, 1]
+constexpr RealRange kMinPieceRange{0.0, 1000.0, false, false};  // min_piece: [0, 1000] median tet volumes
 constexpr std::int64_t kIntMax = std::numeric_limits<int>::max();
 // A run keeps a few bytes of timing per frame; ten million frames (46 hours
 // of simulated time at 60 fps) bounds that to well under a gigabyte.
@@ -178,7 +180,7 @@ SolverSettings readSolver(const SceneNode& node) {
 }
 
 FractureSettings readFracture(const SceneNode& node) {
-  node.expectObject({"enabled", "mode", "max_per_step", "cooldown_steps", "threshold", "snap"});
+  node.expectObject({"enabled", "mode", "max_per_step", "cooldown_steps", "threshold", "snap", "priority_ratio", "min_piece", "run", "run_fraction"});
   FractureSettings fracture;
   if (auto v = node.find("enabled")) fracture.enabled = v->boolean();
   if (auto v = node.find("mode")) {
@@ -189,6 +191,10 @@ FractureSettings readFracture(const SceneNode& node) {
   if (auto v = node.find("cooldown_steps")) fracture.cooldownSteps = v->integer(0, 100000);
   if (auto v = node.find("threshold")) fracture.threshold = v->real(kThresholdRange);
   if (auto v = node.find("snap")) fracture.snap = v->real(kSnapRange);
+  if (auto v = node.find("priority_ratio")) fracture.priorityRatio = v->real(kUnitRange);
+  if (auto v = node.find("min_piece")) fracture.minPiece = v->real(kMinPieceRange);
+  if (auto v = node.find("run")) fracture.run = v->boolean();
+  if (auto v = node.find("run_fraction")) fracture.runFraction = v->real(kUnitRange);
   return fracture;
 }
 

@@ -67,6 +67,19 @@ World::World(TetMesh mesh, WorldSettings settings) : m_state(std::make_unique<St
     std::nth_element(radii.begin(), radii.begin() + long(radii.size() / 2), radii.end());
     s.minBreakRadius = 0.25f * radii[radii.size() / 2];
   }
+  // Crumbs: no crack cuts off a piece under min_piece median tet volumes,
+  // nor, on a mesh of a few tets, under 1% of the whole.
+  std::vector<double> volumes;
+  double totalVolume = 0.0;
+  for (uint32_t t = 0; t < s.mesh.tetCount(); ++t)
+    if (s.mesh.tetValid[t]) {
+      volumes.push_back(s.mesh.tetRestVolume[t]);
+      totalVolume += s.mesh.tetRestVolume[t];
+    }
+  if (!volumes.empty()) {
+    std::nth_element(volumes.begin(), volumes.begin() + long(volumes.size() / 2), volumes.end());
+    s.minPieceVolume = std::min(s.settings.fracture.minPiece * volumes[volumes.size() / 2], 0.01 * totalVolume);
+  }
   if (s.clusters.validCount() == 0)
     throw Error(ErrorKind::Mesh, s.mesh.source + ": no cluster could be built (every 1-ring is flat or too small)");
 

@@ -37,6 +37,7 @@ struct World::State {
   std::vector<FractureCandidate> candidates;
   uint64_t compactions = 0;
   float minBreakRadius = 0.0f;             // smaller clusters break along existing faces (dense points)
+  double minPieceVolume = 0.0;             // a crack cuts off no piece smaller than this (rest volume)
   std::vector<FractureEvent> fractureLog;
   std::vector<uint32_t> priorityVertices;  // thesis §4.3 step 6: centres of clusters ahead of the last crack
   std::vector<CutPlane> crackPlanes;       // planes cut so far; the last one is continued by priority clusters
@@ -56,10 +57,15 @@ struct World::State {
   void stageDetect();
   void stageFracture();
   // Cuts the region of cluster c along `plane`; false when it cut nothing.
-  bool applyFracture(uint32_t c, float lambdaMax, const CutPlane& plane);
+  bool applyFracture(uint32_t c, float lambdaMax, const CutPlane& plane, bool alongFaces);
   // The cluster's own crack plane, or an earlier crack's plane when that one
   // passes through the cluster in nearly the same direction.
   CutPlane crackPlaneFor(uint32_t c, const Vec3f& restNormal) const;
+  // The clusters a crack from cluster c on `plane` runs through at once: c,
+  // and every cluster reached through members that is past the threshold,
+  // not cooling down, stretched along the plane's normal and centred within
+  // its radius of the plane.
+  std::vector<uint32_t> crackRun(uint32_t c, const CutPlane& plane) const;
   // Drops invalid tets and vertices and remaps everything that holds a
   // vertex index; runs when more than kCompactDeadFraction of the stored
   // tets are invalid, so its O(mesh) cost is spread over many cuts.

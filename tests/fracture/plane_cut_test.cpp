@@ -11,6 +11,7 @@
 #include "fracture/compaction.hpp"
 #include "fracture/plane_cut.hpp"
 #include "fracture/separation.hpp"
+#include "fracture/small_pieces.hpp"
 #include "mesh/face_key.hpp"
 #include "test_meshes.hpp"
 
@@ -159,6 +160,77 @@ TEST(FractureCut, PartialCutKeepsOnePieceAndAClosedSurface) {
   expectInvariants(mesh, v0, m0, 1000.0, "through");
 }
 
+// The fallback crack: each tet goes to the side its centroid is on. On a
+// 4x4x4 grid, y = 0.52 meets no grid face, and the tets split exactly along
+// the grid plane y = 0.5 below it: 16 squares, 2 triangles each.
+TEST(FractureCut, CrackAlongFacesFollowsTheNearestGridPlane) {
+  TetMesh mesh = test::gridBox({0, 0, 0}, {1, 1, 1}, 4, 4, 4);
+  const double v0 = totalRestVolume(mesh), m0 = totalMass(mesh);
+  const std::size_t tets = mesh.validTetCount(), vertices = mesh.vertexCount();
+  std::vector<Tri> crack = crackAlongFaces(mesh, {{0, 0.52, 0}, {0, 1, 0}}, allValidTets(mesh));
+  EXPECT_EQ(crack.size(), 32u);
+  for (const Tri& f : crack)
+    for (uint32_t v : f) EXPECT_FLOAT_EQ(mesh.restPos[v].y, 0.5f);
+  EXPECT_EQ(mesh.validTetCount(), tets);  // nothing is cut
+  EXPECT_EQ(mesh.vertexCount(), vertices);
+  separateAlongCrack(mesh, crack);
+  uint32_t pieces = 0;
+  computePieces(mesh, &pieces);
+  EXPECT_EQ(pieces, 2u);
+  expectInvariants(mesh, v0, m0, 1000.0, "along faces");
+  // Once separated there is nothing left to crack there.
+  EXPECT_TRUE(crackAlongFaces(mesh, {{0, 0.52, 0}, {0, 1, 0}}, allValidTets(mesh)).empty());
+}
+
+TEST(FractureCut, CrackAlongFacesOnATiltedPlaneGivesAClosedStaircase) {
+  TetMesh mesh = test::gridBox({0, 0, 0}, {1, 1, 1}, 4, 4, 4);
+  const double v0 = totalRestVolume(mesh), m0 = totalMass(mesh);
+  std::vector<Tri> crack = crackAlongFaces(mesh, {{0.5, 0.5, 0.5}, normalized(Vec3d{0.3, 1, 0.2})}, allValidTets(mesh));
+  EXPECT_GT(crack.size(), 32u);  // a staircase has more faces than the flat plane
+  separateAlongCrack(mesh, crack);
+  uint32_t pieces = 0;
+  computePieces(mesh, &pieces);
+  EXPECT_EQ(pieces, 2u);
+  expectInvariants(mesh, v0, m0, 1000.0, "tilted staircase");
+}
+
+// Crumbs: the crack faces around one tet would cut it off alone; they are
+// given back, while a crack between two big sides is kept whole.
+TEST(FractureCut, CrumbsStayJoinedAndBigSidesSeparate) {
+  TetMesh mesh = test::gridBox({0, 0, 0}, {1, 1, 1}, 4, 4, 4);
+  const double v0 = totalRestVolume(mesh), m0 = totalMass(mesh);
+  std::vector<Tri> plane = crackAlongFaces(mesh, {{0, 0.52, 0}, {0, 1, 0}}, allValidTets(mesh));
+  ASSERT_EQ(plane.size(), 32u);
+  // An interior tet far from the plane (its centroid near (0.4, 0.15, 0.4)).
+  uint32_t lone = UINT32_MAX;
+  for (uint32_t t = 0; t < mesh.tetCount() && lone == UINT32_MAX; ++t) {
+    Vec3f c{};
+    for (uint32_t v : mesh.tets[t]) c += mesh.restPos[v] * 0.25f;
+    if (c.y < 0.2f && c.x > 0.3f && c.x < 0.45f && c.z > 0.3f && c.z < 0.45f) lone = t;
+  }
+  ASSERT_NE(lone, UINT32_MAX);
+  std::vector<Tri> crack = plane;
+  for (const auto& fi : kTetFaces) {
+    FaceKey k = sortedFaceKey(mesh.tets[lone][fi[0]], mesh.tets[lone][fi[1]], mesh.tets[lone][fi[2]]);
+    crack.push_back({k.a, k.b, k.c});
+  }
+  std::sort(crack.begin(), crack.end());
+  const Csr vertexTets = buildVertexTets(mesh);
+  const double tetVolume = mesh.tetRestVolume[lone];
+
+  std::vector<Tri> allowed = crack;
+  EXPECT_EQ(keepCrumbsJoined(mesh, vertexTets, allowed, 0.0), 0u);  // 0: any piece may be cut off
+  EXPECT_EQ(allowed.size(), 36u);
+
+  EXPECT_EQ(keepCrumbsJoined(mesh, vertexTets, crack, 2.0 * tetVolume), 4u);
+  EXPECT_EQ(crack, plane);
+  separateAlongCrack(mesh, crack);
+  uint32_t pieces = 0;
+  computePieces(mesh, &pieces);
+  EXPECT_EQ(pieces, 2u);
+  expectInvariants(mesh, v0, m0, 1000.0, "crumb kept");
+}
+
 TEST(FractureCut, RandomPlanesOnCube494KeepEveryInvariant) {
   if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
   TetMesh mesh = buildTetMesh(readTetGen(test::cube494Path()), 1000.0);
@@ -195,6 +267,56 @@ TEST(FractureCut, RandomPlanesOnCube494KeepEveryInvariant) {
     }
     if (HasFailure()) break;
   }
+}
+
+// The world's pipeline (plane cut, faces where the plane cuts nothing,
+// crumbs kept joined, separation) on 100 random regions and planes: every
+// invariant holds after each cut, and no piece ever gets smaller than the
+// crumb volume.
+TEST(FractureCut, RandomWorldStyleCutsLeaveNoCrumbs) {
+  if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
+  TetMesh mesh = buildTetMesh(readTetGen(test::cube494Path()), 1000.0);
+  const double v0 = totalRestVolume(mesh), m0 = totalMass(mesh);
+  std::vector<double> volumes;
+  for (uint32_t t = 0; t < mesh.tetCount(); ++t) volumes.push_back(mesh.tetRestVolume[t]);
+  std::nth_element(volumes.begin(), volumes.begin() + long(volumes.size() / 2), volumes.end());
+  const double minVolume = 2.0 * volumes[volumes.size() / 2];
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::size_t crumbFaces = 0, alongFaces = 0;
+  for (int k = 0; k < 100; ++k) {
+    // Crossing cracks in the middle block make crumbs between them.
+    Vec3d point{0.2 + 0.6 * u(rng), 0.2 + 0.6 * u(rng), 0.2 + 0.6 * u(rng)};
+    Vec3d normal = normalized(Vec3d{g(rng), g(rng), g(rng)});
+    std::vector<uint32_t> region;
+    for (uint32_t t = 0; t < mesh.tetCount(); ++t) {
+      if (!mesh.tetValid[t]) continue;
+      Vec3d c{};
+      for (uint32_t v : mesh.tets[t]) c += mesh.restPos[v].cast<double>() * 0.25;
+      if (norm(c - point) < 0.12) region.push_back(t);
+    }
+    CutResult cut = cutMesh(mesh, {point, normal}, region, CutOptions{});
+    if (cut.crackFaces.empty()) {
+      cut.crackFaces = crackAlongFaces(mesh, {point, normal}, region);
+      alongFaces += !cut.crackFaces.empty();
+    }
+    crumbFaces += keepCrumbsJoined(mesh, buildVertexTets(mesh), cut.crackFaces, minVolume);
+    separateAlongCrack(mesh, cut.crackFaces);
+    const std::string label = "cut " + std::to_string(k);
+    expectInvariants(mesh, v0, m0, 1000.0, label);
+    uint32_t pieces = 0;
+    std::vector<uint32_t> tetPiece = computePieces(mesh, &pieces);
+    std::vector<double> pieceVolume(pieces, 0.0);
+    for (uint32_t t = 0; t < mesh.tetCount(); ++t)
+      if (mesh.tetValid[t]) pieceVolume[tetPiece[t]] += mesh.tetRestVolume[t];
+    for (double v : pieceVolume) EXPECT_GE(v, minVolume) << label;
+    if (HasFailure()) break;
+  }
+  test::measured("crumb_faces_given_back", double(crumbFaces));
+  test::measured("tets_at_end", double(mesh.validTetCount()));
+  test::measured("cuts_along_faces", double(alongFaces));
+  EXPECT_GT(crumbFaces, 0u);  // the random cuts do make crumbs, and they were kept joined
 }
 
 }  // namespace

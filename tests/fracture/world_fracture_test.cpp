@@ -20,12 +20,17 @@ World sceneWorld(const std::string& name, int frames, const std::vector<std::str
   return world;
 }
 
-// Volume and mass conserved, each piece closed, and no cluster has members
+// Volume and mass conserved, every tet positive, each piece closed, and no cluster has members
 // in two pieces (clusters are rebuilt from connectivity after every cut).
 void expectWorldInvariants(const World& world, double volume0, double mass0) {
   const TetMesh& mesh = world.mesh();
   EXPECT_NEAR(totalRestVolume(mesh), volume0, 1e-6 * volume0);
   EXPECT_NEAR(totalMass(mesh), mass0, 1e-6 * mass0);
+  for (uint32_t t = 0; t < mesh.tetCount(); ++t) {
+    if (mesh.tetValid[t]) {
+      EXPECT_GT(mesh.tetRestVolume[t], 0.0) << "tet " << t;
+    }
+  }
   uint32_t pieces = 0;
   std::vector<uint32_t> tetPiece = computePieces(mesh, &pieces);
   EXPECT_EQ(pieces, world.pieceCount());
@@ -65,37 +70,106 @@ TEST(FractureWorld, SingleTetBreaksAndAPieceBreaksAgain) {
   EXPECT_GT(std::count(s.tags.begin(), s.tags.end(), FaceTag::Crack), 0);
 }
 
-// Thesis §7.1.2, first part: cube494 pulled down breaks in two below the
-// fixed top face (the slab above the crack holds 7.6% of the volume), and
-// every invariant holds. (The re-fracture of the lower piece is not there
-// yet; see the fracture issue's notes.)
-TEST(FractureWorld, CubePullBreaksInTwoAndKeepsInvariants) {
-  if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
-  World world = sceneWorld("cube_pull", 80);
-  EXPECT_EQ(world.fractureEvents(), 27u);
-  EXPECT_EQ(world.pieceCount(), 2u);
-  EXPECT_GE(world.compactions(), 1u);  // and it changed nothing: compaction keeps every order (see compaction.hpp)
-  EXPECT_LE(world.mesh().tetCount(), 3 * world.mesh().validTetCount());  // dead tets do not pile up
+// Rest volumes of the pieces, largest first.
+std::vector<double> pieceVolumes(const World& world) {
   uint32_t pieces = 0;
   std::vector<uint32_t> tetPiece = computePieces(world.mesh(), &pieces);
   std::vector<double> volume(pieces, 0.0);
   for (uint32_t t = 0; t < world.mesh().tetCount(); ++t)
     if (world.mesh().tetValid[t]) volume[tetPiece[t]] += world.mesh().tetRestVolume[t];
-  std::sort(volume.begin(), volume.end());
-  EXPECT_GT(volume.front(), 0.05);  // a real slab, not a sliver
-  expectWorldInvariants(world, 1.0, 1000.0);
-  // bounded speed: nothing flies off
+  std::sort(volume.rbegin(), volume.rend());
+  return volume;
+}
+
+float fastestSpeed(const World& world) {
   float fastest = 0.0f;
   for (std::size_t v = 0; v < world.mesh().vertexCount(); ++v)
     if (world.mesh().vertexValid[v]) fastest = std::max(fastest, norm(world.velocities()[v]));
-  EXPECT_LT(fastest, 100.0f);
+  return fastest;
+}
+
+// Thesis §7.1.2, first part: cube494 pulled down tears below the fixed top
+// face. The crack runs across the cube in one cut (one cluster's cut and
+// the clusters it runs through), and the slab above it is a real slab.
+TEST(FractureWorld, CubePullTearsAcrossInOneCut) {
+  if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
+  World world = sceneWorld("cube_pull", 80);
+  EXPECT_EQ(world.fractureEvents(), 1u);
+  EXPECT_EQ(world.pieceCount(), 2u);
+  std::vector<double> volume = pieceVolumes(world);
+  ASSERT_EQ(volume.size(), 2u);
+  EXPECT_GT(volume[1], 0.05);  // a real slab, not a sliver
+  EXPECT_LT(volume[1], 0.10);
+  expectWorldInvariants(world, 1.0, 1000.0);
+  EXPECT_LT(fastestSpeed(world), 100.0f);
+}
+
+// Without the running crack (one cluster per step, as in the thesis) the
+// same tear takes many more cuts, and in 80 frames it has not gone through.
+TEST(FractureWorld, WithoutTheRunningCrackTheTearTakesManyCuts) {
+  if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
+  World world = sceneWorld("cube_pull", 80, {"fracture.run=false"});
+  EXPECT_GT(world.fractureEvents(), 10u);
+  expectWorldInvariants(world, 1.0, 1000.0);
+}
+
+// Thesis §7.1.2 in full: after the tear the right handle pulls the lower
+// piece sideways and it breaks again, into a left and a right half. Four
+// pieces at the end: the top slab, the two halves, and one small chunk.
+TEST(FractureWorld, CubePullLowerPieceBreaksAgain) {
+  if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
+  World world = sceneWorld("cube_pull", 300);
+  EXPECT_EQ(world.fractureEvents(), 72u);
+  EXPECT_EQ(world.pieceCount(), 4u);
+  std::vector<double> volume = pieceVolumes(world);
+  ASSERT_EQ(volume.size(), 4u);
+  EXPECT_GT(volume[0], 0.35);  // the halves
+  EXPECT_GT(volume[1], 0.35);
+  EXPECT_GT(volume[2], 0.04);  // the top slab
+  EXPECT_GT(volume[3], 0.001);  // no crumb
+  EXPECT_LE(world.mesh().tetCount(), 3 * world.mesh().validTetCount());  // dead tets do not pile up
+  EXPECT_GE(world.compactions(), 1u);
+  expectWorldInvariants(world, 1.0, 1000.0);
+  EXPECT_LT(fastestSpeed(world), 100.0f);
+}
+
+// Thesis §7.1.3: pulled at the right face while the left is held, then up.
+// The thesis left the pieces joined by a cluster; here the cube comes off
+// the held face completely.
+TEST(FractureWorld, CubePullSideSeparatesCompletely) {
+  if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
+  World world = sceneWorld("cube_pull_side", 300);
+  EXPECT_EQ(world.fractureEvents(), 2u);
+  EXPECT_EQ(world.pieceCount(), 3u);
+  std::vector<double> volume = pieceVolumes(world);
+  ASSERT_EQ(volume.size(), 3u);
+  EXPECT_GT(volume[0], 0.8);   // the cube, free of the held face
+  EXPECT_GT(volume[2], 0.01);  // no crumb
+  // The big piece holds no vertex of the fixed handle any more.
+  uint32_t pieces = 0;
+  std::vector<uint32_t> tetPiece = computePieces(world.mesh(), &pieces);
+  std::vector<double> byPiece(pieces, 0.0);
+  for (uint32_t t = 0; t < world.mesh().tetCount(); ++t)
+    if (world.mesh().tetValid[t]) byPiece[tetPiece[t]] += world.mesh().tetRestVolume[t];
+  const uint32_t big = uint32_t(std::max_element(byPiece.begin(), byPiece.end()) - byPiece.begin());
+  std::vector<uint8_t> heldPiece(pieces, 0);
+  for (uint32_t t = 0; t < world.mesh().tetCount(); ++t) {
+    if (!world.mesh().tetValid[t]) continue;
+    for (uint32_t v : world.mesh().tets[t])
+      if (std::binary_search(world.handleVertices()[0].begin(), world.handleVertices()[0].end(), v))
+        heldPiece[tetPiece[t]] = 1;
+  }
+  EXPECT_EQ(heldPiece[big], 0);
+  expectWorldInvariants(world, 1.0, 1000.0);
+  EXPECT_LT(fastestSpeed(world), 100.0f);
 }
 
 // Multi mode: several well-separated cuts per step, each measured again on
-// the current mesh before it is made; every invariant still holds.
+// the current mesh before it is made; every invariant still holds. (The
+// running crack is off here: it would take the neighbours into one cut.)
 TEST(FractureWorld, MultiModeCutsSeveralPerStepAndKeepsInvariants) {
   if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
-  World world = sceneWorld("cube_pull", 40, {"fracture.mode=multi", "fracture.max_per_step=4"});
+  World world = sceneWorld("cube_pull", 40, {"fracture.mode=multi", "fracture.max_per_step=4", "fracture.run=false"});
   std::map<uint64_t, int> perStep;
   for (const FractureEvent& e : world.fractureLog()) ++perStep[e.step];
   int most = 0;

@@ -138,6 +138,11 @@ TEST(SceneDefaults, MinimalSceneHasEveryDefault) {
   EXPECT_EQ(f.maxPerStep, 1);
   EXPECT_EQ(f.cooldownSteps, 10);
   EXPECT_EQ(f.threshold, 1.5);
+  EXPECT_EQ(f.snap, 0.05);
+  EXPECT_EQ(f.priorityRatio, 0.5);
+  EXPECT_EQ(f.minPiece, 2.0);
+  EXPECT_TRUE(f.run);
+  EXPECT_EQ(f.runFraction, 0.25);
 
   EXPECT_TRUE(scene.world.handles.empty());
   EXPECT_EQ(scene.output.dir, "out/my_scene");
@@ -156,7 +161,8 @@ TEST(SceneDefaults, WritingEveryDefaultGivesTheSameScene) {
                "gravity": [0, -9.81, 0], "threads": 1, "substeps": 1, "rotation_iterations": 2,
                "cold_rotation_iterations": 30, "damping": 0},
     "fracture": {"enabled": true, "mode": "thesis", "max_per_step": 1, "cooldown_steps": 10,
-                 "threshold": 1.5},
+                 "threshold": 1.5, "snap": 0.05, "priority_ratio": 0.5, "min_piece": 2, "run": true,
+                 "run_fraction": 0.25},
     "handles": [],
     "output": {"dir": "out/my_scene", "every": 1, "surface_obj": true, "rest_obj": true, "vtu": true}
   })";
@@ -174,6 +180,11 @@ TEST(SceneDefaults, WritingEveryDefaultGivesTheSameScene) {
   EXPECT_EQ(a.world.solver.coldRotationIterations, b.world.solver.coldRotationIterations);
   EXPECT_EQ(a.world.fracture.threshold, b.world.fracture.threshold);
   EXPECT_EQ(a.world.fracture.cooldownSteps, b.world.fracture.cooldownSteps);
+  EXPECT_EQ(a.world.fracture.snap, b.world.fracture.snap);
+  EXPECT_EQ(a.world.fracture.priorityRatio, b.world.fracture.priorityRatio);
+  EXPECT_EQ(a.world.fracture.minPiece, b.world.fracture.minPiece);
+  EXPECT_EQ(a.world.fracture.run, b.world.fracture.run);
+  EXPECT_EQ(a.world.fracture.runFraction, b.world.fracture.runFraction);
   EXPECT_EQ(a.output.dir, b.output.dir);
 }
 
@@ -384,6 +395,12 @@ TEST(SceneErrors, OutOfRangeNamesPathValueAndRange) {
       {"fracture.threshold", "0.5", "(1, inf)"},
       {"output.every", "0", "[1, 2147483647]"},
       {"fracture.snap", "0.5", "[0, 0.45]"},
+      {"fracture.priority_ratio", "-0.1", "[0, 1]"},
+      {"fracture.priority_ratio", "1.5", "[0, 1]"},
+      {"fracture.run_fraction", "-1", "[0, 1]"},
+      {"fracture.run_fraction", "2", "[0, 1]"},
+      {"fracture.min_piece", "-1", "[0, 1000]"},
+      {"fracture.min_piece", "1001", "[0, 1000]"},
   };
   for (const RangeCase& c : cases) {
     const std::string path = c.path;
@@ -442,6 +459,7 @@ TEST(SceneErrors, WrongTypesNamePathAndType) {
                    "\"gpu\" is not a known backend");
   expectSceneError(withMesh(R"("solver": {"thread": 4})"), "unknown key \"solver.thread\"", "threads");
   expectSceneError(withMesh(R"("fracture": {"enabled": 1})"), "fracture.enabled", "expected true or false, got 1");
+  expectSceneError(withMesh(R"("fracture": {"run": "yes"})"), "fracture.run", "expected true or false, got \"yes\"");
   expectSceneError(withMesh(R"("fracture": {"mode": "single"})"), "fracture.mode",
                    "\"single\" is not one of \"thesis\" or \"multi\"");
   expectSceneError(withMesh(R"("fracture": {"gamma": 1.5})"), "unknown key \"fracture.gamma\"", "threshold");
@@ -869,36 +887,52 @@ TEST(SceneShipped, CubePullMatchesThesisTable73) {
   EXPECT_EQ(scene.world.solver.dtSeconds, 1.0 / 60.0);
 
   const std::vector<HandleSpec>& h = scene.world.handles;
-  ASSERT_EQ(h.size(), 2u);
+  ASSERT_EQ(h.size(), 3u);
   EXPECT_EQ(h[0].type, HandleSpec::Type::Fixed);
   EXPECT_EQ(h[0].select.boxMin.y, 0.95);
-  EXPECT_EQ(h[1].type, HandleSpec::Type::Scripted);
-  EXPECT_EQ(h[1].select.boxMax.y, 0.05);
-  ASSERT_EQ(h[1].keyframes.size(), 3u);
-  EXPECT_EQ(h[1].keyframes[1].timeSeconds, 2.0);
-  EXPECT_EQ(h[1].keyframes[1].offset, (Vec3d{0, -0.8, 0}));
-  EXPECT_EQ(h[1].keyframes[2].timeSeconds, 4.0);
-  EXPECT_EQ(h[1].keyframes[2].offset, (Vec3d{0.8, -0.8, 0}));
+  for (int i : {1, 2}) {
+    EXPECT_EQ(h[i].type, HandleSpec::Type::Scripted);
+    EXPECT_EQ(h[i].select.boxMax.y, 0.4);
+    ASSERT_GE(h[i].keyframes.size(), 2u);
+    EXPECT_EQ(h[i].keyframes[1].timeSeconds, 2.0);
+    EXPECT_EQ(h[i].keyframes[1].offset, (Vec3d{0, -0.8, 0}));  // both pull down together
+  }
+  EXPECT_EQ(h[1].select.boxMax.x, 0.45);
+  EXPECT_EQ(h[2].select.boxMin.x, 0.55);
+  ASSERT_EQ(h[1].keyframes.size(), 2u);  // the left one then stays
+  ASSERT_EQ(h[2].keyframes.size(), 3u);  // the right one moves sideways
+  EXPECT_EQ(h[2].keyframes[2].timeSeconds, 4.0);
+  EXPECT_EQ(h[2].keyframes[2].offset, (Vec3d{0.8, -0.8, 0}));
 }
 
-TEST(SceneShipped, CubePullHandlesSelectTopAndBottomFaces) {
+TEST(SceneShipped, CubePullHandlesSelectTheTopFaceAndTwoLowerBlocks) {
   const Scene scene = loadScene((sourceDir() / "scenes" / "cube_pull.json").string());
   const RawTetMesh mesh = loadSceneMesh(scene);
   // The thesis cube has 494 vertices; TetGen's nearest count is 495 (data/README.md).
   EXPECT_NEAR(double(mesh.points.size()), 494.0, 5.0);
-  int top = 0, bottom = 0;
+  int top = 0, left = 0, right = 0;
   for (const Vec3d& p : mesh.points) {
-    if (inBox(p, scene.world.handles[0].select)) {
+    const bool t = inBox(p, scene.world.handles[0].select), l = inBox(p, scene.world.handles[1].select),
+               r = inBox(p, scene.world.handles[2].select);
+    EXPECT_LE(int(t) + int(l) + int(r), 1);  // no vertex in two handles
+    if (t) {
       ++top;
       EXPECT_NEAR(p.y, 1.0, 0.05);
     }
-    if (inBox(p, scene.world.handles[1].select)) {
-      ++bottom;
-      EXPECT_NEAR(p.y, 0.0, 0.05);
+    if (l) {
+      ++left;
+      EXPECT_LE(p.y, 0.4);
+      EXPECT_LE(p.x, 0.45);
+    }
+    if (r) {
+      ++right;
+      EXPECT_LE(p.y, 0.4);
+      EXPECT_GE(p.x, 0.55);
     }
   }
   EXPECT_GE(top, 4);
-  EXPECT_GE(bottom, 4);
+  EXPECT_GE(left, 20);
+  EXPECT_GE(right, 20);
 }
 
 // ---- docs/scenes.md ---------------------------------------------------------------------
