@@ -68,12 +68,14 @@ void World::State::stageFracture() {
       if (attempts == kAttempts) break;
       if (clusters.cooldown[c->cluster] > 0) continue;  // failed earlier in this step
       ++attempts;
+      const uint32_t center = clusters.centerVertex[c->cluster];
+      const CutPlane plane = continues ? crackPlanes.back() : crackPlaneFor(c->cluster, c->restNormal);
+      const CutOutcome outcome = applyFracture(c->cluster, c->lambdaMax, plane, !continues);
+      if (outcome != CutOutcome::Nothing) return;  // cut, or cluster ids changed
       if (continues) {
-        if (applyFracture(c->cluster, c->lambdaMax, crackPlanes.back(), false)) return;
-        auto it = std::lower_bound(priorityVertices.begin(), priorityVertices.end(), clusters.centerVertex[c->cluster]);
-        priorityVertices.erase(it);
+        auto it = std::lower_bound(priorityVertices.begin(), priorityVertices.end(), center);
+        if (it != priorityVertices.end() && *it == center) priorityVertices.erase(it);
       } else {
-        if (applyFracture(c->cluster, c->lambdaMax, crackPlaneFor(c->cluster, c->restNormal), true)) return;
         clusters.cooldown[c->cluster] = fs.cooldownSteps;
       }
     }
@@ -115,13 +117,14 @@ void World::State::stageFracture() {
     if (!(clusters.lambdaMax[c] > float(fs.threshold))) continue;
     cracks.emplace_back(clusters.restCentroid[c], p.radius);
     const uint64_t compactionsBefore = compactions;
-    if (applyFracture(c, clusters.lambdaMax[c], crackPlaneFor(c, clusters.crackNormalRest[c]), true)) {
-      ++made;
-      if (compactions != compactionsBefore) break;  // vertex ids in `pending` are stale
-      indexClusters();
-    } else {
+    const CutOutcome outcome = applyFracture(c, clusters.lambdaMax[c], crackPlaneFor(c, clusters.crackNormalRest[c]), true);
+    if (outcome == CutOutcome::Nothing) {
       clusters.cooldown[c] = fs.cooldownSteps;
+      continue;
     }
+    made += outcome == CutOutcome::Cut;
+    if (compactions != compactionsBefore) break;  // vertex ids in `pending` are stale
+    indexClusters();
   }
 }
 
@@ -182,7 +185,7 @@ std::vector<uint32_t> World::State::crackRun(uint32_t c, const CutPlane& plane) 
   return run;
 }
 
-bool World::State::applyFracture(uint32_t c, float lambdaMax, const CutPlane& plane, bool alongFaces) {
+World::State::CutOutcome World::State::applyFracture(uint32_t c, float lambdaMax, const CutPlane& plane, bool alongFaces) {
   const FractureSettings& fs = settings.fracture;
   const uint32_t centerVertex = clusters.centerVertex[c];
   const RestQuat brokenRotation = clusters.rotation[c];
@@ -206,13 +209,15 @@ bool World::State::applyFracture(uint32_t c, float lambdaMax, const CutPlane& pl
   options.snap = clusterRadius(clusters, c) < minBreakRadius ? 0.45 : fs.snap;
   CutResult cut = cutMesh(mesh, plane, region, options);
   bool followedFaces = false;
-  if (cut.crackFaces.empty() && alongFaces) {
+  // Only where the plane split nothing: after splits the region's tets are
+  // not the ones there now.
+  if (cut.crackFaces.empty() && cut.newVertices.empty() && alongFaces) {
     cut.crackFaces = crackAlongFaces(mesh, plane, region);
     followedFaces = !cut.crackFaces.empty();
   }
   if (!cut.newVertices.empty()) vertexTets = buildVertexTets(mesh);
   keepCrumbsJoined(mesh, vertexTets, cut.crackFaces, minPieceVolume);
-  if (cut.crackFaces.empty() && cut.newVertices.empty()) return false;
+  if (cut.crackFaces.empty() && cut.newVertices.empty()) return CutOutcome::Nothing;
   SeparationResult sep = separateAlongCrack(mesh, cut.crackFaces);
 
   // Per-vertex state for the new vertices. An edge vertex joins a handle
@@ -280,8 +285,20 @@ bool World::State::applyFracture(uint32_t c, float lambdaMax, const CutPlane& pl
       clusters.rotation[k] = old.rotation[it->second];
       clusters.rotationWarm[k] = old.rotationWarm[it->second];
       clusters.cooldown[k] = old.cooldown[it->second];
+      // The last sweep's stretch, for a later crack in the same step to run
+      // through (multi mode); clusters of the cut itself cool down anyway.
+      clusters.lambdaMax[k] = old.lambdaMax[it->second];
+      clusters.crackNormalRest[k] = old.crackNormalRest[it->second];
+      clusters.centroid[k] = old.centroid[it->second];
     }
     if (touched.count(v)) clusters.cooldown[k] = fs.cooldownSteps;
+  }
+
+  surfaceDirty = true;
+  piecesDirty = true;
+  if (cut.crackFaces.empty()) {  // refined only: the mesh changed, nothing broke
+    if (deadTetFraction(mesh) > kCompactDeadFraction) compact();
+    return CutOutcome::Refined;
   }
 
   // Priority list (thesis §4.3 step 6): vertices next to the region, near
@@ -313,10 +330,8 @@ bool World::State::applyFracture(uint32_t c, float lambdaMax, const CutPlane& pl
   event.alongFaces = followedFaces;
   fractureLog.push_back(event);
   crackPlanes.push_back(plane);
-  surfaceDirty = true;
-  piecesDirty = true;
   if (deadTetFraction(mesh) > kCompactDeadFraction) compact();
-  return true;
+  return CutOutcome::Cut;
 }
 
 void World::State::compact() {

@@ -257,7 +257,6 @@ std::vector<Tri> crackAlongFaces(TetMesh& mesh, const CutPlane& plane, const std
       FaceKey key = sortedFaceKey(tet[fi[0]], tet[fi[1]], tet[fi[2]]);
       auto [it, inserted] = faces.try_emplace(key, FaceUse{t, f, positive});
       if (inserted || it->second.positive == positive) continue;
-      if (mesh.faceTag[t][f] == FaceTag::Crack) continue;
       mesh.faceTag[t][f] = FaceTag::Crack;
       mesh.faceTag[it->second.tet][it->second.face] = FaceTag::Crack;
       crack.push_back({key.a, key.b, key.c});

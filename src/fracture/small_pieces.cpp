@@ -33,7 +33,7 @@ uint32_t acrossFace(const TetMesh& mesh, const Csr& vertexTets, uint32_t t, uint
 
 }  // namespace
 
-std::size_t keepCrumbsJoined(const TetMesh& mesh, const Csr& vertexTets, std::vector<Tri>& crackFaces,
+std::size_t keepCrumbsJoined(TetMesh& mesh, const Csr& vertexTets, std::vector<Tri>& crackFaces,
                              double minVolume) {
   if (crackFaces.empty() || !(minVolume > 0.0)) return 0;
   std::set<Tri, TriLess> crack(crackFaces.begin(), crackFaces.end());
@@ -83,10 +83,24 @@ std::size_t keepCrumbsJoined(const TetMesh& mesh, const Csr& vertexTets, std::ve
       big.insert(piece.begin(), piece.end());
       continue;
     }
-    // A crumb: give back the crack faces on its boundary.
+    // A crumb: give back the crack faces on its boundary, untagged on both
+    // sides (a later crack may follow them again).
     for (uint32_t t : piece) {
       const Tet& tet = mesh.tets[t];
-      for (const auto& fi : kTetFaces) removed += crack.erase(key(tet[fi[0]], tet[fi[1]], tet[fi[2]]));
+      for (int f = 0; f < 4; ++f) {
+        const auto& fi = kTetFaces[f];
+        const uint32_t a = tet[fi[0]], b = tet[fi[1]], c = tet[fi[2]];
+        if (!crack.erase(key(a, b, c))) continue;
+        ++removed;
+        mesh.faceTag[t][f] = FaceTag::Surface;
+        const uint32_t n = acrossFace(mesh, vertexTets, t, a, b, c);
+        if (n == UINT32_MAX) continue;
+        for (int g = 0; g < 4; ++g) {
+          const auto& gi = kTetFaces[g];
+          if (key(mesh.tets[n][gi[0]], mesh.tets[n][gi[1]], mesh.tets[n][gi[2]]) == key(a, b, c))
+            mesh.faceTag[n][g] = FaceTag::Surface;
+        }
+      }
     }
     // Joined to its neighbours now, but not known to be big: a neighbour
     // that is a crumb too is grown through it later and counts its volume.

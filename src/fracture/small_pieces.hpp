@@ -14,8 +14,9 @@ namespace csmfrac {
 // connected through shared faces that are not crack faces; each region tet
 // next to a crack face is grown until its piece passes `minVolume` (cheap:
 // a big side stops growing at once). `vertexTets` must describe the mesh as
-// it is now (after the cut's edge splits). Returns how many faces it removed.
-std::size_t keepCrumbsJoined(const TetMesh& mesh, const Csr& vertexTets, std::vector<Tri>& crackFaces,
+// it is now (after the cut's edge splits). A removed face is tagged a plain
+// face again on both its tets. Returns how many faces it removed.
+std::size_t keepCrumbsJoined(TetMesh& mesh, const Csr& vertexTets, std::vector<Tri>& crackFaces,
                              double minVolume);
 
 }  // namespace csmfrac

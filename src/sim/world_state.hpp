@@ -57,7 +57,11 @@ struct World::State {
   void stageDetect();
   void stageFracture();
   // Cuts the region of cluster c along `plane`; false when it cut nothing.
-  bool applyFracture(uint32_t c, float lambdaMax, const CutPlane& plane, bool alongFaces);
+  // Nothing: the plane cut nothing and the mesh is as it was. Refined: edges
+  // were split but every crack face would have cut off a crumb, so nothing
+  // separated; cluster ids changed, no event is logged. Cut: an event.
+  enum class CutOutcome { Nothing, Refined, Cut };
+  CutOutcome applyFracture(uint32_t c, float lambdaMax, const CutPlane& plane, bool alongFaces);
   // The cluster's own crack plane, or an earlier crack's plane when that one
   // passes through the cluster in nearly the same direction.
   CutPlane crackPlaneFor(uint32_t c, const Vec3f& restNormal) const;

@@ -194,6 +194,19 @@ TEST(FractureCut, CrackAlongFacesOnATiltedPlaneGivesAClosedStaircase) {
   expectInvariants(mesh, v0, m0, 1000.0, "tilted staircase");
 }
 
+// Faces given back are plain faces again: the same crack can follow them later.
+TEST(FractureCut, FacesGivenBackCanCrackAgain) {
+  TetMesh mesh = test::gridBox({0, 0, 0}, {1, 1, 1}, 4, 4, 4);
+  const CutPlane plane{{0, 0.52, 0}, {0, 1, 0}};
+  std::vector<Tri> crack = crackAlongFaces(mesh, plane, allValidTets(mesh));
+  ASSERT_EQ(crack.size(), 32u);
+  EXPECT_EQ(keepCrumbsJoined(mesh, buildVertexTets(mesh), crack, 1e9), 32u);  // everything is a crumb
+  EXPECT_TRUE(crack.empty());
+  for (uint32_t t = 0; t < mesh.tetCount(); ++t)
+    for (FaceTag tag : mesh.faceTag[t]) EXPECT_EQ(tag, FaceTag::Surface) << "tet " << t;
+  EXPECT_EQ(crackAlongFaces(mesh, plane, allValidTets(mesh)).size(), 32u);
+}
+
 // Crumbs: the crack faces around one tet would cut it off alone; they are
 // given back, while a crack between two big sides is kept whole.
 TEST(FractureCut, CrumbsStayJoinedAndBigSidesSeparate) {
@@ -224,6 +237,7 @@ TEST(FractureCut, CrumbsStayJoinedAndBigSidesSeparate) {
 
   EXPECT_EQ(keepCrumbsJoined(mesh, vertexTets, crack, 2.0 * tetVolume), 4u);
   EXPECT_EQ(crack, plane);
+  for (FaceTag tag : mesh.faceTag[lone]) EXPECT_EQ(tag, FaceTag::Surface);
   separateAlongCrack(mesh, crack);
   uint32_t pieces = 0;
   computePieces(mesh, &pieces);

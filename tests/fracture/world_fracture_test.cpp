@@ -44,6 +44,7 @@ void expectWorldInvariants(const World& world, double volume0, double mass0) {
     for (uint32_t s = cs.offsets[c]; s < cs.offsets[c + 1]; ++s)
       EXPECT_EQ(vertexPiece[cs.memberVertex[s]], vertexPiece[cs.centerVertex[c]]) << "cluster " << c;
   }
+  for (const FractureEvent& e : world.fractureLog()) EXPECT_GT(e.crackFaces, 0u) << "step " << e.step;  // an event opens a crack
   const BoundarySurface& surface = world.surface();
   std::vector<std::vector<Tri>> byPiece(pieces);
   for (std::size_t i = 0; i < surface.triangles.size(); ++i) byPiece[surface.piece[i]].push_back(surface.triangles[i]);
@@ -119,7 +120,7 @@ TEST(FractureWorld, WithoutTheRunningCrackTheTearTakesManyCuts) {
 TEST(FractureWorld, CubePullLowerPieceBreaksAgain) {
   if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
   World world = sceneWorld("cube_pull", 300);
-  EXPECT_EQ(world.fractureEvents(), 72u);
+  EXPECT_EQ(world.fractureEvents(), 84u);
   EXPECT_EQ(world.pieceCount(), 4u);
   std::vector<double> volume = pieceVolumes(world);
   ASSERT_EQ(volume.size(), 4u);
