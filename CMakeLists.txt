@@ -48,6 +48,17 @@ target_include_directories(csmfrac_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(csmfrac_cli PRIVATE csmfrac::csmfrac csmfrac_warnings CLI11::CLI11
   nlohmann_json::nlohmann_json)
 
+# Micro-benchmarks (Google Benchmark, Debian's libbenchmark-dev): run by
+# `make bench`, never by ctest except for one quick smoke run below.
+option(CSMFRAC_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
+if(CSMFRAC_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_executable(csmfrac_bench bench/micro_benchmarks.cpp)
+  target_include_directories(csmfrac_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_compile_definitions(csmfrac_bench PRIVATE CSMFRAC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  target_link_libraries(csmfrac_bench PRIVATE csmfrac::csmfrac csmfrac_warnings benchmark::benchmark)
+endif()
+
 add_executable(hello_fracture examples/hello_fracture.cpp)
 target_link_libraries(hello_fracture PRIVATE csmfrac::csmfrac csmfrac_warnings)
 
@@ -68,6 +79,14 @@ if(CSMFRAC_BUILD_TESTS)
   include(GoogleTest)
   gtest_discover_tests(csmfrac_tests DISCOVERY_TIMEOUT 60)
   add_test(NAME example_hello_fracture COMMAND hello_fracture)
+  if(CSMFRAC_BUILD_BENCH)
+    # The benchmarks run (each once, on the small meshes) and report JSON;
+    # no timing is checked.
+    add_test(NAME bench_smoke COMMAND csmfrac_bench
+      "--benchmark_filter=Rotation|Sweep(GaussSeidel|Jacobi)/0|EdgeSplit"
+      --benchmark_min_time=0.001 --benchmark_format=json)
+    set_tests_properties(bench_smoke PROPERTIES PASS_REGULAR_EXPRESSION "\"time_per_member\"")
+  endif()
 
   # The math in src/core must stay valid CUDA device code. Where nvcc is
   # installed (no GPU needed) ctest compiles it; elsewhere the test reports

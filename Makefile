@@ -6,7 +6,7 @@ JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 SCENE ?= scenes/cube_pull.json
 DEMO_OUT ?= out/cube_pull
 
-.PHONY: all deps configure build demo test clean
+.PHONY: all deps configure build demo test bench clean
 
 all: build
 
@@ -26,6 +26,15 @@ demo: build
 
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+
+# Benchmarks (timings, never part of `make test`): the micro-benchmarks to
+# $(BUILD_DIR)/bench.json, the thesis scenes with both sweeps to
+# $(BUILD_DIR)/bench_scenes.json, and the sweep plot to docs/img/.
+bench: build
+	@bash scripts/install-deps.sh --plot
+	./$(BUILD_DIR)/csmfrac_bench --benchmark_out=$(BUILD_DIR)/bench.json --benchmark_out_format=json
+	./$(BUILD_DIR)/csmfrac bench --json $(BUILD_DIR)/bench_scenes.json
+	python3 scripts/plot-bench.py $(BUILD_DIR)/bench.json docs/img/bench_sweeps.png
 
 clean:
 	rm -rf $(BUILD_DIR) out

@@ -9,6 +9,8 @@ packages=(
   libeigen3-dev libtet1.5-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
 )
+# `--plot`: also what scripts/plot-bench.py needs (make bench).
+if [ "${1:-}" = "--plot" ]; then packages+=(python3 python3-matplotlib); fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   csmfrac::cli::Action action;
   csmfrac::cli::addRunCommand(app, action);
   csmfrac::cli::addMeshCommands(app, action);
+  csmfrac::cli::addBenchCommand(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

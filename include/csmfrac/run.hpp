@@ -42,6 +42,7 @@ struct RunSummary {
 
 struct RunOptions {
   std::string outDir;  // empty: the scene's output.dir
+  bool writeFiles = true;  // false: simulate and measure only (benchmarks); nothing is written
   // Called after every frame with (frame index starting at 1, frame count).
   std::function<void(int, int)> onFrame;
 };

@@ -71,20 +71,10 @@ RunSummary runScene(const Scene& scene, const RunOptions& options) {
 
   const fs::path outDir(summary.outputDir);
   const fs::path framesDir = outDir / "frames";
-  std::error_code ec;
-  fs::create_directories(framesDir, ec);
-  if (ec) throw Error(ErrorKind::Io, summary.outputDir + ": cannot create output directory: " + ec.message());
-  // An earlier run's results go first: should this run fail half way, the
-  // folder holds its frames so far and no summary, never a mix of two runs.
-  for (const char* name : {"summary.json", "timings.csv", "series.pvd"}) fs::remove(outDir / name, ec);
-  clearOldFrames(framesDir);
-  writeFileAtomic((outDir / "materials.mtl").string(), surfaceMtlText());
-
-  // timings.csv is streamed to a temporary file and renamed at the end.
   const fs::path csvPath = outDir / "timings.csv";
   const fs::path csvTmp = outDir / ("timings.csv.tmp" + std::to_string(::getpid()));
-  std::FILE* csv = std::fopen(csvTmp.c_str(), "w");
-  if (!csv) throw Error(ErrorKind::Io, csvPath.string() + ": cannot open for writing");
+  std::error_code ec;
+  std::FILE* csv = nullptr;
   struct CloseFile {
     std::FILE*& f;
     ~CloseFile() {
@@ -92,9 +82,22 @@ RunSummary runScene(const Scene& scene, const RunOptions& options) {
     }
   } closeCsv{csv};
   const auto stageNames = World::stageNames();
-  std::fprintf(csv, "frame,time_s,frame_ms");
-  for (const char* name : stageNames) std::fprintf(csv, ",%s_ms", name);
-  std::fprintf(csv, ",fracture_events,pieces\n");
+  if (options.writeFiles) {
+    fs::create_directories(framesDir, ec);
+    if (ec) throw Error(ErrorKind::Io, summary.outputDir + ": cannot create output directory: " + ec.message());
+    // An earlier run's results go first: should this run fail half way, the
+    // folder holds its frames so far and no summary, never a mix of two runs.
+    for (const char* name : {"summary.json", "timings.csv", "series.pvd"}) fs::remove(outDir / name, ec);
+    clearOldFrames(framesDir);
+    writeFileAtomic((outDir / "materials.mtl").string(), surfaceMtlText());
+
+    // timings.csv is streamed to a temporary file and renamed at the end.
+    csv = std::fopen(csvTmp.c_str(), "w");
+    if (!csv) throw Error(ErrorKind::Io, csvPath.string() + ": cannot open for writing");
+    std::fprintf(csv, "frame,time_s,frame_ms");
+    for (const char* name : stageNames) std::fprintf(csv, ",%s_ms", name);
+    std::fprintf(csv, ",fracture_events,pieces\n");
+  }
 
   std::vector<std::vector<float>> stageSamples(stageNames.size());
   std::vector<float> frameMs;
@@ -120,7 +123,7 @@ RunSummary runScene(const Scene& scene, const RunOptions& options) {
     }
 
     auto w0 = std::chrono::steady_clock::now();
-    if (frame % scene.output.every == 0 || frame == scene.frames) {
+    if (options.writeFiles && (frame % scene.output.every == 0 || frame == scene.frames)) {
       const BoundarySurface& surface = world.surface();
       std::string comment = "csmfrac " + scene.name + " frame " + std::to_string(frame);
       if (scene.output.surfaceObj)
@@ -136,9 +139,11 @@ RunSummary runScene(const Scene& scene, const RunOptions& options) {
       }
       ++summary.framesWritten;
     }
-    std::fprintf(csv, "%d,%.6f,%.6f", frame, world.time(), ms);
-    for (double stage : stageMs) std::fprintf(csv, ",%.6f", stage);
-    std::fprintf(csv, ",%llu,%u\n", static_cast<unsigned long long>(world.fractureEvents()), world.pieceCount());
+    if (csv) {
+      std::fprintf(csv, "%d,%.6f,%.6f", frame, world.time(), ms);
+      for (double stage : stageMs) std::fprintf(csv, ",%.6f", stage);
+      std::fprintf(csv, ",%llu,%u\n", static_cast<unsigned long long>(world.fractureEvents()), world.pieceCount());
+    }
     summary.outputSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
     if (options.onFrame) options.onFrame(frame, scene.frames);
   }
@@ -169,6 +174,7 @@ RunSummary runScene(const Scene& scene, const RunOptions& options) {
   for (std::size_t i = 0; i < stageNames.size(); ++i)
     summary.stages.emplace_back(stageNames[i], timingStats({stageSamples[i].begin(), stageSamples[i].end()}));
 
+  if (!options.writeFiles) return summary;
   const bool csvOk = std::fclose(csv) == 0;
   csv = nullptr;
   if (!csvOk) throw Error(ErrorKind::Io, csvPath.string() + ": write failed (disk full?)");

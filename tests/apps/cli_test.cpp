@@ -244,3 +244,49 @@ TEST(AppsCli, MeshInfoAndTetrahedralize) {
   EXPECT_NE(r.err.find("broken.node"), std::string::npos) << r.err;
   EXPECT_EQ(countMatches(r.err, std::regex("\n")), 1) << r.err;
 }
+
+namespace {
+
+// `csmfrac bench` runs each scene with both sweeps, writes nothing but its
+// report, and puts the thesis's figures beside the scenes that have them.
+TEST(AppsCli, BenchRunsBothSweepsAndWritesItsReport) {
+  const fs::path dir = freshDir("bench");
+  writeText(dir / "bar.json", kBarScene);
+  const std::string tet = std::string(CSMFRAC_SOURCE_DIR) + "/scenes/single_tet.json";
+  CommandResult r = runCli("bench " + (dir / "bar.json").string() + " " + tet + " --frames 6 --threads 2 --json " +
+                               (dir / "report.json").string(),
+                           dir);
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const nlohmann::json report = nlohmann::json::parse(slurp(dir / "report.json"));
+  ASSERT_EQ(report.size(), 4u);  // 2 scenes x 2 sweeps
+  EXPECT_EQ(report[0]["scene"], "bar");
+  EXPECT_EQ(report[0]["sweep"], "gauss_seidel");
+  EXPECT_EQ(report[0]["threads"], 1);
+  EXPECT_EQ(report[1]["sweep"], "jacobi");
+  EXPECT_EQ(report[1]["threads"], 2);
+  for (const auto& e : report) {
+    EXPECT_EQ(e["frames"], 6);
+    EXPECT_TRUE(e["stages_ms_per_frame"].contains("sweeps"));
+    EXPECT_GT(e["ms_per_frame"]["mean"].get<double>(), 0.0);
+  }
+  EXPECT_FALSE(report[0].contains("thesis"));
+  EXPECT_EQ(report[2]["scene"], "single_tet");
+  EXPECT_EQ(report[2]["thesis"]["mean"], 2.7);
+  EXPECT_NE(r.out.find("faster by"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "out"));  // no output directory: the scene's output.dir was not created
+  EXPECT_FALSE(fs::exists("out/bar"));
+}
+
+TEST(AppsCli, BenchRefusesAnUnknownSweepBeforeRunning) {
+  const fs::path dir = freshDir("bench_bad");
+  writeText(dir / "bar.json", kBarScene);
+  CommandResult r = runCli("bench " + (dir / "bar.json").string() + " --sweeps gauss_seidel,pbd", dir);
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_EQ(r.err, "csmfrac: error: --sweeps: \"pbd\" is not one of \"gauss_seidel\" or \"jacobi\"\n");
+  EXPECT_EQ(r.out, "");
+  CommandResult missing = runCli("bench " + (dir / "nope.json").string(), dir);
+  EXPECT_EQ(missing.exitCode, 1);
+  EXPECT_NE(missing.err.find("nope.json"), std::string::npos);
+}
+
+}  // namespace

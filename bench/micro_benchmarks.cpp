@@ -1,0 +1,224 @@
+// Micro-benchmarks (Google Benchmark) of the hot paths: rotation
+// extraction, one sweep of each kind over meshes from cube494 to 1M tets,
+// one edge-split cut, one fracture event on a small and on a large mesh.
+//
+//   build/csmfrac_bench                               # everything
+//   build/csmfrac_bench --benchmark_filter=Sweep      # a subset
+//   build/csmfrac_bench --benchmark_out=bench.json --benchmark_out_format=json
+//
+// Counters: `members` (cluster-member slots per sweep) and `time_per_member`
+// (seconds per member per sweep), the figure the CPU-speed targets are about.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <filesystem>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "core/mat3.hpp"
+#include "core/rotation_extraction.hpp"
+#include "csmfrac/clusters.hpp"
+#include "csmfrac/mesh_io.hpp"
+#include "csmfrac/tet_mesh.hpp"
+#include "csmfrac/world.hpp"
+#include "fracture/plane_cut.hpp"
+#include "sim/sweeps.hpp"
+
+namespace csmfrac {
+namespace {
+
+// ---- meshes -------------------------------------------------------------------------
+
+// Grid boxes of about 10k, 100k and 1M tets (6 per cell), and cube494.
+struct MeshSpec {
+  const char* name;
+  int cells;  // per axis; 0: data/cube494
+};
+constexpr MeshSpec kMeshes[] = {{"cube494", 0}, {"10k", 12}, {"100k", 26}, {"1M", 55}};
+
+TetMesh loadMesh(int index) {
+  const MeshSpec& m = kMeshes[index];
+  if (m.cells == 0) {
+    const std::string path = std::string(CSMFRAC_SOURCE_DIR) + "/data/cube494.node";
+    return buildTetMesh(readTetGen(path), 1000.0);
+  }
+  return buildTetMesh(makeGridBox({0, 0, 0}, {1, 1, 1}, m.cells, m.cells, m.cells), 1000.0);
+}
+
+// A mesh with its clusters, built once per process and size.
+struct Prepared {
+  TetMesh mesh;
+  ClusterSet clusters;
+};
+Prepared& prepared(int index, WeightMode mode) {
+  static std::vector<std::unique_ptr<Prepared>> cache(2 * std::size(kMeshes));
+  std::unique_ptr<Prepared>& slot = cache[2 * index + (mode == WeightMode::Mass ? 0 : 1)];
+  if (!slot) {
+    slot = std::make_unique<Prepared>();
+    slot->mesh = loadMesh(index);
+    Csr vertexTets = buildVertexTets(slot->mesh);
+    slot->clusters = buildClusters(slot->mesh, buildOneRing(slot->mesh, vertexTets), mode);
+  }
+  return *slot;
+}
+
+// Positions stretched 10% along y and turned a little, so every cluster has
+// real work to do in the first sweep and warm starts afterwards.
+std::vector<Vec3f> deformed(const TetMesh& mesh) {
+  std::vector<Vec3f> p(mesh.restPos);
+  const float c = std::cos(0.1f), s = std::sin(0.1f);
+  for (Vec3f& x : p) x = {c * x.x - s * x.y * 1.1f, s * x.x + c * x.y * 1.1f, x.z};
+  return p;
+}
+
+void setMemberCounters(benchmark::State& state, const ClusterSet& cs) {
+  state.counters["clusters"] = double(cs.validCount());
+  state.counters["members"] = double(cs.memberCount());
+  // Seconds per member slot per sweep (printed with its SI prefix, e.g. 9.2ns).
+  state.counters["time_per_member"] = benchmark::Counter(
+      double(cs.memberCount()), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
+// ---- rotation extraction --------------------------------------------------------------
+
+std::vector<Mat3f> randomMatrices(std::size_t n, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<float> g(0.0f, 1.0f);
+  std::vector<Mat3f> out(n);
+  for (Mat3f& m : out) m = {{g(rng), g(rng), g(rng)}, {g(rng), g(rng), g(rng)}, {g(rng), g(rng), g(rng)}};
+  return out;
+}
+
+void BM_RotationCold(benchmark::State& state) {
+  const std::vector<Mat3f> a = randomMatrices(1024, 1);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const Mat3f& m = a[i++ & 1023];
+    Quatf q = coldStartRotation(m);
+    benchmark::DoNotOptimize(extractRotation(m, q, 30));
+    benchmark::DoNotOptimize(q);
+  }
+}
+BENCHMARK(BM_RotationCold);
+
+// Warm: the matrix is a rotation turned by a few milliradians from the
+// start quaternion, as between two sweeps; 2 updates (the default).
+void BM_RotationWarm(benchmark::State& state) {
+  std::mt19937 rng(2);
+  std::normal_distribution<float> g(0.0f, 1.0f);
+  std::vector<Mat3f> a(1024);
+  std::vector<Quatf> start(1024);
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    Vec3f axis = normalized(Vec3f{g(rng), g(rng), g(rng)});
+    Quatf r = Quatf::fromAxisAngle(axis, 1.0f + 0.1f * g(rng));
+    a[k] = r.toMatrix() * Mat3f::diagonal(1.1f, 0.95f, 1.0f);
+    start[k] = (r * Quatf::fromAxisAngle(normalized(Vec3f{g(rng), g(rng), g(rng)}), 0.005f)).normalized();
+  }
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const std::size_t k = i++ & 1023;
+    Quatf q = start[k];
+    benchmark::DoNotOptimize(extractRotation(a[k], q, int(state.range(0))));
+    benchmark::DoNotOptimize(q);
+  }
+}
+BENCHMARK(BM_RotationWarm)->Arg(1)->Arg(2);
+
+// ---- sweeps -------------------------------------------------------------------------------
+
+void BM_SweepGaussSeidel(benchmark::State& state) {
+  Prepared& m = prepared(int(state.range(0)), WeightMode::Mass);
+  state.SetLabel(kMeshes[state.range(0)].name);
+  ClusterSet cs = m.clusters;
+  std::vector<Vec3f> p = deformed(m.mesh);
+  std::vector<uint8_t> pinned(p.size(), 0);
+  SweepParams params;
+  params.analyze = false;
+  sweepGaussSeidel(cs, p, pinned, params);  // cold start outside the timing
+  for (auto _ : state) {
+    sweepGaussSeidel(cs, p, pinned, params);
+    benchmark::ClobberMemory();
+  }
+  setMemberCounters(state, cs);
+}
+BENCHMARK(BM_SweepGaussSeidel)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
+
+void BM_SweepJacobi(benchmark::State& state) {
+  Prepared& m = prepared(int(state.range(0)), WeightMode::MassOverClusterCount);
+  state.SetLabel(std::string(kMeshes[state.range(0)].name) + ", " + std::to_string(state.range(1)) + " threads");
+  ClusterSet cs = m.clusters;
+  std::vector<Vec3f> p = deformed(m.mesh);
+  std::vector<uint8_t> pinned(p.size(), 0);
+  SweepParams params;
+  params.analyze = false;
+  params.threads = int(state.range(1));
+  JacobiScratch scratch;
+  sweepJacobi(cs, p, pinned, params, scratch);
+  for (auto _ : state) {
+    sweepJacobi(cs, p, pinned, params, scratch);
+    benchmark::ClobberMemory();
+  }
+  setMemberCounters(state, cs);
+}
+BENCHMARK(BM_SweepJacobi)->ArgsProduct({{0, 1, 2, 3}, {1, 2}})->Unit(benchmark::kMillisecond);
+
+// ---- cutting and fracture -------------------------------------------------------------
+
+// One plane cut (edge splits in every holder, crack faces) through the
+// tets within 0.1 of the centre of a 10k-tet box; the mesh is rebuilt
+// outside the timing for each cut.
+void BM_EdgeSplitCut(benchmark::State& state) {
+  const TetMesh base = loadMesh(1);
+  std::vector<uint32_t> region;
+  for (uint32_t t = 0; t < base.tetCount(); ++t) {
+    Vec3f c{};
+    for (uint32_t v : base.tets[t]) c += base.restPos[v] * 0.25f;
+    if (norm(c - Vec3f{0.5f, 0.5f, 0.5f}) < 0.1f) region.push_back(t);
+  }
+  std::size_t splits = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    TetMesh mesh = base;
+    state.ResumeTiming();
+    CutResult cut = cutMesh(mesh, {{0.5, 0.51, 0.5}, normalized(Vec3d{0.2, 1.0, 0.1})}, region, CutOptions{});
+    splits = cut.splitEdges;
+    benchmark::DoNotOptimize(cut);
+  }
+  state.counters["region_tets"] = double(region.size());
+  state.counters["split_edges"] = double(splits);
+}
+BENCHMARK(BM_EdgeSplitCut)->Unit(benchmark::kMicrosecond);
+
+// One fracture event: a world whose mesh starts stretched 2x along y
+// breaks at its first step; the fracture stage's own time is reported
+// (manual timing), the sweep before it is not.
+void BM_FractureEvent(benchmark::State& state) {
+  const int index = int(state.range(0));
+  state.SetLabel(kMeshes[index].name);
+  const TetMesh base = loadMesh(index);
+  WorldSettings settings;
+  settings.material.iterations = 1;
+  settings.solver.gravity = {0, 0, 0};
+  settings.fracture.run = false;  // one cluster's cut: the cost of an event, not of a long crack
+  std::size_t fractureStage = 0;
+  const auto names = World::stageNames();
+  while (fractureStage < names.size() && std::string(names[fractureStage]) != "fracture") ++fractureStage;
+  uint64_t events = 0;
+  for (auto _ : state) {
+    TetMesh mesh = base;
+    for (Vec3f& x : mesh.pos) x.y *= 2.0f;
+    World world(std::move(mesh), settings);
+    world.step();
+    events += world.fractureEvents();
+    state.SetIterationTime(world.lastStageTimings()[fractureStage].ms * 1e-3);
+  }
+  state.counters["events_per_iteration"] = double(events) / double(state.iterations());
+  state.counters["tets"] = double(base.validTetCount());
+}
+BENCHMARK(BM_FractureEvent)->Arg(1)->Arg(3)->UseManualTime()->Iterations(5)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace csmfrac
+
+BENCHMARK_MAIN();
