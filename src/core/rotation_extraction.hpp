@@ -63,6 +63,19 @@ CSM_HD inline RotationExtraction extractRotation(const Mat3<T>& input, Quat<T>& 
     n.addOuter(a.c2, r.c2);
     T s00 = n(0, 0), s11 = n(1, 1), s22 = n(2, 2);
     T s01 = T(0.5) * (n(0, 1) + n(1, 0)), s02 = T(0.5) * (n(0, 2) + n(2, 0)), s12 = T(0.5) * (n(1, 2) + n(2, 1));
+    // Converged already? |omega| = |H^-1 g| <= |g| / lambda_min(H), and
+    // Gershgorin bounds lambda_min(H) from below: where that bound proves
+    // |omega| < tolerance the solve is skipped (most sweeps of a step end here).
+    {
+      const T a01 = std::abs(s01), a02 = std::abs(s02), a12 = std::abs(s12);
+      T lower = tr - s00 - a01 - a02;
+      lower = std::min(lower, tr - s11 - a01 - a12);
+      lower = std::min(lower, tr - s22 - a02 - a12);
+      if (lower > minorEps && dot(g, g) < tolerance * tolerance * lower * lower) {
+        result.converged = true;
+        return result;
+      }
+    }
     Mat3<T> h{{tr - s00, -s01, -s02}, {-s01, tr - s11, -s12}, {-s02, -s12, tr - s22}};
     Mat3<T> hInv;
     const bool positive = h(0, 0) > minorEps && h(0, 0) * h(1, 1) - s01 * s01 > minorEps * minorEps &&
@@ -86,10 +99,19 @@ CSM_HD inline RotationExtraction extractRotation(const Mat3<T>& input, Quat<T>& 
       return result;
     }
     if (result.iterations >= maxIterations) return result;
+    if (positive && w <= T(0.25)) {
+      // A short Newton step: turn by the unit quaternion along (1, omega / 2),
+      // an angle of 2 atan(|omega| / 2) = |omega| (1 - |omega|^2 / 12 ...), so
+      // convergence stays quadratic, without a sine or a cosine.
+      const Vec3<T> v = omega * T(0.5);
+      q = (Quat<T>{T(1), v.x, v.y, v.z} * q).normalized();
+      ++result.iterations;
+      continue;
+    }
     Vec3<T> axis = omega / w;
     w = w > kMaxStep ? kMaxStep : w;
     Quat<T> next = (Quat<T>::fromAxisAngle(axis, w) * q).normalized();
-    if (!positive || w > T(0.25)) {
+    {
       for (int halving = 0; halving < 12; ++halving) {
         Mat3<T> rn = next.toMatrix();
         if (dot(rn.c0, a.c0) + dot(rn.c1, a.c1) + dot(rn.c2, a.c2) >= tr) break;

@@ -31,13 +31,19 @@ inline ClusterFit fitCluster(ClusterSet& cs, uint32_t c, const Vec3f* p, int war
   const float* w = cs.memberWeight.data();
   const Vec3f* q = cs.memberRestOffset.data();
 
+  // One pass: since sum(w q) = 0, Apq = sum w (p - c) q^T = sum w (p - r) q^T
+  // for any point r; r = the first member keeps float's precision far from
+  // the origin, as c would, without a second pass over the members.
+  const Vec3f r = p[vid[begin]];
   Vec3f sum{};
-  for (uint32_t s = begin; s < end; ++s) sum += p[vid[s]] * w[s];
-  ClusterFit fit;
-  fit.centroid = sum * cs.invTotalWeight[c];
-  // Relative to c so that float keeps its precision far from the origin.
   Mat3f apq = Mat3f::zero();
-  for (uint32_t s = begin; s < end; ++s) apq.addOuter((p[vid[s]] - fit.centroid) * w[s], q[s]);
+  for (uint32_t s = begin; s < end; ++s) {
+    const Vec3f d = (p[vid[s]] - r) * w[s];
+    sum += d;
+    apq.addOuter(d, q[s]);
+  }
+  ClusterFit fit;
+  fit.centroid = r + sum * cs.invTotalWeight[c];
   fit.apq = apq;
 
   Quatf rot;

@@ -120,7 +120,7 @@ TEST(FractureWorld, WithoutTheRunningCrackTheTearTakesManyCuts) {
 TEST(FractureWorld, CubePullLowerPieceBreaksAgain) {
   if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
   World world = sceneWorld("cube_pull", 300);
-  EXPECT_EQ(world.fractureEvents(), 84u);
+  EXPECT_EQ(world.fractureEvents(), 79u);
   EXPECT_EQ(world.pieceCount(), 4u);
   std::vector<double> volume = pieceVolumes(world);
   ASSERT_EQ(volume.size(), 4u);
