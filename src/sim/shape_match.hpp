@@ -6,6 +6,7 @@
 
 #include "core/mat3.hpp"
 #include "core/rotation_extraction.hpp"
+#include "core/simd4.hpp"
 #include "core/sym_eigen3.hpp"
 #include "csmfrac/clusters.hpp"
 
@@ -34,17 +35,26 @@ inline ClusterFit fitCluster(ClusterSet& cs, uint32_t c, const Vec3f* p, int war
   // One pass: since sum(w q) = 0, Apq = sum w (p - c) q^T = sum w (p - r) q^T
   // for any point r; r = the first member keeps float's precision far from
   // the origin, as c would, without a second pass over the members.
+  // (Four-wide vectors, lane for lane the Vec3 arithmetic: see simd4.hpp.)
+  using simd::f4;
   const Vec3f r = p[vid[begin]];
-  Vec3f sum{};
-  Mat3f apq = Mat3f::zero();
+  const f4 r4 = simd::load3(r);
+  f4 sum = simd::splat(0.0f), a0 = sum, a1 = sum, a2 = sum;
   for (uint32_t s = begin; s < end; ++s) {
-    const Vec3f d = (p[vid[s]] - r) * w[s];
+    const f4 d = (simd::load3(p[vid[s]]) - r4) * w[s];
     sum += d;
-    apq.addOuter(d, q[s]);
+    a0 += d * q[s].x;
+    a1 += d * q[s].y;
+    a2 += d * q[s].z;
   }
+  Vec3f sum3;
+  simd::store3(sum3, sum);
   ClusterFit fit;
-  fit.centroid = r + sum * cs.invTotalWeight[c];
-  fit.apq = apq;
+  fit.centroid = r + sum3 * cs.invTotalWeight[c];
+  simd::store3(fit.apq.c0, a0);
+  simd::store3(fit.apq.c1, a1);
+  simd::store3(fit.apq.c2, a2);
+  const Mat3f& apq = fit.apq;
 
   Quatf rot;
   int iterations;

@@ -20,9 +20,11 @@ void sweepGaussSeidel(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<u
       if (!cs.valid[c]) continue;
       ClusterFit fit = fitCluster(cs, c, pos, params.warmRotationIterations, params.coldRotationIterations);
       if (last) analyzeStretch(cs, c, fit);
+      const simd::Cols r{simd::load3(fit.rotation.c0), simd::load3(fit.rotation.c1), simd::load3(fit.rotation.c2)};
+      const simd::f4 t = simd::load3(fit.centroid);
       for (uint32_t s = cs.offsets[c]; s < cs.offsets[c + 1]; ++s) {
         uint32_t v = vid[s];
-        if (!pin[v]) pos[v] = fit.rotation * q[s] + fit.centroid;
+        if (!pin[v]) simd::store3(pos[v], simd::transform(r, q[s], t));
       }
     }
   }
