@@ -3,6 +3,9 @@
 // same positions; (2) every vertex gathers the goals R q + c of the clusters
 // it belongs to, in ascending slot order, and takes their mean. Both phases
 // write only their own index, so any thread count gives the same bits.
+#include <algorithm>
+
+#include "core/simd4.hpp"
 #include "sim/shape_match.hpp"
 #include "sim/sweeps.hpp"
 
@@ -12,8 +15,7 @@ void sweepJacobi(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_
                  const SweepParams& params, JacobiScratch& scratch) {
   const int64_t nc = int64_t(cs.size());
   const int64_t nv = int64_t(p.size());
-  scratch.rotation.resize(cs.size());
-  scratch.centroid.resize(cs.size());
+  scratch.goal.resize(cs.memberCount());
   scratch.next.resize(p.size());
   const uint32_t* slotCluster = cs.memberCluster.data();
   const Vec3f* q = cs.memberRestOffset.data();
@@ -21,14 +23,19 @@ void sweepJacobi(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_
   const uint32_t* slots = cs.vertexSlots.items.data();
   const uint8_t* valid = cs.valid.data();
 
-  const Mat3f* rot = scratch.rotation.data();
-  const Vec3f* cen = scratch.centroid.data();
+  Vec3f* goal = scratch.goal.data();
+  const uint32_t* offsets = cs.offsets.data();
   const uint8_t* pin = pinned.data();
   // Ping-pong between p and scratch.next inside one parallel region: a
   // region per phase would pay a thread fork/join 2 * iterations times.
   Vec3f* buffers[2] = {p.data(), scratch.next.data()};
   const int iterations = params.iterations;
-#pragma omp parallel num_threads(params.threads)
+  // A thread needs a few thousand clusters to outweigh the two barriers per
+  // iteration (on cube494's 495 clusters, 2 threads were slower than 1);
+  // the thread count never changes the result.
+  constexpr int64_t kClustersPerThread = 1024;
+  const int threads = int(std::max<int64_t>(1, std::min<int64_t>(params.threads, nc / kClustersPerThread)));
+#pragma omp parallel num_threads(threads)
   for (int it = 0; it < iterations; ++it) {
     const bool last = params.analyze && it + 1 == iterations;
     const Vec3f* pos = buffers[it & 1];
@@ -38,8 +45,11 @@ void sweepJacobi(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_
       if (!valid[c]) continue;
       ClusterFit fit = fitCluster(cs, uint32_t(c), pos, params.warmRotationIterations, params.coldRotationIterations);
       if (last) analyzeStretch(cs, uint32_t(c), fit);
-      scratch.rotation[c] = fit.rotation;
-      scratch.centroid[c] = fit.centroid;
+      // Goals of every member, in slot order (contiguous, so the gather
+      // below reads one Vec3f per slot instead of a rotation and centroid).
+      const simd::Cols r{simd::load3(fit.rotation.c0), simd::load3(fit.rotation.c1), simd::load3(fit.rotation.c2)};
+      const simd::f4 t = simd::load3(fit.centroid);
+      for (uint32_t s = offsets[c]; s < offsets[c + 1]; ++s) simd::store3(goal[s], simd::transform(r, q[s], t));
     }
     // (implicit barrier: every cluster is fitted before any vertex gathers)
 #pragma omp for schedule(static)
@@ -51,7 +61,7 @@ void sweepJacobi(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_
           uint32_t s = slots[k];
           uint32_t c = slotCluster[s];
           if (!valid[c]) continue;
-          sum += rot[c] * q[s] + cen[c];
+          sum += goal[s];
           ++count;
         }
       }

@@ -28,10 +28,9 @@ void sweepGaussSeidel(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<u
 // Jacobi (thesis §6.1, eq. 6.1): every cluster reads the same positions;
 // every vertex then gathers its clusters' goals in slot order and averages
 // them. No atomics, so results are bit-identical for any thread count.
-// `scratch` holds per-cluster rotations and centroids between the phases.
+// `scratch` holds every member slot's goal between the phases.
 struct JacobiScratch {
-  std::vector<Mat3f> rotation;
-  std::vector<Vec3f> centroid;
+  std::vector<Vec3f> goal;  // per member slot: R q + c of its cluster
   std::vector<Vec3f> next;
 };
 void sweepJacobi(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_t>& pinned,
