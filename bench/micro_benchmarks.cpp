@@ -191,8 +191,9 @@ void BM_EdgeSplitCut(benchmark::State& state) {
 BENCHMARK(BM_EdgeSplitCut)->Unit(benchmark::kMicrosecond);
 
 // One fracture event: a world whose mesh starts stretched 2x along y
-// breaks at its first step; the fracture stage's own time is reported
-// (manual timing), the sweep before it is not.
+// breaks at every step. The second step's fracture stage is timed (manual
+// timing): the first event also pays the first growth of the mesh arrays,
+// which later events share out (geometric capacity).
 void BM_FractureEvent(benchmark::State& state) {
   const int index = int(state.range(0));
   state.SetLabel(kMeshes[index].name);
@@ -210,13 +211,16 @@ void BM_FractureEvent(benchmark::State& state) {
     for (Vec3f& x : mesh.pos) x.y *= 2.0f;
     World world(std::move(mesh), settings);
     world.step();
-    events += world.fractureEvents();
+    const uint64_t before = world.fractureEvents();
+    world.step();
+    events += world.fractureEvents() - before;
     state.SetIterationTime(world.lastStageTimings()[fractureStage].ms * 1e-3);
   }
   state.counters["events_per_iteration"] = double(events) / double(state.iterations());
   state.counters["tets"] = double(base.validTetCount());
 }
-BENCHMARK(BM_FractureEvent)->Arg(1)->Arg(3)->UseManualTime()->Iterations(5)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FractureEvent)->Arg(1)->UseManualTime()->Iterations(20)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FractureEvent)->Arg(3)->UseManualTime()->Iterations(3)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace csmfrac

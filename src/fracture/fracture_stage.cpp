@@ -207,6 +207,7 @@ World::State::CutOutcome World::State::applyFracture(uint32_t c, float lambdaMax
   // A small cluster (a refined neighbourhood) is cut with the widest snap,
   // so the crack follows its existing faces and adds few or no vertices.
   options.snap = clusterRadius(clusters, c) < minBreakRadius ? 0.45 : fs.snap;
+  options.vertexTets = &vertexTets;
   CutResult cut = cutMesh(mesh, plane, region, options);
   bool followedFaces = false;
   // Only where the plane split nothing: after splits the region's tets are
@@ -218,7 +219,7 @@ World::State::CutOutcome World::State::applyFracture(uint32_t c, float lambdaMax
   if (!cut.newVertices.empty()) vertexTets = buildVertexTets(mesh);
   keepCrumbsJoined(mesh, vertexTets, cut.crackFaces, minPieceVolume);
   if (cut.crackFaces.empty() && cut.newVertices.empty()) return CutOutcome::Nothing;
-  SeparationResult sep = separateAlongCrack(mesh, cut.crackFaces);
+  SeparationResult sep = separateAlongCrack(mesh, cut.crackFaces, &vertexTets);
 
   // Per-vertex state for the new vertices. An edge vertex joins a handle
   // that holds both ends of its edge; a copy belongs where its original does.

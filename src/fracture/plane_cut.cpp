@@ -115,7 +115,11 @@ CutResult cutMesh(TetMesh& mesh, const CutPlane& plane, const std::vector<uint32
     incident.try_emplace(uint32_t(e >> 32));
     incident.try_emplace(uint32_t(e & 0xffffffffu));
   }
-  if (!crossing.empty()) {
+  if (!crossing.empty() && options.vertexTets) {
+    for (auto& [v, list] : incident)
+      for (const uint32_t* t = options.vertexTets->begin(v); t != options.vertexTets->end(v); ++t)
+        if (mesh.tetValid[*t]) list.push_back(*t);
+  } else if (!crossing.empty()) {
     for (uint32_t t = 0; t < mesh.tetCount(); ++t) {
       if (!mesh.tetValid[t]) continue;
       for (uint32_t v : mesh.tets[t]) {

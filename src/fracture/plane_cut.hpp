@@ -19,6 +19,10 @@ struct CutOptions {
   // taken to lie on it: no edge is split within that distance of its end,
   // so no sliver tets and no crowded new vertices (thesis §7.2).
   double snap = 0.05;
+  // The mesh's current vertex -> tets adjacency, if the caller keeps one:
+  // the tets around the split edges are then looked up instead of found by
+  // a scan of every tet (which makes a cut O(mesh)).
+  const Csr* vertexTets = nullptr;
 };
 
 struct CutResult {

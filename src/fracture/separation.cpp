@@ -50,7 +50,7 @@ uint32_t labelOf(const std::vector<uint32_t>& tets, const std::vector<uint32_t>&
 
 }  // namespace
 
-SeparationResult separateAlongCrack(TetMesh& mesh, const std::vector<Tri>& crackFaces) {
+SeparationResult separateAlongCrack(TetMesh& mesh, const std::vector<Tri>& crackFaces, const Csr* vertexTets) {
   SeparationResult result;
   if (crackFaces.empty()) return result;
   CrackSet crack;
@@ -64,11 +64,17 @@ SeparationResult separateAlongCrack(TetMesh& mesh, const std::vector<Tri>& crack
 
   std::unordered_map<uint32_t, std::vector<uint32_t>> incident;
   for (uint32_t v : crackVertices) incident.try_emplace(v);
-  for (uint32_t t = 0; t < mesh.tetCount(); ++t) {
-    if (!mesh.tetValid[t]) continue;
-    for (uint32_t v : mesh.tets[t]) {
-      auto it = incident.find(v);
-      if (it != incident.end()) it->second.push_back(t);
+  if (vertexTets) {
+    for (auto& [v, list] : incident)
+      for (const uint32_t* t = vertexTets->begin(v); t != vertexTets->end(v); ++t)
+        if (mesh.tetValid[*t]) list.push_back(*t);
+  } else {
+    for (uint32_t t = 0; t < mesh.tetCount(); ++t) {
+      if (!mesh.tetValid[t]) continue;
+      for (uint32_t v : mesh.tets[t]) {
+        auto it = incident.find(v);
+        if (it != incident.end()) it->second.push_back(t);
+      }
     }
   }
 

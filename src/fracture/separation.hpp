@@ -19,6 +19,9 @@ struct SeparationResult {
 // (same rest and current position and velocity). At a crack front the tets
 // around a vertex stay connected, so nothing is copied there and a partial
 // crack keeps a closed surface. `crackFaces` holds sorted vertex triples.
-SeparationResult separateAlongCrack(TetMesh& mesh, const std::vector<Tri>& crackFaces);
+// `vertexTets`, when given, must be the mesh's current vertex -> tets
+// adjacency (ascending tet ids); it spares a scan of every tet.
+SeparationResult separateAlongCrack(TetMesh& mesh, const std::vector<Tri>& crackFaces,
+                                    const Csr* vertexTets = nullptr);
 
 }  // namespace csmfrac
