@@ -29,7 +29,10 @@ namespace csmfrac {
 
 struct RotationExtraction {
   int iterations = 0;      // rotation updates applied
-  bool converged = false;  // |omega| fell below the tolerance
+  // |omega| was seen below the tolerance. An extraction that spends all of
+  // maxIterations returns at once after its last update, without the
+  // evaluation that would tell, so it reports false then.
+  bool converged = false;
 };
 
 template <typename T>
@@ -105,7 +108,7 @@ CSM_HD inline RotationExtraction extractRotation(const Mat3<T>& input, Quat<T>& 
       // convergence stays quadratic, without a sine or a cosine.
       const Vec3<T> v = omega * T(0.5);
       q = (Quat<T>{T(1), v.x, v.y, v.z} * q).normalized();
-      ++result.iterations;
+      if (++result.iterations >= maxIterations) return result;  // no evaluation that nobody reads
       continue;
     }
     Vec3<T> axis = omega / w;
@@ -120,7 +123,7 @@ CSM_HD inline RotationExtraction extractRotation(const Mat3<T>& input, Quat<T>& 
       }
     }
     q = next;
-    ++result.iterations;
+    if (++result.iterations >= maxIterations) return result;
   }
 }
 

@@ -24,6 +24,9 @@ void sweepJacobi(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_
   const uint8_t* valid = cs.valid.data();
 
   Vec3f* goal = scratch.goal.data();
+  // Clusters are rebuilt, not invalidated, after a cut, so every slot
+  // usually belongs to a valid cluster and the gather need not check.
+  const bool allValid = std::find(cs.valid.begin(), cs.valid.end(), uint8_t(0)) == cs.valid.end();
   const uint32_t* offsets = cs.offsets.data();
   const uint8_t* pin = pinned.data();
   // Ping-pong between p and scratch.next inside one parallel region: a
@@ -54,18 +57,28 @@ void sweepJacobi(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_
     // (implicit barrier: every cluster is fitted before any vertex gathers)
 #pragma omp for schedule(static)
     for (int64_t v = 0; v < nv; ++v) {
-      Vec3f sum{};
-      uint32_t count = 0;
-      if (!pin[v]) {
-        for (uint32_t k = slotOffsets[v]; k < slotOffsets[v + 1]; ++k) {
-          uint32_t s = slots[k];
-          uint32_t c = slotCluster[s];
-          if (!valid[c]) continue;
-          sum += goal[s];
-          ++count;
-        }
+      const uint32_t begin = slotOffsets[v], end = slotOffsets[v + 1];
+      if (pin[v] || begin == end) {
+        next[v] = pos[v];
+        continue;
       }
-      next[v] = count > 0 ? sum * (1.0f / float(count)) : pos[v];
+      simd::f4 sum = simd::splat(0.0f);
+      if (allValid) {
+        for (uint32_t k = begin; k < end; ++k) sum += simd::load3(goal[slots[k]]);
+        simd::store3(next[v], sum * (1.0f / float(end - begin)));
+        continue;
+      }
+      uint32_t count = 0;
+      for (uint32_t k = begin; k < end; ++k) {
+        const uint32_t s = slots[k];
+        if (!valid[slotCluster[s]]) continue;
+        sum += simd::load3(goal[s]);
+        ++count;
+      }
+      if (count > 0)
+        simd::store3(next[v], sum * (1.0f / float(count)));
+      else
+        next[v] = pos[v];
     }
   }
   if (iterations % 2 == 1) p.swap(scratch.next);
