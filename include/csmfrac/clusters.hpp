@@ -44,7 +44,11 @@ struct ClusterSet {
   std::vector<Vec3f> centroid;         // current centroid c
 
   // vertex -> member slots that hold it (ascending), for the Jacobi gather.
+  // Built by buildClusters; rebuildClustersAt leaves it empty (Jacobi
+  // clusters are always rebuilt whole: their weights depend on counts).
   Csr vertexSlots;
+  // vertex -> its valid cluster, UINT32_MAX where it has none.
+  std::vector<uint32_t> clusterOfVertex;
 
   std::size_t size() const { return centerVertex.size(); }
   std::size_t memberCount() const { return memberVertex.size(); }
@@ -54,5 +58,14 @@ struct ClusterSet {
 // Builds one cluster per valid vertex from its 1-ring. Clusters with fewer
 // than 4 members or a flat rest shape (singular Aqq) are left out.
 ClusterSet buildClusters(const TetMesh& mesh, const Csr& oneRing, WeightMode mode);
+
+// After a local change of the mesh, for mass-weighted sets (Gauss–Seidel):
+// the clusters centred at `centers` are invalidated and, where the vertex
+// still has a cluster (4 members, a rest shape that is not flat), rebuilt
+// from `vertexTets` (the current adjacency) and appended, exactly as
+// buildClusters would build them. Every other cluster keeps its id and its
+// state. Returns the ids of the appended clusters, in `centers` order.
+std::vector<uint32_t> rebuildClustersAt(ClusterSet& cs, const TetMesh& mesh, const Csr& vertexTets,
+                                        const std::vector<uint32_t>& centers);
 
 }  // namespace csmfrac

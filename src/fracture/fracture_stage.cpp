@@ -93,13 +93,7 @@ void World::State::stageFracture() {
   for (const FractureCandidate& c : candidates)
     pending.push_back({clusters.centerVertex[c.cluster], c.restCentroid, clusterRadius(clusters, c.cluster)});
   std::vector<std::pair<Vec3f, float>> cracks;  // rest centroid and radius of the cuts made this step
-  std::vector<uint32_t> clusterOf;               // centre vertex -> cluster, after the latest rebuild
-  auto indexClusters = [&] {
-    clusterOf.assign(mesh.vertexCount(), UINT32_MAX);
-    for (uint32_t k = 0; k < clusters.size(); ++k)
-      if (clusters.valid[k]) clusterOf[clusters.centerVertex[k]] = k;
-  };
-  indexClusters();
+  const std::vector<uint32_t>& clusterOf = clusters.clusterOfVertex;  // centre vertex -> cluster, kept current
   int made = 0;
   for (const Pending& p : pending) {
     if (made >= fs.maxPerStep) break;
@@ -124,7 +118,6 @@ void World::State::stageFracture() {
     }
     made += outcome == CutOutcome::Cut;
     if (compactions != compactionsBefore) break;  // vertex ids in `pending` are stale
-    indexClusters();
   }
 }
 
@@ -164,18 +157,16 @@ CutPlane World::State::crackPlaneFor(uint32_t c, const Vec3f& restNormal) const 
 std::vector<uint32_t> World::State::crackRun(uint32_t c, const CutPlane& plane) const {
   std::vector<uint32_t> run{c};
   if (!settings.fracture.run) return run;
-  std::unordered_map<uint32_t, uint32_t> clusterOf;
-  for (uint32_t k = 0; k < clusters.size(); ++k)
-    if (clusters.valid[k]) clusterOf[clusters.centerVertex[k]] = k;
+  const std::vector<uint32_t>& clusterOf = clusters.clusterOfVertex;
   const double cosMax = std::cos(45.0 * kPi / 180.0);  // stretched along the plane's normal: within 45 degrees
   const float threshold = float(1.0 + settings.fracture.runFraction * (settings.fracture.threshold - 1.0));
   std::unordered_set<uint32_t> seen{c};
   for (std::size_t i = 0; i < run.size(); ++i) {
     const uint32_t k = run[i];
     for (uint32_t s = clusters.offsets[k]; s < clusters.offsets[k + 1]; ++s) {
-      auto it = clusterOf.find(clusters.memberVertex[s]);
-      if (it == clusterOf.end() || !seen.insert(it->second).second) continue;
-      const uint32_t n = it->second;
+      const uint32_t v = clusters.memberVertex[s];
+      const uint32_t n = v < clusterOf.size() ? clusterOf[v] : UINT32_MAX;
+      if (n == UINT32_MAX || !seen.insert(n).second) continue;
       if (clusters.cooldown[n] > 0 || !(clusters.lambdaMax[n] > threshold)) continue;
       if (std::abs(dot(normalized(clusters.crackNormalRest[n].cast<double>()), plane.normal)) < cosMax) continue;
       if (std::abs(dot(clusters.restCentroid[n].cast<double>() - plane.point, plane.normal)) > clusterRadius(clusters, n)) continue;
@@ -189,6 +180,7 @@ World::State::CutOutcome World::State::applyFracture(uint32_t c, float lambdaMax
   const FractureSettings& fs = settings.fracture;
   const uint32_t centerVertex = clusters.centerVertex[c];
   const RestQuat brokenRotation = clusters.rotation[c];
+  const float reach = clusterRadius(clusters, c);  // of the priority list, below
 
   std::vector<uint32_t> region;
   const std::vector<uint32_t> runClusters = crackRun(c, plane);
@@ -256,44 +248,119 @@ World::State::CutOutcome World::State::applyFracture(uint32_t c, float lambdaMax
     }
   }
 
-  computeRestVolumesAndMasses(mesh, settings.material.density);
+  // Adjacency first: masses and clusters are read from it. (Still a pass
+  // over every tet; the rest below is local to the cut for Gauss–Seidel.)
+  vertexTets = buildVertexTets(mesh);
+
+  // Vertices whose incident tets changed: those of the split tets and their
+  // children, the separation copies and their originals, and every vertex
+  // of a tet that moved to a copy (its 1-ring changed).
+  std::vector<uint32_t> changed;
+  for (uint32_t t : cut.killedTets) changed.insert(changed.end(), mesh.tets[t].begin(), mesh.tets[t].end());
+  for (uint32_t t : cut.newTets) changed.insert(changed.end(), mesh.tets[t].begin(), mesh.tets[t].end());
+  for (std::size_t i = 0; i < sep.copies.size(); ++i) {
+    changed.push_back(sep.copyOf[i]);
+    const uint32_t v = sep.copies[i];
+    changed.push_back(v);
+    for (const uint32_t* t = vertexTets.begin(v); t != vertexTets.end(v); ++t)
+      changed.insert(changed.end(), mesh.tets[*t].begin(), mesh.tets[*t].end());
+  }
+  std::sort(changed.begin(), changed.end());
+  changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
+
+  // Masses of exactly those vertices, summed in the order
+  // computeRestVolumesAndMasses uses (ascending tets): the same bits.
+  const double density = settings.material.density;
+  for (uint32_t v : changed) {
+    double m = 0.0;
+    for (const uint32_t* t = vertexTets.begin(v); t != vertexTets.end(v); ++t)
+      m += density * mesh.tetRestVolume[*t] * 0.25;
+    mesh.mass[v] = float(m);
+    mesh.vertexValid[v] = m > 0.0 ? 1 : 0;
+  }
   for (std::size_t h = 0; h < handleVertices.size(); ++h) {
     double m = 0.0;
     for (uint32_t v : handleVertices[h]) m += mesh.vertexValid[v] ? mesh.mass[v] : 0.0f;
     handleMass[h] = m;
   }
 
-  // Rebuild adjacency and clusters; carry warm starts and cooldowns over by
-  // centre vertex. New vertices start from the broken cluster's rotation
-  // (copies from their original's), and every cluster around the cut cools down.
-  std::unordered_map<uint32_t, uint32_t> oldCluster;
-  for (uint32_t k = 0; k < clusters.size(); ++k)
-    if (clusters.valid[k]) oldCluster[clusters.centerVertex[k]] = k;
-  ClusterSet old = std::move(clusters);
-  vertexTets = buildVertexTets(mesh);
-  Csr oneRing = buildOneRing(mesh, vertexTets);
-  clusters = buildClusters(mesh, oneRing, weightModeFor(settings.solver.sweep));
+  // Clusters. Gauss–Seidel (mass weights): rebuild those centred at a
+  // changed vertex or next to one (a member's mass or the 1-ring changed)
+  // and keep every other. Jacobi weights divide by how many clusters hold a
+  // vertex, so its set is rebuilt whole. Either way warm starts and
+  // cooldowns carry over by centre vertex, new vertices start from the
+  // broken cluster's rotation (copies from their original's), and every
+  // cluster around the cut cools down.
   std::unordered_set<uint32_t> touched(regionVertices.begin(), regionVertices.end());
   for (std::size_t v = oldCount; v < nv; ++v) touched.insert(uint32_t(v));
-  for (uint32_t k = 0; k < clusters.size(); ++k) {
+  struct Carried {
+    RestQuat rotation;
+    uint8_t warm;
+    int32_t cooldown;
+    float lambdaMax;
+    Vec3f normal, centroid;
+  };
+  auto carry = [](const ClusterSet& from, uint32_t k) {
+    return Carried{from.rotation[k], from.rotationWarm[k], from.cooldown[k],
+                   from.lambdaMax[k], from.crackNormalRest[k], from.centroid[k]};
+  };
+  auto inherit = [&](uint32_t k, const Carried* previous) {
     const uint32_t v = clusters.centerVertex[k];
     const bool fromEdge = v >= oldCount && parentA[v - oldCount] != parentB[v - oldCount];
-    auto it = oldCluster.find(v < oldCount ? v : parentA[v - oldCount]);
     if (fromEdge) {
       clusters.rotation[k] = brokenRotation;
       clusters.rotationWarm[k] = 1;
-    } else if (it != oldCluster.end()) {
-      clusters.rotation[k] = old.rotation[it->second];
-      clusters.rotationWarm[k] = old.rotationWarm[it->second];
-      clusters.cooldown[k] = old.cooldown[it->second];
+    } else if (previous) {
+      clusters.rotation[k] = previous->rotation;
+      clusters.rotationWarm[k] = previous->warm;
+      clusters.cooldown[k] = previous->cooldown;
       // The last sweep's stretch, for a later crack in the same step to run
       // through (multi mode); clusters of the cut itself cool down anyway.
-      clusters.lambdaMax[k] = old.lambdaMax[it->second];
-      clusters.crackNormalRest[k] = old.crackNormalRest[it->second];
-      clusters.centroid[k] = old.centroid[it->second];
+      clusters.lambdaMax[k] = previous->lambdaMax;
+      clusters.crackNormalRest[k] = previous->normal;
+      clusters.centroid[k] = previous->centroid;
     }
-    if (touched.count(v)) clusters.cooldown[k] = fs.cooldownSteps;
+  };
+  // The cluster a vertex had before the cut (copies and edge vertices: their original's).
+  auto previousOf = [&](const std::vector<uint32_t>& clusterOf, uint32_t v) {
+    const uint32_t o = v < oldCount ? v : parentA[v - oldCount];
+    return o < clusterOf.size() ? clusterOf[o] : UINT32_MAX;
+  };
+  if (weightModeFor(settings.solver.sweep) == WeightMode::Mass) {
+    std::vector<uint32_t> centers = changed;
+    for (uint32_t v : changed)
+      for (const uint32_t* t = vertexTets.begin(v); t != vertexTets.end(v); ++t)
+        centers.insert(centers.end(), mesh.tets[*t].begin(), mesh.tets[*t].end());
+    std::sort(centers.begin(), centers.end());
+    centers.erase(std::unique(centers.begin(), centers.end()), centers.end());
+    std::vector<Carried> previous(centers.size());
+    std::vector<uint8_t> hadPrevious(centers.size(), 0);
+    for (std::size_t i = 0; i < centers.size(); ++i) {
+      const uint32_t k = previousOf(clusters.clusterOfVertex, centers[i]);
+      if (k != UINT32_MAX && clusters.valid[k]) {
+        previous[i] = carry(clusters, k);
+        hadPrevious[i] = 1;
+      }
+    }
+    rebuildClustersAt(clusters, mesh, vertexTets, centers);
+    for (std::size_t i = 0; i < centers.size(); ++i) {
+      const uint32_t k = clusters.clusterOfVertex[centers[i]];
+      if (k != UINT32_MAX) inherit(k, hadPrevious[i] ? &previous[i] : nullptr);
+    }
+  } else {
+    ClusterSet old = std::move(clusters);
+    clusters = buildClusters(mesh, buildOneRing(mesh, vertexTets), weightModeFor(settings.solver.sweep));
+    for (uint32_t k = 0; k < clusters.size(); ++k) {
+      const uint32_t o = previousOf(old.clusterOfVertex, clusters.centerVertex[k]);
+      const Carried previous = o != UINT32_MAX ? carry(old, o) : Carried{};
+      inherit(k, o != UINT32_MAX ? &previous : nullptr);
+    }
   }
+  for (uint32_t v : touched) {
+    const uint32_t k = v < clusters.clusterOfVertex.size() ? clusters.clusterOfVertex[v] : UINT32_MAX;
+    if (k != UINT32_MAX) clusters.cooldown[k] = fs.cooldownSteps;
+  }
+  if (deadClusterFraction(clusters) > kCompactDeadFraction) rebuildAllClusters();
 
   surfaceDirty = true;
   piecesDirty = true;
@@ -305,13 +372,13 @@ World::State::CutOutcome World::State::applyFracture(uint32_t c, float lambdaMax
   // Priority list (thesis §4.3 step 6): vertices next to the region, near
   // the plane, whose clusters the crack would run into next.
   priorityVertices.clear();
-  const float reach = clusterRadius(old, c);
   for (uint32_t v : touched) {
-    for (const uint32_t* u = oneRing.begin(v); u != oneRing.end(v); ++u) {
-      if (touched.count(*u)) continue;
-      double d = dot(mesh.restPos[*u].cast<double>() - plane.point, plane.normal);
-      if (std::abs(d) <= reach) priorityVertices.push_back(*u);
-    }
+    for (const uint32_t* t = vertexTets.begin(v); t != vertexTets.end(v); ++t)
+      for (uint32_t u : mesh.tets[*t]) {
+        if (touched.count(u)) continue;
+        double d = dot(mesh.restPos[u].cast<double>() - plane.point, plane.normal);
+        if (std::abs(d) <= reach) priorityVertices.push_back(u);
+      }
   }
   std::sort(priorityVertices.begin(), priorityVertices.end());
   priorityVertices.erase(std::unique(priorityVertices.begin(), priorityVertices.end()), priorityVertices.end());
@@ -333,6 +400,26 @@ World::State::CutOutcome World::State::applyFracture(uint32_t c, float lambdaMax
   crackPlanes.push_back(plane);
   if (deadTetFraction(mesh) > kCompactDeadFraction) compact();
   return CutOutcome::Cut;
+}
+
+double deadClusterFraction(const ClusterSet& cs) {
+  return cs.size() == 0 ? 0.0 : 1.0 - double(cs.validCount()) / double(cs.size());
+}
+
+void World::State::rebuildAllClusters() {
+  ClusterSet old = std::move(clusters);
+  clusters = buildClusters(mesh, buildOneRing(mesh, vertexTets), weightModeFor(settings.solver.sweep));
+  for (uint32_t k = 0; k < clusters.size(); ++k) {
+    const uint32_t v = clusters.centerVertex[k];
+    const uint32_t o = v < old.clusterOfVertex.size() ? old.clusterOfVertex[v] : UINT32_MAX;
+    if (o == UINT32_MAX || !old.valid[o]) continue;
+    clusters.rotation[k] = old.rotation[o];
+    clusters.rotationWarm[k] = old.rotationWarm[o];
+    clusters.cooldown[k] = old.cooldown[o];
+    clusters.lambdaMax[k] = old.lambdaMax[o];
+    clusters.crackNormalRest[k] = old.crackNormalRest[o];
+    clusters.centroid[k] = old.centroid[o];
+  }
 }
 
 void World::State::compact() {
@@ -365,6 +452,7 @@ void World::State::compact() {
   std::vector<uint32_t> newCluster(mesh.vertexCount(), kRemoved);
   for (uint32_t k = 0; k < clusters.size(); ++k) newCluster[clusters.centerVertex[k]] = k;
   for (uint32_t k = 0; k < old.size(); ++k) {
+    if (!old.valid[k]) continue;  // replaced by a later cluster of the same centre
     uint32_t v = map.vertex[old.centerVertex[k]];
     if (v == kRemoved || newCluster[v] == kRemoved) continue;
     uint32_t n = newCluster[v];

@@ -114,7 +114,72 @@ ClusterSet buildClusters(const TetMesh& mesh, const Csr& oneRing, WeightMode mod
   std::vector<uint32_t> cursor(cs.vertexSlots.offsets.begin(), cs.vertexSlots.offsets.end() - 1);
   for (std::size_t s = 0; s < cs.memberVertex.size(); ++s)
     cs.vertexSlots.items[cursor[cs.memberVertex[s]]++] = uint32_t(s);
+  cs.clusterOfVertex.assign(nv, UINT32_MAX);
+  for (uint32_t k = 0; k < cs.size(); ++k) cs.clusterOfVertex[cs.centerVertex[k]] = k;
   return cs;
+}
+
+std::vector<uint32_t> rebuildClustersAt(ClusterSet& cs, const TetMesh& mesh, const Csr& vertexTets,
+                                        const std::vector<uint32_t>& centers) {
+  const std::size_t nv = mesh.vertexCount();
+  cs.clusterOfVertex.resize(nv, UINT32_MAX);
+  cs.vertexSlots = Csr{};
+  std::vector<uint32_t> appended;
+  std::vector<uint32_t> members;
+  for (uint32_t v : centers) {
+    uint32_t& slot = cs.clusterOfVertex[v];
+    if (slot != UINT32_MAX) cs.valid[slot] = 0;
+    slot = UINT32_MAX;
+    if (!mesh.vertexValid[v]) continue;
+    // The vertex and its 1-ring, ascending (as buildOneRing and pass 1 of
+    // buildClusters make them).
+    members.assign(1, v);
+    for (const uint32_t* t = vertexTets.begin(v); t != vertexTets.end(v); ++t)
+      for (uint32_t u : mesh.tets[*t]) members.push_back(u);
+    std::sort(members.begin(), members.end());
+    members.erase(std::unique(members.begin(), members.end()), members.end());
+    if (members.size() < 4) continue;
+    // Mass weights: buildClusters' two passes give the same numbers as this one.
+    double wsum = 0.0;
+    Vec3d c0{};
+    for (uint32_t m : members) {
+      wsum += double(mesh.mass[m]);
+      c0 += mesh.restPos[m].cast<double>() * double(mesh.mass[m]);
+    }
+    if (!(wsum > 0.0)) continue;
+    c0 = c0 / wsum;
+    Mat3d aqq = Mat3d::zero();
+    for (uint32_t m : members) {
+      Vec3d q = mesh.restPos[m].cast<double>() - c0;
+      aqq.addOuter(q * double(mesh.mass[m]), q);
+    }
+    Mat3d inv;
+    if (!invert(aqq, inv, 1e-9)) continue;
+    const uint32_t c = uint32_t(cs.size());
+    for (uint32_t m : members) {
+      cs.memberVertex.push_back(m);
+      cs.memberWeight.push_back(mesh.mass[m]);
+      cs.memberRestOffset.push_back((mesh.restPos[m].cast<double>() - c0).cast<float>());
+      cs.memberCluster.push_back(c);
+    }
+    cs.offsets.push_back(uint32_t(cs.memberVertex.size()));
+    cs.centerVertex.push_back(v);
+    cs.restCentroid.push_back(c0.cast<float>());
+    cs.invTotalWeight.push_back(float(1.0 / wsum));
+    Mat3f invf = inv.cast<float>();
+    cs.invAqq.push_back({invf.c0.x, invf.c0.y, invf.c0.z, invf.c1.x, invf.c1.y, invf.c1.z, invf.c2.x,
+                         invf.c2.y, invf.c2.z});
+    cs.rotation.push_back(RestQuat{});
+    cs.rotationWarm.push_back(0);
+    cs.valid.push_back(1);
+    cs.cooldown.push_back(0);
+    cs.lambdaMax.push_back(1.0f);
+    cs.crackNormalRest.push_back(Vec3f{1, 0, 0});
+    cs.centroid.push_back(c0.cast<float>());
+    slot = c;
+    appended.push_back(c);
+  }
+  return appended;
 }
 
 }  // namespace csmfrac

@@ -14,10 +14,18 @@ void sweepGaussSeidel(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<u
   const uint8_t* pin = pinned.data();
   const uint32_t* vid = cs.memberVertex.data();
   const Vec3f* q = cs.memberRestOffset.data();
+  // Clusters in the order of their centre vertices, which is the order
+  // buildClusters makes them in; clusters rebuilt after a cut are appended
+  // to the arrays but keep their centre's place in the sweep (the order
+  // changes how a Gauss-Seidel sweep converges, so it must not depend on
+  // which clusters were rebuilt when).
+  const std::vector<uint32_t>& byVertex = cs.clusterOfVertex;
+  const uint32_t count = byVertex.empty() ? n : uint32_t(byVertex.size());
   for (int it = 0; it < params.iterations; ++it) {
     const bool last = params.analyze && it + 1 == params.iterations;
-    for (uint32_t c = 0; c < n; ++c) {
-      if (!cs.valid[c]) continue;
+    for (uint32_t i = 0; i < count; ++i) {
+      const uint32_t c = byVertex.empty() ? i : byVertex[i];
+      if (c == UINT32_MAX || !cs.valid[c]) continue;
       ClusterFit fit = fitCluster(cs, c, pos, params.warmRotationIterations, params.coldRotationIterations);
       if (last) analyzeStretch(cs, c, fit);
       const simd::Cols r{simd::load3(fit.rotation.c0), simd::load3(fit.rotation.c1), simd::load3(fit.rotation.c2)};

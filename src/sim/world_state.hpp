@@ -19,6 +19,8 @@ WeightMode weightModeFor(SweepType sweep);
 
 // Largest rest distance of a member from the cluster's rest centroid.
 float clusterRadius(const ClusterSet& cs, uint32_t c);
+// Share of stored clusters that are invalid (replaced after cuts).
+double deadClusterFraction(const ClusterSet& cs);
 
 struct World::State {
   WorldSettings settings;
@@ -65,6 +67,10 @@ struct World::State {
   // The cluster's own crack plane, or an earlier crack's plane when that one
   // passes through the cluster in nearly the same direction.
   CutPlane crackPlaneFor(uint32_t c, const Vec3f& restNormal) const;
+  // Builds every cluster again from the current mesh, warm starts and
+  // cooldowns following their centre vertex: when local rebuilds have left
+  // more than kCompactDeadFraction of the stored clusters invalid.
+  void rebuildAllClusters();
   // The clusters a crack from cluster c on `plane` runs through at once: c,
   // and every cluster reached through members that is past the threshold,
   // not cooling down, stretched along the plane's normal and centred within

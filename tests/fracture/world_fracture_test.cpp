@@ -180,6 +180,46 @@ TEST(FractureWorld, MultiModeCutsSeveralPerStepAndKeepsInvariants) {
   expectWorldInvariants(world, 1.0, 1000.0);
 }
 
+// After each cut, Gauss–Seidel worlds rebuild only the clusters near it
+// (and the masses of the vertices whose tets changed). What they hold must
+// be exactly what a rebuild of everything gives: the same clusters, the
+// same members, weights, rest offsets and Aqq^-1, the same masses, bit for bit.
+TEST(FractureWorld, LocalRebuildsEqualAFullRebuild) {
+  if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
+  for (int frames : {30, 160}) {
+    World world = sceneWorld("cube_pull", frames);
+    ASSERT_GT(world.fractureEvents(), 0u);
+    TetMesh mesh = world.mesh();
+    const std::vector<float> masses = mesh.mass;
+    const std::vector<uint8_t> valid = mesh.vertexValid;
+    computeRestVolumesAndMasses(mesh, 1000.0);
+    EXPECT_EQ(std::memcmp(masses.data(), mesh.mass.data(), masses.size() * sizeof(float)), 0) << frames;
+    EXPECT_EQ(valid, mesh.vertexValid) << frames;
+
+    const ClusterSet full = buildClusters(mesh, buildOneRing(mesh, buildVertexTets(mesh)), WeightMode::Mass);
+    const ClusterSet& local = world.clusters();
+    EXPECT_EQ(local.validCount(), full.validCount()) << frames;
+    for (uint32_t k = 0; k < full.size(); ++k) {
+      const uint32_t v = full.centerVertex[k];
+      ASSERT_LT(v, local.clusterOfVertex.size());
+      const uint32_t l = local.clusterOfVertex[v];
+      ASSERT_NE(l, UINT32_MAX) << "vertex " << v << " has no cluster after " << frames << " frames";
+      ASSERT_TRUE(local.valid[l]);
+      ASSERT_EQ(local.offsets[l + 1] - local.offsets[l], full.offsets[k + 1] - full.offsets[k]) << "vertex " << v;
+      for (uint32_t i = 0; i < full.offsets[k + 1] - full.offsets[k]; ++i) {
+        const uint32_t a = full.offsets[k] + i, b = local.offsets[l] + i;
+        EXPECT_EQ(full.memberVertex[a], local.memberVertex[b]);
+        EXPECT_EQ(full.memberWeight[a], local.memberWeight[b]);
+        EXPECT_EQ(full.memberRestOffset[a], local.memberRestOffset[b]);
+      }
+      EXPECT_EQ(full.invAqq[k], local.invAqq[l]) << "vertex " << v;
+      EXPECT_EQ(full.restCentroid[k], local.restCentroid[l]) << "vertex " << v;
+      EXPECT_EQ(full.invTotalWeight[k], local.invTotalWeight[l]) << "vertex " << v;
+      if (HasFailure()) return;
+    }
+  }
+}
+
 TEST(FractureWorld, SameSceneTwiceGivesTheSameBits) {
   if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
   World a = sceneWorld("cube_pull", 40);
