@@ -32,7 +32,8 @@ test: build
 # $(BUILD_DIR)/bench_scenes.json, and the sweep plot to docs/img/.
 bench: build
 	@bash scripts/install-deps.sh --plot
-	./$(BUILD_DIR)/csmfrac_bench --benchmark_out=$(BUILD_DIR)/bench.json --benchmark_out_format=json
+	./$(BUILD_DIR)/csmfrac_bench --benchmark_repetitions=3 --benchmark_report_aggregates_only=true \
+	  --benchmark_out=$(BUILD_DIR)/bench.json --benchmark_out_format=json
 	./$(BUILD_DIR)/csmfrac bench --json $(BUILD_DIR)/bench_scenes.json
 	python3 scripts/plot-bench.py $(BUILD_DIR)/bench.json docs/img/bench_sweeps.png
 

@@ -190,10 +190,12 @@ void BM_EdgeSplitCut(benchmark::State& state) {
 }
 BENCHMARK(BM_EdgeSplitCut)->Unit(benchmark::kMicrosecond);
 
-// One fracture event: a world whose mesh starts stretched 2x along y
-// breaks at every step. The second step's fracture stage is timed (manual
-// timing): the first event also pays the first growth of the mesh arrays,
-// which later events share out (geometric capacity).
+// Fracture events: a world whose mesh starts stretched 2x along y breaks
+// at every step; each iteration is one more step and its fracture stage is
+// timed (manual timing). Appended storage grows geometrically, so now and
+// then an event pays for moving an array; the mean over many events is
+// the amortized cost. The first event (first growth of every array) is
+// left out.
 void BM_FractureEvent(benchmark::State& state) {
   const int index = int(state.range(0));
   state.SetLabel(kMeshes[index].name);
@@ -206,11 +208,11 @@ void BM_FractureEvent(benchmark::State& state) {
   const auto names = World::stageNames();
   while (fractureStage < names.size() && std::string(names[fractureStage]) != "fracture") ++fractureStage;
   uint64_t events = 0;
+  TetMesh mesh = base;
+  for (Vec3f& x : mesh.pos) x.y *= 2.0f;
+  World world(std::move(mesh), settings);
+  world.step();
   for (auto _ : state) {
-    TetMesh mesh = base;
-    for (Vec3f& x : mesh.pos) x.y *= 2.0f;
-    World world(std::move(mesh), settings);
-    world.step();
     const uint64_t before = world.fractureEvents();
     world.step();
     events += world.fractureEvents() - before;
@@ -219,8 +221,8 @@ void BM_FractureEvent(benchmark::State& state) {
   state.counters["events_per_iteration"] = double(events) / double(state.iterations());
   state.counters["tets"] = double(base.validTetCount());
 }
-BENCHMARK(BM_FractureEvent)->Arg(1)->UseManualTime()->Iterations(20)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_FractureEvent)->Arg(3)->UseManualTime()->Iterations(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FractureEvent)->Arg(1)->UseManualTime()->Iterations(100)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FractureEvent)->Arg(3)->UseManualTime()->Iterations(30)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace csmfrac

@@ -34,10 +34,14 @@ def main():
     except (OSError, json.JSONDecodeError) as e:
         sys.exit(f"plot-bench: {args.json}: {e}")
 
+    # With --benchmark_repetitions the medians are plotted, else the single runs.
+    runs = data.get("benchmarks", [])
+    medians = [b for b in runs if b.get("run_type") == "aggregate" and b.get("aggregate_name") == "median"]
+    chosen = medians if medians else [b for b in runs if b.get("run_type", "iteration") == "iteration"]
     series = {}  # label -> [(tets, ms/frame, ns/member)]
-    for b in data.get("benchmarks", []):
-        m = re.match(r"BM_Sweep(GaussSeidel|Jacobi)/(\d+)(?:/(\d+))?$", b.get("name", ""))
-        if not m or b.get("run_type", "iteration") != "iteration":
+    for b in chosen:
+        m = re.match(r"BM_Sweep(GaussSeidel|Jacobi)/(\d+)(?:/(\d+))?$", b.get("run_name", b.get("name", "")))
+        if not m:
             continue
         kind = "Gauss-Seidel" if m.group(1) == "GaussSeidel" else "Jacobi"
         threads = int(m.group(3) or 1)

@@ -49,6 +49,7 @@ struct ClusterSet {
   Csr vertexSlots;
   // vertex -> its valid cluster, UINT32_MAX where it has none.
   std::vector<uint32_t> clusterOfVertex;
+  std::size_t invalidCount = 0;  // clusters with valid == 0 (replaced by rebuildClustersAt)
 
   std::size_t size() const { return centerVertex.size(); }
   std::size_t memberCount() const { return memberVertex.size(); }

@@ -208,7 +208,8 @@ World::State::CutOutcome World::State::applyFracture(uint32_t c, float lambdaMax
     cut.crackFaces = crackAlongFaces(mesh, plane, region);
     followedFaces = !cut.crackFaces.empty();
   }
-  if (!cut.newVertices.empty()) vertexTets = buildVertexTets(mesh);
+  deadTets += cut.killedTets.size();
+  if (!cut.killedTets.empty()) updateAdjacencyAfterSplits(cut);
   keepCrumbsJoined(mesh, vertexTets, cut.crackFaces, minPieceVolume);
   if (cut.crackFaces.empty() && cut.newVertices.empty()) return CutOutcome::Nothing;
   SeparationResult sep = separateAlongCrack(mesh, cut.crackFaces, &vertexTets);
@@ -248,9 +249,8 @@ World::State::CutOutcome World::State::applyFracture(uint32_t c, float lambdaMax
     }
   }
 
-  // Adjacency first: masses and clusters are read from it. (Still a pass
-  // over every tet; the rest below is local to the cut for Gauss–Seidel.)
-  vertexTets = buildVertexTets(mesh);
+  // Adjacency first: masses and clusters are read from it.
+  if (!sep.copies.empty()) updateAdjacencyAfterSeparation(sep);
 
   // Vertices whose incident tets changed: those of the split tets and their
   // children, the separation copies and their originals, and every vertex
@@ -365,7 +365,7 @@ World::State::CutOutcome World::State::applyFracture(uint32_t c, float lambdaMax
   surfaceDirty = true;
   piecesDirty = true;
   if (cut.crackFaces.empty()) {  // refined only: the mesh changed, nothing broke
-    if (deadTetFraction(mesh) > kCompactDeadFraction) compact();
+    if (double(deadTets) > kCompactDeadFraction * double(mesh.tetCount())) compact();
     return CutOutcome::Refined;
   }
 
@@ -398,12 +398,60 @@ World::State::CutOutcome World::State::applyFracture(uint32_t c, float lambdaMax
   event.alongFaces = followedFaces;
   fractureLog.push_back(event);
   crackPlanes.push_back(plane);
-  if (deadTetFraction(mesh) > kCompactDeadFraction) compact();
+  if (double(deadTets) > kCompactDeadFraction * double(mesh.tetCount())) compact();
   return CutOutcome::Cut;
 }
 
+void World::State::updateAdjacencyAfterSplits(const CutResult& cut) {
+  // A split tet's vertices lose it and gain its children; a new vertex has
+  // only children. Each such row: its old tets and the new ones that hold
+  // the vertex, valid ones only, ascending.
+  std::unordered_map<uint32_t, std::vector<uint32_t>> gained;
+  for (uint32_t t : cut.newTets)
+    if (mesh.tetValid[t])
+      for (uint32_t v : mesh.tets[t]) gained[v].push_back(t);
+  std::vector<uint32_t> rows;
+  for (uint32_t t : cut.killedTets) rows.insert(rows.end(), mesh.tets[t].begin(), mesh.tets[t].end());
+  for (const auto& [v, tets] : gained) rows.push_back(v);
+  std::sort(rows.begin(), rows.end());
+  rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
+  for (uint32_t v : rows) {
+    std::vector<uint32_t> row;
+    for (const uint32_t* t = vertexTets.begin(v); t != vertexTets.end(v); ++t)
+      if (mesh.tetValid[*t]) row.push_back(*t);
+    auto it = gained.find(v);
+    if (it != gained.end()) row.insert(row.end(), it->second.begin(), it->second.end());
+    std::sort(row.begin(), row.end());
+    row.erase(std::unique(row.begin(), row.end()), row.end());
+    vertexTets.setRow(v, std::move(row));
+  }
+}
+
+void World::State::updateAdjacencyAfterSeparation(const SeparationResult& sep) {
+  // Each copy took some of its original's tets: split the original's row
+  // by which of the two each tet now holds.
+  std::unordered_map<uint32_t, std::vector<uint32_t>> copiesOf;
+  for (std::size_t i = 0; i < sep.copies.size(); ++i) copiesOf[sep.copyOf[i]].push_back(sep.copies[i]);
+  std::vector<uint32_t> originals;
+  for (const auto& [o, copies] : copiesOf) originals.push_back(o);
+  std::sort(originals.begin(), originals.end());
+  for (uint32_t o : originals) {
+    const std::vector<uint32_t> before(vertexTets.begin(o), vertexTets.end(o));
+    auto holding = [&](uint32_t v) {
+      std::vector<uint32_t> row;
+      for (uint32_t t : before) {
+        const Tet& tet = mesh.tets[t];
+        if (tet[0] == v || tet[1] == v || tet[2] == v || tet[3] == v) row.push_back(t);
+      }
+      return row;
+    };
+    for (uint32_t c : copiesOf[o]) vertexTets.setRow(c, holding(c));
+    vertexTets.setRow(o, holding(o));
+  }
+}
+
 double deadClusterFraction(const ClusterSet& cs) {
-  return cs.size() == 0 ? 0.0 : 1.0 - double(cs.validCount()) / double(cs.size());
+  return cs.size() == 0 ? 0.0 : double(cs.invalidCount) / double(cs.size());
 }
 
 void World::State::rebuildAllClusters() {
@@ -424,6 +472,7 @@ void World::State::rebuildAllClusters() {
 
 void World::State::compact() {
   CompactionMap map = compactMesh(mesh);
+  deadTets = 0;
   const std::size_t nv = mesh.vertexCount();
   auto keep = [&map, nv](auto& array) {
     for (std::size_t i = 0; i < map.vertex.size(); ++i)

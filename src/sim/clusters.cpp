@@ -128,7 +128,10 @@ std::vector<uint32_t> rebuildClustersAt(ClusterSet& cs, const TetMesh& mesh, con
   std::vector<uint32_t> members;
   for (uint32_t v : centers) {
     uint32_t& slot = cs.clusterOfVertex[v];
-    if (slot != UINT32_MAX) cs.valid[slot] = 0;
+    if (slot != UINT32_MAX) {
+      cs.valid[slot] = 0;
+      ++cs.invalidCount;
+    }
     slot = UINT32_MAX;
     if (!mesh.vertexValid[v]) continue;
     // The vertex and its 1-ring, ascending (as buildOneRing and pass 1 of

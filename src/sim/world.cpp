@@ -55,6 +55,7 @@ World::World(TetMesh mesh, WorldSettings settings) : m_state(std::make_unique<St
                                         " gives vertex masses outside single-precision range");
   }
   s.vertexTets = buildVertexTets(s.mesh);
+  s.deadTets = s.mesh.tetCount() - s.mesh.validTetCount();
   Csr oneRing = buildOneRing(s.mesh, s.vertexTets);
   s.clusters = buildClusters(s.mesh, oneRing, weightModeFor(s.settings.solver.sweep));
   // Dense points (thesis §7.2, §8): cutting a cut region again and again

@@ -7,6 +7,7 @@
 
 #include "csmfrac/world.hpp"
 #include "fracture/plane_cut.hpp"
+#include "fracture/separation.hpp"
 #include "sim/sweeps.hpp"
 
 namespace csmfrac {
@@ -38,6 +39,7 @@ struct World::State {
   uint64_t steps = 0;
   std::vector<FractureCandidate> candidates;
   uint64_t compactions = 0;
+  std::size_t deadTets = 0;  // invalid tets stored (the mesh's, counted as cuts kill them)
   float minBreakRadius = 0.0f;             // smaller clusters break along existing faces (dense points)
   double minPieceVolume = 0.0;             // a crack cuts off no piece smaller than this (rest volume)
   std::vector<FractureEvent> fractureLog;
@@ -71,6 +73,10 @@ struct World::State {
   // cooldowns following their centre vertex: when local rebuilds have left
   // more than kCompactDeadFraction of the stored clusters invalid.
   void rebuildAllClusters();
+  // Keep vertexTets current, row by row, through a cut's edge splits and
+  // through the separation that follows (no pass over every tet).
+  void updateAdjacencyAfterSplits(const CutResult& cut);
+  void updateAdjacencyAfterSeparation(const SeparationResult& sep);
   // The clusters a crack from cluster c on `plane` runs through at once: c,
   // and every cluster reached through members that is past the threshold,
   // not cooling down, stretched along the plane's normal and centred within
