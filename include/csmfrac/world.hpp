@@ -73,6 +73,10 @@ class World {
   // Boundary of the current mesh (cached until the topology changes).
   const BoundarySurface& surface() const;
   uint32_t pieceCount() const;
+  // Piece of every vertex, in 0 .. pieceCount() - 1 (UINT32_MAX for a
+  // vertex in no valid tet). Kept current through cuts without labelling
+  // the whole mesh again; the numbering is not computePieces' numbering.
+  std::span<const uint32_t> vertexPieces() const;
 
   // Candidates found by the last step, largest lambdaMax first.
   const std::vector<FractureCandidate>& candidates() const;

@@ -27,6 +27,8 @@
 #include "fracture/plane_cut.hpp"
 #include "fracture/separation.hpp"
 #include "fracture/small_pieces.hpp"
+#include "sim/momentum_projection.hpp"
+#include "sim/piece_split.hpp"
 #include "sim/shape_match.hpp"
 #include "sim/world_state.hpp"
 
@@ -363,7 +365,17 @@ World::State::CutOutcome World::State::applyFracture(uint32_t c, float lambdaMax
   if (deadClusterFraction(clusters) > kCompactDeadFraction) rebuildAllClusters();
 
   surfaceDirty = true;
-  piecesDirty = true;
+  // Piece labels: split locally where they are current, else left to the
+  // next full labelling.
+  if (!piecesDirty && centerVertex < vertexPiece.size()) {
+    std::vector<uint32_t> seeds(sep.copies);
+    seeds.insert(seeds.end(), sep.copyOf.begin(), sep.copyOf.end());
+    splitPiecesAfterCut(mesh, vertexTets, seeds, vertexPiece[centerVertex], vertexPiece, pieces);
+    for (uint32_t v : changed)
+      if (!mesh.vertexValid[v]) vertexPiece[v] = kNoPiece;
+  } else {
+    piecesDirty = true;
+  }
   if (cut.crackFaces.empty()) {  // refined only: the mesh changed, nothing broke
     if (double(deadTets) > kCompactDeadFraction * double(mesh.tetCount())) compact();
     return CutOutcome::Refined;

@@ -241,6 +241,11 @@ const BoundarySurface& World::surface() const {
   return m_state->surface;
 }
 
+std::span<const uint32_t> World::vertexPieces() const {
+  m_state->refreshPieces();
+  return m_state->vertexPiece;
+}
+
 uint32_t World::pieceCount() const {
   m_state->refreshPieces();
   return m_state->pieces;

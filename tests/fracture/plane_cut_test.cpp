@@ -12,6 +12,7 @@
 #include "fracture/plane_cut.hpp"
 #include "fracture/separation.hpp"
 #include "fracture/small_pieces.hpp"
+#include "sim/piece_split.hpp"
 #include "mesh/face_key.hpp"
 #include "test_meshes.hpp"
 
@@ -158,6 +159,40 @@ TEST(FractureCut, PartialCutKeepsOnePieceAndAClosedSurface) {
   computePieces(mesh, &pieces);
   EXPECT_EQ(pieces, 2u);
   expectInvariants(mesh, v0, m0, 1000.0, "through");
+}
+
+// Piece labels after a cut, found from the separation's vertices only: a
+// through cut makes a second label, a partial cut none, and the labels
+// always give computePieces' partition.
+TEST(FractureCut, PieceLabelsSplitLocallyAfterACut) {
+  for (bool through : {false, true}) {
+    TetMesh mesh = test::gridBox({0, 0, 0}, {1, 1, 1}, 4, 4, 4);
+    std::vector<uint32_t> region;
+    for (uint32_t t = 0; t < mesh.tetCount(); ++t) {
+      Vec3f c{};
+      for (uint32_t v : mesh.tets[t]) c += mesh.restPos[v] * 0.25f;
+      if (through || (c.x < 0.5f && c.z < 0.5f)) region.push_back(t);
+    }
+    std::vector<uint32_t> label(mesh.vertexCount(), 0);  // one piece before
+    uint32_t count = 1;
+    CutResult cut = cutMesh(mesh, {{0, 0.55, 0}, {0, 1, 0}}, region, CutOptions{});
+    SeparationResult sep = separateAlongCrack(mesh, cut.crackFaces);
+    std::vector<uint32_t> seeds(sep.copies);
+    seeds.insert(seeds.end(), sep.copyOf.begin(), sep.copyOf.end());
+    splitPiecesAfterCut(mesh, buildVertexTets(mesh), seeds, 0, label, count);
+    uint32_t pieces = 0;
+    std::vector<uint32_t> tetPiece = computePieces(mesh, &pieces);
+    EXPECT_EQ(count, through ? 2u : 1u);
+    EXPECT_EQ(count, pieces);
+    std::vector<uint32_t> labelOfPiece(pieces, UINT32_MAX);
+    for (uint32_t t = 0; t < mesh.tetCount(); ++t) {
+      if (!mesh.tetValid[t]) continue;
+      for (uint32_t v : mesh.tets[t]) {
+        if (labelOfPiece[tetPiece[t]] == UINT32_MAX) labelOfPiece[tetPiece[t]] = label[v];
+        EXPECT_EQ(label[v], labelOfPiece[tetPiece[t]]) << (through ? "through" : "partial") << " vertex " << v;
+      }
+    }
+  }
 }
 
 // The fallback crack: each tet goes to the side its centroid is on. On a

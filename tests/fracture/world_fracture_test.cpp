@@ -34,6 +34,22 @@ void expectWorldInvariants(const World& world, double volume0, double mass0) {
   uint32_t pieces = 0;
   std::vector<uint32_t> tetPiece = computePieces(mesh, &pieces);
   EXPECT_EQ(pieces, world.pieceCount());
+  // The world's own piece labels (kept through cuts, not recomputed) give
+  // the same partition: one label per piece, a different one for each.
+  {
+    const std::span<const uint32_t> label = world.vertexPieces();
+    std::vector<uint32_t> labelOfPiece(pieces, UINT32_MAX), pieceOfLabel(pieces, UINT32_MAX);
+    for (uint32_t t = 0; t < mesh.tetCount(); ++t) {
+      if (!mesh.tetValid[t]) continue;
+      for (uint32_t v : mesh.tets[t]) {
+        ASSERT_LT(label[v], pieces) << "vertex " << v;
+        if (labelOfPiece[tetPiece[t]] == UINT32_MAX) labelOfPiece[tetPiece[t]] = label[v];
+        if (pieceOfLabel[label[v]] == UINT32_MAX) pieceOfLabel[label[v]] = tetPiece[t];
+        EXPECT_EQ(labelOfPiece[tetPiece[t]], label[v]) << "vertex " << v;
+        EXPECT_EQ(pieceOfLabel[label[v]], tetPiece[t]) << "vertex " << v;
+      }
+    }
+  }
   std::vector<uint32_t> vertexPiece(mesh.vertexCount(), UINT32_MAX);
   for (uint32_t t = 0; t < mesh.tetCount(); ++t)
     if (mesh.tetValid[t])
