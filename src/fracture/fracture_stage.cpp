@@ -462,6 +462,21 @@ void World::State::updateAdjacencyAfterSeparation(const SeparationResult& sep) {
   }
 }
 
+namespace {
+
+// Warm start, cooldown and the last sweep's stretch of cluster k of `from`
+// into cluster n of `to` (the same centre vertex, rebuilt).
+void copyClusterState(ClusterSet& to, uint32_t n, const ClusterSet& from, uint32_t k) {
+  to.rotation[n] = from.rotation[k];
+  to.rotationWarm[n] = from.rotationWarm[k];
+  to.cooldown[n] = from.cooldown[k];
+  to.lambdaMax[n] = from.lambdaMax[k];
+  to.crackNormalRest[n] = from.crackNormalRest[k];
+  to.centroid[n] = from.centroid[k];
+}
+
+}  // namespace
+
 double deadClusterFraction(const ClusterSet& cs) {
   return cs.size() == 0 ? 0.0 : double(cs.invalidCount) / double(cs.size());
 }
@@ -473,12 +488,7 @@ void World::State::rebuildAllClusters() {
     const uint32_t v = clusters.centerVertex[k];
     const uint32_t o = v < old.clusterOfVertex.size() ? old.clusterOfVertex[v] : UINT32_MAX;
     if (o == UINT32_MAX || !old.valid[o]) continue;
-    clusters.rotation[k] = old.rotation[o];
-    clusters.rotationWarm[k] = old.rotationWarm[o];
-    clusters.cooldown[k] = old.cooldown[o];
-    clusters.lambdaMax[k] = old.lambdaMax[o];
-    clusters.crackNormalRest[k] = old.crackNormalRest[o];
-    clusters.centroid[k] = old.centroid[o];
+    copyClusterState(clusters, k, old, o);
   }
 }
 
@@ -516,13 +526,7 @@ void World::State::compact() {
     if (!old.valid[k]) continue;  // replaced by a later cluster of the same centre
     uint32_t v = map.vertex[old.centerVertex[k]];
     if (v == kRemoved || newCluster[v] == kRemoved) continue;
-    uint32_t n = newCluster[v];
-    clusters.rotation[n] = old.rotation[k];
-    clusters.rotationWarm[n] = old.rotationWarm[k];
-    clusters.cooldown[n] = old.cooldown[k];
-    clusters.lambdaMax[n] = old.lambdaMax[k];
-    clusters.crackNormalRest[n] = old.crackNormalRest[k];
-    clusters.centroid[n] = old.centroid[k];
+    copyClusterState(clusters, newCluster[v], old, k);
   }
   ++compactions;
   surfaceDirty = true;

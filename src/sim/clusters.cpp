@@ -13,6 +13,58 @@ std::size_t ClusterSet::validCount() const {
   return std::size_t(std::count(valid.begin(), valid.end(), uint8_t(1)));
 }
 
+namespace {
+
+// Appends one cluster: its members (ascending, with their weights), rest
+// offsets from c0, 1 / total weight, Aqq^-1, and a fresh state.
+template <typename Weight>
+uint32_t appendCluster(ClusterSet& cs, const TetMesh& mesh, uint32_t center, const uint32_t* members,
+                       const uint32_t* membersEnd, Weight weight, const Vec3d& c0, double wsum, const Mat3d& inv) {
+  const uint32_t c = uint32_t(cs.size());
+  for (const uint32_t* m = members; m != membersEnd; ++m) {
+    cs.memberVertex.push_back(*m);
+    cs.memberWeight.push_back(weight(*m));
+    cs.memberRestOffset.push_back((mesh.restPos[*m].cast<double>() - c0).cast<float>());
+    cs.memberCluster.push_back(c);
+  }
+  cs.offsets.push_back(uint32_t(cs.memberVertex.size()));
+  cs.centerVertex.push_back(center);
+  cs.restCentroid.push_back(c0.cast<float>());
+  cs.invTotalWeight.push_back(float(1.0 / wsum));
+  Mat3f invf = inv.cast<float>();
+  cs.invAqq.push_back({invf.c0.x, invf.c0.y, invf.c0.z, invf.c1.x, invf.c1.y, invf.c1.z, invf.c2.x,
+                       invf.c2.y, invf.c2.z});
+  cs.rotation.push_back(RestQuat{});
+  cs.rotationWarm.push_back(0);
+  cs.valid.push_back(1);
+  cs.cooldown.push_back(0);
+  cs.lambdaMax.push_back(1.0f);
+  cs.crackNormalRest.push_back(Vec3f{1, 0, 0});
+  cs.centroid.push_back(c0.cast<float>());
+  return c;
+}
+
+// Mass-weighted rest centroid c0, total weight and Aqq^-1 of a member
+// list; false when it has no mass or a flat rest shape (singular Aqq).
+bool massShape(const TetMesh& mesh, const std::vector<uint32_t>& members, Vec3d& c0, double& wsum, Mat3d& inv) {
+  wsum = 0.0;
+  c0 = Vec3d{};
+  for (uint32_t m : members) {
+    wsum += double(mesh.mass[m]);
+    c0 += mesh.restPos[m].cast<double>() * double(mesh.mass[m]);
+  }
+  if (!(wsum > 0.0)) return false;
+  c0 = c0 / wsum;
+  Mat3d aqq = Mat3d::zero();
+  for (uint32_t m : members) {
+    Vec3d q = mesh.restPos[m].cast<double>() - c0;
+    aqq.addOuter(q * double(mesh.mass[m]), q);
+  }
+  return invert(aqq, inv, 1e-9);
+}
+
+}  // namespace
+
 ClusterSet buildClusters(const TetMesh& mesh, const Csr& oneRing, WeightMode mode) {
   const std::size_t nv = mesh.vertexCount();
 
@@ -30,19 +82,8 @@ ClusterSet buildClusters(const TetMesh& mesh, const Csr& oneRing, WeightMode mod
     std::sort(members.begin(), members.end());
     double wsum = 0.0;
     Vec3d c0{};
-    for (uint32_t m : members) {
-      wsum += mesh.mass[m];
-      c0 += mesh.restPos[m].cast<double>() * double(mesh.mass[m]);
-    }
-    if (!(wsum > 0.0)) continue;
-    c0 = c0 / wsum;
-    Mat3d aqq = Mat3d::zero();
-    for (uint32_t m : members) {
-      Vec3d q = mesh.restPos[m].cast<double>() - c0;
-      aqq.addOuter(q * double(mesh.mass[m]), q);
-    }
     Mat3d inv;
-    if (!invert(aqq, inv, 1e-9)) continue;  // flat cluster: cannot define F
+    if (!massShape(mesh, members, c0, wsum, inv)) continue;  // flat cluster: cannot define F
     keptCenter.push_back(uint32_t(v));
     keptMembers.insert(keptMembers.end(), members.begin(), members.end());
     keptOffsets.push_back(uint32_t(keptMembers.size()));
@@ -82,28 +123,8 @@ ClusterSet buildClusters(const TetMesh& mesh, const Csr& oneRing, WeightMode mod
     Mat3d inv;
     invert(aqq, inv, 0.0);  // non-singular: pass 1 checked the same shape
 
-    uint32_t c = uint32_t(cs.size());
-    for (uint32_t i = begin; i < end; ++i) {
-      uint32_t m = keptMembers[i];
-      cs.memberVertex.push_back(m);
-      cs.memberWeight.push_back(weight[m]);
-      cs.memberRestOffset.push_back((mesh.restPos[m].cast<double>() - c0).cast<float>());
-      cs.memberCluster.push_back(c);
-    }
-    cs.offsets.push_back(uint32_t(cs.memberVertex.size()));
-    cs.centerVertex.push_back(keptCenter[k]);
-    cs.restCentroid.push_back(c0.cast<float>());
-    cs.invTotalWeight.push_back(float(1.0 / wsum));
-    Mat3f invf = inv.cast<float>();
-    cs.invAqq.push_back({invf.c0.x, invf.c0.y, invf.c0.z, invf.c1.x, invf.c1.y, invf.c1.z, invf.c2.x,
-                         invf.c2.y, invf.c2.z});
-    cs.rotation.push_back(RestQuat{});
-    cs.rotationWarm.push_back(0);
-    cs.valid.push_back(1);
-    cs.cooldown.push_back(0);
-    cs.lambdaMax.push_back(1.0f);
-    cs.crackNormalRest.push_back(Vec3f{1, 0, 0});
-    cs.centroid.push_back(c0.cast<float>());
+    appendCluster(cs, mesh, keptCenter[k], keptMembers.data() + begin, keptMembers.data() + end,
+                  [&weight](uint32_t m) { return weight[m]; }, c0, wsum, inv);
   }
 
   // vertex -> slots, ascending by slot (so by cluster id): fixed gather order.
@@ -145,40 +166,10 @@ std::vector<uint32_t> rebuildClustersAt(ClusterSet& cs, const TetMesh& mesh, con
     // Mass weights: buildClusters' two passes give the same numbers as this one.
     double wsum = 0.0;
     Vec3d c0{};
-    for (uint32_t m : members) {
-      wsum += double(mesh.mass[m]);
-      c0 += mesh.restPos[m].cast<double>() * double(mesh.mass[m]);
-    }
-    if (!(wsum > 0.0)) continue;
-    c0 = c0 / wsum;
-    Mat3d aqq = Mat3d::zero();
-    for (uint32_t m : members) {
-      Vec3d q = mesh.restPos[m].cast<double>() - c0;
-      aqq.addOuter(q * double(mesh.mass[m]), q);
-    }
     Mat3d inv;
-    if (!invert(aqq, inv, 1e-9)) continue;
-    const uint32_t c = uint32_t(cs.size());
-    for (uint32_t m : members) {
-      cs.memberVertex.push_back(m);
-      cs.memberWeight.push_back(mesh.mass[m]);
-      cs.memberRestOffset.push_back((mesh.restPos[m].cast<double>() - c0).cast<float>());
-      cs.memberCluster.push_back(c);
-    }
-    cs.offsets.push_back(uint32_t(cs.memberVertex.size()));
-    cs.centerVertex.push_back(v);
-    cs.restCentroid.push_back(c0.cast<float>());
-    cs.invTotalWeight.push_back(float(1.0 / wsum));
-    Mat3f invf = inv.cast<float>();
-    cs.invAqq.push_back({invf.c0.x, invf.c0.y, invf.c0.z, invf.c1.x, invf.c1.y, invf.c1.z, invf.c2.x,
-                         invf.c2.y, invf.c2.z});
-    cs.rotation.push_back(RestQuat{});
-    cs.rotationWarm.push_back(0);
-    cs.valid.push_back(1);
-    cs.cooldown.push_back(0);
-    cs.lambdaMax.push_back(1.0f);
-    cs.crackNormalRest.push_back(Vec3f{1, 0, 0});
-    cs.centroid.push_back(c0.cast<float>());
+    if (!massShape(mesh, members, c0, wsum, inv)) continue;
+    const uint32_t c = appendCluster(cs, mesh, v, members.data(), members.data() + members.size(),
+                                     [&mesh](uint32_t m) { return mesh.mass[m]; }, c0, wsum, inv);
     slot = c;
     appended.push_back(c);
   }

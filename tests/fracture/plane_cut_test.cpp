@@ -26,6 +26,18 @@ std::vector<uint32_t> allValidTets(const TetMesh& mesh) {
   return out;
 }
 
+// Valid tets whose rest centroid lies within `radius` of `point`.
+std::vector<uint32_t> tetsNear(const TetMesh& mesh, const Vec3d& point, double radius) {
+  std::vector<uint32_t> out;
+  for (uint32_t t = 0; t < mesh.tetCount(); ++t) {
+    if (!mesh.tetValid[t]) continue;
+    Vec3d c{};
+    for (uint32_t v : mesh.tets[t]) c += mesh.restPos[v].cast<double>() * 0.25;
+    if (norm(c - point) < radius) out.push_back(t);
+  }
+  return out;
+}
+
 // Every invariant a cut must keep; `label` names the cut in failures.
 void expectInvariants(TetMesh& mesh, double volume0, double mass0, double density, const std::string& label) {
   computeRestVolumesAndMasses(mesh, density);
@@ -50,6 +62,16 @@ void expectInvariants(TetMesh& mesh, double volume0, double mass0, double densit
     EXPECT_TRUE(isClosedOriented(pieceTris[p])) << label << " piece " << p;
     EXPECT_NEAR(enclosedVolume(mesh.restPos, pieceTris[p]), pieceVolume[p], 1e-5 * volume0) << label << " piece " << p;
   }
+}
+
+// Separates along `crack`, then checks the piece count and every invariant.
+void separateAndExpect(TetMesh& mesh, const std::vector<Tri>& crack, uint32_t expectedPieces, double v0, double m0,
+                       const std::string& label) {
+  separateAlongCrack(mesh, crack);
+  uint32_t pieces = 0;
+  computePieces(mesh, &pieces);
+  EXPECT_EQ(pieces, expectedPieces) << label;
+  expectInvariants(mesh, v0, m0, 1000.0, label);
 }
 
 struct CutAndSplit {
@@ -208,11 +230,7 @@ TEST(FractureCut, CrackAlongFacesFollowsTheNearestGridPlane) {
     for (uint32_t v : f) EXPECT_FLOAT_EQ(mesh.restPos[v].y, 0.5f);
   EXPECT_EQ(mesh.validTetCount(), tets);  // nothing is cut
   EXPECT_EQ(mesh.vertexCount(), vertices);
-  separateAlongCrack(mesh, crack);
-  uint32_t pieces = 0;
-  computePieces(mesh, &pieces);
-  EXPECT_EQ(pieces, 2u);
-  expectInvariants(mesh, v0, m0, 1000.0, "along faces");
+  separateAndExpect(mesh, crack, 2, v0, m0, "along faces");
   // Once separated there is nothing left to crack there.
   EXPECT_TRUE(crackAlongFaces(mesh, {{0, 0.52, 0}, {0, 1, 0}}, allValidTets(mesh)).empty());
 }
@@ -222,11 +240,7 @@ TEST(FractureCut, CrackAlongFacesOnATiltedPlaneGivesAClosedStaircase) {
   const double v0 = totalRestVolume(mesh), m0 = totalMass(mesh);
   std::vector<Tri> crack = crackAlongFaces(mesh, {{0.5, 0.5, 0.5}, normalized(Vec3d{0.3, 1, 0.2})}, allValidTets(mesh));
   EXPECT_GT(crack.size(), 32u);  // a staircase has more faces than the flat plane
-  separateAlongCrack(mesh, crack);
-  uint32_t pieces = 0;
-  computePieces(mesh, &pieces);
-  EXPECT_EQ(pieces, 2u);
-  expectInvariants(mesh, v0, m0, 1000.0, "tilted staircase");
+  separateAndExpect(mesh, crack, 2, v0, m0, "tilted staircase");
 }
 
 // Faces given back are plain faces again: the same crack can follow them later.
@@ -273,11 +287,7 @@ TEST(FractureCut, CrumbsStayJoinedAndBigSidesSeparate) {
   EXPECT_EQ(keepCrumbsJoined(mesh, vertexTets, crack, 2.0 * tetVolume), 4u);
   EXPECT_EQ(crack, plane);
   for (FaceTag tag : mesh.faceTag[lone]) EXPECT_EQ(tag, FaceTag::Surface);
-  separateAlongCrack(mesh, crack);
-  uint32_t pieces = 0;
-  computePieces(mesh, &pieces);
-  EXPECT_EQ(pieces, 2u);
-  expectInvariants(mesh, v0, m0, 1000.0, "crumb kept");
+  separateAndExpect(mesh, crack, 2, v0, m0, "crumb kept");
 }
 
 TEST(FractureCut, RandomPlanesOnCube494KeepEveryInvariant) {
@@ -291,13 +301,7 @@ TEST(FractureCut, RandomPlanesOnCube494KeepEveryInvariant) {
     Vec3d point{u(rng), u(rng), u(rng)};
     Vec3d normal = normalized(Vec3d{g(rng), g(rng), g(rng)});
     // Region: the tets within 0.15 of the point, about a cluster and its neighbours.
-    std::vector<uint32_t> region;
-    for (uint32_t t = 0; t < mesh.tetCount(); ++t) {
-      if (!mesh.tetValid[t]) continue;
-      Vec3d c{};
-      for (uint32_t v : mesh.tets[t]) c += mesh.restPos[v].cast<double>() * 0.25;
-      if (norm(c - point) < 0.15) region.push_back(t);
-    }
+    const std::vector<uint32_t> region = tetsNear(mesh, point, 0.15);
     CutResult cut = cutMesh(mesh, {point, normal}, region, CutOptions{});
     separateAlongCrack(mesh, cut.crackFaces);
     expectInvariants(mesh, v0, m0, 1000.0, "cut " + std::to_string(k));
@@ -338,13 +342,7 @@ TEST(FractureCut, RandomWorldStyleCutsLeaveNoCrumbs) {
     // Crossing cracks in the middle block make crumbs between them.
     Vec3d point{0.2 + 0.6 * u(rng), 0.2 + 0.6 * u(rng), 0.2 + 0.6 * u(rng)};
     Vec3d normal = normalized(Vec3d{g(rng), g(rng), g(rng)});
-    std::vector<uint32_t> region;
-    for (uint32_t t = 0; t < mesh.tetCount(); ++t) {
-      if (!mesh.tetValid[t]) continue;
-      Vec3d c{};
-      for (uint32_t v : mesh.tets[t]) c += mesh.restPos[v].cast<double>() * 0.25;
-      if (norm(c - point) < 0.12) region.push_back(t);
-    }
+    const std::vector<uint32_t> region = tetsNear(mesh, point, 0.12);
     CutResult cut = cutMesh(mesh, {point, normal}, region, CutOptions{});
     if (cut.crackFaces.empty()) {
       cut.crackFaces = crackAlongFaces(mesh, {point, normal}, region);
