@@ -19,15 +19,12 @@
 namespace csmfrac {
 
 void projectMomentum(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, uint32_t pieceCount,
-                     const std::vector<uint8_t>& pinned, std::vector<Vec3f>& goals) {
+                     const std::vector<uint8_t>& pinned, std::vector<Vec3f>& goals, MomentumScratch& scratch) {
   constexpr uint32_t kNone = kNoPiece;
 
-  struct Sums {
-    double mass = 0.0;
-    Vec3d moment{}, impulse{};
-    bool held = false;
-  };
-  std::vector<Sums> piece(pieceCount);
+  // assign() reuses the vectors' storage: no allocation once they are big enough.
+  std::vector<MomentumScratch::Sums>& piece = scratch.piece;
+  piece.assign(pieceCount, MomentumScratch::Sums{});
   for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
     uint32_t p = vertexPiece[v];
     if (p == kNone) continue;
@@ -37,9 +34,12 @@ void projectMomentum(const TetMesh& mesh, const std::vector<uint32_t>& vertexPie
     piece[p].moment += mesh.pos[v].cast<double>() * m;
     piece[p].impulse += (goals[v] - mesh.pos[v]).cast<double>() * m;
   }
-  std::vector<Vec3d> center(pieceCount);
-  std::vector<Vec3d> torque(pieceCount);
-  std::vector<Mat3d> inertia(pieceCount, Mat3d::zero());
+  std::vector<Vec3d>& center = scratch.center;
+  std::vector<Vec3d>& torque = scratch.torque;
+  std::vector<Mat3d>& inertia = scratch.inertia;
+  center.assign(pieceCount, Vec3d{});
+  torque.assign(pieceCount, Vec3d{});
+  inertia.assign(pieceCount, Mat3d::zero());
   for (uint32_t p = 0; p < pieceCount; ++p) center[p] = piece[p].mass > 0.0 ? piece[p].moment / piece[p].mass : Vec3d{};
   for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
     uint32_t p = vertexPiece[v];
@@ -53,8 +53,12 @@ void projectMomentum(const TetMesh& mesh, const std::vector<uint32_t>& vertexPie
     outer.addOuter(r * (-m), r);
     inertia[p] += outer;
   }
-  std::vector<Vec3d> shift(pieceCount), spin(pieceCount);
-  std::vector<uint8_t> apply(pieceCount, 0);
+  std::vector<Vec3d>& shift = scratch.shift;
+  std::vector<Vec3d>& spin = scratch.spin;
+  std::vector<uint8_t>& apply = scratch.apply;
+  shift.assign(pieceCount, Vec3d{});
+  spin.assign(pieceCount, Vec3d{});
+  apply.assign(pieceCount, 0);
   for (uint32_t p = 0; p < pieceCount; ++p) {
     Mat3d inv;
     if (piece[p].held || !(piece[p].mass > 0.0) || !invert(inertia[p], inv)) continue;

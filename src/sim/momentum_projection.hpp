@@ -5,14 +5,28 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/mat3.hpp"
 #include "csmfrac/tet_mesh.hpp"
 
 namespace csmfrac {
 
 inline constexpr uint32_t kNoPiece = UINT32_MAX;
 
+// Per-piece sums, kept between steps so a step allocates nothing.
+struct MomentumScratch {
+  struct Sums {
+    double mass = 0.0;
+    Vec3d moment{}, impulse{};
+    bool held = false;
+  };
+  std::vector<Sums> piece;
+  std::vector<Vec3d> center, torque, shift, spin;
+  std::vector<Mat3d> inertia;
+  std::vector<uint8_t> apply;
+};
+
 // `vertexPiece` gives each vertex's piece (kNoPiece when in no valid tet).
 void projectMomentum(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, uint32_t pieceCount,
-                     const std::vector<uint8_t>& pinned, std::vector<Vec3f>& goals);
+                     const std::vector<uint8_t>& pinned, std::vector<Vec3f>& goals, MomentumScratch& scratch);
 
 }  // namespace csmfrac

@@ -150,7 +150,7 @@ void World::State::stageIntegrate() {
   const Vec3f gravity = settings.solver.gravity.cast<float>();
   const float keep = float(std::max(0.0, 1.0 - settings.solver.damping * settings.solver.dtSeconds));
   refreshPieces();
-  projectMomentum(mesh, vertexPiece, pieces, pinned, work);
+  projectMomentum(mesh, vertexPiece, pieces, pinned, work, momentum);
   for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
     if (pinned[v] || !mesh.vertexValid[v]) continue;
     Vec3f vel = mesh.vel[v] + (work[v] - mesh.pos[v]) * alphaOverDt + (gravity + externalAccel[v]) * dt;
@@ -165,6 +165,9 @@ void World::State::stageIntegrate() {
 
 void World::State::stageDetect() {
   candidates.clear();
+  // Room for every cluster, so the list never grows inside a step (it only
+  // reallocates here, and only after a cut added clusters).
+  if (candidates.capacity() < clusters.size()) candidates.reserve(clusters.size() + clusters.size() / 2);
   const float threshold = float(settings.fracture.threshold);
   for (uint32_t c = 0; c < clusters.size(); ++c) {
     if (!clusters.valid[c]) continue;

@@ -8,6 +8,7 @@
 #include "csmfrac/world.hpp"
 #include "fracture/plane_cut.hpp"
 #include "fracture/separation.hpp"
+#include "sim/momentum_projection.hpp"
 #include "sim/sweeps.hpp"
 
 namespace csmfrac {
@@ -35,6 +36,7 @@ struct World::State {
   std::vector<std::vector<uint32_t>> handleVertices;
   std::vector<double> handleMass;
   JacobiScratch jacobi;
+  MomentumScratch momentum;
   double time = 0.0;
   uint64_t steps = 0;
   std::vector<FractureCandidate> candidates;

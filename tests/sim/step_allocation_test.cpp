@@ -1,0 +1,72 @@
+// A step without a cut allocates nothing (CPU-speed issue: no allocation
+// inside a step): every buffer a step needs is kept between steps.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "csmfrac/mesh_io.hpp"
+#include "csmfrac/world.hpp"
+#include "test_meshes.hpp"
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+// Counting replacements of the global allocation functions (for this test
+// binary; they only count while g_counting is set).
+void* operator new(std::size_t size) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size ? size : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return ::operator new(size); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace csmfrac {
+namespace {
+
+long allocationsInSteps(World& world, int steps) {
+  g_allocations = 0;
+  g_counting = true;
+  for (int i = 0; i < steps; ++i) world.step();
+  g_counting = false;
+  return g_allocations.load();
+}
+
+WorldSettings pulledBar(SweepType sweep, int threads) {
+  WorldSettings s;
+  s.material.iterations = 10;
+  s.solver.sweep = sweep;
+  s.solver.threads = threads;
+  HandleSpec fixed;
+  fixed.name = "left";
+  fixed.type = HandleSpec::Type::Fixed;
+  fixed.select.kind = Selection::Kind::Box;
+  fixed.select.boxMin = {-1, -1, -1};
+  fixed.select.boxMax = {0.01, 2, 2};
+  s.handles.push_back(fixed);
+  s.fracture.enabled = false;
+  return s;
+}
+
+TEST(WorldSteps, AStepAllocatesNothingGaussSeidel) {
+  World world(test::gridBox({0, 0, 0}, {1, 0.25, 0.25}, 16, 4, 4), pulledBar(SweepType::GaussSeidel, 1));
+  allocationsInSteps(world, 3);  // first steps size the buffers
+  EXPECT_EQ(allocationsInSteps(world, 10), 0);
+}
+
+// Big enough (2601 clusters) for the Jacobi sweep to use both threads.
+TEST(WorldSteps, AStepAllocatesNothingJacobi) {
+  World world(test::gridBox({0, 0, 0}, {1, 1, 0.5}, 16, 16, 8), pulledBar(SweepType::Jacobi, 2));
+  allocationsInSteps(world, 3);
+  EXPECT_EQ(allocationsInSteps(world, 10), 0);
+}
+
+}  // namespace
+}  // namespace csmfrac
