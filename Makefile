@@ -5,6 +5,9 @@ BUILD_DIR ?= build
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 SCENE ?= scenes/cube_pull.json
 DEMO_OUT ?= out/cube_pull
+# Debian's python3, where install-deps.sh puts python3-matplotlib (a python3
+# earlier on PATH, e.g. from pyenv, would not see it).
+PYTHON ?= $(shell test -x /usr/bin/python3 && echo /usr/bin/python3 || echo python3)
 
 .PHONY: all deps configure build demo test bench clean
 
@@ -35,7 +38,7 @@ bench: build
 	./$(BUILD_DIR)/csmfrac_bench --benchmark_repetitions=3 --benchmark_report_aggregates_only=true \
 	  --benchmark_out=$(BUILD_DIR)/bench.json --benchmark_out_format=json
 	./$(BUILD_DIR)/csmfrac bench --json $(BUILD_DIR)/bench_scenes.json
-	python3 scripts/plot-bench.py $(BUILD_DIR)/bench.json docs/img/bench_sweeps.png
+	$(PYTHON) scripts/plot-bench.py $(BUILD_DIR)/bench.json docs/img/bench_sweeps.png
 
 clean:
 	rm -rf $(BUILD_DIR) out

@@ -27,7 +27,8 @@ def main():
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
     except ImportError:
-        sys.exit("plot-bench: python3-matplotlib is missing (apt-get install python3-matplotlib, or run make bench)")
+        sys.exit(f"plot-bench: matplotlib is missing for {sys.executable}: run it with Debian's /usr/bin/python3 "
+                 "after `bash scripts/install-deps.sh --plot` (make bench does both)")
     try:
         with open(args.json) as f:
             data = json.load(f)
