@@ -209,12 +209,14 @@ BENCHMARK(BM_EdgeSplitCut)->Unit(benchmark::kMicrosecond);
 // left out.
 void BM_FractureEvent(benchmark::State& state) {
   const int index = int(state.range(0));
-  state.SetLabel(kMeshes[index].name);
+  const bool jacobi = state.range(1) != 0;
+  state.SetLabel(std::string(kMeshes[index].name) + (jacobi ? ", Jacobi" : ", Gauss-Seidel"));
   const TetMesh base = loadMesh(index);
   WorldSettings settings;
   settings.material.iterations = 1;
   settings.solver.gravity = {0, 0, 0};
   settings.fracture.run = false;  // one cluster's cut: the cost of an event, not of a long crack
+  settings.solver.sweep = jacobi ? SweepType::Jacobi : SweepType::GaussSeidel;
   std::size_t fractureStage = 0;
   const auto names = World::stageNames();
   while (fractureStage < names.size() && std::string(names[fractureStage]) != "fracture") ++fractureStage;
@@ -232,8 +234,8 @@ void BM_FractureEvent(benchmark::State& state) {
   state.counters["events_per_iteration"] = double(events) / double(state.iterations());
   state.counters["tets"] = double(base.validTetCount());
 }
-BENCHMARK(BM_FractureEvent)->Arg(1)->UseManualTime()->Iterations(100)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_FractureEvent)->Arg(3)->UseManualTime()->Iterations(30)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FractureEvent)->Args({1, 0})->Args({1, 1})->UseManualTime()->Iterations(100)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FractureEvent)->Args({3, 0})->Args({3, 1})->UseManualTime()->Iterations(30)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace csmfrac

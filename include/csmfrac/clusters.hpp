@@ -43,10 +43,13 @@ struct ClusterSet {
   std::vector<Vec3f> crackNormalRest;  // its eigenvector, rest frame
   std::vector<Vec3f> centroid;         // current centroid c
 
-  // vertex -> member slots that hold it (ascending), for the Jacobi gather.
-  // Built by buildClusters; rebuildClustersAt leaves it empty (Jacobi
-  // clusters are always rebuilt whole: their weights depend on counts).
+  // vertex -> member slots of valid clusters that hold it, in the order of
+  // their clusters' centre vertices (the fixed order of the Jacobi gather).
+  // Kept by rebuildClustersAt for MassOverClusterCount sets; left empty
+  // there for mass-weighted ones (the Gauss-Seidel sweep does not read it).
   Csr vertexSlots;
+  // vertex -> how many valid clusters hold it (the Jacobi weights' divisor).
+  std::vector<uint32_t> clusterCount;
   // vertex -> its valid cluster, UINT32_MAX where it has none.
   std::vector<uint32_t> clusterOfVertex;
   std::size_t invalidCount = 0;  // clusters with valid == 0 (replaced by rebuildClustersAt)
@@ -60,13 +63,15 @@ struct ClusterSet {
 // than 4 members or a flat rest shape (singular Aqq) are left out.
 ClusterSet buildClusters(const TetMesh& mesh, const Csr& oneRing, WeightMode mode);
 
-// After a local change of the mesh, for mass-weighted sets (Gauss–Seidel):
-// the clusters centred at `centers` are invalidated and, where the vertex
-// still has a cluster (4 members, a rest shape that is not flat), rebuilt
-// from `vertexTets` (the current adjacency) and appended, exactly as
-// buildClusters would build them. Every other cluster keeps its id and its
-// state. Returns the ids of the appended clusters, in `centers` order.
-std::vector<uint32_t> rebuildClustersAt(ClusterSet& cs, const TetMesh& mesh, const Csr& vertexTets,
-                                        const std::vector<uint32_t>& centers);
+// After a local change of the mesh: the clusters centred at `centers`
+// (ascending) are invalidated and, where the vertex still has a cluster (4
+// members, a rest shape that is not flat), rebuilt from `vertexTets` (the
+// current adjacency) and appended, exactly as buildClusters would build
+// them; their state is the caller's to set. With MassOverClusterCount
+// weights, clusters elsewhere whose members' counts changed are rebuilt
+// too (same members, new weights; they keep their state), and the vertex
+// slot rows are updated. Every other cluster keeps its id and its state.
+void rebuildClustersAt(ClusterSet& cs, const TetMesh& mesh, const Csr& vertexTets,
+                       const std::vector<uint32_t>& centers, WeightMode mode);
 
 }  // namespace csmfrac

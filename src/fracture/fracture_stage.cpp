@@ -36,6 +36,10 @@ namespace csmfrac {
 
 constexpr double kPi = 3.14159265358979323846;
 
+namespace {
+void copyClusterState(ClusterSet& to, uint32_t n, const ClusterSet& from, uint32_t k);
+}  // namespace
+
 float clusterRadius(const ClusterSet& cs, uint32_t c) {
   float r = 0.0f;
   for (uint32_t s = cs.offsets[c]; s < cs.offsets[c + 1]; ++s) r = std::max(r, norm(cs.memberRestOffset[s]));
@@ -286,10 +290,10 @@ World::State::CutOutcome World::State::applyFracture(uint32_t c, float lambdaMax
     handleMass[h] = m;
   }
 
-  // Clusters. Gauss–Seidel (mass weights): rebuild those centred at a
-  // changed vertex or next to one (a member's mass or the 1-ring changed)
-  // and keep every other. Jacobi weights divide by how many clusters hold a
-  // vertex, so its set is rebuilt whole. Either way warm starts and
+  // Clusters: rebuild those centred at a changed vertex or next to one (a
+  // member's mass or the 1-ring changed) and keep every other (Jacobi
+  // weights divide by how many clusters hold a vertex, so rebuildClustersAt
+  // also reweighs the clusters around a changed count). Warm starts and
   // cooldowns carry over by centre vertex, new vertices start from the
   // broken cluster's rotation (copies from their original's), and every
   // cluster around the cut cools down.
@@ -328,7 +332,7 @@ World::State::CutOutcome World::State::applyFracture(uint32_t c, float lambdaMax
     const uint32_t o = v < oldCount ? v : parentA[v - oldCount];
     return o < clusterOf.size() ? clusterOf[o] : UINT32_MAX;
   };
-  if (weightModeFor(settings.solver.sweep) == WeightMode::Mass) {
+  {
     std::vector<uint32_t> centers = changed;
     for (uint32_t v : changed)
       for (const uint32_t* t = vertexTets.begin(v); t != vertexTets.end(v); ++t)
@@ -344,18 +348,23 @@ World::State::CutOutcome World::State::applyFracture(uint32_t c, float lambdaMax
         hadPrevious[i] = 1;
       }
     }
-    rebuildClustersAt(clusters, mesh, vertexTets, centers);
+    if (centers.size() * 4 > mesh.vertexCount()) {
+      // A cut through most of the mesh: one rebuild of everything is
+      // cheaper than many local ones (and gives the same clusters).
+      ClusterSet old = std::move(clusters);
+      clusters = buildClusters(mesh, buildOneRing(mesh, vertexTets), weightModeFor(settings.solver.sweep));
+      for (uint32_t k = 0; k < clusters.size(); ++k) {
+        const uint32_t v = clusters.centerVertex[k];
+        if (std::binary_search(centers.begin(), centers.end(), v)) continue;
+        const uint32_t o = v < old.clusterOfVertex.size() ? old.clusterOfVertex[v] : UINT32_MAX;
+        if (o != UINT32_MAX && old.valid[o]) copyClusterState(clusters, k, old, o);
+      }
+    } else {
+      rebuildClustersAt(clusters, mesh, vertexTets, centers, weightModeFor(settings.solver.sweep));
+    }
     for (std::size_t i = 0; i < centers.size(); ++i) {
       const uint32_t k = clusters.clusterOfVertex[centers[i]];
       if (k != UINT32_MAX) inherit(k, hadPrevious[i] ? &previous[i] : nullptr);
-    }
-  } else {
-    ClusterSet old = std::move(clusters);
-    clusters = buildClusters(mesh, buildOneRing(mesh, vertexTets), weightModeFor(settings.solver.sweep));
-    for (uint32_t k = 0; k < clusters.size(); ++k) {
-      const uint32_t o = previousOf(old.clusterOfVertex, clusters.centerVertex[k]);
-      const Carried previous = o != UINT32_MAX ? carry(old, o) : Carried{};
-      inherit(k, o != UINT32_MAX ? &previous : nullptr);
     }
   }
   for (uint32_t v : touched) {

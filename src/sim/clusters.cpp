@@ -137,43 +137,169 @@ ClusterSet buildClusters(const TetMesh& mesh, const Csr& oneRing, WeightMode mod
     cs.vertexSlots.items[cursor[cs.memberVertex[s]]++] = uint32_t(s);
   cs.clusterOfVertex.assign(nv, UINT32_MAX);
   for (uint32_t k = 0; k < cs.size(); ++k) cs.clusterOfVertex[cs.centerVertex[k]] = k;
+  cs.clusterCount = std::move(clusterCount);
   return cs;
 }
 
-std::vector<uint32_t> rebuildClustersAt(ClusterSet& cs, const TetMesh& mesh, const Csr& vertexTets,
-                                        const std::vector<uint32_t>& centers) {
+namespace {
+
+// The vertex and its 1-ring from the adjacency, ascending.
+void clusterMembers(const TetMesh& mesh, const Csr& vertexTets, uint32_t v, std::vector<uint32_t>& members) {
+  members.assign(1, v);
+  for (const uint32_t* t = vertexTets.begin(v); t != vertexTets.end(v); ++t)
+    for (uint32_t u : mesh.tets[*t]) members.push_back(u);
+  std::sort(members.begin(), members.end());
+  members.erase(std::unique(members.begin(), members.end()), members.end());
+}
+
+// Weighted rest shape exactly as pass 2 of buildClusters computes it.
+void weightedShape(const TetMesh& mesh, const std::vector<uint32_t>& members, const std::vector<float>& weightOf,
+                   Vec3d& c0, double& wsum, Mat3d& inv) {
+  wsum = 0.0;
+  c0 = Vec3d{};
+  for (uint32_t m : members) {
+    wsum += weightOf[m];
+    c0 += mesh.restPos[m].cast<double>() * double(weightOf[m]);
+  }
+  c0 = c0 / wsum;
+  Mat3d aqq = Mat3d::zero();
+  for (uint32_t m : members) {
+    Vec3d q = mesh.restPos[m].cast<double>() - c0;
+    aqq.addOuter(q * double(weightOf[m]), q);
+  }
+  invert(aqq, inv, 0.0);
+}
+
+}  // namespace
+
+void rebuildClustersAt(ClusterSet& cs, const TetMesh& mesh, const Csr& vertexTets,
+                       const std::vector<uint32_t>& centers, WeightMode mode) {
   const std::size_t nv = mesh.vertexCount();
   cs.clusterOfVertex.resize(nv, UINT32_MAX);
-  cs.vertexSlots = Csr{};
-  std::vector<uint32_t> appended;
   std::vector<uint32_t> members;
-  for (uint32_t v : centers) {
+  auto invalidate = [&cs](uint32_t v) {
     uint32_t& slot = cs.clusterOfVertex[v];
     if (slot != UINT32_MAX) {
       cs.valid[slot] = 0;
       ++cs.invalidCount;
     }
     slot = UINT32_MAX;
+  };
+
+  if (mode == WeightMode::Mass) {
+    cs.vertexSlots = Csr{};
+    for (uint32_t v : centers) {
+      invalidate(v);
+      if (!mesh.vertexValid[v]) continue;
+      clusterMembers(mesh, vertexTets, v, members);
+      if (members.size() < 4) continue;
+      // Mass weights: buildClusters' two passes give the same numbers as this one.
+      double wsum = 0.0;
+      Vec3d c0{};
+      Mat3d inv;
+      if (!massShape(mesh, members, c0, wsum, inv)) continue;
+      cs.clusterOfVertex[v] = appendCluster(cs, mesh, v, members.data(), members.data() + members.size(),
+                                            [&mesh](uint32_t m) { return mesh.mass[m]; }, c0, wsum, inv);
+    }
+    return;
+  }
+
+  // MassOverClusterCount. 1: the member lists the centres keep, and the
+  // counts they change.
+  cs.clusterCount.resize(nv, 0);
+  std::vector<uint32_t> counted;  // vertices whose count may have changed
+  std::vector<std::vector<uint32_t>> kept(centers.size());
+  for (std::size_t i = 0; i < centers.size(); ++i) {
+    const uint32_t v = centers[i];
+    const uint32_t old = cs.clusterOfVertex[v];
+    if (old != UINT32_MAX && cs.valid[old])
+      for (uint32_t s = cs.offsets[old]; s < cs.offsets[old + 1]; ++s) {
+        --cs.clusterCount[cs.memberVertex[s]];
+        counted.push_back(cs.memberVertex[s]);
+      }
+    invalidate(v);
     if (!mesh.vertexValid[v]) continue;
-    // The vertex and its 1-ring, ascending (as buildOneRing and pass 1 of
-    // buildClusters make them).
-    members.assign(1, v);
-    for (const uint32_t* t = vertexTets.begin(v); t != vertexTets.end(v); ++t)
-      for (uint32_t u : mesh.tets[*t]) members.push_back(u);
-    std::sort(members.begin(), members.end());
-    members.erase(std::unique(members.begin(), members.end()), members.end());
+    clusterMembers(mesh, vertexTets, v, members);
     if (members.size() < 4) continue;
-    // Mass weights: buildClusters' two passes give the same numbers as this one.
     double wsum = 0.0;
     Vec3d c0{};
     Mat3d inv;
     if (!massShape(mesh, members, c0, wsum, inv)) continue;
-    const uint32_t c = appendCluster(cs, mesh, v, members.data(), members.data() + members.size(),
-                                     [&mesh](uint32_t m) { return mesh.mass[m]; }, c0, wsum, inv);
-    slot = c;
-    appended.push_back(c);
+    kept[i] = members;
+    for (uint32_t m : members) {
+      ++cs.clusterCount[m];
+      counted.push_back(m);
+    }
   }
-  return appended;
+  std::sort(counted.begin(), counted.end());
+  counted.erase(std::unique(counted.begin(), counted.end()), counted.end());
+
+  // 2: every valid cluster holding a counted vertex gets its weights again
+  // (its members are the counted vertex and its 1-ring's clusters).
+  std::vector<float> weightOf(nv, 0.0f);
+  auto weight = [&](uint32_t m) {
+    double w = mesh.mass[m];
+    if (cs.clusterCount[m] > 0) w /= double(cs.clusterCount[m]);
+    return float(w);
+  };
+  std::vector<uint32_t> reweigh;
+  for (uint32_t m : counted) {
+    reweigh.push_back(m);
+    for (const uint32_t* t = vertexTets.begin(m); t != vertexTets.end(m); ++t)
+      for (uint32_t u : mesh.tets[*t]) reweigh.push_back(u);
+  }
+  std::sort(reweigh.begin(), reweigh.end());
+  reweigh.erase(std::unique(reweigh.begin(), reweigh.end()), reweigh.end());
+
+  std::vector<uint32_t> slotRows(counted);  // rows of vertexSlots to redo
+  auto build = [&](uint32_t v, const std::vector<uint32_t>& list) {
+    for (uint32_t m : list) weightOf[m] = weight(m);
+    double wsum = 0.0;
+    Vec3d c0{};
+    Mat3d inv;
+    weightedShape(mesh, list, weightOf, c0, wsum, inv);
+    const uint32_t k = appendCluster(cs, mesh, v, list.data(), list.data() + list.size(),
+                                     [&weightOf](uint32_t m) { return weightOf[m]; }, c0, wsum, inv);
+    cs.clusterOfVertex[v] = k;
+    slotRows.insert(slotRows.end(), list.begin(), list.end());
+    return k;
+  };
+  for (uint32_t v : reweigh) {
+    if (std::binary_search(centers.begin(), centers.end(), v)) continue;  // rebuilt below
+    const uint32_t old = cs.clusterOfVertex[v];
+    if (old == UINT32_MAX || !cs.valid[old]) continue;
+    const std::vector<uint32_t> list(cs.memberVertex.begin() + cs.offsets[old],
+                                     cs.memberVertex.begin() + cs.offsets[old + 1]);
+    invalidate(v);
+    const uint32_t k = build(v, list);
+    // The same cluster with new weights: it keeps its state.
+    cs.rotation[k] = cs.rotation[old];
+    cs.rotationWarm[k] = cs.rotationWarm[old];
+    cs.cooldown[k] = cs.cooldown[old];
+    cs.lambdaMax[k] = cs.lambdaMax[old];
+    cs.crackNormalRest[k] = cs.crackNormalRest[old];
+    cs.centroid[k] = cs.centroid[old];
+  }
+  for (std::size_t i = 0; i < centers.size(); ++i)
+    if (!kept[i].empty()) build(centers[i], kept[i]);
+
+  // 3: the gather rows of every vertex whose clusters changed: the slots of
+  // the valid clusters holding it, in centre-vertex order.
+  std::sort(slotRows.begin(), slotRows.end());
+  slotRows.erase(std::unique(slotRows.begin(), slotRows.end()), slotRows.end());
+  for (uint32_t u : slotRows) {
+    clusterMembers(mesh, vertexTets, u, members);  // the centres whose clusters may hold u
+    std::vector<uint32_t> row;
+    for (uint32_t c : members) {
+      const uint32_t k = c < cs.clusterOfVertex.size() ? cs.clusterOfVertex[c] : UINT32_MAX;
+      if (k == UINT32_MAX || !cs.valid[k]) continue;
+      const uint32_t* first = cs.memberVertex.data() + cs.offsets[k];
+      const uint32_t* last = cs.memberVertex.data() + cs.offsets[k + 1];
+      const uint32_t* at = std::lower_bound(first, last, u);
+      if (at != last && *at == u) row.push_back(uint32_t(at - cs.memberVertex.data()));
+    }
+    cs.vertexSlots.setRow(u, std::move(row));
+  }
 }
 
 }  // namespace csmfrac

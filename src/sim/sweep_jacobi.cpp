@@ -1,7 +1,7 @@
 // Jacobi sweep (thesis §6.1, eq. 6.1): the parallel form, and the one the
 // GPU backend mirrors. Two phases per iteration: (1) every cluster fits the
 // same positions; (2) every vertex gathers the goals R q + c of the clusters
-// it belongs to, in ascending slot order, and takes their mean. Both phases
+// it belongs to, in the order of their centre vertices, and takes their mean. Both phases
 // write only their own index, so any thread count gives the same bits.
 #include <algorithm>
 
@@ -17,16 +17,10 @@ void sweepJacobi(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_
   const int64_t nv = int64_t(p.size());
   scratch.goal.resize(cs.memberCount());
   scratch.next.resize(p.size());
-  const uint32_t* slotCluster = cs.memberCluster.data();
   const Vec3f* q = cs.memberRestOffset.data();
-  const uint32_t* slotOffsets = cs.vertexSlots.offsets.data();
-  const uint32_t* slots = cs.vertexSlots.items.data();
+  const Csr& slotRows = cs.vertexSlots;
   const uint8_t* valid = cs.valid.data();
-
   Vec3f* goal = scratch.goal.data();
-  // Clusters are rebuilt, not invalidated, after a cut, so every slot
-  // usually belongs to a valid cluster and the gather need not check.
-  const bool allValid = std::find(cs.valid.begin(), cs.valid.end(), uint8_t(0)) == cs.valid.end();
   const uint32_t* offsets = cs.offsets.data();
   const uint8_t* pin = pinned.data();
   // Ping-pong between p and scratch.next inside one parallel region: a
@@ -57,28 +51,17 @@ void sweepJacobi(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_
     // (implicit barrier: every cluster is fitted before any vertex gathers)
 #pragma omp for schedule(static)
     for (int64_t v = 0; v < nv; ++v) {
-      const uint32_t begin = slotOffsets[v], end = slotOffsets[v + 1];
-      if (pin[v] || begin == end) {
+      // The row holds valid clusters' slots only (buildClusters and
+      // rebuildClustersAt keep it so), in centre-vertex order.
+      const uint32_t* first = slotRows.begin(std::size_t(v));
+      const uint32_t* last = slotRows.end(std::size_t(v));
+      if (pin[v] || first == last) {
         next[v] = pos[v];
         continue;
       }
       simd::f4 sum = simd::splat(0.0f);
-      if (allValid) {
-        for (uint32_t k = begin; k < end; ++k) sum += simd::load3(goal[slots[k]]);
-        simd::store3(next[v], sum * (1.0f / float(end - begin)));
-        continue;
-      }
-      uint32_t count = 0;
-      for (uint32_t k = begin; k < end; ++k) {
-        const uint32_t s = slots[k];
-        if (!valid[slotCluster[s]]) continue;
-        sum += simd::load3(goal[s]);
-        ++count;
-      }
-      if (count > 0)
-        simd::store3(next[v], sum * (1.0f / float(count)));
-      else
-        next[v] = pos[v];
+      for (const uint32_t* k = first; k != last; ++k) sum += simd::load3(goal[*k]);
+      simd::store3(next[v], sum * (1.0f / float(last - first)));
     }
   }
   if (iterations % 2 == 1) p.swap(scratch.next);

@@ -196,43 +196,68 @@ TEST(FractureWorld, MultiModeCutsSeveralPerStepAndKeepsInvariants) {
   expectWorldInvariants(world, 1.0, 1000.0);
 }
 
-// After each cut, Gauss–Seidel worlds rebuild only the clusters near it
-// (and the masses of the vertices whose tets changed). What they hold must
+// After each cut a world rebuilds only the clusters near it (and the
+// masses of the vertices whose tets changed; with Jacobi weights also the
+// clusters around a changed count, and the gather rows). What it holds must
 // be exactly what a rebuild of everything gives: the same clusters, the
-// same members, weights, rest offsets and Aqq^-1, the same masses, bit for bit.
+// same members, weights, rest offsets and Aqq^-1, the same masses and the
+// same gather order, bit for bit.
+void expectClustersAsIfRebuilt(const World& world, WeightMode mode, const std::string& label) {
+  TetMesh mesh = world.mesh();
+  const std::vector<float> masses = mesh.mass;
+  const std::vector<uint8_t> valid = mesh.vertexValid;
+  computeRestVolumesAndMasses(mesh, 1000.0);
+  EXPECT_EQ(std::memcmp(masses.data(), mesh.mass.data(), masses.size() * sizeof(float)), 0) << label;
+  EXPECT_EQ(valid, mesh.vertexValid) << label;
+
+  const ClusterSet full = buildClusters(mesh, buildOneRing(mesh, buildVertexTets(mesh)), mode);
+  const ClusterSet& local = world.clusters();
+  EXPECT_EQ(local.validCount(), full.validCount()) << label;
+  for (uint32_t k = 0; k < full.size(); ++k) {
+    const uint32_t v = full.centerVertex[k];
+    ASSERT_LT(v, local.clusterOfVertex.size());
+    const uint32_t l = local.clusterOfVertex[v];
+    ASSERT_NE(l, UINT32_MAX) << label << ": vertex " << v << " has no cluster";
+    ASSERT_TRUE(local.valid[l]);
+    ASSERT_EQ(local.offsets[l + 1] - local.offsets[l], full.offsets[k + 1] - full.offsets[k]) << "vertex " << v;
+    for (uint32_t i = 0; i < full.offsets[k + 1] - full.offsets[k]; ++i) {
+      const uint32_t a = full.offsets[k] + i, b = local.offsets[l] + i;
+      EXPECT_EQ(full.memberVertex[a], local.memberVertex[b]);
+      EXPECT_EQ(full.memberWeight[a], local.memberWeight[b]) << label << ": cluster of " << v;
+      EXPECT_EQ(full.memberRestOffset[a], local.memberRestOffset[b]);
+    }
+    EXPECT_EQ(full.invAqq[k], local.invAqq[l]) << label << ": vertex " << v;
+    EXPECT_EQ(full.restCentroid[k], local.restCentroid[l]) << label << ": vertex " << v;
+    EXPECT_EQ(full.invTotalWeight[k], local.invTotalWeight[l]) << label << ": vertex " << v;
+    if (::testing::Test::HasFailure()) return;
+  }
+  if (mode != WeightMode::MassOverClusterCount) return;
+  // The gather: per vertex, the clusters (by centre) whose slots it reads, in order.
+  for (uint32_t v = 0; v < mesh.vertexCount(); ++v) {
+    std::vector<uint32_t> a, b;
+    for (const uint32_t* s = full.vertexSlots.begin(v); s != full.vertexSlots.end(v); ++s)
+      a.push_back(full.centerVertex[full.memberCluster[*s]]);
+    for (const uint32_t* s = local.vertexSlots.begin(v); s != local.vertexSlots.end(v); ++s) {
+      EXPECT_EQ(local.memberVertex[*s], v);
+      EXPECT_TRUE(local.valid[local.memberCluster[*s]]);
+      b.push_back(local.centerVertex[local.memberCluster[*s]]);
+    }
+    EXPECT_EQ(a, b) << label << ": gather row of vertex " << v;
+    if (::testing::Test::HasFailure()) return;
+  }
+}
+
 TEST(FractureWorld, LocalRebuildsEqualAFullRebuild) {
   if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
   for (int frames : {30, 160}) {
     World world = sceneWorld("cube_pull", frames);
     ASSERT_GT(world.fractureEvents(), 0u);
-    TetMesh mesh = world.mesh();
-    const std::vector<float> masses = mesh.mass;
-    const std::vector<uint8_t> valid = mesh.vertexValid;
-    computeRestVolumesAndMasses(mesh, 1000.0);
-    EXPECT_EQ(std::memcmp(masses.data(), mesh.mass.data(), masses.size() * sizeof(float)), 0) << frames;
-    EXPECT_EQ(valid, mesh.vertexValid) << frames;
-
-    const ClusterSet full = buildClusters(mesh, buildOneRing(mesh, buildVertexTets(mesh)), WeightMode::Mass);
-    const ClusterSet& local = world.clusters();
-    EXPECT_EQ(local.validCount(), full.validCount()) << frames;
-    for (uint32_t k = 0; k < full.size(); ++k) {
-      const uint32_t v = full.centerVertex[k];
-      ASSERT_LT(v, local.clusterOfVertex.size());
-      const uint32_t l = local.clusterOfVertex[v];
-      ASSERT_NE(l, UINT32_MAX) << "vertex " << v << " has no cluster after " << frames << " frames";
-      ASSERT_TRUE(local.valid[l]);
-      ASSERT_EQ(local.offsets[l + 1] - local.offsets[l], full.offsets[k + 1] - full.offsets[k]) << "vertex " << v;
-      for (uint32_t i = 0; i < full.offsets[k + 1] - full.offsets[k]; ++i) {
-        const uint32_t a = full.offsets[k] + i, b = local.offsets[l] + i;
-        EXPECT_EQ(full.memberVertex[a], local.memberVertex[b]);
-        EXPECT_EQ(full.memberWeight[a], local.memberWeight[b]);
-        EXPECT_EQ(full.memberRestOffset[a], local.memberRestOffset[b]);
-      }
-      EXPECT_EQ(full.invAqq[k], local.invAqq[l]) << "vertex " << v;
-      EXPECT_EQ(full.restCentroid[k], local.restCentroid[l]) << "vertex " << v;
-      EXPECT_EQ(full.invTotalWeight[k], local.invTotalWeight[l]) << "vertex " << v;
-      if (HasFailure()) return;
-    }
+    expectClustersAsIfRebuilt(world, WeightMode::Mass, "Gauss-Seidel, " + std::to_string(frames) + " frames");
+  }
+  for (int frames : {60, 300}) {  // Jacobi's cube tears later
+    World jacobi = sceneWorld("cube_pull", frames, {"solver.sweep=jacobi"});
+    ASSERT_GT(jacobi.fractureEvents(), 0u) << frames;
+    expectClustersAsIfRebuilt(jacobi, WeightMode::MassOverClusterCount, "Jacobi, " + std::to_string(frames) + " frames");
   }
 }
 
