@@ -63,6 +63,10 @@ struct ClusterSet {
 // than 4 members or a flat rest shape (singular Aqq) are left out.
 ClusterSet buildClusters(const TetMesh& mesh, const Csr& oneRing, WeightMode mode);
 
+// Warm start, cooldown and the last sweep's stretch of cluster k of `from`
+// into cluster n of `to` (the same centre vertex, rebuilt; `to` may be `from`).
+void copyClusterState(ClusterSet& to, uint32_t n, const ClusterSet& from, uint32_t k);
+
 // After a local change of the mesh: the clusters centred at `centers`
 // (ascending) are invalidated and, where the vertex still has a cluster (4
 // members, a rest shape that is not flat), rebuilt from `vertexTets` (the

@@ -36,9 +36,6 @@ namespace csmfrac {
 
 constexpr double kPi = 3.14159265358979323846;
 
-namespace {
-void copyClusterState(ClusterSet& to, uint32_t n, const ClusterSet& from, uint32_t k);
-}  // namespace
 
 float clusterRadius(const ClusterSet& cs, uint32_t c) {
   float r = 0.0f;
@@ -471,20 +468,6 @@ void World::State::updateAdjacencyAfterSeparation(const SeparationResult& sep) {
   }
 }
 
-namespace {
-
-// Warm start, cooldown and the last sweep's stretch of cluster k of `from`
-// into cluster n of `to` (the same centre vertex, rebuilt).
-void copyClusterState(ClusterSet& to, uint32_t n, const ClusterSet& from, uint32_t k) {
-  to.rotation[n] = from.rotation[k];
-  to.rotationWarm[n] = from.rotationWarm[k];
-  to.cooldown[n] = from.cooldown[k];
-  to.lambdaMax[n] = from.lambdaMax[k];
-  to.crackNormalRest[n] = from.crackNormalRest[k];
-  to.centroid[n] = from.centroid[k];
-}
-
-}  // namespace
 
 double deadClusterFraction(const ClusterSet& cs) {
   return cs.size() == 0 ? 0.0 : double(cs.invalidCount) / double(cs.size());

@@ -9,6 +9,15 @@
 
 namespace csmfrac {
 
+void copyClusterState(ClusterSet& to, uint32_t n, const ClusterSet& from, uint32_t k) {
+  to.rotation[n] = from.rotation[k];
+  to.rotationWarm[n] = from.rotationWarm[k];
+  to.cooldown[n] = from.cooldown[k];
+  to.lambdaMax[n] = from.lambdaMax[k];
+  to.crackNormalRest[n] = from.crackNormalRest[k];
+  to.centroid[n] = from.centroid[k];
+}
+
 std::size_t ClusterSet::validCount() const {
   return std::size_t(std::count(valid.begin(), valid.end(), uint8_t(1)));
 }
@@ -186,18 +195,23 @@ void rebuildClustersAt(ClusterSet& cs, const TetMesh& mesh, const Csr& vertexTet
     slot = UINT32_MAX;
   };
 
+  // Whether v still has a cluster: its members, and the mass-weighted shape
+  // that decides keeping it (as pass 1 of buildClusters).
+  double wsum = 0.0;
+  Vec3d c0{};
+  Mat3d inv;
+  auto keeps = [&](uint32_t v) {
+    if (!mesh.vertexValid[v]) return false;
+    clusterMembers(mesh, vertexTets, v, members);
+    return members.size() >= 4 && massShape(mesh, members, c0, wsum, inv);
+  };
+
   if (mode == WeightMode::Mass) {
     cs.vertexSlots = Csr{};
     for (uint32_t v : centers) {
       invalidate(v);
-      if (!mesh.vertexValid[v]) continue;
-      clusterMembers(mesh, vertexTets, v, members);
-      if (members.size() < 4) continue;
       // Mass weights: buildClusters' two passes give the same numbers as this one.
-      double wsum = 0.0;
-      Vec3d c0{};
-      Mat3d inv;
-      if (!massShape(mesh, members, c0, wsum, inv)) continue;
+      if (!keeps(v)) continue;
       cs.clusterOfVertex[v] = appendCluster(cs, mesh, v, members.data(), members.data() + members.size(),
                                             [&mesh](uint32_t m) { return mesh.mass[m]; }, c0, wsum, inv);
     }
@@ -218,13 +232,7 @@ void rebuildClustersAt(ClusterSet& cs, const TetMesh& mesh, const Csr& vertexTet
         counted.push_back(cs.memberVertex[s]);
       }
     invalidate(v);
-    if (!mesh.vertexValid[v]) continue;
-    clusterMembers(mesh, vertexTets, v, members);
-    if (members.size() < 4) continue;
-    double wsum = 0.0;
-    Vec3d c0{};
-    Mat3d inv;
-    if (!massShape(mesh, members, c0, wsum, inv)) continue;
+    if (!keeps(v)) continue;
     kept[i] = members;
     for (uint32_t m : members) {
       ++cs.clusterCount[m];
@@ -254,9 +262,6 @@ void rebuildClustersAt(ClusterSet& cs, const TetMesh& mesh, const Csr& vertexTet
   std::vector<uint32_t> slotRows(counted);  // rows of vertexSlots to redo
   auto build = [&](uint32_t v, const std::vector<uint32_t>& list) {
     for (uint32_t m : list) weightOf[m] = weight(m);
-    double wsum = 0.0;
-    Vec3d c0{};
-    Mat3d inv;
     weightedShape(mesh, list, weightOf, c0, wsum, inv);
     const uint32_t k = appendCluster(cs, mesh, v, list.data(), list.data() + list.size(),
                                      [&weightOf](uint32_t m) { return weightOf[m]; }, c0, wsum, inv);
@@ -272,13 +277,7 @@ void rebuildClustersAt(ClusterSet& cs, const TetMesh& mesh, const Csr& vertexTet
                                      cs.memberVertex.begin() + cs.offsets[old + 1]);
     invalidate(v);
     const uint32_t k = build(v, list);
-    // The same cluster with new weights: it keeps its state.
-    cs.rotation[k] = cs.rotation[old];
-    cs.rotationWarm[k] = cs.rotationWarm[old];
-    cs.cooldown[k] = cs.cooldown[old];
-    cs.lambdaMax[k] = cs.lambdaMax[old];
-    cs.crackNormalRest[k] = cs.crackNormalRest[old];
-    cs.centroid[k] = cs.centroid[old];
+    copyClusterState(cs, k, cs, old);  // the same cluster with new weights keeps its state
   }
   for (std::size_t i = 0; i < centers.size(); ++i)
     if (!kept[i].empty()) build(centers[i], kept[i]);
