@@ -109,19 +109,12 @@ int benchMain(const BenchArgs& args) {
     for (const auto& [name, stats] : s.stages)
       std::printf("%-16s   %-30s | %9s %9.3f %9.3f %9.3f |\n", "", name.c_str(), "", stats.mean, stats.p95, stats.max);
 
-    nlohmann::json entry = {{"scene", job.scene.name},
-                            {"sweep", job.sweep},
-                            {"threads", job.threads},
-                            {"frames", s.frames},
-                            {"fracture_events", s.fractureEvents},
-                            {"pieces", s.pieces},
-                            {"vertices", s.vertices},
-                            {"tets", s.tets},
-                            {"ms_per_frame_before_first_fracture", s.msPerFrameBeforeFirstFracture},
-                            {"ms_per_frame", {{"mean", s.msPerFrame.mean}, {"p95", s.msPerFrame.p95}, {"max", s.msPerFrame.max}}}};
-    nlohmann::json stages = nlohmann::json::object();
-    for (const auto& [name, stats] : s.stages) stages[name] = {{"mean", stats.mean}, {"p95", stats.p95}, {"max", stats.max}};
-    entry["stages_ms_per_frame"] = stages;
+    // The run's own summary fields (as in summary.json), less the per-cut log.
+    const nlohmann::json summary = nlohmann::json::parse(summaryJsonText(s));
+    nlohmann::json entry = {{"scene", job.scene.name}, {"sweep", job.sweep}, {"threads", job.threads}};
+    for (const char* key : {"frames", "fracture_events", "pieces", "vertices", "tets",
+                            "ms_per_frame_before_first_fracture", "ms_per_frame", "stages_ms_per_frame"})
+      entry[key] = summary.at(key);
     if (t) {
       entry["thesis"] = {{"source", t->source}, {"mean", t->mean}, {"max", t->max}};
       if (t->beforeFracture > 0.0) entry["thesis"]["before_first_fracture"] = t->beforeFracture;

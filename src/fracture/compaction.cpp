@@ -2,11 +2,6 @@
 
 namespace csmfrac {
 
-double deadTetFraction(const TetMesh& mesh) {
-  if (mesh.tetCount() == 0) return 0.0;
-  return 1.0 - double(mesh.validTetCount()) / double(mesh.tetCount());
-}
-
 CompactionMap compactMesh(TetMesh& mesh) {
   CompactionMap map;
   map.vertex.assign(mesh.vertexCount(), kRemoved);

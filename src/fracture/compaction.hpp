@@ -21,7 +21,4 @@ struct CompactionMap {
 // sorted edge splits of the next cut, piece numbering) is unchanged.
 CompactionMap compactMesh(TetMesh& mesh);
 
-// Fraction of stored tets that are invalid.
-double deadTetFraction(const TetMesh& mesh);
-
 }  // namespace csmfrac

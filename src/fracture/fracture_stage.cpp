@@ -16,8 +16,9 @@
 // plane cuts nothing, follow the faces nearest it), keep crumbs joined,
 // separate, then bring everything that indexes vertices up to date
 // (handles, masses, adjacency, clusters with inherited warm starts and
-// cooldowns). Rebuilding adjacency and clusters is O(mesh) per event for
-// now; it is simple and exactly right, and cheap at the sizes we run.
+// cooldowns, piece labels). All of that is local to the cut: adjacency rows,
+// masses and clusters are redone only where the cut changed something, with
+// results bit-identical to rebuilding everything (tests check it).
 #include <algorithm>
 #include <cmath>
 #include <unordered_map>
@@ -296,38 +297,11 @@ World::State::CutOutcome World::State::applyFracture(uint32_t c, float lambdaMax
   // cluster around the cut cools down.
   std::unordered_set<uint32_t> touched(regionVertices.begin(), regionVertices.end());
   for (std::size_t v = oldCount; v < nv; ++v) touched.insert(uint32_t(v));
-  struct Carried {
-    RestQuat rotation;
-    uint8_t warm;
-    int32_t cooldown;
-    float lambdaMax;
-    Vec3f normal, centroid;
-  };
-  auto carry = [](const ClusterSet& from, uint32_t k) {
-    return Carried{from.rotation[k], from.rotationWarm[k], from.cooldown[k],
-                   from.lambdaMax[k], from.crackNormalRest[k], from.centroid[k]};
-  };
-  auto inherit = [&](uint32_t k, const Carried* previous) {
-    const uint32_t v = clusters.centerVertex[k];
-    const bool fromEdge = v >= oldCount && parentA[v - oldCount] != parentB[v - oldCount];
-    if (fromEdge) {
-      clusters.rotation[k] = brokenRotation;
-      clusters.rotationWarm[k] = 1;
-    } else if (previous) {
-      clusters.rotation[k] = previous->rotation;
-      clusters.rotationWarm[k] = previous->warm;
-      clusters.cooldown[k] = previous->cooldown;
-      // The last sweep's stretch, for a later crack in the same step to run
-      // through (multi mode); clusters of the cut itself cool down anyway.
-      clusters.lambdaMax[k] = previous->lambdaMax;
-      clusters.crackNormalRest[k] = previous->normal;
-      clusters.centroid[k] = previous->centroid;
-    }
-  };
   // The cluster a vertex had before the cut (copies and edge vertices: their original's).
-  auto previousOf = [&](const std::vector<uint32_t>& clusterOf, uint32_t v) {
+  auto previousOf = [&](uint32_t v) {
     const uint32_t o = v < oldCount ? v : parentA[v - oldCount];
-    return o < clusterOf.size() ? clusterOf[o] : UINT32_MAX;
+    const uint32_t k = o < clusters.clusterOfVertex.size() ? clusters.clusterOfVertex[o] : UINT32_MAX;
+    return k != UINT32_MAX && clusters.valid[k] ? k : UINT32_MAX;
   };
   {
     std::vector<uint32_t> centers = changed;
@@ -336,19 +310,18 @@ World::State::CutOutcome World::State::applyFracture(uint32_t c, float lambdaMax
         centers.insert(centers.end(), mesh.tets[*t].begin(), mesh.tets[*t].end());
     std::sort(centers.begin(), centers.end());
     centers.erase(std::unique(centers.begin(), centers.end()), centers.end());
-    std::vector<Carried> previous(centers.size());
-    std::vector<uint8_t> hadPrevious(centers.size(), 0);
-    for (std::size_t i = 0; i < centers.size(); ++i) {
-      const uint32_t k = previousOf(clusters.clusterOfVertex, centers[i]);
-      if (k != UINT32_MAX && clusters.valid[k]) {
-        previous[i] = carry(clusters, k);
-        hadPrevious[i] = 1;
-      }
-    }
+    std::vector<uint32_t> previous(centers.size());
+    for (std::size_t i = 0; i < centers.size(); ++i) previous[i] = previousOf(centers[i]);
+    // Old clusters stay in the arrays (invalidated, not overwritten) after
+    // a local rebuild, so their state is read from there; after a rebuild
+    // of everything, from the old set.
+    ClusterSet old;
+    const ClusterSet* from = &clusters;
     if (centers.size() * 4 > mesh.vertexCount()) {
       // A cut through most of the mesh: one rebuild of everything is
       // cheaper than many local ones (and gives the same clusters).
-      ClusterSet old = std::move(clusters);
+      old = std::move(clusters);
+      from = &old;
       clusters = buildClusters(mesh, buildOneRing(mesh, vertexTets), weightModeFor(settings.solver.sweep));
       for (uint32_t k = 0; k < clusters.size(); ++k) {
         const uint32_t v = clusters.centerVertex[k];
@@ -361,7 +334,16 @@ World::State::CutOutcome World::State::applyFracture(uint32_t c, float lambdaMax
     }
     for (std::size_t i = 0; i < centers.size(); ++i) {
       const uint32_t k = clusters.clusterOfVertex[centers[i]];
-      if (k != UINT32_MAX) inherit(k, hadPrevious[i] ? &previous[i] : nullptr);
+      if (k == UINT32_MAX) continue;
+      const uint32_t v = centers[i];
+      if (v >= oldCount && parentA[v - oldCount] != parentB[v - oldCount]) {  // an edge vertex
+        clusters.rotation[k] = brokenRotation;
+        clusters.rotationWarm[k] = 1;
+      } else if (previous[i] != UINT32_MAX) {
+        // Warm start, cooldown and the last sweep's stretch (for a later
+        // crack in the same step to run through: multi mode).
+        copyClusterState(clusters, k, *from, previous[i]);
+      }
     }
   }
   for (uint32_t v : touched) {

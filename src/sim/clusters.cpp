@@ -162,19 +162,20 @@ void clusterMembers(const TetMesh& mesh, const Csr& vertexTets, uint32_t v, std:
 }
 
 // Weighted rest shape exactly as pass 2 of buildClusters computes it.
-void weightedShape(const TetMesh& mesh, const std::vector<uint32_t>& members, const std::vector<float>& weightOf,
-                   Vec3d& c0, double& wsum, Mat3d& inv) {
+template <typename Weight>
+void weightedShape(const TetMesh& mesh, const std::vector<uint32_t>& members, Weight weightOf, Vec3d& c0,
+                   double& wsum, Mat3d& inv) {
   wsum = 0.0;
   c0 = Vec3d{};
   for (uint32_t m : members) {
-    wsum += weightOf[m];
-    c0 += mesh.restPos[m].cast<double>() * double(weightOf[m]);
+    wsum += weightOf(m);
+    c0 += mesh.restPos[m].cast<double>() * double(weightOf(m));
   }
   c0 = c0 / wsum;
   Mat3d aqq = Mat3d::zero();
   for (uint32_t m : members) {
     Vec3d q = mesh.restPos[m].cast<double>() - c0;
-    aqq.addOuter(q * double(weightOf[m]), q);
+    aqq.addOuter(q * double(weightOf(m)), q);
   }
   invert(aqq, inv, 0.0);
 }
@@ -244,7 +245,6 @@ void rebuildClustersAt(ClusterSet& cs, const TetMesh& mesh, const Csr& vertexTet
 
   // 2: every valid cluster holding a counted vertex gets its weights again
   // (its members are the counted vertex and its 1-ring's clusters).
-  std::vector<float> weightOf(nv, 0.0f);
   auto weight = [&](uint32_t m) {
     double w = mesh.mass[m];
     if (cs.clusterCount[m] > 0) w /= double(cs.clusterCount[m]);
@@ -261,10 +261,8 @@ void rebuildClustersAt(ClusterSet& cs, const TetMesh& mesh, const Csr& vertexTet
 
   std::vector<uint32_t> slotRows(counted);  // rows of vertexSlots to redo
   auto build = [&](uint32_t v, const std::vector<uint32_t>& list) {
-    for (uint32_t m : list) weightOf[m] = weight(m);
-    weightedShape(mesh, list, weightOf, c0, wsum, inv);
-    const uint32_t k = appendCluster(cs, mesh, v, list.data(), list.data() + list.size(),
-                                     [&weightOf](uint32_t m) { return weightOf[m]; }, c0, wsum, inv);
+    weightedShape(mesh, list, weight, c0, wsum, inv);
+    const uint32_t k = appendCluster(cs, mesh, v, list.data(), list.data() + list.size(), weight, c0, wsum, inv);
     cs.clusterOfVertex[v] = k;
     slotRows.insert(slotRows.end(), list.begin(), list.end());
     return k;
