@@ -30,6 +30,12 @@ endif()
 file(GLOB_RECURSE CSMFRAC_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(csmfrac_lib STATIC ${CSMFRAC_SOURCES})
+# The eight-lane rotation extraction: square roots without errno (so they
+# become one vector instruction; the values are the same), no contraction
+# into FMA (it would round differently from the scalar code), and no
+# warning about vector arguments of its inlined helpers.
+set_source_files_properties(src/core/rotation_batch.cpp PROPERTIES
+  COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off;-Wno-psabi")
 set_target_properties(csmfrac_lib PROPERTIES OUTPUT_NAME csmfrac)
 add_library(csmfrac::csmfrac ALIAS csmfrac_lib)
 target_include_directories(csmfrac_lib

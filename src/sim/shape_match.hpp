@@ -5,6 +5,7 @@
 #pragma once
 
 #include "core/mat3.hpp"
+#include "core/rotation_batch.hpp"
 #include "core/rotation_extraction.hpp"
 #include "core/simd4.hpp"
 #include "core/sym_eigen3.hpp"
@@ -25,8 +26,9 @@ inline Mat3f loadMat(const std::array<float, 9>& m) {
   return {{m[0], m[1], m[2]}, {m[3], m[4], m[5]}, {m[6], m[7], m[8]}};
 }
 
-// Fits cluster c to the working positions p and updates its warm start.
-inline ClusterFit fitCluster(ClusterSet& cs, uint32_t c, const Vec3f* p, int warmIterations, int coldIterations) {
+// Centroid and Apq of cluster c at the working positions p (fit.rotation
+// is left for the rotation extraction).
+inline void fitMoments(const ClusterSet& cs, uint32_t c, const Vec3f* p, ClusterFit& fit) {
   const uint32_t begin = cs.offsets[c], end = cs.offsets[c + 1];
   const uint32_t* vid = cs.memberVertex.data();
   const float* w = cs.memberWeight.data();
@@ -49,27 +51,61 @@ inline ClusterFit fitCluster(ClusterSet& cs, uint32_t c, const Vec3f* p, int war
   }
   Vec3f sum3;
   simd::store3(sum3, sum);
-  ClusterFit fit;
   fit.centroid = r + sum3 * cs.invTotalWeight[c];
   simd::store3(fit.apq.c0, a0);
   simd::store3(fit.apq.c1, a1);
   simd::store3(fit.apq.c2, a2);
-  const Mat3f& apq = fit.apq;
+}
 
-  Quatf rot;
-  int iterations;
-  if (cs.rotationWarm[c]) {
-    rot = loadQuat(cs.rotation[c]);
-    iterations = warmIterations;
-  } else {
-    rot = coldStartRotation(apq);
-    iterations = coldIterations;
-    cs.rotationWarm[c] = 1;
+// Rotation of a cluster fitted for the first time: from the quaternion of
+// Apq, with up to coldIterations updates; it is warm from then on.
+inline void coldRotation(ClusterSet& cs, uint32_t c, ClusterFit& fit, int coldIterations) {
+  Quatf rot = coldStartRotation(fit.apq);
+  extractRotation(fit.apq, rot, coldIterations);
+  cs.rotationWarm[c] = 1;
+  cs.rotation[c] = storeQuat(rot);
+  fit.rotation = rot.toMatrix();
+}
+
+// Fits cluster c to the working positions p and updates its warm start.
+inline ClusterFit fitCluster(ClusterSet& cs, uint32_t c, const Vec3f* p, int warmIterations, int coldIterations) {
+  ClusterFit fit;
+  fitMoments(cs, c, p, fit);
+  if (!cs.rotationWarm[c]) {
+    coldRotation(cs, c, fit, coldIterations);
+    return fit;
   }
-  extractRotation(apq, rot, iterations);
+  Quatf rot = loadQuat(cs.rotation[c]);
+  extractRotation(fit.apq, rot, warmIterations);
   cs.rotation[c] = storeQuat(rot);
   fit.rotation = rot.toMatrix();
   return fit;
+}
+
+// fitCluster for clusters ids[0 .. count), count <= kRotationBatch, with
+// the warm rotations extracted side by side (bit-identical to one by one).
+inline void fitClusterBatch(ClusterSet& cs, const uint32_t* ids, int count, const Vec3f* p, int warmIterations,
+                            int coldIterations, ClusterFit* fits) {
+  Mat3f apq[kRotationBatch];
+  Quatf rot[kRotationBatch];
+  int lane[kRotationBatch];
+  int n = 0;
+  for (int i = 0; i < count; ++i) {
+    const uint32_t c = ids[i];
+    fitMoments(cs, c, p, fits[i]);
+    if (!cs.rotationWarm[c]) {
+      coldRotation(cs, c, fits[i], coldIterations);
+      continue;
+    }
+    apq[n] = fits[i].apq;
+    rot[n] = loadQuat(cs.rotation[c]);
+    lane[n++] = i;
+  }
+  extractRotationBatch(apq, rot, n, warmIterations);
+  for (int j = 0; j < n; ++j) {
+    cs.rotation[ids[lane[j]]] = storeQuat(rot[j]);
+    fits[lane[j]].rotation = rot[j].toMatrix();
+  }
 }
 
 // Largest principal stretch and its rest-frame direction (thesis §4.3).

@@ -27,6 +27,7 @@ void sweepJacobi(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_
   // region per phase would pay a thread fork/join 2 * iterations times.
   Vec3f* buffers[2] = {p.data(), scratch.next.data()};
   const int iterations = params.iterations;
+  const int64_t blocks = (nc + kRotationBatch - 1) / kRotationBatch;
   // A thread needs a few thousand clusters to outweigh the two barriers per
   // iteration (on cube494's 495 clusters, 2 threads were slower than 1);
   // the thread count never changes the result.
@@ -38,15 +39,26 @@ void sweepJacobi(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_
     const Vec3f* pos = buffers[it & 1];
     Vec3f* next = buffers[(it + 1) & 1];
 #pragma omp for schedule(static)
-    for (int64_t c = 0; c < nc; ++c) {
-      if (!valid[c]) continue;
-      ClusterFit fit = fitCluster(cs, uint32_t(c), pos, params.warmRotationIterations, params.coldRotationIterations);
-      if (last) analyzeStretch(cs, uint32_t(c), fit);
-      // Goals of every member, in slot order (contiguous, so the gather
-      // below reads one Vec3f per slot instead of a rotation and centroid).
-      const simd::Cols r{simd::load3(fit.rotation.c0), simd::load3(fit.rotation.c1), simd::load3(fit.rotation.c2)};
-      const simd::f4 t = simd::load3(fit.centroid);
-      for (uint32_t s = offsets[c]; s < offsets[c + 1]; ++s) simd::store3(goal[s], simd::transform(r, q[s], t));
+    for (int64_t block = 0; block < blocks; ++block) {
+      // Eight clusters at a time, their rotations side by side (see
+      // rotation_batch.hpp); the goals are the same bits as one at a time.
+      uint32_t ids[kRotationBatch];
+      int count = 0;
+      const int64_t end = std::min(nc, (block + 1) * kRotationBatch);
+      for (int64_t c = block * kRotationBatch; c < end; ++c)
+        if (valid[c]) ids[count++] = uint32_t(c);
+      ClusterFit fits[kRotationBatch];
+      fitClusterBatch(cs, ids, count, pos, params.warmRotationIterations, params.coldRotationIterations, fits);
+      for (int i = 0; i < count; ++i) {
+        const uint32_t c = ids[i];
+        if (last) analyzeStretch(cs, c, fits[i]);
+        // Goals of every member, in slot order (contiguous, so the gather
+        // below reads one Vec3f per slot instead of a rotation and centroid).
+        const simd::Cols r{simd::load3(fits[i].rotation.c0), simd::load3(fits[i].rotation.c1),
+                           simd::load3(fits[i].rotation.c2)};
+        const simd::f4 t = simd::load3(fits[i].centroid);
+        for (uint32_t s = offsets[c]; s < offsets[c + 1]; ++s) simd::store3(goal[s], simd::transform(r, q[s], t));
+      }
     }
     // (implicit barrier: every cluster is fitted before any vertex gathers)
 #pragma omp for schedule(static)
