@@ -163,6 +163,25 @@ void BM_SweepJacobi(benchmark::State& state) {
 }
 BENCHMARK(BM_SweepJacobi)->ArgsProduct({{0, 1, 2, 3}, {1, 2}})->Unit(benchmark::kMillisecond);
 
+void BM_SweepColoredGaussSeidel(benchmark::State& state) {
+  Prepared& m = prepared(int(state.range(0)), WeightMode::Mass);
+  state.SetLabel(std::string(kMeshes[state.range(0)].name) + ", " + std::to_string(state.range(1)) + " threads");
+  ClusterSet cs = m.clusters;
+  std::vector<Vec3f> p = deformed(m.mesh);
+  std::vector<uint8_t> pinned(p.size(), 0);
+  SweepParams params;
+  params.analyze = false;
+  params.threads = int(state.range(1));
+  ClusterColoring coloring;
+  sweepColoredGaussSeidel(cs, p, pinned, params, coloring);  // colouring and cold start outside the timing
+  for (auto _ : state) {
+    sweepColoredGaussSeidel(cs, p, pinned, params, coloring);
+    benchmark::ClobberMemory();
+  }
+  setMemberCounters(state, cs);
+}
+BENCHMARK(BM_SweepColoredGaussSeidel)->ArgsProduct({{0, 1, 2, 3}, {1, 2}})->Unit(benchmark::kMillisecond);
+
 // ---- cutting and fracture -------------------------------------------------------------
 
 // One plane cut (edge splits in every holder, crack faces) through the

@@ -23,7 +23,7 @@ struct BenchArgs {
   std::vector<std::string> scenes;
   std::string json;
   std::vector<std::string> sweeps{"gauss_seidel", "jacobi"};
-  int threads = 0;  // Jacobi threads; 0: every hardware thread
+  int threads = 0;  // threads of the parallel sweeps; 0: every hardware thread
   int frames = 0;
   std::vector<std::string> sets;
 };
@@ -67,10 +67,11 @@ std::string ratioText(double thesis, double ours) {
 
 int benchMain(const BenchArgs& args) {
   const std::vector<std::string> scenes = args.scenes.empty() ? defaultScenes() : args.scenes;
-  const int jacobiThreads = args.threads > 0 ? args.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+  const int parallelThreads = args.threads > 0 ? args.threads : int(std::max(1u, std::thread::hardware_concurrency()));
   for (const std::string& sweep : args.sweeps)
-    if (sweep != "gauss_seidel" && sweep != "jacobi")
-      throw Error(ErrorKind::Usage, "--sweeps: \"" + sweep + "\" is not one of \"gauss_seidel\" or \"jacobi\"");
+    if (sweep != "gauss_seidel" && sweep != "jacobi" && sweep != "gauss_seidel_colored")
+      throw Error(ErrorKind::Usage, "--sweeps: \"" + sweep +
+                                        "\" is not one of \"gauss_seidel\", \"jacobi\" or \"gauss_seidel_colored\"");
 
   // Every scene is loaded (and so checked) before the first run.
   struct Job {
@@ -81,7 +82,7 @@ int benchMain(const BenchArgs& args) {
   std::vector<Job> jobs;
   for (const std::string& path : scenes) {
     for (const std::string& sweep : args.sweeps) {
-      const int threads = sweep == "jacobi" ? jacobiThreads : 1;
+      const int threads = sweep == "gauss_seidel" ? 1 : parallelThreads;
       std::vector<std::string> overrides = args.sets;
       overrides.push_back("solver.sweep=" + sweep);
       overrides.push_back("solver.threads=" + std::to_string(threads));
@@ -137,8 +138,8 @@ void addBenchCommand(CLI::App& app, Action& action) {
   bench->add_option("scenes", args->scenes,
                     "Scene files (default: scenes/single_tet.json, scenes/cube_pull.json, scenes/cube_pull_side.json)");
   bench->add_option("--json", args->json, "Also write the results to this JSON file");
-  bench->add_option("--sweeps", args->sweeps, "Sweeps to run (default: gauss_seidel jacobi)")->delimiter(',');
-  bench->add_option("--threads", args->threads, "Jacobi threads (default: every hardware thread)")
+  bench->add_option("--sweeps", args->sweeps, "Sweeps to run: gauss_seidel, jacobi, gauss_seidel_colored (default: gauss_seidel jacobi)")->delimiter(',');
+  bench->add_option("--threads", args->threads, "Threads of the jacobi and gauss_seidel_colored runs (default: every hardware thread)")
       ->check(CLI::Range(1, 256));
   bench->add_option("--frames", args->frames, "Frames per run (overrides the scenes)")->check(CLI::Range(1, 10000000));
   bench->add_option("--set", args->sets, "Override a scene value in every run: key.path=value (repeatable)");

@@ -53,6 +53,10 @@ struct ClusterSet {
   // vertex -> its valid cluster, UINT32_MAX where it has none.
   std::vector<uint32_t> clusterOfVertex;
   std::size_t invalidCount = 0;  // clusters with valid == 0 (replaced by rebuildClustersAt)
+  // Different for every set buildClusters makes (in a process), so what
+  // is derived from a set (the colouring of the coloured sweep) can tell a
+  // rebuilt set from the one it was made for.
+  uint64_t buildId = 0;
 
   std::size_t size() const { return centerVertex.size(); }
   std::size_t memberCount() const { return memberVertex.size(); }

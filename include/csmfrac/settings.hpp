@@ -11,7 +11,7 @@
 
 namespace csmfrac {
 
-enum class SweepType { GaussSeidel, Jacobi };
+enum class SweepType { GaussSeidel, Jacobi, ColoredGaussSeidel };
 enum class FractureMode { Thesis, Multi };
 
 const char* toString(SweepType s);

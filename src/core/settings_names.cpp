@@ -10,6 +10,7 @@ const char* toString(SweepType s) {
   switch (s) {
     case SweepType::GaussSeidel: return "gauss_seidel";
     case SweepType::Jacobi: return "jacobi";
+    case SweepType::ColoredGaussSeidel: return "gauss_seidel_colored";
   }
   return "unknown";
 }

@@ -166,7 +166,8 @@ SolverSettings readSolver(const SceneNode& node) {
   SolverSettings solver;
   if (auto v = node.find("sweep")) {
     solver.sweep = v->choice<SweepType>({{toString(SweepType::GaussSeidel), SweepType::GaussSeidel},
-                                         {toString(SweepType::Jacobi), SweepType::Jacobi}});
+                                         {toString(SweepType::Jacobi), SweepType::Jacobi},
+                                         {toString(SweepType::ColoredGaussSeidel), SweepType::ColoredGaussSeidel}});
   }
   if (auto v = node.find("backend")) solver.backend = readBackend(*v);
   if (auto v = node.find("dt")) solver.dtSeconds = v->real(kTimeStepRange);

@@ -3,6 +3,7 @@
 // cluster's weighted rest centroid; per cluster Aqq^-1 for the deformation
 // gradient F = Apq Aqq^-1 used by fracture detection.
 #include <algorithm>
+#include <atomic>
 
 #include "core/mat3.hpp"
 #include "csmfrac/clusters.hpp"
@@ -112,6 +113,8 @@ ClusterSet buildClusters(const TetMesh& mesh, const Csr& oneRing, WeightMode mod
 
   // Pass 2: weights, rest offsets and Aqq^-1 with the final weights.
   ClusterSet cs;
+  static std::atomic<uint64_t> builds{0};
+  cs.buildId = ++builds;
   cs.memberVertex.reserve(keptMembers.size());
   for (std::size_t k = 0; k < keptCenter.size(); ++k) {
     const uint32_t begin = keptOffsets[k], end = keptOffsets[k + 1];

@@ -108,6 +108,19 @@ inline void fitClusterBatch(ClusterSet& cs, const uint32_t* ids, int count, cons
   }
 }
 
+// Gauss-Seidel's write-back: every free member of cluster c moves to its
+// goal R q + c.
+inline void writeGoals(const ClusterSet& cs, uint32_t c, const ClusterFit& fit, Vec3f* pos, const uint8_t* pin) {
+  const uint32_t* vid = cs.memberVertex.data();
+  const Vec3f* q = cs.memberRestOffset.data();
+  const simd::Cols r{simd::load3(fit.rotation.c0), simd::load3(fit.rotation.c1), simd::load3(fit.rotation.c2)};
+  const simd::f4 t = simd::load3(fit.centroid);
+  for (uint32_t s = cs.offsets[c]; s < cs.offsets[c + 1]; ++s) {
+    const uint32_t v = vid[s];
+    if (!pin[v]) simd::store3(pos[v], simd::transform(r, q[s], t));
+  }
+}
+
 // Largest principal stretch and its rest-frame direction (thesis §4.3).
 inline void analyzeStretch(ClusterSet& cs, uint32_t c, const ClusterFit& fit) {
   Mat3f f = fit.apq * loadMat(cs.invAqq[c]);

@@ -7,13 +7,11 @@
 
 namespace csmfrac {
 
-void sweepGaussSeidel(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_t>& pinned,
+__attribute__((target_clones("avx2", "default"))) void sweepGaussSeidel(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_t>& pinned,
                       const SweepParams& params) {
   const uint32_t n = uint32_t(cs.size());
   Vec3f* pos = p.data();
   const uint8_t* pin = pinned.data();
-  const uint32_t* vid = cs.memberVertex.data();
-  const Vec3f* q = cs.memberRestOffset.data();
   // Clusters in the order of their centre vertices, which is the order
   // buildClusters makes them in; clusters rebuilt after a cut are appended
   // to the arrays but keep their centre's place in the sweep (the order
@@ -28,12 +26,7 @@ void sweepGaussSeidel(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<u
       if (c == UINT32_MAX || !cs.valid[c]) continue;
       ClusterFit fit = fitCluster(cs, c, pos, params.warmRotationIterations, params.coldRotationIterations);
       if (last) analyzeStretch(cs, c, fit);
-      const simd::Cols r{simd::load3(fit.rotation.c0), simd::load3(fit.rotation.c1), simd::load3(fit.rotation.c2)};
-      const simd::f4 t = simd::load3(fit.centroid);
-      for (uint32_t s = cs.offsets[c]; s < cs.offsets[c + 1]; ++s) {
-        uint32_t v = vid[s];
-        if (!pin[v]) simd::store3(pos[v], simd::transform(r, q[s], t));
-      }
+      writeGoals(cs, c, fit, pos, pin);
     }
   }
 }

@@ -31,49 +31,60 @@ void sweepJacobi(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_
   // A thread needs a few thousand clusters to outweigh the two barriers per
   // iteration (on cube494's 495 clusters, 2 threads were slower than 1);
   // the thread count never changes the result.
-  constexpr int64_t kClustersPerThread = 1024;
-  const int threads = int(std::max<int64_t>(1, std::min<int64_t>(params.threads, nc / kClustersPerThread)));
-#pragma omp parallel num_threads(threads)
-  for (int it = 0; it < iterations; ++it) {
-    const bool last = params.analyze && it + 1 == iterations;
-    const Vec3f* pos = buffers[it & 1];
-    Vec3f* next = buffers[(it + 1) & 1];
-#pragma omp for schedule(static)
-    for (int64_t block = 0; block < blocks; ++block) {
-      // Eight clusters at a time, their rotations side by side (see
-      // rotation_batch.hpp); the goals are the same bits as one at a time.
-      uint32_t ids[kRotationBatch];
-      int count = 0;
-      const int64_t end = std::min(nc, (block + 1) * kRotationBatch);
-      for (int64_t c = block * kRotationBatch; c < end; ++c)
-        if (valid[c]) ids[count++] = uint32_t(c);
-      ClusterFit fits[kRotationBatch];
-      fitClusterBatch(cs, ids, count, pos, params.warmRotationIterations, params.coldRotationIterations, fits);
-      for (int i = 0; i < count; ++i) {
-        const uint32_t c = ids[i];
-        if (last) analyzeStretch(cs, c, fits[i]);
-        // Goals of every member, in slot order (contiguous, so the gather
-        // below reads one Vec3f per slot instead of a rotation and centroid).
-        const simd::Cols r{simd::load3(fits[i].rotation.c0), simd::load3(fits[i].rotation.c1),
-                           simd::load3(fits[i].rotation.c2)};
-        const simd::f4 t = simd::load3(fits[i].centroid);
-        for (uint32_t s = offsets[c]; s < offsets[c + 1]; ++s) simd::store3(goal[s], simd::transform(r, q[s], t));
-      }
+  const int64_t perThread = params.minClustersPerThread > 0 ? params.minClustersPerThread : 1024;
+  const int threads = int(std::max<int64_t>(1, std::min<int64_t>(params.threads, nc / perThread)));
+  // Clusters [8 block, 8 block + 8): their rotations side by side (see
+  // rotation_batch.hpp), then the goals of every member in slot order
+  // (contiguous, so the gather reads one Vec3f per slot).
+  auto fitBlock = [&](int64_t block, const Vec3f* pos, bool last) {
+    uint32_t ids[kRotationBatch];
+    int count = 0;
+    const int64_t end = std::min(nc, (block + 1) * kRotationBatch);
+    for (int64_t c = block * kRotationBatch; c < end; ++c)
+      if (valid[c]) ids[count++] = uint32_t(c);
+    ClusterFit fits[kRotationBatch];
+    fitClusterBatch(cs, ids, count, pos, params.warmRotationIterations, params.coldRotationIterations, fits);
+    for (int i = 0; i < count; ++i) {
+      const uint32_t c = ids[i];
+      if (last) analyzeStretch(cs, c, fits[i]);
+      const simd::Cols r{simd::load3(fits[i].rotation.c0), simd::load3(fits[i].rotation.c1),
+                         simd::load3(fits[i].rotation.c2)};
+      const simd::f4 t = simd::load3(fits[i].centroid);
+      for (uint32_t s = offsets[c]; s < offsets[c + 1]; ++s) simd::store3(goal[s], simd::transform(r, q[s], t));
     }
-    // (implicit barrier: every cluster is fitted before any vertex gathers)
+  };
+  // Vertex v's mean goal. Its row holds valid clusters' slots only
+  // (buildClusters and rebuildClustersAt keep it so), in centre-vertex order.
+  auto gather = [&](int64_t v, const Vec3f* pos, Vec3f* next) {
+    const uint32_t* first = slotRows.begin(std::size_t(v));
+    const uint32_t* end = slotRows.end(std::size_t(v));
+    if (pin[v] || first == end) {
+      next[v] = pos[v];
+      return;
+    }
+    simd::f4 sum = simd::splat(0.0f);
+    for (const uint32_t* k = first; k != end; ++k) sum += simd::load3(goal[*k]);
+    simd::store3(next[v], sum * (1.0f / float(end - first)));
+  };
+  if (threads == 1) {  // no parallel region: on a small mesh its constructs cost as much as the sweep
+    for (int it = 0; it < iterations; ++it) {
+      const bool last = params.analyze && it + 1 == iterations;
+      const Vec3f* pos = buffers[it & 1];
+      Vec3f* next = buffers[(it + 1) & 1];
+      for (int64_t block = 0; block < blocks; ++block) fitBlock(block, pos, last);
+      for (int64_t v = 0; v < nv; ++v) gather(v, pos, next);
+    }
+  } else {
+#pragma omp parallel num_threads(threads)
+    for (int it = 0; it < iterations; ++it) {
+      const bool last = params.analyze && it + 1 == iterations;
+      const Vec3f* pos = buffers[it & 1];
+      Vec3f* next = buffers[(it + 1) & 1];
 #pragma omp for schedule(static)
-    for (int64_t v = 0; v < nv; ++v) {
-      // The row holds valid clusters' slots only (buildClusters and
-      // rebuildClustersAt keep it so), in centre-vertex order.
-      const uint32_t* first = slotRows.begin(std::size_t(v));
-      const uint32_t* last = slotRows.end(std::size_t(v));
-      if (pin[v] || first == last) {
-        next[v] = pos[v];
-        continue;
-      }
-      simd::f4 sum = simd::splat(0.0f);
-      for (const uint32_t* k = first; k != last; ++k) sum += simd::load3(goal[*k]);
-      simd::store3(next[v], sum * (1.0f / float(last - first)));
+      for (int64_t block = 0; block < blocks; ++block) fitBlock(block, pos, last);
+      // (implicit barrier: every cluster is fitted before any vertex gathers)
+#pragma omp for schedule(static)
+      for (int64_t v = 0; v < nv; ++v) gather(v, pos, next);
     }
   }
   if (iterations % 2 == 1) p.swap(scratch.next);

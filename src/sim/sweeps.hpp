@@ -16,6 +16,9 @@ struct SweepParams {
   int warmRotationIterations = 2;
   int coldRotationIterations = 30;
   int threads = 1;
+  // A thread is started only for this many clusters (0: the sweep's own
+  // default, see each sweep); tests set 1 to split even a small mesh.
+  int minClustersPerThread = 0;
   bool analyze = true;  // stretch analysis on the last sweep
 };
 
@@ -35,5 +38,31 @@ struct JacobiScratch {
 };
 void sweepJacobi(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_t>& pinned,
                  const SweepParams& params, JacobiScratch& scratch);
+
+// Coloured Gauss-Seidel: clusters that share no vertex get the same colour;
+// a sweep runs the colours in turn, and the clusters of one colour side by
+// side (eight rotations at once, and split between threads): they touch
+// disjoint vertices, so the result does not depend on how they are split.
+// Sequential within a sweep like sweepGaussSeidel, but in colour order,
+// so its results differ from it (not its convergence).
+//
+// The colouring follows the cluster set: clusters invalidated since the last
+// sweep free their colour at their members, and appended ones take the
+// lowest colour free at all of theirs (greedy, in cluster order), so a
+// fracture event recolours only the clusters it rebuilt. A rebuilt set
+// (another buildId) is coloured from scratch.
+struct ClusterColoring {
+  static constexpr int kColors = 64;  // colours with a bit per vertex; more go to `overflow`
+  uint64_t buildId = 0;
+  std::size_t colored = 0;             // clusters [0, colored) are placed
+  std::size_t invalidSeen = 0;         // cs.invalidCount when they were
+  std::vector<uint64_t> usedAt;        // per vertex: colours of the clusters holding it
+  std::vector<std::vector<uint32_t>> groups;  // clusters of each colour, in cluster order
+  std::vector<uint32_t> overflow;      // clusters with no colour free, run one by one
+};
+// Brings `coloring` up to date with `cs` (vertexCount: the mesh's vertices).
+void updateColoring(ClusterColoring& coloring, const ClusterSet& cs, std::size_t vertexCount);
+void sweepColoredGaussSeidel(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_t>& pinned,
+                             const SweepParams& params, ClusterColoring& coloring);
 
 }  // namespace csmfrac

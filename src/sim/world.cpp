@@ -138,10 +138,11 @@ void World::State::stageSweeps() {
   params.warmRotationIterations = settings.solver.rotationIterations;
   params.coldRotationIterations = settings.solver.coldRotationIterations;
   params.threads = settings.solver.threads;
-  if (settings.solver.sweep == SweepType::GaussSeidel)
-    sweepGaussSeidel(clusters, work, pinned, params);
-  else
-    sweepJacobi(clusters, work, pinned, params, jacobi);
+  switch (settings.solver.sweep) {
+    case SweepType::GaussSeidel: sweepGaussSeidel(clusters, work, pinned, params); break;
+    case SweepType::Jacobi: sweepJacobi(clusters, work, pinned, params, jacobi); break;
+    case SweepType::ColoredGaussSeidel: sweepColoredGaussSeidel(clusters, work, pinned, params, coloring); break;
+  }
 }
 
 void World::State::stageIntegrate() {

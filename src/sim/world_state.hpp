@@ -36,6 +36,7 @@ struct World::State {
   std::vector<std::vector<uint32_t>> handleVertices;
   std::vector<double> handleMass;
   JacobiScratch jacobi;
+  ClusterColoring coloring;  // the coloured Gauss-Seidel sweep's
   MomentumScratch momentum;
   double time = 0.0;
   uint64_t steps = 0;

@@ -282,7 +282,7 @@ TEST(AppsCli, BenchRefusesAnUnknownSweepBeforeRunning) {
   writeText(dir / "bar.json", kBarScene);
   CommandResult r = runCli("bench " + (dir / "bar.json").string() + " --sweeps gauss_seidel,pbd", dir);
   EXPECT_EQ(r.exitCode, 2);
-  EXPECT_EQ(r.err, "csmfrac: error: --sweeps: \"pbd\" is not one of \"gauss_seidel\" or \"jacobi\"\n");
+  EXPECT_EQ(r.err, "csmfrac: error: --sweeps: \"pbd\" is not one of \"gauss_seidel\", \"jacobi\" or \"gauss_seidel_colored\"\n");
   EXPECT_EQ(r.out, "");
   CommandResult missing = runCli("bench " + (dir / "nope.json").string(), dir);
   EXPECT_EQ(missing.exitCode, 1);

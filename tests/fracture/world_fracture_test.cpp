@@ -181,6 +181,25 @@ TEST(FractureWorld, CubePullSideSeparatesCompletely) {
   EXPECT_LT(fastestSpeed(world), 100.0f);
 }
 
+// The coloured Gauss-Seidel sweep follows the cuts with its colouring
+// (the clusters rebuilt by a cut are recoloured) and keeps every
+// invariant. It sweeps in another order than Gauss-Seidel, so the crack
+// takes another path: the cube comes off below the held slab, and the
+// lower piece does not split in two (measured: 128 cuts; pieces 0.947,
+// 0.043, 0.0077, 0.0022).
+TEST(FractureWorld, ColoredGaussSeidelTearsCubePullAndKeepsInvariants) {
+  if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
+  World world = sceneWorld("cube_pull", 300, {"solver.sweep=gauss_seidel_colored", "solver.threads=2"});
+  EXPECT_EQ(world.fractureEvents(), 128u);
+  EXPECT_EQ(world.pieceCount(), 4u);
+  std::vector<double> volume = pieceVolumes(world);
+  ASSERT_EQ(volume.size(), 4u);
+  EXPECT_GT(volume[0], 0.9);
+  EXPECT_GT(volume[3], 0.001);  // no crumb
+  expectWorldInvariants(world, 1.0, 1000.0);
+  EXPECT_LT(fastestSpeed(world), 100.0f);
+}
+
 // Multi mode: several well-separated cuts per step, each measured again on
 // the current mesh before it is made; every invariant still holds. (The
 // running crack is off here: it would take the neighbours into one cut.)

@@ -451,7 +451,7 @@ TEST(SceneErrors, WrongTypesNamePathAndType) {
   expectSceneError(withMesh(R"("solver": {"gravity": {"y": -9.81}})"), "solver.gravity",
                    "expected an array of 3 numbers, got an object");
   expectSceneError(withMesh(R"("solver": {"sweep": "gs"})"), "solver.sweep",
-                   "\"gs\" is not one of \"gauss_seidel\" or \"jacobi\"");
+                   "\"gs\" is not one of \"gauss_seidel\", \"jacobi\" or \"gauss_seidel_colored\"");
   expectSceneError(withMesh(R"("solver": {"sweep": 0})"), "solver.sweep", "expected a string, got 0");
   expectSceneError(withMesh(R"("solver": {"backend": "cuda"})"), "solver.backend",
                    "the CUDA backend is not built yet");

@@ -34,7 +34,9 @@ World makeScene(int threads, SweepType sweep) {
   pull.select.boxMax = {2.01, 2, 2};
   pull.keyframes = {{0.0, {0, 0, 0}}, {0.5, {0.3, 0.1, 0.0}}};
   settings.handles = {wall, pull};
-  return World(test::gridBox({0, 0, 0}, {2.0, 0.5, 0.5}, 8, 2, 2), settings);
+  // 41 x 9 x 9 = 3321 vertices: enough clusters for the Jacobi sweep to
+  // start its second thread (it takes one per 1024).
+  return World(test::gridBox({0, 0, 0}, {2.0, 0.5, 0.5}, 40, 8, 8), settings);
 }
 
 std::vector<Vec3f> run(int threads, SweepType sweep, int steps) {

@@ -92,7 +92,7 @@ TEST(WorldMomentum, OneStepConservesLinearAndAngularMomentum) {
 // (Jacobi) of its value within one second. The Newton-scaled update
 // resolves it in two.
 TEST(WorldMomentum, FreeSpinKeepsAngularMomentum) {
-  for (SweepType sweep : {SweepType::GaussSeidel, SweepType::Jacobi}) {
+  for (SweepType sweep : {SweepType::GaussSeidel, SweepType::Jacobi, SweepType::ColoredGaussSeidel}) {
     TetMesh mesh = test::gridBox({-0.5, -0.5, -0.5}, {1.0, 1.0, 1.0}, 3, 3, 3);
     test::setRigidVelocity(mesh, {0, 0, 0}, Eigen::Vector3d(1, 1, 1).normalized() * 1.5, test::restCentroid(mesh));
     World world(std::move(mesh), test::freeSettings(sweep, 10, 1.0));
@@ -115,7 +115,7 @@ TEST(WorldMomentum, FreeSpinKeepsAngularMomentum) {
 // steps (GS / Jacobi); with Müller's plain 2-update step the angular change
 // was ~1. Now both stay at float round-off.
 TEST(WorldMomentum, ManyStepsKeepMomentum) {
-  for (SweepType sweep : {SweepType::GaussSeidel, SweepType::Jacobi}) {
+  for (SweepType sweep : {SweepType::GaussSeidel, SweepType::Jacobi, SweepType::ColoredGaussSeidel}) {
     TetMesh mesh = perturbedBox(0.05, 23);
     test::setRigidVelocity(mesh, {0.5, -0.2, 0.3}, {1.0, -0.5, 2.0}, test::restCentroid(mesh));
     World world(std::move(mesh), test::freeSettings(sweep, 10, 0.5));

@@ -68,5 +68,13 @@ TEST(WorldSteps, AStepAllocatesNothingJacobi) {
   EXPECT_EQ(allocationsInSteps(world, 10), 0);
 }
 
+// Big enough (9375 clusters) for the coloured sweep to use both threads;
+// its colouring is made in the first step and then only read.
+TEST(WorldSteps, AStepAllocatesNothingColoredGaussSeidel) {
+  World world(test::gridBox({0, 0, 0}, {1, 1, 0.6}, 24, 24, 14), pulledBar(SweepType::ColoredGaussSeidel, 2));
+  allocationsInSteps(world, 3);
+  EXPECT_EQ(allocationsInSteps(world, 10), 0);
+}
+
 }  // namespace
 }  // namespace csmfrac

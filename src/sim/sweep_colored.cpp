@@ -1,0 +1,115 @@
+// Coloured Gauss-Seidel sweep (an option; see sweeps.hpp). Clusters of one
+// colour share no vertex, so fitting them side by side and writing their
+// goals in any order gives the same bits as one after another: the sweep
+// batches eight rotations at a time and splits a colour between threads.
+#include <algorithm>
+#include <bit>
+
+#include "sim/shape_match.hpp"
+#include "sim/sweeps.hpp"
+
+namespace csmfrac {
+
+namespace {
+
+void setColorBits(ClusterColoring& k, const ClusterSet& cs, uint32_t c, uint64_t bit, bool on) {
+  for (uint32_t s = cs.offsets[c]; s < cs.offsets[c + 1]; ++s) {
+    uint64_t& used = k.usedAt[cs.memberVertex[s]];
+    used = on ? (used | bit) : (used & ~bit);
+  }
+}
+
+}  // namespace
+
+void updateColoring(ClusterColoring& k, const ClusterSet& cs, std::size_t vertexCount) {
+  if (k.buildId != cs.buildId) {
+    k = ClusterColoring{};
+    k.buildId = cs.buildId;
+    k.groups.resize(ClusterColoring::kColors);
+  }
+  k.usedAt.resize(vertexCount, 0);  // vertices added by cuts hold no colour yet
+  if (cs.invalidCount != k.invalidSeen) {
+    // Invalidated clusters leave their groups and free their colour at their
+    // members (of one colour, only one cluster holds a given vertex).
+    for (int color = 0; color < ClusterColoring::kColors; ++color) {
+      std::vector<uint32_t>& group = k.groups[std::size_t(color)];
+      std::erase_if(group, [&](uint32_t c) {
+        if (cs.valid[c]) return false;
+        setColorBits(k, cs, c, uint64_t(1) << color, false);
+        return true;
+      });
+    }
+    std::erase_if(k.overflow, [&](uint32_t c) { return !cs.valid[c]; });
+    k.invalidSeen = cs.invalidCount;
+  }
+  for (std::size_t c = k.colored; c < cs.size(); ++c) {
+    if (!cs.valid[c]) continue;
+    uint64_t used = 0;
+    for (uint32_t s = cs.offsets[c]; s < cs.offsets[c + 1]; ++s) used |= k.usedAt[cs.memberVertex[s]];
+    if (used == ~uint64_t(0)) {
+      k.overflow.push_back(uint32_t(c));
+      continue;
+    }
+    const int color = std::countr_one(used);
+    k.groups[std::size_t(color)].push_back(uint32_t(c));
+    setColorBits(k, cs, uint32_t(c), uint64_t(1) << color, true);
+  }
+  k.colored = cs.size();
+}
+
+__attribute__((target_clones("avx2", "default"))) void sweepColoredGaussSeidel(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_t>& pinned,
+                             const SweepParams& params, ClusterColoring& coloring) {
+  updateColoring(coloring, cs, p.size());
+  Vec3f* pos = p.data();
+  const uint8_t* pin = pinned.data();
+  std::size_t placed = coloring.overflow.size();
+  for (const auto& group : coloring.groups) placed += group.size();
+  // A colour is one barrier per sweep for every thread: a thread needs a few
+  // thousand clusters to be worth it (the thread count never changes the result).
+  const std::size_t perThread = params.minClustersPerThread > 0 ? std::size_t(params.minClustersPerThread) : 4096;
+  const int threads =
+      int(std::max<std::size_t>(1, std::min<std::size_t>(std::size_t(std::max(1, params.threads)), placed / perThread)));
+  const int iterations = params.iterations;
+  const int warm = params.warmRotationIterations, cold = params.coldRotationIterations;
+  // Clusters group[first .. first + 8) of one colour, side by side.
+  auto block = [&](const std::vector<uint32_t>& group, std::size_t first, bool last) {
+    const int count = int(std::min<std::size_t>(kRotationBatch, group.size() - first));
+    ClusterFit fits[kRotationBatch];
+    fitClusterBatch(cs, group.data() + first, count, pos, warm, cold, fits);
+    for (int i = 0; i < count; ++i) {
+      if (last) analyzeStretch(cs, group[first + std::size_t(i)], fits[i]);
+      writeGoals(cs, group[first + std::size_t(i)], fits[i], pos, pin);
+    }
+  };
+  auto overflow = [&](bool last) {
+    for (uint32_t c : coloring.overflow) {
+      ClusterFit fit = fitCluster(cs, c, pos, warm, cold);
+      if (last) analyzeStretch(cs, c, fit);
+      writeGoals(cs, c, fit, pos, pin);
+    }
+  };
+  if (threads == 1) {  // no parallel region: on a small mesh its constructs cost as much as the sweep
+    for (int it = 0; it < iterations; ++it) {
+      const bool last = params.analyze && it + 1 == iterations;
+      for (const std::vector<uint32_t>& group : coloring.groups)
+        for (std::size_t first = 0; first < group.size(); first += kRotationBatch) block(group, first, last);
+      overflow(last);
+    }
+    return;
+  }
+#pragma omp parallel num_threads(threads)
+  for (int it = 0; it < iterations; ++it) {
+    const bool last = params.analyze && it + 1 == iterations;
+    for (const std::vector<uint32_t>& group : coloring.groups) {
+      const int64_t blocks = (int64_t(group.size()) + kRotationBatch - 1) / kRotationBatch;
+      if (blocks == 0) continue;
+#pragma omp for schedule(static)
+      for (int64_t b = 0; b < blocks; ++b) block(group, std::size_t(b) * kRotationBatch, last);
+      // (implicit barrier: a colour is done before the next one reads its goals)
+    }
+#pragma omp single
+    overflow(last);
+  }
+}
+
+}  // namespace csmfrac

@@ -1,0 +1,158 @@
+// The parallel sweeps split work between threads and batch eight rotations
+// at a time; neither may change a bit. Tested on the sweeps themselves with
+// a thread for every cluster (the sweeps' own thresholds would keep a test
+// mesh on one thread), and the coloured sweep against a plain loop over its
+// colour order, one cluster after another with the scalar kernel.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <random>
+#include <set>
+#include <vector>
+
+#include "sim/shape_match.hpp"
+#include "sim/sweeps.hpp"
+#include "test_meshes.hpp"
+
+namespace csmfrac {
+namespace {
+
+struct Problem {
+  TetMesh mesh;
+  std::vector<Vec3f> p;  // a twisted, stretched and shaken box
+  std::vector<uint8_t> pinned;
+};
+
+Problem makeProblem() {
+  Problem pr{test::gridBox({0, 0, 0}, {2.0, 1.0, 1.0}, 8, 4, 4), {}, {}};
+  std::mt19937 rng(77);
+  std::normal_distribution<float> noise(0.0f, 0.02f);
+  for (const Vec3f& x : pr.mesh.restPos) {
+    const float a = 0.3f * x.x;  // twist about x, growing along the bar
+    pr.p.push_back(Vec3f{1.2f * x.x, std::cos(a) * x.y - std::sin(a) * x.z, std::sin(a) * x.y + std::cos(a) * x.z} +
+                   Vec3f{noise(rng), noise(rng), noise(rng)});
+    pr.pinned.push_back(x.x < 0.01f ? 1 : 0);
+  }
+  return pr;
+}
+
+SweepParams paramsFor(int threads) {
+  SweepParams params;
+  params.iterations = 6;
+  params.threads = threads;
+  params.minClustersPerThread = 1;
+  return params;
+}
+
+bool sameBits(const std::vector<Vec3f>& a, const std::vector<Vec3f>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3f)) == 0;
+}
+
+double largestMove(const std::vector<Vec3f>& a, const std::vector<Vec3f>& b) {
+  double most = 0.0;
+  for (std::size_t v = 0; v < a.size(); ++v) most = std::max(most, double(norm(a[v] - b[v])));
+  return most;
+}
+
+TEST(SimSweepParallel, JacobiSameBitsOnOneAndTwoThreads) {
+  const Problem pr = makeProblem();
+  ClusterSet one = test::clustersOf(pr.mesh, WeightMode::MassOverClusterCount), two = one;
+  std::vector<Vec3f> p1 = pr.p, p2 = pr.p;
+  JacobiScratch s1, s2;
+  sweepJacobi(one, p1, pr.pinned, paramsFor(1), s1);
+  sweepJacobi(two, p2, pr.pinned, paramsFor(2), s2);
+  EXPECT_TRUE(sameBits(p1, p2));
+  EXPECT_EQ(std::memcmp(one.lambdaMax.data(), two.lambdaMax.data(), one.size() * sizeof(float)), 0);
+  EXPECT_GT(largestMove(p1, pr.p), 0.05);  // the sweep did move the vertices
+}
+
+// Every valid cluster placed exactly once, and no two of one colour sharing
+// a vertex.
+void expectProperColoring(const ClusterColoring& k, const ClusterSet& cs) {
+  std::vector<int> placed(cs.size(), 0);
+  for (const std::vector<uint32_t>& group : k.groups) {
+    std::set<uint32_t> seen;
+    for (uint32_t c : group) {
+      ++placed[c];
+      ASSERT_TRUE(cs.valid[c]) << "cluster " << c;
+      for (uint32_t s = cs.offsets[c]; s < cs.offsets[c + 1]; ++s)
+        ASSERT_TRUE(seen.insert(cs.memberVertex[s]).second) << "vertex " << cs.memberVertex[s] << " twice in a colour";
+    }
+  }
+  for (uint32_t c : k.overflow) ++placed[c];
+  for (std::size_t c = 0; c < cs.size(); ++c) ASSERT_EQ(placed[c], cs.valid[c] ? 1 : 0) << "cluster " << c;
+}
+
+int colorsUsed(const ClusterColoring& k) {
+  int used = 0;
+  for (const std::vector<uint32_t>& group : k.groups) used += group.empty() ? 0 : 1;
+  return used;
+}
+
+TEST(SimSweepParallel, ColoringIsProperAndFollowsRebuiltClusters) {
+  const Problem pr = makeProblem();
+  ClusterSet cs = test::clustersOf(pr.mesh, WeightMode::Mass);
+  ClusterColoring k;
+  updateColoring(k, cs, pr.mesh.vertexCount());
+  expectProperColoring(k, cs);
+  test::measured("colours", colorsUsed(k));
+  EXPECT_GE(colorsUsed(k), 8);  // a grid cluster meets dozens of others
+  EXPECT_LE(colorsUsed(k), 40);
+  EXPECT_TRUE(k.overflow.empty());
+
+  // Rebuild the clusters of a band of vertices (as a cut does): they leave
+  // their colours and come back, appended, with colours of their own.
+  std::vector<uint32_t> centers;
+  for (uint32_t v = 0; v < pr.mesh.vertexCount(); ++v)
+    if (std::abs(pr.mesh.restPos[v].x - 1.0f) < 0.3f) centers.push_back(v);
+  const std::size_t before = cs.size();
+  rebuildClustersAt(cs, pr.mesh, buildVertexTets(pr.mesh), centers, WeightMode::Mass);
+  ASSERT_EQ(cs.size(), before + centers.size());
+  updateColoring(k, cs, pr.mesh.vertexCount());
+  expectProperColoring(k, cs);
+  EXPECT_LE(colorsUsed(k), 40);
+
+  // A set from buildClusters is coloured afresh.
+  cs = test::clustersOf(pr.mesh, WeightMode::Mass);
+  updateColoring(k, cs, pr.mesh.vertexCount());
+  expectProperColoring(k, cs);
+}
+
+TEST(SimSweepParallel, ColoredGaussSeidelIsItsColourOrderOneByOne) {
+  const Problem pr = makeProblem();
+  ClusterSet reference = test::clustersOf(pr.mesh, WeightMode::Mass);
+  ClusterColoring order;
+  updateColoring(order, reference, pr.mesh.vertexCount());
+
+  // The plain loop: scalar fits, one cluster after another, in colour order.
+  std::vector<Vec3f> expected = pr.p;
+  const SweepParams params = paramsFor(1);
+  for (int it = 0; it < params.iterations; ++it) {
+    const bool last = it + 1 == params.iterations;
+    auto one = [&](uint32_t c) {
+      ClusterFit fit = fitCluster(reference, c, expected.data(), params.warmRotationIterations,
+                                  params.coldRotationIterations);
+      if (last) analyzeStretch(reference, c, fit);
+      writeGoals(reference, c, fit, expected.data(), pr.pinned.data());
+    };
+    for (const std::vector<uint32_t>& group : order.groups)
+      for (uint32_t c : group) one(c);
+    for (uint32_t c : order.overflow) one(c);
+  }
+  EXPECT_GT(largestMove(expected, pr.p), 0.05);
+
+  for (int threads : {1, 2}) {
+    ClusterSet cs = test::clustersOf(pr.mesh, WeightMode::Mass);
+    ClusterColoring k;
+    std::vector<Vec3f> p = pr.p;
+    sweepColoredGaussSeidel(cs, p, pr.pinned, paramsFor(threads), k);
+    EXPECT_TRUE(sameBits(p, expected)) << threads << " threads";
+    EXPECT_EQ(std::memcmp(cs.lambdaMax.data(), reference.lambdaMax.data(), cs.size() * sizeof(float)), 0)
+        << threads << " threads";
+    EXPECT_EQ(std::memcmp(cs.rotation.data(), reference.rotation.data(), cs.size() * sizeof(RestQuat)), 0)
+        << threads << " threads";
+  }
+}
+
+}  // namespace
+}  // namespace csmfrac
