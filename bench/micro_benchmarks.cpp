@@ -1,6 +1,7 @@
 // Micro-benchmarks (Google Benchmark) of the hot paths: rotation
 // extraction, one sweep of each kind over meshes from cube494 to 1M tets,
-// one edge-split cut, one fracture event on a small and on a large mesh.
+// one edge-split cut, one fracture event on a small and on a large mesh,
+// and the sweeps on a TetGen mesh in TetGen's and in Morton order.
 //
 //   build/csmfrac_bench                               # everything
 //   build/csmfrac_bench --benchmark_filter=Sweep      # a subset
@@ -181,6 +182,47 @@ void BM_SweepColoredGaussSeidel(benchmark::State& state) {
   setMemberCounters(state, cs);
 }
 BENCHMARK(BM_SweepColoredGaussSeidel)->ArgsProduct({{0, 1, 2, 3}, {1, 2}})->Unit(benchmark::kMillisecond);
+
+// The same TetGen box of about 100k tets in TetGen's numbering (its Steiner
+// points in insertion order) and renumbered along a Morton curve
+// (mesh.reorder "morton"); one sweep of each kind, two threads where the
+// sweep has them.
+void BM_SweepVertexOrder(benchmark::State& state) {
+  const bool morton = state.range(0) == 1;
+  const int kind = int(state.range(1));  // 0 Gauss-Seidel, 1 Jacobi, 2 coloured Gauss-Seidel
+  static std::unique_ptr<Prepared> cache[2][2];
+  const WeightMode mode = kind == 1 ? WeightMode::MassOverClusterCount : WeightMode::Mass;
+  std::unique_ptr<Prepared>& slot = cache[morton ? 1 : 0][kind == 1 ? 1 : 0];
+  if (!slot) {
+    RawTetMesh raw = makeTetGenBox({0, 0, 0}, {1, 1, 1}, "pq1.414a0.00002Q");
+    if (morton) reorderMorton(raw);
+    slot = std::make_unique<Prepared>();
+    slot->mesh = buildTetMesh(raw, 1000.0);
+    slot->clusters = buildClusters(slot->mesh, buildOneRing(slot->mesh, buildVertexTets(slot->mesh)), mode);
+  }
+  const char* kinds[] = {"gauss_seidel", "jacobi 2 threads", "gauss_seidel_colored 2 threads"};
+  state.SetLabel(std::string(morton ? "morton, " : "tetgen order, ") + kinds[kind]);
+  ClusterSet cs = slot->clusters;
+  std::vector<Vec3f> p = deformed(slot->mesh);
+  std::vector<uint8_t> pinned(p.size(), 0);
+  SweepParams params;
+  params.analyze = false;
+  params.threads = kind == 0 ? 1 : 2;
+  JacobiScratch scratch;
+  ClusterColoring coloring;
+  auto sweep = [&] {
+    if (kind == 0) sweepGaussSeidel(cs, p, pinned, params);
+    if (kind == 1) sweepJacobi(cs, p, pinned, params, scratch);
+    if (kind == 2) sweepColoredGaussSeidel(cs, p, pinned, params, coloring);
+  };
+  sweep();
+  for (auto _ : state) {
+    sweep();
+    benchmark::ClobberMemory();
+  }
+  setMemberCounters(state, cs);
+}
+BENCHMARK(BM_SweepVertexOrder)->ArgsProduct({{0, 1}, {0, 1, 2}})->Unit(benchmark::kMillisecond);
 
 // ---- cutting and fracture -------------------------------------------------------------
 

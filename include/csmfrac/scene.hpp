@@ -19,6 +19,7 @@ struct MeshSource {
   double edgeLength = 1.0;              // SingleTet
   Vec3d origin{0, 0, 0}, size{1, 1, 1};  // GridBox, TetGenBox
   int cells[3] = {4, 4, 4};              // GridBox
+  bool reorderMorton = false;            // renumber the vertices along a Morton curve at load
 };
 
 struct OutputSettings {
@@ -46,7 +47,14 @@ Scene loadScene(const std::string& path, const std::vector<std::string>& overrid
 Scene parseScene(const std::string& jsonText, const std::string& sourceName,
                  const std::string& baseDir, const std::vector<std::string>& overrides = {});
 
-// Builds the raw mesh the scene asks for (reads the file or runs the generator).
-RawTetMesh loadSceneMesh(const Scene& scene);
+// Builds the raw mesh the scene asks for (reads the file or runs the
+// generator), renumbered along a Morton curve when mesh.reorder is
+// "morton"; `newIds`, when given, gets the new id of every vertex of the
+// source (empty when nothing was renumbered).
+RawTetMesh loadSceneMesh(const Scene& scene, std::vector<uint32_t>* newIds = nullptr);
+
+// The scene's world settings for its loaded mesh: handles that select
+// vertex ids (the source's numbering) get the ids of the renumbered mesh.
+WorldSettings sceneWorldSettings(const Scene& scene, const std::vector<uint32_t>& newIds);
 
 }  // namespace csmfrac

@@ -36,6 +36,14 @@ struct RawTetMesh {
   std::string source;  // file name or generator description, used in errors
 };
 
+// Renumbers the vertices along a Morton curve through their bounding box
+// and sorts the tets by their smallest vertex (corner order, so orientation,
+// kept). Returns the new id of every old vertex. A cache-friendly order for
+// meshes whose numbering is not spatial (TetGen's Steiner points, files).
+// A mesh with a non-finite point or a corner out of range is left as it is
+// (buildTetMesh reports it) and the result is empty.
+std::vector<uint32_t> reorderMorton(RawTetMesh& mesh);
+
 struct TetMesh {
   // Vertices (hot: positions, velocities; cold: mass, flags).
   std::vector<Vec3f> restPos;

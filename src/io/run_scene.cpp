@@ -57,9 +57,10 @@ void clearOldFrames(const fs::path& framesDir) {
 
 RunSummary runScene(const Scene& scene, const RunOptions& options) {
   // Everything that can fail on bad input happens before the first write.
-  RawTetMesh raw = loadSceneMesh(scene);
+  std::vector<uint32_t> newIds;
+  RawTetMesh raw = loadSceneMesh(scene, &newIds);
   BuildReport report;
-  World world(buildTetMesh(raw, scene.world.material.density, &report), scene.world);
+  World world(buildTetMesh(raw, scene.world.material.density, &report), sceneWorldSettings(scene, newIds));
 
   RunSummary summary;
   summary.reorientedTets = report.reorientedTets;

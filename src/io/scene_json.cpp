@@ -89,7 +89,9 @@ void readBoxExtent(const SceneNode& node, MeshSource& mesh) {
 }
 
 MeshSource readMesh(const SceneNode& node, const std::string& baseDir) {
-  node.expectObject({"file", "switches", "generator", "edge", "origin", "size", "cells"});
+  node.expectObject({"file", "switches", "generator", "edge", "origin", "size", "cells", "reorder"});
+  bool reorder = false;
+  if (auto v = node.find("reorder")) reorder = v->choice<bool>({{"none", false}, {"morton", true}});
   const bool hasFile = node.has("file");
   const bool hasGenerator = node.has("generator");
   if (hasFile == hasGenerator) {
@@ -102,6 +104,7 @@ MeshSource readMesh(const SceneNode& node, const std::string& baseDir) {
       node.rejectKey(key, "only used with \"generator\", not with \"file\"");
     }
     readMeshFileSource(node, baseDir, mesh);
+    mesh.reorderMorton = reorder;
     return mesh;
   }
   const SceneNode generator = node.required("generator");
@@ -139,6 +142,7 @@ MeshSource readMesh(const SceneNode& node, const std::string& baseDir) {
     case MeshSource::Kind::File:
       break;
   }
+  mesh.reorderMorton = reorder;
   return mesh;
 }
 

@@ -29,14 +29,36 @@ RawTetMesh buildSource(const MeshSource& mesh) {
 
 }  // namespace
 
-RawTetMesh loadSceneMesh(const Scene& scene) {
-  if (scene.path.empty()) return buildSource(scene.mesh);
-  try {
-    return buildSource(scene.mesh);
-  } catch (const Error& e) {
-    const char* key = scene.mesh.kind == MeshSource::Kind::File ? "mesh.file" : "mesh";
-    throw Error(e.kind(), scene.path + ": " + key + ": " + e.what());
+RawTetMesh loadSceneMesh(const Scene& scene, std::vector<uint32_t>* newIds) {
+  RawTetMesh raw;
+  if (scene.path.empty()) {
+    raw = buildSource(scene.mesh);
+  } else {
+    try {
+      raw = buildSource(scene.mesh);
+    } catch (const Error& e) {
+      const char* key = scene.mesh.kind == MeshSource::Kind::File ? "mesh.file" : "mesh";
+      throw Error(e.kind(), scene.path + ": " + key + ": " + e.what());
+    }
   }
+  std::vector<uint32_t> ids;
+  if (scene.mesh.reorderMorton) ids = reorderMorton(raw);
+  if (newIds) *newIds = std::move(ids);
+  return raw;
+}
+
+WorldSettings sceneWorldSettings(const Scene& scene, const std::vector<uint32_t>& newIds) {
+  WorldSettings settings = scene.world;
+  if (newIds.empty()) return settings;
+  for (std::size_t h = 0; h < settings.handles.size(); ++h) {
+    Selection& select = settings.handles[h].select;
+    if (select.kind != Selection::Kind::Ids) continue;
+    for (uint32_t& id : select.ids) {
+      // An id past the mesh is reported by the world, in the source's numbering.
+      if (id < newIds.size()) id = newIds[id];
+    }
+  }
+  return settings;
 }
 
 }  // namespace csmfrac

@@ -262,6 +262,8 @@ TEST(SceneMesh, Errors) {
   expectSceneError(R"({"mesh": {"generator": "cube"}})", "mesh.generator",
                    "\"cube\" is not one of \"single_tet\", \"grid_box\" or \"tetgen_box\"");
   expectSceneError(R"({"mesh": {"generator": 1}})", "mesh.generator", "expected a string, got 1");
+  expectSceneError(R"({"mesh": {"generator": "grid_box", "reorder": "hilbert"}})", "mesh.reorder",
+                   "\"hilbert\" is not one of \"none\" or \"morton\"");
   expectSceneError(R"({"mesh": {"generator": "grid_box", "edge": 1}})", "mesh.edge",
                    "is not used by generator \"grid_box\"");
   expectSceneError(R"({"mesh": {"generator": "single_tet", "cells": [1, 1, 1]}})", "mesh.cells",
