@@ -282,6 +282,7 @@ void BM_FractureEvent(benchmark::State& state) {
   const auto names = World::stageNames();
   while (fractureStage < names.size() && std::string(names[fractureStage]) != "fracture") ++fractureStage;
   uint64_t events = 0;
+  double stageMs = 0.0;
   TetMesh mesh = base;
   for (Vec3f& x : mesh.pos) x.y *= 2.0f;
   World world(std::move(mesh), settings);
@@ -290,9 +291,13 @@ void BM_FractureEvent(benchmark::State& state) {
     const uint64_t before = world.fractureEvents();
     world.step();
     events += world.fractureEvents() - before;
+    stageMs += world.lastStageTimings()[fractureStage].ms;
     state.SetIterationTime(world.lastStageTimings()[fractureStage].ms * 1e-3);
   }
   state.counters["events_per_iteration"] = double(events) / double(state.iterations());
+  // The time is per step; a step without an event (its best cluster was
+  // refused, or cooling down) still costs the selection, so per event:
+  state.counters["ms_per_event"] = events > 0 ? stageMs / double(events) : 0.0;
   state.counters["tets"] = double(base.validTetCount());
 }
 BENCHMARK(BM_FractureEvent)->Args({1, 0})->Args({1, 1})->UseManualTime()->Iterations(100)->Unit(benchmark::kMillisecond);

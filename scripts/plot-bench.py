@@ -41,10 +41,11 @@ def main():
     chosen = medians if medians else [b for b in runs if b.get("run_type", "iteration") == "iteration"]
     series = {}  # label -> [(tets, ms/frame, ns/member)]
     for b in chosen:
-        m = re.match(r"BM_Sweep(GaussSeidel|Jacobi)/(\d+)(?:/(\d+))?$", b.get("run_name", b.get("name", "")))
+        m = re.match(r"BM_Sweep(GaussSeidel|Jacobi|ColoredGaussSeidel)/(\d+)(?:/(\d+))?$",
+                     b.get("run_name", b.get("name", "")))
         if not m:
             continue
-        kind = "Gauss-Seidel" if m.group(1) == "GaussSeidel" else "Jacobi"
+        kind = {"GaussSeidel": "Gauss-Seidel", "Jacobi": "Jacobi", "ColoredGaussSeidel": "coloured Gauss-Seidel"}[m.group(1)]
         threads = int(m.group(3) or 1)
         members = b["members"]
         tets = {"0": 1944, "1": 10368, "2": 105456, "3": 998250}[m.group(2)]
