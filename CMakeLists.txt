@@ -29,6 +29,7 @@ endif()
 # concept per file. The glob re-runs at build time so new files are picked up.
 file(GLOB_RECURSE CSMFRAC_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+list(FILTER CSMFRAC_SOURCES EXCLUDE REGEX "/src/render/")  # the rendering library, below
 add_library(csmfrac_lib STATIC ${CSMFRAC_SOURCES})
 # The eight-lane rotation extraction: square roots without errno (so they
 # become one vector instruction; the values are the same), no contraction
@@ -42,16 +43,32 @@ target_include_directories(csmfrac_lib
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${TETGEN_INCLUDE_DIR})
 target_compile_definitions(csmfrac_lib PRIVATE TETLIBRARY)
+# No fused multiply-add contraction anywhere (on a target with FMA it would
+# round differently from the eight-lane rotations and break bit-identity
+# between the sweeps' paths; on baseline x86-64 it changes nothing).
+target_compile_options(csmfrac_lib PRIVATE -ffp-contract=off)
 target_link_libraries(csmfrac_lib
   PUBLIC OpenMP::OpenMP_CXX
   PRIVATE csmfrac_warnings Eigen3::Eigen nlohmann_json::nlohmann_json ${TETGEN_LIBRARY})
+
+# Rendering (offscreen through EGL, and the viewer): OpenGL 3.3 core from
+# glvnd's libOpenGL, EGL, stb's image writer (Debian's libstb).
+find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+file(GLOB CSMFRAC_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/render/*.cpp)
+add_library(csmfrac_render STATIC ${CSMFRAC_RENDER_SOURCES})
+target_include_directories(csmfrac_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(csmfrac_render
+  PUBLIC csmfrac::csmfrac Eigen3::Eigen OpenGL::OpenGL OpenGL::EGL PkgConfig::STB
+  PRIVATE csmfrac_warnings)
 
 file(GLOB CSMFRAC_APP_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/apps/csmfrac/*.cpp)
 add_executable(csmfrac_cli ${CSMFRAC_APP_SOURCES})
 set_target_properties(csmfrac_cli PROPERTIES OUTPUT_NAME csmfrac)
 target_include_directories(csmfrac_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(csmfrac_cli PRIVATE csmfrac::csmfrac csmfrac_warnings CLI11::CLI11
+target_link_libraries(csmfrac_cli PRIVATE csmfrac::csmfrac csmfrac_render csmfrac_warnings CLI11::CLI11
   nlohmann_json::nlohmann_json)
 
 # Micro-benchmarks (Google Benchmark, Debian's libbenchmark-dev): run by
@@ -79,7 +96,7 @@ if(CSMFRAC_BUILD_TESTS)
   target_compile_definitions(csmfrac_tests PRIVATE
     CSMFRAC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     CSMFRAC_CLI_PATH="$<TARGET_FILE:csmfrac_cli>")
-  target_link_libraries(csmfrac_tests PRIVATE csmfrac::csmfrac csmfrac_warnings
+  target_link_libraries(csmfrac_tests PRIVATE csmfrac::csmfrac csmfrac_render csmfrac_warnings
     GTest::gtest_main Eigen3::Eigen nlohmann_json::nlohmann_json)
   add_dependencies(csmfrac_tests csmfrac_cli)
   include(GoogleTest)

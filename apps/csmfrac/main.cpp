@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   csmfrac::cli::addRunCommand(app, action);
   csmfrac::cli::addMeshCommands(app, action);
   csmfrac::cli::addBenchCommand(app, action);
+  csmfrac::cli::addRenderCommand(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -14,6 +14,7 @@ enum class ErrorKind {
   Scene,     // scene validation: unknown key, wrong type, out-of-range value
   Usage,     // wrong use of the API or CLI
   Simulation,  // the simulation itself failed (diverged)
+  Graphics,    // no OpenGL context or window could be made (rendering, viewer)
 };
 
 class Error : public std::runtime_error {

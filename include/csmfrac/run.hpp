@@ -45,7 +45,16 @@ struct RunOptions {
   bool writeFiles = true;  // false: simulate and measure only (benchmarks); nothing is written
   // Called after every frame with (frame index starting at 1, frame count).
   std::function<void(int, int)> onFrame;
+  // Called with the world before the first frame (frame 0) and after every
+  // frame, before onFrame (what `csmfrac render` draws). Its time counts as
+  // output time, not in ms/frame.
+  std::function<void(const World&, int frame)> onWorld;
 };
+
+// The world a scene describes: its mesh loaded (renumbered when
+// mesh.reorder asks), built and validated, handle ids translated to the
+// mesh's numbering (sceneWorldSettings). `report` gets what the build fixed.
+World makeSceneWorld(const Scene& scene, BuildReport* report = nullptr);
 
 // Builds the mesh and world first, so bad input fails before anything is
 // written; then creates the output directory and writes as it goes.

@@ -40,8 +40,10 @@ struct RawTetMesh {
 // and sorts the tets by their smallest vertex (corner order, so orientation,
 // kept). Returns the new id of every old vertex. A cache-friendly order for
 // meshes whose numbering is not spatial (TetGen's Steiner points, files).
-// A mesh with a non-finite point or a corner out of range is left as it is
-// (buildTetMesh reports it) and the result is empty.
+// A mesh with a non-finite point or a corner out of range, or whose extent
+// is zero or not a normal double, is left as it is and the result is empty.
+// Other faults buildTetMesh reports would name renumbered ids: validate
+// with buildTetMesh first (loadSceneMesh does).
 std::vector<uint32_t> reorderMorton(RawTetMesh& mesh);
 
 struct TetMesh {

@@ -145,14 +145,16 @@ __attribute__((target_clones("avx2", "default"))) int warmPath(const Mat3f* in, 
 
 }  // namespace
 
-void extractRotationBatch(const Mat3f* a, Quatf* q, int count, int maxIterations) {
+int extractRotationBatch(const Mat3f* a, Quatf* q, int count, int maxIterations) {
+  if (count <= 0) return 0;
   if (maxIterations < 1) {  // extractRotation's evaluation-only case: rare, keep it scalar
     for (int i = 0; i < count; ++i) extractRotation(a[i], q[i], maxIterations);
-    return;
+    return (1 << count) - 1;
   }
   const int left = warmPath(a, q, count, maxIterations);
   for (int i = 0; i < count; ++i)
     if (left & (1 << i)) extractRotation(a[i], q[i], maxIterations);
+  return left;
 }
 
 }  // namespace csmfrac

@@ -20,7 +20,8 @@ namespace csmfrac {
 inline constexpr int kRotationBatch = 8;
 
 // q[i] is updated in place from a[i] for i < count (count <= kRotationBatch),
-// as extractRotation(a[i], q[i], maxIterations) would.
-void extractRotationBatch(const Mat3f* a, Quatf* q, int count, int maxIterations);
+// as extractRotation(a[i], q[i], maxIterations) would. Returns the lanes
+// (bit i for lane i) that the scalar code redid.
+int extractRotationBatch(const Mat3f* a, Quatf* q, int count, int maxIterations);
 
 }  // namespace csmfrac

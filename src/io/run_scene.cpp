@@ -55,12 +55,16 @@ void clearOldFrames(const fs::path& framesDir) {
 
 }  // namespace
 
-RunSummary runScene(const Scene& scene, const RunOptions& options) {
-  // Everything that can fail on bad input happens before the first write.
+World makeSceneWorld(const Scene& scene, BuildReport* report) {
   std::vector<uint32_t> newIds;
   RawTetMesh raw = loadSceneMesh(scene, &newIds);
+  return World(buildTetMesh(raw, scene.world.material.density, report), sceneWorldSettings(scene, newIds));
+}
+
+RunSummary runScene(const Scene& scene, const RunOptions& options) {
+  // Everything that can fail on bad input happens before the first write.
   BuildReport report;
-  World world(buildTetMesh(raw, scene.world.material.density, &report), sceneWorldSettings(scene, newIds));
+  World world = makeSceneWorld(scene, &report);
 
   RunSummary summary;
   summary.reorientedTets = report.reorientedTets;
@@ -107,6 +111,11 @@ RunSummary runScene(const Scene& scene, const RunOptions& options) {
   int beforeFractureFrames = 0;
   const int substeps = scene.world.solver.substeps;
   std::vector<double> stageMs(stageNames.size());
+  if (options.onWorld) {
+    auto w0 = std::chrono::steady_clock::now();
+    options.onWorld(world, 0);
+    summary.outputSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+  }
   for (int frame = 1; frame <= scene.frames; ++frame) {
     std::fill(stageMs.begin(), stageMs.end(), 0.0);
     auto t0 = std::chrono::steady_clock::now();
@@ -145,6 +154,7 @@ RunSummary runScene(const Scene& scene, const RunOptions& options) {
       for (double stage : stageMs) std::fprintf(csv, ",%.6f", stage);
       std::fprintf(csv, ",%llu,%u\n", static_cast<unsigned long long>(world.fractureEvents()), world.pieceCount());
     }
+    if (options.onWorld) options.onWorld(world, frame);
     summary.outputSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
     if (options.onFrame) options.onFrame(frame, scene.frames);
   }

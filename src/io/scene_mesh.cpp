@@ -42,7 +42,12 @@ RawTetMesh loadSceneMesh(const Scene& scene, std::vector<uint32_t>* newIds) {
     }
   }
   std::vector<uint32_t> ids;
-  if (scene.mesh.reorderMorton) ids = reorderMorton(raw);
+  if (scene.mesh.reorderMorton) {
+    // Validated in the source's numbering first, so that an error names the
+    // vertex or tet the file has (the cost: the mesh is built twice).
+    (void)buildTetMesh(raw, scene.world.material.density);
+    ids = reorderMorton(raw);
+  }
   if (newIds) *newIds = std::move(ids);
   return raw;
 }

@@ -4,6 +4,7 @@
 // neighbouring clusters then sit next to each other in memory and a sweep
 // walks the positions array almost in order.
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 
 #include "csmfrac/tet_mesh.hpp"
@@ -33,19 +34,22 @@ std::vector<uint32_t> reorderMorton(RawTetMesh& mesh) {
   for (const Tet& t : mesh.tets)
     for (uint32_t v : t)
       if (v >= n) return {};
+  if (n == 0) return {};
   std::vector<uint32_t> newId(n);
-  if (n == 0) return newId;
   Vec3d lo = mesh.points[0], hi = mesh.points[0];
   for (const Vec3d& p : mesh.points)
     for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], p[a]), hi[a] = std::max(hi[a], p[a]);
-  // One scale for every axis, so the curve's cells are cubes.
+  // One scale for every axis, so the curve's cells are cubes. An extent
+  // that is zero, denormal or overflows leaves the order as it is.
   const double extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
-  const double scale = extent > 0.0 ? double((1 << 21) - 1) / extent : 0.0;
+  if (!(extent > 0.0) || !std::isfinite(extent) || !std::isnormal(extent)) return {};
+  auto cell = [&](double x, double low) {
+    return uint64_t(std::clamp((x - low) / extent, 0.0, 1.0) * double((1 << 21) - 1));
+  };
   std::vector<uint64_t> code(n);
   for (std::size_t v = 0; v < n; ++v) {
     const Vec3d& p = mesh.points[v];
-    code[v] = spread3(uint64_t((p.x - lo.x) * scale)) | spread3(uint64_t((p.y - lo.y) * scale)) << 1 |
-              spread3(uint64_t((p.z - lo.z) * scale)) << 2;
+    code[v] = spread3(cell(p.x, lo.x)) | spread3(cell(p.y, lo.y)) << 1 | spread3(cell(p.z, lo.z)) << 2;
   }
   std::vector<uint32_t> order(n);  // new id -> old id
   std::iota(order.begin(), order.end(), 0u);

@@ -25,8 +25,8 @@ void updateColoring(ClusterColoring& k, const ClusterSet& cs, std::size_t vertex
   if (k.buildId != cs.buildId) {
     k = ClusterColoring{};
     k.buildId = cs.buildId;
-    k.groups.resize(ClusterColoring::kColors);
   }
+  k.groups.resize(ClusterColoring::kColors);
   k.usedAt.resize(vertexCount, 0);  // vertices added by cuts hold no colour yet
   if (cs.invalidCount != k.invalidSeen) {
     // Invalidated clusters leave their groups and free their colour at their

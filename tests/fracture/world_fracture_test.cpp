@@ -6,6 +6,7 @@
 #include <map>
 #include <string>
 
+#include "csmfrac/run.hpp"
 #include "csmfrac/scene.hpp"
 #include "csmfrac/world.hpp"
 #include "test_meshes.hpp"
@@ -15,7 +16,7 @@ namespace {
 
 World sceneWorld(const std::string& name, int frames, const std::vector<std::string>& overrides = {}) {
   Scene scene = loadScene(std::string(CSMFRAC_SOURCE_DIR) + "/scenes/" + name + ".json", overrides);
-  World world(buildTetMesh(loadSceneMesh(scene), scene.world.material.density), scene.world);
+  World world = makeSceneWorld(scene);
   for (int i = 0; i < frames * scene.world.solver.substeps; ++i) world.step();
   return world;
 }

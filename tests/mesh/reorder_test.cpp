@@ -4,11 +4,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <numeric>
 #include <random>
 #include <set>
 
+#include "csmfrac/error.hpp"
 #include "csmfrac/mesh_io.hpp"
+#include "csmfrac/run.hpp"
 #include "csmfrac/scene.hpp"
 #include "csmfrac/world.hpp"
 #include "test_meshes.hpp"
@@ -76,6 +80,41 @@ TEST(MeshReorder, LeavesAMeshBuildTetMeshRefusesAsItIs) {
   outOfRange.tets[0][2] = uint32_t(outOfRange.points.size());
   EXPECT_TRUE(reorderMorton(outOfRange).empty());
   EXPECT_EQ(outOfRange.tets[0][2], uint32_t(outOfRange.points.size()));
+}
+
+TEST(MeshReorder, LeavesADegenerateExtentAsItIs) {
+  RawTetMesh tiny = makeGridBox({0, 0, 0}, {1, 1, 1}, 2, 2, 2);
+  for (Vec3d& p : tiny.points) p = p * 1e-310;  // the extent is a denormal double
+  const RawTetMesh copy = tiny;
+  EXPECT_TRUE(reorderMorton(tiny).empty());
+  EXPECT_EQ(tiny.points, copy.points);
+  RawTetMesh one{{{1, 2, 3}}, {}, {}, "one point"};
+  EXPECT_TRUE(reorderMorton(one).empty());
+}
+
+// A mesh file with a fault: with mesh.reorder the error still names the
+// tet by the file's numbering and line, as without it.
+TEST(MeshReorder, ErrorsNameTheSourcesNumbering) {
+  const std::string dir = ::testing::TempDir() + "/csmfrac_reorder_errors";
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream node(dir + "/bad.node");
+    node << "6 3 0 0\n0 0 0 0\n1 1 0 0\n2 0 1 0\n3 0 0 1\n4 5 5 5\n5 -3 2 7\n";
+    std::ofstream ele(dir + "/bad.ele");
+    ele << "3 4 0\n0 4 5 2 1\n1 0 1 2 3\n2 0 1 2 3\n";  // tet 2 repeats tet 1
+  }
+  auto message = [&](const char* reorder) {
+    const std::string text = std::string(R"({"mesh": {"file": "bad.node", "reorder": ")") + reorder + R"("}})";
+    try {
+      (void)makeSceneWorld(parseScene(text, dir + "/s.json", dir));
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string plain = message("none");
+  EXPECT_NE(plain, "no error");
+  EXPECT_EQ(message("morton"), plain);
 }
 
 // mesh.reorder in a scene: the handle that selects a vertex id (in the

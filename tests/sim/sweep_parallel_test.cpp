@@ -112,6 +112,18 @@ TEST(SimSweepParallel, ColoringIsProperAndFollowsRebuiltClusters) {
   expectProperColoring(k, cs);
   EXPECT_LE(colorsUsed(k), 40);
 
+  // The colouring after the rebuild still splits between threads without
+  // changing a bit (clusters sharing a vertex in one colour would race).
+  {
+    ClusterSet one = cs, two = cs;
+    ClusterColoring k1 = k, k2 = k;
+    std::vector<Vec3f> p1 = pr.p, p2 = pr.p;
+    sweepColoredGaussSeidel(one, p1, pr.pinned, paramsFor(1), k1);
+    sweepColoredGaussSeidel(two, p2, pr.pinned, paramsFor(2), k2);
+    EXPECT_TRUE(sameBits(p1, p2));
+    EXPECT_GT(largestMove(p1, pr.p), 0.05);
+  }
+
   // A set from buildClusters is coloured afresh.
   cs = test::clustersOf(pr.mesh, WeightMode::Mass);
   updateColoring(k, cs, pr.mesh.vertexCount());

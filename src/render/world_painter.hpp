@@ -1,0 +1,34 @@
+// Draws a World as the renderer and the viewer show it.
+#pragma once
+
+#include <vector>
+
+#include "csmfrac/world.hpp"
+#include "render/camera.hpp"
+#include "render/renderer.hpp"
+#include "render/surface_vertices.hpp"
+
+namespace csmfrac::render {
+
+struct WorldView {
+  OrbitCamera camera;
+  FrameStyle frame;
+  SurfaceStyle surface;
+};
+
+// The camera framing the rest shape, and the ground grid just under it.
+WorldView defaultView(const World& world);
+
+class WorldPainter {
+ public:
+  // Draws into the bound framebuffer (a current GL 3.3 core context needed).
+  void paint(const World& world, const WorldView& view, int width, int height,
+             const std::vector<Vec3f>& lines = {}, Rgb lineColor = {0.1f, 0.1f, 0.1f});
+
+ private:
+  SurfaceRenderer m_renderer;
+  SurfaceScratch m_scratch;
+  std::vector<DrawVertex> m_vertices;
+};
+
+}  // namespace csmfrac::render
