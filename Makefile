@@ -1,5 +1,6 @@
 # Two commands for a fresh machine:
-#   make demo   installs what is missing, builds Release, runs scenes/cube_pull.json
+#   make demo   installs what is missing, builds Release, runs scenes/cube_pull.json and
+#               renders it off screen (prints the contact sheet's path)
 #   make test   installs what is missing, builds, runs the whole suite via ctest
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
@@ -26,6 +27,8 @@ build: configure
 
 demo: build
 	./$(BUILD_DIR)/csmfrac run $(SCENE) --out $(DEMO_OUT)
+	@./$(BUILD_DIR)/csmfrac render $(SCENE) --out $(DEMO_OUT)/render --every 10 --quiet || \
+	  echo "make demo: rendering skipped (see the error above); the run's output is in $(DEMO_OUT)"
 
 test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)

@@ -8,9 +8,22 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libtet1.5-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  # rendering and the viewer: OpenGL/EGL through glvnd, Mesa's software
+  # rasterizer (llvmpipe) for machines without a GPU, stb's PNG writer,
+  # GLFW and Dear ImGui; xvfb and xauth run the viewer's tests without a display
+  libgl-dev libopengl-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libstb-dev
+  libglfw3-dev libimgui-dev xvfb xauth
 )
 # `--plot`: also what scripts/plot-bench.py needs (make bench).
-if [ "${1:-}" = "--plot" ]; then packages+=(python3 python3-matplotlib); fi
+# `--video`: also ffmpeg, for the MP4 of `csmfrac render` (PNGs and the
+# contact sheet need nothing more).
+for flag in "$@"; do
+  case "$flag" in
+    --plot) packages+=(python3 python3-matplotlib) ;;
+    --video) packages+=(ffmpeg) ;;
+    *) echo "install-deps: unknown option $flag (known: --plot, --video)" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
 for p in "${packages[@]}"; do

@@ -16,7 +16,7 @@ namespace {
   char code[16];
   std::snprintf(code, sizeof code, "0x%04x", unsigned(eglGetError()));
   throw Error(ErrorKind::Graphics, std::string("offscreen OpenGL: ") + step + " failed (EGL error " + code +
-                                       "); it needs EGL with Mesa (Debian: libegl1 libgl1-mesa-dri, "
+                                       "); it needs EGL with Mesa (Debian: libegl1 libegl-mesa0 libgl1-mesa-dri, "
                                        "scripts/install-deps.sh installs them)");
 }
 

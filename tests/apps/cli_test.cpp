@@ -11,7 +11,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "csmfrac/error.hpp"
 #include "io/io_test_support.hpp"
+#include "render/headless_context.hpp"
+#include "render/image.hpp"
 
 namespace fs = std::filesystem;
 
@@ -287,6 +290,63 @@ TEST(AppsCli, BenchRefusesAnUnknownSweepBeforeRunning) {
   CommandResult missing = runCli("bench " + (dir / "nope.json").string(), dir);
   EXPECT_EQ(missing.exitCode, 1);
   EXPECT_NE(missing.err.find("nope.json"), std::string::npos);
+}
+
+// Offscreen rendering needs an EGL context: skipped, with the reason, where
+// none can be made.
+std::string noOffscreenGl() {
+  try {
+    csmfrac::render::HeadlessContext::create();
+    return "";
+  } catch (const csmfrac::Error& e) {
+    return e.what();
+  }
+}
+
+TEST(AppsCli, RenderWritesFramesAndAContactSheet) {
+  if (const std::string why = noOffscreenGl(); !why.empty()) GTEST_SKIP() << why;
+  const fs::path dir = freshDir("render");
+  writeText(dir / "bar.json", kBarScene);  // 12 frames
+  fs::create_directories(dir / "out");
+  writeText(dir / "out" / "frame_00099.png", "stale");  // from an earlier render: removed
+  writeText(dir / "out" / "notes.txt", "mine");         // not ours: kept
+  const std::string out = (dir / "out").string();
+  CommandResult r = runCli("render " + (dir / "bar.json").string() + " --out " + out +
+                               " --every 5 --size 160x120 --no-video --quiet",
+                           dir);
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(r.out, "contact sheet: " + out + "/contact_sheet.png\n");
+  for (const char* name : {"frame_00000.png", "frame_00005.png", "frame_00010.png", "frame_00012.png"}) {
+    ASSERT_TRUE(fs::exists(dir / "out" / name)) << name;
+    const csmfrac::render::Image frame = csmfrac::render::readImage((dir / "out" / name).string());
+    EXPECT_EQ(frame.width, 160);
+    EXPECT_EQ(frame.height, 120);
+  }
+  EXPECT_FALSE(fs::exists(dir / "out" / "frame_00099.png"));
+  EXPECT_TRUE(fs::exists(dir / "out" / "notes.txt"));
+  EXPECT_FALSE(fs::exists(dir / "out" / "render.mp4"));
+  // 4 frames, at full size below 320 wide, 4 to a row with 4-pixel gaps.
+  const csmfrac::render::Image sheet = csmfrac::render::readImage((dir / "out" / "contact_sheet.png").string());
+  EXPECT_EQ(sheet.width, 4 * 160 + 5 * 4);
+  EXPECT_EQ(sheet.height, 120 + 2 * 4);
+}
+
+TEST(AppsCli, RenderRefusesBadOptionsBeforeWriting) {
+  const fs::path dir = freshDir("render_bad");
+  writeText(dir / "bar.json", kBarScene);
+  const std::string scene = (dir / "bar.json").string(), out = (dir / "out").string();
+  CommandResult size = runCli("render " + scene + " --out " + out + " --size 800by600", dir);
+  EXPECT_EQ(size.exitCode, 2);
+  EXPECT_EQ(size.err,
+            "csmfrac: error: --size: \"800by600\" is not WIDTHxHEIGHT with each in [16, 8192] (e.g. 800x600)\n");
+  CommandResult camera = runCli("render " + scene + " --out " + out + " --camera 30,95", dir);
+  EXPECT_EQ(camera.exitCode, 2);
+  EXPECT_EQ(camera.err, "csmfrac: error: --camera: \"30,95\" is not AZ,EL[,DIST] (degrees, elevation in [-89, 89], "
+                        "distance > 0)\n");
+  CommandResult missing = runCli("render " + (dir / "missing.json").string() + " --out " + out, dir);
+  EXPECT_EQ(missing.exitCode, 1);
+  EXPECT_NE(missing.err.find("missing.json"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "out"));
 }
 
 }  // namespace

@@ -37,7 +37,7 @@ HeadlessContext* context(std::string& why) {
 #define REQUIRE_GL()                                              \
   do {                                                            \
     std::string why;                                              \
-    if (!context(why)) GTEST_SKIP() << "no offscreen OpenGL: " << why; \
+    if (!context(why)) GTEST_SKIP() << why;             \
   } while (0)
 
 struct Counts {
