@@ -63,13 +63,29 @@ target_link_libraries(csmfrac_render
   PUBLIC csmfrac::csmfrac Eigen3::Eigen OpenGL::OpenGL OpenGL::EGL PkgConfig::STB
   PRIVATE csmfrac_warnings)
 
+# The viewer (csmfrac view): GLFW and Dear ImGui from Debian. libimgui-dev
+# ships ImGui's GLFW and OpenGL 3 backends as sources; they are compiled here.
+find_package(glfw3 3.3 REQUIRED)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+find_path(IMGUI_BACKEND_SOURCES imgui_impl_glfw.cpp
+  PATHS /usr/share/doc/libimgui-dev/examples/backends NO_DEFAULT_PATH)
+if(NOT IMGUI_BACKEND_SOURCES)
+  message(FATAL_ERROR "ImGui's backend sources (imgui_impl_glfw.cpp, imgui_impl_opengl3.cpp) were not found in "
+    "/usr/share/doc/libimgui-dev/examples/backends: install libimgui-dev (scripts/install-deps.sh), and keep "
+    "/usr/share/doc when the system excludes documentation (dpkg path-exclude)")
+endif()
+add_library(csmfrac_imgui_backends STATIC
+  ${IMGUI_BACKEND_SOURCES}/imgui_impl_glfw.cpp ${IMGUI_BACKEND_SOURCES}/imgui_impl_opengl3.cpp)
+target_include_directories(csmfrac_imgui_backends SYSTEM PUBLIC /usr/include/imgui/backends)
+target_link_libraries(csmfrac_imgui_backends PUBLIC PkgConfig::IMGUI glfw ${CMAKE_DL_LIBS})
+
 file(GLOB CSMFRAC_APP_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/apps/csmfrac/*.cpp)
 add_executable(csmfrac_cli ${CSMFRAC_APP_SOURCES})
 set_target_properties(csmfrac_cli PROPERTIES OUTPUT_NAME csmfrac)
 target_include_directories(csmfrac_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(csmfrac_cli PRIVATE csmfrac::csmfrac csmfrac_render csmfrac_warnings CLI11::CLI11
-  nlohmann_json::nlohmann_json)
+target_link_libraries(csmfrac_cli PRIVATE csmfrac::csmfrac csmfrac_render csmfrac_imgui_backends csmfrac_warnings
+  CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 # Micro-benchmarks (Google Benchmark, Debian's libbenchmark-dev): run by
 # `make bench`, never by ctest except for one quick smoke run below.

@@ -14,5 +14,6 @@ void addRunCommand(CLI::App& app, Action& action);
 void addMeshCommands(CLI::App& app, Action& action);
 void addBenchCommand(CLI::App& app, Action& action);
 void addRenderCommand(CLI::App& app, Action& action);
+void addViewCommand(CLI::App& app, Action& action);
 
 }  // namespace csmfrac::cli

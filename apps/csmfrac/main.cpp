@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   csmfrac::cli::addMeshCommands(app, action);
   csmfrac::cli::addBenchCommand(app, action);
   csmfrac::cli::addRenderCommand(app, action);
+  csmfrac::cli::addViewCommand(app, action);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

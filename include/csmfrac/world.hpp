@@ -43,6 +43,17 @@ struct FractureEvent {
   bool alongFaces = false;
 };
 
+// The settings that may change while a world runs (the viewer's controls).
+struct LiveSettings {
+  double alpha = 0.9;        // (0, 1]
+  int iterations = 100;      // [1, 10000]
+  SweepType sweep = SweepType::GaussSeidel;
+  int threads = 1;           // [1, 256]
+  bool fracture = true;
+  double threshold = 1.5;    // > 1
+  FractureMode mode = FractureMode::Thesis;
+};
+
 struct StageTiming {
   const char* name = "";
   double ms = 0.0;
@@ -93,6 +104,22 @@ class World {
 
   // Vertices each handle selected, in handle order (for tools and tests).
   const std::vector<std::vector<uint32_t>>& handleVertices() const;
+
+  // An interactive pull (the viewer's mouse): from the next step on, each
+  // of `vertices` is held at its target (a kinematic handle, like a
+  // scripted one), until releaseGrab. Throws csmfrac::Error (Usage) for a
+  // vertex that does not exist or a target that is not finite. A cut that
+  // copies a grabbed vertex leaves the copy free; a compaction renumbers
+  // the grab with the mesh.
+  void grab(std::span<const uint32_t> vertices, std::span<const Vec3f> targets);
+  void releaseGrab();
+  std::span<const uint32_t> grabbedVertices() const;
+
+  LiveSettings liveSettings() const;
+  // Takes effect from the next step. A sweep whose cluster weights differ
+  // (Jacobi against the Gauss-Seidel kinds) rebuilds the clusters, keeping
+  // their warm starts. Throws csmfrac::Error (Usage) naming a value out of range.
+  void setLiveSettings(const LiveSettings& live);
 
  private:
   struct State;

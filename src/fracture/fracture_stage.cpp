@@ -487,6 +487,16 @@ void World::State::compact() {
   };
   for (std::vector<uint32_t>& list : handleVertices) remapList(list);
   remapList(priorityVertices);
+  {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < grabVertices.size(); ++i) {
+      if (map.vertex[grabVertices[i]] == kRemoved) continue;
+      grabVertices[n] = map.vertex[grabVertices[i]];
+      grabTargets[n++] = grabTargets[i];
+    }
+    grabVertices.resize(n);
+    grabTargets.resize(n);
+  }
 
   // Clusters are rebuilt from the compacted mesh, as after a cut; warm
   // starts and cooldowns follow their centre vertex.

@@ -5,7 +5,7 @@
 
 namespace csmfrac::render {
 
-WorldView defaultView(const World& world) {
+WorldView defaultView(const World& world, float aimLow) {
   WorldView view;
   const std::span<const Vec3f> rest = world.restPositions();
   view.camera = frameBounds(rest);
@@ -19,8 +19,8 @@ WorldView defaultView(const World& world) {
   view.frame.groundY = lo - 1.2f * extent;
   // Aimed a little low and from further away: pieces fall (there is no
   // floor in the simulation; the grid is a visual reference).
-  view.camera.target.y -= 0.3f * extent;
-  view.camera.distance *= 1.25f;
+  view.camera.target.y -= aimLow * extent;
+  view.camera.distance *= 1.0f + aimLow * 0.8f;
   view.frame.gridExtent = 2.0f * extent;
   view.frame.gridStep = std::pow(10.0f, std::floor(std::log10(extent))) * 0.1f * 2.0f;
   return view;

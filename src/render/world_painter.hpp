@@ -16,8 +16,11 @@ struct WorldView {
   SurfaceStyle surface;
 };
 
-// The camera framing the rest shape, and the ground grid just under it.
-WorldView defaultView(const World& world);
+// The camera framing the rest shape, and the ground grid some way under it.
+// `aimLow` (in rest extents) aims below the centre and steps back, to keep
+// falling pieces in a fixed camera's view (the renderer); the viewer,
+// whose user moves the camera, aims at the centre.
+WorldView defaultView(const World& world, float aimLow = 0.3f);
 
 class WorldPainter {
  public:

@@ -120,6 +120,13 @@ void World::State::stageHandles(double tNext) {
     mesh.vel[v] = (target - mesh.pos[v]) / dt;
     mesh.pos[v] = target;
   }
+  for (std::size_t i = 0; i < grabVertices.size(); ++i) {
+    const uint32_t v = grabVertices[i];
+    if (!mesh.vertexValid[v]) continue;
+    mesh.vel[v] = (grabTargets[i] - mesh.pos[v]) / dt;
+    mesh.pos[v] = grabTargets[i];
+    pinned[v] = 1;
+  }
   std::fill(externalAccel.begin(), externalAccel.end(), Vec3f{});
   for (std::size_t h = 0; h < settings.handles.size(); ++h) {
     const HandleSpec& spec = settings.handles[h];
@@ -226,6 +233,58 @@ uint64_t World::fractureEvents() const { return m_state->fractureLog.size(); }
 const std::vector<FractureEvent>& World::fractureLog() const { return m_state->fractureLog; }
 uint64_t World::compactions() const { return m_state->compactions; }
 const std::vector<std::vector<uint32_t>>& World::handleVertices() const { return m_state->handleVertices; }
+
+void World::grab(std::span<const uint32_t> vertices, std::span<const Vec3f> targets) {
+  State& s = *m_state;
+  if (vertices.size() != targets.size())
+    throw Error(ErrorKind::Usage, "World::grab: " + std::to_string(vertices.size()) + " vertices but " +
+                                      std::to_string(targets.size()) + " targets");
+  for (std::size_t i = 0; i < vertices.size(); ++i) {
+    if (vertices[i] >= s.mesh.vertexCount() || !s.mesh.vertexValid[vertices[i]])
+      throw Error(ErrorKind::Usage, "World::grab: vertex " + std::to_string(vertices[i]) + " does not exist");
+    if (!isFinite(targets[i]))
+      throw Error(ErrorKind::Usage, "World::grab: the target of vertex " + std::to_string(vertices[i]) + " is not finite");
+  }
+  releaseGrab();
+  s.grabVertices.assign(vertices.begin(), vertices.end());
+  s.grabTargets.assign(targets.begin(), targets.end());
+}
+
+void World::releaseGrab() {
+  State& s = *m_state;
+  for (uint32_t v : s.grabVertices)
+    if (v < s.pinned.size()) s.pinned[v] = s.kinematicHandle[v] >= 0 ? 1 : 0;
+  s.grabVertices.clear();
+  s.grabTargets.clear();
+}
+
+std::span<const uint32_t> World::grabbedVertices() const { return m_state->grabVertices; }
+
+LiveSettings World::liveSettings() const {
+  const WorldSettings& w = m_state->settings;
+  return {w.material.alpha,     w.material.iterations, w.solver.sweep, w.solver.threads,
+          w.fracture.enabled,   w.fracture.threshold,  w.fracture.mode};
+}
+
+void World::setLiveSettings(const LiveSettings& live) {
+  auto refuse = [](const std::string& what) { throw Error(ErrorKind::Usage, "World::setLiveSettings: " + what); };
+  if (!(live.alpha > 0.0 && live.alpha <= 1.0)) refuse("alpha " + std::to_string(live.alpha) + " is not in (0, 1]");
+  if (live.iterations < 1 || live.iterations > 10000)
+    refuse("iterations " + std::to_string(live.iterations) + " is not in [1, 10000]");
+  if (live.threads < 1 || live.threads > 256) refuse("threads " + std::to_string(live.threads) + " is not in [1, 256]");
+  if (!(live.threshold > 1.0) || !std::isfinite(live.threshold))
+    refuse("threshold " + std::to_string(live.threshold) + " is not above 1");
+  State& s = *m_state;
+  const bool reweigh = weightModeFor(live.sweep) != weightModeFor(s.settings.solver.sweep);
+  s.settings.material.alpha = live.alpha;
+  s.settings.material.iterations = live.iterations;
+  s.settings.solver.sweep = live.sweep;
+  s.settings.solver.threads = live.threads;
+  s.settings.fracture.enabled = live.fracture;
+  s.settings.fracture.threshold = live.threshold;
+  s.settings.fracture.mode = live.mode;
+  if (reweigh) s.rebuildAllClusters();
+}
 
 void World::State::refreshPieces() const {
   if (!piecesDirty) return;

@@ -34,6 +34,8 @@ struct World::State {
   std::vector<int32_t> kinematicHandle;  // handle index per vertex, -1 if free
   std::vector<Vec3f> externalAccel;      // from force handles, this step
   std::vector<std::vector<uint32_t>> handleVertices;
+  std::vector<uint32_t> grabVertices;    // World::grab: held at grabTargets
+  std::vector<Vec3f> grabTargets;
   std::vector<double> handleMass;
   JacobiScratch jacobi;
   ClusterColoring coloring;  // the coloured Gauss-Seidel sweep's

@@ -2,6 +2,7 @@
 // parses and agrees with summary.json, and that bad input fails cleanly.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -32,9 +33,10 @@ std::string slurp(const fs::path& p) {
   return ss.str();
 }
 
-CommandResult runCli(const std::string& args, const fs::path& dir) {
+// `prefix` runs the tool under another command (xvfb-run, env).
+CommandResult runCli(const std::string& args, const fs::path& dir, const std::string& prefix = "") {
   fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  std::string cmd = std::string(CSMFRAC_CLI_PATH) + " " + args + " >" + out.string() + " 2>" + err.string();
+  std::string cmd = prefix + std::string(CSMFRAC_CLI_PATH) + " " + args + " >" + out.string() + " 2>" + err.string();
   int status = std::system(cmd.c_str());
   CommandResult r;
   r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -347,6 +349,76 @@ TEST(AppsCli, RenderRefusesBadOptionsBeforeWriting) {
   EXPECT_EQ(missing.exitCode, 1);
   EXPECT_NE(missing.err.find("missing.json"), std::string::npos);
   EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+// The viewer runs under Xvfb (a virtual X display): skipped, with the
+// reason, where xvfb-run is missing.
+bool haveXvfb() { return std::system("command -v xvfb-run >/dev/null 2>&1") == 0; }
+
+const char* kHeldBarScene = R"({
+  "name": "held_bar",
+  "frames": 100,
+  "mesh": {"generator": "grid_box", "origin": [-1, 0, -0.25], "size": [2, 0.5, 0.5], "cells": [8, 2, 2]},
+  "material": {"iterations": 10},
+  "solver": {"gravity": [0, 0, 0]},
+  "fracture": {"enabled": false},
+  "handles": [{"type": "fixed", "select": {"box": {"min": [-2, -1, -1], "max": [-0.99, 1, 1]}}}]
+})";
+
+TEST(AppsCli, ViewerUnderXvfbDragsAVertexWritesAScreenshotAndExits) {
+  if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed (Debian: xvfb, xauth)";
+  const fs::path dir = freshDir("view");
+  writeText(dir / "bar.json", kHeldBarScene);
+  const std::string shot = (dir / "shot.png").string(), report = (dir / "report.json").string();
+  // Pressed at the window's centre (the bar's middle) at frame 5, dragged
+  // 120 pixels right and 80 up over 20 frames, held to frame 40.
+  CommandResult r = runCli("view " + (dir / "bar.json").string() +
+                               " --size 640x480 --frames 40 --drag '5:320,240->440,160' --screenshot " + shot +
+                               " --report " + report,
+                           dir, "xvfb-run -a -s '-screen 0 800x600x24' ");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  const csmfrac::render::Image image = csmfrac::render::readImage(shot);
+  EXPECT_EQ(image.width, 640);
+  EXPECT_EQ(image.height, 480);
+  int bright = 0;  // the lit bar and the panel
+  for (std::size_t i = 0; i + 2 < image.rgb.size(); i += 3) bright += image.rgb[i + 2] > 120 ? 1 : 0;
+  EXPECT_GT(bright, 640 * 480 / 100);
+
+  std::ifstream in(report);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["frames"], 40);
+  EXPECT_EQ(j["steps"], 40);
+  ASSERT_TRUE(j["grab"].is_object()) << j.dump();
+  const auto& g = j["grab"];
+  EXPECT_GE(g["vertices"].get<int>(), 1);
+  // Held where the mouse left it: the vertex sits on its target ...
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(g["end"][k].get<double>(), g["target"][k].get<double>(), 1e-5);
+  // ... which moved with the mouse: 120 right and 80 up on the screen (the
+  // vertex is the hit triangle's corner nearest the click, a few pixels off it).
+  EXPECT_EQ(g["mouse_start"], nlohmann::json::array({320.0, 240.0}));
+  EXPECT_NEAR(g["start_pixel"][0].get<double>(), 320.0, 40.0);
+  EXPECT_NEAR(g["start_pixel"][1].get<double>(), 240.0, 40.0);
+  EXPECT_NEAR(g["end_pixel"][0].get<double>() - g["start_pixel"][0].get<double>(), 120.0, 6.0);
+  EXPECT_NEAR(g["end_pixel"][1].get<double>() - g["start_pixel"][1].get<double>(), -80.0, 6.0);
+  double moved = 0.0;
+  for (int k = 0; k < 3; ++k) moved += std::pow(g["end"][k].get<double>() - g["start"][k].get<double>(), 2);
+  EXPECT_GT(std::sqrt(moved), 0.2);
+}
+
+TEST(AppsCli, ViewerRefusesBadOptionsAndSaysWhenThereIsNoDisplay) {
+  const fs::path dir = freshDir("view_bad");
+  writeText(dir / "bar.json", kHeldBarScene);
+  const std::string scene = (dir / "bar.json").string();
+  CommandResult drag = runCli("view " + scene + " --frames 2 --drag '5:320,240-440,160'", dir);
+  EXPECT_EQ(drag.exitCode, 2);
+  EXPECT_EQ(drag.err, "csmfrac: error: --drag: \"5:320,240-440,160\" is not FRAME:X,Y->X,Y (window pixels, e.g. "
+                      "10:640,400->800,300)\n");
+  CommandResult shot = runCli("view " + scene + " --screenshot x.png", dir);
+  EXPECT_EQ(shot.exitCode, 2);
+  EXPECT_EQ(shot.err, "csmfrac: error: --screenshot needs --frames N (the frame after which the window is written)\n");
+  CommandResult noDisplay = runCli("view " + scene + " --frames 2", dir, "env -u DISPLAY -u WAYLAND_DISPLAY ");
+  EXPECT_EQ(noDisplay.exitCode, 1);
+  EXPECT_NE(noDisplay.err.find("csmfrac: error: view: cannot open a window"), std::string::npos) << noDisplay.err;
 }
 
 }  // namespace

@@ -1,0 +1,516 @@
+// `csmfrac view SCENE`: the interactive viewer. A GLFW window with an
+// OpenGL 3.3 core context draws the world as `csmfrac render` does; a Dear
+// ImGui panel plays, pauses, steps and resets it, changes the live
+// settings and shows the timings and counts; the mouse orbits, pans, zooms
+// and grabs the object to tear it. --frames/--screenshot/--drag/--report
+// script it for tests and batch use.
+#include "render/gl.hpp"  // before GLFW, which then includes no GL header
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_opengl3.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "csmfrac/error.hpp"
+#include "csmfrac/export.hpp"
+#include "csmfrac/run.hpp"
+#include "render/image.hpp"
+#include "render/picking.hpp"
+#include "render/world_painter.hpp"
+
+namespace csmfrac::cli {
+
+namespace {
+
+struct ViewArgs {
+  std::string scene;
+  std::string size = "1280x800";
+  int frames = 0;
+  std::string screenshot;
+  std::string drag;
+  std::string report;
+  int threads = 0;
+  std::vector<std::string> sets;
+};
+
+// "FRAME:X0,Y0->X1,Y1": pressed at (X0, Y0) in window coordinates at that
+// frame, moved in a straight line to (X1, Y1) over kDragFrames frames, then
+// held until the viewer exits.
+struct DragScript {
+  int frame = -1;
+  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
+constexpr int kDragFrames = 20;
+
+DragScript parseDrag(const std::string& text) {
+  DragScript d;
+  char rest = 0;
+  if (std::sscanf(text.c_str(), "%d:%lf,%lf->%lf,%lf%c", &d.frame, &d.x0, &d.y0, &d.x1, &d.y1, &rest) != 5 ||
+      d.frame < 0 || !std::isfinite(d.x0 + d.y0 + d.x1 + d.y1))
+    throw Error(ErrorKind::Usage, "--drag: \"" + text + "\" is not FRAME:X,Y->X,Y (window pixels, e.g. 10:640,400->800,300)");
+  return d;
+}
+
+void parseWindowSize(const std::string& text, int& width, int& height) {
+  char x = 0, rest = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &width, &x, &height, &rest) != 3 || (x != 'x' && x != 'X') ||
+      width < 64 || height < 64 || width > 8192 || height > 8192)
+    throw Error(ErrorKind::Usage, "--size: \"" + text + "\" is not WIDTHxHEIGHT with each in [64, 8192] (e.g. 1280x800)");
+}
+
+nlohmann::json vec(const Vec3f& v) { return {v.x, v.y, v.z}; }
+
+class Viewer {
+ public:
+  Viewer(const ViewArgs& args, int width, int height) : m_args(args) {
+    if (!args.drag.empty()) m_script = parseDrag(args.drag);
+    // The scene first: a bad scene fails before a window opens.
+    m_overrides = args.sets;
+    if (args.threads > 0) m_overrides.push_back("solver.threads=" + std::to_string(args.threads));
+    m_scene = loadScene(args.scene, m_overrides);
+    m_world = std::make_unique<World>(makeSceneWorld(m_scene));
+
+    glfwSetErrorCallback([](int, const char* message) { std::fprintf(stderr, "csmfrac: GLFW: %s\n", message); });
+    if (!glfwInit())
+      throw Error(ErrorKind::Graphics,
+                  "view: cannot open a window (no display? on a machine without one, use `csmfrac render`, or run "
+                  "the viewer under xvfb-run)");
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+    glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+    glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+    glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
+    glfwWindowHint(GLFW_SAMPLES, 4);
+    m_window = glfwCreateWindow(width, height, ("csmfrac: " + m_scene.name).c_str(), nullptr, nullptr);
+    if (!m_window) {
+      glfwTerminate();
+      throw Error(ErrorKind::Graphics, "view: cannot create a window with an OpenGL 3.3 core context");
+    }
+    glfwMakeContextCurrent(m_window);
+    glfwSwapInterval(args.frames > 0 ? 0 : 1);  // scripted runs do not wait for the display
+    glfwSetWindowUserPointer(m_window, this);
+    // Our callbacks first: ImGui's, installed next, call them after its own.
+    glfwSetScrollCallback(m_window, [](GLFWwindow* w, double, double dy) {
+      auto* self = static_cast<Viewer*>(glfwGetWindowUserPointer(w));
+      if (!ImGui::GetIO().WantCaptureMouse) self->m_view.camera.distance *= float(std::pow(0.9, dy));
+    });
+    glfwSetKeyCallback(m_window, [](GLFWwindow* w, int key, int, int action, int) {
+      auto* self = static_cast<Viewer*>(glfwGetWindowUserPointer(w));
+      if (action != GLFW_PRESS || ImGui::GetIO().WantCaptureKeyboard) return;
+      if (key == GLFW_KEY_SPACE) self->m_playing = !self->m_playing;
+      if (key == GLFW_KEY_S) self->m_stepOnce = true;
+      if (key == GLFW_KEY_R) self->reset();
+      if (key == GLFW_KEY_W) self->m_view.frame.wireframe = !self->m_view.frame.wireframe;
+      if (key == GLFW_KEY_ESCAPE) glfwSetWindowShouldClose(w, GLFW_TRUE);
+    });
+    IMGUI_CHECKVERSION();
+    ImGui::CreateContext();
+    ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini in the user's folder
+    ImGui::StyleColorsDark();
+    ImGui_ImplGlfw_InitForOpenGL(m_window, true);
+    ImGui_ImplOpenGL3_Init("#version 330 core");
+    m_painter = std::make_unique<render::WorldPainter>();
+    m_view = render::defaultView(*m_world, 0.0f);
+    m_live = m_world->liveSettings();
+    std::snprintf(m_scenePath, sizeof m_scenePath, "%s", args.scene.c_str());
+  }
+
+  ~Viewer() {
+    m_painter.reset();
+    ImGui_ImplOpenGL3_Shutdown();
+    ImGui_ImplGlfw_Shutdown();
+    ImGui::DestroyContext();
+    glfwDestroyWindow(m_window);
+    glfwTerminate();
+  }
+
+  int run() {
+    auto last = std::chrono::steady_clock::now();
+    while (!glfwWindowShouldClose(m_window)) {
+      glfwPollEvents();
+      int w = 0, h = 0, fbw = 0, fbh = 0;
+      glfwGetWindowSize(m_window, &w, &h);
+      glfwGetFramebufferSize(m_window, &fbw, &fbh);
+      if (m_script.frame >= 0) scriptedMouse(w, h);
+      else mouse(w, h);
+      advance();
+
+      glBindFramebuffer(GL_FRAMEBUFFER, 0);
+      m_painter->paint(*m_world, m_view, fbw, fbh, overlayLines(), {0.85f, 0.85f, 0.35f});
+      ImGui_ImplOpenGL3_NewFrame();
+      ImGui_ImplGlfw_NewFrame();
+      ImGui::NewFrame();
+      panel();
+      ImGui::Render();
+      ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+
+      const auto now = std::chrono::steady_clock::now();
+      const double seconds = std::chrono::duration<double>(now - last).count();
+      last = now;
+      m_fps = m_fps == 0.0 ? 1.0 / std::max(seconds, 1e-6) : 0.9 * m_fps + 0.1 / std::max(seconds, 1e-6);
+      ++m_frame;
+      if (m_args.frames > 0 && m_frame >= m_args.frames) {
+        if (!m_args.screenshot.empty()) screenshot(fbw, fbh);
+        break;
+      }
+      glfwSwapBuffers(m_window);
+    }
+    if (!m_args.report.empty()) report();
+    return 0;
+  }
+
+ private:
+  void reset() {
+    endGrab();
+    m_world = std::make_unique<World>(makeSceneWorld(m_scene));
+    m_world->setLiveSettings(m_live);
+    m_stepDebt = 0.0;
+  }
+
+  void load(const std::string& path) {
+    try {
+      Scene scene = loadScene(path, {});
+      auto world = std::make_unique<World>(makeSceneWorld(scene));
+      endGrab();
+      m_scene = std::move(scene);
+      m_world = std::move(world);
+      m_view = render::defaultView(*m_world, 0.0f);
+      m_live = m_world->liveSettings();
+      m_loadError.clear();
+      glfwSetWindowTitle(m_window, ("csmfrac: " + m_scene.name).c_str());
+    } catch (const Error& e) {
+      m_loadError = e.what();  // the current scene stays
+    }
+  }
+
+  void advance() {
+    int frames = 0;
+    if (m_playing) {
+      m_stepDebt += m_timeScale;
+      frames = int(std::min(m_stepDebt, 8.0));
+      m_stepDebt -= std::floor(m_stepDebt);
+    } else if (m_stepOnce) {
+      frames = 1;
+    }
+    m_stepOnce = false;
+    for (int f = 0; f < frames; ++f)
+      for (int s = 0; s < m_scene.world.solver.substeps; ++s) {
+        m_world->step();
+        if (m_grabbing && m_world->compactions() != m_grabCompactions) followCompaction();
+      }
+  }
+
+  // ---- the mouse: left on the object grabs, left elsewhere orbits, right pans, wheel zooms
+  void mouse(int w, int h) {
+    double x = 0, y = 0;
+    glfwGetCursorPos(m_window, &x, &y);
+    const bool left = glfwGetMouseButton(m_window, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
+    const bool right = glfwGetMouseButton(m_window, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS;
+    if (m_mode == Mode::None && !ImGui::GetIO().WantCaptureMouse) {
+      if (left) m_mode = beginGrab(x, y, w, h) ? Mode::Grab : Mode::Orbit;
+      else if (right) m_mode = Mode::Pan;
+    } else if (m_mode != Mode::None) {
+      const float dx = float(x - m_lastX), dy = float(y - m_lastY);
+      if (m_mode == Mode::Orbit) {
+        m_view.camera.azimuth -= 0.3f * dx;
+        m_view.camera.elevation = std::clamp(m_view.camera.elevation + 0.3f * dy, -89.0f, 89.0f);
+      } else if (m_mode == Mode::Pan) {
+        const Eigen::Matrix4f v = m_view.camera.view();
+        const float scale = m_view.camera.distance * 0.0015f;
+        const Vec3f rightAxis{v(0, 0), v(0, 1), v(0, 2)}, upAxis{v(1, 0), v(1, 1), v(1, 2)};
+        m_view.camera.target += (rightAxis * (-dx) + upAxis * dy) * scale;
+      } else if (m_mode == Mode::Grab) {
+        moveGrab(x, y, w, h);
+      }
+      if ((m_mode == Mode::Pan && !right) || (m_mode != Mode::Pan && !left)) {
+        if (m_mode == Mode::Grab) endGrab();
+        m_mode = Mode::None;
+      }
+    }
+    m_lastX = x;
+    m_lastY = y;
+  }
+
+  void scriptedMouse(int w, int h) {
+    const DragScript& d = m_script;
+    if (m_frame == d.frame) {
+      m_scriptGrabbed = beginGrab(d.x0, d.y0, w, h);
+      if (!m_scriptGrabbed)
+        std::fprintf(stderr, "csmfrac: warning: --drag: nothing of the object under (%g, %g) at frame %d\n", d.x0, d.y0,
+                     d.frame);
+    } else if (m_scriptGrabbed && m_frame > d.frame) {
+      const double t = std::min(1.0, double(m_frame - d.frame) / kDragFrames);
+      moveGrab(d.x0 + t * (d.x1 - d.x0), d.y0 + t * (d.y1 - d.y0), w, h);
+    }
+  }
+
+  // The vertices of the hit piece within a small radius of the hit point.
+  bool beginGrab(double x, double y, int w, int h) {
+    const render::Ray ray = render::pixelRay(m_view.camera, x, y, w, h);
+    const std::span<const Vec3f> pos = m_world->positions();
+    const BoundarySurface& surface = m_world->surface();
+    const auto hit = render::pickSurface(ray, pos, surface);
+    if (!hit) return false;
+    const Tri& t = surface.triangles[hit->triangle];
+    uint32_t nearest = t[0];
+    for (uint32_t v : t)
+      if (squaredNorm(pos[v] - hit->point) < squaredNorm(pos[nearest] - hit->point)) nearest = v;
+    const std::span<const uint32_t> piece = m_world->vertexPieces();
+    const float radius = 0.06f * m_view.frame.gridExtent;  // 12% of the rest shape's largest extent
+    m_grabVertices.clear();
+    m_grabStart.clear();
+    for (uint32_t v = 0; v < pos.size(); ++v) {
+      if (!m_world->mesh().vertexValid[v] || piece[v] != piece[nearest]) continue;
+      if (v == nearest || squaredNorm(pos[v] - hit->point) < radius * radius) {
+        m_grabVertices.push_back(v);
+        m_grabStart.push_back(pos[v]);
+      }
+    }
+    m_grabMain = nearest;
+    m_grabMainStart = pos[nearest];
+    m_grabPoint = hit->point;
+    const Vec3f eye = m_view.camera.eye();
+    m_grabNormal = normalized(m_view.camera.target - eye);
+    m_grabPixelStart = {x, y};
+    m_grabCompactions = m_world->compactions();
+    m_grabbing = true;
+    m_world->grab(m_grabVertices, m_grabStart);
+    m_lastTarget = m_grabMainStart;
+    return true;
+  }
+
+  void moveGrab(double x, double y, int w, int h) {
+    if (!m_grabbing) return;
+    const auto p = render::rayPlane(render::pixelRay(m_view.camera, x, y, w, h), m_grabPoint, m_grabNormal);
+    if (!p) return;
+    const Vec3f delta = *p - m_grabPoint;
+    m_targets.resize(m_grabStart.size());
+    for (std::size_t i = 0; i < m_grabStart.size(); ++i) m_targets[i] = m_grabStart[i] + delta;
+    m_world->grab(m_grabVertices, m_targets);
+    m_lastTarget = m_grabMainStart + delta;
+  }
+
+  // A compaction renumbered the mesh: the world renumbered the grab (in
+  // order, dropping removed vertices); take its ids, or let go when some
+  // grabbed vertex was removed.
+  void followCompaction() {
+    m_grabCompactions = m_world->compactions();
+    const std::span<const uint32_t> now = m_world->grabbedVertices();
+    if (now.size() != m_grabVertices.size()) {
+      endGrab();
+      m_grabMain = UINT32_MAX;
+      return;
+    }
+    for (std::size_t i = 0; i < now.size(); ++i)
+      if (m_grabVertices[i] == m_grabMain) m_grabMain = now[i];
+    m_grabVertices.assign(now.begin(), now.end());
+  }
+
+  void endGrab() {
+    if (!m_grabbing) return;
+    m_world->releaseGrab();
+    m_grabbing = false;
+  }
+
+  // Tet edges or cluster links, as asked in the panel.
+  const std::vector<Vec3f>& overlayLines() {
+    m_lines.clear();
+    const std::span<const Vec3f> pos = m_world->positions();
+    if (m_showTets) {
+      const TetMesh& mesh = m_world->mesh();
+      for (uint32_t t = 0; t < mesh.tetCount(); ++t) {
+        if (!mesh.tetValid[t]) continue;
+        const Tet& k = mesh.tets[t];
+        for (int a = 0; a < 4; ++a)
+          for (int b = a + 1; b < 4; ++b) m_lines.push_back(pos[k[a]]), m_lines.push_back(pos[k[b]]);
+      }
+    }
+    if (m_showClusters) {  // each cluster: its current centroid to every member
+      const ClusterSet& cs = m_world->clusters();
+      for (uint32_t c = 0; c < cs.size(); ++c) {
+        if (!cs.valid[c]) continue;
+        for (uint32_t s = cs.offsets[c]; s < cs.offsets[c + 1]; ++s)
+          m_lines.push_back(cs.centroid[c]), m_lines.push_back(pos[cs.memberVertex[s]]);
+      }
+    }
+    return m_lines;
+  }
+
+  void panel() {
+    // At the right edge; on a small window it starts folded (click its title).
+    const ImVec2 display = ImGui::GetIO().DisplaySize;
+    ImGui::SetNextWindowPos(ImVec2(display.x - 10.0f, 10.0f), ImGuiCond_FirstUseEver, ImVec2(1.0f, 0.0f));
+    ImGui::SetNextWindowCollapsed(display.x < 1000.0f, ImGuiCond_FirstUseEver);
+    ImGui::Begin("csmfrac", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
+    ImGui::PushItemWidth(150.0f);
+    ImGui::Text("%s   t = %.2f s   step %llu", m_scene.name.c_str(), m_world->time(),
+                static_cast<unsigned long long>(m_world->stepCount()));
+    if (ImGui::Button(m_playing ? "Pause" : "Play")) m_playing = !m_playing;
+    ImGui::SameLine();
+    if (ImGui::Button("Step")) m_stepOnce = true;
+    ImGui::SameLine();
+    if (ImGui::Button("Reset")) reset();
+    ImGui::SliderFloat("time scale", &m_timeScale, 0.1f, 4.0f, "%.2f");
+
+    if (ImGui::CollapsingHeader("Display", ImGuiTreeNodeFlags_DefaultOpen)) {
+      ImGui::Checkbox("wireframe", &m_view.frame.wireframe);
+      ImGui::SameLine();
+      ImGui::Checkbox("tets", &m_showTets);
+      ImGui::SameLine();
+      ImGui::Checkbox("clusters", &m_showClusters);
+      ImGui::Checkbox("crack faces", &m_view.surface.cracks);
+      ImGui::SameLine();
+      ImGui::Checkbox("piece colours", &m_view.surface.pieceColors);
+      ImGui::SameLine();
+      ImGui::Checkbox("grid", &m_view.frame.grid);
+    }
+    if (ImGui::CollapsingHeader("Simulation", ImGuiTreeNodeFlags_DefaultOpen)) {
+      LiveSettings live = m_live;
+      float alpha = float(live.alpha), threshold = float(live.threshold);
+      bool changed = ImGui::SliderFloat("alpha", &alpha, 0.01f, 1.0f, "%.2f");
+      changed |= ImGui::SliderInt("iterations", &live.iterations, 1, 200);
+      changed |= ImGui::Checkbox("fracture", &live.fracture);
+      changed |= ImGui::SliderFloat("threshold", &threshold, 1.01f, 3.0f, "%.2f");
+      int sweep = int(live.sweep), mode = int(live.mode);
+      changed |= ImGui::Combo("sweep", &sweep, "gauss_seidel\0jacobi\0gauss_seidel_colored\0");
+      changed |= ImGui::Combo("fracture mode", &mode, "thesis\0multi\0");
+      changed |= ImGui::SliderInt("threads", &live.threads, 1, 16);
+      if (changed) {
+        live.alpha = alpha;
+        live.threshold = threshold;
+        live.sweep = SweepType(sweep);
+        live.mode = FractureMode(mode);
+        m_world->setLiveSettings(live);
+        m_live = live;
+      }
+    }
+    if (ImGui::CollapsingHeader("Statistics", ImGuiTreeNodeFlags_DefaultOpen)) {
+      ImGui::Text("%.1f fps", m_fps);
+      for (const StageTiming& s : m_world->lastStageTimings()) ImGui::Text("%-10s %8.3f ms", s.name, s.ms);
+      const TetMesh& mesh = m_world->mesh();
+      ImGui::Text("%zu vertices, %zu tets, %zu clusters", mesh.validVertexCount(), mesh.validTetCount(),
+                  m_world->clusters().validCount());
+      ImGui::Text("%u pieces, %llu fracture events", m_world->pieceCount(),
+                  static_cast<unsigned long long>(m_world->fractureEvents()));
+    }
+    if (ImGui::CollapsingHeader("Scene")) {
+      ImGui::InputText("file", m_scenePath, sizeof m_scenePath);
+      if (ImGui::Button("Load")) load(m_scenePath);
+      if (!m_loadError.empty()) ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", m_loadError.c_str());
+    }
+    ImGui::TextDisabled("left: grab / orbit   right: pan   wheel: zoom");
+    ImGui::TextDisabled("space: play/pause   S: step   R: reset   W: wireframe");
+    ImGui::PopItemWidth();
+    ImGui::End();
+  }
+
+  void screenshot(int w, int h) {
+    render::Image image{w, h, std::vector<uint8_t>(std::size_t(w) * std::size_t(h) * 3)};
+    std::vector<uint8_t> bottomUp(image.rgb.size());
+    glReadBuffer(GL_BACK);
+    glPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, bottomUp.data());
+    const std::size_t row = std::size_t(w) * 3;
+    for (int y = 0; y < h; ++y)
+      std::copy_n(bottomUp.data() + std::size_t(h - 1 - y) * row, row, image.rgb.data() + std::size_t(y) * row);
+    render::writePng(m_args.screenshot, image);
+  }
+
+  // What the run did, for scripts and tests: the grabbed vertex is checked
+  // through the world's state, not only through the picture.
+  void report() {
+    int w = 0, h = 0;
+    glfwGetWindowSize(m_window, &w, &h);
+    nlohmann::json j;
+    j["scene"] = m_scene.name;
+    j["frames"] = m_frame;
+    j["steps"] = m_world->stepCount();
+    j["fracture_events"] = m_world->fractureEvents();
+    j["pieces"] = m_world->pieceCount();
+    j["window"] = {w, h};
+    if (m_grabMain != UINT32_MAX && m_grabMain < m_world->positions().size()) {
+      const Vec3f now = m_world->positions()[m_grabMain];
+      nlohmann::json g;
+      g["vertex"] = m_grabMain;
+      g["vertices"] = m_grabVertices.size();
+      g["start"] = vec(m_grabMainStart);
+      g["end"] = vec(now);
+      g["target"] = vec(m_lastTarget);
+      g["mouse_start"] = {m_grabPixelStart.first, m_grabPixelStart.second};  // where the button went down
+      if (auto px = render::projectToPixel(m_view.camera, m_grabMainStart, w, h)) g["start_pixel"] = {px->first, px->second};
+      if (auto px = render::projectToPixel(m_view.camera, now, w, h)) g["end_pixel"] = {px->first, px->second};
+      j["grab"] = g;
+    } else {
+      j["grab"] = nullptr;
+    }
+    writeFileAtomic(m_args.report, j.dump(2) + "\n");
+  }
+
+  enum class Mode { None, Orbit, Pan, Grab };
+
+  ViewArgs m_args;
+  std::vector<std::string> m_overrides;
+  DragScript m_script;
+  bool m_scriptGrabbed = false;
+  Scene m_scene;
+  std::unique_ptr<World> m_world;
+  GLFWwindow* m_window = nullptr;
+  std::unique_ptr<render::WorldPainter> m_painter;
+  render::WorldView m_view;
+  LiveSettings m_live;
+  bool m_playing = true, m_stepOnce = false, m_showTets = false, m_showClusters = false;
+  float m_timeScale = 1.0f;
+  double m_stepDebt = 0.0, m_fps = 0.0;
+  int m_frame = 0;
+  Mode m_mode = Mode::None;
+  double m_lastX = 0, m_lastY = 0;
+  bool m_grabbing = false;
+  std::vector<uint32_t> m_grabVertices;
+  std::vector<Vec3f> m_grabStart, m_targets, m_lines;
+  uint32_t m_grabMain = UINT32_MAX;
+  Vec3f m_grabMainStart{}, m_grabPoint{}, m_grabNormal{}, m_lastTarget{};
+  std::pair<double, double> m_grabPixelStart{0, 0};
+  uint64_t m_grabCompactions = 0;
+  char m_scenePath[1024] = {};
+  std::string m_loadError;
+};
+
+int viewMain(const ViewArgs& args) {
+  int width = 0, height = 0;
+  parseWindowSize(args.size, width, height);
+  if (!args.drag.empty()) (void)parseDrag(args.drag);  // refused before anything opens
+  if (!args.screenshot.empty() && args.frames == 0)
+    throw Error(ErrorKind::Usage, "--screenshot needs --frames N (the frame after which the window is written)");
+  Viewer viewer(args, width, height);
+  return viewer.run();
+}
+
+}  // namespace
+
+void addViewCommand(CLI::App& app, Action& action) {
+  auto args = std::make_shared<ViewArgs>();
+  CLI::App* cmd = app.add_subcommand("view", "Interactive viewer: play, pause, tear the object with the mouse");
+  cmd->add_option("scene", args->scene, "Scene file (JSON, see docs/scenes.md)")->required();
+  cmd->add_option("--size", args->size, "Window size WIDTHxHEIGHT (default 1280x800)");
+  cmd->add_option("--frames", args->frames, "Draw this many frames, then exit (with --screenshot, --report)")
+      ->check(CLI::Range(1, 10000000));
+  cmd->add_option("--screenshot", args->screenshot, "After the last frame (--frames), write the window to this PNG");
+  cmd->add_option("--drag", args->drag,
+                  "FRAME:X,Y->X,Y: replay a left-button drag in window pixels (moved over 20 frames, then held)");
+  cmd->add_option("--report", args->report, "On exit, write a JSON report (counts, the grabbed vertex's motion)");
+  cmd->add_option("--threads", args->threads, "Worker threads (overrides solver.threads)")->check(CLI::Range(1, 256));
+  cmd->add_option("--set", args->sets, "Override a scene value: key.path=value (repeatable)");
+  cmd->callback([args, &action] { action = [args] { return viewMain(*args); }; });
+}
+
+}  // namespace csmfrac::cli
