@@ -12,6 +12,7 @@
 #include <imgui_impl_opengl3.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -42,7 +43,23 @@ struct ViewArgs {
   std::string report;
   int threads = 0;
   std::vector<std::string> sets;
+  std::vector<std::string> show;  // display toggles to start with
+  bool paused = false;
 };
+
+// --show: the panel's display toggles, by name.
+constexpr std::array<const char*, 7> kShowNames = {"wireframe", "tets",    "clusters", "pieces",
+                                                   "no-cracks", "no-grid", "no-panel"};
+std::string showNames() {
+  std::string out;
+  for (const char* name : kShowNames) out += (out.empty() ? "" : ", ") + std::string(name);
+  return out;
+}
+void checkShow(const std::vector<std::string>& show) {
+  for (const std::string& s : show)
+    if (std::find(kShowNames.begin(), kShowNames.end(), s) == kShowNames.end())
+      throw Error(ErrorKind::Usage, "--show: \"" + s + "\" is not one of " + showNames());
+}
 
 // "FRAME:X0,Y0->X1,Y1": pressed at (X0, Y0) in window coordinates at that
 // frame, moved in a straight line to (X1, Y1) over kDragFrames frames, then
@@ -111,6 +128,7 @@ class Viewer {
       if (key == GLFW_KEY_S) self->m_stepOnce = true;
       if (key == GLFW_KEY_R) self->reset();
       if (key == GLFW_KEY_W) self->m_view.frame.wireframe = !self->m_view.frame.wireframe;
+      if (key == GLFW_KEY_H) self->m_showPanel = !self->m_showPanel;
       if (key == GLFW_KEY_ESCAPE) glfwSetWindowShouldClose(w, GLFW_TRUE);
     });
     IMGUI_CHECKVERSION();
@@ -123,6 +141,16 @@ class Viewer {
     m_view = render::defaultView(*m_world, 0.0f);
     m_live = m_world->liveSettings();
     std::snprintf(m_scenePath, sizeof m_scenePath, "%s", args.scene.c_str());
+    for (const std::string& s : args.show) {
+      if (s == "wireframe") m_view.frame.wireframe = true;
+      if (s == "tets") m_showTets = true;
+      if (s == "clusters") m_showClusters = true;
+      if (s == "pieces") m_view.surface.pieceColors = true;
+      if (s == "no-cracks") m_view.surface.cracks = false;
+      if (s == "no-grid") m_view.frame.grid = false;
+      if (s == "no-panel") m_showPanel = false;
+    }
+    m_playing = !args.paused;
   }
 
   ~Viewer() {
@@ -146,11 +174,13 @@ class Viewer {
       advance();
 
       glBindFramebuffer(GL_FRAMEBUFFER, 0);
-      m_painter->paint(*m_world, m_view, fbw, fbh, overlayLines(), {0.85f, 0.85f, 0.35f});
+      m_view.frame.linesOnTop = m_showTets;  // the inner tets show through the surface
+      m_painter->paint(*m_world, m_view, fbw, fbh, overlayLines(),
+                       m_showTets ? render::Rgb{0.55f, 0.55f, 0.30f} : render::Rgb{0.85f, 0.85f, 0.35f});
       ImGui_ImplOpenGL3_NewFrame();
       ImGui_ImplGlfw_NewFrame();
       ImGui::NewFrame();
-      panel();
+      if (m_showPanel) panel();
       ImGui::Render();
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 
@@ -409,7 +439,7 @@ class Viewer {
       if (!m_loadError.empty()) ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", m_loadError.c_str());
     }
     ImGui::TextDisabled("left: grab / orbit   right: pan   wheel: zoom");
-    ImGui::TextDisabled("space: play/pause   S: step   R: reset   W: wireframe");
+    ImGui::TextDisabled("space: play/pause   S: step   R: reset   W: wireframe   H: hide");
     ImGui::PopItemWidth();
     ImGui::End();
   }
@@ -468,7 +498,7 @@ class Viewer {
   std::unique_ptr<render::WorldPainter> m_painter;
   render::WorldView m_view;
   LiveSettings m_live;
-  bool m_playing = true, m_stepOnce = false, m_showTets = false, m_showClusters = false;
+  bool m_playing = true, m_stepOnce = false, m_showTets = false, m_showClusters = false, m_showPanel = true;
   float m_timeScale = 1.0f;
   double m_stepDebt = 0.0, m_fps = 0.0;
   int m_frame = 0;
@@ -489,6 +519,7 @@ int viewMain(const ViewArgs& args) {
   int width = 0, height = 0;
   parseWindowSize(args.size, width, height);
   if (!args.drag.empty()) (void)parseDrag(args.drag);  // refused before anything opens
+  checkShow(args.show);
   if (!args.screenshot.empty() && args.frames == 0)
     throw Error(ErrorKind::Usage, "--screenshot needs --frames N (the frame after which the window is written)");
   Viewer viewer(args, width, height);
@@ -510,6 +541,8 @@ void addViewCommand(CLI::App& app, Action& action) {
   cmd->add_option("--report", args->report, "On exit, write a JSON report (counts, the grabbed vertex's motion)");
   cmd->add_option("--threads", args->threads, "Worker threads (overrides solver.threads)")->check(CLI::Range(1, 256));
   cmd->add_option("--set", args->sets, "Override a scene value: key.path=value (repeatable)");
+  cmd->add_option("--show", args->show, "Display toggles to start with, comma-separated: " + showNames())->delimiter(',');
+  cmd->add_flag("--paused", args->paused, "Start paused (space or the panel plays)");
   cmd->callback([args, &action] { action = [args] { return viewMain(*args); }; });
 }
 

@@ -195,7 +195,9 @@ void SurfaceRenderer::draw(const std::vector<DrawVertex>& triangles, const Orbit
       glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
     }
   }
+  if (style.linesOnTop) glDisable(GL_DEPTH_TEST);
   drawLines(lines, lineColor);
+  glEnable(GL_DEPTH_TEST);
   glBindVertexArray(0);
 }
 

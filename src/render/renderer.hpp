@@ -18,6 +18,7 @@ struct FrameStyle {
   float groundY = 0.0f;    // height of the ground grid
   float gridExtent = 2.0f; // half width of the grid
   float gridStep = 0.1f;
+  bool linesOnTop = false; // the extra lines drawn through the surface (x-ray), e.g. all tet edges
 };
 
 class SurfaceRenderer {

@@ -333,6 +333,20 @@ TEST(AppsCli, RenderWritesFramesAndAContactSheet) {
   EXPECT_EQ(sheet.height, 120 + 2 * 4);
 }
 
+TEST(AppsCli, RenderMakesAnMp4WhenFfmpegIsInstalled) {
+  if (const std::string why = noOffscreenGl(); !why.empty()) GTEST_SKIP() << why;
+  if (std::system("command -v ffmpeg >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "ffmpeg is not installed (bash scripts/install-deps.sh --video)";
+  const fs::path dir = freshDir("render_mp4");
+  writeText(dir / "bar.json", kBarScene);
+  const std::string out = (dir / "out").string();
+  CommandResult r = runCli("render " + (dir / "bar.json").string() + " --out " + out + " --every 2 --size 160x120", dir);
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.out.find("video: " + out + "/render.mp4"), std::string::npos) << r.out;
+  ASSERT_TRUE(fs::exists(dir / "out" / "render.mp4"));
+  EXPECT_GT(fs::file_size(dir / "out" / "render.mp4"), 1000u);
+}
+
 TEST(AppsCli, RenderRefusesBadOptionsBeforeWriting) {
   const fs::path dir = freshDir("render_bad");
   writeText(dir / "bar.json", kBarScene);
