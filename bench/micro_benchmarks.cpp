@@ -128,58 +128,45 @@ BENCHMARK(BM_RotationWarm)->Arg(1)->Arg(2);
 
 // ---- sweeps -------------------------------------------------------------------------------
 
-void BM_SweepGaussSeidel(benchmark::State& state) {
-  Prepared& m = prepared(int(state.range(0)), WeightMode::Mass);
-  state.SetLabel(kMeshes[state.range(0)].name);
-  ClusterSet cs = m.clusters;
-  std::vector<Vec3f> p = deformed(m.mesh);
+// Times `sweep(cs, p, pinned, params)` over the mesh's clusters: one
+// untimed sweep first (cold starts, the colouring), then one per iteration.
+template <typename Sweep>
+void timeSweeps(benchmark::State& state, const TetMesh& mesh, const ClusterSet& clusters, int threads, Sweep sweep) {
+  ClusterSet cs = clusters;
+  std::vector<Vec3f> p = deformed(mesh);
   std::vector<uint8_t> pinned(p.size(), 0);
   SweepParams params;
   params.analyze = false;
-  sweepGaussSeidel(cs, p, pinned, params);  // cold start outside the timing
+  params.threads = threads;
+  sweep(cs, p, pinned, params);
   for (auto _ : state) {
-    sweepGaussSeidel(cs, p, pinned, params);
+    sweep(cs, p, pinned, params);
     benchmark::ClobberMemory();
   }
   setMemberCounters(state, cs);
+}
+
+void BM_SweepGaussSeidel(benchmark::State& state) {
+  Prepared& m = prepared(int(state.range(0)), WeightMode::Mass);
+  state.SetLabel(kMeshes[state.range(0)].name);
+  timeSweeps(state, m.mesh, m.clusters, 1, sweepGaussSeidel);
 }
 BENCHMARK(BM_SweepGaussSeidel)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
 
 void BM_SweepJacobi(benchmark::State& state) {
   Prepared& m = prepared(int(state.range(0)), WeightMode::MassOverClusterCount);
   state.SetLabel(std::string(kMeshes[state.range(0)].name) + ", " + std::to_string(state.range(1)) + " threads");
-  ClusterSet cs = m.clusters;
-  std::vector<Vec3f> p = deformed(m.mesh);
-  std::vector<uint8_t> pinned(p.size(), 0);
-  SweepParams params;
-  params.analyze = false;
-  params.threads = int(state.range(1));
   JacobiScratch scratch;
-  sweepJacobi(cs, p, pinned, params, scratch);
-  for (auto _ : state) {
-    sweepJacobi(cs, p, pinned, params, scratch);
-    benchmark::ClobberMemory();
-  }
-  setMemberCounters(state, cs);
+  timeSweeps(state, m.mesh, m.clusters, int(state.range(1)), [&](auto&... a) { sweepJacobi(a..., scratch); });
 }
 BENCHMARK(BM_SweepJacobi)->ArgsProduct({{0, 1, 2, 3}, {1, 2}})->Unit(benchmark::kMillisecond);
 
 void BM_SweepColoredGaussSeidel(benchmark::State& state) {
   Prepared& m = prepared(int(state.range(0)), WeightMode::Mass);
   state.SetLabel(std::string(kMeshes[state.range(0)].name) + ", " + std::to_string(state.range(1)) + " threads");
-  ClusterSet cs = m.clusters;
-  std::vector<Vec3f> p = deformed(m.mesh);
-  std::vector<uint8_t> pinned(p.size(), 0);
-  SweepParams params;
-  params.analyze = false;
-  params.threads = int(state.range(1));
   ClusterColoring coloring;
-  sweepColoredGaussSeidel(cs, p, pinned, params, coloring);  // colouring and cold start outside the timing
-  for (auto _ : state) {
-    sweepColoredGaussSeidel(cs, p, pinned, params, coloring);
-    benchmark::ClobberMemory();
-  }
-  setMemberCounters(state, cs);
+  timeSweeps(state, m.mesh, m.clusters, int(state.range(1)),
+             [&](auto&... a) { sweepColoredGaussSeidel(a..., coloring); });
 }
 BENCHMARK(BM_SweepColoredGaussSeidel)->ArgsProduct({{0, 1, 2, 3}, {1, 2}})->Unit(benchmark::kMillisecond);
 
@@ -202,25 +189,13 @@ void BM_SweepVertexOrder(benchmark::State& state) {
   }
   const char* kinds[] = {"gauss_seidel", "jacobi 2 threads", "gauss_seidel_colored 2 threads"};
   state.SetLabel(std::string(morton ? "morton, " : "tetgen order, ") + kinds[kind]);
-  ClusterSet cs = slot->clusters;
-  std::vector<Vec3f> p = deformed(slot->mesh);
-  std::vector<uint8_t> pinned(p.size(), 0);
-  SweepParams params;
-  params.analyze = false;
-  params.threads = kind == 0 ? 1 : 2;
   JacobiScratch scratch;
   ClusterColoring coloring;
-  auto sweep = [&] {
-    if (kind == 0) sweepGaussSeidel(cs, p, pinned, params);
-    if (kind == 1) sweepJacobi(cs, p, pinned, params, scratch);
-    if (kind == 2) sweepColoredGaussSeidel(cs, p, pinned, params, coloring);
-  };
-  sweep();
-  for (auto _ : state) {
-    sweep();
-    benchmark::ClobberMemory();
-  }
-  setMemberCounters(state, cs);
+  timeSweeps(state, slot->mesh, slot->clusters, kind == 0 ? 1 : 2, [&](auto&... a) {
+    if (kind == 0) sweepGaussSeidel(a...);
+    if (kind == 1) sweepJacobi(a..., scratch);
+    if (kind == 2) sweepColoredGaussSeidel(a..., coloring);
+  });
 }
 BENCHMARK(BM_SweepVertexOrder)->ArgsProduct({{0, 1}, {0, 1, 2}})->Unit(benchmark::kMillisecond);
 

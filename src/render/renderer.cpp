@@ -61,18 +61,24 @@ out vec4 fragColor;
 void main() { fragColor = vec4(lineColor, 1.0); }
 )";
 
+// Throws with the driver's log when a shader did not compile or a program
+// did not link (`deleteObject` frees it first).
+template <typename Iv, typename Log, typename Delete>
+void checkStatus(GLuint object, GLenum status, Iv getIv, Log getLog, Delete deleteObject, const char* what) {
+  GLint ok = 0;
+  getIv(object, status, &ok);
+  if (ok) return;
+  char log[2048] = {};
+  getLog(object, GLsizei(sizeof log), nullptr, log);
+  deleteObject(object);
+  throw Error(ErrorKind::Graphics, std::string(what) + " failed: " + log);
+}
+
 GLuint compile(GLenum type, const char* source) {
   GLuint shader = glCreateShader(type);
   glShaderSource(shader, 1, &source, nullptr);
   glCompileShader(shader);
-  GLint ok = 0;
-  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    char log[2048] = {};
-    glGetShaderInfoLog(shader, sizeof log, nullptr, log);
-    glDeleteShader(shader);
-    throw Error(ErrorKind::Graphics, std::string("shader compilation failed: ") + log);
-  }
+  checkStatus(shader, GL_COMPILE_STATUS, glGetShaderiv, glGetShaderInfoLog, glDeleteShader, "shader compilation");
   return shader;
 }
 
@@ -84,14 +90,7 @@ GLuint link(const char* vertex, const char* fragment) {
   glLinkProgram(program);
   glDeleteShader(vs);
   glDeleteShader(fs);
-  GLint ok = 0;
-  glGetProgramiv(program, GL_LINK_STATUS, &ok);
-  if (!ok) {
-    char log[2048] = {};
-    glGetProgramInfoLog(program, sizeof log, nullptr, log);
-    glDeleteProgram(program);
-    throw Error(ErrorKind::Graphics, std::string("shader link failed: ") + log);
-  }
+  checkStatus(program, GL_LINK_STATUS, glGetProgramiv, glGetProgramInfoLog, glDeleteProgram, "shader link");
   return program;
 }
 
