@@ -50,18 +50,25 @@ void parseSize(const std::string& text, int& width, int& height) {
 
 // "AZ,EL" or "AZ,EL,DIST": degrees about the vertical, degrees above the
 // horizontal, distance from the object's centre in scene units.
-void parseCamera(const std::string& text, render::OrbitCamera& camera) {
+struct CameraChoice {
+  float azimuth = 0, elevation = 0, distance = 0;  // distance 0: framed
+};
+
+CameraChoice parseCamera(const std::string& text) {
   double az = 0, el = 0, dist = 0;
-  char rest = 0;
-  const int n = std::sscanf(text.c_str(), "%lf,%lf,%lf%c", &az, &el, &dist, &rest);
-  const bool ok = (n == 2 || n == 3) && std::isfinite(az) && std::isfinite(el) && el >= -89.0 && el <= 89.0 &&
-                  (n == 2 || (std::isfinite(dist) && dist > 0.0));
+  int used = -1;
+  bool ok = false;
+  if (std::sscanf(text.c_str(), "%lf,%lf,%lf%n", &az, &el, &dist, &used) == 3 && used == int(text.size())) {
+    ok = std::isfinite(dist) && dist > 0.0;
+  } else if (used = -1; std::sscanf(text.c_str(), "%lf,%lf%n", &az, &el, &used) == 2 && used == int(text.size())) {
+    ok = true;
+    dist = 0.0;
+  }
+  ok = ok && std::isfinite(az) && std::isfinite(el) && el >= -89.0 && el <= 89.0;
   if (!ok)
     throw Error(ErrorKind::Usage, "--camera: \"" + text +
                                       "\" is not AZ,EL[,DIST] (degrees, elevation in [-89, 89], distance > 0)");
-  camera.azimuth = float(az);
-  camera.elevation = float(el);
-  if (n == 3) camera.distance = float(dist);
+  return {float(az), float(el), float(dist)};
 }
 
 std::string quoted(const std::string& s) {  // for the shell
@@ -79,8 +86,8 @@ std::string frameFile(int frame) {
 int renderMain(const RenderArgs& args) {
   int width = 0, height = 0;
   parseSize(args.size, width, height);
-  render::OrbitCamera cameraOverride;
-  if (!args.camera.empty()) parseCamera(args.camera, cameraOverride);
+  CameraChoice camera;
+  if (!args.camera.empty()) camera = parseCamera(args.camera);
   std::vector<std::string> overrides = args.sets;
   if (args.frames > 0) overrides.push_back("frames=" + std::to_string(args.frames));
   if (args.threads > 0) overrides.push_back("solver.threads=" + std::to_string(args.threads));
@@ -97,7 +104,8 @@ int renderMain(const RenderArgs& args) {
   if (ec) throw Error(ErrorKind::Io, outDir.string() + ": cannot create directory: " + ec.message());
   for (const fs::directory_entry& entry : fs::directory_iterator(outDir, ec)) {  // frames of an earlier render
     const std::string name = entry.path().filename().string();
-    if (entry.is_regular_file() && name.rfind("frame_", 0) == 0 && entry.path().extension() == ".png")
+    if (entry.is_regular_file() &&
+        ((name.rfind("frame_", 0) == 0 && entry.path().extension() == ".png") || name == "render.mp4"))
       fs::remove(entry.path(), ec);
   }
 
@@ -125,9 +133,9 @@ int renderMain(const RenderArgs& args) {
     if (!viewSet) {
       view = render::defaultView(world);
       if (!args.camera.empty()) {
-        view.camera.azimuth = cameraOverride.azimuth;
-        view.camera.elevation = cameraOverride.elevation;
-        if (std::count(args.camera.begin(), args.camera.end(), ',') == 2) view.camera.distance = cameraOverride.distance;
+        view.camera.azimuth = camera.azimuth;
+        view.camera.elevation = camera.elevation;
+        if (camera.distance > 0.0f) view.camera.distance = camera.distance;
       }
       view.surface.pieceColors = args.pieces;
       view.frame.wireframe = args.wireframe;
@@ -152,17 +160,19 @@ int renderMain(const RenderArgs& args) {
   render::writePng(sheetPath.string(), render::contactSheet(sheet, 4, 4, background));
 
   std::string video;
-  if (!args.noVideo && std::system("command -v ffmpeg >/dev/null 2>&1") == 0) {
+  const bool haveFfmpeg = !args.noVideo && std::system("command -v ffmpeg >/dev/null 2>&1") == 0;
+  if (haveFfmpeg) {
     // Real time: a drawn frame lasts `every` frames of dt * substeps each.
     const double seconds = scene.world.solver.dtSeconds * scene.world.solver.substeps * args.every;
     const double fps = std::clamp(1.0 / seconds, 1.0, 60.0);
     const fs::path mp4 = outDir / "render.mp4";
     char rate[32];
     std::snprintf(rate, sizeof rate, "%.3f", fps);
-    const std::string command = "ffmpeg -y -loglevel error -framerate " + std::string(rate) +
-                                " -pattern_type glob -i " + quoted((outDir / "frame_*.png").string()) +
-                                " -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' -pix_fmt yuv420p -c:v libx264 " +
-                                quoted(mp4.string());
+    // Run inside the folder: its name may hold the glob's own characters.
+    const std::string command = "cd " + quoted(outDir.string()) + " && ffmpeg -y -loglevel error -framerate " +
+                                std::string(rate) +
+                                " -pattern_type glob -i 'frame_*.png' -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' "
+                                "-pix_fmt yuv420p -c:v libx264 render.mp4";
     if (std::system(command.c_str()) == 0) video = mp4.string();
     else std::fprintf(stderr, "csmfrac: warning: ffmpeg failed; the PNG frames are in %s\n", outDir.string().c_str());
   }
@@ -173,7 +183,8 @@ int renderMain(const RenderArgs& args) {
     std::printf("  %llu fracture events, %u piece%s\n", static_cast<unsigned long long>(summary.fractureEvents),
                 summary.pieces, summary.pieces == 1 ? "" : "s");
     if (!video.empty()) std::printf("  video: %s\n", video.c_str());
-    else if (!args.noVideo) std::printf("  no video: ffmpeg is not installed\n");
+    else if (!args.noVideo && !haveFfmpeg) std::printf("  no video: ffmpeg is not installed\n");
+    else if (!args.noVideo) std::printf("  no video: ffmpeg failed (see above)\n");
   }
   std::printf("contact sheet: %s\n", sheetPath.string().c_str());
   return 0;

@@ -16,6 +16,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -119,7 +120,9 @@ class Viewer {
     // Our callbacks first: ImGui's, installed next, call them after its own.
     glfwSetScrollCallback(m_window, [](GLFWwindow* w, double, double dy) {
       auto* self = static_cast<Viewer*>(glfwGetWindowUserPointer(w));
-      if (!ImGui::GetIO().WantCaptureMouse) self->m_view.camera.distance *= float(std::pow(0.9, dy));
+      if (ImGui::GetIO().WantCaptureMouse) return;
+      float& d = self->m_view.camera.distance;
+      d = std::clamp(d * float(std::pow(0.9, dy)), 0.02f * self->m_startDistance, 50.0f * self->m_startDistance);
     });
     glfwSetKeyCallback(m_window, [](GLFWwindow* w, int key, int, int action, int) {
       auto* self = static_cast<Viewer*>(glfwGetWindowUserPointer(w));
@@ -139,6 +142,7 @@ class Viewer {
     ImGui_ImplOpenGL3_Init("#version 330 core");
     m_painter = std::make_unique<render::WorldPainter>();
     m_view = render::defaultView(*m_world, 0.0f);
+    m_startDistance = m_view.camera.distance;
     m_live = m_world->liveSettings();
     std::snprintf(m_scenePath, sizeof m_scenePath, "%s", args.scene.c_str());
     for (const std::string& s : args.show) {
@@ -190,7 +194,14 @@ class Viewer {
       m_fps = m_fps == 0.0 ? 1.0 / std::max(seconds, 1e-6) : 0.9 * m_fps + 0.1 / std::max(seconds, 1e-6);
       ++m_frame;
       if (m_args.frames > 0 && m_frame >= m_args.frames) {
-        if (!m_args.screenshot.empty()) screenshot(fbw, fbh);
+        if (!m_args.screenshot.empty()) {
+          try {
+            screenshot(fbw, fbh);
+          } catch (const Error&) {
+            if (!m_args.report.empty()) report();  // what happened is still written
+            throw;
+          }
+        }
         break;
       }
       glfwSwapBuffers(m_window);
@@ -202,6 +213,8 @@ class Viewer {
  private:
   void reset() {
     endGrab();
+    m_grabMain = UINT32_MAX;  // the report names no vertex of a world that is gone
+    m_grabVertices.clear();
     m_world = std::make_unique<World>(makeSceneWorld(m_scene));
     m_world->setLiveSettings(m_live);
     m_stepDebt = 0.0;
@@ -212,9 +225,12 @@ class Viewer {
       Scene scene = loadScene(path, {});
       auto world = std::make_unique<World>(makeSceneWorld(scene));
       endGrab();
+      m_grabMain = UINT32_MAX;
+      m_grabVertices.clear();
       m_scene = std::move(scene);
       m_world = std::move(world);
       m_view = render::defaultView(*m_world, 0.0f);
+      m_startDistance = m_view.camera.distance;
       m_live = m_world->liveSettings();
       m_loadError.clear();
       glfwSetWindowTitle(m_window, ("csmfrac: " + m_scene.name).c_str());
@@ -405,24 +421,34 @@ class Viewer {
       ImGui::Checkbox("grid", &m_view.frame.grid);
     }
     if (ImGui::CollapsingHeader("Simulation", ImGuiTreeNodeFlags_DefaultOpen)) {
+      // Typed values (ctrl+click) are clamped to the sliders' ranges too.
+      constexpr ImGuiSliderFlags clamp = ImGuiSliderFlags_AlwaysClamp;
       LiveSettings live = m_live;
       float alpha = float(live.alpha), threshold = float(live.threshold);
-      bool changed = ImGui::SliderFloat("alpha", &alpha, 0.01f, 1.0f, "%.2f");
-      changed |= ImGui::SliderInt("iterations", &live.iterations, 1, 200);
+      const bool alphaMoved = ImGui::SliderFloat("alpha", &alpha, 0.01f, 1.0f, "%.2f", clamp);
+      bool changed = alphaMoved;
+      changed |= ImGui::SliderInt("iterations", &live.iterations, 1, 200, "%d", clamp);
       changed |= ImGui::Checkbox("fracture", &live.fracture);
-      changed |= ImGui::SliderFloat("threshold", &threshold, 1.01f, 3.0f, "%.2f");
+      const bool thresholdMoved = ImGui::SliderFloat("threshold", &threshold, 1.01f, 3.0f, "%.2f", clamp);
+      changed |= thresholdMoved;
       int sweep = int(live.sweep), mode = int(live.mode);
       changed |= ImGui::Combo("sweep", &sweep, "gauss_seidel\0jacobi\0gauss_seidel_colored\0");
       changed |= ImGui::Combo("fracture mode", &mode, "thesis\0multi\0");
-      changed |= ImGui::SliderInt("threads", &live.threads, 1, 16);
+      changed |= ImGui::SliderInt("threads", &live.threads, 1, 16, "%d", clamp);
       if (changed) {
-        live.alpha = alpha;
-        live.threshold = threshold;
+        if (alphaMoved) live.alpha = alpha;  // untouched values keep the scene's exact doubles
+        if (thresholdMoved) live.threshold = threshold;
         live.sweep = SweepType(sweep);
         live.mode = FractureMode(mode);
-        m_world->setLiveSettings(live);
-        m_live = live;
+        try {
+          m_world->setLiveSettings(live);
+          m_live = live;
+          m_settingsError.clear();
+        } catch (const Error& e) {
+          m_settingsError = e.what();
+        }
       }
+      if (!m_settingsError.empty()) ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", m_settingsError.c_str());
     }
     if (ImGui::CollapsingHeader("Statistics", ImGuiTreeNodeFlags_DefaultOpen)) {
       ImGui::Text("%.1f fps", m_fps);
@@ -512,7 +538,8 @@ class Viewer {
   std::pair<double, double> m_grabPixelStart{0, 0};
   uint64_t m_grabCompactions = 0;
   char m_scenePath[1024] = {};
-  std::string m_loadError;
+  std::string m_loadError, m_settingsError;
+  float m_startDistance = 1.0f;
 };
 
 int viewMain(const ViewArgs& args) {
@@ -520,6 +547,15 @@ int viewMain(const ViewArgs& args) {
   parseWindowSize(args.size, width, height);
   if (!args.drag.empty()) (void)parseDrag(args.drag);  // refused before anything opens
   checkShow(args.show);
+  // Where the files go must exist before the window opens and the run starts.
+  for (const auto& [option, path] : {std::pair<const char*, std::string>{"--screenshot", args.screenshot},
+                                     std::pair<const char*, std::string>{"--report", args.report}}) {
+    if (path.empty()) continue;
+    const std::filesystem::path parent = std::filesystem::absolute(path).parent_path();
+    if (!std::filesystem::is_directory(parent))
+      throw Error(ErrorKind::Io, std::string(option) + ": " + path + ": the folder " + parent.string() +
+                                     " does not exist");
+  }
   if (!args.screenshot.empty() && args.frames == 0)
     throw Error(ErrorKind::Usage, "--screenshot needs --frames N (the frame after which the window is written)");
   Viewer viewer(args, width, height);

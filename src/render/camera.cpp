@@ -19,9 +19,10 @@ Eigen::Matrix4f OrbitCamera::view() const {
   const Vec3f e = eye();
   const Eigen::Vector3f eyeV(e.x, e.y, e.z), at(target.x, target.y, target.z);
   const Eigen::Vector3f f = (at - eyeV).normalized();
-  Eigen::Vector3f up(0, 1, 0);
-  if (std::abs(f.dot(up)) > 0.999f) up = Eigen::Vector3f(0, 0, -1);  // looking straight down or up
-  const Eigen::Vector3f s = f.cross(up).normalized();
+  // Right is along the orbit's azimuth (never parallel to f, so no roll
+  // near the poles); up completes the frame.
+  const float a = azimuth * kDegree;
+  const Eigen::Vector3f s(std::cos(a), 0.0f, -std::sin(a));
   const Eigen::Vector3f u = s.cross(f);
   Eigen::Matrix4f m = Eigen::Matrix4f::Identity();
   m.block<1, 3>(0, 0) = s.transpose();

@@ -359,6 +359,9 @@ TEST(AppsCli, RenderRefusesBadOptionsBeforeWriting) {
   EXPECT_EQ(camera.exitCode, 2);
   EXPECT_EQ(camera.err, "csmfrac: error: --camera: \"30,95\" is not AZ,EL[,DIST] (degrees, elevation in [-89, 89], "
                         "distance > 0)\n");
+  CommandResult garbage = runCli("render " + scene + " --out " + out + " --camera 30,20,abc", dir);
+  EXPECT_EQ(garbage.exitCode, 2);
+  EXPECT_NE(garbage.err.find("--camera: \"30,20,abc\" is not AZ,EL[,DIST]"), std::string::npos) << garbage.err;
   CommandResult missing = runCli("render " + (dir / "missing.json").string() + " --out " + out, dir);
   EXPECT_EQ(missing.exitCode, 1);
   EXPECT_NE(missing.err.find("missing.json"), std::string::npos);
@@ -390,6 +393,9 @@ TEST(AppsCli, ViewerUnderXvfbDragsAVertexWritesAScreenshotAndExits) {
                                " --size 640x480 --frames 40 --drag '5:320,240->440,160' --screenshot " + shot +
                                " --report " + report,
                            dir, "xvfb-run -a -s '-screen 0 800x600x24' ");
+  if (r.exitCode == 1 && (r.err.find("cannot create a window") != std::string::npos ||
+                          r.err.find("cannot open a window") != std::string::npos))
+    GTEST_SKIP() << "no OpenGL 3.3 window under Xvfb: " << r.err;
   ASSERT_EQ(r.exitCode, 0) << r.err;
   const csmfrac::render::Image image = csmfrac::render::readImage(shot);
   EXPECT_EQ(image.width, 640);
@@ -430,6 +436,10 @@ TEST(AppsCli, ViewerRefusesBadOptionsAndSaysWhenThereIsNoDisplay) {
   CommandResult shot = runCli("view " + scene + " --screenshot x.png", dir);
   EXPECT_EQ(shot.exitCode, 2);
   EXPECT_EQ(shot.err, "csmfrac: error: --screenshot needs --frames N (the frame after which the window is written)\n");
+  CommandResult folder = runCli("view " + scene + " --frames 2 --report " + (dir / "no" / "r.json").string(), dir);
+  EXPECT_EQ(folder.exitCode, 1);
+  EXPECT_EQ(folder.err, "csmfrac: error: --report: " + (dir / "no" / "r.json").string() + ": the folder " +
+                            (dir / "no").string() + " does not exist\n");
   CommandResult noDisplay = runCli("view " + scene + " --frames 2", dir, "env -u DISPLAY -u WAYLAND_DISPLAY ");
   EXPECT_EQ(noDisplay.exitCode, 1);
   EXPECT_NE(noDisplay.err.find("csmfrac: error: view: cannot open a window"), std::string::npos) << noDisplay.err;

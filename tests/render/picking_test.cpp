@@ -33,6 +33,26 @@ TEST(RenderPicking, CentrePixelLooksAtTheTargetAndPixelsRoundTrip) {
   EXPECT_FALSE(projectToPixel(c, {0, 0, 10}, 640, 480).has_value());  // behind the eye
 }
 
+// Orbiting over the top does not roll the picture: the screen's right
+// stays the orbit's right from the horizon to 89 degrees up or down.
+TEST(RenderPicking, NoRollNearThePoles) {
+  for (float azimuth : {0.0f, 90.0f, 180.0f}) {
+    OrbitCamera c = camera();
+    c.azimuth = azimuth;
+    c.elevation = 0.0f;
+    const Eigen::Matrix4f level = c.view();
+    for (float elevation : {60.0f, 87.0f, 87.5f, 89.0f, -88.0f}) {
+      c.elevation = elevation;
+      const Eigen::Matrix4f v = c.view();
+      const Eigen::Vector3f right = v.row(0).head<3>(), up = v.row(1).head<3>(), levelRight = level.row(0).head<3>();
+      EXPECT_GT(right.dot(levelRight), 0.999f) << azimuth << " " << elevation;
+      EXPECT_GT(v(1, 1), 0.0f) << azimuth << " " << elevation;  // world up still points up on screen
+      EXPECT_NEAR(right.dot(up), 0.0f, 1e-6f);                    // orthonormal
+      EXPECT_NEAR(up.norm(), 1.0f, 1e-5f);
+    }
+  }
+}
+
 TEST(RenderPicking, NearestTriangleWins) {
   const std::vector<Vec3f> pos = {{-1, -1, 0}, {1, -1, 0}, {0, 1, 0}, {-1, -1, 1}, {1, -1, 1}, {0, 1, 1}};
   BoundarySurface s;
