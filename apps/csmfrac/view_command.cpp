@@ -262,7 +262,12 @@ class Viewer {
     glfwGetCursorPos(m_window, &x, &y);
     const bool left = glfwGetMouseButton(m_window, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
     const bool right = glfwGetMouseButton(m_window, GLFW_MOUSE_BUTTON_RIGHT) == GLFW_PRESS;
-    if (m_mode == Mode::None && !ImGui::GetIO().WantCaptureMouse) {
+    pointer(x, y, left, right, ImGui::GetIO().WantCaptureMouse, w, h);
+  }
+
+  // One frame of the pointer: the real mouse, or a replayed drag.
+  void pointer(double x, double y, bool left, bool right, bool overPanel, int w, int h) {
+    if (m_mode == Mode::None && !overPanel) {
       if (left) m_mode = beginGrab(x, y, w, h) ? Mode::Grab : Mode::Orbit;
       else if (right) m_mode = Mode::Pan;
     } else if (m_mode != Mode::None) {
@@ -287,17 +292,14 @@ class Viewer {
     m_lastY = y;
   }
 
+  // The replayed drag goes through the same pointer logic as the mouse:
+  // pressed on the object it grabs, elsewhere it orbits (the panel is not
+  // in its way).
   void scriptedMouse(int w, int h) {
     const DragScript& d = m_script;
-    if (m_frame == d.frame) {
-      m_scriptGrabbed = beginGrab(d.x0, d.y0, w, h);
-      if (!m_scriptGrabbed)
-        std::fprintf(stderr, "csmfrac: warning: --drag: nothing of the object under (%g, %g) at frame %d\n", d.x0, d.y0,
-                     d.frame);
-    } else if (m_scriptGrabbed && m_frame > d.frame) {
-      const double t = std::min(1.0, double(m_frame - d.frame) / kDragFrames);
-      moveGrab(d.x0 + t * (d.x1 - d.x0), d.y0 + t * (d.y1 - d.y0), w, h);
-    }
+    if (m_frame < d.frame) return;
+    const double t = std::min(1.0, double(m_frame - d.frame) / kDragFrames);
+    pointer(d.x0 + t * (d.x1 - d.x0), d.y0 + t * (d.y1 - d.y0), true, false, false, w, h);
   }
 
   // The vertices of the hit piece within a small radius of the hit point.
@@ -494,6 +496,9 @@ class Viewer {
     j["fracture_events"] = m_world->fractureEvents();
     j["pieces"] = m_world->pieceCount();
     j["window"] = {w, h};
+    j["camera"] = {{"azimuth", m_view.camera.azimuth},
+                   {"elevation", m_view.camera.elevation},
+                   {"distance", m_view.camera.distance}};
     if (m_grabMain != UINT32_MAX && m_grabMain < m_world->positions().size()) {
       const Vec3f now = m_world->positions()[m_grabMain];
       nlohmann::json g;
@@ -517,7 +522,6 @@ class Viewer {
   ViewArgs m_args;
   std::vector<std::string> m_overrides;
   DragScript m_script;
-  bool m_scriptGrabbed = false;
   Scene m_scene;
   std::unique_ptr<World> m_world;
   GLFWwindow* m_window = nullptr;

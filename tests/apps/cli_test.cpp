@@ -423,6 +423,18 @@ TEST(AppsCli, ViewerUnderXvfbDragsAVertexWritesAScreenshotAndExits) {
   double moved = 0.0;
   for (int k = 0; k < 3; ++k) moved += std::pow(g["end"][k].get<double>() - g["start"][k].get<double>(), 2);
   EXPECT_GT(std::sqrt(moved), 0.2);
+
+  // The same drag pressed on the background orbits: 0.3 degrees a pixel,
+  // from the default azimuth 35 and elevation 22; nothing is grabbed.
+  CommandResult orbit = runCli("view " + (dir / "bar.json").string() +
+                                   " --size 640x480 --frames 30 --drag '2:20,20->120,70' --report " + report,
+                               dir, "xvfb-run -a -s '-screen 0 800x600x24' ");
+  ASSERT_EQ(orbit.exitCode, 0) << orbit.err;
+  std::ifstream in2(report);
+  const nlohmann::json o = nlohmann::json::parse(in2);
+  EXPECT_TRUE(o["grab"].is_null());
+  EXPECT_NEAR(o["camera"]["azimuth"].get<double>(), 35.0 - 0.3 * 100, 1e-4);
+  EXPECT_NEAR(o["camera"]["elevation"].get<double>(), 22.0 + 0.3 * 50, 1e-4);
 }
 
 TEST(AppsCli, ViewerRefusesBadOptionsAndSaysWhenThereIsNoDisplay) {
