@@ -77,9 +77,12 @@ std::string quoted(const std::string& s) {  // for the shell
   return out + "'";
 }
 
-std::string frameFile(int frame) {
-  char name[32];
-  std::snprintf(name, sizeof name, "frame_%05d.png", frame);
+// frame_00042.png: five digits, more when the scene has more frames, so
+// that the names sort in frame order (ffmpeg takes them in that order).
+std::string frameFile(int frame, int frames) {
+  const int digits = std::max(5, int(std::to_string(frames).size()));
+  char name[48];
+  std::snprintf(name, sizeof name, "frame_%0*d.png", digits, frame);
   return name;
 }
 
@@ -145,7 +148,7 @@ int renderMain(const RenderArgs& args) {
     target.bind();
     painter.paint(world, view, width, height);
     target.read(image.rgb);
-    render::writePng((outDir / frameFile(frame)).string(), image);
+    render::writePng((outDir / frameFile(frame, scene.frames)).string(), image);
     ++written;
     if (std::find(sheetFrames.begin(), sheetFrames.end(), frame) != sheetFrames.end())
       sheet.push_back(render::shrink(image, shrinkBy));
