@@ -3,12 +3,17 @@
 #pragma once
 
 #include <functional>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
 namespace csmfrac::cli {
 
 using Action = std::function<int()>;
+
+// --size WIDTHxHEIGHT, each side in [minSide, 8192]; throws a Usage error
+// naming the text and `example` otherwise.
+void parseSizeOption(const std::string& text, int minSide, const char* example, int& width, int& height);
 
 void addRunCommand(CLI::App& app, Action& action);
 void addMeshCommands(CLI::App& app, Action& action);

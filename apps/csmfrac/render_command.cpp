@@ -40,14 +40,6 @@ struct RenderArgs {
   bool quiet = false;
 };
 
-void parseSize(const std::string& text, int& width, int& height) {
-  char x = 0;
-  char rest = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &width, &x, &height, &rest) != 3 || (x != 'x' && x != 'X') ||
-      width < 16 || height < 16 || width > 8192 || height > 8192)
-    throw Error(ErrorKind::Usage, "--size: \"" + text + "\" is not WIDTHxHEIGHT with each in [16, 8192] (e.g. 800x600)");
-}
-
 // "AZ,EL" or "AZ,EL,DIST": degrees about the vertical, degrees above the
 // horizontal, distance from the object's centre in scene units.
 struct CameraChoice {
@@ -88,7 +80,7 @@ std::string frameFile(int frame, int frames) {
 
 int renderMain(const RenderArgs& args) {
   int width = 0, height = 0;
-  parseSize(args.size, width, height);
+  parseSizeOption(args.size, 16, "800x600", width, height);
   CameraChoice camera;
   if (!args.camera.empty()) camera = parseCamera(args.camera);
   std::vector<std::string> overrides = args.sets;

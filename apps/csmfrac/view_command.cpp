@@ -80,13 +80,6 @@ DragScript parseDrag(const std::string& text) {
   return d;
 }
 
-void parseWindowSize(const std::string& text, int& width, int& height) {
-  char x = 0, rest = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &width, &x, &height, &rest) != 3 || (x != 'x' && x != 'X') ||
-      width < 64 || height < 64 || width > 8192 || height > 8192)
-    throw Error(ErrorKind::Usage, "--size: \"" + text + "\" is not WIDTHxHEIGHT with each in [64, 8192] (e.g. 1280x800)");
-}
-
 nlohmann::json vec(const Vec3f& v) { return {v.x, v.y, v.z}; }
 
 class Viewer {
@@ -94,9 +87,9 @@ class Viewer {
   Viewer(const ViewArgs& args, int width, int height) : m_args(args) {
     if (!args.drag.empty()) m_script = parseDrag(args.drag);
     // The scene first: a bad scene fails before a window opens.
-    m_overrides = args.sets;
-    if (args.threads > 0) m_overrides.push_back("solver.threads=" + std::to_string(args.threads));
-    m_scene = loadScene(args.scene, m_overrides);
+    std::vector<std::string> overrides = args.sets;
+    if (args.threads > 0) overrides.push_back("solver.threads=" + std::to_string(args.threads));
+    m_scene = loadScene(args.scene, overrides);
     m_world = std::make_unique<World>(makeSceneWorld(m_scene));
 
     glfwSetErrorCallback([](int, const char* message) { std::fprintf(stderr, "csmfrac: GLFW: %s\n", message); });
@@ -473,14 +466,9 @@ class Viewer {
   }
 
   void screenshot(int w, int h) {
-    render::Image image{w, h, std::vector<uint8_t>(std::size_t(w) * std::size_t(h) * 3)};
-    std::vector<uint8_t> bottomUp(image.rgb.size());
+    render::Image image{w, h, {}};
     glReadBuffer(GL_BACK);
-    glPixelStorei(GL_PACK_ALIGNMENT, 1);
-    glReadPixels(0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, bottomUp.data());
-    const std::size_t row = std::size_t(w) * 3;
-    for (int y = 0; y < h; ++y)
-      std::copy_n(bottomUp.data() + std::size_t(h - 1 - y) * row, row, image.rgb.data() + std::size_t(y) * row);
+    render::readPixelsTopDown(w, h, image.rgb);
     render::writePng(m_args.screenshot, image);
   }
 
@@ -520,7 +508,6 @@ class Viewer {
   enum class Mode { None, Orbit, Pan, Grab };
 
   ViewArgs m_args;
-  std::vector<std::string> m_overrides;
   DragScript m_script;
   Scene m_scene;
   std::unique_ptr<World> m_world;
@@ -548,7 +535,7 @@ class Viewer {
 
 int viewMain(const ViewArgs& args) {
   int width = 0, height = 0;
-  parseWindowSize(args.size, width, height);
+  parseSizeOption(args.size, 64, "1280x800", width, height);
   if (!args.drag.empty()) (void)parseDrag(args.drag);  // refused before anything opens
   checkShow(args.show);
   // Where the files go must exist before the window opens and the run starts.

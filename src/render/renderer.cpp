@@ -239,13 +239,17 @@ void OffscreenTarget::read(std::vector<uint8_t>& rgb) {
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m_fbo);
   glBlitFramebuffer(0, 0, m_width, m_height, 0, 0, m_width, m_height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, m_fbo);
+  readPixelsTopDown(m_width, m_height, rgb);
+}
+
+void readPixelsTopDown(int width, int height, std::vector<uint8_t>& rgb) {
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  std::vector<uint8_t> bottomUp(std::size_t(m_width) * std::size_t(m_height) * 3);
-  glReadPixels(0, 0, m_width, m_height, GL_RGB, GL_UNSIGNED_BYTE, bottomUp.data());
+  std::vector<uint8_t> bottomUp(std::size_t(width) * std::size_t(height) * 3);
+  glReadPixels(0, 0, width, height, GL_RGB, GL_UNSIGNED_BYTE, bottomUp.data());
   rgb.resize(bottomUp.size());
-  const std::size_t row = std::size_t(m_width) * 3;
-  for (int y = 0; y < m_height; ++y)
-    std::copy_n(bottomUp.data() + std::size_t(m_height - 1 - y) * row, row, rgb.data() + std::size_t(y) * row);
+  const std::size_t row = std::size_t(width) * 3;
+  for (int y = 0; y < height; ++y)
+    std::copy_n(bottomUp.data() + std::size_t(height - 1 - y) * row, row, rgb.data() + std::size_t(y) * row);
 }
 
 }  // namespace csmfrac::render

@@ -41,6 +41,10 @@ class SurfaceRenderer {
   std::vector<Vec3f> m_gridLines;
 };
 
+// The bound read framebuffer's pixels [0, width) x [0, height) as RGB, top
+// row first (the offscreen target after its resolve, the viewer's back buffer).
+void readPixelsTopDown(int width, int height, std::vector<uint8_t>& rgb);
+
 // A framebuffer to draw into off screen (4x multisampled), read back as RGB.
 class OffscreenTarget {
  public:
