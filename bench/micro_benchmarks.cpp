@@ -19,9 +19,10 @@
 
 #include "core/mat3.hpp"
 #include "core/rotation_extraction.hpp"
-#include "csmfrac/clusters.hpp"
+#include "sim/clusters.hpp"
 #include "csmfrac/mesh_io.hpp"
 #include "csmfrac/tet_mesh.hpp"
+#include "mesh/adjacency.hpp"
 #include "csmfrac/world.hpp"
 #include "fracture/plane_cut.hpp"
 #include "sim/sweeps.hpp"
@@ -253,9 +254,6 @@ void BM_FractureEvent(benchmark::State& state) {
   settings.solver.gravity = {0, 0, 0};
   settings.fracture.run = false;  // one cluster's cut: the cost of an event, not of a long crack
   settings.solver.sweep = jacobi ? SweepType::Jacobi : SweepType::GaussSeidel;
-  std::size_t fractureStage = 0;
-  const auto names = World::stageNames();
-  while (fractureStage < names.size() && std::string(names[fractureStage]) != "fracture") ++fractureStage;
   uint64_t events = 0;
   double stageMs = 0.0;
   TetMesh mesh = base;
@@ -266,8 +264,9 @@ void BM_FractureEvent(benchmark::State& state) {
     const uint64_t before = world.fractureEvents();
     world.step();
     events += world.fractureEvents() - before;
-    stageMs += world.lastStageTimings()[fractureStage].ms;
-    state.SetIterationTime(world.lastStageTimings()[fractureStage].ms * 1e-3);
+    const double ms = world.lastProfile().stageMs[StepProfile::kFractureStage];
+    stageMs += ms;
+    state.SetIterationTime(ms * 1e-3);
   }
   state.counters["events_per_iteration"] = double(events) / double(state.iterations());
   // The time is per step; a step without an event (its best cluster was

@@ -35,10 +35,14 @@ int main() {
   for (int i = 0; i < 60; ++i) world.step();
 
   float stretch = 0.0f;
-  for (float l : world.clusters().lambdaMax) stretch = l > stretch ? l : stretch;
+  const ClusterView clusters = world.clusters();
+  for (uint32_t c = 0; c < clusters.size(); ++c)
+    if (clusters.valid(c)) stretch = clusters.lambdaMax(c) > stretch ? clusters.lambdaMax(c) : stretch;
   std::printf("t = %.2f s: %zu vertices, %zu boundary triangles, largest stretch %.3f, %zu candidates\n",
               world.time(), world.positions().size(), world.surface().triangles.size(), stretch,
               world.candidates().size());
-  for (const StageTiming& stage : world.lastStageTimings()) std::printf("  %-10s %.3f ms\n", stage.name, stage.ms);
+  const StepProfile& profile = world.lastProfile();
+  for (std::size_t i = 0; i < StepProfile::kStageCount; ++i)
+    std::printf("  %-10s %.3f ms\n", World::stageNames()[i], profile.stageMs[i]);
   return stretch > 1.0f ? 0 : 1;  // the bar must have been stretched
 }

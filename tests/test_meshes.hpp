@@ -21,10 +21,11 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "csmfrac/clusters.hpp"
+#include "sim/clusters.hpp"
 #include "csmfrac/mesh_io.hpp"
 #include "csmfrac/settings.hpp"
 #include "csmfrac/tet_mesh.hpp"
+#include "mesh/adjacency.hpp"
 
 namespace csmfrac::test {
 

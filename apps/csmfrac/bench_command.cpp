@@ -109,12 +109,18 @@ int benchMain(const BenchArgs& args) {
                 t ? (ratioText(t->mean, s.msPerFrame.mean) + "/" + ratioText(t->max, s.msPerFrame.max)).c_str() : "");
     for (const auto& [name, stats] : s.stages)
       std::printf("%-16s   %-30s | %9s %9.3f %9.3f %9.3f |\n", "", name.c_str(), "", stats.mean, stats.p95, stats.max);
+    for (const auto& [name, stats] : s.fractureParts)
+      std::printf("%-16s     fracture %-21s | %9s %9.3f %9.3f %9.3f |\n", "", name.c_str(), "", stats.mean, stats.p95,
+                  stats.max);
+    // Equal hashes, equal results: a change of the simulation shows here first.
+    std::printf("%-16s   state hash %s\n", "", stateHashText(s.stateHash).c_str());
 
     // The run's own summary fields (as in summary.json), less the per-cut log.
     const nlohmann::json summary = nlohmann::json::parse(summaryJsonText(s));
     nlohmann::json entry = {{"scene", job.scene.name}, {"sweep", job.sweep}, {"threads", job.threads}};
     for (const char* key : {"frames", "fracture_events", "pieces", "vertices", "tets",
-                            "ms_per_frame_before_first_fracture", "ms_per_frame", "stages_ms_per_frame"})
+                            "ms_per_frame_before_first_fracture", "ms_per_frame", "stages_ms_per_frame",
+                            "fracture_parts_ms_per_frame", "state_hash"})
       entry[key] = summary.at(key);
     if (t) {
       entry["thesis"] = {{"source", t->source}, {"mean", t->mean}, {"max", t->max}};

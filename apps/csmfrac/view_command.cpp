@@ -206,7 +206,7 @@ class Viewer {
  private:
   void reset() {
     endGrab();
-    m_grabMain = UINT32_MAX;  // the report names no vertex of a world that is gone
+    m_grabMain = kInvalidIndex;  // the report names no vertex of a world that is gone
     m_grabVertices.clear();
     m_world = std::make_unique<World>(makeSceneWorld(m_scene));
     m_world->setLiveSettings(m_live);
@@ -218,7 +218,7 @@ class Viewer {
       Scene scene = loadScene(path, {});
       auto world = std::make_unique<World>(makeSceneWorld(scene));
       endGrab();
-      m_grabMain = UINT32_MAX;
+      m_grabMain = kInvalidIndex;
       m_grabVertices.clear();
       m_scene = std::move(scene);
       m_world = std::move(world);
@@ -242,11 +242,11 @@ class Viewer {
       frames = 1;
     }
     m_stepOnce = false;
-    for (int f = 0; f < frames; ++f)
-      for (int s = 0; s < m_scene.world.solver.substeps; ++s) {
-        m_world->step();
-        if (m_grabbing && m_world->compactions() != m_grabCompactions) followCompaction();
-      }
+    for (int f = 0; f < frames; ++f) {
+      m_world->stepFrame();
+      // The grab keeps its order through compactions, however many the frame had.
+      if (m_grabbing && m_world->compactions() != m_grabCompactions) followCompaction();
+    }
   }
 
   // ---- the mouse: left on the object grabs, left elsewhere orbits, right pans, wheel zooms
@@ -349,7 +349,7 @@ class Viewer {
     const std::span<const uint32_t> now = m_world->grabbedVertices();
     if (now.size() != m_grabVertices.size()) {
       endGrab();
-      m_grabMain = UINT32_MAX;
+      m_grabMain = kInvalidIndex;
       return;
     }
     for (std::size_t i = 0; i < now.size(); ++i)
@@ -377,11 +377,10 @@ class Viewer {
       }
     }
     if (m_showClusters) {  // each cluster: its current centroid to every member
-      const ClusterSet& cs = m_world->clusters();
-      for (uint32_t c = 0; c < cs.size(); ++c) {
-        if (!cs.valid[c]) continue;
-        for (uint32_t s = cs.offsets[c]; s < cs.offsets[c + 1]; ++s)
-          m_lines.push_back(cs.centroid[c]), m_lines.push_back(pos[cs.memberVertex[s]]);
+      const ClusterView clusters = m_world->clusters();
+      for (uint32_t c = 0; c < clusters.size(); ++c) {
+        if (!clusters.valid(c)) continue;
+        for (uint32_t v : clusters.members(c)) m_lines.push_back(clusters.centroid(c)), m_lines.push_back(pos[v]);
       }
     }
     return m_lines;
@@ -447,7 +446,12 @@ class Viewer {
     }
     if (ImGui::CollapsingHeader("Statistics", ImGuiTreeNodeFlags_DefaultOpen)) {
       ImGui::Text("%.1f fps", m_fps);
-      for (const StageTiming& s : m_world->lastStageTimings()) ImGui::Text("%-10s %8.3f ms", s.name, s.ms);
+      // The last frame's stages, and the parts of its fracture stage indented below it.
+      const StepProfile& profile = m_world->lastFrameProfile();
+      for (std::size_t i = 0; i < StepProfile::kStageCount; ++i)
+        ImGui::Text("%-12s %8.3f ms", World::stageNames()[i], profile.stageMs[i]);
+      for (std::size_t i = 0; i < StepProfile::kFracturePartCount; ++i)
+        ImGui::Text("  %-10s %8.3f ms", World::fracturePartNames()[i], profile.fractureMs[i]);
       const TetMesh& mesh = m_world->mesh();
       ImGui::Text("%zu vertices, %zu tets, %zu clusters", mesh.validVertexCount(), mesh.validTetCount(),
                   m_world->clusters().validCount());
@@ -487,7 +491,7 @@ class Viewer {
     j["camera"] = {{"azimuth", m_view.camera.azimuth},
                    {"elevation", m_view.camera.elevation},
                    {"distance", m_view.camera.distance}};
-    if (m_grabMain != UINT32_MAX && m_grabMain < m_world->positions().size()) {
+    if (m_grabMain != kInvalidIndex && m_grabMain < m_world->positions().size()) {
       const Vec3f now = m_world->positions()[m_grabMain];
       nlohmann::json g;
       g["vertex"] = m_grabMain;
@@ -524,7 +528,7 @@ class Viewer {
   bool m_grabbing = false;
   std::vector<uint32_t> m_grabVertices;
   std::vector<Vec3f> m_grabStart, m_targets, m_lines;
-  uint32_t m_grabMain = UINT32_MAX;
+  uint32_t m_grabMain = kInvalidIndex;
   Vec3f m_grabMainStart{}, m_grabPoint{}, m_grabNormal{}, m_lastTarget{};
   std::pair<double, double> m_grabPixelStart{0, 0};
   uint64_t m_grabCompactions = 0;

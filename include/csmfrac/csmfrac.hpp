@@ -1,7 +1,6 @@
 // csmfrac public API, all in one include.
 #pragma once
 
-#include "csmfrac/clusters.hpp"
 #include "csmfrac/error.hpp"
 #include "csmfrac/mesh_io.hpp"
 #include "csmfrac/scene.hpp"

@@ -34,6 +34,8 @@ struct RunSummary {
   TimingStats msPerFrame;
   double msPerFrameBeforeFirstFracture = 0.0;
   std::vector<std::pair<std::string, TimingStats>> stages;  // stage times per frame (substeps added up)
+  std::vector<std::pair<std::string, TimingStats>> fractureParts;  // the fracture stage's parts, per frame
+  uint64_t stateHash = 0;  // World::stateHash() at the end
   std::vector<FractureEvent> events;
   int substeps = 1;
   int framesWritten = 0;
@@ -59,6 +61,9 @@ World makeSceneWorld(const Scene& scene, BuildReport* report = nullptr);
 // Builds the mesh and world first, so bad input fails before anything is
 // written; then creates the output directory and writes as it goes.
 RunSummary runScene(const Scene& scene, const RunOptions& options = {});
+
+// A state hash as summary.json and `csmfrac bench` print it (16 hex digits).
+std::string stateHashText(uint64_t hash);
 
 // The summary as written to summary.json.
 std::string summaryJsonText(const RunSummary& summary);

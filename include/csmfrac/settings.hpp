@@ -54,11 +54,10 @@ struct MaterialSettings {
 
 struct SolverSettings {
   SweepType sweep = SweepType::GaussSeidel;
-  std::string backend = "cpu";
   double dtSeconds = 1.0 / 60.0;
   Vec3d gravity{0.0, -9.81, 0.0};
   int threads = 1;
-  int substeps = 1;               // steps per output frame
+  int substeps = 1;               // steps per output frame (World::stepFrame)
   int rotationIterations = 2;     // rotation updates per cluster per sweep (warm-started, Newton-scaled)
   int coldRotationIterations = 30;  // iterations when a cluster has no warm start
   double damping = 0.0;           // fraction of velocity removed per second

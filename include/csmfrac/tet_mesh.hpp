@@ -12,12 +12,16 @@
 #include <string>
 #include <vector>
 
+#include "csmfrac/index.hpp"
 #include "csmfrac/vec3.hpp"
 
 namespace csmfrac {
 
 using Tet = std::array<uint32_t, 4>;
 using Tri = std::array<uint32_t, 3>;
+// A vertex added by a cut: the two ends of the edge it split, or, for a
+// separation copy, its original twice (a copy of an edge vertex: that edge).
+using VertexParents = std::array<uint32_t, 2>;
 
 // Where a face came from, so crack faces can be told from the original skin.
 enum class FaceTag : uint8_t { Surface = 0, Crack = 1 };
@@ -92,45 +96,6 @@ void computeRestVolumesAndMasses(TetMesh& mesh, double density);
 double totalRestVolume(const TetMesh& mesh);  // sum over valid tets
 double totalMass(const TetMesh& mesh);        // sum over valid vertices
 
-// Compressed rows: items[offsets[i] .. offsets[i+1]) belong to row i.
-// A row can be replaced after the build (setRow, for the local update of
-// an adjacency after a cut); a replaced row, or one past the built rows,
-// lives apart until the next full build. Rows past both are empty.
-struct Csr {
-  std::vector<uint32_t> offsets{0};
-  std::vector<uint32_t> items;
-  std::vector<uint32_t> replaced;                // row -> 1 + index into replacedRows, 0: the built row
-  std::vector<std::vector<uint32_t>> replacedRows;
-
-  std::size_t rows() const { return std::max(offsets.size() - 1, replaced.size()); }
-  const uint32_t* begin(std::size_t i) const {
-    if (i < replaced.size() && replaced[i]) return replacedRows[replaced[i] - 1].data();
-    return i + 1 < offsets.size() ? items.data() + offsets[i] : nullptr;
-  }
-  const uint32_t* end(std::size_t i) const {
-    if (i < replaced.size() && replaced[i]) {
-      const std::vector<uint32_t>& row = replacedRows[replaced[i] - 1];
-      return row.data() + row.size();
-    }
-    return i + 1 < offsets.size() ? items.data() + offsets[i + 1] : nullptr;
-  }
-  std::size_t rowSize(std::size_t i) const { return std::size_t(end(i) - begin(i)); }
-  void setRow(std::size_t i, std::vector<uint32_t> row) {
-    if (replaced.size() <= i) replaced.resize(i + 1, 0);
-    if (replaced[i] == 0) {
-      replacedRows.push_back(std::move(row));
-      replaced[i] = uint32_t(replacedRows.size());
-    } else {
-      replacedRows[replaced[i] - 1] = std::move(row);
-    }
-  }
-};
-
-// vertex -> valid tets containing it (ascending tet ids).
-Csr buildVertexTets(const TetMesh& mesh);
-// vertex -> vertices joined to it by an edge of a valid tet (ascending ids).
-Csr buildOneRing(const TetMesh& mesh, const Csr& vertexTets);
-
 // Boundary of the valid tets: faces that belong to exactly one valid tet,
 // wound outward, with the tag and owning tet of each face.
 struct BoundarySurface {
@@ -142,7 +107,7 @@ struct BoundarySurface {
 BoundarySurface extractBoundary(const TetMesh& mesh);
 
 // Connected components of valid tets (tets sharing a vertex are connected).
-// Returns a piece id per tet (UINT32_MAX for invalid tets), ids numbered in
+// Returns a piece id per tet (kInvalidIndex for invalid tets), ids numbered in
 // order of their smallest tet id; `pieceCount` receives the number of pieces.
 std::vector<uint32_t> computePieces(const TetMesh& mesh, uint32_t* pieceCount);
 

@@ -1,14 +1,15 @@
 // The simulation world: a tet mesh, its clusters and handles, stepped in
-// time. Settings are fixed at construction; the state changes each step.
-// A step is an ordered list of timed stages (see stageNames()).
+// time. Settings are fixed at construction (but for LiveSettings); the
+// state changes each step. A step is an ordered list of timed stages (see
+// stageNames() and lastProfile()); docs/architecture.md follows one.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <span>
 #include <string>
 #include <vector>
 
-#include "csmfrac/clusters.hpp"
 #include "csmfrac/settings.hpp"
 #include "csmfrac/tet_mesh.hpp"
 
@@ -54,9 +55,37 @@ struct LiveSettings {
   FractureMode mode = FractureMode::Thesis;
 };
 
-struct StageTiming {
-  const char* name = "";
-  double ms = 0.0;
+// Where the time of a step went, in milliseconds. The stages run in this
+// order; the fracture stage's parts add up to its time.
+struct StepProfile {
+  static constexpr std::size_t kStageCount = 6;         // handles, sweeps, momentum, integrate, detect, fracture
+  static constexpr std::size_t kFracturePartCount = 5;  // select, cut, separate, rebuild, compact
+  static constexpr std::size_t kFractureStage = 5;
+  std::array<double, kStageCount> stageMs{};
+  std::array<double, kFracturePartCount> fractureMs{};
+  StepProfile& operator+=(const StepProfile& other);
+};
+
+struct ClusterSet;  // internal (src/sim/clusters.hpp)
+
+// A read-only look at the world's clusters (the viewer's overlay, tests).
+// Cluster ids are stable between cuts; a cut invalidates the clusters it
+// changes and appends new ones.
+class ClusterView {
+ public:
+  std::size_t size() const;  // stored clusters, valid or not
+  std::size_t validCount() const;
+  bool valid(uint32_t c) const;
+  uint32_t centerVertex(uint32_t c) const;
+  std::span<const uint32_t> members(uint32_t c) const;  // vertex ids, ascending
+  Vec3f centroid(uint32_t c) const;                      // current, from the last sweep
+  float lambdaMax(uint32_t c) const;                     // largest principal stretch, last sweep
+  int cooldown(uint32_t c) const;                        // steps before it may break again
+
+ private:
+  friend class World;
+  explicit ClusterView(const ClusterSet& set) : m_set(&set) {}
+  const ClusterSet* m_set;
 };
 
 class World {
@@ -71,10 +100,12 @@ class World {
 
   // Advances one time step of settings().solver.dtSeconds.
   void step();
+  // Advances one output frame: settings().solver.substeps steps.
+  void stepFrame();
 
   const WorldSettings& settings() const;
   const TetMesh& mesh() const;
-  const ClusterSet& clusters() const;
+  ClusterView clusters() const;
   std::span<const Vec3f> positions() const;
   std::span<const Vec3f> velocities() const;
   std::span<const Vec3f> restPositions() const;
@@ -84,7 +115,7 @@ class World {
   // Boundary of the current mesh (cached until the topology changes).
   const BoundarySurface& surface() const;
   uint32_t pieceCount() const;
-  // Piece of every vertex, in 0 .. pieceCount() - 1 (UINT32_MAX for a
+  // Piece of every vertex, in 0 .. pieceCount() - 1 (kInvalidIndex for a
   // vertex in no valid tet). Kept current through cuts without labelling
   // the whole mesh again; the numbering is not computePieces' numbering.
   std::span<const uint32_t> vertexPieces() const;
@@ -98,9 +129,18 @@ class World {
   // FractureEvent::centerVertex keeps the id it had at the time of its cut).
   uint64_t compactions() const;
 
-  // Stages of a step, in order, and their times in the last step.
+  // Stages of a step, in order, and the parts of the fracture stage.
   static std::span<const char* const> stageNames();
-  std::span<const StageTiming> lastStageTimings() const;
+  static std::span<const char* const> fracturePartNames();
+  // Times of the last step, and of the last stepFrame (its steps added up).
+  const StepProfile& lastProfile() const;
+  const StepProfile& lastFrameProfile() const;
+
+  // FNV-1a over the bits of every position and velocity, the tets and
+  // their validity: two worlds with equal hashes are (but for a collision)
+  // in the same state. Printed by `csmfrac bench` and pinned in a test, so
+  // any change of results shows.
+  uint64_t stateHash() const;
 
   // Vertices each handle selected, in handle order (for tools and tests).
   const std::vector<std::vector<uint32_t>>& handleVertices() const;
@@ -123,6 +163,7 @@ class World {
 
  private:
   struct State;
+  friend const ClusterSet& clusterSetOf(const World& world);
   std::unique_ptr<State> m_state;
 };
 

@@ -4,8 +4,8 @@ namespace csmfrac {
 
 CompactionMap compactMesh(TetMesh& mesh) {
   CompactionMap map;
-  map.vertex.assign(mesh.vertexCount(), kRemoved);
-  map.tet.assign(mesh.tetCount(), kRemoved);
+  map.vertex.assign(mesh.vertexCount(), kInvalidIndex);
+  map.tet.assign(mesh.tetCount(), kInvalidIndex);
   uint32_t nv = 0, nt = 0;
   for (std::size_t v = 0; v < mesh.vertexCount(); ++v)
     if (mesh.vertexValid[v]) map.vertex[v] = nv++;
@@ -14,7 +14,7 @@ CompactionMap compactMesh(TetMesh& mesh) {
 
   auto keep = [](auto& array, const std::vector<uint32_t>& remap, uint32_t count) {
     for (std::size_t i = 0; i < remap.size(); ++i)
-      if (remap[i] != kRemoved) array[remap[i]] = array[i];
+      if (remap[i] != kInvalidIndex) array[remap[i]] = array[i];
     array.resize(count);
   };
   keep(mesh.restPos, map.vertex, nv);

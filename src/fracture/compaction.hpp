@@ -9,11 +9,10 @@
 
 namespace csmfrac {
 
-inline constexpr uint32_t kRemoved = UINT32_MAX;
 
 struct CompactionMap {
-  std::vector<uint32_t> vertex;  // old vertex id -> new id, or kRemoved
-  std::vector<uint32_t> tet;     // old tet id -> new id, or kRemoved
+  std::vector<uint32_t> vertex;  // old vertex id -> new id, or kInvalidIndex
+  std::vector<uint32_t> tet;     // old tet id -> new id, or kInvalidIndex
 };
 
 // Drops invalid tets and vertices. New ids keep the old order (the maps are

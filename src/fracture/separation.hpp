@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "csmfrac/tet_mesh.hpp"
+#include "mesh/adjacency.hpp"
 
 namespace csmfrac {
 

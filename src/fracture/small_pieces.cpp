@@ -20,7 +20,7 @@ struct TriLess {
   bool operator()(const Tri& a, const Tri& b) const { return a < b; }
 };
 
-// The valid tet other than `t` holding face (a, b, c), or UINT32_MAX.
+// The valid tet other than `t` holding face (a, b, c), or kInvalidIndex.
 uint32_t acrossFace(const TetMesh& mesh, const Csr& vertexTets, uint32_t t, uint32_t a, uint32_t b, uint32_t c) {
   for (const uint32_t* u = vertexTets.begin(a); u != vertexTets.end(a); ++u) {
     if (*u == t || !mesh.tetValid[*u]) continue;
@@ -28,7 +28,7 @@ uint32_t acrossFace(const TetMesh& mesh, const Csr& vertexTets, uint32_t t, uint
     auto has = [&o](uint32_t v) { return o[0] == v || o[1] == v || o[2] == v || o[3] == v; };
     if (has(b) && has(c)) return *u;
   }
-  return UINT32_MAX;
+  return kInvalidIndex;
 }
 
 }  // namespace
@@ -70,7 +70,7 @@ std::size_t keepCrumbsJoined(TetMesh& mesh, const Csr& vertexTets, std::vector<T
         const uint32_t a = tet[fi[0]], b = tet[fi[1]], c = tet[fi[2]];
         if (crack.count(key(a, b, c))) continue;
         const uint32_t n = acrossFace(mesh, vertexTets, t, a, b, c);
-        if (n == UINT32_MAX || inPiece.count(n)) continue;
+        if (n == kInvalidIndex || inPiece.count(n)) continue;
         if (big.count(n)) {
           joinsBig = true;
           break;
@@ -94,7 +94,7 @@ std::size_t keepCrumbsJoined(TetMesh& mesh, const Csr& vertexTets, std::vector<T
         ++removed;
         mesh.faceTag[t][f] = FaceTag::Surface;
         const uint32_t n = acrossFace(mesh, vertexTets, t, a, b, c);
-        if (n == UINT32_MAX) continue;
+        if (n == kInvalidIndex) continue;
         for (int g = 0; g < 4; ++g) {
           const auto& gi = kTetFaces[g];
           if (key(mesh.tets[n][gi[0]], mesh.tets[n][gi[1]], mesh.tets[n][gi[2]]) == key(a, b, c))

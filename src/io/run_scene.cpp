@@ -87,6 +87,7 @@ RunSummary runScene(const Scene& scene, const RunOptions& options) {
     }
   } closeCsv{csv};
   const auto stageNames = World::stageNames();
+  const auto partNames = World::fracturePartNames();
   if (options.writeFiles) {
     fs::create_directories(framesDir, ec);
     if (ec) throw Error(ErrorKind::Io, summary.outputDir + ": cannot create output directory: " + ec.message());
@@ -101,6 +102,7 @@ RunSummary runScene(const Scene& scene, const RunOptions& options) {
     if (!csv) throw Error(ErrorKind::Io, csvPath.string() + ": cannot open for writing");
     std::fprintf(csv, "frame,time_s,frame_ms");
     for (const char* name : stageNames) std::fprintf(csv, ",%s_ms", name);
+    for (const char* name : partNames) std::fprintf(csv, ",fracture_%s_ms", name);
     std::fprintf(csv, ",fracture_events,pieces\n");
   }
 
@@ -109,24 +111,20 @@ RunSummary runScene(const Scene& scene, const RunOptions& options) {
   std::vector<std::pair<double, std::string>> pvdEntries;
   double beforeFractureSum = 0.0;
   int beforeFractureFrames = 0;
-  const int substeps = scene.world.solver.substeps;
-  std::vector<double> stageMs(stageNames.size());
+  std::vector<std::vector<float>> partSamples(partNames.size());
   if (options.onWorld) {
     auto w0 = std::chrono::steady_clock::now();
     options.onWorld(world, 0);
     summary.outputSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
   }
   for (int frame = 1; frame <= scene.frames; ++frame) {
-    std::fill(stageMs.begin(), stageMs.end(), 0.0);
     auto t0 = std::chrono::steady_clock::now();
-    for (int s = 0; s < substeps; ++s) {
-      world.step();
-      auto timings = world.lastStageTimings();
-      for (std::size_t i = 0; i < timings.size(); ++i) stageMs[i] += timings[i].ms;
-    }
+    world.stepFrame();
     double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     frameMs.push_back(float(ms));
-    for (std::size_t i = 0; i < stageMs.size(); ++i) stageSamples[i].push_back(float(stageMs[i]));
+    const StepProfile& profile = world.lastFrameProfile();
+    for (std::size_t i = 0; i < stageNames.size(); ++i) stageSamples[i].push_back(float(profile.stageMs[i]));
+    for (std::size_t i = 0; i < partNames.size(); ++i) partSamples[i].push_back(float(profile.fractureMs[i]));
     if (world.fractureEvents() == 0) {
       beforeFractureSum += ms;
       ++beforeFractureFrames;
@@ -151,7 +149,8 @@ RunSummary runScene(const Scene& scene, const RunOptions& options) {
     }
     if (csv) {
       std::fprintf(csv, "%d,%.6f,%.6f", frame, world.time(), ms);
-      for (double stage : stageMs) std::fprintf(csv, ",%.6f", stage);
+      for (double stage : world.lastFrameProfile().stageMs) std::fprintf(csv, ",%.6f", stage);
+      for (double part : world.lastFrameProfile().fractureMs) std::fprintf(csv, ",%.6f", part);
       std::fprintf(csv, ",%llu,%u\n", static_cast<unsigned long long>(world.fractureEvents()), world.pieceCount());
     }
     if (options.onWorld) options.onWorld(world, frame);
@@ -175,7 +174,8 @@ RunSummary runScene(const Scene& scene, const RunOptions& options) {
   summary.fractureEvents = world.fractureEvents();
   summary.events = world.fractureLog();
   summary.compactions = world.compactions();
-  summary.substeps = substeps;
+  summary.substeps = scene.world.solver.substeps;
+  summary.stateHash = world.stateHash();
   summary.restVolumeFinal = totalRestVolume(world.mesh());
   summary.massFinal = totalMass(world.mesh());
   for (std::size_t v = 0; v < world.mesh().vertexCount(); ++v)
@@ -184,6 +184,8 @@ RunSummary runScene(const Scene& scene, const RunOptions& options) {
   summary.msPerFrameBeforeFirstFracture = beforeFractureFrames > 0 ? beforeFractureSum / beforeFractureFrames : 0.0;
   for (std::size_t i = 0; i < stageNames.size(); ++i)
     summary.stages.emplace_back(stageNames[i], timingStats({stageSamples[i].begin(), stageSamples[i].end()}));
+  for (std::size_t i = 0; i < partNames.size(); ++i)
+    summary.fractureParts.emplace_back(partNames[i], timingStats({partSamples[i].begin(), partSamples[i].end()}));
 
   if (!options.writeFiles) return summary;
   const bool csvOk = std::fclose(csv) == 0;
@@ -195,6 +197,12 @@ RunSummary runScene(const Scene& scene, const RunOptions& options) {
   // Last, so its presence means the run finished.
   writeFileAtomic((outDir / "summary.json").string(), summaryJsonText(summary));
   return summary;
+}
+
+std::string stateHashText(uint64_t hash) {
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
+  return text;
 }
 
 std::string summaryJsonText(const RunSummary& s) {
@@ -239,6 +247,10 @@ std::string summaryJsonText(const RunSummary& s) {
   nlohmann::json stages = nlohmann::json::object();
   for (const auto& [name, t] : s.stages) stages[name] = stats(t);
   j["stages_ms_per_frame"] = stages;
+  nlohmann::json parts = nlohmann::json::object();
+  for (const auto& [name, t] : s.fractureParts) parts[name] = stats(t);
+  j["fracture_parts_ms_per_frame"] = parts;
+  j["state_hash"] = stateHashText(s.stateHash);
   j["frames_written"] = s.framesWritten;
   j["output_seconds"] = s.outputSeconds;
   return j.dump(2) + "\n";

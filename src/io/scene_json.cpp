@@ -157,9 +157,11 @@ MaterialSettings readMaterial(const SceneNode& node) {
   return material;
 }
 
-std::string readBackend(const SceneNode& node) {
+// Only "cpu" runs today, so the value is checked and not stored: there is
+// nothing for the world to choose between yet.
+void checkBackend(const SceneNode& node) {
   const std::string backend = node.string();
-  if (backend == "cpu") return backend;
+  if (backend == "cpu") return;
   if (backend == "cuda") node.fail("the CUDA backend is not built yet; use \"cpu\"");
   node.fail("\"" + backend + "\" is not a known backend (only \"cpu\" is available)");
 }
@@ -173,7 +175,7 @@ SolverSettings readSolver(const SceneNode& node) {
                                          {toString(SweepType::Jacobi), SweepType::Jacobi},
                                          {toString(SweepType::ColoredGaussSeidel), SweepType::ColoredGaussSeidel}});
   }
-  if (auto v = node.find("backend")) solver.backend = readBackend(*v);
+  if (auto v = node.find("backend")) checkBackend(*v);
   if (auto v = node.find("dt")) solver.dtSeconds = v->real(kTimeStepRange);
   if (auto v = node.find("gravity")) solver.gravity = v->vec3();
   if (auto v = node.find("threads")) solver.threads = v->integer(1, 256);

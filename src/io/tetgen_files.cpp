@@ -165,7 +165,7 @@ RawTetMesh readTetGen(const std::string& path) {
 
 void writeTetGen(const TetMesh& mesh, const std::string& path) {
   const std::string base = tetGenBase(path);
-  std::vector<uint32_t> newIndex(mesh.vertexCount(), UINT32_MAX);
+  std::vector<uint32_t> newIndex(mesh.vertexCount(), kInvalidIndex);
   std::size_t vertexCount = 0;
   for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
     if (mesh.vertexValid[v]) newIndex[v] = static_cast<uint32_t>(vertexCount++);
@@ -180,8 +180,8 @@ void writeTetGen(const TetMesh& mesh, const std::string& path) {
     Tet out{};
     for (int k = 0; k < 4; ++k) {
       const uint32_t v = mesh.tets[t][k];
-      out[k] = v < newIndex.size() ? newIndex[v] : UINT32_MAX;
-      if (out[k] == UINT32_MAX) {
+      out[k] = v < newIndex.size() ? newIndex[v] : kInvalidIndex;
+      if (out[k] == kInvalidIndex) {
         throw Error(ErrorKind::Usage, locate(base + ".ele", 0,
                                              "valid tet " + std::to_string(t) + " uses invalid vertex " +
                                                  std::to_string(v)));
@@ -193,7 +193,7 @@ void writeTetGen(const TetMesh& mesh, const std::string& path) {
   std::string nodeText;
   appendFormatted(nodeText, "%zu 3 0 0\n", vertexCount);
   for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
-    if (newIndex[v] == UINT32_MAX) continue;
+    if (newIndex[v] == kInvalidIndex) continue;
     // %.9g is enough digits for any float to read back bit for bit.
     const Vec3f& p = mesh.restPos[v];
     appendFormatted(nodeText, "%u %.9g %.9g %.9g\n", newIndex[v], double(p.x), double(p.y), double(p.z));

@@ -5,7 +5,7 @@
 
 #include "csmfrac/error.hpp"
 #include "csmfrac/mesh_io.hpp"
-#include "io/tetgen_bridge.hpp"
+#include "mesh/tetgen_bridge.hpp"
 #include "io/text_lines.hpp"
 
 namespace csmfrac {
@@ -14,7 +14,7 @@ RawTetMesh tetrahedralize(const TriangleSurface& surface, const std::string& swi
   std::vector<std::vector<uint32_t>> facets;
   facets.reserve(surface.triangles.size());
   for (const Tri& tri : surface.triangles) facets.push_back({tri[0], tri[1], tri[2]});
-  return io::tetrahedralizePolygons(surface.points, facets, switches, surface.source);
+  return tetrahedralizePolygons(surface.points, facets, switches, surface.source);
 }
 
 RawTetMesh readMeshFile(const std::string& path, const std::string& switches) {

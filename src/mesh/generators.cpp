@@ -10,7 +10,7 @@
 
 #include "csmfrac/error.hpp"
 #include "csmfrac/mesh_io.hpp"
-#include "io/tetgen_bridge.hpp"
+#include "mesh/tetgen_bridge.hpp"
 
 namespace csmfrac {
 namespace {
@@ -150,7 +150,7 @@ RawTetMesh makeTetGenBox(const Vec3d& origin, const Vec3d& size, const std::stri
   const std::vector<std::vector<uint32_t>> faces = {
       {0, 2, 6, 4}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 3, 7, 6}, {0, 1, 3, 2}, {4, 5, 7, 6}};
   const std::string source = "makeTetGenBox(" + formatVec(origin) + ", " + formatVec(size) + ", \"" + switches + "\")";
-  return io::tetrahedralizePolygons(corners, faces, switches, source);
+  return tetrahedralizePolygons(corners, faces, switches, source);
 }
 
 }  // namespace csmfrac

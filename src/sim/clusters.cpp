@@ -4,9 +4,10 @@
 // gradient F = Apq Aqq^-1 used by fracture detection.
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 
 #include "core/mat3.hpp"
-#include "csmfrac/clusters.hpp"
+#include "sim/clusters.hpp"
 
 namespace csmfrac {
 
@@ -25,23 +26,29 @@ std::size_t ClusterSet::validCount() const {
 
 namespace {
 
+// Mass weights (Gauss-Seidel, and the flatness test of every build).
+auto massOf(const TetMesh& mesh) {
+  return [&mesh](uint32_t m) { return mesh.mass[m]; };
+}
+
 // Appends one cluster: its members (ascending, with their weights), rest
 // offsets from c0, 1 / total weight, Aqq^-1, and a fresh state.
 template <typename Weight>
-uint32_t appendCluster(ClusterSet& cs, const TetMesh& mesh, uint32_t center, const uint32_t* members,
-                       const uint32_t* membersEnd, Weight weight, const Vec3d& c0, double wsum, const Mat3d& inv) {
+uint32_t appendCluster(ClusterSet& cs, const TetMesh& mesh, uint32_t center, std::span<const uint32_t> members,
+                       Weight weight, const RestShape& shape) {
   const uint32_t c = uint32_t(cs.size());
-  for (const uint32_t* m = members; m != membersEnd; ++m) {
-    cs.memberVertex.push_back(*m);
-    cs.memberWeight.push_back(weight(*m));
-    cs.memberRestOffset.push_back((mesh.restPos[*m].cast<double>() - c0).cast<float>());
+  const Vec3d& c0 = shape.c0;
+  for (uint32_t m : members) {
+    cs.memberVertex.push_back(m);
+    cs.memberWeight.push_back(weight(m));
+    cs.memberRestOffset.push_back((mesh.restPos[m].cast<double>() - c0).cast<float>());
     cs.memberCluster.push_back(c);
   }
   cs.offsets.push_back(uint32_t(cs.memberVertex.size()));
   cs.centerVertex.push_back(center);
   cs.restCentroid.push_back(c0.cast<float>());
-  cs.invTotalWeight.push_back(float(1.0 / wsum));
-  Mat3f invf = inv.cast<float>();
+  cs.invTotalWeight.push_back(float(1.0 / shape.totalWeight));
+  Mat3f invf = shape.invAqq.cast<float>();
   cs.invAqq.push_back({invf.c0.x, invf.c0.y, invf.c0.z, invf.c1.x, invf.c1.y, invf.c1.z, invf.c2.x,
                        invf.c2.y, invf.c2.z});
   cs.rotation.push_back(RestQuat{});
@@ -52,25 +59,6 @@ uint32_t appendCluster(ClusterSet& cs, const TetMesh& mesh, uint32_t center, con
   cs.crackNormalRest.push_back(Vec3f{1, 0, 0});
   cs.centroid.push_back(c0.cast<float>());
   return c;
-}
-
-// Mass-weighted rest centroid c0, total weight and Aqq^-1 of a member
-// list; false when it has no mass or a flat rest shape (singular Aqq).
-bool massShape(const TetMesh& mesh, const std::vector<uint32_t>& members, Vec3d& c0, double& wsum, Mat3d& inv) {
-  wsum = 0.0;
-  c0 = Vec3d{};
-  for (uint32_t m : members) {
-    wsum += double(mesh.mass[m]);
-    c0 += mesh.restPos[m].cast<double>() * double(mesh.mass[m]);
-  }
-  if (!(wsum > 0.0)) return false;
-  c0 = c0 / wsum;
-  Mat3d aqq = Mat3d::zero();
-  for (uint32_t m : members) {
-    Vec3d q = mesh.restPos[m].cast<double>() - c0;
-    aqq.addOuter(q * double(mesh.mass[m]), q);
-  }
-  return invert(aqq, inv, 1e-9);
 }
 
 }  // namespace
@@ -90,10 +78,7 @@ ClusterSet buildClusters(const TetMesh& mesh, const Csr& oneRing, WeightMode mod
     members.assign(1, uint32_t(v));
     members.insert(members.end(), oneRing.begin(v), oneRing.end(v));
     std::sort(members.begin(), members.end());
-    double wsum = 0.0;
-    Vec3d c0{};
-    Mat3d inv;
-    if (!massShape(mesh, members, c0, wsum, inv)) continue;  // flat cluster: cannot define F
+    if (restShape(mesh, members, massOf(mesh)).flat) continue;  // cannot define F
     keptCenter.push_back(uint32_t(v));
     keptMembers.insert(keptMembers.end(), members.begin(), members.end());
     keptOffsets.push_back(uint32_t(keptMembers.size()));
@@ -117,26 +102,10 @@ ClusterSet buildClusters(const TetMesh& mesh, const Csr& oneRing, WeightMode mod
   cs.buildId = ++builds;
   cs.memberVertex.reserve(keptMembers.size());
   for (std::size_t k = 0; k < keptCenter.size(); ++k) {
-    const uint32_t begin = keptOffsets[k], end = keptOffsets[k + 1];
-    double wsum = 0.0;
-    Vec3d c0{};
-    for (uint32_t i = begin; i < end; ++i) {
-      uint32_t m = keptMembers[i];
-      wsum += weight[m];
-      c0 += mesh.restPos[m].cast<double>() * double(weight[m]);
-    }
-    c0 = c0 / wsum;
-    Mat3d aqq = Mat3d::zero();
-    for (uint32_t i = begin; i < end; ++i) {
-      uint32_t m = keptMembers[i];
-      Vec3d q = mesh.restPos[m].cast<double>() - c0;
-      aqq.addOuter(q * double(weight[m]), q);
-    }
-    Mat3d inv;
-    invert(aqq, inv, 0.0);  // non-singular: pass 1 checked the same shape
-
-    appendCluster(cs, mesh, keptCenter[k], keptMembers.data() + begin, keptMembers.data() + end,
-                  [&weight](uint32_t m) { return weight[m]; }, c0, wsum, inv);
+    const std::span<const uint32_t> list(keptMembers.data() + keptOffsets[k], keptMembers.data() + keptOffsets[k + 1]);
+    auto weightOf = [&weight](uint32_t m) { return weight[m]; };
+    // Pass 1 decided flatness on mass weights; these weights give the same shape.
+    appendCluster(cs, mesh, keptCenter[k], list, weightOf, restShape(mesh, list, weightOf));
   }
 
   // vertex -> slots, ascending by slot (so by cluster id): fixed gather order.
@@ -147,7 +116,7 @@ ClusterSet buildClusters(const TetMesh& mesh, const Csr& oneRing, WeightMode mod
   std::vector<uint32_t> cursor(cs.vertexSlots.offsets.begin(), cs.vertexSlots.offsets.end() - 1);
   for (std::size_t s = 0; s < cs.memberVertex.size(); ++s)
     cs.vertexSlots.items[cursor[cs.memberVertex[s]]++] = uint32_t(s);
-  cs.clusterOfVertex.assign(nv, UINT32_MAX);
+  cs.clusterOfVertex.assign(nv, kInvalidIndex);
   for (uint32_t k = 0; k < cs.size(); ++k) cs.clusterOfVertex[cs.centerVertex[k]] = k;
   cs.clusterCount = std::move(clusterCount);
   return cs;
@@ -164,50 +133,31 @@ void clusterMembers(const TetMesh& mesh, const Csr& vertexTets, uint32_t v, std:
   members.erase(std::unique(members.begin(), members.end()), members.end());
 }
 
-// Weighted rest shape exactly as pass 2 of buildClusters computes it.
-template <typename Weight>
-void weightedShape(const TetMesh& mesh, const std::vector<uint32_t>& members, Weight weightOf, Vec3d& c0,
-                   double& wsum, Mat3d& inv) {
-  wsum = 0.0;
-  c0 = Vec3d{};
-  for (uint32_t m : members) {
-    wsum += weightOf(m);
-    c0 += mesh.restPos[m].cast<double>() * double(weightOf(m));
-  }
-  c0 = c0 / wsum;
-  Mat3d aqq = Mat3d::zero();
-  for (uint32_t m : members) {
-    Vec3d q = mesh.restPos[m].cast<double>() - c0;
-    aqq.addOuter(q * double(weightOf(m)), q);
-  }
-  invert(aqq, inv, 0.0);
-}
-
 }  // namespace
 
 void rebuildClustersAt(ClusterSet& cs, const TetMesh& mesh, const Csr& vertexTets,
                        const std::vector<uint32_t>& centers, WeightMode mode) {
   const std::size_t nv = mesh.vertexCount();
-  cs.clusterOfVertex.resize(nv, UINT32_MAX);
+  cs.clusterOfVertex.resize(nv, kInvalidIndex);
   std::vector<uint32_t> members;
   auto invalidate = [&cs](uint32_t v) {
     uint32_t& slot = cs.clusterOfVertex[v];
-    if (slot != UINT32_MAX) {
+    if (slot != kInvalidIndex) {
       cs.valid[slot] = 0;
       ++cs.invalidCount;
     }
-    slot = UINT32_MAX;
+    slot = kInvalidIndex;
   };
 
   // Whether v still has a cluster: its members, and the mass-weighted shape
   // that decides keeping it (as pass 1 of buildClusters).
-  double wsum = 0.0;
-  Vec3d c0{};
-  Mat3d inv;
+  RestShape shape;
   auto keeps = [&](uint32_t v) {
     if (!mesh.vertexValid[v]) return false;
     clusterMembers(mesh, vertexTets, v, members);
-    return members.size() >= 4 && massShape(mesh, members, c0, wsum, inv);
+    if (members.size() < 4) return false;
+    shape = restShape(mesh, members, massOf(mesh));
+    return !shape.flat;
   };
 
   if (mode == WeightMode::Mass) {
@@ -216,8 +166,7 @@ void rebuildClustersAt(ClusterSet& cs, const TetMesh& mesh, const Csr& vertexTet
       invalidate(v);
       // Mass weights: buildClusters' two passes give the same numbers as this one.
       if (!keeps(v)) continue;
-      cs.clusterOfVertex[v] = appendCluster(cs, mesh, v, members.data(), members.data() + members.size(),
-                                            [&mesh](uint32_t m) { return mesh.mass[m]; }, c0, wsum, inv);
+      cs.clusterOfVertex[v] = appendCluster(cs, mesh, v, members, massOf(mesh), shape);
     }
     return;
   }
@@ -230,7 +179,7 @@ void rebuildClustersAt(ClusterSet& cs, const TetMesh& mesh, const Csr& vertexTet
   for (std::size_t i = 0; i < centers.size(); ++i) {
     const uint32_t v = centers[i];
     const uint32_t old = cs.clusterOfVertex[v];
-    if (old != UINT32_MAX && cs.valid[old])
+    if (old != kInvalidIndex && cs.valid[old])
       for (uint32_t s = cs.offsets[old]; s < cs.offsets[old + 1]; ++s) {
         --cs.clusterCount[cs.memberVertex[s]];
         counted.push_back(cs.memberVertex[s]);
@@ -264,8 +213,7 @@ void rebuildClustersAt(ClusterSet& cs, const TetMesh& mesh, const Csr& vertexTet
 
   std::vector<uint32_t> slotRows(counted);  // rows of vertexSlots to redo
   auto build = [&](uint32_t v, const std::vector<uint32_t>& list) {
-    weightedShape(mesh, list, weight, c0, wsum, inv);
-    const uint32_t k = appendCluster(cs, mesh, v, list.data(), list.data() + list.size(), weight, c0, wsum, inv);
+    const uint32_t k = appendCluster(cs, mesh, v, list, weight, restShape(mesh, list, weight));
     cs.clusterOfVertex[v] = k;
     slotRows.insert(slotRows.end(), list.begin(), list.end());
     return k;
@@ -273,7 +221,7 @@ void rebuildClustersAt(ClusterSet& cs, const TetMesh& mesh, const Csr& vertexTet
   for (uint32_t v : reweigh) {
     if (std::binary_search(centers.begin(), centers.end(), v)) continue;  // rebuilt below
     const uint32_t old = cs.clusterOfVertex[v];
-    if (old == UINT32_MAX || !cs.valid[old]) continue;
+    if (old == kInvalidIndex || !cs.valid[old]) continue;
     const std::vector<uint32_t> list(cs.memberVertex.begin() + cs.offsets[old],
                                      cs.memberVertex.begin() + cs.offsets[old + 1]);
     invalidate(v);
@@ -291,8 +239,8 @@ void rebuildClustersAt(ClusterSet& cs, const TetMesh& mesh, const Csr& vertexTet
     clusterMembers(mesh, vertexTets, u, members);  // the centres whose clusters may hold u
     std::vector<uint32_t> row;
     for (uint32_t c : members) {
-      const uint32_t k = c < cs.clusterOfVertex.size() ? cs.clusterOfVertex[c] : UINT32_MAX;
-      if (k == UINT32_MAX || !cs.valid[k]) continue;
+      const uint32_t k = c < cs.clusterOfVertex.size() ? cs.clusterOfVertex[c] : kInvalidIndex;
+      if (k == kInvalidIndex || !cs.valid[k]) continue;
       const uint32_t* first = cs.memberVertex.data() + cs.offsets[k];
       const uint32_t* last = cs.memberVertex.data() + cs.offsets[k + 1];
       const uint32_t* at = std::lower_bound(first, last, u);
@@ -300,6 +248,28 @@ void rebuildClustersAt(ClusterSet& cs, const TetMesh& mesh, const Csr& vertexTet
     }
     cs.vertexSlots.setRow(u, std::move(row));
   }
+}
+
+ClusterSet rebuildKeepingState(const ClusterSet& old, const TetMesh& mesh, const Csr& vertexTets, WeightMode mode,
+                               std::span<const uint32_t> oldToNew) {
+  ClusterSet fresh = buildClusters(mesh, buildOneRing(mesh, vertexTets), mode);
+  for (uint32_t k = 0; k < old.size(); ++k) {
+    if (!old.valid[k]) continue;  // replaced by a later cluster of the same centre
+    const uint32_t v = oldToNew.empty() ? old.centerVertex[k] : oldToNew[old.centerVertex[k]];
+    if (v >= fresh.clusterOfVertex.size() || fresh.clusterOfVertex[v] == kInvalidIndex) continue;
+    copyClusterState(fresh, fresh.clusterOfVertex[v], old, k);
+  }
+  return fresh;
+}
+
+float clusterRadius(const ClusterSet& cs, uint32_t c) {
+  float r = 0.0f;
+  for (uint32_t s = cs.offsets[c]; s < cs.offsets[c + 1]; ++s) r = std::max(r, norm(cs.memberRestOffset[s]));
+  return r;
+}
+
+double deadClusterFraction(const ClusterSet& cs) {
+  return cs.size() == 0 ? 0.0 : double(cs.invalidCount) / double(cs.size());
 }
 
 }  // namespace csmfrac

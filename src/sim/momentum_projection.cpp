@@ -20,14 +20,13 @@ namespace csmfrac {
 
 void projectMomentum(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, uint32_t pieceCount,
                      const std::vector<uint8_t>& pinned, std::vector<Vec3f>& goals, MomentumScratch& scratch) {
-  constexpr uint32_t kNone = kNoPiece;
 
   // assign() reuses the vectors' storage: no allocation once they are big enough.
   std::vector<MomentumScratch::Sums>& piece = scratch.piece;
   piece.assign(pieceCount, MomentumScratch::Sums{});
   for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
     uint32_t p = vertexPiece[v];
-    if (p == kNone) continue;
+    if (p == kInvalidIndex) continue;
     piece[p].held = piece[p].held || pinned[v];
     double m = mesh.mass[v];
     piece[p].mass += m;
@@ -43,7 +42,7 @@ void projectMomentum(const TetMesh& mesh, const std::vector<uint32_t>& vertexPie
   for (uint32_t p = 0; p < pieceCount; ++p) center[p] = piece[p].mass > 0.0 ? piece[p].moment / piece[p].mass : Vec3d{};
   for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
     uint32_t p = vertexPiece[v];
-    if (p == kNone || piece[p].held) continue;
+    if (p == kInvalidIndex || piece[p].held) continue;
     double m = mesh.mass[v];
     Vec3d r = mesh.pos[v].cast<double>() - center[p];
     torque[p] += cross(r, (goals[v] - mesh.pos[v]).cast<double>()) * m;
@@ -68,7 +67,7 @@ void projectMomentum(const TetMesh& mesh, const std::vector<uint32_t>& vertexPie
   }
   for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
     uint32_t p = vertexPiece[v];
-    if (p == kNone || !apply[p]) continue;
+    if (p == kInvalidIndex || !apply[p]) continue;
     Vec3d r = mesh.pos[v].cast<double>() - center[p];
     goals[v] = (goals[v].cast<double>() - shift[p] - cross(spin[p], r)).cast<float>();
   }

@@ -10,7 +10,6 @@
 
 namespace csmfrac {
 
-inline constexpr uint32_t kNoPiece = UINT32_MAX;
 
 // Per-piece sums, kept between steps so a step allocates nothing.
 struct MomentumScratch {
@@ -25,7 +24,7 @@ struct MomentumScratch {
   std::vector<uint8_t> apply;
 };
 
-// `vertexPiece` gives each vertex's piece (kNoPiece when in no valid tet).
+// `vertexPiece` gives each vertex's piece (kInvalidIndex when in no valid tet).
 void projectMomentum(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, uint32_t pieceCount,
                      const std::vector<uint8_t>& pinned, std::vector<Vec3f>& goals, MomentumScratch& scratch);
 

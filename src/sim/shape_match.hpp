@@ -9,7 +9,7 @@
 #include "core/rotation_extraction.hpp"
 #include "core/simd4.hpp"
 #include "core/sym_eigen3.hpp"
-#include "csmfrac/clusters.hpp"
+#include "sim/clusters.hpp"
 
 namespace csmfrac {
 

@@ -23,7 +23,7 @@ __attribute__((target_clones("avx2", "default"))) void sweepGaussSeidel(ClusterS
     const bool last = params.analyze && it + 1 == params.iterations;
     for (uint32_t i = 0; i < count; ++i) {
       const uint32_t c = byVertex.empty() ? i : byVertex[i];
-      if (c == UINT32_MAX || !cs.valid[c]) continue;
+      if (c == kInvalidIndex || !cs.valid[c]) continue;
       ClusterFit fit = fitCluster(cs, c, pos, params.warmRotationIterations, params.coldRotationIterations);
       if (last) analyzeStretch(cs, c, fit);
       writeGoals(cs, c, fit, pos, pin);

@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "core/mat3.hpp"
-#include "csmfrac/clusters.hpp"
+#include "sim/clusters.hpp"
 
 namespace csmfrac {
 

@@ -123,7 +123,15 @@ TEST(AppsCli, RunWritesEveryFileAndTheyAgreeWithSummary) {
   EXPECT_NE(lastRow.find("," + std::to_string(int(s["fracture_events"])) + "," + std::to_string(int(s["pieces"])) + "\n"),
             std::string::npos)
       << lastRow;
-  EXPECT_EQ(csv.rfind("frame,time_s,frame_ms,handles_ms,sweeps_ms,integrate_ms,detect_ms", 0), 0u);
+  EXPECT_EQ(csv.rfind("frame,time_s,frame_ms,handles_ms,sweeps_ms,momentum_ms,integrate_ms,detect_ms,fracture_ms,"
+                      "fracture_select_ms,fracture_cut_ms,fracture_separate_ms,fracture_rebuild_ms,"
+                      "fracture_compact_ms,fracture_events,pieces\n",
+                      0),
+            0u);
+  // The fracture parts are in the summary too, and the state hash.
+  for (const char* part : {"select", "cut", "separate", "rebuild", "compact"})
+    EXPECT_TRUE(s["fracture_parts_ms_per_frame"].contains(part)) << part;
+  EXPECT_EQ(s["state_hash"].get<std::string>().size(), 16u);
 
   // The last frame's scripted end moved by the keyframed 0.1 in x.
   std::string last = slurp(dir / "out" / "frames" / "surface_00012.obj");
@@ -193,7 +201,8 @@ TEST(AppsCli, SameSceneTwiceGivesIdenticalOutput) {
   nlohmann::json a = nlohmann::json::parse(slurp(dir / "a" / "summary.json"));
   nlohmann::json b = nlohmann::json::parse(slurp(dir / "b" / "summary.json"));
   for (nlohmann::json* j : {&a, &b})
-    for (const char* key : {"ms_per_frame", "ms_per_frame_before_first_fracture", "stages_ms_per_frame", "output_seconds"})
+    for (const char* key : {"ms_per_frame", "ms_per_frame_before_first_fracture", "stages_ms_per_frame",
+                            "fracture_parts_ms_per_frame", "output_seconds"})
       j->erase(key);
   EXPECT_EQ(a, b);
   EXPECT_EQ(a["fracture_events"], 2);

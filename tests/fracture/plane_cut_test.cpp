@@ -12,7 +12,7 @@
 #include "fracture/plane_cut.hpp"
 #include "fracture/separation.hpp"
 #include "fracture/small_pieces.hpp"
-#include "sim/piece_split.hpp"
+#include "mesh/pieces.hpp"
 #include "mesh/face_key.hpp"
 #include "test_meshes.hpp"
 
@@ -312,7 +312,7 @@ TEST(FractureCut, RandomPlanesOnCube494KeepEveryInvariant) {
       CompactionMap map = compactMesh(mesh);
       EXPECT_EQ(mesh.tetCount(), validTets);
       EXPECT_EQ(mesh.vertexCount(), validVertices);
-      EXPECT_EQ(map.tet.size() - std::count(map.tet.begin(), map.tet.end(), kRemoved), validTets);
+      EXPECT_EQ(map.tet.size() - std::count(map.tet.begin(), map.tet.end(), kInvalidIndex), validTets);
       uint32_t piecesAfter = 0;
       computePieces(mesh, &piecesAfter);
       EXPECT_EQ(piecesAfter, piecesBefore);

@@ -9,6 +9,7 @@
 #include "csmfrac/run.hpp"
 #include "csmfrac/scene.hpp"
 #include "csmfrac/world.hpp"
+#include "world/world_internal.hpp"
 #include "test_meshes.hpp"
 
 namespace csmfrac {
@@ -55,7 +56,7 @@ void expectWorldInvariants(const World& world, double volume0, double mass0) {
   for (uint32_t t = 0; t < mesh.tetCount(); ++t)
     if (mesh.tetValid[t])
       for (uint32_t v : mesh.tets[t]) vertexPiece[v] = tetPiece[t];
-  const ClusterSet& cs = world.clusters();
+  const ClusterSet& cs = clusterSetOf(world);
   for (uint32_t c = 0; c < cs.size(); ++c) {
     if (!cs.valid[c]) continue;
     for (uint32_t s = cs.offsets[c]; s < cs.offsets[c + 1]; ++s)
@@ -231,7 +232,7 @@ void expectClustersAsIfRebuilt(const World& world, WeightMode mode, const std::s
   EXPECT_EQ(valid, mesh.vertexValid) << label;
 
   const ClusterSet full = buildClusters(mesh, buildOneRing(mesh, buildVertexTets(mesh)), mode);
-  const ClusterSet& local = world.clusters();
+  const ClusterSet& local = clusterSetOf(world);
   EXPECT_EQ(local.validCount(), full.validCount()) << label;
   for (uint32_t k = 0; k < full.size(); ++k) {
     const uint32_t v = full.centerVertex[k];

@@ -123,7 +123,6 @@ TEST(SceneDefaults, MinimalSceneHasEveryDefault) {
 
   const SolverSettings& s = scene.world.solver;
   EXPECT_EQ(s.sweep, SweepType::GaussSeidel);
-  EXPECT_EQ(s.backend, "cpu");
   EXPECT_EQ(s.dtSeconds, 1.0 / 60.0);
   EXPECT_EQ(s.gravity, (Vec3d{0.0, -9.81, 0.0}));
   EXPECT_EQ(s.threads, 1);

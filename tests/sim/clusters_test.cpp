@@ -9,7 +9,7 @@
 #include <set>
 #include <vector>
 
-#include "csmfrac/clusters.hpp"
+#include "sim/clusters.hpp"
 #include "test_meshes.hpp"
 
 namespace csmfrac {

@@ -187,7 +187,7 @@ TEST(WorldRigid, AlphaOneSpinningObjectStaysRigid) {
       world.step();
       worstStrain = std::max(worstStrain, test::maxEdgeStrain(world.mesh(), world.positions()));
       for (std::size_t c = 0; c < world.clusters().size(); ++c)
-        if (world.clusters().valid[c]) worstLambda = std::max(worstLambda, double(world.clusters().lambdaMax[c]));
+        if (world.clusters().valid(c)) worstLambda = std::max(worstLambda, double(world.clusters().lambdaMax(c)));
     }
     const double seconds = world.time();
     test::RigidFit fit = test::fitRigid(world.mesh(), world.positions());

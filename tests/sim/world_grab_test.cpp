@@ -6,6 +6,7 @@
 
 #include "csmfrac/error.hpp"
 #include "csmfrac/world.hpp"
+#include "world/world_internal.hpp"
 #include "test_meshes.hpp"
 
 namespace csmfrac {
@@ -69,7 +70,7 @@ TEST(WorldLive, SettingsChangeWhileRunningAndAreChecked) {
   world.setLiveSettings(live);
   EXPECT_EQ(world.settings().solver.sweep, SweepType::Jacobi);
   EXPECT_EQ(world.settings().material.alpha, 0.5);
-  EXPECT_FALSE(world.clusters().vertexSlots.offsets.empty());
+  EXPECT_FALSE(clusterSetOf(world).vertexSlots.offsets.empty());
   for (int i = 0; i < 3; ++i) world.step();
   for (const Vec3f& p : world.positions()) ASSERT_TRUE(isFinite(p));
   live.sweep = SweepType::ColoredGaussSeidel;

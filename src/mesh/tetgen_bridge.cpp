@@ -14,7 +14,7 @@
 // ("Exception: All vertices are coplanar", failed asserts) even with "Q",
 // and the user should see only the one-line error. Flat input, which trips
 // such an assert in TetGen's predicates, is refused before forking.
-#include "io/tetgen_bridge.hpp"
+#include "mesh/tetgen_bridge.hpp"
 
 #include <fcntl.h>
 #include <pthread.h>
@@ -33,7 +33,7 @@
 
 #include "csmfrac/error.hpp"
 
-namespace csmfrac::io {
+namespace csmfrac {
 namespace {
 
 // TetGen's failure codes (see terminatetetgen() in tetgen.h), worded for a
@@ -317,4 +317,4 @@ RawTetMesh tetrahedralizePolygons(const std::vector<Vec3d>& points,
   return raw;
 }
 
-}  // namespace csmfrac::io
+}  // namespace csmfrac

@@ -1,12 +1,17 @@
 // Clusters for Clustered Shape Matching: one per vertex, made of the vertex
 // and its 1-ring (thesis §4.2). Stored as compressed rows so the sweeps walk
 // contiguous member arrays; clusters appended by fracture go at the end.
+// Internal: users see clusters through World::clusters() (a ClusterView).
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
+#include "core/mat3.hpp"
+
 #include "csmfrac/tet_mesh.hpp"
+#include "mesh/adjacency.hpp"
 
 namespace csmfrac {
 
@@ -50,7 +55,7 @@ struct ClusterSet {
   Csr vertexSlots;
   // vertex -> how many valid clusters hold it (the Jacobi weights' divisor).
   std::vector<uint32_t> clusterCount;
-  // vertex -> its valid cluster, UINT32_MAX where it has none.
+  // vertex -> its valid cluster, kInvalidIndex where it has none.
   std::vector<uint32_t> clusterOfVertex;
   std::size_t invalidCount = 0;  // clusters with valid == 0 (replaced by rebuildClustersAt)
   // Different for every set buildClusters makes (in a process), so what
@@ -66,6 +71,55 @@ struct ClusterSet {
 // Builds one cluster per valid vertex from its 1-ring. Clusters with fewer
 // than 4 members or a flat rest shape (singular Aqq) are left out.
 ClusterSet buildClusters(const TetMesh& mesh, const Csr& oneRing, WeightMode mode);
+
+// A member list's rest shape: weighted centroid c0, total weight and
+// Aqq^-1 = (sum w q q^T)^-1 with q = x0 - c0. `flat` when it has no weight
+// or Aqq is singular to kFlatShapeTolerance (relative to the product of its
+// column norms): such a cluster cannot define F and is not built. The
+// inverse is written even then where Aqq is not exactly singular, for a
+// list whose keeping was decided on other weights (the Jacobi weights of
+// a kept cluster). Every cluster build uses this one function.
+struct RestShape {
+  Vec3d c0{};
+  double totalWeight = 0.0;
+  Mat3d invAqq;
+  bool flat = true;
+};
+// 1e-9: a 1-ring whose vertices lie within about 1e-3 of its size of a
+// plane; on such a shape F amplifies noise by a thousand and more.
+inline constexpr double kFlatShapeTolerance = 1e-9;
+template <typename WeightOf>
+RestShape restShape(const TetMesh& mesh, std::span<const uint32_t> members, WeightOf weightOf) {
+  RestShape shape;
+  for (uint32_t m : members) {
+    shape.totalWeight += weightOf(m);
+    shape.c0 += mesh.restPos[m].cast<double>() * double(weightOf(m));
+  }
+  if (!(shape.totalWeight > 0.0)) return shape;
+  shape.c0 = shape.c0 / shape.totalWeight;
+  Mat3d aqq = Mat3d::zero();
+  for (uint32_t m : members) {
+    const Vec3d q = mesh.restPos[m].cast<double>() - shape.c0;
+    aqq.addOuter(q * double(weightOf(m)), q);
+  }
+  shape.flat = !invert(aqq, shape.invAqq, kFlatShapeTolerance);
+  if (shape.flat) invert(aqq, shape.invAqq, 0.0);
+  return shape;
+}
+
+// Builds every cluster again from the mesh and its current adjacency, and
+// carries each valid old cluster's state (copyClusterState) to the new
+// cluster of the same centre vertex. `oldToNew` maps the old set's vertex
+// ids to the mesh's after a compaction (kInvalidIndex: removed); empty when
+// the vertices kept their ids. Serves every full rebuild: a cut through
+// most of the mesh, too many dead clusters, a change of weights, compaction.
+ClusterSet rebuildKeepingState(const ClusterSet& old, const TetMesh& mesh, const Csr& vertexTets, WeightMode mode,
+                               std::span<const uint32_t> oldToNew = {});
+
+// Largest rest distance of a member from the cluster's rest centroid.
+float clusterRadius(const ClusterSet& cs, uint32_t c);
+// Share of stored clusters that are invalid (replaced after cuts).
+double deadClusterFraction(const ClusterSet& cs);
 
 // Warm start, cooldown and the last sweep's stretch of cluster k of `from`
 // into cluster n of `to` (the same centre vertex, rebuilt; `to` may be `from`).

@@ -9,7 +9,7 @@
 
 #include "csmfrac/tet_mesh.hpp"
 
-namespace csmfrac::io {
+namespace csmfrac {
 
 // Tetrahedralizes the volume bounded by `facets` (each one planar polygon of
 // indices into `points`) with TetGen `switches` ("Q" is added). Tets come out
@@ -18,4 +18,4 @@ RawTetMesh tetrahedralizePolygons(const std::vector<Vec3d>& points,
                                   const std::vector<std::vector<uint32_t>>& facets, const std::string& switches,
                                   const std::string& source);
 
-}  // namespace csmfrac::io
+}  // namespace csmfrac

@@ -1,14 +1,19 @@
-// Keeping every vertex's piece label current through a cut without
-// labelling the whole mesh again (CPU-speed issue: no O(mesh) work per
-// fracture event).
+// Piece labels of vertices: the whole mesh at once, and kept current
+// through a cut without labelling the whole mesh again (no O(mesh) work per
+// fracture event). computePieces (per tet) is in the public tet_mesh.hpp.
 #pragma once
 
 #include <cstdint>
 #include <vector>
 
 #include "csmfrac/tet_mesh.hpp"
+#include "mesh/adjacency.hpp"
 
 namespace csmfrac {
+
+// The piece of every vertex, as computePieces numbers them (kInvalidIndex
+// for a vertex in no valid tet).
+void labelVertexPieces(const TetMesh& mesh, std::vector<uint32_t>& vertexPiece, uint32_t& pieceCount);
 
 // After a cut of piece `piece` (the labels are current for every vertex
 // that existed before it): new vertices get `piece`, and where the crack

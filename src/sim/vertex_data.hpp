@@ -1,0 +1,47 @@
+// What the simulation keeps per vertex besides the mesh's own arrays: who
+// holds it (fixed and scripted handles, the interactive grab), the external
+// acceleration of force handles, and which handles selected it. One owner,
+// so a cut appends to all of them in one place and a compaction renumbers
+// all of them in one place.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "csmfrac/settings.hpp"
+#include "csmfrac/tet_mesh.hpp"
+
+namespace csmfrac {
+
+
+struct VertexData {
+  std::vector<uint8_t> pinned;           // held by a kinematic handle or the grab: the sweeps leave it
+  std::vector<int32_t> kinematicHandle;  // fixed or scripted handle holding it, -1 if none
+  std::vector<Vec3f> externalAccel;      // from force handles, this step
+  std::vector<std::vector<uint32_t>> handleVertices;  // per handle, ascending
+  std::vector<double> handleMass;        // per handle: mass of its valid vertices
+  std::vector<uint32_t> grabVertices;    // World::grab: held at grabTargets
+  std::vector<Vec3f> grabTargets;
+
+  // Selects every handle's vertices (throws naming a handle that selects
+  // none) and pins those of fixed and scripted handles; a later kinematic
+  // handle overrides an earlier one on shared vertices.
+  void init(const TetMesh& mesh, const std::vector<HandleSpec>& handles);
+  // New vertices appended to the mesh, in order, from vertexCount() on. A
+  // new vertex joins a kinematic handle, and a handle's list, that holds
+  // both its parents; it is not grabbed.
+  void append(std::span<const VertexParents> parents);
+  // After a compaction: `oldToNew` maps every old vertex to its new id or
+  // kInvalidIndex; `newCount` vertices remain.
+  void remap(std::span<const uint32_t> oldToNew, std::size_t newCount);
+  // handleMass from the mesh's current masses.
+  void updateHandleMasses(const TetMesh& mesh);
+  // Unpins the grabbed vertices that no kinematic handle holds, and forgets the grab.
+  void releaseGrab();
+
+  std::size_t vertexCount() const { return pinned.size(); }
+};
+
+}  // namespace csmfrac

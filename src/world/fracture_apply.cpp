@@ -1,0 +1,242 @@
+// One cut, and everything it changes (thesis §5), as a list of small steps
+// over one TopologyChange value:
+//   crack region     tets around the members of the broken cluster and of
+//                    the clusters its crack runs through (crackRun)
+//   cut              edge splits on the plane through the cluster's rest
+//                    centroid (or the faces nearest it), crumbs kept joined
+//   separate         vertices copied along the crack faces
+//   vertex data      handles and grab state for the new vertices
+//   masses           of the vertices whose tets changed
+//   clusters         rebuilt around the change, inheriting warm starts and
+//                    cooldowns; everything around the cut cools down
+//   pieces           labels split locally
+//   priority list    the clusters the crack would run into next
+//   event log
+//   compaction       when dead tets pass kCompactDeadFraction
+// The mesh kernels (src/fracture) keep the adjacency current row by row;
+// the steps here are local to the cut too, with results bit-identical to
+// rebuilding everything (tests check it).
+#include <algorithm>
+#include <unordered_set>
+
+#include "mesh/pieces.hpp"
+#include "world/world_state.hpp"
+
+namespace csmfrac {
+
+namespace {
+
+// A cluster smaller than minBreakRadius (a neighbourhood refined by earlier
+// cracks) is cut with this snap, the widest that still leaves each tet a
+// side: the crack follows its existing faces and adds few or no vertices.
+constexpr double kSmallClusterSnap = 0.45;
+
+struct CrackRegion {
+  std::vector<uint32_t> tets;      // ascending, unique
+  std::vector<uint32_t> vertices;  // of those tets, with repeats
+};
+
+CrackRegion crackRegion(const SimState& sim, const std::vector<uint32_t>& runClusters) {
+  const ClusterSet& clusters = sim.clusters;
+  CrackRegion region;
+  for (uint32_t k : runClusters)
+    for (uint32_t s = clusters.offsets[k]; s < clusters.offsets[k + 1]; ++s) {
+      const uint32_t v = clusters.memberVertex[s];
+      region.tets.insert(region.tets.end(), sim.vertexTets.begin(v), sim.vertexTets.end(v));
+    }
+  std::sort(region.tets.begin(), region.tets.end());
+  region.tets.erase(std::unique(region.tets.begin(), region.tets.end()), region.tets.end());
+  for (uint32_t t : region.tets)
+    region.vertices.insert(region.vertices.end(), sim.mesh.tets[t].begin(), sim.mesh.tets[t].end());
+  return region;
+}
+
+}  // namespace
+
+World::State::CutOutcome World::State::applyFracture(const StepContext& ctx, uint32_t c, float lambdaMax,
+                                                      const CutPlane& plane, FaceFallback fallback) {
+  StepProfile& prof = profile;
+  const uint32_t centerVertex = sim.clusters.centerVertex[c];
+  const RestQuat brokenRotation = sim.clusters.rotation[c];
+  const float reach = clusterRadius(sim.clusters, c);  // of the priority list
+  const CrackRegion region = crackRegion(sim, crackRun(c, plane));
+
+  CutOptions options;
+  options.snap = reach < fracture.minBreakRadius ? kSmallClusterSnap : settings.fracture.snap;
+  options.vertexTets = &sim.vertexTets;
+  TopologyChange change;
+  {
+    ScopedTimer timer(prof.fractureMs[1]);
+    change = cutRegion(sim.mesh, sim.vertexTets, plane, region.tets, options, fallback, fracture.minPieceVolume);
+  }
+  sim.deadTets += change.cut.killedTets.size();
+  if (change.empty()) return CutOutcome::Nothing;
+  {
+    ScopedTimer timer(prof.fractureMs[2]);
+    separateCut(sim.mesh, sim.vertexTets, change);
+    sim.vertices.append(change.parents);
+    updateMassesAt(sim.mesh, sim.vertexTets, change.changedVertices, settings.material.density);
+    sim.vertices.updateHandleMasses(sim.mesh);
+  }
+  // Every vertex of the region and every new vertex: their clusters cool
+  // down, and the priority list starts next to them.
+  std::vector<uint32_t> touched = region.vertices;
+  for (std::size_t v = change.firstNewVertex; v < sim.mesh.vertexCount(); ++v) touched.push_back(uint32_t(v));
+  std::sort(touched.begin(), touched.end());
+  touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
+  {
+    ScopedTimer timer(prof.fractureMs[3]);
+    rebuildClustersAround(change, touched, brokenRotation);
+  }
+  {
+    ScopedTimer timer(prof.fractureMs[2]);
+    topologyChanged();
+    updatePieces(change, centerVertex);
+  }
+  if (!change.separates()) {  // refined only: the mesh changed, nothing broke
+    compactIfDue(change);
+    return CutOutcome::Refined;
+  }
+  updatePriorityList(touched, plane, reach);
+  logEvent(ctx, change, centerVertex, lambdaMax, plane);
+  compactIfDue(change);
+  return CutOutcome::Cut;
+}
+
+void World::State::rebuildClustersAround(const TopologyChange& change, const std::vector<uint32_t>& touched,
+                                         const RestQuat& brokenRotation) {
+  // Rebuilt: the clusters centred at a changed vertex or next to one (a
+  // member's mass or the 1-ring changed); every other is kept (Jacobi
+  // weights divide by how many clusters hold a vertex, so
+  // rebuildClustersAt also reweighs the clusters around a changed count).
+  // Warm starts and cooldowns carry over by centre vertex; edge vertices
+  // start from the broken cluster's rotation (copies from their original's).
+  const TetMesh& mesh = sim.mesh;
+  const uint32_t first = change.firstNewVertex;
+  std::vector<uint32_t> centers = change.changedVertices;
+  for (uint32_t v : change.changedVertices)
+    for (const uint32_t* t = sim.vertexTets.begin(v); t != sim.vertexTets.end(v); ++t)
+      centers.insert(centers.end(), mesh.tets[*t].begin(), mesh.tets[*t].end());
+  std::sort(centers.begin(), centers.end());
+  centers.erase(std::unique(centers.begin(), centers.end()), centers.end());
+  // The cluster each centre had before the cut (a new vertex: its first parent's).
+  auto previousOf = [&](const ClusterSet& cs, uint32_t v) {
+    const uint32_t o = v < first ? v : change.parents[v - first][0];
+    const uint32_t k = o < cs.clusterOfVertex.size() ? cs.clusterOfVertex[o] : kInvalidIndex;
+    return k != kInvalidIndex && cs.valid[k] ? k : kInvalidIndex;
+  };
+  std::vector<uint32_t> previous(centers.size());
+  for (std::size_t i = 0; i < centers.size(); ++i) previous[i] = previousOf(sim.clusters, centers[i]);
+  const WeightMode mode = weightModeFor(settings.solver.sweep);
+  // Old clusters stay in the arrays (invalidated, not overwritten) after a
+  // local rebuild, so their state is read from there; after a rebuild of
+  // everything, from the old set.
+  ClusterSet old;
+  const ClusterSet* from = &sim.clusters;
+  if (centers.size() * 4 > mesh.vertexCount()) {
+    // A cut through most of the mesh: one rebuild of everything is cheaper
+    // than many local ones (and gives the same clusters).
+    old = std::move(sim.clusters);
+    from = &old;
+    sim.clusters = rebuildKeepingState(old, mesh, sim.vertexTets, mode);
+  } else {
+    rebuildClustersAt(sim.clusters, mesh, sim.vertexTets, centers, mode);
+  }
+  ClusterSet& clusters = sim.clusters;
+  for (std::size_t i = 0; i < centers.size(); ++i) {
+    const uint32_t v = centers[i], k = clusters.clusterOfVertex[v];
+    if (k == kInvalidIndex) continue;
+    if (v >= first && change.parents[v - first][0] != change.parents[v - first][1]) {  // an edge vertex
+      clusters.rotation[k] = brokenRotation;
+      clusters.rotationWarm[k] = 1;
+    } else if (previous[i] != kInvalidIndex) {
+      // Warm start, cooldown and the last sweep's stretch (for a later
+      // crack in the same step to run through: multi mode).
+      copyClusterState(clusters, k, *from, previous[i]);
+    }
+  }
+  for (uint32_t v : touched) {
+    const uint32_t k = v < clusters.clusterOfVertex.size() ? clusters.clusterOfVertex[v] : kInvalidIndex;
+    if (k != kInvalidIndex) clusters.cooldown[k] = settings.fracture.cooldownSteps;
+  }
+  if (deadClusterFraction(clusters) > kCompactDeadFraction) rebuildAllClusters();
+}
+
+void World::State::updatePieces(const TopologyChange& change, uint32_t centerVertex) {
+  // Split locally where the labels are current, else left to the next full labelling.
+  PieceLabels& pieces = sim.pieces;
+  if (!pieces.current || centerVertex >= pieces.vertexPiece.size()) {
+    pieces.current = false;
+    return;
+  }
+  std::vector<uint32_t> seeds(change.separation.copies);
+  seeds.insert(seeds.end(), change.separation.copyOf.begin(), change.separation.copyOf.end());
+  splitPiecesAfterCut(sim.mesh, sim.vertexTets, seeds, pieces.vertexPiece[centerVertex], pieces.vertexPiece,
+                      pieces.count);
+  for (uint32_t v : change.changedVertices)
+    if (!sim.mesh.vertexValid[v]) pieces.vertexPiece[v] = kInvalidIndex;
+}
+
+void World::State::updatePriorityList(const std::vector<uint32_t>& touched, const CutPlane& plane, float reach) {
+  // Thesis §4.3 step 6: vertices next to the region, near the plane, whose
+  // clusters the crack would run into next.
+  std::vector<uint32_t>& priority = fracture.priorityVertices;
+  priority.clear();
+  for (uint32_t v : touched)
+    for (const uint32_t* t = sim.vertexTets.begin(v); t != sim.vertexTets.end(v); ++t)
+      for (uint32_t u : sim.mesh.tets[*t]) {
+        if (std::binary_search(touched.begin(), touched.end(), u)) continue;
+        const double d = dot(sim.mesh.restPos[u].cast<double>() - plane.point, plane.normal);
+        if (std::abs(d) <= reach) priority.push_back(u);
+      }
+  std::sort(priority.begin(), priority.end());
+  priority.erase(std::unique(priority.begin(), priority.end()), priority.end());
+}
+
+void World::State::logEvent(const StepContext& ctx, const TopologyChange& change, uint32_t centerVertex,
+                            float lambdaMax, const CutPlane& plane) {
+  FractureEvent event;
+  event.step = ctx.step;
+  event.timeSeconds = ctx.tNext;
+  event.centerVertex = centerVertex;
+  event.lambdaMax = lambdaMax;
+  event.restNormal = plane.normal.cast<float>();
+  event.restPoint = plane.point.cast<float>();
+  event.tetsCut = uint32_t(change.cut.killedTets.size());
+  event.tetsAdded = uint32_t(change.cut.newTets.size());
+  event.verticesAdded = uint32_t(sim.mesh.vertexCount() - change.firstNewVertex);
+  event.crackFaces = uint32_t(change.cut.crackFaces.size());
+  event.snappedVertices = uint32_t(change.cut.snappedVertices);
+  event.alongFaces = change.followedFaces;
+  fracture.log.push_back(event);
+  fracture.crackPlanes.push_back(plane);
+}
+
+void World::State::compactIfDue(TopologyChange& change) {
+  if (!(double(sim.deadTets) > kCompactDeadFraction * double(sim.mesh.tetCount()))) return;
+  ScopedTimer timer(profile.fractureMs[4]);
+  change.compaction = compact();
+}
+
+CompactionMap World::State::compact() {
+  CompactionMap map = compactMesh(sim.mesh);
+  sim.deadTets = 0;
+  sim.vertices.remap(map.vertex, sim.mesh.vertexCount());
+  sim.work = sim.mesh.pos;
+  std::vector<uint32_t>& priority = fracture.priorityVertices;
+  std::size_t n = 0;
+  for (uint32_t v : priority)
+    if (map.vertex[v] != kInvalidIndex) priority[n++] = map.vertex[v];
+  priority.resize(n);
+  // Clusters are rebuilt from the compacted mesh, as after a cut; warm
+  // starts and cooldowns follow their centre vertex.
+  sim.vertexTets = buildVertexTets(sim.mesh);
+  sim.clusters =
+      rebuildKeepingState(sim.clusters, sim.mesh, sim.vertexTets, weightModeFor(settings.solver.sweep), map.vertex);
+  ++fracture.compactions;
+  topologyChanged();
+  sim.pieces.current = false;
+  return map;
+}
+
+}  // namespace csmfrac

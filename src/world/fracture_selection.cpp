@@ -1,0 +1,194 @@
+// The fracture stage of a world step: which clusters break, and on which
+// plane (thesis §4.3 selection; the cut itself is fracture_apply.cpp).
+//
+// Cooldowns tick first: a cluster that broke, or whose break cut nothing,
+// waits cooldown_steps steps before it may break again.
+//
+// Thesis mode: one cut per step, the candidate with the largest stretch,
+// except that a candidate ahead of the last crack (the priority list of
+// §4.3 step 6) goes first while it is stretched at least priority_ratio
+// times as much. A pick that cuts nothing is not the end of the step: the
+// next one is tried, kThesisAttempts at most. Multi mode: up to
+// max_per_step clusters, largest first, each at least a cluster radius from
+// the cracks made earlier in the step, with its stretch and direction
+// measured again on the current mesh before it breaks (the thesis's §7.2
+// stretching problem is the reason to offer it).
+//
+// A crack runs (DESIGN.md §2 differs from the thesis here). Cutting one
+// cluster per step, a crack crosses a 1-unit cube in some 20 steps while the
+// handles keep pulling; the ligament left ahead of it stretches, its
+// clusters turn their stretch directions and start cracks of their own, and
+// the result is a staircase of facets or a neck that never breaks (the
+// thesis's Fig. 7.5). A brittle crack runs at the speed of sound instead,
+// and the stress at its tip is far above what the coarse clusters there
+// measure. So a crack goes on, in the same step and on the same plane,
+// through every neighbouring cluster that is stretched past
+// 1 + run_fraction * (threshold - 1) in nearly the plane's direction and is
+// centred within its radius of the plane (crackRun).
+#include <algorithm>
+#include <cmath>
+#include <unordered_set>
+
+#include "sim/shape_match.hpp"
+#include "world/world_state.hpp"
+
+namespace csmfrac {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+// Picks tried in one thesis-mode step before it gives up: a front that has
+// stopped costs a few cheap tries, never a pass over every candidate.
+constexpr int kThesisAttempts = 4;
+// Two cracks are one when their normals are within 25 degrees and the new
+// cluster's centroid lies within its radius of the old plane: closer than
+// that, two planes would leave slivers between them that never join.
+const double kSameCrackCos = std::cos(25.0 * kPi / 180.0);
+// A crack runs on through a cluster stretched within 45 degrees of the
+// plane's normal: further off, the cluster is being pulled along the crack,
+// not across it.
+const double kRunCos = std::cos(45.0 * kPi / 180.0);
+
+}  // namespace
+
+void World::State::stageFracture(const StepContext& ctx) {
+  ClusterSet& clusters = sim.clusters;
+  for (uint32_t c = 0; c < clusters.size(); ++c)
+    if (clusters.valid[c] && clusters.cooldown[c] > 0) --clusters.cooldown[c];
+  if (!settings.fracture.enabled || fracture.candidates.empty()) return;
+  if (settings.fracture.mode == FractureMode::Thesis)
+    selectThesis(ctx);
+  else
+    selectMulti(ctx);
+}
+
+void World::State::selectThesis(const StepContext& ctx) {
+  // A priority cluster continues the last crack on the same plane, so one
+  // crack grows into one flat surface instead of a staircase of facets
+  // (the thesis reuses the broken cluster's direction for its neighbours).
+  // It wins while it is stretched at least priority_ratio times as much as
+  // the largest candidate; past that the largest goes first (the thesis's
+  // §7.1.2 clusters that stretch on while the front is served). A front
+  // pick that cuts nothing has stopped there, so its vertex leaves the
+  // priority list; any other pick that cuts nothing cools down.
+  const FractureSettings& fs = settings.fracture;
+  const std::vector<FractureCandidate>& candidates = fracture.candidates;
+  std::vector<uint32_t>& priority = fracture.priorityVertices;
+  const float strongest = candidates.front().lambdaMax;
+  struct Pick {
+    const FractureCandidate* candidate;
+    bool continuesCrack;
+  };
+  std::vector<Pick> order;
+  if (!priority.empty())
+    for (const FractureCandidate& c : candidates)  // largest first
+      if (c.lambdaMax >= float(fs.priorityRatio) * strongest &&
+          std::binary_search(priority.begin(), priority.end(), sim.clusters.centerVertex[c.cluster]))
+        order.push_back({&c, true});
+  for (const FractureCandidate& c : candidates) order.push_back({&c, false});
+  const std::size_t tries = std::min(order.size(), std::size_t(kThesisAttempts));
+  for (std::size_t i = 0; i < tries; ++i) {
+    const FractureCandidate& c = *order[i].candidate;
+    const bool continues = order[i].continuesCrack;
+    const uint32_t center = sim.clusters.centerVertex[c.cluster];
+    const CutPlane plane = continues ? fracture.crackPlanes.back() : crackPlaneFor(c.cluster, c.restNormal);
+    const CutOutcome outcome =
+        applyFracture(ctx, c.cluster, c.lambdaMax, plane, continues ? FaceFallback::Never : FaceFallback::Follow);
+    if (outcome != CutOutcome::Nothing) return;  // cut, or cluster ids changed
+    if (continues) {
+      auto it = std::lower_bound(priority.begin(), priority.end(), center);
+      if (it != priority.end() && *it == center) priority.erase(it);
+    } else {
+      sim.clusters.cooldown[c.cluster] = fs.cooldownSteps;
+    }
+  }
+}
+
+void World::State::selectMulti(const StepContext& ctx) {
+  const FractureSettings& fs = settings.fracture;
+  ClusterSet& clusters = sim.clusters;
+  // Candidates by centre vertex, since cluster ids change with every rebuild.
+  struct Pending {
+    uint32_t center;
+    Vec3f restCentroid;
+    float radius;
+  };
+  std::vector<Pending> pending;
+  for (const FractureCandidate& c : fracture.candidates)
+    pending.push_back({clusters.centerVertex[c.cluster], c.restCentroid, clusterRadius(clusters, c.cluster)});
+  std::vector<std::pair<Vec3f, float>> cracks;  // rest centroid and radius of the cuts made this step
+  int made = 0;
+  for (const Pending& p : pending) {
+    if (made >= fs.maxPerStep) break;
+    bool near = false;
+    for (const auto& [point, radius] : cracks) near = near || norm(point - p.restCentroid) < std::max(radius, p.radius);
+    if (near) continue;
+    // The cluster around this vertex now (it may have been rebuilt, and a
+    // compaction may have renumbered the vertices: then stop for this step).
+    if (p.center >= clusters.clusterOfVertex.size()) break;
+    const uint32_t c = clusters.clusterOfVertex[p.center];
+    if (c == kInvalidIndex || clusters.cooldown[c] > 0) continue;
+    // Measured again on the mesh as the earlier cuts left it. The fit is
+    // the cluster's newest, so it also becomes its warm start.
+    ClusterFit fit = fitCluster(clusters, c, sim.mesh.pos.data(), settings.solver.rotationIterations,
+                                settings.solver.coldRotationIterations);
+    analyzeStretch(clusters, c, fit);
+    if (!(clusters.lambdaMax[c] > float(fs.threshold))) continue;
+    cracks.emplace_back(clusters.restCentroid[c], p.radius);
+    const uint64_t compactionsBefore = fracture.compactions;
+    const CutOutcome outcome = applyFracture(ctx, c, clusters.lambdaMax[c],
+                                             crackPlaneFor(c, clusters.crackNormalRest[c]), FaceFallback::Follow);
+    if (outcome == CutOutcome::Nothing) {
+      clusters.cooldown[c] = fs.cooldownSteps;
+      continue;
+    }
+    made += outcome == CutOutcome::Cut;
+    if (fracture.compactions != compactionsBefore) break;  // vertex ids in `pending` are stale
+  }
+}
+
+CutPlane World::State::crackPlaneFor(uint32_t c, const Vec3f& restNormal) const {
+  // Cracks that start a little apart in the same direction would otherwise
+  // leave parallel slivers between them that never join; putting the new
+  // cut on the existing plane makes them one surface.
+  const ClusterSet& clusters = sim.clusters;
+  const Vec3d point = clusters.restCentroid[c].cast<double>();
+  const Vec3d normal = normalized(restNormal.cast<double>());
+  const CutPlane* best = nullptr;
+  double bestDistance = clusterRadius(clusters, c);
+  for (const CutPlane& p : fracture.crackPlanes) {
+    if (std::abs(dot(p.normal, normal)) < kSameCrackCos) continue;
+    const double d = std::abs(dot(point - p.point, p.normal));
+    if (d < bestDistance) {
+      bestDistance = d;
+      best = &p;
+    }
+  }
+  return best ? *best : CutPlane{point, normal};
+}
+
+std::vector<uint32_t> World::State::crackRun(uint32_t c, const CutPlane& plane) const {
+  std::vector<uint32_t> run{c};
+  if (!settings.fracture.run) return run;
+  const ClusterSet& clusters = sim.clusters;
+  const std::vector<uint32_t>& clusterOf = clusters.clusterOfVertex;
+  const float threshold = float(1.0 + settings.fracture.runFraction * (settings.fracture.threshold - 1.0));
+  std::unordered_set<uint32_t> seen{c};
+  for (std::size_t i = 0; i < run.size(); ++i) {
+    const uint32_t k = run[i];
+    for (uint32_t s = clusters.offsets[k]; s < clusters.offsets[k + 1]; ++s) {
+      const uint32_t v = clusters.memberVertex[s];
+      const uint32_t n = v < clusterOf.size() ? clusterOf[v] : kInvalidIndex;
+      if (n == kInvalidIndex || !seen.insert(n).second) continue;
+      if (clusters.cooldown[n] > 0 || !(clusters.lambdaMax[n] > threshold)) continue;
+      if (std::abs(dot(normalized(clusters.crackNormalRest[n].cast<double>()), plane.normal)) < kRunCos) continue;
+      if (std::abs(dot(clusters.restCentroid[n].cast<double>() - plane.point, plane.normal)) >
+          clusterRadius(clusters, n))
+        continue;
+      run.push_back(n);
+    }
+  }
+  return run;
+}
+
+}  // namespace csmfrac

@@ -1,0 +1,190 @@
+// One world step (thesis §4.1–4.3), read top to bottom:
+//   handles    kinematic vertices (fixed, scripted, grabbed) move to where
+//              they must be at t + dt; force handles whose window holds t
+//              set this step's external accelerations (a force acts over
+//              the step that starts inside its window)
+//   sweeps     shape matching over all clusters (Gauss-Seidel, Jacobi or
+//              coloured Gauss-Seidel); the last sweep stores each
+//              cluster's stretch analysis
+//   momentum   piece labels brought up to date, then the net impulse and
+//              torque of the sweeps' corrections removed from every free
+//              piece (src/sim/momentum_projection.cpp)
+//   integrate  v += alpha (g - x) / dt + dt f / m ;  x += dt v  (eq. 4.16-4.17)
+//   detect     clusters past the threshold and not cooling down become
+//              candidates (reads only)
+//   fracture   cooldowns tick, then selected candidates cut the mesh
+//              (fracture_selection.cpp, fracture_apply.cpp)
+// The constants of the step are built once (StepContext); each stage is
+// timed into the profile.
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "csmfrac/error.hpp"
+#include "sim/handles.hpp"
+#include "world/world_state.hpp"
+
+namespace csmfrac {
+
+namespace {
+
+constexpr std::array<const char*, StepProfile::kStageCount> kStageNames = {"handles",   "sweeps", "momentum",
+                                                                           "integrate", "detect", "fracture"};
+constexpr std::array<const char*, StepProfile::kFracturePartCount> kFracturePartNames = {"select", "cut", "separate",
+                                                                                         "rebuild", "compact"};
+enum Stage : std::size_t { kHandles, kSweeps, kMomentum, kIntegrate, kDetect, kFracture };
+static_assert(kFracture == StepProfile::kFractureStage);
+
+}  // namespace
+
+void World::State::stageHandles(const StepContext& ctx) {
+  TetMesh& mesh = sim.mesh;
+  VertexData& vd = sim.vertices;
+  for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
+    const int32_t h = vd.kinematicHandle[v];
+    if (h < 0 || !mesh.vertexValid[v]) continue;
+    const HandleSpec& spec = settings.handles[std::size_t(h)];
+    Vec3f target = mesh.restPos[v];
+    if (spec.type == HandleSpec::Type::Scripted) target += keyframeOffset(spec.keyframes, ctx.tNext).cast<float>();
+    mesh.vel[v] = (target - mesh.pos[v]) / ctx.dt;
+    mesh.pos[v] = target;
+  }
+  for (std::size_t i = 0; i < vd.grabVertices.size(); ++i) {
+    const uint32_t v = vd.grabVertices[i];
+    if (!mesh.vertexValid[v]) continue;
+    mesh.vel[v] = (vd.grabTargets[i] - mesh.pos[v]) / ctx.dt;
+    mesh.pos[v] = vd.grabTargets[i];
+    vd.pinned[v] = 1;
+  }
+  std::fill(vd.externalAccel.begin(), vd.externalAccel.end(), Vec3f{});
+  for (std::size_t h = 0; h < settings.handles.size(); ++h) {
+    const HandleSpec& spec = settings.handles[h];
+    if (spec.type != HandleSpec::Type::Force) continue;
+    if (!(ctx.t >= spec.startSeconds && ctx.t < spec.endSeconds) || vd.handleMass[h] <= 0.0) continue;
+    // The total force is spread by mass: every selected vertex gets F / M.
+    const Vec3f accel = (spec.force / vd.handleMass[h]).cast<float>();
+    for (uint32_t v : vd.handleVertices[h]) vd.externalAccel[v] += accel;
+  }
+}
+
+void World::State::stageSweeps() {
+  sim.work = sim.mesh.pos;
+  SweepParams params;
+  params.iterations = settings.material.iterations;
+  params.warmRotationIterations = settings.solver.rotationIterations;
+  params.coldRotationIterations = settings.solver.coldRotationIterations;
+  params.threads = settings.solver.threads;
+  const std::vector<uint8_t>& pinned = sim.vertices.pinned;
+  switch (settings.solver.sweep) {
+    case SweepType::GaussSeidel: sweepGaussSeidel(sim.clusters, sim.work, pinned, params); break;
+    case SweepType::Jacobi: sweepJacobi(sim.clusters, sim.work, pinned, params, sim.jacobi); break;
+    case SweepType::ColoredGaussSeidel:
+      sweepColoredGaussSeidel(sim.clusters, sim.work, pinned, params, sim.coloring);
+      break;
+  }
+}
+
+void World::State::stageMomentum() {
+  sim.pieces.refresh(sim.mesh);
+  projectMomentum(sim.mesh, sim.pieces.vertexPiece, sim.pieces.count, sim.vertices.pinned, sim.work, sim.momentum);
+}
+
+void World::State::stageIntegrate(const StepContext& ctx) {
+  TetMesh& mesh = sim.mesh;
+  const Vec3f gravity = settings.solver.gravity.cast<float>();
+  const float keep = float(std::max(0.0, 1.0 - settings.solver.damping * settings.solver.dtSeconds));
+  const float dt = ctx.dt;
+  for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
+    if (sim.vertices.pinned[v] || !mesh.vertexValid[v]) continue;
+    Vec3f vel = mesh.vel[v] + (sim.work[v] - mesh.pos[v]) * ctx.alphaOverDt + (gravity + sim.vertices.externalAccel[v]) * dt;
+    vel *= keep;
+    mesh.vel[v] = vel;
+    mesh.pos[v] += vel * dt;
+    if (!isFinite(mesh.pos[v]))
+      throw Error(ErrorKind::Simulation, "simulation diverged at step " + std::to_string(ctx.step) + ": vertex " +
+                                        std::to_string(v) + " has a non-finite position (try a smaller dt)");
+  }
+}
+
+void World::State::stageDetect() {
+  std::vector<FractureCandidate>& candidates = fracture.candidates;
+  const ClusterSet& clusters = sim.clusters;
+  candidates.clear();
+  // Room for every cluster, so the list never grows inside a step (it only
+  // reallocates here, and only after a cut added clusters).
+  if (candidates.capacity() < clusters.size()) candidates.reserve(clusters.size() + clusters.size() / 2);
+  const float threshold = float(settings.fracture.threshold);
+  for (uint32_t c = 0; c < clusters.size(); ++c) {
+    if (!clusters.valid[c] || clusters.cooldown[c] > 0) continue;
+    if (clusters.lambdaMax[c] > threshold)
+      candidates.push_back({c, clusters.lambdaMax[c], clusters.crackNormalRest[c], clusters.restCentroid[c],
+                            clusters.centroid[c]});
+  }
+  std::sort(candidates.begin(), candidates.end(), [](const FractureCandidate& a, const FractureCandidate& b) {
+    return a.lambdaMax != b.lambdaMax ? a.lambdaMax > b.lambdaMax : a.cluster < b.cluster;
+  });
+}
+
+void World::step() {
+  State& s = *m_state;
+  StepContext ctx;
+  ctx.dt = float(s.settings.solver.dtSeconds);
+  ctx.alphaOverDt = float(s.settings.material.alpha) / ctx.dt;
+  ctx.t = s.time;
+  ctx.tNext = s.time + s.settings.solver.dtSeconds;
+  ctx.step = s.steps;
+  StepProfile& profile = s.profile;
+  profile = StepProfile{};
+  {
+    ScopedTimer timer(profile.stageMs[kHandles]);
+    s.stageHandles(ctx);
+  }
+  {
+    ScopedTimer timer(profile.stageMs[kSweeps]);
+    s.stageSweeps();
+  }
+  {
+    ScopedTimer timer(profile.stageMs[kMomentum]);
+    s.stageMomentum();
+  }
+  {
+    ScopedTimer timer(profile.stageMs[kIntegrate]);
+    s.stageIntegrate(ctx);
+  }
+  {
+    ScopedTimer timer(profile.stageMs[kDetect]);
+    s.stageDetect();
+  }
+  {
+    ScopedTimer timer(profile.stageMs[kFracture]);
+    s.stageFracture(ctx);
+  }
+  // Selection is what the fracture stage spent outside the other parts.
+  double parts = 0.0;
+  for (std::size_t i = 1; i < StepProfile::kFracturePartCount; ++i) parts += profile.fractureMs[i];
+  profile.fractureMs[0] = std::max(0.0, profile.stageMs[kFracture] - parts);
+  s.time = ctx.tNext;
+  ++s.steps;
+}
+
+void World::stepFrame() {
+  StepProfile frame;
+  for (int i = 0; i < m_state->settings.solver.substeps; ++i) {
+    step();
+    frame += m_state->profile;
+  }
+  m_state->frameProfile = frame;
+}
+
+StepProfile& StepProfile::operator+=(const StepProfile& other) {
+  for (std::size_t i = 0; i < kStageCount; ++i) stageMs[i] += other.stageMs[i];
+  for (std::size_t i = 0; i < kFracturePartCount; ++i) fractureMs[i] += other.fractureMs[i];
+  return *this;
+}
+
+std::span<const char* const> World::stageNames() { return kStageNames; }
+std::span<const char* const> World::fracturePartNames() { return kFracturePartNames; }
+const StepProfile& World::lastProfile() const { return m_state->profile; }
+const StepProfile& World::lastFrameProfile() const { return m_state->frameProfile; }
+
+}  // namespace csmfrac

@@ -1,0 +1,197 @@
+// World: construction, what it shows, and what a user may change while it
+// runs (grab, live settings). The step itself is in step.cpp, fracture in
+// fracture_selection.cpp and fracture_apply.cpp.
+#include <algorithm>
+#include <cmath>
+
+#include "csmfrac/error.hpp"
+#include "mesh/pieces.hpp"
+#include "world/world_internal.hpp"
+#include "world/world_state.hpp"
+
+namespace csmfrac {
+
+namespace {
+
+// Dense points (thesis §7.2, §8): cutting a cut region again and again
+// makes ever smaller tets and clusters that destabilise the step. A cluster
+// under this share of the mesh's median cluster radius still breaks, but
+// along the faces it has (widest snap) instead of adding vertices.
+constexpr float kSmallClusterShare = 0.25f;
+// On a mesh of a few tets min_piece median tets can be most of it: no crack
+// cuts off a piece under this share of the whole either way.
+constexpr double kCrumbShareOfWhole = 0.01;
+
+template <typename T>
+T median(std::vector<T> values) {
+  std::nth_element(values.begin(), values.begin() + long(values.size() / 2), values.end());
+  return values[values.size() / 2];
+}
+
+void checkMasses(const TetMesh& mesh, double density) {
+  if (mesh.validTetCount() == 0) throw Error(ErrorKind::Mesh, mesh.source + ": mesh has no valid tetrahedra");
+  for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
+    if (mesh.vertexValid[v] && !std::isnormal(mesh.mass[v]))
+      throw Error(ErrorKind::Usage, mesh.source + ": density " + std::to_string(density) +
+                                        " gives vertex masses outside single-precision range");
+  }
+}
+
+// The piece-size limits of FractureState, from the mesh as loaded.
+void setBreakLimits(FractureState& fs, const SimState& sim, double minPiece) {
+  std::vector<float> radii;
+  for (uint32_t c = 0; c < sim.clusters.size(); ++c) radii.push_back(clusterRadius(sim.clusters, c));
+  if (!radii.empty()) fs.minBreakRadius = kSmallClusterShare * median(radii);
+  std::vector<double> volumes;
+  double totalVolume = 0.0;
+  for (uint32_t t = 0; t < sim.mesh.tetCount(); ++t)
+    if (sim.mesh.tetValid[t]) {
+      volumes.push_back(sim.mesh.tetRestVolume[t]);
+      totalVolume += sim.mesh.tetRestVolume[t];
+    }
+  if (!volumes.empty()) fs.minPieceVolume = std::min(minPiece * median(volumes), kCrumbShareOfWhole * totalVolume);
+}
+
+}  // namespace
+
+WeightMode weightModeFor(SweepType sweep) {
+  return sweep == SweepType::Jacobi ? WeightMode::MassOverClusterCount : WeightMode::Mass;
+}
+
+World::World(TetMesh mesh, WorldSettings settings) : m_state(std::make_unique<State>()) {
+  State& s = *m_state;
+  SimState& sim = s.sim;
+  s.settings = std::move(settings);
+  sim.mesh = std::move(mesh);
+  computeRestVolumesAndMasses(sim.mesh, s.settings.material.density);
+  checkMasses(sim.mesh, s.settings.material.density);
+  sim.vertexTets = buildVertexTets(sim.mesh);
+  sim.deadTets = sim.mesh.tetCount() - sim.mesh.validTetCount();
+  sim.clusters = buildClusters(sim.mesh, buildOneRing(sim.mesh, sim.vertexTets), weightModeFor(s.settings.solver.sweep));
+  setBreakLimits(s.fracture, sim, s.settings.fracture.minPiece);
+  if (sim.clusters.validCount() == 0)
+    throw Error(ErrorKind::Mesh, sim.mesh.source + ": no cluster could be built (every 1-ring is flat or too small)");
+  sim.vertices.init(sim.mesh, s.settings.handles);
+  sim.work = sim.mesh.pos;
+}
+
+World::~World() = default;
+World::World(World&&) noexcept = default;
+World& World::operator=(World&&) noexcept = default;
+
+const WorldSettings& World::settings() const { return m_state->settings; }
+const TetMesh& World::mesh() const { return m_state->sim.mesh; }
+ClusterView World::clusters() const { return ClusterView(m_state->sim.clusters); }
+const ClusterSet& clusterSetOf(const World& world) { return world.m_state->sim.clusters; }
+std::span<const Vec3f> World::positions() const { return m_state->sim.mesh.pos; }
+std::span<const Vec3f> World::velocities() const { return m_state->sim.mesh.vel; }
+std::span<const Vec3f> World::restPositions() const { return m_state->sim.mesh.restPos; }
+double World::time() const { return m_state->time; }
+uint64_t World::stepCount() const { return m_state->steps; }
+const std::vector<FractureCandidate>& World::candidates() const { return m_state->fracture.candidates; }
+uint64_t World::fractureEvents() const { return m_state->fracture.log.size(); }
+const std::vector<FractureEvent>& World::fractureLog() const { return m_state->fracture.log; }
+uint64_t World::compactions() const { return m_state->fracture.compactions; }
+const std::vector<std::vector<uint32_t>>& World::handleVertices() const { return m_state->sim.vertices.handleVertices; }
+
+void World::grab(std::span<const uint32_t> vertices, std::span<const Vec3f> targets) {
+  SimState& sim = m_state->sim;
+  if (vertices.size() != targets.size())
+    throw Error(ErrorKind::Usage, "World::grab: " + std::to_string(vertices.size()) + " vertices but " +
+                                      std::to_string(targets.size()) + " targets");
+  for (std::size_t i = 0; i < vertices.size(); ++i) {
+    if (vertices[i] >= sim.mesh.vertexCount() || !sim.mesh.vertexValid[vertices[i]])
+      throw Error(ErrorKind::Usage, "World::grab: vertex " + std::to_string(vertices[i]) + " does not exist");
+    if (!isFinite(targets[i]))
+      throw Error(ErrorKind::Usage, "World::grab: the target of vertex " + std::to_string(vertices[i]) + " is not finite");
+  }
+  sim.vertices.releaseGrab();
+  sim.vertices.grabVertices.assign(vertices.begin(), vertices.end());
+  sim.vertices.grabTargets.assign(targets.begin(), targets.end());
+}
+
+void World::releaseGrab() { m_state->sim.vertices.releaseGrab(); }
+
+std::span<const uint32_t> World::grabbedVertices() const { return m_state->sim.vertices.grabVertices; }
+
+LiveSettings World::liveSettings() const {
+  const WorldSettings& w = m_state->settings;
+  return {w.material.alpha,     w.material.iterations, w.solver.sweep, w.solver.threads,
+          w.fracture.enabled,   w.fracture.threshold,  w.fracture.mode};
+}
+
+void World::setLiveSettings(const LiveSettings& live) {
+  auto refuse = [](const std::string& what) { throw Error(ErrorKind::Usage, "World::setLiveSettings: " + what); };
+  if (!(live.alpha > 0.0 && live.alpha <= 1.0)) refuse("alpha " + std::to_string(live.alpha) + " is not in (0, 1]");
+  if (live.iterations < 1 || live.iterations > 10000)
+    refuse("iterations " + std::to_string(live.iterations) + " is not in [1, 10000]");
+  if (live.threads < 1 || live.threads > 256) refuse("threads " + std::to_string(live.threads) + " is not in [1, 256]");
+  if (!(live.threshold > 1.0) || !std::isfinite(live.threshold))
+    refuse("threshold " + std::to_string(live.threshold) + " is not above 1");
+  State& s = *m_state;
+  const bool reweigh = weightModeFor(live.sweep) != weightModeFor(s.settings.solver.sweep);
+  s.settings.material.alpha = live.alpha;
+  s.settings.material.iterations = live.iterations;
+  s.settings.solver.sweep = live.sweep;
+  s.settings.solver.threads = live.threads;
+  s.settings.fracture.enabled = live.fracture;
+  s.settings.fracture.threshold = live.threshold;
+  s.settings.fracture.mode = live.mode;
+  if (reweigh) s.rebuildAllClusters();
+}
+
+void World::State::rebuildAllClusters() {
+  sim.clusters = rebuildKeepingState(sim.clusters, sim.mesh, sim.vertexTets, weightModeFor(settings.solver.sweep));
+}
+
+void PieceLabels::refresh(const TetMesh& mesh) {
+  if (current) return;
+  labelVertexPieces(mesh, vertexPiece, count);
+  current = true;
+}
+
+const BoundarySurface& World::surface() const {
+  State& s = *m_state;
+  if (!s.surfaceCurrent) {
+    s.surface = extractBoundary(s.sim.mesh);
+    s.surfaceCurrent = true;
+  }
+  return s.surface;
+}
+
+std::span<const uint32_t> World::vertexPieces() const {
+  m_state->sim.pieces.refresh(m_state->sim.mesh);
+  return m_state->sim.pieces.vertexPiece;
+}
+
+uint32_t World::pieceCount() const {
+  m_state->sim.pieces.refresh(m_state->sim.mesh);
+  return m_state->sim.pieces.count;
+}
+
+uint64_t World::stateHash() const {
+  const TetMesh& mesh = m_state->sim.mesh;
+  uint64_t h = 14695981039346656037ull;  // FNV-1a 64
+  auto add = [&h](const void* data, std::size_t bytes) {
+    const unsigned char* p = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < bytes; ++i) h = (h ^ p[i]) * 1099511628211ull;
+  };
+  add(mesh.pos.data(), mesh.pos.size() * sizeof(Vec3f));
+  add(mesh.vel.data(), mesh.vel.size() * sizeof(Vec3f));
+  add(mesh.tets.data(), mesh.tets.size() * sizeof(Tet));
+  add(mesh.tetValid.data(), mesh.tetValid.size());
+  return h;
+}
+
+std::size_t ClusterView::size() const { return m_set->size(); }
+std::size_t ClusterView::validCount() const { return m_set->validCount(); }
+bool ClusterView::valid(uint32_t c) const { return m_set->valid[c] != 0; }
+uint32_t ClusterView::centerVertex(uint32_t c) const { return m_set->centerVertex[c]; }
+std::span<const uint32_t> ClusterView::members(uint32_t c) const {
+  return {m_set->memberVertex.data() + m_set->offsets[c], m_set->memberVertex.data() + m_set->offsets[c + 1]};
+}
+Vec3f ClusterView::centroid(uint32_t c) const { return m_set->centroid[c]; }
+float ClusterView::lambdaMax(uint32_t c) const { return m_set->lambdaMax[c]; }
+int ClusterView::cooldown(uint32_t c) const { return m_set->cooldown[c]; }
+
+}  // namespace csmfrac

@@ -1,0 +1,140 @@
+// The state behind csmfrac::World, split by owner (after Jolt's shared
+// settings / motion properties and Box2D's step context):
+//   SimState       what the sweeps and the integration read and write:
+//                  mesh, adjacency, clusters, per-vertex data, piece
+//                  labels, and the scratch that keeps a step allocation-free
+//   FractureState  what selection and cutting keep between steps
+//   StepContext    the constants of one step, built at its top
+// Only the world folder sees both halves; sim/ and fracture/ see neither.
+#pragma once
+
+#include <array>
+#include <chrono>
+#include <vector>
+
+#include "csmfrac/world.hpp"
+#include "fracture/topology_change.hpp"
+#include "mesh/adjacency.hpp"
+#include "sim/clusters.hpp"
+#include "sim/momentum_projection.hpp"
+#include "sim/sweeps.hpp"
+#include "sim/vertex_data.hpp"
+
+namespace csmfrac {
+
+// Compaction (and a rebuild of every cluster) runs when more than this
+// share of the stored tets (clusters) is dead: its O(mesh) cost is then
+// spread over many cuts, and the dead entries never more than a third of
+// what the sweeps skip over.
+inline constexpr double kCompactDeadFraction = 0.25;
+
+WeightMode weightModeFor(SweepType sweep);
+
+// Per-step constants (Box2D's b2StepContext): built once in World::step and
+// passed to every stage, so no stage derives its own.
+struct StepContext {
+  float dt = 0.0f;           // seconds
+  float alphaOverDt = 0.0f;  // stiffness / dt (eq. 4.16)
+  double t = 0.0;            // time at the start of the step
+  double tNext = 0.0;        // t + dt: where kinematic handles must be at its end
+  uint64_t step = 0;         // index of this step (0-based)
+};
+
+// The piece of every vertex (kInvalidIndex when in no valid tet). It changes
+// only with the topology, so it is kept, and split locally after a cut.
+struct PieceLabels {
+  std::vector<uint32_t> vertexPiece;
+  uint32_t count = 0;
+  bool current = false;  // false: label the whole mesh before the next read
+  void refresh(const TetMesh& mesh);
+};
+
+struct SimState {
+  TetMesh mesh;
+  Csr vertexTets;  // valid tets per vertex, kept current through cuts
+  ClusterSet clusters;
+  VertexData vertices;
+  PieceLabels pieces;
+  std::size_t deadTets = 0;  // invalid tets stored (counted as cuts kill them)
+  // Scratch, kept between steps so a step allocates nothing.
+  std::vector<Vec3f> work;  // working positions p of the sweeps
+  JacobiScratch jacobi;
+  ClusterColoring coloring;
+  MomentumScratch momentum;
+};
+
+struct FractureState {
+  std::vector<FractureCandidate> candidates;  // this step's, largest stretch first
+  std::vector<uint32_t> priorityVertices;     // thesis §4.3 step 6: centres of clusters ahead of the last crack
+  std::vector<CutPlane> crackPlanes;          // planes cut so far; the last is continued by priority clusters
+  std::vector<FractureEvent> log;
+  float minBreakRadius = 0.0f;  // smaller clusters break along existing faces (dense points)
+  double minPieceVolume = 0.0;  // no crack cuts off a piece of smaller rest volume
+  uint64_t compactions = 0;
+};
+
+// Adds the time of its scope to a profile slot.
+class ScopedTimer {
+ public:
+  explicit ScopedTimer(double& slotMs) : m_slot(slotMs), m_start(std::chrono::steady_clock::now()) {}
+  ~ScopedTimer() {
+    m_slot += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - m_start).count();
+  }
+  ScopedTimer(const ScopedTimer&) = delete;
+  ScopedTimer& operator=(const ScopedTimer&) = delete;
+
+ private:
+  double& m_slot;
+  std::chrono::steady_clock::time_point m_start;
+};
+
+struct World::State {
+  WorldSettings settings;
+  SimState sim;
+  FractureState fracture;
+  double time = 0.0;
+  uint64_t steps = 0;
+  StepProfile profile;       // of the last step
+  StepProfile frameProfile;  // of the last stepFrame
+  BoundarySurface surface;  // cached for World::surface()
+  bool surfaceCurrent = false;
+
+  // Stages of a step (src/world/step.cpp), in order.
+  void stageHandles(const StepContext& ctx);
+  void stageSweeps();
+  void stageMomentum();
+  void stageIntegrate(const StepContext& ctx);
+  void stageDetect();
+  void stageFracture(const StepContext& ctx);  // src/world/fracture_selection.cpp
+
+  // Selection (src/world/fracture_selection.cpp).
+  void selectThesis(const StepContext& ctx);
+  void selectMulti(const StepContext& ctx);
+  CutPlane crackPlaneFor(uint32_t c, const Vec3f& restNormal) const;
+  std::vector<uint32_t> crackRun(uint32_t c, const CutPlane& plane) const;
+
+  // One cut and everything it changes (src/world/fracture_apply.cpp).
+  // Nothing: the plane cut nothing and the mesh is as it was. Refined: edges
+  // were split but every crack face would have cut off a crumb, so nothing
+  // separated; cluster ids changed, no event is logged. Cut: an event.
+  enum class CutOutcome { Nothing, Refined, Cut };
+  CutOutcome applyFracture(const StepContext& ctx, uint32_t c, float lambdaMax, const CutPlane& plane,
+                           FaceFallback fallback);
+  void rebuildClustersAround(const TopologyChange& change, const std::vector<uint32_t>& regionVertices,
+                             const RestQuat& brokenRotation);
+  void updatePieces(const TopologyChange& change, uint32_t centerVertex);
+  void updatePriorityList(const std::vector<uint32_t>& touched, const CutPlane& plane, float reach);
+  void logEvent(const StepContext& ctx, const TopologyChange& change, uint32_t centerVertex, float lambdaMax,
+                const CutPlane& plane);
+  void compactIfDue(TopologyChange& change);
+
+  // Builds every cluster again (weights changed, or too many dead ones),
+  // each keeping the state of its centre vertex's cluster.
+  void rebuildAllClusters();
+  // Drops invalid tets and vertices and renumbers everything that holds a
+  // vertex index; returns the map.
+  CompactionMap compact();
+  void topologyChanged() { surfaceCurrent = false; }
+};
+
+}  // namespace csmfrac
