@@ -1,5 +1,6 @@
-// Immutable simulation settings. A World copies these at construction and
-// never changes them; everything that changes per step lives in its state.
+// Simulation settings. A World copies these at construction; only the
+// LiveSettings subset (World::setLiveSettings) changes them afterwards.
+// Everything that changes per step lives in the world's state.
 #pragma once
 
 #include <cstdint>

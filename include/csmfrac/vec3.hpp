@@ -1,6 +1,6 @@
 // Small 3-vector used across the public API and the kernels.
 // Plain aggregate, inline, and marked for host and device so that the CPU
-// reference and a CUDA backend compute exactly the same expressions.
+// reference and a device port compute exactly the same expressions.
 #pragma once
 
 #include <cmath>

@@ -1,6 +1,7 @@
 // 3x3 matrices and quaternions for the shape-matching kernels.
-// Column-major (three column vectors), inline, host/device-ready: the CPU
-// sweeps and a CUDA backend include this same header.
+// Column-major (three column vectors), inline, host/device-ready: a device
+// compiler takes this same header (tests/gpu checks that nvcc compiles it),
+// so a GPU port computes what the CPU sweeps compute.
 #pragma once
 
 #include <algorithm>

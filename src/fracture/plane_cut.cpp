@@ -44,13 +44,20 @@ uint32_t appendTet(TetMesh& mesh, const Tet& tet, const std::array<FaceTag, 4>& 
   return uint32_t(mesh.tets.size() - 1);
 }
 
-}  // namespace
+// What the phases of one cut share.
+struct CutWork {
+  std::unordered_map<uint32_t, double> distance;  // signed rest distance to the plane, per region vertex
+  std::unordered_map<uint32_t, int> side;         // -1, +1, or 0: on the plane (snapped or new)
+  std::unordered_set<uint32_t> region;            // region tets, and the children of split ones
+  // Valid tets around every crossing-edge end, kept current while splitting
+  // (the tets holding edge ab are those incident to both a and b).
+  std::unordered_map<uint32_t, std::vector<uint32_t>> incident;
+};
 
-CutResult cutMesh(TetMesh& mesh, const CutPlane& plane, const std::vector<uint32_t>& regionTets,
-                  const CutOptions& options) {
-  CutResult result;
-
-  // 1. Signed distances and sides of the region's vertices.
+// 1. Signed distances and sides of the region's vertices; a vertex within
+// snap of its shortest region edge is on the plane.
+void classifyVertices(const TetMesh& mesh, const CutPlane& plane, const std::vector<uint32_t>& regionTets, double snap,
+                      CutWork& work, CutResult& result) {
   std::unordered_map<uint32_t, double> shortestEdge;
   for (uint32_t t : regionTets) {
     if (!mesh.tetValid[t]) continue;
@@ -64,26 +71,27 @@ CutResult cutMesh(TetMesh& mesh, const CutPlane& plane, const std::vector<uint32
         }
       }
   }
-  std::unordered_map<uint32_t, double> distance;
-  std::unordered_map<uint32_t, int> side;
   for (const auto& [v, edge] : shortestEdge) {
     double d = dot(mesh.restPos[v].cast<double>() - plane.point, plane.normal);
-    distance[v] = d;
-    if (std::abs(d) <= options.snap * edge) {
-      side[v] = 0;
+    work.distance[v] = d;
+    if (std::abs(d) <= snap * edge) {
+      work.side[v] = 0;
       if (d != 0.0) ++result.snappedVertices;
     } else {
-      side[v] = d > 0.0 ? 1 : -1;
+      work.side[v] = d > 0.0 ? 1 : -1;
     }
   }
+}
 
-  // 2. Crossing edges of region tets, in sorted order. An edge the plane
-  // would cut within `snap` of one end puts that end on the plane instead
-  // (relative to this edge: the vertex test above is relative to its
-  // shortest edge, which a refined neighbourhood can make tiny), so no edge
-  // parameter comes near 0 or 1 and no sliver tet is made.
+// 2. Crossing edges of region tets, in sorted order. An edge the plane
+// would cut within `snap` of one end puts that end on the plane instead
+// (relative to this edge: the vertex test above is relative to its
+// shortest edge, which a refined neighbourhood can make tiny), so no edge
+// parameter comes near 0 or 1 and no sliver tet is made.
+std::vector<uint64_t> crossingEdges(const TetMesh& mesh, const std::vector<uint32_t>& regionTets, double snap,
+                                    CutWork& work, CutResult& result) {
   std::vector<uint64_t> crossing;
-  std::unordered_set<uint32_t> region(regionTets.begin(), regionTets.end());
+  std::unordered_map<uint32_t, int>& side = work.side;
   for (bool changed = true; changed;) {
     changed = false;
     crossing.clear();
@@ -99,118 +107,105 @@ CutResult cutMesh(TetMesh& mesh, const CutPlane& plane, const std::vector<uint32
     for (uint64_t e : crossing) {
       const uint32_t a = uint32_t(e >> 32), b = uint32_t(e & 0xffffffffu);
       if (side[a] == 0 || side[b] == 0) continue;  // snapped by an earlier edge this pass
-      const double s = distance[a] / (distance[a] - distance[b]);
-      if (s >= options.snap && s <= 1.0 - options.snap) continue;
-      side[s < options.snap ? a : b] = 0;
+      const double s = work.distance[a] / (work.distance[a] - work.distance[b]);
+      if (s >= snap && s <= 1.0 - snap) continue;
+      side[s < snap ? a : b] = 0;
       ++result.snappedVertices;
       changed = true;
     }
   }
-  result.splitEdges = crossing.size();
+  return crossing;
+}
 
-  // Incident valid tets of every crossing-edge end, kept current while
-  // splitting (the tets holding edge ab are those incident to both a and b).
-  std::unordered_map<uint32_t, std::vector<uint32_t>> incident;
-  for (uint64_t e : crossing) {
-    incident.try_emplace(uint32_t(e >> 32));
-    incident.try_emplace(uint32_t(e & 0xffffffffu));
-  }
-  if (!crossing.empty() && options.vertexTets) {
-    for (auto& [v, list] : incident)
-      for (const uint32_t* t = options.vertexTets->begin(v); t != options.vertexTets->end(v); ++t)
-        if (mesh.tetValid[*t]) list.push_back(*t);
-  } else if (!crossing.empty()) {
-    for (uint32_t t = 0; t < mesh.tetCount(); ++t) {
-      if (!mesh.tetValid[t]) continue;
-      for (uint32_t v : mesh.tets[t]) {
-        auto it = incident.find(v);
-        if (it != incident.end()) it->second.push_back(t);
-      }
+// In float, a new vertex in a tiny, thin tet can round to the wrong side of
+// a face; such an edge is left whole (in every tet, so the mesh stays
+// conforming) rather than make an inverted tet.
+bool splitKeepsTetsPositive(const TetMesh& mesh, const std::vector<uint32_t>& holders, uint32_t a, uint32_t b,
+                            uint32_t m, const Vec3f& restM) {
+  bool positive = true;
+  for (uint32_t t : holders) {
+    Tet t1 = mesh.tets[t], t2 = mesh.tets[t];
+    t1[indexOf(t1, b)] = m;
+    t2[indexOf(t2, a)] = m;
+    for (const Tet& sub : {t1, t2}) {
+      Vec3f x[4];
+      for (int k = 0; k < 4; ++k) x[k] = sub[k] == m ? restM : mesh.restPos[sub[k]];
+      positive = positive && signedTetVolume(x[0], x[1], x[2], x[3]) > 0.0;
     }
   }
+  return positive;
+}
 
-  for (uint64_t e : crossing) {
-    const uint32_t a = uint32_t(e >> 32), b = uint32_t(e & 0xffffffffu);
-    const double da = distance[a], db = distance[b];
-    const double s = da / (da - db);  // in (0, 1): a and b are strictly apart
-    const uint32_t m = uint32_t(mesh.vertexCount());
-    auto lerp = [s](const Vec3f& p, const Vec3f& q) {
-      return (p.cast<double>() + (q.cast<double>() - p.cast<double>()) * s).cast<float>();
-    };
-    const Vec3f restM = lerp(mesh.restPos[a], mesh.restPos[b]);
-    std::vector<uint32_t> holders;
-    for (uint32_t t : incident[a])
-      if (mesh.tetValid[t] && indexOf(mesh.tets[t], b) >= 0) holders.push_back(t);
-    std::sort(holders.begin(), holders.end());
-    // In float, a new vertex in a tiny, thin tet can round to the wrong side
-    // of a face; such an edge is left whole (in every tet, so the mesh stays
-    // conforming) rather than make an inverted tet.
-    bool positive = true;
-    for (uint32_t t : holders) {
-      Tet t1 = mesh.tets[t], t2 = mesh.tets[t];
-      t1[indexOf(t1, b)] = m;
-      t2[indexOf(t2, a)] = m;
-      for (const Tet& sub : {t1, t2}) {
-        Vec3f x[4];
-        for (int k = 0; k < 4; ++k) x[k] = sub[k] == m ? restM : mesh.restPos[sub[k]];
-        positive = positive && signedTetVolume(x[0], x[1], x[2], x[3]) > 0.0;
-      }
-    }
-    if (!positive) {
-      ++result.skippedEdges;
-      continue;
-    }
-    mesh.restPos.push_back(restM);
-    mesh.pos.push_back(lerp(mesh.pos[a], mesh.pos[b]));
-    mesh.vel.push_back(lerp(mesh.vel[a], mesh.vel[b]));
-    mesh.mass.push_back(0.0f);
-    mesh.vertexValid.push_back(1);
-    result.newVertices.push_back(m);
-    result.newVertexEdge.push_back({a, b});
-    side[m] = 0;
-
-    std::vector<uint32_t>& mIncident = incident[m];
-    for (uint32_t t : holders) {
-      const Tet tet = mesh.tets[t];
-      const std::array<FaceTag, 4> tags = mesh.faceTag[t];
-      const int ia = indexOf(tet, a), ib = indexOf(tet, b);
-      Tet t1 = tet, t2 = tet;
-      t1[ib] = m;  // keeps a
-      t2[ia] = m;  // keeps b
-      std::array<FaceTag, 4> tags1 = tags, tags2 = tags;
-      tags1[ia] = FaceTag::Surface;  // the new inner face (m, c, d)
-      tags2[ib] = FaceTag::Surface;
-      mesh.tetValid[t] = 0;
-      result.killedTets.push_back(t);
-      const uint32_t n1 = appendTet(mesh, t1, tags1);
-      const uint32_t n2 = appendTet(mesh, t2, tags2);
-      result.newTets.push_back(n1);
-      result.newTets.push_back(n2);
-      if (region.count(t)) {
-        region.insert(n1);
-        region.insert(n2);
-      }
-      for (uint32_t u : tet) {
-        auto it = incident.find(u);
-        if (it == incident.end()) continue;
-        std::vector<uint32_t>& list = it->second;
-        list.erase(std::remove(list.begin(), list.end(), t), list.end());
-        if (u != b) list.push_back(n1);
-        if (u != a) list.push_back(n2);
-      }
-      mIncident.push_back(n1);
-      mIncident.push_back(n2);
-    }
+// Splits edge ab at the plane in every valid tet holding it.
+void splitEdge(TetMesh& mesh, uint32_t a, uint32_t b, CutWork& work, CutResult& result) {
+  const double da = work.distance[a], db = work.distance[b];
+  const double s = da / (da - db);  // in (0, 1): a and b are strictly apart
+  const uint32_t m = uint32_t(mesh.vertexCount());
+  auto lerp = [s](const Vec3f& p, const Vec3f& q) {
+    return (p.cast<double>() + (q.cast<double>() - p.cast<double>()) * s).cast<float>();
+  };
+  const Vec3f restM = lerp(mesh.restPos[a], mesh.restPos[b]);
+  std::vector<uint32_t> holders;
+  for (uint32_t t : work.incident[a])
+    if (mesh.tetValid[t] && indexOf(mesh.tets[t], b) >= 0) holders.push_back(t);
+  std::sort(holders.begin(), holders.end());
+  if (!splitKeepsTetsPositive(mesh, holders, a, b, m, restM)) {
+    ++result.skippedEdges;
+    return;
   }
+  mesh.restPos.push_back(restM);
+  mesh.pos.push_back(lerp(mesh.pos[a], mesh.pos[b]));
+  mesh.vel.push_back(lerp(mesh.vel[a], mesh.vel[b]));
+  mesh.mass.push_back(0.0f);
+  mesh.vertexValid.push_back(1);
+  result.newVertices.push_back(m);
+  result.newVertexEdge.push_back({a, b});
+  work.side[m] = 0;
 
-  // 3. Crack faces between region tets on opposite sides of the plane.
+  std::vector<uint32_t>& mIncident = work.incident[m];
+  for (uint32_t t : holders) {
+    const Tet tet = mesh.tets[t];
+    const std::array<FaceTag, 4> tags = mesh.faceTag[t];
+    const int ia = indexOf(tet, a), ib = indexOf(tet, b);
+    Tet t1 = tet, t2 = tet;
+    t1[ib] = m;  // keeps a
+    t2[ia] = m;  // keeps b
+    std::array<FaceTag, 4> tags1 = tags, tags2 = tags;
+    tags1[ia] = FaceTag::Surface;  // the new inner face (m, c, d)
+    tags2[ib] = FaceTag::Surface;
+    mesh.tetValid[t] = 0;
+    result.killedTets.push_back(t);
+    const uint32_t n1 = appendTet(mesh, t1, tags1);
+    const uint32_t n2 = appendTet(mesh, t2, tags2);
+    result.newTets.push_back(n1);
+    result.newTets.push_back(n2);
+    if (work.region.count(t)) {
+      work.region.insert(n1);
+      work.region.insert(n2);
+    }
+    for (uint32_t u : tet) {
+      auto it = work.incident.find(u);
+      if (it == work.incident.end()) continue;
+      std::vector<uint32_t>& list = it->second;
+      list.erase(std::remove(list.begin(), list.end(), t), list.end());
+      if (u != b) list.push_back(n1);
+      if (u != a) list.push_back(n2);
+    }
+    mIncident.push_back(n1);
+    mIncident.push_back(n2);
+  }
+}
+
+// 3. Crack faces between region tets on opposite sides of the plane.
+void tagCrackFaces(TetMesh& mesh, CutWork& work, CutResult& result) {
   struct FaceUse {
     uint32_t tet;
     int face;
     int side;
   };
+  std::unordered_map<uint32_t, int>& side = work.side;
   std::unordered_map<FaceKey, FaceUse, FaceKeyHash> planeFaces;
-  std::vector<uint32_t> regionNow(region.begin(), region.end());
+  std::vector<uint32_t> regionNow(work.region.begin(), work.region.end());
   std::sort(regionNow.begin(), regionNow.end());
   for (uint32_t t : regionNow) {
     if (!mesh.tetValid[t]) continue;
@@ -236,6 +231,23 @@ CutResult cutMesh(TetMesh& mesh, const CutPlane& plane, const std::vector<uint32
     }
   }
   std::sort(result.crackFaces.begin(), result.crackFaces.end());
+}
+
+}  // namespace
+
+CutResult cutMesh(TetMesh& mesh, const CutPlane& plane, const std::vector<uint32_t>& regionTets,
+                  const CutOptions& options) {
+  CutResult result;
+  CutWork work;
+  classifyVertices(mesh, plane, regionTets, options.snap, work, result);
+  const std::vector<uint64_t> crossing = crossingEdges(mesh, regionTets, options.snap, work, result);
+  result.splitEdges = crossing.size();
+  work.region.insert(regionTets.begin(), regionTets.end());
+  std::vector<uint32_t> ends;
+  for (uint64_t e : crossing) ends.insert(ends.end(), {uint32_t(e >> 32), uint32_t(e & 0xffffffffu)});
+  work.incident = incidentValidTets(mesh, ends, options.vertexTets);
+  for (uint64_t e : crossing) splitEdge(mesh, uint32_t(e >> 32), uint32_t(e & 0xffffffffu), work, result);
+  tagCrackFaces(mesh, work, result);
   return result;
 }
 

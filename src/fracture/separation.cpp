@@ -48,41 +48,13 @@ uint32_t labelOf(const std::vector<uint32_t>& tets, const std::vector<uint32_t>&
   return labels[std::size_t(it - tets.begin())];
 }
 
-}  // namespace
-
-SeparationResult separateAlongCrack(TetMesh& mesh, const std::vector<Tri>& crackFaces, const Csr* vertexTets) {
-  SeparationResult result;
-  if (crackFaces.empty()) return result;
-  CrackSet crack;
-  std::vector<uint32_t> crackVertices;
-  for (const Tri& f : crackFaces) {
-    crack.insert(sortedFaceKey(f[0], f[1], f[2]));
-    crackVertices.insert(crackVertices.end(), f.begin(), f.end());
-  }
-  std::sort(crackVertices.begin(), crackVertices.end());
-  crackVertices.erase(std::unique(crackVertices.begin(), crackVertices.end()), crackVertices.end());
-
-  std::unordered_map<uint32_t, std::vector<uint32_t>> incident;
-  for (uint32_t v : crackVertices) incident.try_emplace(v);
-  if (vertexTets) {
-    for (auto& [v, list] : incident)
-      for (const uint32_t* t = vertexTets->begin(v); t != vertexTets->end(v); ++t)
-        if (mesh.tetValid[*t]) list.push_back(*t);
-  } else {
-    for (uint32_t t = 0; t < mesh.tetCount(); ++t) {
-      if (!mesh.tetValid[t]) continue;
-      for (uint32_t v : mesh.tets[t]) {
-        auto it = incident.find(v);
-        if (it != incident.end()) it->second.push_back(t);
-      }
-    }
-  }
-
-  // Where two crack sheets end on a common edge, the tets around that edge
-  // can fall apart while each end vertex stays connected the long way round:
-  // separating would leave a boundary edge shared by four faces. Such crack
-  // faces are glued back (the crack stops one edge short there) until every
-  // edge either stays whole or has an end vertex that is split.
+// Where two crack sheets end on a common edge, the tets around that edge
+// can fall apart while each end vertex stays connected the long way round:
+// separating would leave a boundary edge shared by four faces. Such crack
+// faces are glued back (the crack stops one edge short there) until every
+// edge either stays whole or has an end vertex that is split.
+void gluePinchedEdges(const TetMesh& mesh, const std::vector<uint32_t>& crackVertices,
+                      std::unordered_map<uint32_t, std::vector<uint32_t>>& incident, CrackSet& crack) {
   for (bool changed = true; changed;) {
     changed = false;
     std::unordered_map<uint32_t, std::vector<uint32_t>> labels;
@@ -116,33 +88,52 @@ SeparationResult separateAlongCrack(TetMesh& mesh, const std::vector<Tri>& crack
     }
     for (const FaceKey& f : glue) changed = crack.erase(f) > 0 || changed;
   }
-  result.crackFaces = crack.size();
+}
 
-  for (uint32_t v : crackVertices) {
-    const std::vector<uint32_t>& tets = incident[v];  // ascending tet ids
-    std::vector<uint32_t> parent = componentsThroughFaces(mesh, tets, v, v, crack);
-    // Component of the smallest tet (local index 0) keeps v.
-    std::unordered_map<uint32_t, uint32_t> copyOfRoot;
-    const uint32_t keeper = parent[0];
-    for (uint32_t i = 0; i < tets.size(); ++i) {
-      uint32_t root = parent[i];
-      if (root == keeper) continue;
-      auto [it, inserted] = copyOfRoot.try_emplace(root, 0u);
-      if (inserted) {
-        it->second = uint32_t(mesh.vertexCount());
-        mesh.restPos.push_back(mesh.restPos[v]);
-        mesh.pos.push_back(mesh.pos[v]);
-        mesh.vel.push_back(mesh.vel[v]);
-        mesh.mass.push_back(0.0f);
-        mesh.vertexValid.push_back(1);
-        result.copies.push_back(it->second);
-        result.copyOf.push_back(v);
-      }
-      Tet& tet = mesh.tets[tets[i]];
-      for (uint32_t& u : tet)
-        if (u == v) u = it->second;
+// The component of v's tets holding the smallest tet keeps v; every other
+// component gets a copy of it.
+void splitVertex(TetMesh& mesh, uint32_t v, const std::vector<uint32_t>& tets, const CrackSet& crack,
+                 SeparationResult& result) {
+  std::vector<uint32_t> parent = componentsThroughFaces(mesh, tets, v, v, crack);
+  std::unordered_map<uint32_t, uint32_t> copyOfRoot;
+  const uint32_t keeper = parent[0];
+  for (uint32_t i = 0; i < tets.size(); ++i) {
+    uint32_t root = parent[i];
+    if (root == keeper) continue;
+    auto [it, inserted] = copyOfRoot.try_emplace(root, 0u);
+    if (inserted) {
+      it->second = uint32_t(mesh.vertexCount());
+      mesh.restPos.push_back(mesh.restPos[v]);
+      mesh.pos.push_back(mesh.pos[v]);
+      mesh.vel.push_back(mesh.vel[v]);
+      mesh.mass.push_back(0.0f);
+      mesh.vertexValid.push_back(1);
+      result.copies.push_back(it->second);
+      result.copyOf.push_back(v);
     }
+    Tet& tet = mesh.tets[tets[i]];
+    for (uint32_t& u : tet)
+      if (u == v) u = it->second;
   }
+}
+
+}  // namespace
+
+SeparationResult separateAlongCrack(TetMesh& mesh, const std::vector<Tri>& crackFaces, const Csr* vertexTets) {
+  SeparationResult result;
+  if (crackFaces.empty()) return result;
+  CrackSet crack;
+  std::vector<uint32_t> crackVertices;
+  for (const Tri& f : crackFaces) {
+    crack.insert(sortedFaceKey(f[0], f[1], f[2]));
+    crackVertices.insert(crackVertices.end(), f.begin(), f.end());
+  }
+  std::sort(crackVertices.begin(), crackVertices.end());
+  crackVertices.erase(std::unique(crackVertices.begin(), crackVertices.end()), crackVertices.end());
+  std::unordered_map<uint32_t, std::vector<uint32_t>> incident = incidentValidTets(mesh, crackVertices, vertexTets);
+  gluePinchedEdges(mesh, crackVertices, incident, crack);
+  result.crackFaces = crack.size();
+  for (uint32_t v : crackVertices) splitVertex(mesh, v, incident[v], crack, result);  // tets ascending
   return result;
 }
 

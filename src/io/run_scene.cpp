@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 
 #include <unistd.h>
 
@@ -61,6 +62,140 @@ World makeSceneWorld(const Scene& scene, BuildReport* report) {
   return World(buildTetMesh(raw, scene.world.material.density, report), sceneWorldSettings(scene, newIds));
 }
 
+namespace {
+
+// The files of one run: the folder prepared (an earlier run's results go
+// first: should this run fail half way, the folder holds its frames so far
+// and no summary, never a mix of two runs), timings.csv streamed to a
+// temporary file and renamed at the end, frames as they come, the summary
+// last, so its presence means the run finished.
+class RunFiles {
+ public:
+  RunFiles(const Scene& scene, const std::string& outDir)
+      : m_scene(scene), m_outDir(outDir), m_framesDir(m_outDir / "frames"), m_csvPath(m_outDir / "timings.csv"),
+        m_csvTmp(m_outDir / ("timings.csv.tmp" + std::to_string(::getpid()))) {
+    std::error_code ec;
+    fs::create_directories(m_framesDir, ec);
+    if (ec) throw Error(ErrorKind::Io, outDir + ": cannot create output directory: " + ec.message());
+    for (const char* name : {"summary.json", "timings.csv", "series.pvd"}) fs::remove(m_outDir / name, ec);
+    clearOldFrames(m_framesDir);
+    writeFileAtomic((m_outDir / "materials.mtl").string(), surfaceMtlText());
+    m_csv = std::fopen(m_csvTmp.c_str(), "w");
+    if (!m_csv) throw Error(ErrorKind::Io, m_csvPath.string() + ": cannot open for writing");
+    std::fprintf(m_csv, "frame,time_s,frame_ms");
+    for (const char* name : World::stageNames()) std::fprintf(m_csv, ",%s_ms", name);
+    for (const char* name : World::fracturePartNames()) std::fprintf(m_csv, ",fracture_%s_ms", name);
+    std::fprintf(m_csv, ",fracture_events,pieces\n");
+  }
+  ~RunFiles() {
+    if (m_csv) std::fclose(m_csv);
+  }
+  RunFiles(const RunFiles&) = delete;
+  RunFiles& operator=(const RunFiles&) = delete;
+
+  // The frame's surfaces and tets, as the scene's output settings ask.
+  void writeFrame(const World& world, int frame) {
+    const Scene& scene = m_scene;
+    const BoundarySurface& surface = world.surface();
+    const std::string comment = "csmfrac " + scene.name + " frame " + std::to_string(frame);
+    if (scene.output.surfaceObj)
+      writeFileAtomic((m_framesDir / frameName("surface", frame, "obj")).string(),
+                      surfaceObjText(surface, world.positions(), "../materials.mtl", comment));
+    if (scene.output.restObj)
+      writeFileAtomic((m_framesDir / frameName("rest_surface", frame, "obj")).string(),
+                      surfaceObjText(surface, world.restPositions(), "../materials.mtl", comment + " (rest)"));
+    if (scene.output.vtu) {
+      const std::string name = frameName("tets", frame, "vtu");
+      writeFileAtomic((m_framesDir / name).string(), tetsVtuText(world.mesh(), world.positions(), world.velocities()));
+      m_pvdEntries.emplace_back(world.time(), "frames/" + name);
+    }
+  }
+
+  void writeTimingRow(const World& world, int frame, double ms) {
+    std::fprintf(m_csv, "%d,%.6f,%.6f", frame, world.time(), ms);
+    for (double stage : world.lastFrameProfile().stageMs) std::fprintf(m_csv, ",%.6f", stage);
+    for (double part : world.lastFrameProfile().fractureMs) std::fprintf(m_csv, ",%.6f", part);
+    std::fprintf(m_csv, ",%llu,%u\n", static_cast<unsigned long long>(world.fractureEvents()), world.pieceCount());
+  }
+
+  void finish(const RunSummary& summary) {
+    const bool csvOk = std::fclose(m_csv) == 0;
+    m_csv = nullptr;
+    if (!csvOk) throw Error(ErrorKind::Io, m_csvPath.string() + ": write failed (disk full?)");
+    std::error_code ec;
+    fs::rename(m_csvTmp, m_csvPath, ec);
+    if (ec) throw Error(ErrorKind::Io, m_csvPath.string() + ": cannot replace file: " + ec.message());
+    if (m_scene.output.vtu) writeFileAtomic((m_outDir / "series.pvd").string(), pvdText(m_pvdEntries));
+    writeFileAtomic((m_outDir / "summary.json").string(), summaryJsonText(summary));
+  }
+
+ private:
+  const Scene& m_scene;
+  const fs::path m_outDir, m_framesDir, m_csvPath, m_csvTmp;
+  std::FILE* m_csv = nullptr;
+  std::vector<std::pair<double, std::string>> m_pvdEntries;
+};
+
+// Per-frame timing samples of a run, summarized at the end.
+struct RunTimings {
+  std::vector<float> frameMs;
+  std::vector<std::vector<float>> stageMs{World::stageNames().size()};
+  std::vector<std::vector<float>> partMs{World::fracturePartNames().size()};
+  double beforeFractureSum = 0.0;
+  int beforeFractureFrames = 0;
+
+  void add(const World& world, double ms) {
+    frameMs.push_back(float(ms));
+    const StepProfile& profile = world.lastFrameProfile();
+    for (std::size_t i = 0; i < stageMs.size(); ++i) stageMs[i].push_back(float(profile.stageMs[i]));
+    for (std::size_t i = 0; i < partMs.size(); ++i) partMs[i].push_back(float(profile.fractureMs[i]));
+    if (world.fractureEvents() == 0) {
+      beforeFractureSum += ms;
+      ++beforeFractureFrames;
+    }
+  }
+
+  void into(RunSummary& summary) const {
+    auto stats = [](const std::vector<float>& v) { return timingStats({v.begin(), v.end()}); };
+    summary.msPerFrame = stats(frameMs);
+    summary.msPerFrameBeforeFirstFracture = beforeFractureFrames > 0 ? beforeFractureSum / beforeFractureFrames : 0.0;
+    for (std::size_t i = 0; i < stageMs.size(); ++i) summary.stages.emplace_back(World::stageNames()[i], stats(stageMs[i]));
+    for (std::size_t i = 0; i < partMs.size(); ++i)
+      summary.fractureParts.emplace_back(World::fracturePartNames()[i], stats(partMs[i]));
+  }
+};
+
+// The summary's figures of the world as the run left it.
+void summarizeWorld(const World& world, RunSummary& summary) {
+  const TetMesh& mesh = world.mesh();
+  summary.steps = world.stepCount();
+  summary.vertices = mesh.validVertexCount();
+  summary.tets = mesh.validTetCount();
+  summary.clusters = world.clusters().validCount();
+  summary.pieces = world.pieceCount();
+  uint32_t pieces = 0;
+  const std::vector<uint32_t> tetPiece = computePieces(mesh, &pieces);
+  summary.pieceRestVolumes.assign(pieces, 0.0);
+  for (uint32_t t = 0; t < mesh.tetCount(); ++t)
+    if (mesh.tetValid[t]) summary.pieceRestVolumes[tetPiece[t]] += mesh.tetRestVolume[t];
+  std::sort(summary.pieceRestVolumes.rbegin(), summary.pieceRestVolumes.rend());
+  summary.fractureEvents = world.fractureEvents();
+  summary.events = world.fractureLog();
+  summary.compactions = world.compactions();
+  summary.substeps = world.settings().solver.substeps;
+  summary.stateHash = world.stateHash();
+  summary.restVolumeFinal = totalRestVolume(mesh);
+  summary.massFinal = totalMass(mesh);
+  for (std::size_t v = 0; v < mesh.vertexCount(); ++v)
+    if (mesh.vertexValid[v]) summary.maxSpeed = std::max(summary.maxSpeed, double(norm(world.velocities()[v])));
+}
+
+double secondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
 RunSummary runScene(const Scene& scene, const RunOptions& options) {
   // Everything that can fail on bad input happens before the first write.
   BuildReport report;
@@ -73,129 +208,34 @@ RunSummary runScene(const Scene& scene, const RunOptions& options) {
   summary.frames = scene.frames;
   summary.restVolumeInitial = totalRestVolume(world.mesh());
   summary.massInitial = totalMass(world.mesh());
+  std::optional<RunFiles> files;
+  if (options.writeFiles) files.emplace(scene, summary.outputDir);
 
-  const fs::path outDir(summary.outputDir);
-  const fs::path framesDir = outDir / "frames";
-  const fs::path csvPath = outDir / "timings.csv";
-  const fs::path csvTmp = outDir / ("timings.csv.tmp" + std::to_string(::getpid()));
-  std::error_code ec;
-  std::FILE* csv = nullptr;
-  struct CloseFile {
-    std::FILE*& f;
-    ~CloseFile() {
-      if (f) std::fclose(f);
-    }
-  } closeCsv{csv};
-  const auto stageNames = World::stageNames();
-  const auto partNames = World::fracturePartNames();
-  if (options.writeFiles) {
-    fs::create_directories(framesDir, ec);
-    if (ec) throw Error(ErrorKind::Io, summary.outputDir + ": cannot create output directory: " + ec.message());
-    // An earlier run's results go first: should this run fail half way, the
-    // folder holds its frames so far and no summary, never a mix of two runs.
-    for (const char* name : {"summary.json", "timings.csv", "series.pvd"}) fs::remove(outDir / name, ec);
-    clearOldFrames(framesDir);
-    writeFileAtomic((outDir / "materials.mtl").string(), surfaceMtlText());
-
-    // timings.csv is streamed to a temporary file and renamed at the end.
-    csv = std::fopen(csvTmp.c_str(), "w");
-    if (!csv) throw Error(ErrorKind::Io, csvPath.string() + ": cannot open for writing");
-    std::fprintf(csv, "frame,time_s,frame_ms");
-    for (const char* name : stageNames) std::fprintf(csv, ",%s_ms", name);
-    for (const char* name : partNames) std::fprintf(csv, ",fracture_%s_ms", name);
-    std::fprintf(csv, ",fracture_events,pieces\n");
-  }
-
-  std::vector<std::vector<float>> stageSamples(stageNames.size());
-  std::vector<float> frameMs;
-  std::vector<std::pair<double, std::string>> pvdEntries;
-  double beforeFractureSum = 0.0;
-  int beforeFractureFrames = 0;
-  std::vector<std::vector<float>> partSamples(partNames.size());
+  RunTimings timings;
   if (options.onWorld) {
-    auto w0 = std::chrono::steady_clock::now();
+    const auto w0 = std::chrono::steady_clock::now();
     options.onWorld(world, 0);
-    summary.outputSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+    summary.outputSeconds += secondsSince(w0);
   }
   for (int frame = 1; frame <= scene.frames; ++frame) {
-    auto t0 = std::chrono::steady_clock::now();
+    const auto t0 = std::chrono::steady_clock::now();
     world.stepFrame();
-    double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    frameMs.push_back(float(ms));
-    const StepProfile& profile = world.lastFrameProfile();
-    for (std::size_t i = 0; i < stageNames.size(); ++i) stageSamples[i].push_back(float(profile.stageMs[i]));
-    for (std::size_t i = 0; i < partNames.size(); ++i) partSamples[i].push_back(float(profile.fractureMs[i]));
-    if (world.fractureEvents() == 0) {
-      beforeFractureSum += ms;
-      ++beforeFractureFrames;
-    }
+    const double ms = secondsSince(t0) * 1000.0;
+    timings.add(world, ms);
 
-    auto w0 = std::chrono::steady_clock::now();
-    if (options.writeFiles && (frame % scene.output.every == 0 || frame == scene.frames)) {
-      const BoundarySurface& surface = world.surface();
-      std::string comment = "csmfrac " + scene.name + " frame " + std::to_string(frame);
-      if (scene.output.surfaceObj)
-        writeFileAtomic((framesDir / frameName("surface", frame, "obj")).string(),
-                        surfaceObjText(surface, world.positions(), "../materials.mtl", comment));
-      if (scene.output.restObj)
-        writeFileAtomic((framesDir / frameName("rest_surface", frame, "obj")).string(),
-                        surfaceObjText(surface, world.restPositions(), "../materials.mtl", comment + " (rest)"));
-      if (scene.output.vtu) {
-        std::string name = frameName("tets", frame, "vtu");
-        writeFileAtomic((framesDir / name).string(), tetsVtuText(world.mesh(), world.positions(), world.velocities()));
-        pvdEntries.emplace_back(world.time(), "frames/" + name);
-      }
+    const auto w0 = std::chrono::steady_clock::now();
+    if (files && (frame % scene.output.every == 0 || frame == scene.frames)) {
+      files->writeFrame(world, frame);
       ++summary.framesWritten;
     }
-    if (csv) {
-      std::fprintf(csv, "%d,%.6f,%.6f", frame, world.time(), ms);
-      for (double stage : world.lastFrameProfile().stageMs) std::fprintf(csv, ",%.6f", stage);
-      for (double part : world.lastFrameProfile().fractureMs) std::fprintf(csv, ",%.6f", part);
-      std::fprintf(csv, ",%llu,%u\n", static_cast<unsigned long long>(world.fractureEvents()), world.pieceCount());
-    }
+    if (files) files->writeTimingRow(world, frame, ms);
     if (options.onWorld) options.onWorld(world, frame);
-    summary.outputSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+    summary.outputSeconds += secondsSince(w0);
     if (options.onFrame) options.onFrame(frame, scene.frames);
   }
-
-  summary.steps = world.stepCount();
-  summary.vertices = world.mesh().validVertexCount();
-  summary.tets = world.mesh().validTetCount();
-  summary.clusters = world.clusters().validCount();
-  summary.pieces = world.pieceCount();
-  {
-    uint32_t pieces = 0;
-    const std::vector<uint32_t> tetPiece = computePieces(world.mesh(), &pieces);
-    summary.pieceRestVolumes.assign(pieces, 0.0);
-    for (uint32_t t = 0; t < world.mesh().tetCount(); ++t)
-      if (world.mesh().tetValid[t]) summary.pieceRestVolumes[tetPiece[t]] += world.mesh().tetRestVolume[t];
-    std::sort(summary.pieceRestVolumes.rbegin(), summary.pieceRestVolumes.rend());
-  }
-  summary.fractureEvents = world.fractureEvents();
-  summary.events = world.fractureLog();
-  summary.compactions = world.compactions();
-  summary.substeps = scene.world.solver.substeps;
-  summary.stateHash = world.stateHash();
-  summary.restVolumeFinal = totalRestVolume(world.mesh());
-  summary.massFinal = totalMass(world.mesh());
-  for (std::size_t v = 0; v < world.mesh().vertexCount(); ++v)
-    if (world.mesh().vertexValid[v]) summary.maxSpeed = std::max(summary.maxSpeed, double(norm(world.velocities()[v])));
-  summary.msPerFrame = timingStats({frameMs.begin(), frameMs.end()});
-  summary.msPerFrameBeforeFirstFracture = beforeFractureFrames > 0 ? beforeFractureSum / beforeFractureFrames : 0.0;
-  for (std::size_t i = 0; i < stageNames.size(); ++i)
-    summary.stages.emplace_back(stageNames[i], timingStats({stageSamples[i].begin(), stageSamples[i].end()}));
-  for (std::size_t i = 0; i < partNames.size(); ++i)
-    summary.fractureParts.emplace_back(partNames[i], timingStats({partSamples[i].begin(), partSamples[i].end()}));
-
-  if (!options.writeFiles) return summary;
-  const bool csvOk = std::fclose(csv) == 0;
-  csv = nullptr;
-  if (!csvOk) throw Error(ErrorKind::Io, csvPath.string() + ": write failed (disk full?)");
-  fs::rename(csvTmp, csvPath, ec);
-  if (ec) throw Error(ErrorKind::Io, csvPath.string() + ": cannot replace file: " + ec.message());
-  if (scene.output.vtu) writeFileAtomic((outDir / "series.pvd").string(), pvdText(pvdEntries));
-  // Last, so its presence means the run finished.
-  writeFileAtomic((outDir / "summary.json").string(), summaryJsonText(summary));
+  summarizeWorld(world, summary);
+  timings.into(summary);
+  if (files) files->finish(summary);
   return summary;
 }
 

@@ -44,4 +44,26 @@ Csr buildOneRing(const TetMesh& mesh, const Csr& vertexTets) {
   return csr;
 }
 
+std::unordered_map<uint32_t, std::vector<uint32_t>> incidentValidTets(const TetMesh& mesh,
+                                                                      std::span<const uint32_t> vertices,
+                                                                      const Csr* vertexTets) {
+  std::unordered_map<uint32_t, std::vector<uint32_t>> incident;
+  for (uint32_t v : vertices) incident.try_emplace(v);
+  if (vertices.empty()) return incident;
+  if (vertexTets) {
+    for (auto& [v, list] : incident)
+      for (const uint32_t* t = vertexTets->begin(v); t != vertexTets->end(v); ++t)
+        if (mesh.tetValid[*t]) list.push_back(*t);
+    return incident;
+  }
+  for (uint32_t t = 0; t < mesh.tetCount(); ++t) {
+    if (!mesh.tetValid[t]) continue;
+    for (uint32_t v : mesh.tets[t]) {
+      auto it = incident.find(v);
+      if (it != incident.end()) it->second.push_back(t);
+    }
+  }
+  return incident;
+}
+
 }  // namespace csmfrac

@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <span>
+#include <unordered_map>
 #include <vector>
 
 #include "csmfrac/tet_mesh.hpp"
@@ -50,5 +52,12 @@ struct Csr {
 Csr buildVertexTets(const TetMesh& mesh);
 // vertex -> vertices joined to it by an edge of a valid tet (ascending ids).
 Csr buildOneRing(const TetMesh& mesh, const Csr& vertexTets);
+
+// The valid tets around each of `vertices`, ascending: read from
+// `vertexTets` (the mesh's current adjacency) when given, else found by a
+// scan of every tet. For the kernels that work on a few vertices of a cut.
+std::unordered_map<uint32_t, std::vector<uint32_t>> incidentValidTets(const TetMesh& mesh,
+                                                                      std::span<const uint32_t> vertices,
+                                                                      const Csr* vertexTets);
 
 }  // namespace csmfrac

@@ -133,49 +133,34 @@ void clusterMembers(const TetMesh& mesh, const Csr& vertexTets, uint32_t v, std:
   members.erase(std::unique(members.begin(), members.end()), members.end());
 }
 
-}  // namespace
-
-void rebuildClustersAt(ClusterSet& cs, const TetMesh& mesh, const Csr& vertexTets,
-                       const std::vector<uint32_t>& centers, WeightMode mode) {
-  const std::size_t nv = mesh.vertexCount();
-  cs.clusterOfVertex.resize(nv, kInvalidIndex);
-  std::vector<uint32_t> members;
-  auto invalidate = [&cs](uint32_t v) {
-    uint32_t& slot = cs.clusterOfVertex[v];
-    if (slot != kInvalidIndex) {
-      cs.valid[slot] = 0;
-      ++cs.invalidCount;
-    }
-    slot = kInvalidIndex;
-  };
-
-  // Whether v still has a cluster: its members, and the mass-weighted shape
-  // that decides keeping it (as pass 1 of buildClusters).
-  RestShape shape;
-  auto keeps = [&](uint32_t v) {
-    if (!mesh.vertexValid[v]) return false;
-    clusterMembers(mesh, vertexTets, v, members);
-    if (members.size() < 4) return false;
-    shape = restShape(mesh, members, massOf(mesh));
-    return !shape.flat;
-  };
-
-  if (mode == WeightMode::Mass) {
-    cs.vertexSlots = Csr{};
-    for (uint32_t v : centers) {
-      invalidate(v);
-      // Mass weights: buildClusters' two passes give the same numbers as this one.
-      if (!keeps(v)) continue;
-      cs.clusterOfVertex[v] = appendCluster(cs, mesh, v, members, massOf(mesh), shape);
-    }
-    return;
+// Marks v's cluster invalid and forgets it (the arrays keep it until a rebuild).
+void invalidateClusterOf(ClusterSet& cs, uint32_t v) {
+  uint32_t& slot = cs.clusterOfVertex[v];
+  if (slot != kInvalidIndex) {
+    cs.valid[slot] = 0;
+    ++cs.invalidCount;
   }
+  slot = kInvalidIndex;
+}
 
-  // MassOverClusterCount. 1: the member lists the centres keep, and the
-  // counts they change.
-  cs.clusterCount.resize(nv, 0);
-  std::vector<uint32_t> counted;  // vertices whose count may have changed
-  std::vector<std::vector<uint32_t>> kept(centers.size());
+// Whether v still has a cluster: its members (into `members`), and the
+// mass-weighted shape that decides keeping it, as pass 1 of buildClusters.
+bool keepsCluster(const TetMesh& mesh, const Csr& vertexTets, uint32_t v, std::vector<uint32_t>& members,
+                  RestShape& shape) {
+  if (!mesh.vertexValid[v]) return false;
+  clusterMembers(mesh, vertexTets, v, members);
+  if (members.size() < 4) return false;
+  shape = restShape(mesh, members, massOf(mesh));
+  return !shape.flat;
+}
+
+// MassOverClusterCount, step 1: the member lists the centres keep, with the
+// counts they change; returns the vertices whose count may have changed.
+std::vector<uint32_t> recountAt(ClusterSet& cs, const TetMesh& mesh, const Csr& vertexTets,
+                                const std::vector<uint32_t>& centers, std::vector<std::vector<uint32_t>>& kept) {
+  std::vector<uint32_t> counted, members;
+  RestShape shape;
+  kept.assign(centers.size(), {});
   for (std::size_t i = 0; i < centers.size(); ++i) {
     const uint32_t v = centers[i];
     const uint32_t old = cs.clusterOfVertex[v];
@@ -184,8 +169,8 @@ void rebuildClustersAt(ClusterSet& cs, const TetMesh& mesh, const Csr& vertexTet
         --cs.clusterCount[cs.memberVertex[s]];
         counted.push_back(cs.memberVertex[s]);
       }
-    invalidate(v);
-    if (!keeps(v)) continue;
+    invalidateClusterOf(cs, v);
+    if (!keepsCluster(mesh, vertexTets, v, members, shape)) continue;
     kept[i] = members;
     for (uint32_t m : members) {
       ++cs.clusterCount[m];
@@ -194,6 +179,37 @@ void rebuildClustersAt(ClusterSet& cs, const TetMesh& mesh, const Csr& vertexTet
   }
   std::sort(counted.begin(), counted.end());
   counted.erase(std::unique(counted.begin(), counted.end()), counted.end());
+  return counted;
+}
+
+// MassOverClusterCount, step 3: the gather rows of every vertex whose
+// clusters changed: the slots of the valid clusters holding it, in
+// centre-vertex order.
+void redoSlotRows(ClusterSet& cs, const TetMesh& mesh, const Csr& vertexTets, std::vector<uint32_t> rows) {
+  std::sort(rows.begin(), rows.end());
+  rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
+  std::vector<uint32_t> members;
+  for (uint32_t u : rows) {
+    clusterMembers(mesh, vertexTets, u, members);  // the centres whose clusters may hold u
+    std::vector<uint32_t> row;
+    for (uint32_t c : members) {
+      const uint32_t k = c < cs.clusterOfVertex.size() ? cs.clusterOfVertex[c] : kInvalidIndex;
+      if (k == kInvalidIndex || !cs.valid[k]) continue;
+      const uint32_t* first = cs.memberVertex.data() + cs.offsets[k];
+      const uint32_t* last = cs.memberVertex.data() + cs.offsets[k + 1];
+      const uint32_t* at = std::lower_bound(first, last, u);
+      if (at != last && *at == u) row.push_back(uint32_t(at - cs.memberVertex.data()));
+    }
+    cs.vertexSlots.setRow(u, std::move(row));
+  }
+}
+
+void rebuildCountWeightedAt(ClusterSet& cs, const TetMesh& mesh, const Csr& vertexTets,
+                            const std::vector<uint32_t>& centers) {
+  const std::size_t nv = mesh.vertexCount();
+  cs.clusterCount.resize(nv, 0);
+  std::vector<std::vector<uint32_t>> kept;
+  const std::vector<uint32_t> counted = recountAt(cs, mesh, vertexTets, centers, kept);
 
   // 2: every valid cluster holding a counted vertex gets its weights again
   // (its members are the counted vertex and its 1-ring's clusters).
@@ -224,29 +240,32 @@ void rebuildClustersAt(ClusterSet& cs, const TetMesh& mesh, const Csr& vertexTet
     if (old == kInvalidIndex || !cs.valid[old]) continue;
     const std::vector<uint32_t> list(cs.memberVertex.begin() + cs.offsets[old],
                                      cs.memberVertex.begin() + cs.offsets[old + 1]);
-    invalidate(v);
+    invalidateClusterOf(cs, v);
     const uint32_t k = build(v, list);
     copyClusterState(cs, k, cs, old);  // the same cluster with new weights keeps its state
   }
   for (std::size_t i = 0; i < centers.size(); ++i)
     if (!kept[i].empty()) build(centers[i], kept[i]);
+  redoSlotRows(cs, mesh, vertexTets, std::move(slotRows));
+}
 
-  // 3: the gather rows of every vertex whose clusters changed: the slots of
-  // the valid clusters holding it, in centre-vertex order.
-  std::sort(slotRows.begin(), slotRows.end());
-  slotRows.erase(std::unique(slotRows.begin(), slotRows.end()), slotRows.end());
-  for (uint32_t u : slotRows) {
-    clusterMembers(mesh, vertexTets, u, members);  // the centres whose clusters may hold u
-    std::vector<uint32_t> row;
-    for (uint32_t c : members) {
-      const uint32_t k = c < cs.clusterOfVertex.size() ? cs.clusterOfVertex[c] : kInvalidIndex;
-      if (k == kInvalidIndex || !cs.valid[k]) continue;
-      const uint32_t* first = cs.memberVertex.data() + cs.offsets[k];
-      const uint32_t* last = cs.memberVertex.data() + cs.offsets[k + 1];
-      const uint32_t* at = std::lower_bound(first, last, u);
-      if (at != last && *at == u) row.push_back(uint32_t(at - cs.memberVertex.data()));
-    }
-    cs.vertexSlots.setRow(u, std::move(row));
+}  // namespace
+
+void rebuildClustersAt(ClusterSet& cs, const TetMesh& mesh, const Csr& vertexTets,
+                       const std::vector<uint32_t>& centers, WeightMode mode) {
+  cs.clusterOfVertex.resize(mesh.vertexCount(), kInvalidIndex);
+  if (mode == WeightMode::MassOverClusterCount) {
+    rebuildCountWeightedAt(cs, mesh, vertexTets, centers);
+    return;
+  }
+  // Mass weights: buildClusters' two passes give the same numbers as this one.
+  cs.vertexSlots = Csr{};
+  std::vector<uint32_t> members;
+  RestShape shape;
+  for (uint32_t v : centers) {
+    invalidateClusterOf(cs, v);
+    if (keepsCluster(mesh, vertexTets, v, members, shape))
+      cs.clusterOfVertex[v] = appendCluster(cs, mesh, v, members, massOf(mesh), shape);
   }
 }
 

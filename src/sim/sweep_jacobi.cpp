@@ -1,5 +1,5 @@
-// Jacobi sweep (thesis §6.1, eq. 6.1): the parallel form, and the one the
-// GPU backend mirrors. Two phases per iteration: (1) every cluster fits the
+// Jacobi sweep (thesis §6.1, eq. 6.1): the parallel form, and the one a GPU
+// backend would run (the thesis's hybrid). Two phases per iteration: (1) every cluster fits the
 // same positions; (2) every vertex gathers the goals R q + c of the clusters
 // it belongs to, in the order of their centre vertices, and takes their mean. Both phases
 // write only their own index, so any thread count gives the same bits.

@@ -1,4 +1,6 @@
-// The two sweep kinds over all clusters (the "iterations" of thesis §4.2).
+// The three sweeps over all clusters (the "iterations" of thesis §4.2):
+// Gauss-Seidel, Jacobi and coloured Gauss-Seidel. They share one kernel
+// (shape_match.hpp) and differ only in order and threading.
 #pragma once
 
 #include <vector>

@@ -30,6 +30,11 @@ namespace {
 // cracks) is cut with this snap, the widest that still leaves each tet a
 // side: the crack follows its existing faces and adds few or no vertices.
 constexpr double kSmallClusterSnap = 0.45;
+// A cut that changes the clusters of more than this share of the vertices
+// rebuilds all of them at once: a local rebuild appends, so past about a
+// quarter it would leave the dead-cluster share past kCompactDeadFraction
+// and trigger the full rebuild anyway.
+constexpr double kFullRebuildShare = 0.25;
 
 struct CrackRegion {
   std::vector<uint32_t> tets;      // ascending, unique
@@ -133,7 +138,7 @@ void World::State::rebuildClustersAround(const TopologyChange& change, const std
   // everything, from the old set.
   ClusterSet old;
   const ClusterSet* from = &sim.clusters;
-  if (centers.size() * 4 > mesh.vertexCount()) {
+  if (double(centers.size()) > kFullRebuildShare * double(mesh.vertexCount())) {
     // A cut through most of the mesh: one rebuild of everything is cheaper
     // than many local ones (and gives the same clusters).
     old = std::move(sim.clusters);
