@@ -1,6 +1,7 @@
 // Meshes and measurements shared by the core and sim tests: grid boxes, the
 // optional TetGen cube from data/, rigid transforms, edge lengths, momenta
 // and the best rigid fit (Kabsch, in double) of a deformed configuration.
+// The settings of the scenes the tests run are in test_scenes.hpp.
 #pragma once
 
 #include <Eigen/Dense>
@@ -23,7 +24,6 @@
 
 #include "sim/clusters.hpp"
 #include "csmfrac/mesh_io.hpp"
-#include "csmfrac/settings.hpp"
 #include "csmfrac/tet_mesh.hpp"
 #include "mesh/adjacency.hpp"
 
@@ -43,17 +43,6 @@ inline TetMesh gridBox(const Vec3d& origin, const Vec3d& size, int nx, int ny, i
 inline ClusterSet clustersOf(const TetMesh& mesh, WeightMode mode) {
   Csr vertexTets = buildVertexTets(mesh);
   return buildClusters(mesh, buildOneRing(mesh, vertexTets), mode);
-}
-
-// No gravity, no handles, no fracture: a free object.
-inline WorldSettings freeSettings(SweepType sweep, int iterations, double alpha) {
-  WorldSettings s;
-  s.material.alpha = alpha;
-  s.material.iterations = iterations;
-  s.solver.sweep = sweep;
-  s.solver.gravity = {0.0, 0.0, 0.0};
-  s.fracture.enabled = false;
-  return s;
 }
 
 // The TetGen cube another part of the project ships in data/ (may be absent).

@@ -16,6 +16,7 @@
 #include "io/io_test_support.hpp"
 #include "render/headless_context.hpp"
 #include "render/image.hpp"
+#include "test_scenes.hpp"
 
 namespace fs = std::filesystem;
 
@@ -195,7 +196,7 @@ TEST(AppsCli, BadInputGivesOneLineAndLeavesEarlierOutputAlone) {
 // identical OBJ bytes, fracture included.
 TEST(AppsCli, SameSceneTwiceGivesIdenticalOutput) {
   fs::path dir = freshDir("twice");
-  const std::string scene = std::string(CSMFRAC_SOURCE_DIR) + "/scenes/single_tet.json";
+  const std::string scene = csmfrac::test::shippedScenePath("single_tet");
   for (const char* out : {"a", "b"})
     ASSERT_EQ(runCli("run " + scene + " -q --set output.vtu=false --out " + (dir / out).string(), dir).exitCode, 0);
   nlohmann::json a = nlohmann::json::parse(slurp(dir / "a" / "summary.json"));
@@ -266,7 +267,7 @@ namespace {
 TEST(AppsCli, BenchRunsBothSweepsAndWritesItsReport) {
   const fs::path dir = freshDir("bench");
   writeText(dir / "bar.json", kBarScene);
-  const std::string tet = std::string(CSMFRAC_SOURCE_DIR) + "/scenes/single_tet.json";
+  const std::string tet = csmfrac::test::shippedScenePath("single_tet");
   CommandResult r = runCli("bench " + (dir / "bar.json").string() + " " + tet + " --frames 6 --threads 2 --json " +
                                (dir / "report.json").string(),
                            dir);

@@ -11,12 +11,13 @@
 #include "csmfrac/world.hpp"
 #include "world/world_internal.hpp"
 #include "test_meshes.hpp"
+#include "test_scenes.hpp"
 
 namespace csmfrac {
 namespace {
 
 World sceneWorld(const std::string& name, int frames, const std::vector<std::string>& overrides = {}) {
-  Scene scene = loadScene(std::string(CSMFRAC_SOURCE_DIR) + "/scenes/" + name + ".json", overrides);
+  Scene scene = loadScene(test::shippedScenePath(name), overrides);
   World world = makeSceneWorld(scene);
   for (int i = 0; i < frames * scene.world.solver.substeps; ++i) world.step();
   return world;
@@ -280,6 +281,23 @@ TEST(FractureWorld, LocalRebuildsEqualAFullRebuild) {
     ASSERT_GT(jacobi.fractureEvents(), 0u) << frames;
     expectClustersAsIfRebuilt(jacobi, WeightMode::MassOverClusterCount, "Jacobi, " + std::to_string(frames) + " frames");
   }
+}
+
+// test::cube494PullSettings (for tests and tools that build the scene in
+// code) is the shipped scene: the same handles select the same vertices,
+// and 20 frames, through the first tear, end in the same bits.
+TEST(FractureWorld, Cube494PullBuilderIsTheShippedScene) {
+  if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
+  World shipped = makeSceneWorld(loadScene(test::shippedScenePath("cube_pull")));
+  World built(buildTetMesh(readTetGen(test::cube494Path()), 1000.0), test::cube494PullSettings());
+  EXPECT_EQ(shipped.handleVertices(), built.handleVertices());
+  for (int i = 0; i < 20; ++i) {
+    shipped.stepFrame();
+    built.stepFrame();
+  }
+  EXPECT_EQ(shipped.fractureEvents(), 1u);
+  EXPECT_EQ(built.fractureEvents(), 1u);
+  EXPECT_EQ(shipped.stateHash(), built.stateHash());
 }
 
 TEST(FractureWorld, SameSceneTwiceGivesTheSameBits) {

@@ -13,6 +13,7 @@
 #include "render/palette.hpp"
 #include "render/renderer.hpp"
 #include "render/world_painter.hpp"
+#include "test_scenes.hpp"
 
 namespace csmfrac::render {
 namespace {
@@ -76,7 +77,7 @@ Image draw(const World& world, int width, int height) {
 }
 
 World singleTet() {
-  Scene scene = loadScene(std::string(CSMFRAC_SOURCE_DIR) + "/scenes/single_tet.json");
+  Scene scene = loadScene(test::shippedScenePath("single_tet"));
   return makeSceneWorld(scene);
 }
 

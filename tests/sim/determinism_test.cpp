@@ -1,42 +1,34 @@
 // The same scene gives the same bits for any thread count (DESIGN §5): the
 // Jacobi sweep gathers each vertex's goals in a fixed slot order and uses
-// no atomics.
+// no atomics; the coloured sweep's clusters of one colour share no vertex.
+// As in Jolt's determinism test, a fracturing scene runs on 1 and on 2
+// threads side by side and is compared after every step; and the final
+// state hash of a shipped scene is pinned, so that any change of results
+// shows at once.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cstring>
+#include <span>
 #include <vector>
 
+#include "csmfrac/run.hpp"
+#include "csmfrac/scene.hpp"
 #include "csmfrac/world.hpp"
 #include "test_meshes.hpp"
+#include "test_scenes.hpp"
 
 namespace csmfrac {
 namespace {
 
 // A beam held at one end, sagging under gravity and pulled at the other: a
-// scene where every step changes every free vertex.
+// scene where every step changes every free vertex. 41 x 9 x 9 = 3321
+// vertices: enough clusters for the Jacobi sweep to start its second
+// thread (it takes one per 1024).
 World makeScene(int threads, SweepType sweep) {
-  WorldSettings settings;
-  settings.material.iterations = 8;
-  settings.solver.sweep = sweep;
-  settings.solver.threads = threads;
-  settings.fracture.enabled = false;
-  HandleSpec wall;
-  wall.name = "wall";
-  wall.type = HandleSpec::Type::Fixed;
-  wall.select.kind = Selection::Kind::Box;
-  wall.select.boxMin = {-0.01, -1, -1};
-  wall.select.boxMax = {0.01, 2, 2};
-  HandleSpec pull = wall;
-  pull.name = "pull";
-  pull.type = HandleSpec::Type::Scripted;
-  pull.select.boxMin = {1.99, -1, -1};
-  pull.select.boxMax = {2.01, 2, 2};
-  pull.keyframes = {{0.0, {0, 0, 0}}, {0.5, {0.3, 0.1, 0.0}}};
-  settings.handles = {wall, pull};
-  // 41 x 9 x 9 = 3321 vertices: enough clusters for the Jacobi sweep to
-  // start its second thread (it takes one per 1024).
-  return World(test::gridBox({0, 0, 0}, {2.0, 0.5, 0.5}, 40, 8, 8), settings);
+  return World(test::gridBox({0, 0, 0}, {2.0, 0.5, 0.5}, 40, 8, 8),
+               test::pulledBarSettings(2.0, {0.3, 0.1, 0.0}, 0.5, 8, sweep, threads));
 }
 
 std::vector<Vec3f> run(int threads, SweepType sweep, int steps) {
@@ -68,6 +60,86 @@ TEST(WorldDeterminism, RepeatedRunsBitIdentical) {
     const std::vector<Vec3f> b = run(1, sweep, 20);
     EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3f)), 0) << toString(sweep);
   }
+}
+
+// The clusters a parallel sweep needs per thread before it starts another
+// (src/sim/sweep_jacobi.cpp: 1024 stored clusters; src/sim/sweep_colored.cpp:
+// 4096 coloured ones). The torn bar has more than twice the larger, so the
+// 2-thread runs of both parallel sweeps really split the work.
+constexpr std::size_t kJacobiClustersPerThread = 1024;
+constexpr std::size_t kColoredClustersPerThread = 4096;
+
+// The torn bar: 2 x 0.5 x 0.5 m in 44 x 13 x 13 cells (45 x 14 x 14 = 8820
+// vertices, a cluster each), held at x = 0 and pulled 0.5 m along x in
+// 0.5 s with 2 sweeps per step, so the stretch stays near the pulled face
+// and tears it off in pieces. Measured over 20 steps on one thread: first
+// cut in step 7 / 1 / 5, 10 / 8 / 8 cuts, 4 / 4 / 2 pieces (Gauss-Seidel /
+// Jacobi / coloured Gauss-Seidel).
+World tornBar(SweepType sweep, int threads) {
+  return World(test::gridBox({0, 0, 0}, {2.0, 0.5, 0.5}, 44, 13, 13),
+               test::tornBarSettings(2.0, {0.5, 0.0, 0.0}, 0.5, 2, sweep, threads));
+}
+
+bool sameBits(std::span<const Vec3f> a, std::span<const Vec3f> b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size_bytes()) == 0;
+}
+
+// Jolt's check: one scene on 1 and on 2 threads, stepped side by side and
+// compared bit for bit after every step, through cuts (which add vertices
+// and clusters, and recolour the rebuilt ones). The Gauss-Seidel sweep
+// runs on one thread whatever `threads` says; it is here so that a
+// threaded stage added later is covered too.
+TEST(WorldDeterminism, FracturingSceneSameBitsOnOneAndTwoThreadsEveryStep) {
+  const int steps = 20;
+  for (SweepType sweep : {SweepType::GaussSeidel, SweepType::Jacobi, SweepType::ColoredGaussSeidel}) {
+    SCOPED_TRACE(toString(sweep));
+    World one = tornBar(sweep, 1);
+    World two = tornBar(sweep, 2);
+    ASSERT_EQ(two.settings().solver.threads, 2);
+    ASSERT_GE(one.clusters().size(), 2 * kJacobiClustersPerThread);
+    ASSERT_GE(one.clusters().validCount(), 2 * kColoredClustersPerThread);
+    for (int i = 0; i < steps; ++i) {
+      one.step();
+      two.step();
+      ASSERT_EQ(one.fractureEvents(), two.fractureEvents()) << "step " << i;
+      ASSERT_TRUE(sameBits(one.positions(), two.positions())) << "positions differ after step " << i;
+      ASSERT_TRUE(sameBits(one.velocities(), two.velocities())) << "velocities differ after step " << i;
+    }
+    EXPECT_EQ(one.pieceCount(), two.pieceCount());
+    EXPECT_EQ(one.stateHash(), two.stateHash());
+    // Not a comparison of two resting bars: the scene broke, several times.
+    test::measured(std::string(toString(sweep)) + " fracture events", double(one.fractureEvents()));
+    test::measured(std::string(toString(sweep)) + " pieces", double(one.pieceCount()));
+    EXPECT_GE(one.fractureEvents(), 5u);
+    EXPECT_GT(one.pieceCount(), 1u);
+  }
+}
+
+// The pinned result. scenes/cube_pull.json (thesis §7.1.2 on data/cube494,
+// 100 Gauss-Seidel sweeps per step) for 180 frames: the cube tears below
+// the held top face, the lower piece is dragged sideways from frame 120 and
+// breaks again (22 cuts, 3 pieces, 2 compactions; about 2 s in Release).
+//
+// If this number changes, the simulation's results changed: a change that
+// is meant to keep results (a refactor, a faster kernel) must not move it,
+// and a change that moves it must say why in its commit message and
+// update the constant there. (The build has no FMA contraction,
+// -ffp-contract=off, so the bits do not depend on the CPU's instruction set.)
+constexpr uint64_t kCubePull180FramesHash = 0x7dac7ca9722c3ef5ull;
+
+TEST(WorldDeterminism, CubePullStateHashIsPinned) {
+  if (!test::hasCube494()) GTEST_SKIP() << test::cube494Path() << " not present";
+  const Scene scene = loadScene(test::shippedScenePath("cube_pull"));
+  World world = makeSceneWorld(scene);
+  const int frames = 180;
+  for (int f = 0; f < frames; ++f) world.stepFrame();
+  ASSERT_EQ(world.stepCount(), uint64_t(frames));
+  EXPECT_EQ(world.fractureEvents(), 22u);
+  EXPECT_EQ(world.pieceCount(), 3u);
+  EXPECT_EQ(world.compactions(), 2u);
+  EXPECT_EQ(world.stateHash(), kCubePull180FramesHash)
+      << "state hash " << stateHashText(world.stateHash()) << ", pinned " << stateHashText(kCubePull180FramesHash)
+      << ": the simulation's results changed";
 }
 
 }  // namespace

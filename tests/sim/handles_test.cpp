@@ -13,59 +13,40 @@
 #include "csmfrac/world.hpp"
 #include "sim/handles.hpp"
 #include "test_meshes.hpp"
+#include "test_scenes.hpp"
 
 namespace csmfrac {
 namespace {
 
+using test::boxSelection;
+using test::idSelection;
+using test::sphereSelection;
 using test::toEigen;
 
 // [0, 1]^3 in 4 x 4 x 4 cells: 125 vertices on multiples of 0.25.
 TetMesh unitGrid() { return test::gridBox({0, 0, 0}, {1, 1, 1}, 4, 4, 4); }
 
-Selection box(const Vec3d& lo, const Vec3d& hi) {
-  Selection s;
-  s.kind = Selection::Kind::Box;
-  s.boxMin = lo;
-  s.boxMax = hi;
-  return s;
-}
-
-Selection sphere(const Vec3d& c, double r) {
-  Selection s;
-  s.kind = Selection::Kind::Sphere;
-  s.center = c;
-  s.radius = r;
-  return s;
-}
-
-Selection ids(std::vector<uint32_t> list) {
-  Selection s;
-  s.kind = Selection::Kind::Ids;
-  s.ids = std::move(list);
-  return s;
-}
-
 TEST(SimHandles, SelectionCountsOnGrid) {
   TetMesh mesh = unitGrid();
   ASSERT_EQ(mesh.vertexCount(), 125u);
   // Inclusive bounds: the corner cell's 8 vertices.
-  EXPECT_EQ(selectVertices(mesh, box({0, 0, 0}, {0.25, 0.25, 0.25}), "b").size(), 8u);
-  EXPECT_EQ(selectVertices(mesh, box({-1, -1, -1}, {0.0, 2, 2}), "b").size(), 25u);           // x = 0 face
-  EXPECT_EQ(selectVertices(mesh, box({-1, 0.4, -1}, {2, 0.6, 2}), "b").size(), 25u);          // y = 0.5 plane
-  EXPECT_EQ(selectVertices(mesh, box({0.2, 0.2, 0.2}, {0.8, 0.8, 0.8}), "b").size(), 27u);    // inner 3^3
-  EXPECT_EQ(selectVertices(mesh, box({-1, -1, -1}, {2, 2, 2}), "b").size(), 125u);
+  EXPECT_EQ(selectVertices(mesh, boxSelection({0, 0, 0}, {0.25, 0.25, 0.25}), "b").size(), 8u);
+  EXPECT_EQ(selectVertices(mesh, boxSelection({-1, -1, -1}, {0.0, 2, 2}), "b").size(), 25u);         // x = 0 face
+  EXPECT_EQ(selectVertices(mesh, boxSelection({-1, 0.4, -1}, {2, 0.6, 2}), "b").size(), 25u);        // y = 0.5 plane
+  EXPECT_EQ(selectVertices(mesh, boxSelection({0.2, 0.2, 0.2}, {0.8, 0.8, 0.8}), "b").size(), 27u);  // inner 3^3
+  EXPECT_EQ(selectVertices(mesh, boxSelection({-1, -1, -1}, {2, 2, 2}), "b").size(), 125u);
   // Sphere about the centre: itself, + 6 face neighbours at 0.25 (inclusive),
   // + 12 at 0.354, + 8 at 0.433.
   const Vec3d c{0.5, 0.5, 0.5};
-  EXPECT_EQ(selectVertices(mesh, sphere(c, 0.1), "s").size(), 1u);
-  EXPECT_EQ(selectVertices(mesh, sphere(c, 0.25), "s").size(), 7u);
-  EXPECT_EQ(selectVertices(mesh, sphere(c, 0.36), "s").size(), 19u);
-  EXPECT_EQ(selectVertices(mesh, sphere(c, 0.44), "s").size(), 27u);
+  EXPECT_EQ(selectVertices(mesh, sphereSelection(c, 0.1), "s").size(), 1u);
+  EXPECT_EQ(selectVertices(mesh, sphereSelection(c, 0.25), "s").size(), 7u);
+  EXPECT_EQ(selectVertices(mesh, sphereSelection(c, 0.36), "s").size(), 19u);
+  EXPECT_EQ(selectVertices(mesh, sphereSelection(c, 0.44), "s").size(), 27u);
   // Ids: sorted, duplicates removed.
-  EXPECT_EQ(selectVertices(mesh, ids({7, 3, 1, 3}), "i"), (std::vector<uint32_t>{1, 3, 7}));
+  EXPECT_EQ(selectVertices(mesh, idSelection({7, 3, 1, 3}), "i"), (std::vector<uint32_t>{1, 3, 7}));
 
   // Selected vertices really are the ones inside.
-  for (uint32_t v : selectVertices(mesh, sphere(c, 0.36), "s"))
+  for (uint32_t v : selectVertices(mesh, sphereSelection(c, 0.36), "s"))
     EXPECT_LE((toEigen(mesh.restPos[v]) - Eigen::Vector3d(0.5, 0.5, 0.5)).norm(), 0.36);
 }
 
@@ -84,22 +65,8 @@ TEST(SimHandles, KeyframeOffsetInterpolates) {
   EXPECT_EQ(toEigen(keyframeOffset({{2.0, {3, 4, 5}}}, 0.0)), Eigen::Vector3d(3, 4, 5));
 }
 
-WorldSettings pullSettings() {
-  WorldSettings settings;
-  settings.material.iterations = 10;
-  settings.fracture.enabled = false;
-  HandleSpec left;
-  left.name = "left";
-  left.type = HandleSpec::Type::Fixed;
-  left.select = box({-1, -1, -1}, {0.0, 2, 2});
-  HandleSpec right;
-  right.name = "right";
-  right.type = HandleSpec::Type::Scripted;
-  right.select = box({1.0, -1, -1}, {2, 2, 2});
-  right.keyframes = {{0.0, {0, 0, 0}}, {1.0, {0.2, 0.0, 0.0}}};
-  settings.handles = {left, right};
-  return settings;
-}
+// The unit grid as a bar: x = 0 held, x = 1 pulled 0.2 along x in 1 s.
+WorldSettings pullSettings() { return test::pulledBarSettings(1.0, {0.2, 0.0, 0.0}, 1.0, 10); }
 
 TEST(WorldHandles, KinematicVerticesAreExactlyOnScript) {
   WorldSettings settings = pullSettings();
@@ -131,13 +98,8 @@ TEST(WorldHandles, ForceHandleAddsImpulse) {
   // sweeps (~1e-6 m/s per sweep, i.e. ~0.01 kg m/s here each step).
   const Eigen::Vector3d force(2000.0, 0.0, -1000.0);
   WorldSettings settings = test::freeSettings(SweepType::GaussSeidel, 10, 0.9);
-  HandleSpec push;
-  push.name = "push";
-  push.type = HandleSpec::Type::Force;
-  push.select = box({0.7, -1, -1}, {2, 2, 2});
-  push.force = {force.x(), force.y(), force.z()};
-  push.endSeconds = 0.04;  // active for the steps starting at t = 0, 1/60, 2/60
-  settings.handles = {push};
+  // Active for the steps starting at t = 0, 1/60, 2/60 (until 0.04 s).
+  settings.handles = {test::forceBox("push", {0.7, -1, -1}, {2, 2, 2}, {force.x(), force.y(), force.z()}, 0.04)};
   World world(unitGrid(), settings);
   ASSERT_EQ(world.handleVertices()[0].size(), 50u);
   const double dt = settings.solver.dtSeconds;
@@ -155,10 +117,7 @@ TEST(WorldHandles, ForceHandleAddsImpulse) {
 
 TEST(WorldHandles, EmptySelectionThrowsNamingHandle) {
   WorldSettings settings = pullSettings();
-  HandleSpec nothing;
-  nothing.name = "grip-between-vertices";
-  nothing.select = box({0.3, 0.3, 0.3}, {0.45, 0.45, 0.45});
-  settings.handles.push_back(nothing);
+  settings.handles.push_back(test::fixedBox("grip-between-vertices", {0.3, 0.3, 0.3}, {0.45, 0.45, 0.45}));
   try {
     World world(unitGrid(), settings);
     FAIL() << "a handle that selects nothing must throw";
@@ -169,9 +128,7 @@ TEST(WorldHandles, EmptySelectionThrowsNamingHandle) {
 
   // An unnamed handle is named by its index; a sphere that misses, too.
   settings = pullSettings();
-  HandleSpec unnamed;
-  unnamed.select = sphere({5, 5, 5}, 0.5);
-  settings.handles.push_back(unnamed);
+  settings.handles.push_back(test::fixedHandle("", sphereSelection({5, 5, 5}, 0.5)));
   try {
     World world(unitGrid(), settings);
     FAIL() << "a handle that selects nothing must throw";
@@ -182,10 +139,7 @@ TEST(WorldHandles, EmptySelectionThrowsNamingHandle) {
 
 TEST(WorldHandles, UnknownVertexIdThrowsNamingHandleAndId) {
   WorldSettings settings = pullSettings();
-  HandleSpec bad;
-  bad.name = "pin";
-  bad.select = ids({3, 125});
-  settings.handles.push_back(bad);
+  settings.handles.push_back(test::fixedHandle("pin", idSelection({3, 125})));
   try {
     World world(unitGrid(), settings);
     FAIL() << "vertex id 125 of a 125-vertex mesh must throw";

@@ -16,6 +16,7 @@
 #include "csmfrac/world.hpp"
 #include "sim/sweeps.hpp"
 #include "test_meshes.hpp"
+#include "test_scenes.hpp"
 
 namespace csmfrac {
 namespace {

@@ -9,6 +9,7 @@
 #include "csmfrac/mesh_io.hpp"
 #include "csmfrac/world.hpp"
 #include "test_meshes.hpp"
+#include "test_scenes.hpp"
 
 namespace {
 std::atomic<bool> g_counting{false};
@@ -39,31 +40,19 @@ long allocationsInSteps(World& world, int steps) {
   return g_allocations.load();
 }
 
-WorldSettings pulledBar(SweepType sweep, int threads) {
-  WorldSettings s;
-  s.material.iterations = 10;
-  s.solver.sweep = sweep;
-  s.solver.threads = threads;
-  HandleSpec fixed;
-  fixed.name = "left";
-  fixed.type = HandleSpec::Type::Fixed;
-  fixed.select.kind = Selection::Kind::Box;
-  fixed.select.boxMin = {-1, -1, -1};
-  fixed.select.boxMax = {0.01, 2, 2};
-  s.handles.push_back(fixed);
-  s.fracture.enabled = false;
-  return s;
-}
-
+// Each world is a cantilever sagging under gravity (test::heldBarSettings):
+// nothing breaks, so no step has a reason to allocate.
 TEST(WorldSteps, AStepAllocatesNothingGaussSeidel) {
-  World world(test::gridBox({0, 0, 0}, {1, 0.25, 0.25}, 16, 4, 4), pulledBar(SweepType::GaussSeidel, 1));
+  World world(test::gridBox({0, 0, 0}, {1, 0.25, 0.25}, 16, 4, 4),
+              test::heldBarSettings(SweepType::GaussSeidel, 10));
   allocationsInSteps(world, 3);  // first steps size the buffers
   EXPECT_EQ(allocationsInSteps(world, 10), 0);
 }
 
 // Big enough (2601 clusters) for the Jacobi sweep to use both threads.
 TEST(WorldSteps, AStepAllocatesNothingJacobi) {
-  World world(test::gridBox({0, 0, 0}, {1, 1, 0.5}, 16, 16, 8), pulledBar(SweepType::Jacobi, 2));
+  World world(test::gridBox({0, 0, 0}, {1, 1, 0.5}, 16, 16, 8),
+              test::heldBarSettings(SweepType::Jacobi, 10, 2));
   allocationsInSteps(world, 3);
   EXPECT_EQ(allocationsInSteps(world, 10), 0);
 }
@@ -71,7 +60,8 @@ TEST(WorldSteps, AStepAllocatesNothingJacobi) {
 // Big enough (9375 clusters) for the coloured sweep to use both threads;
 // its colouring is made in the first step and then only read.
 TEST(WorldSteps, AStepAllocatesNothingColoredGaussSeidel) {
-  World world(test::gridBox({0, 0, 0}, {1, 1, 0.6}, 24, 24, 14), pulledBar(SweepType::ColoredGaussSeidel, 2));
+  World world(test::gridBox({0, 0, 0}, {1, 1, 0.6}, 24, 24, 14),
+              test::heldBarSettings(SweepType::ColoredGaussSeidel, 10, 2));
   allocationsInSteps(world, 3);
   EXPECT_EQ(allocationsInSteps(world, 10), 0);
 }

@@ -12,6 +12,7 @@
 
 #include "csmfrac/world.hpp"
 #include "test_meshes.hpp"
+#include "test_scenes.hpp"
 
 namespace csmfrac {
 namespace {
@@ -27,19 +28,9 @@ struct Sag {
 // A 4 x 1 x 1 beam of 4 x 1 x 1 cells along x; the x = 0 face is held.
 Sag cantileverSag(SweepType sweep, int iterations, int steps) {
   TetMesh mesh = test::gridBox({0, 0, 0}, {4.0, 1.0, 1.0}, 4, 1, 1);
-  WorldSettings settings;
+  WorldSettings settings = test::heldBarSettings(sweep, iterations);
   settings.material.alpha = 0.9;
-  settings.material.iterations = iterations;
-  settings.solver.sweep = sweep;
   settings.solver.damping = 2.0;
-  settings.fracture.enabled = false;
-  HandleSpec wall;
-  wall.name = "wall";
-  wall.type = HandleSpec::Type::Fixed;
-  wall.select.kind = Selection::Kind::Box;
-  wall.select.boxMin = {-0.01, -1.0, -1.0};
-  wall.select.boxMax = {0.01, 2.0, 2.0};
-  settings.handles.push_back(wall);
   World world(std::move(mesh), settings);
   EXPECT_EQ(world.handleVertices()[0].size(), 4u);
 

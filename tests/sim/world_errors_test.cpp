@@ -6,6 +6,7 @@
 #include "csmfrac/error.hpp"
 #include "csmfrac/world.hpp"
 #include "test_meshes.hpp"
+#include "test_scenes.hpp"
 
 namespace csmfrac {
 namespace {
@@ -31,12 +32,7 @@ TEST(WorldErrors, DensityOutsideFloatRangeIsRefused) {
 
 TEST(WorldErrors, HandleSelectingNothingNamesTheHandle) {
   WorldSettings settings = test::freeSettings(SweepType::GaussSeidel, 5, 0.9);
-  HandleSpec h;
-  h.name = "grip";
-  h.select.kind = Selection::Kind::Sphere;
-  h.select.center = {10, 10, 10};
-  h.select.radius = 0.1;
-  settings.handles.push_back(h);
+  settings.handles.push_back(test::fixedHandle("grip", test::sphereSelection({10, 10, 10}, 0.1)));
   EXPECT_EQ(worldError(test::gridBox({0, 0, 0}, {1, 1, 1}, 1, 1, 1), settings),
             "handle \"grip\" selects no vertex of the mesh");
 }

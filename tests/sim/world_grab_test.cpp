@@ -8,14 +8,13 @@
 #include "csmfrac/world.hpp"
 #include "world/world_internal.hpp"
 #include "test_meshes.hpp"
+#include "test_scenes.hpp"
 
 namespace csmfrac {
 namespace {
 
 World bar(SweepType sweep = SweepType::GaussSeidel) {
-  WorldSettings settings = test::freeSettings(sweep, 10, 0.9);
-  settings.fracture.enabled = false;
-  return World(test::gridBox({0, 0, 0}, {2.0, 0.5, 0.5}, 8, 2, 2), settings);
+  return World(test::gridBox({0, 0, 0}, {2.0, 0.5, 0.5}, 8, 2, 2), test::freeSettings(sweep, 10, 0.9));
 }
 
 std::string messageOf(const std::function<void()>& f) {

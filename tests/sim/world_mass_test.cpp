@@ -7,6 +7,7 @@
 
 #include "csmfrac/world.hpp"
 #include "test_meshes.hpp"
+#include "test_scenes.hpp"
 
 namespace csmfrac {
 namespace {
