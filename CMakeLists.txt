@@ -116,7 +116,11 @@ if(CSMFRAC_BUILD_TESTS)
     GTest::gtest_main Eigen3::Eigen nlohmann_json::nlohmann_json)
   add_dependencies(csmfrac_tests csmfrac_cli)
   include(GoogleTest)
-  gtest_discover_tests(csmfrac_tests DISCOVERY_TIMEOUT 60)
+  # Passive OpenMP waits: `ctest -j` runs tests side by side on every core,
+  # and spinning threads of one test then starve the others (a coloured
+  # sweep on 2 threads took 10.5 s instead of 0.23 s). Results do not depend
+  # on it.
+  gtest_discover_tests(csmfrac_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive")
   add_test(NAME example_hello_fracture COMMAND hello_fracture)
   if(CSMFRAC_BUILD_BENCH)
     # The benchmarks run (each once, on the small meshes) and report JSON;

@@ -57,7 +57,7 @@ struct SolverSettings {
   SweepType sweep = SweepType::GaussSeidel;
   double dtSeconds = 1.0 / 60.0;
   Vec3d gravity{0.0, -9.81, 0.0};
-  int threads = 1;
+  int threads = 1;                // Jacobi and coloured Gauss-Seidel; plain Gauss-Seidel is sequential
   int substeps = 1;               // steps per output frame (World::stepFrame)
   int rotationIterations = 2;     // rotation updates per cluster per sweep (warm-started, Newton-scaled)
   int coldRotationIterations = 30;  // iterations when a cluster has no warm start

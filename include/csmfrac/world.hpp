@@ -136,9 +136,10 @@ class World {
   const StepProfile& lastProfile() const;
   const StepProfile& lastFrameProfile() const;
 
-  // FNV-1a over the bits of every position and velocity, the tets and
-  // their validity: two worlds with equal hashes are (but for a collision)
-  // in the same state. Printed by `csmfrac bench` and pinned in a test, so
+  // FNV-1a over the bits of every rest position, position and velocity,
+  // the vertices' and tets' validity, the tets, and the clusters' validity,
+  // warm-start rotations and cooldowns: two worlds with equal hashes are
+  // (but for a collision) in the same state. Printed by `csmfrac bench` and pinned in a test, so
   // any change of results shows.
   uint64_t stateHash() const;
 

@@ -31,7 +31,7 @@ void sweepJacobi(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_
   // A thread needs a few thousand clusters to outweigh the two barriers per
   // iteration (on cube494's 495 clusters, 2 threads were slower than 1);
   // the thread count never changes the result.
-  const int64_t perThread = params.minClustersPerThread > 0 ? params.minClustersPerThread : 1024;
+  const int64_t perThread = params.minClustersPerThread > 0 ? params.minClustersPerThread : kJacobiClustersPerThread;
   const int threads = int(std::max<int64_t>(1, std::min<int64_t>(params.threads, nc / perThread)));
   // Clusters [8 block, 8 block + 8): their rotations side by side (see
   // rotation_batch.hpp), then the goals of every member in slot order

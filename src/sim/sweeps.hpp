@@ -10,6 +10,13 @@
 
 namespace csmfrac {
 
+// Clusters per thread below which a parallel sweep starts no further thread:
+// under these, a thread's share costs less than waking and joining it
+// (Jacobi has two short phases per iteration, the coloured sweep a barrier
+// per colour, so it needs more work per thread to pay).
+inline constexpr int kJacobiClustersPerThread = 1024;
+inline constexpr int kColoredClustersPerThread = 4096;
+
 struct SweepParams {
   int iterations = 1;
   // Caps on rotation updates per cluster fit: warm (from the cluster's last

@@ -176,10 +176,17 @@ uint64_t World::stateHash() const {
     const unsigned char* p = static_cast<const unsigned char*>(data);
     for (std::size_t i = 0; i < bytes; ++i) h = (h ^ p[i]) * 1099511628211ull;
   };
+  add(mesh.restPos.data(), mesh.restPos.size() * sizeof(Vec3f));
   add(mesh.pos.data(), mesh.pos.size() * sizeof(Vec3f));
   add(mesh.vel.data(), mesh.vel.size() * sizeof(Vec3f));
+  add(mesh.vertexValid.data(), mesh.vertexValid.size());
   add(mesh.tets.data(), mesh.tets.size() * sizeof(Tet));
   add(mesh.tetValid.data(), mesh.tetValid.size());
+  // What the next steps start from besides the mesh: warm starts and cooldowns.
+  const ClusterSet& cs = m_state->sim.clusters;
+  add(cs.valid.data(), cs.valid.size());
+  add(cs.rotation.data(), cs.rotation.size() * sizeof(RestQuat));
+  add(cs.cooldown.data(), cs.cooldown.size() * sizeof(int32_t));
   return h;
 }
 

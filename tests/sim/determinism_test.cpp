@@ -16,6 +16,7 @@
 #include "csmfrac/run.hpp"
 #include "csmfrac/scene.hpp"
 #include "csmfrac/world.hpp"
+#include "sim/sweeps.hpp"
 #include "test_meshes.hpp"
 #include "test_scenes.hpp"
 
@@ -62,12 +63,10 @@ TEST(WorldDeterminism, RepeatedRunsBitIdentical) {
   }
 }
 
-// The clusters a parallel sweep needs per thread before it starts another
-// (src/sim/sweep_jacobi.cpp: 1024 stored clusters; src/sim/sweep_colored.cpp:
-// 4096 coloured ones). The torn bar has more than twice the larger, so the
-// 2-thread runs of both parallel sweeps really split the work.
-constexpr std::size_t kJacobiClustersPerThread = 1024;
-constexpr std::size_t kColoredClustersPerThread = 4096;
+// A parallel sweep starts another thread only per kJacobiClustersPerThread
+// stored (kColoredClustersPerThread coloured) clusters (src/sim/sweeps.hpp).
+// The torn bar has more than twice the larger, so the 2-thread runs of both
+// parallel sweeps really split the work.
 
 // The torn bar: 2 x 0.5 x 0.5 m in 44 x 13 x 13 cells (45 x 14 x 14 = 8820
 // vertices, a cluster each), held at x = 0 and pulled 0.5 m along x in
@@ -96,8 +95,8 @@ TEST(WorldDeterminism, FracturingSceneSameBitsOnOneAndTwoThreadsEveryStep) {
     World one = tornBar(sweep, 1);
     World two = tornBar(sweep, 2);
     ASSERT_EQ(two.settings().solver.threads, 2);
-    ASSERT_GE(one.clusters().size(), 2 * kJacobiClustersPerThread);
-    ASSERT_GE(one.clusters().validCount(), 2 * kColoredClustersPerThread);
+    ASSERT_GE(one.clusters().size(), 2 * std::size_t(kJacobiClustersPerThread));
+    ASSERT_GE(one.clusters().validCount(), 2 * std::size_t(kColoredClustersPerThread));
     for (int i = 0; i < steps; ++i) {
       one.step();
       two.step();
@@ -125,7 +124,7 @@ TEST(WorldDeterminism, FracturingSceneSameBitsOnOneAndTwoThreadsEveryStep) {
 // and a change that moves it must say why in its commit message and
 // update the constant there. (The build has no FMA contraction,
 // -ffp-contract=off, so the bits do not depend on the CPU's instruction set.)
-constexpr uint64_t kCubePull180FramesHash = 0x7dac7ca9722c3ef5ull;
+constexpr uint64_t kCubePull180FramesHash = 0x1d3212a0270db316ull;
 
 TEST(WorldDeterminism, CubePullStateHashIsPinned) {
   if (!test::hasCube494()) GTEST_SKIP() << test::cube494Path() << " not present";
