@@ -122,6 +122,13 @@ if(CSMFRAC_BUILD_TESTS)
   # on it.
   gtest_discover_tests(csmfrac_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive")
   add_test(NAME example_hello_fracture COMMAND hello_fracture)
+  # No function in src/ over about 80 lines and no file over 400, but for
+  # the few the script names with a reason.
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME code_shape COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check-code-shape.py
+             ${CMAKE_CURRENT_SOURCE_DIR})
+  endif()
   if(CSMFRAC_BUILD_BENCH)
     # The benchmarks run (each once, on the small meshes) and report JSON;
     # no timing is checked.

@@ -8,6 +8,14 @@ from pathlib import Path
 
 MAX_FUNCTION = 80
 MAX_FILE = 400
+# Over the limit on purpose, each with why.
+ALLOWED = {
+    # The scalar rotation extraction is the reference the eight-lane batch
+    # (rotation_batch.cpp) follows operation for operation; split, the two
+    # would no longer read side by side, and its inlining into the sweeps'
+    # hot loop is what the benchmarks measure.
+    ('src/core/rotation_extraction.hpp', 'extractRotation'),
+}
 
 
 def strip(text):
@@ -57,7 +65,7 @@ def main():
             print(f'{rel}: {lines} lines (file limit {MAX_FILE})')
             over += 1
         for first, count, name in functions(strip(text)):
-            if count > MAX_FUNCTION:
+            if count > MAX_FUNCTION and (rel.as_posix(), name.split('::')[-1]) not in ALLOWED:
                 print(f'{rel}:{first}: {name}: {count} lines (function limit {MAX_FUNCTION})')
                 over += 1
     return 1 if over else 0

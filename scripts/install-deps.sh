@@ -13,6 +13,9 @@ packages=(
   # GLFW and Dear ImGui; xvfb and xauth run the viewer's tests without a display
   libgl-dev libopengl-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libstb-dev
   libglfw3-dev libimgui-dev xvfb xauth
+  # the code-shape check in the test suite (scripts/check-code-shape.py) and
+  # the stress suite (scripts/stress.py)
+  python3
 )
 # `--plot`: also what scripts/plot-bench.py needs (make bench).
 # `--video`: also ffmpeg, for the MP4 of `csmfrac render` (PNGs and the

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "csmfrac/error.hpp"
+#include "csmfrac/generators.hpp"
 #include "csmfrac/mesh_io.hpp"
 #include "csmfrac/scene.hpp"
 #include "csmfrac/settings.hpp"

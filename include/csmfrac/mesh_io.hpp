@@ -1,11 +1,13 @@
 // Reading and writing meshes: TetGen .node/.ele, Gmsh .msh (2.2 and 4.1
 // ASCII), triangle surfaces (OBJ, STL ascii/binary, PLY ascii/binary) and
-// their tetrahedralization through the TetGen library, plus the generators.
+// their tetrahedralization through the TetGen library. The generators are
+// in csmfrac/generators.hpp (included here).
 // Every reader throws csmfrac::Error naming the file and line at fault.
 #pragma once
 
 #include <string>
 
+#include "csmfrac/generators.hpp"
 #include "csmfrac/tet_mesh.hpp"
 
 namespace csmfrac {
@@ -36,18 +38,9 @@ TriangleSurface readSurface(const std::string& path);
 // `switches` as for the tetgen program (e.g. "pq1.414a0.01"); "Q" is added.
 RawTetMesh tetrahedralize(const TriangleSurface& surface, const std::string& switches);
 
-inline constexpr const char* kDefaultTetGenSwitches = "pq1.414";
 
 // Any supported tet mesh or surface file, chosen by extension
 // (.node/.ele, .msh, .obj/.stl/.ply -> tetrahedralized with `switches`).
 RawTetMesh readMeshFile(const std::string& path, const std::string& switches = kDefaultTetGenSwitches);
-
-// Generators.
-RawTetMesh makeSingleTet(double edgeLength = 1.0);  // regular tet standing on a face, apex up (+y)
-// Structured grid box without TetGen: nx*ny*nz cells of 6 tets each,
-// spanning [origin, origin + size].
-RawTetMesh makeGridBox(const Vec3d& origin, const Vec3d& size, int nx, int ny, int nz);
-// Box [origin, origin + size] tetrahedralized by TetGen with `switches`.
-RawTetMesh makeTetGenBox(const Vec3d& origin, const Vec3d& size, const std::string& switches);
 
 }  // namespace csmfrac

@@ -61,6 +61,8 @@ struct StepProfile {
   static constexpr std::size_t kStageCount = 6;         // handles, sweeps, momentum, integrate, detect, fracture
   static constexpr std::size_t kFracturePartCount = 5;  // select, cut, separate, rebuild, compact
   static constexpr std::size_t kFractureStage = 5;
+  // Index of each part in fractureMs.
+  enum FracturePart : std::size_t { kSelect, kCut, kSeparate, kRebuild, kCompact };
   std::array<double, kStageCount> stageMs{};
   std::array<double, kFracturePartCount> fractureMs{};
   StepProfile& operator+=(const StepProfile& other);
@@ -136,10 +138,11 @@ class World {
   const StepProfile& lastProfile() const;
   const StepProfile& lastFrameProfile() const;
 
-  // FNV-1a over the bits of every rest position, position and velocity,
-  // the vertices' and tets' validity, the tets, and the clusters' validity,
-  // warm-start rotations and cooldowns: two worlds with equal hashes are
-  // (but for a collision) in the same state. Printed by `csmfrac bench` and pinned in a test, so
+  // FNV-1a over the bits of the state the next steps start from: rest
+  // positions, positions, velocities, masses, the tets and every validity
+  // flag, the clusters' warm starts and cooldowns, the pins, the time, and
+  // the crack front (priority list, crack planes). Two worlds with equal
+  // hashes step on alike (but for a collision); settings are not hashed. Printed by `csmfrac bench` and pinned in a test, so
   // any change of results shows.
   uint64_t stateHash() const;
 

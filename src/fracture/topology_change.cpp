@@ -106,7 +106,7 @@ TopologyChange cutRegion(TetMesh& mesh, Csr& vertexTets, const CutPlane& plane, 
     change.followedFaces = !change.cut.crackFaces.empty();
   }
   if (!change.cut.killedTets.empty()) updateAdjacencyAfterSplits(vertexTets, mesh, change.cut);
-  change.crumbFacesJoined = keepCrumbsJoined(mesh, vertexTets, change.cut.crackFaces, minPieceVolume);
+  keepCrumbsJoined(mesh, vertexTets, change.cut.crackFaces, minPieceVolume);
   return change;
 }
 

@@ -29,14 +29,14 @@ struct TopologyChange {
   CutResult cut;
   SeparationResult separation;
   bool followedFaces = false;    // the crack faces came from crackAlongFaces
-  std::size_t crumbFacesJoined = 0;  // crack faces keepCrumbsJoined removed
   // After separateCut: the parents of every new vertex (index v - firstNewVertex).
   std::vector<VertexParents> parents;
   // After separateCut, ascending: vertices whose incident tets changed (those
   // of split tets and their children, copies and their originals, and every
   // vertex of a tet that moved to a copy: its 1-ring changed).
   std::vector<uint32_t> changedVertices;
-  // Set by the world when this change was followed by a compaction.
+  // Set by the world when this change was followed by a compaction: the
+  // vertex ids of everything before it are stale then.
   std::optional<CompactionMap> compaction;
 
   // The plane cut nothing and the mesh is as it was.

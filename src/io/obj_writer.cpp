@@ -11,8 +11,7 @@ namespace csmfrac {
 
 std::string surfaceObjText(const BoundarySurface& surface, std::span<const Vec3f> positions,
                            const std::string& mtllib, const std::string& comment) {
-  constexpr uint32_t kUnused = std::numeric_limits<uint32_t>::max();
-  std::vector<uint32_t> objIndex(positions.size(), kUnused);
+  std::vector<uint32_t> objIndex(positions.size(), kInvalidIndex);
   for (const Tri& tri : surface.triangles)
     for (uint32_t v : tri) objIndex[v] = 0;
 
@@ -23,7 +22,7 @@ std::string surfaceObjText(const BoundarySurface& surface, std::span<const Vec3f
   char buf[128];
   uint32_t next = 1;
   for (std::size_t v = 0; v < positions.size(); ++v) {
-    if (objIndex[v] == kUnused) continue;
+    if (objIndex[v] == kInvalidIndex) continue;
     objIndex[v] = next++;
     std::snprintf(buf, sizeof buf, "v %.7g %.7g %.7g\n", positions[v].x, positions[v].y, positions[v].z);
     out += buf;
@@ -36,7 +35,7 @@ std::string surfaceObjText(const BoundarySurface& surface, std::span<const Vec3f
     if (surface.piece[a] != surface.piece[b]) return surface.piece[a] < surface.piece[b];
     return surface.tags[a] < surface.tags[b];
   });
-  uint32_t piece = kUnused;
+  uint32_t piece = kInvalidIndex;
   int tag = -1;
   for (uint32_t i : order) {
     if (surface.piece[i] != piece) {

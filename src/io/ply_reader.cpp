@@ -254,24 +254,14 @@ class PlyValues {
   std::size_t m_index = 0;
 };
 
-}  // namespace
+// Which property feeds x, y, z (0..2) or the face corners (kCorners) in
+// each element; kSkip marks one to skip. Decided for every element before
+// any data is read, so a header without x or vertex_indices fails at its line.
+constexpr int kSkip = -1;
+constexpr int kCorners = 3;
 
-TriangleSurface readPly(const std::string& path) {
-  const std::string bytes = readFileBytes(path);
-  const PlyHeader header = readPlyHeader(path, bytes);
-
-  const PlyElement* vertexElement = nullptr;
-  for (const PlyElement& element : header.elements) {
-    if (element.name == "vertex") vertexElement = &element;
-  }
-  if (!vertexElement) failAt(path, header.lineCount, "no 'vertex' element in the header");
-  const std::size_t vertexCount = vertexElement->count;
-
-  // Which property feeds x, y, z (0..2) or the face corners (3) in each
-  // element; -1 marks one to skip. Decided for every element before any
-  // data is read, so a header without x or vertex_indices fails at its line.
-  constexpr int kSkip = -1;
-  constexpr int kCorners = 3;
+std::vector<std::vector<int>> propertyRoles(const std::string& path, const PlyHeader& header,
+                                            const PlyElement* vertexElement) {
   std::vector<std::vector<int>> roles;
   for (const PlyElement& element : header.elements) {
     std::vector<int>& role = roles.emplace_back(element.properties.size(), kSkip);
@@ -299,6 +289,47 @@ TriangleSurface readPly(const std::string& path) {
       failAt(path, element.headerLine, "face element lacks a 'vertex_indices' list property");
     }
   }
+  return roles;
+}
+
+// One list property of an element: a face's corners (fanned into
+// triangles) or a list nobody reads (its values skipped).
+void readListProperty(PlyValues& values, const PlyProperty& property, int role, std::size_t vertexCount,
+                      std::vector<uint32_t>& polygon, std::vector<Tri>& triangles) {
+  const double length = values.read(property.countType);
+  if (!(length >= 0 && length <= double(UINT32_MAX)) || length != std::floor(length)) {
+    values.fail("bad list length");
+  }
+  if (role == kCorners && length < 3) {
+    values.fail("face with " + std::to_string(static_cast<int64_t>(length)) + " vertices, at least 3 needed");
+  }
+  polygon.clear();
+  for (std::size_t k = 0; k < static_cast<std::size_t>(length); ++k) {
+    const double item = values.read(property.type);
+    if (role != kCorners) continue;
+    if (item != std::floor(item)) values.fail("malformed vertex index");
+    if (item < 0 || item >= static_cast<double>(vertexCount)) {
+      values.fail("vertex index " + std::to_string(static_cast<int64_t>(item)) + " out of range (" +
+                  std::to_string(vertexCount) + " vertices)");
+    }
+    polygon.push_back(static_cast<uint32_t>(item));
+  }
+  if (role == kCorners) addFan(polygon, triangles);
+}
+
+}  // namespace
+
+TriangleSurface readPly(const std::string& path) {
+  const std::string bytes = readFileBytes(path);
+  const PlyHeader header = readPlyHeader(path, bytes);
+
+  const PlyElement* vertexElement = nullptr;
+  for (const PlyElement& element : header.elements) {
+    if (element.name == "vertex") vertexElement = &element;
+  }
+  if (!vertexElement) failAt(path, header.lineCount, "no 'vertex' element in the header");
+  const std::size_t vertexCount = vertexElement->count;
+  const std::vector<std::vector<int>> roles = propertyRoles(path, header, vertexElement);
 
   checkCountsFitBody(path, header, bytes.size() - header.bodyOffset);
 
@@ -316,33 +347,15 @@ TriangleSurface readPly(const std::string& path) {
       Vec3d point{};
       for (std::size_t p = 0; p < element.properties.size(); ++p) {
         const PlyProperty& property = element.properties[p];
-        if (!property.isList) {
-          const double value = values.read(property.type);
-          if (role[p] != kSkip) {
-            if (!std::isfinite(value)) values.fail("non-finite " + property.name + " coordinate");
-            point[role[p]] = value;
-          }
+        if (property.isList) {
+          readListProperty(values, property, role[p], vertexCount, polygon, surface.triangles);
           continue;
         }
-        const double length = values.read(property.countType);
-        if (!(length >= 0 && length <= double(UINT32_MAX)) || length != std::floor(length)) {
-          values.fail("bad list length");
+        const double value = values.read(property.type);
+        if (role[p] != kSkip) {
+          if (!std::isfinite(value)) values.fail("non-finite " + property.name + " coordinate");
+          point[role[p]] = value;
         }
-        if (role[p] == kCorners && length < 3) {
-          values.fail("face with " + std::to_string(static_cast<int64_t>(length)) + " vertices, at least 3 needed");
-        }
-        polygon.clear();
-        for (std::size_t k = 0; k < static_cast<std::size_t>(length); ++k) {
-          const double item = values.read(property.type);
-          if (role[p] != kCorners) continue;
-          if (item != std::floor(item)) values.fail("malformed vertex index");
-          if (item < 0 || item >= static_cast<double>(vertexCount)) {
-            values.fail("vertex index " + std::to_string(static_cast<int64_t>(item)) + " out of range (" +
-                        std::to_string(vertexCount) + " vertices)");
-          }
-          polygon.push_back(static_cast<uint32_t>(item));
-        }
-        if (role[p] == kCorners) addFan(polygon, surface.triangles);
       }
       if (isVertex) surface.points.push_back(point);
     }

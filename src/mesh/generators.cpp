@@ -9,7 +9,7 @@
 #include <string>
 
 #include "csmfrac/error.hpp"
-#include "csmfrac/mesh_io.hpp"
+#include "csmfrac/generators.hpp"
 #include "mesh/tetgen_bridge.hpp"
 
 namespace csmfrac {

@@ -78,6 +78,28 @@ double signedTetVolume(const Vec3f& a, const Vec3f& b, const Vec3f& c, const Vec
   return signedTetVolume(a.cast<double>(), b.cast<double>(), c.cast<double>(), d.cast<double>());
 }
 
+namespace {
+
+// Signed volume of raw tet t; throws when it is degenerate: tiny relative
+// to the cube of its longest edge (flat or collapsed).
+double checkedVolume(const RawTetMesh& raw, std::size_t t) {
+  const Tet& tet = raw.tets[t];
+  const Vec3d* p[4] = {&raw.points[tet[0]], &raw.points[tet[1]], &raw.points[tet[2]], &raw.points[tet[3]]};
+  double longest = 0.0;
+  for (int i = 0; i < 4; ++i)
+    for (int j = i + 1; j < 4; ++j) longest = std::max(longest, squaredNorm(*p[i] - *p[j]));
+  longest = std::sqrt(longest);
+  const double vol = signedTetVolume(*p[0], *p[1], *p[2], *p[3]);
+  if (std::abs(vol) <= 1e-9 * longest * longest * longest) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.3g", vol);
+    throw Error(ErrorKind::Mesh, where(raw, t) + "is degenerate (volume " + buf + ")");
+  }
+  return vol;
+}
+
+}  // namespace
+
 TetMesh buildTetMesh(const RawTetMesh& raw, double density, BuildReport* report) {
   const std::string source = raw.source.empty() ? "mesh" : raw.source;
   if (raw.points.empty()) throw Error(ErrorKind::Mesh, source + ": mesh has no vertices");
@@ -90,8 +112,6 @@ TetMesh buildTetMesh(const RawTetMesh& raw, double density, BuildReport* report)
       throw Error(ErrorKind::Mesh, source + ": vertex " + std::to_string(i) + " has a non-finite coordinate");
   }
 
-  // Scale for the degeneracy test: a tet is degenerate when its volume is
-  // tiny relative to the cube of its longest edge (flat or collapsed).
   BuildReport localReport;
   TetMesh mesh;
   mesh.source = source;
@@ -113,22 +133,7 @@ TetMesh buildTetMesh(const RawTetMesh& raw, double density, BuildReport* report)
     if (!seen.insert(sorted).second)
       throw Error(ErrorKind::Mesh, where(raw, t) + "duplicates an earlier tet");
 
-    const Vec3d& a = raw.points[tet[0]];
-    const Vec3d& b = raw.points[tet[1]];
-    const Vec3d& c = raw.points[tet[2]];
-    const Vec3d& d = raw.points[tet[3]];
-    double longest = 0.0;
-    const Vec3d* p[4] = {&a, &b, &c, &d};
-    for (int i = 0; i < 4; ++i)
-      for (int j = i + 1; j < 4; ++j) longest = std::max(longest, squaredNorm(*p[i] - *p[j]));
-    longest = std::sqrt(longest);
-    double vol = signedTetVolume(a, b, c, d);
-    if (std::abs(vol) <= 1e-9 * longest * longest * longest) {
-      char buf[64];
-      std::snprintf(buf, sizeof buf, "%.3g", vol);
-      throw Error(ErrorKind::Mesh, where(raw, t) + "is degenerate (volume " + buf + ")");
-    }
-    if (vol < 0.0) {
+    if (checkedVolume(raw, t) < 0.0) {
       std::swap(tet[2], tet[3]);
       ++localReport.reorientedTets;
     }

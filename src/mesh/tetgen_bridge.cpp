@@ -216,23 +216,11 @@ void requireVolume(const std::vector<Vec3d>& points, const std::string& source) 
   }
 }
 
-}  // namespace
-
-RawTetMesh tetrahedralizePolygons(const std::vector<Vec3d>& points,
-                                  const std::vector<std::vector<uint32_t>>& facets, const std::string& switches,
-                                  const std::string& source) {
-  if (points.empty() || facets.empty()) failMesh(source, "nothing to tetrahedralize: no points or no facets");
-  if (points.size() > static_cast<std::size_t>(INT_MAX) || facets.size() > static_cast<std::size_t>(INT_MAX)) {
-    failMesh(source, "too many points or facets for TetGen");
-  }
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    if (!isFinite(points[i])) failMesh(source, "point " + std::to_string(i) + " has a non-finite coordinate");
-  }
-  requireVolume(points, source);
-
-  // tetgenio frees its arrays with delete[] in its destructor, so they are
-  // allocated with new[] here and handed over.
-  tetgenio in;
+// Fills TetGen's input with the points and one polygon per facet.
+// tetgenio frees its arrays with delete[] in its destructor, so they are
+// allocated with new[] here and handed over.
+void fillTetGenInput(tetgenio& in, const std::vector<Vec3d>& points, const std::vector<std::vector<uint32_t>>& facets,
+                     const std::string& source) {
   in.firstnumber = 0;
   in.numberofpoints = static_cast<int>(points.size());
   in.pointlist = new REAL[3 * points.size()];
@@ -261,16 +249,11 @@ RawTetMesh tetrahedralizePolygons(const std::vector<Vec3d>& points,
       facet.polygonlist[0].vertexlist[k] = static_cast<int>(corners[k]);
     }
   }
+}
 
-  // Quiet, because TetGen otherwise prints its progress report to stdout.
-  std::string allSwitches = switches;
-  if (allSwitches.find('Q') == std::string::npos) allSwitches += 'Q';
-  std::vector<char> commandLine(allSwitches.begin(), allSwitches.end());
-  commandLine.push_back('\0');
-
-  int waitStatus = 0;
-  const std::string bytes = runInChild(in, commandLine.data(), source, waitStatus);
-  const std::string failed = "TetGen failed with switches \"" + allSwitches + "\": ";
+// The mesh from the child's bytes: its header checked, then points and
+// tets, every tet made positive.
+RawTetMesh unpackResult(const std::string& bytes, int waitStatus, const std::string& failed, const std::string& source) {
   ResultHeader header;
   if (bytes.size() < sizeof header) {
     if (WIFSIGNALED(waitStatus)) {
@@ -315,6 +298,33 @@ RawTetMesh tetrahedralizePolygons(const std::vector<Vec3d>& points,
     }
   }
   return raw;
+}
+
+}  // namespace
+
+RawTetMesh tetrahedralizePolygons(const std::vector<Vec3d>& points,
+                                  const std::vector<std::vector<uint32_t>>& facets, const std::string& switches,
+                                  const std::string& source) {
+  if (points.empty() || facets.empty()) failMesh(source, "nothing to tetrahedralize: no points or no facets");
+  if (points.size() > static_cast<std::size_t>(INT_MAX) || facets.size() > static_cast<std::size_t>(INT_MAX)) {
+    failMesh(source, "too many points or facets for TetGen");
+  }
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (!isFinite(points[i])) failMesh(source, "point " + std::to_string(i) + " has a non-finite coordinate");
+  }
+  requireVolume(points, source);
+  tetgenio in;
+  fillTetGenInput(in, points, facets, source);
+
+  // Quiet, because TetGen otherwise prints its progress report to stdout.
+  std::string allSwitches = switches;
+  if (allSwitches.find('Q') == std::string::npos) allSwitches += 'Q';
+  std::vector<char> commandLine(allSwitches.begin(), allSwitches.end());
+  commandLine.push_back('\0');
+
+  int waitStatus = 0;
+  const std::string bytes = runInChild(in, commandLine.data(), source, waitStatus);
+  return unpackResult(bytes, waitStatus, "TetGen failed with switches \"" + allSwitches + "\": ", source);
 }
 
 }  // namespace csmfrac

@@ -5,7 +5,7 @@
 //   cut              edge splits on the plane through the cluster's rest
 //                    centroid (or the faces nearest it), crumbs kept joined
 //   separate         vertices copied along the crack faces
-//   vertex data      handles and grab state for the new vertices
+//   vertex data      handle membership and pins for the new vertices
 //   masses           of the vertices whose tets changed
 //   clusters         rebuilt around the change, inheriting warm starts and
 //                    cooldowns; everything around the cut cools down
@@ -31,9 +31,10 @@ namespace {
 // side: the crack follows its existing faces and adds few or no vertices.
 constexpr double kSmallClusterSnap = 0.45;
 // A cut that changes the clusters of more than this share of the vertices
-// rebuilds all of them at once: a local rebuild appends, so past about a
-// quarter it would leave the dead-cluster share past kCompactDeadFraction
-// and trigger the full rebuild anyway.
+// rebuilds all of them at once instead of one by one: a local rebuild pays
+// a sort and an append per cluster, a full one a single pass, and a quarter
+// is where the two were left by the work that made rebuilds local (not a
+// measured optimum).
 constexpr double kFullRebuildShare = 0.25;
 
 struct CrackRegion {
@@ -58,8 +59,8 @@ CrackRegion crackRegion(const SimState& sim, const std::vector<uint32_t>& runClu
 
 }  // namespace
 
-World::State::CutOutcome World::State::applyFracture(const StepContext& ctx, uint32_t c, float lambdaMax,
-                                                      const CutPlane& plane, FaceFallback fallback) {
+World::State::CutReport World::State::applyFracture(const StepContext& ctx, uint32_t c, float lambdaMax,
+                                                     const CutPlane& plane, FaceFallback fallback) {
   StepProfile& prof = profile;
   const uint32_t centerVertex = sim.clusters.centerVertex[c];
   const RestQuat brokenRotation = sim.clusters.rotation[c];
@@ -71,13 +72,13 @@ World::State::CutOutcome World::State::applyFracture(const StepContext& ctx, uin
   options.vertexTets = &sim.vertexTets;
   TopologyChange change;
   {
-    ScopedTimer timer(prof.fractureMs[1]);
+    ScopedTimer timer(prof.fractureMs[StepProfile::kCut]);
     change = cutRegion(sim.mesh, sim.vertexTets, plane, region.tets, options, fallback, fracture.minPieceVolume);
   }
   sim.deadTets += change.cut.killedTets.size();
-  if (change.empty()) return CutOutcome::Nothing;
+  if (change.empty()) return {CutOutcome::Nothing, false};
   {
-    ScopedTimer timer(prof.fractureMs[2]);
+    ScopedTimer timer(prof.fractureMs[StepProfile::kSeparate]);
     separateCut(sim.mesh, sim.vertexTets, change);
     sim.vertices.append(change.parents);
     updateMassesAt(sim.mesh, sim.vertexTets, change.changedVertices, settings.material.density);
@@ -90,22 +91,22 @@ World::State::CutOutcome World::State::applyFracture(const StepContext& ctx, uin
   std::sort(touched.begin(), touched.end());
   touched.erase(std::unique(touched.begin(), touched.end()), touched.end());
   {
-    ScopedTimer timer(prof.fractureMs[3]);
+    ScopedTimer timer(prof.fractureMs[StepProfile::kRebuild]);
     rebuildClustersAround(change, touched, brokenRotation);
   }
   {
-    ScopedTimer timer(prof.fractureMs[2]);
+    ScopedTimer timer(prof.fractureMs[StepProfile::kSeparate]);
     topologyChanged();
     updatePieces(change, centerVertex);
   }
   if (!change.separates()) {  // refined only: the mesh changed, nothing broke
     compactIfDue(change);
-    return CutOutcome::Refined;
+    return {CutOutcome::Refined, change.compaction.has_value()};
   }
   updatePriorityList(touched, plane, reach);
   logEvent(ctx, change, centerVertex, lambdaMax, plane);
   compactIfDue(change);
-  return CutOutcome::Cut;
+  return {CutOutcome::Cut, change.compaction.has_value()};
 }
 
 void World::State::rebuildClustersAround(const TopologyChange& change, const std::vector<uint32_t>& touched,
@@ -219,7 +220,7 @@ void World::State::logEvent(const StepContext& ctx, const TopologyChange& change
 
 void World::State::compactIfDue(TopologyChange& change) {
   if (!(double(sim.deadTets) > kCompactDeadFraction * double(sim.mesh.tetCount()))) return;
-  ScopedTimer timer(profile.fractureMs[4]);
+  ScopedTimer timer(profile.fractureMs[StepProfile::kCompact]);
   change.compaction = compact();
 }
 

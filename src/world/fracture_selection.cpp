@@ -93,7 +93,8 @@ void World::State::selectThesis(const StepContext& ctx) {
     const uint32_t center = sim.clusters.centerVertex[c.cluster];
     const CutPlane plane = continues ? fracture.crackPlanes.back() : crackPlaneFor(c.cluster, c.restNormal);
     const CutOutcome outcome =
-        applyFracture(ctx, c.cluster, c.lambdaMax, plane, continues ? FaceFallback::Never : FaceFallback::Follow);
+        applyFracture(ctx, c.cluster, c.lambdaMax, plane, continues ? FaceFallback::Never : FaceFallback::Follow)
+            .outcome;
     if (outcome != CutOutcome::Nothing) return;  // cut, or cluster ids changed
     if (continues) {
       auto it = std::lower_bound(priority.begin(), priority.end(), center);
@@ -135,15 +136,14 @@ void World::State::selectMulti(const StepContext& ctx) {
     analyzeStretch(clusters, c, fit);
     if (!(clusters.lambdaMax[c] > float(fs.threshold))) continue;
     cracks.emplace_back(clusters.restCentroid[c], p.radius);
-    const uint64_t compactionsBefore = fracture.compactions;
-    const CutOutcome outcome = applyFracture(ctx, c, clusters.lambdaMax[c],
-                                             crackPlaneFor(c, clusters.crackNormalRest[c]), FaceFallback::Follow);
-    if (outcome == CutOutcome::Nothing) {
+    const CutReport report = applyFracture(ctx, c, clusters.lambdaMax[c],
+                                           crackPlaneFor(c, clusters.crackNormalRest[c]), FaceFallback::Follow);
+    if (report.outcome == CutOutcome::Nothing) {
       clusters.cooldown[c] = fs.cooldownSteps;
       continue;
     }
-    made += outcome == CutOutcome::Cut;
-    if (fracture.compactions != compactionsBefore) break;  // vertex ids in `pending` are stale
+    made += report.outcome == CutOutcome::Cut;
+    if (report.compacted) break;  // vertex ids in `pending` are stale
   }
 }
 

@@ -182,11 +182,23 @@ uint64_t World::stateHash() const {
   add(mesh.vertexValid.data(), mesh.vertexValid.size());
   add(mesh.tets.data(), mesh.tets.size() * sizeof(Tet));
   add(mesh.tetValid.data(), mesh.tetValid.size());
-  // What the next steps start from besides the mesh: warm starts and cooldowns.
+  add(mesh.mass.data(), mesh.mass.size() * sizeof(float));
+  // What the next steps start from besides the mesh: the clusters' warm
+  // starts and cooldowns, the pins (handles and grab), the time, and the
+  // crack front the next cut continues.
   const ClusterSet& cs = m_state->sim.clusters;
   add(cs.valid.data(), cs.valid.size());
   add(cs.rotation.data(), cs.rotation.size() * sizeof(RestQuat));
+  add(cs.rotationWarm.data(), cs.rotationWarm.size());
   add(cs.cooldown.data(), cs.cooldown.size() * sizeof(int32_t));
+  add(m_state->sim.vertices.pinned.data(), m_state->sim.vertices.pinned.size());
+  add(&m_state->time, sizeof(double));
+  const FractureState& fs = m_state->fracture;
+  add(fs.priorityVertices.data(), fs.priorityVertices.size() * sizeof(uint32_t));
+  for (const CutPlane& p : fs.crackPlanes) {
+    add(&p.point, sizeof(Vec3d));
+    add(&p.normal, sizeof(Vec3d));
+  }
   return h;
 }
 

@@ -24,14 +24,16 @@ namespace csmfrac {
 
 // Compaction (and a rebuild of every cluster) runs when more than this
 // share of the stored tets (clusters) is dead: its O(mesh) cost is then
-// spread over many cuts, and the dead entries never more than a third of
-// what the sweeps skip over.
+// spread over many cuts, and the dead entries the sweeps skip never number
+// more than a third of the live ones.
 inline constexpr double kCompactDeadFraction = 0.25;
 
 WeightMode weightModeFor(SweepType sweep);
 
 // Per-step constants (Box2D's b2StepContext): built once in World::step and
-// passed to every stage, so no stage derives its own.
+// passed to the stages that read them, so no stage derives its own. No
+// 1/dt: the handles divide by dt, and x * (1/dt) rounds differently from
+// x / dt, so it would change every result.
 struct StepContext {
   float dt = 0.0f;           // seconds
   float alphaOverDt = 0.0f;  // stiffness / dt (eq. 4.16)
@@ -118,8 +120,12 @@ struct World::State {
   // were split but every crack face would have cut off a crumb, so nothing
   // separated; cluster ids changed, no event is logged. Cut: an event.
   enum class CutOutcome { Nothing, Refined, Cut };
-  CutOutcome applyFracture(const StepContext& ctx, uint32_t c, float lambdaMax, const CutPlane& plane,
-                           FaceFallback fallback);
+  struct CutReport {
+    CutOutcome outcome = CutOutcome::Nothing;
+    bool compacted = false;  // vertex ids changed (the change's compaction map)
+  };
+  CutReport applyFracture(const StepContext& ctx, uint32_t c, float lambdaMax, const CutPlane& plane,
+                          FaceFallback fallback);
   void rebuildClustersAround(const TopologyChange& change, const std::vector<uint32_t>& regionVertices,
                              const RestQuat& brokenRotation);
   void updatePieces(const TopologyChange& change, uint32_t centerVertex);

@@ -26,15 +26,18 @@ const std::map<std::string, std::set<std::string>> kAllowed = {
     {"sim", {"core", "mesh", "sim"}},
     {"fracture", {"core", "mesh", "fracture"}},
     {"world", {"core", "mesh", "sim", "fracture", "world"}},
-    {"io", {"core", "mesh", "sim", "fracture", "world", "io"}},
+    // Above world, only its public face: io and render never see the
+    // simulation's or the fracture kernels' internals.
+    {"io", {"core", "mesh", "world", "io"}},
     // render writes its PNGs with io's atomic file writer (csmfrac/export.hpp).
-    {"render", {"core", "mesh", "sim", "fracture", "world", "io", "render"}},
+    {"render", {"core", "mesh", "world", "io", "render"}},
 };
 
 // The layer each public header belongs to.
 const std::map<std::string, std::string> kPublicLayer = {
     {"csmfrac/vec3.hpp", "core"},     {"csmfrac/error.hpp", "core"},   {"csmfrac/index.hpp", "core"},
-    {"csmfrac/settings.hpp", "core"}, {"csmfrac/tet_mesh.hpp", "mesh"}, {"csmfrac/mesh_io.hpp", "mesh"},
+    {"csmfrac/settings.hpp", "core"}, {"csmfrac/tet_mesh.hpp", "mesh"}, {"csmfrac/generators.hpp", "mesh"},
+    {"csmfrac/mesh_io.hpp", "io"},
     {"csmfrac/world.hpp", "world"},   {"csmfrac/scene.hpp", "io"},      {"csmfrac/run.hpp", "io"},
     {"csmfrac/export.hpp", "io"},     {"csmfrac/csmfrac.hpp", "io"},
 };
@@ -48,14 +51,22 @@ std::string layerOf(const std::string& include) {
   return kAllowed.count(folder) ? folder : "";
 }
 
-std::vector<std::string> quotedIncludes(const fs::path& file) {
-  static const std::regex kInclude(R"(^\s*#\s*include\s*"([^"]+)\")");
+// Every include, quoted or angled, as a path from src/ or include/: a
+// relative one ("../world/x.hpp", "x.hpp") is resolved against the file's
+// folder, so it cannot slip past as a path of no layer.
+std::vector<std::string> includesOf(const fs::path& file, const fs::path& base) {
+  static const std::regex kInclude(R"(^\s*#\s*include\s*["<]([^">]+)[">])");
   std::vector<std::string> out;
   std::ifstream in(file);
   std::string line;
   std::smatch m;
-  while (std::getline(in, line))
-    if (std::regex_search(line, m, kInclude)) out.push_back(m[1]);
+  while (std::getline(in, line)) {
+    if (!std::regex_search(line, m, kInclude)) continue;
+    std::string inc = m[1];
+    const fs::path beside = (file.parent_path() / inc).lexically_normal();
+    if (fs::exists(beside)) inc = fs::relative(beside, base).generic_string();
+    out.push_back(inc);
+  }
   return out;
 }
 
@@ -68,7 +79,7 @@ TEST(Architecture, SourceFoldersIncludeOnlyLowerLayers) {
     const std::string folder = rel.begin()->string();
     ASSERT_TRUE(kAllowed.count(folder)) << "src/" << folder << " has no layer: add it to this test and to docs/architecture.md";
     ++files;
-    for (const std::string& inc : quotedIncludes(entry.path())) {
+    for (const std::string& inc : includesOf(entry.path(), root / "src")) {
       const std::string layer = layerOf(inc);
       if (layer.empty()) continue;  // a header next to the file, or a library's
       EXPECT_TRUE(kAllowed.at(folder).count(layer))
@@ -83,7 +94,12 @@ TEST(Architecture, PublicHeadersIncludeOnlyTheirLayerAndBelow) {
   for (const auto& [header, layer] : kPublicLayer) {
     const fs::path file = root / "include" / header;
     ASSERT_TRUE(fs::exists(file)) << header;
-    for (const std::string& inc : quotedIncludes(file)) {
+    for (const std::string& inc : includesOf(file, root / "include")) {
+      if (inc.find('/') == std::string::npos || inc.rfind("csmfrac/", 0) != 0) {
+        // A library's header (<vector>, <nlohmann/json.hpp>) is fine; one of ours is not.
+        EXPECT_TRUE(layerOf(inc).empty()) << header << " includes the internal \"" << inc << "\"";
+        continue;
+      }
       const std::string incLayer = layerOf(inc);
       ASSERT_FALSE(incLayer.empty()) << header << " includes \"" << inc << "\", which is not a public header";
       EXPECT_TRUE(inc.rfind("csmfrac/", 0) == 0) << header << " includes the internal \"" << inc << "\"";

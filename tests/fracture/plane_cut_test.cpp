@@ -206,11 +206,11 @@ TEST(FractureCut, PieceLabelsSplitLocallyAfterACut) {
     std::vector<uint32_t> tetPiece = computePieces(mesh, &pieces);
     EXPECT_EQ(count, through ? 2u : 1u);
     EXPECT_EQ(count, pieces);
-    std::vector<uint32_t> labelOfPiece(pieces, UINT32_MAX);
+    std::vector<uint32_t> labelOfPiece(pieces, kInvalidIndex);
     for (uint32_t t = 0; t < mesh.tetCount(); ++t) {
       if (!mesh.tetValid[t]) continue;
       for (uint32_t v : mesh.tets[t]) {
-        if (labelOfPiece[tetPiece[t]] == UINT32_MAX) labelOfPiece[tetPiece[t]] = label[v];
+        if (labelOfPiece[tetPiece[t]] == kInvalidIndex) labelOfPiece[tetPiece[t]] = label[v];
         EXPECT_EQ(label[v], labelOfPiece[tetPiece[t]]) << (through ? "through" : "partial") << " vertex " << v;
       }
     }
@@ -264,13 +264,13 @@ TEST(FractureCut, CrumbsStayJoinedAndBigSidesSeparate) {
   std::vector<Tri> plane = crackAlongFaces(mesh, {{0, 0.52, 0}, {0, 1, 0}}, allValidTets(mesh));
   ASSERT_EQ(plane.size(), 32u);
   // An interior tet far from the plane (its centroid near (0.4, 0.15, 0.4)).
-  uint32_t lone = UINT32_MAX;
-  for (uint32_t t = 0; t < mesh.tetCount() && lone == UINT32_MAX; ++t) {
+  uint32_t lone = kInvalidIndex;
+  for (uint32_t t = 0; t < mesh.tetCount() && lone == kInvalidIndex; ++t) {
     Vec3f c{};
     for (uint32_t v : mesh.tets[t]) c += mesh.restPos[v] * 0.25f;
     if (c.y < 0.2f && c.x > 0.3f && c.x < 0.45f && c.z > 0.3f && c.z < 0.45f) lone = t;
   }
-  ASSERT_NE(lone, UINT32_MAX);
+  ASSERT_NE(lone, kInvalidIndex);
   std::vector<Tri> crack = plane;
   for (const auto& fi : kTetFaces) {
     FaceKey k = sortedFaceKey(mesh.tets[lone][fi[0]], mesh.tets[lone][fi[1]], mesh.tets[lone][fi[2]]);

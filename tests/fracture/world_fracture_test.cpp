@@ -41,19 +41,19 @@ void expectWorldInvariants(const World& world, double volume0, double mass0) {
   // the same partition: one label per piece, a different one for each.
   {
     const std::span<const uint32_t> label = world.vertexPieces();
-    std::vector<uint32_t> labelOfPiece(pieces, UINT32_MAX), pieceOfLabel(pieces, UINT32_MAX);
+    std::vector<uint32_t> labelOfPiece(pieces, kInvalidIndex), pieceOfLabel(pieces, kInvalidIndex);
     for (uint32_t t = 0; t < mesh.tetCount(); ++t) {
       if (!mesh.tetValid[t]) continue;
       for (uint32_t v : mesh.tets[t]) {
         ASSERT_LT(label[v], pieces) << "vertex " << v;
-        if (labelOfPiece[tetPiece[t]] == UINT32_MAX) labelOfPiece[tetPiece[t]] = label[v];
-        if (pieceOfLabel[label[v]] == UINT32_MAX) pieceOfLabel[label[v]] = tetPiece[t];
+        if (labelOfPiece[tetPiece[t]] == kInvalidIndex) labelOfPiece[tetPiece[t]] = label[v];
+        if (pieceOfLabel[label[v]] == kInvalidIndex) pieceOfLabel[label[v]] = tetPiece[t];
         EXPECT_EQ(labelOfPiece[tetPiece[t]], label[v]) << "vertex " << v;
         EXPECT_EQ(pieceOfLabel[label[v]], tetPiece[t]) << "vertex " << v;
       }
     }
   }
-  std::vector<uint32_t> vertexPiece(mesh.vertexCount(), UINT32_MAX);
+  std::vector<uint32_t> vertexPiece(mesh.vertexCount(), kInvalidIndex);
   for (uint32_t t = 0; t < mesh.tetCount(); ++t)
     if (mesh.tetValid[t])
       for (uint32_t v : mesh.tets[t]) vertexPiece[v] = tetPiece[t];
@@ -239,7 +239,7 @@ void expectClustersAsIfRebuilt(const World& world, WeightMode mode, const std::s
     const uint32_t v = full.centerVertex[k];
     ASSERT_LT(v, local.clusterOfVertex.size());
     const uint32_t l = local.clusterOfVertex[v];
-    ASSERT_NE(l, UINT32_MAX) << label << ": vertex " << v << " has no cluster";
+    ASSERT_NE(l, kInvalidIndex) << label << ": vertex " << v << " has no cluster";
     ASSERT_TRUE(local.valid[l]);
     ASSERT_EQ(local.offsets[l + 1] - local.offsets[l], full.offsets[k + 1] - full.offsets[k]) << "vertex " << v;
     for (uint32_t i = 0; i < full.offsets[k + 1] - full.offsets[k]; ++i) {

@@ -124,7 +124,7 @@ TEST(WorldDeterminism, FracturingSceneSameBitsOnOneAndTwoThreadsEveryStep) {
 // and a change that moves it must say why in its commit message and
 // update the constant there. (The build has no FMA contraction,
 // -ffp-contract=off, so the bits do not depend on the CPU's instruction set.)
-constexpr uint64_t kCubePull180FramesHash = 0x1d3212a0270db316ull;
+constexpr uint64_t kCubePull180FramesHash = 0x30698f27228c9e91ull;
 
 TEST(WorldDeterminism, CubePullStateHashIsPinned) {
   if (!test::hasCube494()) GTEST_SKIP() << test::cube494Path() << " not present";
