@@ -10,7 +10,7 @@ DEMO_OUT ?= out/cube_pull
 # earlier on PATH, e.g. from pyenv, would not see it).
 PYTHON ?= $(shell test -x /usr/bin/python3 && echo /usr/bin/python3 || echo python3)
 
-.PHONY: all deps configure build demo test bench clean
+.PHONY: all deps configure build demo test bench stress clean
 
 all: build
 
@@ -42,6 +42,12 @@ bench: build
 	  --benchmark_out=$(BUILD_DIR)/bench.json --benchmark_out_format=json
 	./$(BUILD_DIR)/csmfrac bench --json $(BUILD_DIR)/bench_scenes.json
 	$(PYTHON) scripts/plot-bench.py $(BUILD_DIR)/bench.json docs/img/bench_sweeps.png
+
+# The stress suite of the robust-fracture issue (scenes/stress/README.md):
+# minutes, a benchmark, never part of `make test`. The table goes to stdout
+# and to $(BUILD_DIR)/stress.md, the measurements to $(BUILD_DIR)/stress.json.
+stress: build
+	$(PYTHON) scripts/stress.py --csmfrac $(BUILD_DIR)/csmfrac --out out/stress --json $(BUILD_DIR)/stress.json | tee $(BUILD_DIR)/stress.md
 
 clean:
 	rm -rf $(BUILD_DIR) out

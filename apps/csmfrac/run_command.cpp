@@ -32,6 +32,11 @@ int runMain(const RunArgs& args) {
   RunOptions options;
   options.outDir = args.out;
   options.onFrame = [&](int frame, int frames) { progress.update(frame, frames); };
+  // Shown even with --quiet: a run that blew up must say so.
+  options.onWarning = [&](const std::string& warning) {
+    progress.finish();  // the warning on a line of its own; the bar goes on below
+    std::fprintf(stderr, "csmfrac: warning: %s: %s\n", scene.path.c_str(), warning.c_str());
+  };
   RunSummary s = runScene(scene, options);
   progress.finish();
   if (s.reorientedTets > 0)

@@ -17,12 +17,28 @@ struct TimingStats {
 };
 TimingStats timingStats(std::vector<double> samples);
 
+// How sound the state is at the end of a run (summary.json "health").
+struct RunHealth {
+  double maxSpeed = 0.0;              // fastest valid vertex, m/s
+  double speedLimit = 0.0;            // 3x the fastest handle speed plus what gravity explains by the end
+  double worstEdgeStretch = 0.0;      // longest valid tet edge over its rest length
+  double worstTetStretch = 0.0;       // largest principal stretch of any valid tet (sqrt of F^T F's largest eigenvalue)
+  std::size_t surfaceEdges = 0;       // edges of the boundary surface
+  std::size_t stretchedSurfaceEdges = 0;  // of them, longer than 3x their rest length
+  std::size_t invertedTets = 0;       // valid tets with a signed volume <= 0 now
+  std::size_t nonFinite = 0;          // vertices with a non-finite position or velocity
+  std::size_t escapedVertices = 0;    // vertices where no load can put them (falling aside)
+  int unstableFrame = 0;              // first frame that broke one of the three above or the speed limit; 0: none
+  std::string unstable;               // what happened then (the warning printed once)
+};
+
 struct RunSummary {
   std::string scene;
   std::string outputDir;
   int frames = 0;
   uint64_t steps = 0;
-  std::size_t vertices = 0, tets = 0, clusters = 0;
+  std::size_t vertices = 0, tets = 0, clusters = 0;  // valid ones at the end
+  std::size_t tetsInitial = 0;                       // valid tets as loaded
   std::size_t reorientedTets = 0;  // inverted input tets flipped when the mesh was built
   uint32_t pieces = 0;
   std::vector<double> pieceRestVolumes;  // largest first
@@ -36,6 +52,7 @@ struct RunSummary {
   std::vector<std::pair<std::string, TimingStats>> stages;  // stage times per frame (substeps added up)
   std::vector<std::pair<std::string, TimingStats>> fractureParts;  // the fracture stage's parts, per frame
   uint64_t stateHash = 0;  // World::stateHash() at the end
+  RunHealth health;
   std::vector<FractureEvent> events;
   int substeps = 1;
   int framesWritten = 0;
@@ -47,6 +64,8 @@ struct RunOptions {
   bool writeFiles = true;  // false: simulate and measure only (benchmarks); nothing is written
   // Called after every frame with (frame index starting at 1, frame count).
   std::function<void(int, int)> onFrame;
+  // Called once, the first time the run turns unstable (RunHealth::unstable).
+  std::function<void(const std::string&)> onWarning;
   // Called with the world before the first frame (frame 0) and after every
   // frame, before onFrame (what `csmfrac render` draws). Its time counts as
   // output time, not in ms/frame.

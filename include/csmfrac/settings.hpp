@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,18 +31,23 @@ struct Selection {
 
 struct Keyframe {
   double timeSeconds = 0.0;
-  Vec3d offset{};  // displacement from the rest position
+  Vec3d offset{};             // displacement from the rest position
+  double angleDegrees = 0.0;  // rotation about the handle's axis through its pivot, applied before the offset
 };
 
-// Fixed: held at the rest position. Scripted: rest position + an offset path
-// (keyframes, linear interpolation, held at the ends). Force: a total force
-// in newtons spread over the selection by mass, active in [start, end).
+// Fixed: held at the rest position. Scripted: rest position turned by an
+// angle about `axis` through `pivot`, plus an offset (keyframes, linear
+// interpolation of both, held at the ends): twisting and bending as well
+// as pulling. Force: a total force in newtons spread over the selection by
+// mass, active in [start, end).
 struct HandleSpec {
   enum class Type { Fixed, Scripted, Force };
   std::string name;
   Type type = Type::Fixed;
   Selection select;
   std::vector<Keyframe> keyframes;  // Scripted
+  Vec3d axis{0.0, 0.0, 1.0};        // Scripted: unit rotation axis, rest frame
+  std::optional<Vec3d> pivot;       // Scripted: a point on the axis; default: the selection's rest centroid
   Vec3d force{};                    // Force
   double startSeconds = 0.0;        // Force
   double endSeconds = std::numeric_limits<double>::infinity();

@@ -16,6 +16,7 @@
 #include "csmfrac/export.hpp"
 #include "csmfrac/run.hpp"
 #include "csmfrac/world.hpp"
+#include "io/run_health.hpp"
 
 namespace csmfrac {
 
@@ -207,11 +208,13 @@ RunSummary runScene(const Scene& scene, const RunOptions& options) {
   summary.outputDir = options.outDir.empty() ? scene.output.dir : options.outDir;
   summary.frames = scene.frames;
   summary.restVolumeInitial = totalRestVolume(world.mesh());
+  summary.tetsInitial = world.mesh().validTetCount();
   summary.massInitial = totalMass(world.mesh());
   std::optional<RunFiles> files;
   if (options.writeFiles) files.emplace(scene, summary.outputDir);
 
   RunTimings timings;
+  HealthWatch health(world);
   if (options.onWorld) {
     const auto w0 = std::chrono::steady_clock::now();
     options.onWorld(world, 0);
@@ -229,11 +232,13 @@ RunSummary runScene(const Scene& scene, const RunOptions& options) {
       ++summary.framesWritten;
     }
     if (files) files->writeTimingRow(world, frame, ms);
+    if (health.check(world, frame) && options.onWarning) options.onWarning(health.warning());
     if (options.onWorld) options.onWorld(world, frame);
     summary.outputSeconds += secondsSince(w0);
     if (options.onFrame) options.onFrame(frame, scene.frames);
   }
   summarizeWorld(world, summary);
+  summary.health = measureHealth(world, health);
   timings.into(summary);
   if (files) files->finish(summary);
   return summary;
@@ -253,6 +258,7 @@ std::string summaryJsonText(const RunSummary& s) {
   j["steps"] = s.steps;
   j["vertices"] = s.vertices;
   j["tets"] = s.tets;
+  j["tets_initial"] = s.tetsInitial;
   j["clusters"] = s.clusters;
   j["mesh_reoriented_tets"] = s.reorientedTets;
   j["pieces"] = s.pieces;
@@ -291,6 +297,18 @@ std::string summaryJsonText(const RunSummary& s) {
   for (const auto& [name, t] : s.fractureParts) parts[name] = stats(t);
   j["fracture_parts_ms_per_frame"] = parts;
   j["state_hash"] = stateHashText(s.stateHash);
+  const RunHealth& h = s.health;
+  j["health"] = {{"max_speed", h.maxSpeed},
+                 {"speed_limit", h.speedLimit},
+                 {"worst_edge_stretch", h.worstEdgeStretch},
+                 {"worst_tet_stretch", h.worstTetStretch},
+                 {"surface_edges", h.surfaceEdges},
+                 {"surface_edges_over_3x", h.stretchedSurfaceEdges},
+                 {"inverted_tets", h.invertedTets},
+                 {"non_finite_vertices", h.nonFinite},
+                 {"escaped_vertices", h.escapedVertices},
+                 {"unstable_frame", h.unstableFrame},
+                 {"unstable", h.unstable}};
   j["frames_written"] = s.framesWritten;
   j["output_seconds"] = s.outputSeconds;
   return j.dump(2) + "\n";

@@ -37,6 +37,7 @@ constexpr RealRange kDensityRange{1e-6, 1e9, false, false};
 constexpr RealRange kSnapRange{0.0, 0.45, false, false};    // snap: [0, 0.45]
 constexpr RealRange kUnitRange{0.0, 1.0, false, false};     // priority_ratio, run_fraction: [0, 1]
 constexpr RealRange kMinPieceRange{0.0, 1000.0, false, false};  // min_piece: [0, 1000] median tet volumes
+constexpr RealRange kAngleRange{-36000.0, 36000.0, false, false};  // keyframe angle: a hundred turns either way, in degrees
 constexpr std::int64_t kIntMax = std::numeric_limits<int>::max();
 // A run keeps a few bytes of timing per frame; ten million frames (46 hours
 // of simulated time at 60 fps) bounds that to well under a gigabyte.
@@ -243,11 +244,12 @@ Selection readSelection(const SceneNode& node) {
 std::vector<Keyframe> readKeyframes(const SceneNode& node) {
   std::vector<Keyframe> keyframes;
   for (const SceneNode& element : node.elements()) {
-    element.expectObject({"t", "offset"});
+    element.expectObject({"t", "offset", "angle"});
     Keyframe key;
     const SceneNode t = element.required("t");
     key.timeSeconds = t.real(kNonNegative);
     key.offset = element.required("offset").vec3();
+    if (auto angle = element.find("angle")) key.angleDegrees = angle->real(kAngleRange);
     if (!keyframes.empty() && key.timeSeconds <= keyframes.back().timeSeconds) {
       t.fail(t.json().dump() + " must be greater than the previous keyframe's t (" +
              formatNumber(keyframes.back().timeSeconds) + ")");
@@ -259,7 +261,7 @@ std::vector<Keyframe> readKeyframes(const SceneNode& node) {
 }
 
 HandleSpec readHandle(const SceneNode& node, std::size_t index) {
-  node.expectObject({"name", "type", "select", "keyframes", "force", "start", "end"});
+  node.expectObject({"name", "type", "select", "keyframes", "axis", "pivot", "force", "start", "end"});
   HandleSpec handle;
   handle.name = "handle" + std::to_string(index);
   if (auto name = node.find("name")) handle.name = name->nonEmptyString();
@@ -272,8 +274,15 @@ HandleSpec readHandle(const SceneNode& node, std::size_t index) {
 
   if (handle.type == HandleSpec::Type::Scripted) {
     handle.keyframes = readKeyframes(node.required("keyframes", "a scripted handle needs keyframes"));
+    if (auto axis = node.find("axis")) {
+      const Vec3d a = axis->vec3();
+      if (!(norm(a) > 0.0)) axis->fail("must not be zero (it is the rotation axis)");
+      handle.axis = a / norm(a);
+    }
+    if (auto pivot = node.find("pivot")) handle.pivot = pivot->vec3();
   } else {
-    node.rejectKey("keyframes", "only allowed for \"scripted\" handles" + thisOne);
+    for (const char* key : {"keyframes", "axis", "pivot"})
+      node.rejectKey(key, "only allowed for \"scripted\" handles" + thisOne);
   }
   if (handle.type == HandleSpec::Type::Force) {
     handle.force = node.required("force", "the total force in newtons, [x, y, z]").vec3();

@@ -54,4 +54,35 @@ Vec3d keyframeOffset(const std::vector<Keyframe>& keys, double t) {
   return a.offset + (b.offset - a.offset) * s;
 }
 
+HandlePose keyframePose(const std::vector<Keyframe>& keys, double t) {
+  constexpr double kRadiansPerDegree = 3.14159265358979323846 / 180.0;
+  HandlePose pose;
+  pose.offset = keyframeOffset(keys, t);
+  if (keys.empty()) return pose;
+  double degrees = 0.0;
+  if (t <= keys.front().timeSeconds) {
+    degrees = keys.front().angleDegrees;
+  } else if (t >= keys.back().timeSeconds) {
+    degrees = keys.back().angleDegrees;
+  } else {
+    auto it = std::upper_bound(keys.begin(), keys.end(), t,
+                               [](double value, const Keyframe& k) { return value < k.timeSeconds; });
+    const Keyframe& b = *it;
+    const Keyframe& a = *(it - 1);
+    const double s = (t - a.timeSeconds) / (b.timeSeconds - a.timeSeconds);
+    degrees = a.angleDegrees + (b.angleDegrees - a.angleDegrees) * s;
+  }
+  pose.angleRadians = degrees * kRadiansPerDegree;
+  return pose;
+}
+
+Vec3f handleTarget(const Vec3f& rest, const HandlePose& pose, const Vec3d& axis, const Vec3d& pivot) {
+  if (pose.angleRadians == 0.0) return rest + pose.offset.cast<float>();
+  // Rodrigues: r cos a + (k x r) sin a + k (k . r)(1 - cos a), r from the pivot.
+  const Vec3d r = rest.cast<double>() - pivot;
+  const double c = std::cos(pose.angleRadians), s = std::sin(pose.angleRadians);
+  const Vec3d turned = r * c + cross(axis, r) * s + axis * (dot(axis, r) * (1.0 - c));
+  return (pivot + turned + pose.offset).cast<float>();
+}
+
 }  // namespace csmfrac

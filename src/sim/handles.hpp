@@ -15,4 +15,17 @@ std::vector<uint32_t> selectVertices(const TetMesh& mesh, const Selection& sel, 
 // constant before the first and after the last.
 Vec3d keyframeOffset(const std::vector<Keyframe>& keys, double timeSeconds);
 
+// Offset and angle (radians) of a scripted handle at time t, interpolated
+// as keyframeOffset does.
+struct HandlePose {
+  Vec3d offset{};
+  double angleRadians = 0.0;
+};
+HandlePose keyframePose(const std::vector<Keyframe>& keys, double timeSeconds);
+
+// Where a scripted handle puts a vertex of rest position `rest`: turned by
+// the pose's angle about `axis` (unit) through `pivot`, then offset. With
+// no angle exactly rest + offset, in float as before rotations existed.
+Vec3f handleTarget(const Vec3f& rest, const HandlePose& pose, const Vec3d& axis, const Vec3d& pivot);
+
 }  // namespace csmfrac

@@ -15,10 +15,16 @@ void VertexData::init(const TetMesh& mesh, const std::vector<HandleSpec>& handle
   kinematicHandle.assign(nv, -1);
   externalAccel.assign(nv, Vec3f{});
   handleVertices.clear();
+  handlePivot.clear();
+  handlePose.assign(handles.size(), HandlePose{});
   for (std::size_t h = 0; h < handles.size(); ++h) {
     const HandleSpec& spec = handles[h];
     const std::string name = spec.name.empty() ? "handle" + std::to_string(h) : spec.name;
     handleVertices.push_back(selectVertices(mesh, spec.select, name));
+    Vec3d centroid{};
+    for (uint32_t v : handleVertices.back()) centroid += mesh.restPos[v].cast<double>();
+    centroid = centroid / double(handleVertices.back().size());  // selectVertices throws on an empty selection
+    handlePivot.push_back(spec.pivot ? *spec.pivot : centroid);
     if (spec.type == HandleSpec::Type::Force) continue;
     for (uint32_t v : handleVertices.back()) {
       pinned[v] = 1;

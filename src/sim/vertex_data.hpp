@@ -12,6 +12,7 @@
 
 #include "csmfrac/settings.hpp"
 #include "csmfrac/tet_mesh.hpp"
+#include "sim/handles.hpp"
 
 namespace csmfrac {
 
@@ -22,8 +23,10 @@ struct VertexData {
   std::vector<Vec3f> externalAccel;      // from force handles, this step
   std::vector<std::vector<uint32_t>> handleVertices;  // per handle, ascending
   std::vector<double> handleMass;        // per handle: mass of its valid vertices
+  std::vector<Vec3d> handlePivot;        // per handle: its rotation pivot (scripted handles)
   std::vector<uint32_t> grabVertices;    // World::grab: held at grabTargets
   std::vector<Vec3f> grabTargets;
+  std::vector<HandlePose> handlePose;    // scratch: this step's pose of every handle
 
   // Selects every handle's vertices (throws naming a handle that selects
   // none) and pins those of fixed and scripted handles; a later kinematic

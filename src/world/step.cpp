@@ -40,12 +40,15 @@ static_assert(kFracture == StepProfile::kFractureStage);
 void World::State::stageHandles(const StepContext& ctx) {
   TetMesh& mesh = sim.mesh;
   VertexData& vd = sim.vertices;
+  for (std::size_t h = 0; h < settings.handles.size(); ++h)
+    vd.handlePose[h] = keyframePose(settings.handles[h].keyframes, ctx.tNext);
   for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
     const int32_t h = vd.kinematicHandle[v];
     if (h < 0 || !mesh.vertexValid[v]) continue;
     const HandleSpec& spec = settings.handles[std::size_t(h)];
     Vec3f target = mesh.restPos[v];
-    if (spec.type == HandleSpec::Type::Scripted) target += keyframeOffset(spec.keyframes, ctx.tNext).cast<float>();
+    if (spec.type == HandleSpec::Type::Scripted)
+      target = handleTarget(target, vd.handlePose[std::size_t(h)], spec.axis, vd.handlePivot[std::size_t(h)]);
     mesh.vel[v] = (target - mesh.pos[v]) / ctx.dt;
     mesh.pos[v] = target;
   }
@@ -161,8 +164,8 @@ void World::step() {
   }
   // Selection is what the fracture stage spent outside the other parts.
   double parts = 0.0;
-  for (std::size_t i = 1; i < StepProfile::kFracturePartCount; ++i) parts += profile.fractureMs[i];
-  profile.fractureMs[0] = std::max(0.0, profile.stageMs[kFracture] - parts);
+  for (std::size_t i = StepProfile::kCut; i < StepProfile::kFracturePartCount; ++i) parts += profile.fractureMs[i];
+  profile.fractureMs[StepProfile::kSelect] = std::max(0.0, profile.stageMs[kFracture] - parts);
   s.time = ctx.tNext;
   ++s.steps;
 }

@@ -82,6 +82,18 @@ TEST(AppsCli, RunWritesEveryFileAndTheyAgreeWithSummary) {
   EXPECT_EQ(s["frames"], 12);
   EXPECT_EQ(s["vertices"], 5 * 2 * 2);
   EXPECT_EQ(s["tets"], 4 * 6);
+  EXPECT_EQ(s["tets_initial"], 4 * 6);
+  // A bar pulled gently: healthy, and every health figure is there.
+  const nlohmann::json& health = s["health"];
+  EXPECT_EQ(health["unstable_frame"], 0) << health["unstable"];
+  EXPECT_EQ(health["escaped_vertices"], 0);
+  EXPECT_EQ(health["non_finite_vertices"], 0);
+  EXPECT_EQ(health["inverted_tets"], 0);
+  EXPECT_EQ(health["surface_edges_over_3x"], 0);
+  EXPECT_GT(health["surface_edges"].get<int>(), 0);
+  EXPECT_LT(health["max_speed"].get<double>(), health["speed_limit"].get<double>());
+  EXPECT_GT(health["worst_tet_stretch"].get<double>(), 0.9);
+  EXPECT_LT(health["worst_tet_stretch"].get<double>(), 1.5);
   EXPECT_EQ(s["clusters"], 20);
   EXPECT_EQ(s["pieces"], 1);
   EXPECT_EQ(s["fracture_events"], 0);
@@ -183,7 +195,10 @@ TEST(AppsCli, BadInputGivesOneLineAndLeavesEarlierOutputAlone) {
              dir);
   EXPECT_EQ(r.exitCode, 1);
   EXPECT_NE(r.err.find("simulation diverged at step"), std::string::npos) << r.err;
-  EXPECT_EQ(countMatches(r.err, std::regex("\n")), 1) << r.err;
+  // The run warned once when it turned unstable, then failed with one error.
+  EXPECT_EQ(countMatches(r.err, std::regex("\n")), 2) << r.err;
+  EXPECT_EQ(r.err.rfind("csmfrac: warning: " + (dir / "bar.json").string() + ": unstable from frame ", 0), 0u) << r.err;
+  EXPECT_EQ(countMatches(r.err, std::regex("error: ")), 1) << r.err;
   EXPECT_FALSE(fs::exists(dir / "out" / "summary.json"));
   EXPECT_FALSE(fs::exists(dir / "out" / "timings.csv"));
 

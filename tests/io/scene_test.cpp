@@ -514,6 +514,36 @@ TEST(SceneHandles, AllThreeTypes) {
   EXPECT_TRUE(std::isinf(open.world.handles[0].endSeconds));
 }
 
+TEST(SceneHandles, RotationKeysOfScriptedHandles) {
+  const std::string box = R"("select": {"box": {"min": [0, 0, 0], "max": [1, 1, 1]}})";
+  const Scene twisted = parseScene(withHandle(R"({"type": "scripted", )" + box + R"(, "axis": [2, 0, 0],
+      "pivot": [0.5, 0.5, 0.5], "keyframes": [{"t": 0, "offset": [0, 0, 0]},
+      {"t": 2, "offset": [0, 0, 0], "angle": 180}]})"),
+                                   kSource, "");
+  const HandleSpec& h = twisted.world.handles[0];
+  EXPECT_EQ(h.axis, (Vec3d{1, 0, 0}));  // normalized
+  ASSERT_TRUE(h.pivot.has_value());
+  EXPECT_EQ(*h.pivot, (Vec3d{0.5, 0.5, 0.5}));
+  EXPECT_EQ(h.keyframes[0].angleDegrees, 0.0);
+  EXPECT_EQ(h.keyframes[1].angleDegrees, 180.0);
+
+  const Scene plain = parseScene(
+      withHandle(R"({"type": "scripted", )" + box + R"(, "keyframes": [{"t": 0, "offset": [0, 0, 0]}]})"), kSource, "");
+  EXPECT_EQ(plain.world.handles[0].axis, (Vec3d{0, 0, 1}));
+  EXPECT_FALSE(plain.world.handles[0].pivot.has_value());
+
+  expectSceneError(withHandle(R"({"type": "scripted", )" + box + R"(, "axis": [0, 0, 0],
+      "keyframes": [{"t": 0, "offset": [0, 0, 0]}]})"),
+                   "handles.0.axis", "must not be zero");
+  expectSceneError(withHandle(R"({"type": "scripted", )" + box + R"(,
+      "keyframes": [{"t": 0, "offset": [0, 0, 0], "angle": 1e9}]})"),
+                   "handles.0.keyframes.0.angle", "");
+  expectSceneError(withHandle(R"({"type": "fixed", )" + box + R"(, "axis": [1, 0, 0]})"), "handles.0.axis",
+                   "only allowed for \"scripted\" handles");
+  expectSceneError(withHandle(R"({"type": "force", )" + box + R"(, "force": [1, 0, 0], "pivot": [0, 0, 0]})"),
+                   "handles.0.pivot", "only allowed for \"scripted\" handles");
+}
+
 TEST(SceneHandles, Errors) {
   const std::string box = R"("select": {"box": {"min": [0, 0, 0], "max": [1, 1, 1]}})";
   expectSceneError(withMesh(R"("handles": {})"), "handles", "expected an array, got an object");

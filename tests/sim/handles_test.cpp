@@ -93,6 +93,42 @@ TEST(WorldHandles, KinematicVerticesAreExactlyOnScript) {
   EXPECT_LT(world.positions()[middle].y, world.restPositions()[middle].y);
 }
 
+// A twist: the x = 1 end of the unit grid turned 90 degrees about the x
+// axis through (1, 0.5, 0.5) over 1 s while the x = 0 end is held. Every
+// held vertex is exactly where the rotation puts it, and a quarter of the
+// way the angle is a quarter of the turn.
+TEST(WorldHandles, ScriptedRotationTurnsTheEnd) {
+  WorldSettings settings = pullSettings();
+  HandleSpec& twist = settings.handles[1];
+  twist.keyframes = {{0.0, {0, 0, 0}, 0.0}, {1.0, {0, 0, 0}, 90.0}};
+  twist.axis = {1, 0, 0};
+  twist.pivot = Vec3d{1.0, 0.5, 0.5};
+  World world(unitGrid(), settings);
+  for (int i = 0; i < 60; ++i) world.step();  // t = 1 s: the whole quarter turn
+  for (uint32_t v : world.handleVertices()[1]) {
+    const Vec3f r = world.restPositions()[v];
+    // 90 degrees about +x: (y, z) - c -> (-(z - c), y - c).
+    const Vec3f expected{r.x, 0.5f - (r.z - 0.5f), 0.5f + (r.y - 0.5f)};
+    EXPECT_NEAR(world.positions()[v].x, expected.x, 1e-6) << v;
+    EXPECT_NEAR(world.positions()[v].y, expected.y, 1e-6) << v;
+    EXPECT_NEAR(world.positions()[v].z, expected.z, 1e-6) << v;
+  }
+  const HandlePose quarter = keyframePose(twist.keyframes, 0.25);
+  EXPECT_NEAR(quarter.angleRadians, 0.25 * 0.5 * 3.14159265358979323846, 1e-12);
+  // With no angle the target is rest + offset in float, as before rotations.
+  const Vec3f rest{0.1f, 0.2f, 0.3f};
+  const HandlePose moved{{0.5, 0, 0}, 0.0};
+  EXPECT_EQ(handleTarget(rest, moved, Vec3d{1, 0, 0}, Vec3d{0, 0, 0}), (rest + Vec3f{0.5f, 0, 0}));
+  // The default pivot is the selection's rest centroid: the x = 1 face's (1, 0.5, 0.5).
+  HandleSpec centred = twist;
+  centred.pivot.reset();
+  settings.handles[1] = centred;
+  World byCentroid(unitGrid(), settings);
+  for (int i = 0; i < 60; ++i) byCentroid.step();
+  for (uint32_t v : byCentroid.handleVertices()[1])
+    EXPECT_NEAR(norm(byCentroid.positions()[v] - world.positions()[v]), 0.0, 1e-6) << v;
+}
+
 TEST(WorldHandles, ForceHandleAddsImpulse) {
   // 1000 kg object: 2000 N gives 2 m/s^2, far above the float noise of the
   // sweeps (~1e-6 m/s per sweep, i.e. ~0.01 kg m/s here each step).

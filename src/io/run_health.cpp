@@ -1,0 +1,202 @@
+// Health of a run (see the header). Everything here reads the public World
+// API; nothing feeds back into the simulation.
+#include "io/run_health.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <unordered_set>
+
+#include "core/mat3.hpp"
+#include "core/sym_eigen3.hpp"
+
+namespace csmfrac {
+
+namespace {
+
+// The box a vertex may reach is the rest box grown by the largest handle
+// offset and by this share of the object's largest extent (a loose piece
+// swinging about, a bar bending past its ends).
+constexpr double kReachMargin = 0.1;
+// Speeds are float: a free fall at exactly g t reads a rounding over it.
+constexpr double kSpeedSlack = 1.0 + 1e-4;
+// A surface edge this many times its rest length is taffy, not a crack.
+constexpr double kTaffyStretch = 3.0;
+
+// Speed force handles can have given their vertices by time t: F / M over
+// the part of their window that has passed.
+double forceSpeed(const WorldSettings& settings, const std::vector<std::vector<uint32_t>>& handleVertices,
+                  const TetMesh& mesh, double t) {
+  double speed = 0.0;
+  for (std::size_t h = 0; h < settings.handles.size(); ++h) {
+    const HandleSpec& spec = settings.handles[h];
+    if (spec.type != HandleSpec::Type::Force) continue;
+    double mass = 0.0;
+    for (uint32_t v : handleVertices[h]) mass += mesh.vertexValid[v] ? mesh.mass[v] : 0.0f;
+    const double active = std::max(0.0, std::min(t, spec.endSeconds) - spec.startSeconds);
+    if (mass > 0.0) speed = std::max(speed, norm(spec.force) / mass * active);
+  }
+  return speed;
+}
+
+// How far outside the box p is, less any part along gravity (falling).
+double escapeDistance(const Vec3f& p, const LoadReach& reach, double forceReach) {
+  Vec3d e{};
+  const Vec3d q = p.cast<double>();
+  for (int a = 0; a < 3; ++a) {
+    const double lo = reach.boxMin[a] - forceReach, hi = reach.boxMax[a] + forceReach;
+    e[a] = q[a] < lo ? q[a] - lo : (q[a] > hi ? q[a] - hi : 0.0);
+  }
+  const double along = dot(e, reach.gravityDir);
+  if (along > 0.0) e = e - reach.gravityDir * along;
+  return norm(e);
+}
+
+// Largest rest distance of a handle's vertices from its pivot (0 for a
+// handle that does not turn).
+double handleRadius(const TetMesh& mesh, const HandleSpec& spec, const std::vector<uint32_t>& vertices) {
+  bool turns = false;
+  for (const Keyframe& key : spec.keyframes) turns = turns || key.angleDegrees != 0.0;
+  if (!turns || vertices.empty()) return 0.0;
+  Vec3d pivot{};
+  for (uint32_t v : vertices) pivot += mesh.restPos[v].cast<double>();
+  pivot = spec.pivot ? *spec.pivot : pivot / double(vertices.size());
+  double radius = 0.0;
+  for (uint32_t v : vertices) radius = std::max(radius, norm(mesh.restPos[v].cast<double>() - pivot));
+  return radius;
+}
+
+double principalStretch(const TetMesh& mesh, uint32_t t) {
+  const Tet& k = mesh.tets[t];
+  auto edges = [&](const std::vector<Vec3f>& x) {
+    const Vec3d a = x[k[0]].cast<double>();
+    return Mat3d{x[k[1]].cast<double>() - a, x[k[2]].cast<double>() - a, x[k[3]].cast<double>() - a};
+  };
+  Mat3d restInv;
+  if (!invert(edges(mesh.restPos), restInv)) return 0.0;
+  const Mat3d f = edges(mesh.pos) * restInv;
+  const SymEigen3<double> eig = symmetricEigen(f.transposed() * f);
+  return std::sqrt(std::max(0.0, eig.values.x));
+}
+
+}  // namespace
+
+LoadReach loadReach(const World& world) {
+  const TetMesh& mesh = world.mesh();
+  const WorldSettings& settings = world.settings();
+  LoadReach reach;
+  reach.boxMin = Vec3d{1e300, 1e300, 1e300};
+  reach.boxMax = Vec3d{-1e300, -1e300, -1e300};
+  for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
+    if (!mesh.vertexValid[v]) continue;
+    for (int a = 0; a < 3; ++a) {
+      reach.boxMin[a] = std::min(reach.boxMin[a], double(mesh.restPos[v][a]));
+      reach.boxMax[a] = std::max(reach.boxMax[a], double(mesh.restPos[v][a]));
+    }
+  }
+  double offset = 0.0;
+  for (std::size_t h = 0; h < settings.handles.size(); ++h) {
+    const HandleSpec& spec = settings.handles[h];
+    // A turning handle moves its vertices by up to its radius about the
+    // pivot times the angle (and never more than twice the radius).
+    const double radius = handleRadius(mesh, spec, world.handleVertices()[h]);
+    constexpr double kRadiansPerDegree = 3.14159265358979323846 / 180.0;
+    for (std::size_t i = 0; i < spec.keyframes.size(); ++i) {
+      const Keyframe& key = spec.keyframes[i];
+      const double turn = std::min(2.0, std::abs(key.angleDegrees) * kRadiansPerDegree) * radius;
+      offset = std::max(offset, norm(key.offset) + turn);
+      if (i == 0) continue;
+      const Keyframe& before = spec.keyframes[i - 1];
+      const double dt = key.timeSeconds - before.timeSeconds;
+      const double moved = norm(key.offset - before.offset) +
+                           std::abs(key.angleDegrees - before.angleDegrees) * kRadiansPerDegree * radius;
+      if (dt > 0.0) reach.handleSpeed = std::max(reach.handleSpeed, moved / dt);
+    }
+  }
+  const Vec3d size = reach.boxMax - reach.boxMin;
+  const double grow = offset + kReachMargin * std::max({size.x, size.y, size.z});
+  for (int a = 0; a < 3; ++a) {
+    reach.boxMin[a] -= grow;
+    reach.boxMax[a] += grow;
+  }
+  reach.gravity = norm(settings.solver.gravity);
+  if (reach.gravity > 0.0) reach.gravityDir = settings.solver.gravity / reach.gravity;
+  return reach;
+}
+
+bool HealthWatch::check(const World& world, int frame) {
+  if (m_frame != 0) return false;
+  const TetMesh& mesh = world.mesh();
+  const double t = world.time();
+  const double extraSpeed = forceSpeed(world.settings(), world.handleVertices(), mesh, t);
+  const double limit = (kSpeedFactor * (m_reach.handleSpeed + extraSpeed) + m_reach.gravity * t) * kSpeedSlack;
+  const double forceReach = extraSpeed * t;
+  char text[320];
+  for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
+    if (!mesh.vertexValid[v]) continue;
+    const Vec3f& x = mesh.pos[v];
+    const Vec3f r = mesh.restPos[v];
+    const double speed = norm(mesh.vel[v].cast<double>());
+    if (!isFinite(x) || !std::isfinite(speed))
+      std::snprintf(text, sizeof text, "vertex %zu (rest %.3g, %.3g, %.3g) has a non-finite position or velocity", v,
+                    r.x, r.y, r.z);
+    else if (double d = escapeDistance(x, m_reach, forceReach); d > 0.0)
+      std::snprintf(text, sizeof text,
+                    "vertex %zu (rest %.3g, %.3g, %.3g) is %.3g m beyond where the loads can put it", v, r.x, r.y,
+                    r.z, d);
+    else if (speed > limit)
+      std::snprintf(text, sizeof text,
+                    "vertex %zu (rest %.3g, %.3g, %.3g) moves at %.3g m/s, over %.0fx the loads' speed plus gravity "
+                    "(%.3g m/s)",
+                    v, r.x, r.y, r.z, speed, kSpeedFactor, limit);
+    else
+      continue;
+    m_frame = frame;
+    m_warning = "unstable from frame " + std::to_string(frame) + ": " + text;
+    return true;
+  }
+  return false;
+}
+
+RunHealth measureHealth(const World& world, const HealthWatch& watch) {
+  const TetMesh& mesh = world.mesh();
+  RunHealth h;
+  const double t = world.time();
+  const double extraSpeed = forceSpeed(world.settings(), world.handleVertices(), mesh, t);
+  h.speedLimit = kSpeedFactor * (watch.reach().handleSpeed + extraSpeed) + watch.reach().gravity * t;
+  for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
+    if (!mesh.vertexValid[v]) continue;
+    if (!isFinite(mesh.pos[v]) || !isFinite(mesh.vel[v])) {
+      ++h.nonFinite;
+      continue;
+    }
+    h.maxSpeed = std::max(h.maxSpeed, double(norm(mesh.vel[v])));
+    if (escapeDistance(mesh.pos[v], watch.reach(), extraSpeed * t) > 0.0) ++h.escapedVertices;
+  }
+  for (uint32_t t4 = 0; t4 < mesh.tetCount(); ++t4) {
+    if (!mesh.tetValid[t4]) continue;
+    const Tet& k = mesh.tets[t4];
+    const Vec3f* x = mesh.pos.data();
+    if (!(signedTetVolume(x[k[0]], x[k[1]], x[k[2]], x[k[3]]) > 0.0)) ++h.invertedTets;
+    for (int a = 0; a < 4; ++a)
+      for (int b = a + 1; b < 4; ++b) {
+        const double rest = norm(mesh.restPos[k[a]] - mesh.restPos[k[b]]);
+        if (rest > 0.0) h.worstEdgeStretch = std::max(h.worstEdgeStretch, double(norm(x[k[a]] - x[k[b]])) / rest);
+      }
+    h.worstTetStretch = std::max(h.worstTetStretch, principalStretch(mesh, t4));
+  }
+  std::unordered_set<uint64_t> seen;
+  for (const Tri& tri : world.surface().triangles)
+    for (int e = 0; e < 3; ++e) {
+      const uint32_t a = std::min(tri[e], tri[(e + 1) % 3]), b = std::max(tri[e], tri[(e + 1) % 3]);
+      if (!seen.insert((uint64_t(a) << 32) | b).second) continue;
+      ++h.surfaceEdges;
+      const double rest = norm(mesh.restPos[a] - mesh.restPos[b]);
+      if (rest > 0.0 && norm(mesh.pos[a] - mesh.pos[b]) > kTaffyStretch * rest) ++h.stretchedSurfaceEdges;
+    }
+  h.unstableFrame = watch.unstableFrame();
+  h.unstable = watch.warning();
+  return h;
+}
+
+}  // namespace csmfrac
