@@ -131,31 +131,41 @@ bool HealthWatch::check(const World& world, int frame) {
   const double extraSpeed = forceSpeed(world.settings(), world.handleVertices(), mesh, t);
   const double limit = (kSpeedFactor * (m_reach.handleSpeed + extraSpeed) + m_reach.gravity * t) * kSpeedSlack;
   const double forceReach = extraSpeed * t;
-  char text[320];
-  for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
+  // The worst vertex of the worst kind: non-finite, then the farthest
+  // escaped, then the fastest over the limit.
+  enum Kind { kNone, kFast, kEscaped, kNonFinite };
+  Kind kind = kNone;
+  double worst = 0.0;
+  std::size_t at = 0;
+  for (std::size_t v = 0; v < mesh.vertexCount() && kind != kNonFinite; ++v) {
     if (!mesh.vertexValid[v]) continue;
-    const Vec3f& x = mesh.pos[v];
-    const Vec3f r = mesh.restPos[v];
     const double speed = norm(mesh.vel[v].cast<double>());
-    if (!isFinite(x) || !std::isfinite(speed))
-      std::snprintf(text, sizeof text, "vertex %zu (rest %.3g, %.3g, %.3g) has a non-finite position or velocity", v,
-                    r.x, r.y, r.z);
-    else if (double d = escapeDistance(x, m_reach, forceReach); d > 0.0)
-      std::snprintf(text, sizeof text,
-                    "vertex %zu (rest %.3g, %.3g, %.3g) is %.3g m beyond where the loads can put it", v, r.x, r.y,
-                    r.z, d);
-    else if (speed > limit)
-      std::snprintf(text, sizeof text,
-                    "vertex %zu (rest %.3g, %.3g, %.3g) moves at %.3g m/s, over %.0fx the loads' speed plus gravity "
-                    "(%.3g m/s)",
-                    v, r.x, r.y, r.z, speed, kSpeedFactor, limit);
-    else
-      continue;
-    m_frame = frame;
-    m_warning = "unstable from frame " + std::to_string(frame) + ": " + text;
-    return true;
+    if (!isFinite(mesh.pos[v]) || !std::isfinite(speed)) {
+      kind = kNonFinite;
+      at = v;
+    } else if (const double d = escapeDistance(mesh.pos[v], m_reach, forceReach); d > 0.0) {
+      if (kind < kEscaped || d > worst) kind = kEscaped, worst = d, at = v;
+    } else if (speed > limit && kind <= kFast && speed > worst) {
+      kind = kFast, worst = speed, at = v;
+    }
   }
-  return false;
+  if (kind == kNone) return false;
+  const Vec3f r = mesh.restPos[at];
+  char text[320];
+  if (kind == kNonFinite)
+    std::snprintf(text, sizeof text, "vertex %zu (rest %.3g, %.3g, %.3g) has a non-finite position or velocity", at,
+                  r.x, r.y, r.z);
+  else if (kind == kEscaped)
+    std::snprintf(text, sizeof text, "vertex %zu (rest %.3g, %.3g, %.3g) is %.3g m beyond where the loads can put it",
+                  at, r.x, r.y, r.z, worst);
+  else
+    std::snprintf(text, sizeof text,
+                  "vertex %zu (rest %.3g, %.3g, %.3g) moves at %.3g m/s, over %.0fx the loads' speed plus gravity "
+                  "(%.3g m/s)",
+                  at, r.x, r.y, r.z, worst, kSpeedFactor, limit);
+  m_frame = frame;
+  m_warning = "unstable from frame " + std::to_string(frame) + ": " + text;
+  return true;
 }
 
 RunHealth measureHealth(const World& world, const HealthWatch& watch) {
