@@ -32,23 +32,6 @@ def write_obj(path, vertices, faces, comment):
             out.write('f ' + ' '.join(str(i + 1) for i in f) + '\n')
 
 
-def prism(profile, depth):
-    """Extrudes a counter-clockwise polygon in the xy plane (possibly with
-    one hole: profile = (outer, hole or None)) along z from 0 to depth and
-    triangulates the caps by a fan that the hole's bridge makes simple."""
-    outer, hole = profile
-    ring = list(outer)
-    if hole:
-        # One polygon: outer, bridge to the hole's nearest point, hole
-        # reversed (clockwise), bridge back.
-        i_out = min(range(len(outer)), key=lambda i: (outer[i][0] - hole[0][0]) ** 2 + (outer[i][1] - hole[0][1]) ** 2)
-        cw = list(reversed(hole))
-        j = cw.index(hole[0])
-        cw = cw[j:] + cw[:j] + [cw[j]]
-        ring = outer[:i_out + 1] + cw + outer[i_out:]
-    return ring
-
-
 def box_with_notch():
     L, H, W = 2.0, 0.4, 0.4
     depth, half = 0.12, 0.04
@@ -107,7 +90,7 @@ def box_with_hole():
     hole = [(cx + r * math.cos(2 * math.pi * k / sides), cy + r * math.sin(2 * math.pi * k / sides)) for k in range(sides)]
     # Caps: the annulus between the hole and the box outline, as quads per
     # hole segment fanned to the box outline points at the same angles.
-    vertices, faces = [], []
+    faces = []
     box_pts = []
     for k in range(sides):
         ang = 2 * math.pi * k / sides

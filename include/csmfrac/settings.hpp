@@ -29,6 +29,8 @@ struct Selection {
   std::vector<uint32_t> ids;  // Ids
 };
 
+inline constexpr double kRadiansPerDegree = 3.14159265358979323846 / 180.0;
+
 struct Keyframe {
   double timeSeconds = 0.0;
   Vec3d offset{};             // displacement from the rest position

@@ -39,6 +39,18 @@ double forceSpeed(const WorldSettings& settings, const std::vector<std::vector<u
   return speed;
 }
 
+// What the loads explain by the world's time: the speed limit, and how far
+// force handles can have carried their vertices beyond the reach box.
+struct LoadBounds {
+  double speedLimit = 0.0;
+  double forceReach = 0.0;
+};
+LoadBounds loadBounds(const World& world, const LoadReach& reach) {
+  const double t = world.time();
+  const double extraSpeed = forceSpeed(world.settings(), world.handleVertices(), world.mesh(), t);
+  return {kSpeedFactor * (reach.handleSpeed + extraSpeed) + reach.gravity * t, extraSpeed * t};
+}
+
 // How far outside the box p is, less any part along gravity (falling).
 double escapeDistance(const Vec3f& p, const LoadReach& reach, double forceReach) {
   Vec3d e{};
@@ -100,7 +112,6 @@ LoadReach loadReach(const World& world) {
     // A turning handle moves its vertices by up to its radius about the
     // pivot times the angle (and never more than twice the radius).
     const double radius = handleRadius(mesh, spec, world.handleVertices()[h]);
-    constexpr double kRadiansPerDegree = 3.14159265358979323846 / 180.0;
     for (std::size_t i = 0; i < spec.keyframes.size(); ++i) {
       const Keyframe& key = spec.keyframes[i];
       const double turn = std::min(2.0, std::abs(key.angleDegrees) * kRadiansPerDegree) * radius;
@@ -127,10 +138,9 @@ LoadReach loadReach(const World& world) {
 bool HealthWatch::check(const World& world, int frame) {
   if (m_frame != 0) return false;
   const TetMesh& mesh = world.mesh();
-  const double t = world.time();
-  const double extraSpeed = forceSpeed(world.settings(), world.handleVertices(), mesh, t);
-  const double limit = (kSpeedFactor * (m_reach.handleSpeed + extraSpeed) + m_reach.gravity * t) * kSpeedSlack;
-  const double forceReach = extraSpeed * t;
+  const LoadBounds bounds = loadBounds(world, m_reach);
+  const double limit = bounds.speedLimit * kSpeedSlack;
+  const double forceReach = bounds.forceReach;
   // The worst vertex of the worst kind: non-finite, then the farthest
   // escaped, then the fastest over the limit.
   enum Kind { kNone, kFast, kEscaped, kNonFinite };
@@ -171,9 +181,8 @@ bool HealthWatch::check(const World& world, int frame) {
 RunHealth measureHealth(const World& world, const HealthWatch& watch) {
   const TetMesh& mesh = world.mesh();
   RunHealth h;
-  const double t = world.time();
-  const double extraSpeed = forceSpeed(world.settings(), world.handleVertices(), mesh, t);
-  h.speedLimit = kSpeedFactor * (watch.reach().handleSpeed + extraSpeed) + watch.reach().gravity * t;
+  const LoadBounds bounds = loadBounds(world, watch.reach());
+  h.speedLimit = bounds.speedLimit;
   for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
     if (!mesh.vertexValid[v]) continue;
     if (!isFinite(mesh.pos[v]) || !isFinite(mesh.vel[v])) {
@@ -181,7 +190,7 @@ RunHealth measureHealth(const World& world, const HealthWatch& watch) {
       continue;
     }
     h.maxSpeed = std::max(h.maxSpeed, double(norm(mesh.vel[v])));
-    if (escapeDistance(mesh.pos[v], watch.reach(), extraSpeed * t) > 0.0) ++h.escapedVertices;
+    if (escapeDistance(mesh.pos[v], watch.reach(), bounds.forceReach) > 0.0) ++h.escapedVertices;
   }
   for (uint32_t t4 = 0; t4 < mesh.tetCount(); ++t4) {
     if (!mesh.tetValid[t4]) continue;

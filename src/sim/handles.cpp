@@ -42,39 +42,32 @@ std::vector<uint32_t> selectVertices(const TetMesh& mesh, const Selection& sel, 
   return out;
 }
 
-Vec3d keyframeOffset(const std::vector<Keyframe>& keys, double t) {
-  if (keys.empty()) return {};
-  if (t <= keys.front().timeSeconds) return keys.front().offset;
-  if (t >= keys.back().timeSeconds) return keys.back().offset;
-  auto it = std::upper_bound(keys.begin(), keys.end(), t,
-                             [](double value, const Keyframe& k) { return value < k.timeSeconds; });
-  const Keyframe& b = *it;
-  const Keyframe& a = *(it - 1);
-  double s = (t - a.timeSeconds) / (b.timeSeconds - a.timeSeconds);
-  return a.offset + (b.offset - a.offset) * s;
-}
-
 HandlePose keyframePose(const std::vector<Keyframe>& keys, double t) {
-  constexpr double kRadiansPerDegree = 3.14159265358979323846 / 180.0;
   HandlePose pose;
-  pose.offset = keyframeOffset(keys, t);
   if (keys.empty()) return pose;
-  double degrees = 0.0;
-  if (t <= keys.front().timeSeconds) {
-    degrees = keys.front().angleDegrees;
-  } else if (t >= keys.back().timeSeconds) {
-    degrees = keys.back().angleDegrees;
-  } else {
+  const Keyframe* a = &keys.front();
+  const Keyframe* b = a;  // the segment [a, b] holding t, or one end twice
+  double s = 0.0;
+  if (t >= keys.back().timeSeconds) {
+    a = b = &keys.back();
+  } else if (t > keys.front().timeSeconds) {
     auto it = std::upper_bound(keys.begin(), keys.end(), t,
                                [](double value, const Keyframe& k) { return value < k.timeSeconds; });
-    const Keyframe& b = *it;
-    const Keyframe& a = *(it - 1);
-    const double s = (t - a.timeSeconds) / (b.timeSeconds - a.timeSeconds);
-    degrees = a.angleDegrees + (b.angleDegrees - a.angleDegrees) * s;
+    b = &*it;
+    a = &*(it - 1);
+    s = (t - a->timeSeconds) / (b->timeSeconds - a->timeSeconds);
   }
-  pose.angleRadians = degrees * kRadiansPerDegree;
+  if (a == b) {
+    pose.offset = a->offset;
+    pose.angleRadians = a->angleDegrees * kRadiansPerDegree;
+    return pose;
+  }
+  pose.offset = a->offset + (b->offset - a->offset) * s;
+  pose.angleRadians = (a->angleDegrees + (b->angleDegrees - a->angleDegrees) * s) * kRadiansPerDegree;
   return pose;
 }
+
+Vec3d keyframeOffset(const std::vector<Keyframe>& keys, double t) { return keyframePose(keys, t).offset; }
 
 Vec3f handleTarget(const Vec3f& rest, const HandlePose& pose, const Vec3d& axis, const Vec3d& pivot) {
   if (pose.angleRadians == 0.0) return rest + pose.offset.cast<float>();
