@@ -7,6 +7,10 @@ a JSON report.
   python3 scripts/stress.py [--csmfrac build/csmfrac] [--out out/stress]
                             [--scenes a,b] [--settings default,jacobi]
                             [--frames N] [--json out/stress/report.json]
+                            [--suite scenes/stress/suite.json]
+
+--suite reads another suite file (same format); its scene paths are
+relative to that file's folder.
 
 Measured per run (from summary.json and the last frame's OBJs):
   cuts, pieces, crumbs (pieces under 1% of the volume), crack (area of the
@@ -150,8 +154,10 @@ def main():
     ap.add_argument('--settings', default='')
     ap.add_argument('--frames', type=int, default=0)
     ap.add_argument('--json', default='')
+    ap.add_argument('--suite', default=str(ROOT / 'scenes' / 'stress' / 'suite.json'))
     args = ap.parse_args()
-    suite = json.loads((ROOT / 'scenes' / 'stress' / 'suite.json').read_text())
+    suite_path = Path(args.suite).resolve()
+    suite = json.loads(suite_path.read_text())
     settings = suite['settings']
     pick_settings = args.settings.split(',') if args.settings else list(settings)
     for s in pick_settings:
@@ -176,7 +182,7 @@ def main():
         for setting in pick_settings:
             print(f'stress.py: [{len(report) + 1}/{total}] {name}, {setting}', file=sys.stderr)
             out_dir = Path(args.out) / name / setting
-            r = run_one(args.csmfrac, ROOT / 'scenes' / 'stress' / entry['scene'], setting, settings[setting], out_dir,
+            r = run_one(args.csmfrac, suite_path.parent / entry['scene'], setting, settings[setting], out_dir,
                         args.frames)
             fails = judge(entry, r)
             failed += bool(fails)

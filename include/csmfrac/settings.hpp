@@ -59,6 +59,10 @@ struct MaterialSettings {
   double density = 1000.0;  // kg/m^3
   double alpha = 0.9;       // stiffness in (0, 1] (thesis eq. 4.16)
   int iterations = 100;     // sweeps per step (thesis "反復回数")
+  // Internal damping, per second: the share of every cluster's non-rigid
+  // velocity removed per second (1 - exp(-damping dt) per step); rigid
+  // motion is kept (src/sim/deformation_damping.hpp).
+  double damping = 10.0;
 };
 
 struct SolverSettings {

@@ -150,11 +150,12 @@ MeshSource readMesh(const SceneNode& node, const std::string& baseDir) {
 // ---- simulation settings -----------------------------------------------------
 
 MaterialSettings readMaterial(const SceneNode& node) {
-  node.expectObject({"density", "alpha", "iterations"});
+  node.expectObject({"density", "alpha", "iterations", "damping"});
   MaterialSettings material;
   if (auto v = node.find("density")) material.density = v->real(kDensityRange);
   if (auto v = node.find("alpha")) material.alpha = v->real(kStiffnessRange);
   if (auto v = node.find("iterations")) material.iterations = v->integer(1, 10000);
+  if (auto v = node.find("damping")) material.damping = v->real(kDampingRange);
   return material;
 }
 

@@ -9,7 +9,8 @@
 //   momentum   piece labels brought up to date, then the net impulse and
 //              torque of the sweeps' corrections removed from every free
 //              piece (src/sim/momentum_projection.cpp)
-//   integrate  v += alpha (g - x) / dt + dt f / m ;  x += dt v  (eq. 4.16-4.17)
+//   integrate  v += alpha (g - x) / dt + dt f / m (eq. 4.16), internal
+//              damping of the non-rigid part of v, x += dt v (eq. 4.17)
 //   detect     clusters past the threshold and not cooling down become
 //              candidates (reads only)
 //   fracture   cooldowns tick, then selected candidates cut the mesh
@@ -21,6 +22,7 @@
 #include <cmath>
 
 #include "csmfrac/error.hpp"
+#include "sim/deformation_damping.hpp"
 #include "sim/handles.hpp"
 #include "world/world_state.hpp"
 
@@ -99,10 +101,17 @@ void World::State::stageIntegrate(const StepContext& ctx) {
   const float dt = ctx.dt;
   for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
     if (sim.vertices.pinned[v] || !mesh.vertexValid[v]) continue;
-    Vec3f vel = mesh.vel[v] + (sim.work[v] - mesh.pos[v]) * ctx.alphaOverDt + (gravity + sim.vertices.externalAccel[v]) * dt;
-    vel *= keep;
-    mesh.vel[v] = vel;
-    mesh.pos[v] += vel * dt;
+    mesh.vel[v] =
+        mesh.vel[v] + (sim.work[v] - mesh.pos[v]) * ctx.alphaOverDt + (gravity + sim.vertices.externalAccel[v]) * dt;
+  }
+  // Internal damping acts on the new velocities at the positions they
+  // start from, before the positions move.
+  dampDeformation(sim.clusters, mesh.pos, mesh.mass, sim.vertices.pinned, ctx.damping, settings.solver.threads,
+                  mesh.vel, sim.damping);
+  for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
+    if (sim.vertices.pinned[v] || !mesh.vertexValid[v]) continue;
+    mesh.vel[v] *= keep;
+    mesh.pos[v] += mesh.vel[v] * dt;
     if (!isFinite(mesh.pos[v]))
       throw Error(ErrorKind::Simulation, "simulation diverged at step " + std::to_string(ctx.step) + ": vertex " +
                                         std::to_string(v) + " has a non-finite position (try a smaller dt)");
@@ -133,6 +142,7 @@ void World::step() {
   StepContext ctx;
   ctx.dt = float(s.settings.solver.dtSeconds);
   ctx.alphaOverDt = float(s.settings.material.alpha) / ctx.dt;
+  ctx.damping = dampingShare(s.settings.material.damping, s.settings.solver.dtSeconds);
   ctx.t = s.time;
   ctx.tNext = s.time + s.settings.solver.dtSeconds;
   ctx.step = s.steps;

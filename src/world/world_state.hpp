@@ -16,6 +16,7 @@
 #include "fracture/topology_change.hpp"
 #include "mesh/adjacency.hpp"
 #include "sim/clusters.hpp"
+#include "sim/deformation_damping.hpp"
 #include "sim/momentum_projection.hpp"
 #include "sim/sweeps.hpp"
 #include "sim/vertex_data.hpp"
@@ -37,6 +38,7 @@ WeightMode weightModeFor(SweepType sweep);
 struct StepContext {
   float dt = 0.0f;           // seconds
   float alphaOverDt = 0.0f;  // stiffness / dt (eq. 4.16)
+  float damping = 0.0f;      // share of non-rigid velocity removed this step (material.damping)
   double t = 0.0;            // time at the start of the step
   double tNext = 0.0;        // t + dt: where kinematic handles must be at its end
   uint64_t step = 0;         // index of this step (0-based)
@@ -63,6 +65,7 @@ struct SimState {
   JacobiScratch jacobi;
   ClusterColoring coloring;
   MomentumScratch momentum;
+  DampingScratch damping;
 };
 
 struct FractureState {

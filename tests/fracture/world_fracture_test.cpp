@@ -135,11 +135,13 @@ TEST(FractureWorld, WithoutTheRunningCrackTheTearTakesManyCuts) {
 
 // Thesis §7.1.2 in full: after the tear the right handle pulls the lower
 // piece sideways and it breaks again, into a left and a right half. Four
-// pieces at the end: the top slab, the two halves, and one small chunk.
+// pieces at the end: the top slab, the two halves, and one small chunk
+// (82 cuts with internal damping, 79 in the undamped scheme: the same
+// pieces).
 TEST(FractureWorld, CubePullLowerPieceBreaksAgain) {
   if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
   World world = sceneWorld("cube_pull", 300);
-  EXPECT_EQ(world.fractureEvents(), 79u);
+  EXPECT_EQ(world.fractureEvents(), 82u);
   EXPECT_EQ(world.pieceCount(), 4u);
   std::vector<double> volume = pieceVolumes(world);
   ASSERT_EQ(volume.size(), 4u);
@@ -188,12 +190,12 @@ TEST(FractureWorld, CubePullSideSeparatesCompletely) {
 // (the clusters rebuilt by a cut are recoloured) and keeps every
 // invariant. It sweeps in another order than Gauss-Seidel, so the crack
 // takes another path: the cube comes off below the held slab, and the
-// lower piece does not split in two (measured: 128 cuts; pieces 0.947,
-// 0.043, 0.0077, 0.0022).
+// lower piece does not split in two (measured with internal damping: 132
+// cuts, 128 without; pieces 0.947, 0.043, 0.0077, 0.0022).
 TEST(FractureWorld, ColoredGaussSeidelTearsCubePullAndKeepsInvariants) {
   if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
   World world = sceneWorld("cube_pull", 300, {"solver.sweep=gauss_seidel_colored", "solver.threads=2"});
-  EXPECT_EQ(world.fractureEvents(), 128u);
+  EXPECT_EQ(world.fractureEvents(), 132u);
   EXPECT_EQ(world.pieceCount(), 4u);
   std::vector<double> volume = pieceVolumes(world);
   ASSERT_EQ(volume.size(), 4u);

@@ -120,6 +120,7 @@ TEST(SceneDefaults, MinimalSceneHasEveryDefault) {
   EXPECT_EQ(m.density, 1000.0);
   EXPECT_EQ(m.alpha, 0.9);
   EXPECT_EQ(m.iterations, 100);
+  EXPECT_EQ(m.damping, 10.0);
 
   const SolverSettings& s = scene.world.solver;
   EXPECT_EQ(s.sweep, SweepType::GaussSeidel);
@@ -155,7 +156,7 @@ TEST(SceneDefaults, WritingEveryDefaultGivesTheSameScene) {
   const std::string full = R"({
     "name": "my_scene", "description": "", "frames": 300,
     "mesh": {"generator": "single_tet", "edge": 1},
-    "material": {"density": 1000, "alpha": 0.9, "iterations": 100},
+    "material": {"density": 1000, "alpha": 0.9, "iterations": 100, "damping": 10},
     "solver": {"sweep": "gauss_seidel", "backend": "cpu", "dt": 0.016666666666666666,
                "gravity": [0, -9.81, 0], "threads": 1, "substeps": 1, "rotation_iterations": 2,
                "cold_rotation_iterations": 30, "damping": 0},
@@ -349,7 +350,7 @@ TEST(SceneErrors, ExactMessageFormat) {
 
   const Failure typo = failureOf(withMesh(R"("material": {"alhpa": 0.5})"));
   ASSERT_TRUE(typo.thrown);
-  EXPECT_EQ(typo.message, "t.json: unknown key \"material.alhpa\" (allowed here: density, alpha, iterations)");
+  EXPECT_EQ(typo.message, "t.json: unknown key \"material.alhpa\" (allowed here: density, alpha, iterations, damping)");
 
   const Failure type = failureOf(withMesh(R"("material": {"alpha": "high"})"));
   ASSERT_TRUE(type.thrown);
@@ -386,6 +387,8 @@ TEST(SceneErrors, OutOfRangeNamesPathValueAndRange) {
       {"solver.rotation_iterations", "101", "[1, 100]"},
       {"solver.cold_rotation_iterations", "0", "[1, 1000]"},
       {"solver.cold_rotation_iterations", "1001", "[1, 1000]"},
+      {"material.damping", "-1", "[0, 1000)"},
+      {"material.damping", "1000", "[0, 1000)"},
       {"solver.damping", "-0.5", "[0, 1000)"},
       {"solver.damping", "1000", "[0, 1000)"},
       {"fracture.max_per_step", "0", "[1, 1000]"},

@@ -124,7 +124,9 @@ TEST(WorldDeterminism, FracturingSceneSameBitsOnOneAndTwoThreadsEveryStep) {
 // and a change that moves it must say why in its commit message and
 // update the constant there. (The build has no FMA contraction,
 // -ffp-contract=off, so the bits do not depend on the CPU's instruction set.)
-constexpr uint64_t kCubePull180FramesHash = 0x30698f27228c9e91ull;
+// Moved by internal damping (material.damping, 10/s by default): the
+// same 22 cuts and 3 pieces, other velocities.
+constexpr uint64_t kCubePull180FramesHash = 0x6b13115418829623ull;
 
 TEST(WorldDeterminism, CubePullStateHashIsPinned) {
   if (!test::hasCube494()) GTEST_SKIP() << test::cube494Path() << " not present";

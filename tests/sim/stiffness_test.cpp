@@ -103,6 +103,7 @@ TEST(WorldStiffness, PerturbedObjectReturnsToRest) {
     const double startStrain = test::maxEdgeStrain(mesh, mesh.pos);
     WorldSettings settings = test::freeSettings(sweep, 10, 0.5);
     settings.solver.damping = 3.0;
+    settings.material.damping = 0.0;  // the drag alone (internal damping: the next test)
     World world(std::move(mesh), settings);
     for (int i = 0; i < 270; ++i) world.step();
     const double halfwayResidual = test::fitRigid(world.mesh(), world.positions()).maxResidual / size;
@@ -120,6 +121,71 @@ TEST(WorldStiffness, PerturbedObjectReturnsToRest) {
     EXPECT_LT(strain, 1e-5) << label;
     EXPECT_LT(residual, 0.1 * halfwayResidual) << label;
   }
+}
+
+}  // namespace
+}  // namespace csmfrac
+
+namespace csmfrac {
+namespace {
+
+// Internal damping (material.damping, on by default) stops a perturbed
+// free object vibrating, where the undamped scheme keeps its energy: the
+// same 20% perturbation, 2 s (120 steps) at alpha 0.5 and 10 iterations,
+// no drag. Measured rigid-fit residuals after 2 s, of the box diagonal:
+// 10/s: 5.9e-4 / 1.9e-3; 0/s: 3.9e-2 / 4.7e-2 (Gauss-Seidel / Jacobi).
+TEST(WorldStiffness, InternalDampingStopsVibrationOnly) {
+  for (SweepType sweep : {SweepType::GaussSeidel, SweepType::Jacobi}) {
+    double residual[2] = {};
+    for (int damped = 0; damped < 2; ++damped) {
+      TetMesh mesh = test::gridBox({0, 0, 0}, {1.0, 0.5, 0.5}, 4, 2, 2);
+      std::mt19937 rng(8);
+      std::uniform_real_distribution<double> u(-0.05, 0.05);
+      for (Vec3f& p : mesh.pos) p += toVec3f({u(rng), u(rng), u(rng)});
+      const double size = test::restDiagonal(mesh);
+      WorldSettings settings = test::freeSettings(sweep, 10, 0.5);
+      settings.material.damping = damped ? 10.0 : 0.0;
+      World world(std::move(mesh), settings);
+      for (int i = 0; i < 120; ++i) world.step();
+      residual[damped] = test::fitRigid(world.mesh(), world.positions()).maxResidual / size;
+    }
+    const std::string label = toString(sweep);
+    test::measured(label + " residual after 2 s, undamped", residual[0]);
+    test::measured(label + " residual after 2 s, damped", residual[1]);
+    EXPECT_GT(residual[0], 0.02) << label;  // still ringing
+    EXPECT_LT(residual[1], 5e-3) << label;  // nearly at rest
+    EXPECT_LT(residual[1], 0.1 * residual[0]) << label;
+  }
+}
+
+// Rigid motion is not damped: a body falling and spinning under gravity
+// with internal damping keeps v = g t and its spin, where the drag
+// (solver.damping) slows both.
+TEST(WorldStiffness, InternalDampingLeavesFallAndSpinAlone) {
+  TetMesh mesh = test::gridBox({-0.5, -0.5, -0.5}, {1.0, 1.0, 1.0}, 3, 3, 3);
+  const Eigen::Vector3d omega(0.0, 2.0, 0.0);
+  test::setRigidVelocity(mesh, {0, 0, 0}, omega, test::restCentroid(mesh));
+  WorldSettings settings = test::freeSettings(SweepType::GaussSeidel, 20, 0.9);
+  settings.solver.gravity = {0.0, -9.81, 0.0};
+  settings.material.damping = 50.0;  // strong, so any leak into rigid motion would show
+  World world(std::move(mesh), settings);
+  const test::Momentum before = test::momentum(world.mesh(), world.positions(), world.velocities());
+  for (int i = 0; i < 60; ++i) world.step();
+  double mass = 0.0;
+  for (std::size_t v = 0; v < world.mesh().vertexCount(); ++v) mass += world.mesh().mass[v];
+  const test::Momentum after = test::momentum(world.mesh(), world.positions(), world.velocities());
+  const Eigen::Vector3d velocity = after.linear / mass;
+  test::measured("fall speed after 1 s (g t = 9.81)", -velocity.y());
+  EXPECT_NEAR(velocity.y(), -9.81, 1e-3);
+  EXPECT_NEAR(velocity.x(), 0.0, 1e-4);
+  // Angular momentum about the centre of mass: the spin's, unchanged.
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();
+  for (std::size_t v = 0; v < world.mesh().vertexCount(); ++v)
+    com += double(world.mesh().mass[v]) * test::toEigen(world.positions()[v]);
+  com /= mass;
+  const Eigen::Vector3d spin = after.angular - com.cross(after.linear);
+  test::measured("spin angular momentum kept", spin.norm() / before.angular.norm());
+  EXPECT_NEAR(spin.norm() / before.angular.norm(), 1.0, 1e-3);
 }
 
 }  // namespace
