@@ -7,9 +7,77 @@
 #include <algorithm>
 #include <cmath>
 
-#include "csmfrac/index.hpp"
-
 namespace csmfrac {
+
+namespace {
+
+constexpr int64_t kClustersPerThread = 1024;
+
+// What a member's fit needs: its start-of-step position, its velocity and
+// its weight, mass / (clusters holding it).
+struct MemberView {
+  const std::vector<Vec3f>& pos;
+  const std::vector<Vec3f>& vel;
+  const std::vector<float>& mass;
+  const std::vector<uint8_t>& pinned;
+  const std::vector<float>& count;
+  double dt;
+  // Kinematic vertices were moved to their end-of-step targets by the
+  // handles stage; the fit takes every member where it was at the start
+  // of the step, so a turning handle is not seen as deformation.
+  Vec3d at(uint32_t i) const {
+    const Vec3d x = pos[i].cast<double>();
+    return pinned[i] ? x - vel[i].cast<double>() * dt : x;
+  }
+  double weight(uint32_t i) const { return double(mass[i]) / double(count[i]); }
+};
+
+// The rigid velocity field of cluster c: centre, linear and angular velocity.
+void fitRigidVelocity(const ClusterSet& cs, uint32_t c, const MemberView& m, DampingScratch& s) {
+  const uint32_t begin = cs.offsets[c], end = cs.offsets[c + 1];
+  double total = 0.0;
+  Vec3d x{}, v{};
+  for (uint32_t k = begin; k < end; ++k) {
+    const uint32_t i = cs.memberVertex[k];
+    total += m.weight(i);
+    x += m.at(i) * m.weight(i);
+    v += m.vel[i].cast<double>() * m.weight(i);
+  }
+  s.center[c] = m.at(cs.memberVertex[begin]);
+  s.linear[c] = Vec3d{};
+  s.angular[c] = Vec3d{};
+  if (!(total > 0.0)) return;
+  x = x / total;
+  v = v / total;
+  Vec3d momentum{};
+  Mat3d inertia = Mat3d::zero();
+  for (uint32_t k = begin; k < end; ++k) {
+    const uint32_t i = cs.memberVertex[k];
+    const double w = m.weight(i);
+    const Vec3d r = m.at(i) - x;
+    momentum += cross(r, m.vel[i].cast<double>() - v) * w;
+    const double rr = dot(r, r);
+    inertia += Mat3d::diagonal(rr, rr, rr) * w;
+    inertia.addOuter(r * -w, r);
+  }
+  // Only a cluster squashed onto a line has no inertia about some axis
+  // (invert's relative test rejects it); a little of the trace keeps the
+  // solve finite there. Elsewhere the solve is exact, so each cluster's
+  // torque residual is zero and angular momentum is kept.
+  Mat3d inv;
+  Vec3d omega{};
+  if (invert(inertia, inv, 1e-12)) {
+    omega = inv * momentum;
+  } else {
+    const double reg = 1e-6 * inertia.trace();
+    if (invert(inertia + Mat3d::diagonal(reg, reg, reg), inv, 1e-12)) omega = inv * momentum;
+  }
+  s.center[c] = x;
+  s.linear[c] = v;
+  s.angular[c] = omega;
+}
+
+}  // namespace
 
 float dampingShare(double perSecond, double dt) {
   if (!(perSecond > 0.0) || !(dt > 0.0)) return 0.0f;
@@ -17,7 +85,7 @@ float dampingShare(double perSecond, double dt) {
 }
 
 void dampDeformation(const ClusterSet& cs, const std::vector<Vec3f>& pos, const std::vector<float>& mass,
-                     const std::vector<uint8_t>& pinned, float share, int threads, std::vector<Vec3f>& vel,
+                     const std::vector<uint8_t>& pinned, float dt, float share, int threads, std::vector<Vec3f>& vel,
                      DampingScratch& s) {
   if (!(share > 0.0f)) return;
   const std::size_t n = pos.size(), clusters = cs.size();
@@ -28,56 +96,20 @@ void dampDeformation(const ClusterSet& cs, const std::vector<Vec3f>& pos, const 
   s.center.resize(clusters);
   s.linear.resize(clusters);
   s.angular.resize(clusters);
+  const MemberView members{pos, vel, mass, pinned, s.count, double(dt)};
   const int64_t count = int64_t(clusters);
-#pragma omp parallel for schedule(static) num_threads(std::max(1, threads)) if (threads > 1)
-  for (int64_t ci = 0; ci < count; ++ci) {
-    const uint32_t c = uint32_t(ci);
-    if (!cs.valid[c]) continue;
-    const uint32_t begin = cs.offsets[c], end = cs.offsets[c + 1];
-    double total = 0.0;
-    Vec3d x{}, v{};
-    for (uint32_t k = begin; k < end; ++k) {
-      const uint32_t i = cs.memberVertex[k];
-      const double w = double(mass[i]) / double(s.count[i]);
-      total += w;
-      x += pos[i].cast<double>() * w;
-      v += vel[i].cast<double>() * w;
-    }
-    if (!(total > 0.0)) {
-      s.center[c] = pos[cs.memberVertex[begin]].cast<double>();
-      s.linear[c] = Vec3d{};
-      s.angular[c] = Vec3d{};
-      continue;
-    }
-    x = x / total;
-    v = v / total;
-    Vec3d momentum{};
-    Mat3d inertia = Mat3d::zero();
-    for (uint32_t k = begin; k < end; ++k) {
-      const uint32_t i = cs.memberVertex[k];
-      const double w = double(mass[i]) / double(s.count[i]);
-      const Vec3d r = pos[i].cast<double>() - x;
-      momentum += cross(r, vel[i].cast<double>() - v) * w;
-      const double rr = dot(r, r);
-      inertia += Mat3d::diagonal(rr, rr, rr) * w;
-      inertia.addOuter(r * -w, r);
-    }
-    // A cluster squashed flat or onto a line has no inertia about some
-    // axis: a little of the trace keeps the solve finite there.
-    const double reg = 1e-6 * inertia.trace();
-    inertia += Mat3d::diagonal(reg, reg, reg);
-    Mat3d inv;
-    const Vec3d omega = invert(inertia, inv, 1e-12) ? inv * momentum : Vec3d{};
-    s.center[c] = x;
-    s.linear[c] = v;
-    s.angular[c] = omega;
-  }
+  // One thread per 1024 clusters at most, as the Jacobi sweep: below that
+  // a thread costs more to start than its share of the fits.
+  const int use = int(std::clamp<int64_t>(count / kClustersPerThread, 1, std::max(1, threads)));
+#pragma omp parallel for schedule(static) num_threads(use) if (use > 1)
+  for (int64_t c = 0; c < count; ++c)
+    if (cs.valid[uint32_t(c)]) fitRigidVelocity(cs, uint32_t(c), members, s);
   s.delta.assign(n, Vec3d{});
   for (uint32_t c = 0; c < clusters; ++c) {
     if (!cs.valid[c]) continue;
     for (uint32_t k = cs.offsets[c]; k < cs.offsets[c + 1]; ++k) {
       const uint32_t i = cs.memberVertex[k];
-      const Vec3d rigid = s.linear[c] + cross(s.angular[c], pos[i].cast<double>() - s.center[c]);
+      const Vec3d rigid = s.linear[c] + cross(s.angular[c], members.at(i) - s.center[c]);
       s.delta[i] += (rigid - vel[i].cast<double>()) / double(s.count[i]);
     }
   }

@@ -106,7 +106,7 @@ void World::State::stageIntegrate(const StepContext& ctx) {
   }
   // Internal damping acts on the new velocities at the positions they
   // start from, before the positions move.
-  dampDeformation(sim.clusters, mesh.pos, mesh.mass, sim.vertices.pinned, ctx.damping, settings.solver.threads,
+  dampDeformation(sim.clusters, mesh.pos, mesh.mass, sim.vertices.pinned, dt, ctx.damping, settings.solver.threads,
                   mesh.vel, sim.damping);
   for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
     if (sim.vertices.pinned[v] || !mesh.vertexValid[v]) continue;

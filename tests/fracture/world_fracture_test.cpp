@@ -136,12 +136,12 @@ TEST(FractureWorld, WithoutTheRunningCrackTheTearTakesManyCuts) {
 // Thesis §7.1.2 in full: after the tear the right handle pulls the lower
 // piece sideways and it breaks again, into a left and a right half. Four
 // pieces at the end: the top slab, the two halves, and one small chunk
-// (82 cuts with internal damping, 79 in the undamped scheme: the same
+// (85 cuts with internal damping, 79 in the undamped scheme: the same
 // pieces).
 TEST(FractureWorld, CubePullLowerPieceBreaksAgain) {
   if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
   World world = sceneWorld("cube_pull", 300);
-  EXPECT_EQ(world.fractureEvents(), 82u);
+  EXPECT_EQ(world.fractureEvents(), 85u);
   EXPECT_EQ(world.pieceCount(), 4u);
   std::vector<double> volume = pieceVolumes(world);
   ASSERT_EQ(volume.size(), 4u);

@@ -126,7 +126,7 @@ TEST(WorldDeterminism, FracturingSceneSameBitsOnOneAndTwoThreadsEveryStep) {
 // -ffp-contract=off, so the bits do not depend on the CPU's instruction set.)
 // Moved by internal damping (material.damping, 10/s by default): the
 // same 22 cuts and 3 pieces, other velocities.
-constexpr uint64_t kCubePull180FramesHash = 0x6b13115418829623ull;
+constexpr uint64_t kCubePull180FramesHash = 0xec891b36c6d2879cull;
 
 TEST(WorldDeterminism, CubePullStateHashIsPinned) {
   if (!test::hasCube494()) GTEST_SKIP() << test::cube494Path() << " not present";

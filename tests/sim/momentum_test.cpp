@@ -114,10 +114,8 @@ TEST(WorldMomentum, FreeSpinKeepsAngularMomentum) {
 // at alpha 0.5. Without the momentum projection the one-step errors
 // accumulated to linear 3.3e-4 / 8.1e-4, angular 3.4e-3 / 1.5e-3 over 60
 // steps (GS / Jacobi); with Müller's plain 2-update step the angular change
-// was ~1. Now both stay at float round-off (measured with internal
-// damping on, its default: linear 0 / 2e-6 / 2e-6, angular 1.0e-5 /
-// 9e-6 / 1.1e-5 for GS / Jacobi / coloured; the damping's own change is
-// exact in double and rounded to float per vertex).
+// was ~1. Now both stay at float round-off, with internal damping on (its
+// default) as without it.
 TEST(WorldMomentum, ManyStepsKeepMomentum) {
   for (SweepType sweep : {SweepType::GaussSeidel, SweepType::Jacobi, SweepType::ColoredGaussSeidel}) {
     TetMesh mesh = perturbedBox(0.05, 23);
@@ -132,7 +130,7 @@ TEST(WorldMomentum, ManyStepsKeepMomentum) {
     test::measured(label + " 60 steps linear change", linearError);
     test::measured(label + " 60 steps angular change", angularError);
     EXPECT_LT(linearError, 1e-5) << label;
-    EXPECT_LT(angularError, 2e-5) << label;
+    EXPECT_LT(angularError, 1e-5) << label;
   }
 }
 
