@@ -17,6 +17,7 @@ void copyClusterState(ClusterSet& to, uint32_t n, const ClusterSet& from, uint32
   to.cooldown[n] = from.cooldown[k];
   to.lambdaMax[n] = from.lambdaMax[k];
   to.crackNormalRest[n] = from.crackNormalRest[k];
+  to.stretch[n] = from.stretch[k];
   to.centroid[n] = from.centroid[k];
 }
 
@@ -57,6 +58,7 @@ uint32_t appendCluster(ClusterSet& cs, const TetMesh& mesh, uint32_t center, std
   cs.cooldown.push_back(0);
   cs.lambdaMax.push_back(1.0f);
   cs.crackNormalRest.push_back(Vec3f{1, 0, 0});
+  cs.stretch.push_back({1, 1, 1, 0, 0, 0});
   cs.centroid.push_back(c0.cast<float>());
   return c;
 }

@@ -46,6 +46,8 @@ struct ClusterSet {
   // Written on the last sweep of each step, read by fracture.
   std::vector<float> lambdaMax;        // largest principal stretch
   std::vector<Vec3f> crackNormalRest;  // its eigenvector, rest frame
+  // The whole stretch S = sym(R^T F), rest frame: xx, yy, zz, xy, xz, yz.
+  std::vector<std::array<float, 6>> stretch;
   std::vector<Vec3f> centroid;         // current centroid c
 
   // vertex -> member slots of valid clusters that hold it, in the order of

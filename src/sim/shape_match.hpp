@@ -128,6 +128,8 @@ inline void analyzeStretch(ClusterSet& cs, uint32_t c, const ClusterFit& fit) {
   SymEigen3<float> eig = symmetricEigen(rtf);
   cs.lambdaMax[c] = eig.values.x;
   cs.crackNormalRest[c] = eig.maxVector;
+  cs.stretch[c] = {rtf(0, 0), rtf(1, 1), rtf(2, 2), 0.5f * (rtf(0, 1) + rtf(1, 0)), 0.5f * (rtf(0, 2) + rtf(2, 0)),
+                   0.5f * (rtf(1, 2) + rtf(2, 1))};
   cs.centroid[c] = fit.centroid;
 }
 

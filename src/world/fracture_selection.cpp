@@ -25,10 +25,19 @@
 // through every neighbouring cluster that is stretched past
 // 1 + run_fraction * (threshold - 1) in nearly the plane's direction and is
 // centred within its radius of the plane (crackRun).
+//
+// Which plane (robust-fracture issue). A new crack is normal to the
+// largest stretch of the broken cluster's neighbourhood (its own and the
+// clusters centred at its members, weighted by mass and by how far each
+// is past 1), not of the cluster alone, whose direction depends on how
+// the mesh lies around its centre (crackNormal). A cluster near a crack it
+// is pulled across continues that crack's plane (crackPlaneFor): cracks
+// grow flat instead of turning with every cut.
 #include <algorithm>
 #include <cmath>
 #include <unordered_set>
 
+#include "core/sym_eigen3.hpp"
 #include "sim/shape_match.hpp"
 #include "world/world_state.hpp"
 
@@ -48,6 +57,13 @@ const double kSameCrackCos = std::cos(25.0 * kPi / 180.0);
 // plane's normal: further off, the cluster is being pulled along the crack,
 // not across it.
 const double kRunCos = std::cos(45.0 * kPi / 180.0);
+
+// The stretch of cluster c across a plane of unit rest normal n: n^T S n.
+float normalStretch(const ClusterSet& clusters, uint32_t c, const Vec3d& n) {
+  const std::array<float, 6>& s = clusters.stretch[c];
+  return float(s[0] * n.x * n.x + s[1] * n.y * n.y + s[2] * n.z * n.z +
+               2.0 * (s[3] * n.x * n.y + s[4] * n.x * n.z + s[5] * n.y * n.z));
+}
 
 }  // namespace
 
@@ -91,7 +107,7 @@ void World::State::selectThesis(const StepContext& ctx) {
     const FractureCandidate& c = *order[i].candidate;
     const bool continues = order[i].continuesCrack;
     const uint32_t center = sim.clusters.centerVertex[c.cluster];
-    const CutPlane plane = continues ? fracture.crackPlanes.back() : crackPlaneFor(c.cluster, c.restNormal);
+    const CutPlane plane = continues ? fracture.crackPlanes.back() : crackPlaneFor(c.cluster, crackNormal(c.cluster));
     const CutOutcome outcome =
         applyFracture(ctx, c.cluster, c.lambdaMax, plane, continues ? FaceFallback::Never : FaceFallback::Follow)
             .outcome;
@@ -136,8 +152,8 @@ void World::State::selectMulti(const StepContext& ctx) {
     analyzeStretch(clusters, c, fit);
     if (!(clusters.lambdaMax[c] > float(fs.threshold))) continue;
     cracks.emplace_back(clusters.restCentroid[c], p.radius);
-    const CutReport report = applyFracture(ctx, c, clusters.lambdaMax[c],
-                                           crackPlaneFor(c, clusters.crackNormalRest[c]), FaceFallback::Follow);
+    const CutReport report =
+        applyFracture(ctx, c, clusters.lambdaMax[c], crackPlaneFor(c, crackNormal(c)), FaceFallback::Follow);
     if (report.outcome == CutOutcome::Nothing) {
       clusters.cooldown[c] = fs.cooldownSteps;
       continue;
@@ -148,16 +164,24 @@ void World::State::selectMulti(const StepContext& ctx) {
 }
 
 CutPlane World::State::crackPlaneFor(uint32_t c, const Vec3f& restNormal) const {
-  // Cracks that start a little apart in the same direction would otherwise
-  // leave parallel slivers between them that never join; putting the new
-  // cut on the existing plane makes them one surface.
+  // A crack grows in its own plane while the material at its front is
+  // pulled across it (mode I): a cluster within its radius of an existing
+  // crack plane, stretched across that plane past the running crack's
+  // threshold, continues it, whatever its own stretch direction. Otherwise
+  // cracks that start a little apart would leave parallel slivers between
+  // them that never join, and a front would turn with every cut (the
+  // clusters there are pulled in every direction by the crack beside
+  // them). Only a cluster that is not pulled across any nearby crack
+  // starts a plane of its own.
   const ClusterSet& clusters = sim.clusters;
   const Vec3d point = clusters.restCentroid[c].cast<double>();
   const Vec3d normal = normalized(restNormal.cast<double>());
+  const float across = runThreshold();
   const CutPlane* best = nullptr;
   double bestDistance = clusterRadius(clusters, c);
   for (const CutPlane& p : fracture.crackPlanes) {
-    if (std::abs(dot(p.normal, normal)) < kSameCrackCos) continue;
+    const bool sameDirection = std::abs(dot(p.normal, normal)) >= kSameCrackCos;
+    if (!sameDirection && !(normalStretch(clusters, c, p.normal) > across)) continue;
     const double d = std::abs(dot(point - p.point, p.normal));
     if (d < bestDistance) {
       bestDistance = d;
@@ -167,12 +191,40 @@ CutPlane World::State::crackPlaneFor(uint32_t c, const Vec3f& restNormal) const 
   return best ? *best : CutPlane{point, normal};
 }
 
+float World::State::runThreshold() const {
+  return float(1.0 + settings.fracture.runFraction * (settings.fracture.threshold - 1.0));
+}
+
+Vec3f World::State::crackNormal(uint32_t c) const {
+  // The stretch of the cluster and of the clusters centred at its members,
+  // averaged by mass: one cluster's direction depends on how the mesh
+  // happens to lie around its centre (a corner tet, a sliver), the
+  // neighbourhood's on the load. The crack starts where one cluster
+  // passes the threshold, across the direction its neighbourhood is
+  // pulled in.
+  const ClusterSet& clusters = sim.clusters;
+  std::array<double, 6> sum{};
+  double total = 0.0;
+  for (uint32_t s = clusters.offsets[c]; s < clusters.offsets[c + 1]; ++s) {
+    const uint32_t v = clusters.memberVertex[s];
+    const uint32_t k = v < clusters.clusterOfVertex.size() ? clusters.clusterOfVertex[v] : kInvalidIndex;
+    if (k == kInvalidIndex || !clusters.valid[k]) continue;
+    const double w = std::max(0.0, double(clusters.lambdaMax[k]) - 1.0) / double(clusters.invTotalWeight[k]);
+    for (int i = 0; i < 6; ++i) sum[i] += w * double(clusters.stretch[k][i]);
+    total += w;
+  }
+  if (!(total > 0.0)) return clusters.crackNormalRest[c];
+  for (double& x : sum) x /= total;
+  const Mat3d mean{{sum[0], sum[3], sum[4]}, {sum[3], sum[1], sum[5]}, {sum[4], sum[5], sum[2]}};
+  return symmetricEigen(mean).maxVector.cast<float>();
+}
+
 std::vector<uint32_t> World::State::crackRun(uint32_t c, const CutPlane& plane) const {
   std::vector<uint32_t> run{c};
   if (!settings.fracture.run) return run;
   const ClusterSet& clusters = sim.clusters;
   const std::vector<uint32_t>& clusterOf = clusters.clusterOfVertex;
-  const float threshold = float(1.0 + settings.fracture.runFraction * (settings.fracture.threshold - 1.0));
+  const float threshold = runThreshold();
   std::unordered_set<uint32_t> seen{c};
   for (std::size_t i = 0; i < run.size(); ++i) {
     const uint32_t k = run[i];

@@ -116,6 +116,8 @@ struct World::State {
   void selectThesis(const StepContext& ctx);
   void selectMulti(const StepContext& ctx);
   CutPlane crackPlaneFor(uint32_t c, const Vec3f& restNormal) const;
+  Vec3f crackNormal(uint32_t c) const;
+  float runThreshold() const;  // 1 + run_fraction (threshold - 1)
   std::vector<uint32_t> crackRun(uint32_t c, const CutPlane& plane) const;
 
   // One cut and everything it changes (src/world/fracture_apply.cpp).

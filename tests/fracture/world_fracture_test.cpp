@@ -134,39 +134,42 @@ TEST(FractureWorld, WithoutTheRunningCrackTheTearTakesManyCuts) {
 }
 
 // Thesis §7.1.2 in full: after the tear the right handle pulls the lower
-// piece sideways and it breaks again, into a left and a right half. Four
-// pieces at the end: the top slab, the two halves, and one small chunk
-// (85 cuts with internal damping, 79 in the undamped scheme: the same
-// pieces).
+// piece sideways and it breaks again, into a left and a right half: three
+// pieces, the top slab and the two halves, in 6 cuts. (Before cracks kept
+// to their plane it took 79 cuts and left a fourth, small chunk, with
+// 1082 tets inverted and edges stretched 1000x at the end.)
 TEST(FractureWorld, CubePullLowerPieceBreaksAgain) {
   if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
   World world = sceneWorld("cube_pull", 300);
-  EXPECT_EQ(world.fractureEvents(), 85u);
-  EXPECT_EQ(world.pieceCount(), 4u);
+  EXPECT_EQ(world.fractureEvents(), 6u);
+  EXPECT_EQ(world.pieceCount(), 3u);
   std::vector<double> volume = pieceVolumes(world);
-  ASSERT_EQ(volume.size(), 4u);
-  EXPECT_GT(volume[0], 0.35);  // the halves
-  EXPECT_GT(volume[1], 0.35);
-  EXPECT_GT(volume[2], 0.04);  // the top slab
-  EXPECT_GT(volume[3], 0.001);  // no crumb
+  ASSERT_EQ(volume.size(), 3u);
+  EXPECT_GT(volume[0], 0.4);  // the halves
+  EXPECT_GT(volume[1], 0.4);
+  EXPECT_GT(volume[2], 0.05);  // the top slab
   EXPECT_LE(world.mesh().tetCount(), 3 * world.mesh().validTetCount());  // dead tets do not pile up
   EXPECT_GE(world.compactions(), 1u);
   expectWorldInvariants(world, 1.0, 1000.0);
-  EXPECT_LT(fastestSpeed(world), 100.0f);
+  EXPECT_LT(fastestSpeed(world), 15.0f);  // measured 10.1 m/s; the handles move at 0.4
+  EXPECT_LT(test::maxEdgeStrain(world.mesh(), world.positions()), 2.0);  // no strand stretched past 3x
 }
 
 // Thesis §7.1.3: pulled at the right face while the left is held, then up.
 // The thesis left the pieces joined by a cluster; here the cube comes off
-// the held face completely.
+// the held face completely, in 3 cuts: the cube, the held plate, and a
+// small piece (0.4% of the volume) at the plate's foot, the one crumb the
+// robust-fracture issue allows (measured 0.962, 0.034, 0.0041).
 TEST(FractureWorld, CubePullSideSeparatesCompletely) {
   if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
   World world = sceneWorld("cube_pull_side", 300);
-  EXPECT_EQ(world.fractureEvents(), 2u);
+  EXPECT_EQ(world.fractureEvents(), 3u);
   EXPECT_EQ(world.pieceCount(), 3u);
   std::vector<double> volume = pieceVolumes(world);
   ASSERT_EQ(volume.size(), 3u);
-  EXPECT_GT(volume[0], 0.8);   // the cube, free of the held face
-  EXPECT_GT(volume[2], 0.01);  // no crumb
+  EXPECT_GT(volume[0], 0.9);    // the cube, free of the held face
+  EXPECT_GT(volume[1], 0.02);   // the held plate
+  EXPECT_GT(volume[2], 0.002);
   // The big piece holds no vertex of the fixed handle any more.
   uint32_t pieces = 0;
   std::vector<uint32_t> tetPiece = computePieces(world.mesh(), &pieces);
@@ -188,19 +191,19 @@ TEST(FractureWorld, CubePullSideSeparatesCompletely) {
 
 // The coloured Gauss-Seidel sweep follows the cuts with its colouring
 // (the clusters rebuilt by a cut are recoloured) and keeps every
-// invariant. It sweeps in another order than Gauss-Seidel, so the crack
-// takes another path: the cube comes off below the held slab, and the
-// lower piece does not split in two (measured with internal damping: 132
-// cuts, 128 without; pieces 0.947, 0.043, 0.0077, 0.0022).
+// invariant. It sweeps in another order than Gauss-Seidel, yet breaks the
+// cube the same way: the slab and two halves, in 5 cuts (before cracks
+// kept to their plane: 128 cuts, and the lower piece did not split).
 TEST(FractureWorld, ColoredGaussSeidelTearsCubePullAndKeepsInvariants) {
   if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
   World world = sceneWorld("cube_pull", 300, {"solver.sweep=gauss_seidel_colored", "solver.threads=2"});
-  EXPECT_EQ(world.fractureEvents(), 132u);
-  EXPECT_EQ(world.pieceCount(), 4u);
+  EXPECT_EQ(world.fractureEvents(), 5u);
+  EXPECT_EQ(world.pieceCount(), 3u);
   std::vector<double> volume = pieceVolumes(world);
-  ASSERT_EQ(volume.size(), 4u);
-  EXPECT_GT(volume[0], 0.9);
-  EXPECT_GT(volume[3], 0.001);  // no crumb
+  ASSERT_EQ(volume.size(), 3u);
+  EXPECT_GT(volume[0], 0.4);
+  EXPECT_GT(volume[1], 0.4);
+  EXPECT_GT(volume[2], 0.05);
   expectWorldInvariants(world, 1.0, 1000.0);
   EXPECT_LT(fastestSpeed(world), 100.0f);
 }

@@ -117,16 +117,17 @@ TEST(WorldDeterminism, FracturingSceneSameBitsOnOneAndTwoThreadsEveryStep) {
 // The pinned result. scenes/cube_pull.json (thesis §7.1.2 on data/cube494,
 // 100 Gauss-Seidel sweeps per step) for 180 frames: the cube tears below
 // the held top face, the lower piece is dragged sideways from frame 120 and
-// breaks again (22 cuts, 3 pieces, 2 compactions; about 2 s in Release).
+// breaks again (6 cuts, 3 pieces, 1 compaction; about 2 s in Release).
 //
 // If this number changes, the simulation's results changed: a change that
 // is meant to keep results (a refactor, a faster kernel) must not move it,
 // and a change that moves it must say why in its commit message and
 // update the constant there. (The build has no FMA contraction,
 // -ffp-contract=off, so the bits do not depend on the CPU's instruction set.)
-// Moved by internal damping (material.damping, 10/s by default): the
-// same 22 cuts and 3 pieces, other velocities.
-constexpr uint64_t kCubePull180FramesHash = 0xec891b36c6d2879cull;
+// Moved by internal damping (material.damping, 10/s by default), then by
+// cracks that continue their plane and start across their neighbourhood's
+// stretch: 6 cuts, 3 pieces and 1 compaction by frame 180 (were 22, 3, 2).
+constexpr uint64_t kCubePull180FramesHash = 0xfe45b3042f3094e1ull;
 
 TEST(WorldDeterminism, CubePullStateHashIsPinned) {
   if (!test::hasCube494()) GTEST_SKIP() << test::cube494Path() << " not present";
@@ -135,9 +136,9 @@ TEST(WorldDeterminism, CubePullStateHashIsPinned) {
   const int frames = 180;
   for (int f = 0; f < frames; ++f) world.stepFrame();
   ASSERT_EQ(world.stepCount(), uint64_t(frames));
-  EXPECT_EQ(world.fractureEvents(), 22u);
+  EXPECT_EQ(world.fractureEvents(), 6u);
   EXPECT_EQ(world.pieceCount(), 3u);
-  EXPECT_EQ(world.compactions(), 2u);
+  EXPECT_EQ(world.compactions(), 1u);
   EXPECT_EQ(world.stateHash(), kCubePull180FramesHash)
       << "state hash " << stateHashText(world.stateHash()) << ", pinned " << stateHashText(kCubePull180FramesHash)
       << ": the simulation's results changed";
