@@ -71,52 +71,71 @@ void World::State::stageFracture(const StepContext& ctx) {
   ClusterSet& clusters = sim.clusters;
   for (uint32_t c = 0; c < clusters.size(); ++c)
     if (clusters.valid[c] && clusters.cooldown[c] > 0) --clusters.cooldown[c];
-  if (!settings.fracture.enabled || fracture.candidates.empty()) return;
+  if (!settings.fracture.enabled) return;
   if (settings.fracture.mode == FractureMode::Thesis)
     selectThesis(ctx);
-  else
+  else if (!fracture.candidates.empty())
     selectMulti(ctx);
 }
 
 void World::State::selectThesis(const StepContext& ctx) {
-  // A priority cluster continues the last crack on the same plane, so one
+  // A front cluster continues the last crack on the same plane, so one
   // crack grows into one flat surface instead of a staircase of facets
   // (the thesis reuses the broken cluster's direction for its neighbours).
-  // It wins while it is stretched at least priority_ratio times as much as
-  // the largest candidate; past that the largest goes first (the thesis's
-  // §7.1.2 clusters that stretch on while the front is served). A front
-  // pick that cuts nothing has stopped there, so its vertex leaves the
-  // priority list; any other pick that cuts nothing cools down.
+  // The front is the priority list (thesis §4.3 step 6); a front cluster
+  // breaks once it is stretched across the crack's plane past the running
+  // crack's threshold, 1 + run_fraction (threshold - 1), not only past the
+  // threshold: the stress at a crack's tip is far above what the coarse
+  // clusters there measure, and a front that waits for the full threshold
+  // lets the ligament ahead of it stretch into taffy and the grips start
+  // cracks of their own. It wins while that stretch is at least
+  // priority_ratio times the largest candidate's; past that the largest
+  // goes first (the thesis's §7.1.2 clusters that stretch on while the
+  // front is served). A front pick that cuts nothing has stopped there, so
+  // its vertex leaves the priority list; any other pick that cuts nothing
+  // cools down.
   const FractureSettings& fs = settings.fracture;
   const std::vector<FractureCandidate>& candidates = fracture.candidates;
   std::vector<uint32_t>& priority = fracture.priorityVertices;
-  const float strongest = candidates.front().lambdaMax;
+  const float strongest = candidates.empty() ? 0.0f : candidates.front().lambdaMax;
   struct Pick {
-    const FractureCandidate* candidate;
+    uint32_t cluster;
+    float stretch;
     bool continuesCrack;
   };
   std::vector<Pick> order;
-  if (!priority.empty())
-    for (const FractureCandidate& c : candidates)  // largest first
-      if (c.lambdaMax >= float(fs.priorityRatio) * strongest &&
-          std::binary_search(priority.begin(), priority.end(), sim.clusters.centerVertex[c.cluster]))
-        order.push_back({&c, true});
-  for (const FractureCandidate& c : candidates) order.push_back({&c, false});
+  if (!priority.empty() && !fracture.crackPlanes.empty()) {
+    const ClusterSet& clusters = sim.clusters;
+    const Vec3d& normal = fracture.crackPlanes.back().normal;
+    const float front = fs.run ? float(fs.threshold) : runThreshold();
+    const float across = std::max(front, float(fs.priorityRatio) * strongest);
+    for (uint32_t v : priority) {
+      const uint32_t k = v < clusters.clusterOfVertex.size() ? clusters.clusterOfVertex[v] : kInvalidIndex;
+      if (k == kInvalidIndex || clusters.cooldown[k] > 0) continue;
+      const float stretch = normalStretch(clusters, k, normal);
+      if (stretch > across) order.push_back({k, stretch, true});
+    }
+    std::sort(order.begin(), order.end(), [](const Pick& a, const Pick& b) {
+      return a.stretch != b.stretch ? a.stretch > b.stretch : a.cluster < b.cluster;
+    });
+  }
+  for (const FractureCandidate& c : candidates) order.push_back({c.cluster, c.lambdaMax, false});
   const std::size_t tries = std::min(order.size(), std::size_t(kThesisAttempts));
   for (std::size_t i = 0; i < tries; ++i) {
-    const FractureCandidate& c = *order[i].candidate;
-    const bool continues = order[i].continuesCrack;
-    const uint32_t center = sim.clusters.centerVertex[c.cluster];
-    const CutPlane plane = continues ? fracture.crackPlanes.back() : crackPlaneFor(c.cluster, crackNormal(c.cluster));
+    const Pick& pick = order[i];
+    const uint32_t center = sim.clusters.centerVertex[pick.cluster];
+    const CutPlane plane =
+        pick.continuesCrack ? fracture.crackPlanes.back() : crackPlaneFor(pick.cluster, crackNormal(pick.cluster));
     const CutOutcome outcome =
-        applyFracture(ctx, c.cluster, c.lambdaMax, plane, continues ? FaceFallback::Never : FaceFallback::Follow)
+        applyFracture(ctx, pick.cluster, pick.stretch, plane,
+                      pick.continuesCrack ? FaceFallback::Never : FaceFallback::Follow)
             .outcome;
     if (outcome != CutOutcome::Nothing) return;  // cut, or cluster ids changed
-    if (continues) {
+    if (pick.continuesCrack) {
       auto it = std::lower_bound(priority.begin(), priority.end(), center);
       if (it != priority.end() && *it == center) priority.erase(it);
     } else {
-      sim.clusters.cooldown[c.cluster] = fs.cooldownSteps;
+      sim.clusters.cooldown[pick.cluster] = fs.cooldownSteps;
     }
   }
 }

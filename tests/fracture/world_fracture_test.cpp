@@ -133,6 +133,25 @@ TEST(FractureWorld, WithoutTheRunningCrackTheTearTakesManyCuts) {
   expectWorldInvariants(world, 1.0, 1000.0);
 }
 
+// The thesis's path (one cluster per step, no running crack) separates
+// too: its front breaks once stretched across the crack past the running
+// threshold, so the tear and the sideways split finish, in 34 cuts, with
+// the same three pieces as the running crack. (Before: 145+ cuts, one
+// piece, vertices at 1800 m/s.)
+TEST(FractureWorld, ThesisPathSeparatesTheSamePieces) {
+  if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
+  World world = sceneWorld("cube_pull", 300, {"fracture.run=false"});
+  EXPECT_EQ(world.fractureEvents(), 34u);
+  EXPECT_EQ(world.pieceCount(), 3u);
+  std::vector<double> volume = pieceVolumes(world);
+  ASSERT_EQ(volume.size(), 3u);
+  EXPECT_GT(volume[0], 0.4);
+  EXPECT_GT(volume[1], 0.4);
+  EXPECT_GT(volume[2], 0.05);
+  expectWorldInvariants(world, 1.0, 1000.0);
+  EXPECT_LT(fastestSpeed(world), 10.0f);  // measured 3.9 m/s
+}
+
 // Thesis §7.1.2 in full: after the tear the right handle pulls the lower
 // piece sideways and it breaks again, into a left and a right half: three
 // pieces, the top slab and the two halves, in 6 cuts. (Before cracks kept

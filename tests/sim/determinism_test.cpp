@@ -126,8 +126,9 @@ TEST(WorldDeterminism, FracturingSceneSameBitsOnOneAndTwoThreadsEveryStep) {
 // -ffp-contract=off, so the bits do not depend on the CPU's instruction set.)
 // Moved by internal damping (material.damping, 10/s by default), then by
 // cracks that continue their plane and start across their neighbourhood's
-// stretch: 6 cuts, 3 pieces and 1 compaction by frame 180 (were 22, 3, 2).
-constexpr uint64_t kCubePull180FramesHash = 0xfe45b3042f3094e1ull;
+// stretch, then by fronts measured across their crack: 6 cuts, 3 pieces
+// and 1 compaction by frame 180 (were 22, 3, 2).
+constexpr uint64_t kCubePull180FramesHash = 0x905a615821372712ull;
 
 TEST(WorldDeterminism, CubePullStateHashIsPinned) {
   if (!test::hasCube494()) GTEST_SKIP() << test::cube494Path() << " not present";
