@@ -1,0 +1,129 @@
+// The stress suite (scenes/stress, the robust-fracture issue) at small
+// resolution, with its outcomes asserted: every scene, default settings,
+// the issue's limits where they hold today. `make stress` runs the full
+// suite (every resolution and setting) as a benchmark; this is the part
+// that must not regress. Limits still missed are named, with the measured
+// value, in the table's `missing` column, and asserted to stay no worse.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "csmfrac/scene.hpp"
+#include "csmfrac/world.hpp"
+#include "io/run_health.hpp"
+
+namespace csmfrac {
+namespace {
+
+struct Outcome {
+  uint32_t events = 0;
+  int bigPieces = 0;  // at least 1% of the volume
+  int crumbs = 0;     // under 1%
+  double crackArea = 0.0;  // rest area of the crack faces, each crack once
+  double tetGrowth = 0.0;
+  double taffyShare = 0.0;  // surface edges over 3x their rest length
+  RunHealth health;
+};
+
+double triangleArea(const Vec3f& a, const Vec3f& b, const Vec3f& c) {
+  return 0.5 * double(norm(cross(b - a, c - a)));
+}
+
+Outcome runStressScene(const std::string& name, const std::vector<std::string>& overrides) {
+  const Scene scene = loadScene(std::string(CSMFRAC_SOURCE_DIR) + "/scenes/stress/" + name + ".json", overrides);
+  World world = makeSceneWorld(scene);
+  HealthWatch watch(world);
+  const std::size_t tets0 = world.mesh().validTetCount();
+  for (int f = 1; f <= scene.frames; ++f) {
+    world.stepFrame();
+    watch.check(world, f);
+  }
+  Outcome out;
+  out.events = uint32_t(world.fractureEvents());
+  out.health = measureHealth(world, watch);
+  const TetMesh& mesh = world.mesh();
+  out.tetGrowth = double(mesh.validTetCount()) / double(tets0);
+  uint32_t pieces = 0;
+  const std::vector<uint32_t> tetPiece = computePieces(mesh, &pieces);
+  std::vector<double> volume(pieces, 0.0);
+  double total = 0.0;
+  for (uint32_t t = 0; t < mesh.tetCount(); ++t)
+    if (mesh.tetValid[t]) {
+      volume[tetPiece[t]] += mesh.tetRestVolume[t];
+      total += mesh.tetRestVolume[t];
+    }
+  for (double v : volume) (v >= 0.01 * total ? out.bigPieces : out.crumbs) += 1;
+  const BoundarySurface& surface = world.surface();
+  for (std::size_t i = 0; i < surface.triangles.size(); ++i)
+    if (surface.tags[i] == FaceTag::Crack) {
+      const Tri& t = surface.triangles[i];
+      out.crackArea += 0.5 * triangleArea(mesh.restPos[t[0]], mesh.restPos[t[1]], mesh.restPos[t[2]]);
+    }
+  out.taffyShare = out.health.surfaceEdges ? double(out.health.stretchedSurfaceEdges) / double(out.health.surfaceEdges) : 0.0;
+  return out;
+}
+
+struct Case {
+  const char* scene;
+  std::vector<std::string> overrides;  // the small resolution
+  double crossSection;                 // ideal crack area; 0: not a plane of known area
+  double crackLimit;                   // crack / ideal
+  double maxTetGrowth;                 // 1.5, or the measured value where that limit is still missed
+  double maxTaffyShare;                // 0.001, or the measured value where missed
+  uint32_t maxEvents;                  // measured, with room: more cuts means shredding
+  const char* missing;                 // the issue's limits this scene still misses, measured
+};
+
+void PrintTo(const Case& c, std::ostream* os) { *os << c.scene; }
+
+class StressScene : public ::testing::TestWithParam<Case> {};
+
+TEST_P(StressScene, OutcomeWithinTheIssuesLimits) {
+  const Case& c = GetParam();
+  const Outcome o = runStressScene(c.scene, c.overrides);
+  RecordProperty("events", int(o.events));
+  RecordProperty("crack_over_ideal", c.crossSection > 0 ? std::to_string(o.crackArea / c.crossSection) : "-");
+  RecordProperty("tet_growth", std::to_string(o.tetGrowth));
+  RecordProperty("taffy_share", std::to_string(o.taffyShare));
+  RecordProperty("max_speed", std::to_string(o.health.maxSpeed));
+  if (*c.missing) RecordProperty("missing", c.missing);
+  // No escapes.
+  EXPECT_EQ(o.health.nonFinite, 0u);
+  EXPECT_EQ(o.health.escapedVertices, 0u);
+  EXPECT_LE(o.health.maxSpeed, o.health.speedLimit);
+  // No taffy: it breaks into at least two big pieces, strands do not stretch.
+  EXPECT_GE(o.bigPieces, 2);
+  EXPECT_LE(o.taffyShare, c.maxTaffyShare);
+  // One crack where one is expected.
+  EXPECT_LE(o.crumbs, 1);
+  if (c.crossSection > 0) EXPECT_LE(o.crackArea / c.crossSection, c.crackLimit);
+  EXPECT_LE(o.tetGrowth, c.maxTetGrowth);
+  EXPECT_LE(o.events, c.maxEvents);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Small, StressScene,
+    ::testing::Values(
+        Case{"bar_tetgen_coarse", {}, 0.16, 1.3, 1.5, 0.001, 3, ""},
+        Case{"bar_grid_coarse", {}, 0.16, 1.3, 1.5, 0.001, 3, ""},
+        Case{"notched_bar", {"mesh.switches=pq1.414a0.004"}, 0.112, 1.5, 1.5, 0.001, 3, ""},
+        Case{"holed_bar", {"mesh.switches=pq1.414a0.004"}, 0.096, 1.5, 1.5, 0.001, 4, ""},
+        Case{"cantilever_driven", {"mesh.cells=[10,2,2]"}, 0.16, 1.5, 1.5, 0.001, 3, ""},
+        // At 10 x 2 x 2 cells no cluster passes the threshold: a cluster
+        // through the whole depth sees bending as a turn, not a stretch.
+        Case{"cantilever_force", {}, 0.16, 1.5, 1.5, 0.03, 3,
+             "taffy: 2.4% of surface edges over 3x at the end (limit 0.1%)"},
+        Case{"sphere_poles", {"mesh.switches=pq1.414a0.008"}, 0.0, 0.0, 1.5, 0.001, 3, ""},
+        // Coarser, the corner that comes off is under 1% of the cube.
+        Case{"cube_corner", {}, 0.0, 0.0, 1.5, 0.001, 4, ""},
+        Case{"cube_two_faces", {"mesh.switches=pq1.414a0.008"}, 1.0, 1.5, 2.1, 0.001, 3,
+             "tets: one cut across the whole cube doubles them (2.04x, limit 1.5x)"},
+        Case{"twisted_bar", {"mesh.cells=[10,2,2]"}, 0.0, 0.0, 1.9, 0.001, 4,
+             "tets: 1.82x (limit 1.5x); at 20 x 4 x 4 cells it shreds (41 cuts)"}),
+    [](const ::testing::TestParamInfo<Case>& info) { return std::string(info.param.scene); });
+
+}  // namespace
+}  // namespace csmfrac
