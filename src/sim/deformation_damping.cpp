@@ -13,53 +13,48 @@ namespace {
 
 constexpr int64_t kClustersPerThread = 1024;
 
-// What a member's fit needs: its start-of-step position, its velocity and
-// its weight, mass / (clusters holding it).
-struct MemberView {
-  const std::vector<Vec3f>& pos;
-  const std::vector<Vec3f>& vel;
-  const std::vector<float>& mass;
-  const std::vector<uint8_t>& pinned;
-  const std::vector<float>& count;
-  double dt;
-  // Kinematic vertices were moved to their end-of-step targets by the
-  // handles stage; the fit takes every member where it was at the start
-  // of the step, so a turning handle is not seen as deformation.
-  Vec3d at(uint32_t i) const {
-    const Vec3d x = pos[i].cast<double>();
-    return pinned[i] ? x - vel[i].cast<double>() * dt : x;
-  }
-  double weight(uint32_t i) const { return double(mass[i]) / double(count[i]); }
-};
-
-// The rigid velocity field of cluster c: centre, linear and angular velocity.
-void fitRigidVelocity(const ClusterSet& cs, uint32_t c, const MemberView& m, DampingScratch& s) {
+// The rigid velocity field of cluster c: centre, linear and angular
+// velocity. One pass over the members: the moments are taken about the
+// first member's start (d = x - x_first, small, so nothing cancels) and
+// moved to the centroid afterwards.
+void fitRigidVelocity(const ClusterSet& cs, uint32_t c, const std::vector<Vec3f>& vel, DampingScratch& s) {
   const uint32_t begin = cs.offsets[c], end = cs.offsets[c + 1];
+  const Vec3d origin = s.start[cs.memberVertex[begin]];
   double total = 0.0;
-  Vec3d x{}, v{};
+  Vec3d d{}, v{}, dxv{};
+  double xx = 0, yy = 0, zz = 0, xy = 0, xz = 0, yz = 0;  // sum w d d^T
   for (uint32_t k = begin; k < end; ++k) {
     const uint32_t i = cs.memberVertex[k];
-    total += m.weight(i);
-    x += m.at(i) * m.weight(i);
-    v += m.vel[i].cast<double>() * m.weight(i);
+    const double w = s.weight[i];
+    const Vec3d r = s.start[i] - origin;
+    const Vec3d u = vel[i].cast<double>();
+    total += w;
+    d += r * w;
+    v += u * w;
+    dxv += cross(r, u) * w;
+    xx += w * r.x * r.x;
+    yy += w * r.y * r.y;
+    zz += w * r.z * r.z;
+    xy += w * r.x * r.y;
+    xz += w * r.x * r.z;
+    yz += w * r.y * r.z;
   }
-  s.center[c] = m.at(cs.memberVertex[begin]);
+  s.center[c] = origin;
   s.linear[c] = Vec3d{};
   s.angular[c] = Vec3d{};
   if (!(total > 0.0)) return;
-  x = x / total;
-  v = v / total;
-  Vec3d momentum{};
-  Mat3d inertia = Mat3d::zero();
-  for (uint32_t k = begin; k < end; ++k) {
-    const uint32_t i = cs.memberVertex[k];
-    const double w = m.weight(i);
-    const Vec3d r = m.at(i) - x;
-    momentum += cross(r, m.vel[i].cast<double>() - v) * w;
-    const double rr = dot(r, r);
-    inertia += Mat3d::diagonal(rr, rr, rr) * w;
-    inertia.addOuter(r * -w, r);
-  }
+  const Vec3d mean = d / total, velocity = v / total;
+  // About the centroid: L = sum w d x v - M d_mean x v_mean, and the
+  // second moment C = sum w d d^T - M d_mean d_mean^T; I = tr(C) 1 - C.
+  const Vec3d momentum = dxv - cross(mean, velocity) * total;
+  xx -= total * mean.x * mean.x;
+  yy -= total * mean.y * mean.y;
+  zz -= total * mean.z * mean.z;
+  xy -= total * mean.x * mean.y;
+  xz -= total * mean.x * mean.z;
+  yz -= total * mean.y * mean.z;
+  const double tr = xx + yy + zz;
+  const Mat3d inertia{{tr - xx, -xy, -xz}, {-xy, tr - yy, -yz}, {-xz, -yz, tr - zz}};
   // Only a cluster squashed onto a line has no inertia about some axis
   // (invert's relative test rejects it); a little of the trace keeps the
   // solve finite there. Elsewhere the solve is exact, so each cluster's
@@ -72,8 +67,8 @@ void fitRigidVelocity(const ClusterSet& cs, uint32_t c, const MemberView& m, Dam
     const double reg = 1e-6 * inertia.trace();
     if (invert(inertia + Mat3d::diagonal(reg, reg, reg), inv, 1e-12)) omega = inv * momentum;
   }
-  s.center[c] = x;
-  s.linear[c] = v;
+  s.center[c] = origin + mean;
+  s.linear[c] = velocity;
   s.angular[c] = omega;
 }
 
@@ -93,28 +88,39 @@ void dampDeformation(const ClusterSet& cs, const std::vector<Vec3f>& pos, const 
   for (uint32_t c = 0; c < clusters; ++c)
     if (cs.valid[c])
       for (uint32_t k = cs.offsets[c]; k < cs.offsets[c + 1]; ++k) s.count[cs.memberVertex[k]] += 1.0f;
+  // Per vertex, once: the fit's weight, mass / (clusters holding it), and
+  // where the vertex was at the start of the step. Kinematic vertices were
+  // moved to their end-of-step targets by the handles stage; the fit takes
+  // them where they were, so a turning handle is not seen as deformation.
+  s.weight.resize(n);
+  s.start.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    s.weight[i] = s.count[i] > 0.0f ? double(mass[i]) / double(s.count[i]) : 0.0;
+    const Vec3d x = pos[i].cast<double>();
+    s.start[i] = pinned[i] ? x - vel[i].cast<double>() * double(dt) : x;
+  }
   s.center.resize(clusters);
   s.linear.resize(clusters);
   s.angular.resize(clusters);
-  const MemberView members{pos, vel, mass, pinned, s.count, double(dt)};
   const int64_t count = int64_t(clusters);
   // One thread per 1024 clusters at most, as the Jacobi sweep: below that
   // a thread costs more to start than its share of the fits.
   const int use = int(std::clamp<int64_t>(count / kClustersPerThread, 1, std::max(1, threads)));
 #pragma omp parallel for schedule(static) num_threads(use) if (use > 1)
   for (int64_t c = 0; c < count; ++c)
-    if (cs.valid[uint32_t(c)]) fitRigidVelocity(cs, uint32_t(c), members, s);
+    if (cs.valid[uint32_t(c)]) fitRigidVelocity(cs, uint32_t(c), vel, s);
   s.delta.assign(n, Vec3d{});
   for (uint32_t c = 0; c < clusters; ++c) {
     if (!cs.valid[c]) continue;
     for (uint32_t k = cs.offsets[c]; k < cs.offsets[c + 1]; ++k) {
       const uint32_t i = cs.memberVertex[k];
-      const Vec3d rigid = s.linear[c] + cross(s.angular[c], members.at(i) - s.center[c]);
-      s.delta[i] += (rigid - vel[i].cast<double>()) / double(s.count[i]);
+      const Vec3d rigid = s.linear[c] + cross(s.angular[c], s.start[i] - s.center[c]);
+      s.delta[i] += rigid - vel[i].cast<double>();
     }
   }
   for (std::size_t i = 0; i < n; ++i)
-    if (!pinned[i] && s.count[i] > 0.0f) vel[i] = (vel[i].cast<double>() + s.delta[i] * double(share)).cast<float>();
+    if (!pinned[i] && s.count[i] > 0.0f)
+      vel[i] = (vel[i].cast<double>() + s.delta[i] * (double(share) / double(s.count[i]))).cast<float>();
 }
 
 }  // namespace csmfrac

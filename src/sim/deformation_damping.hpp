@@ -14,9 +14,11 @@ namespace csmfrac {
 // Per-cluster rigid velocity fields and per-vertex sums, kept between
 // steps so a step allocates nothing.
 struct DampingScratch {
-  std::vector<float> count;  // valid clusters holding each vertex
+  std::vector<float> count;    // valid clusters holding each vertex
+  std::vector<double> weight;  // mass / count
+  std::vector<Vec3d> start;    // position at the start of the step
   std::vector<Vec3d> center, linear, angular;  // per cluster: x_cm, v_cm, omega
-  std::vector<Vec3d> delta;  // per vertex: mean over its clusters of v_rigid - v
+  std::vector<Vec3d> delta;  // per vertex: sum over its clusters of v_rigid - v
 };
 
 // The share of non-rigid velocity a rate of `perSecond` removes in one
