@@ -127,7 +127,7 @@ void World::State::selectThesis(const StepContext& ctx) {
     const CutPlane plane =
         pick.continuesCrack ? fracture.crackPlanes.back() : crackPlaneFor(pick.cluster, crackNormal(pick.cluster));
     const CutOutcome outcome =
-        applyFracture(ctx, pick.cluster, pick.stretch, plane,
+        applyFracture(ctx, pick.cluster, sim.clusters.lambdaMax[pick.cluster], plane,
                       pick.continuesCrack ? FaceFallback::Never : FaceFallback::Follow)
             .outcome;
     if (outcome != CutOutcome::Nothing) return;  // cut, or cluster ids changed
