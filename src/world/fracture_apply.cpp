@@ -104,7 +104,7 @@ World::State::CutReport World::State::applyFracture(const StepContext& ctx, uint
     return {CutOutcome::Refined, change.compaction.has_value()};
   }
   updatePriorityList(touched, plane, reach);
-  logEvent(ctx, change, centerVertex, lambdaMax, plane);
+  logEvent(ctx, change, centerVertex, lambdaMax, plane, touched);
   compactIfDue(change);
   return {CutOutcome::Cut, change.compaction.has_value()};
 }
@@ -200,7 +200,7 @@ void World::State::updatePriorityList(const std::vector<uint32_t>& touched, cons
 }
 
 void World::State::logEvent(const StepContext& ctx, const TopologyChange& change, uint32_t centerVertex,
-                            float lambdaMax, const CutPlane& plane) {
+                            float lambdaMax, const CutPlane& plane, const std::vector<uint32_t>& touched) {
   FractureEvent event;
   event.step = ctx.step;
   event.timeSeconds = ctx.tNext;
@@ -216,6 +216,14 @@ void World::State::logEvent(const StepContext& ctx, const TopologyChange& change
   event.alongFaces = change.followedFaces;
   fracture.log.push_back(event);
   fracture.crackPlanes.push_back(plane);
+  // Where this crack is: a later cluster continues the plane only near it.
+  std::array<Vec3f, 2> box{sim.mesh.restPos[centerVertex], sim.mesh.restPos[centerVertex]};
+  for (uint32_t v : touched) {
+    const Vec3f& x = sim.mesh.restPos[v];
+    box[0] = {std::min(box[0].x, x.x), std::min(box[0].y, x.y), std::min(box[0].z, x.z)};
+    box[1] = {std::max(box[1].x, x.x), std::max(box[1].y, x.y), std::max(box[1].z, x.z)};
+  }
+  fracture.crackExtents.push_back(box);
 }
 
 void World::State::compactIfDue(TopologyChange& change) {

@@ -5,9 +5,10 @@
 // waits cooldown_steps steps before it may break again.
 //
 // Thesis mode: one cut per step, the candidate with the largest stretch,
-// except that a candidate ahead of the last crack (the priority list of
-// §4.3 step 6) goes first while it is stretched at least priority_ratio
-// times as much. A pick that cuts nothing is not the end of the step: the
+// except that a cluster ahead of the last crack (the priority list of
+// §4.3 step 6) goes first while it is stretched across that crack past
+// the front's threshold and at least priority_ratio times as much as the
+// largest candidate (selectThesis). A pick that cuts nothing is not the end of the step: the
 // next one is tried, kThesisAttempts at most. Multi mode: up to
 // max_per_step clusters, largest first, each at least a cluster radius from
 // the cracks made earlier in the step, with its stretch and direction
@@ -113,7 +114,7 @@ void World::State::selectThesis(const StepContext& ctx) {
       const uint32_t k = v < clusters.clusterOfVertex.size() ? clusters.clusterOfVertex[v] : kInvalidIndex;
       if (k == kInvalidIndex || clusters.cooldown[k] > 0) continue;
       const float stretch = normalStretch(clusters, k, normal);
-      if (stretch > across) order.push_back({k, stretch, true});
+      if (stretch >= across) order.push_back({k, stretch, true});
     }
     std::sort(order.begin(), order.end(), [](const Pick& a, const Pick& b) {
       return a.stretch != b.stretch ? a.stretch > b.stretch : a.cluster < b.cluster;
@@ -197,8 +198,17 @@ CutPlane World::State::crackPlaneFor(uint32_t c, const Vec3f& restNormal) const 
   const Vec3d normal = normalized(restNormal.cast<double>());
   const float across = runThreshold();
   const CutPlane* best = nullptr;
-  double bestDistance = clusterRadius(clusters, c);
-  for (const CutPlane& p : fracture.crackPlanes) {
+  const double radius = clusterRadius(clusters, c);
+  double bestDistance = radius;
+  for (std::size_t i = 0; i < fracture.crackPlanes.size(); ++i) {
+    const CutPlane& p = fracture.crackPlanes[i];
+    // Only a crack near the cluster (its cut's region, grown by the
+    // cluster's radius): a plane is not a crack beyond where it was cut.
+    const std::array<Vec3f, 2>& box = fracture.crackExtents[i];
+    const double grow = radius;
+    if (point.x < box[0].x - grow || point.y < box[0].y - grow || point.z < box[0].z - grow ||
+        point.x > box[1].x + grow || point.y > box[1].y + grow || point.z > box[1].z + grow)
+      continue;
     const bool sameDirection = std::abs(dot(p.normal, normal)) >= kSameCrackCos;
     if (!sameDirection && !(normalStretch(clusters, c, p.normal) > across)) continue;
     const double d = std::abs(dot(point - p.point, p.normal));

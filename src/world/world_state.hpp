@@ -72,6 +72,7 @@ struct FractureState {
   std::vector<FractureCandidate> candidates;  // this step's, largest stretch first
   std::vector<uint32_t> priorityVertices;     // thesis §4.3 step 6: centres of clusters ahead of the last crack
   std::vector<CutPlane> crackPlanes;          // planes cut so far; the last is continued by priority clusters
+  std::vector<std::array<Vec3f, 2>> crackExtents;  // per plane: rest bounding box (min, max) of its cut's region
   std::vector<FractureEvent> log;
   float minBreakRadius = 0.0f;  // smaller clusters break along existing faces (dense points)
   double minPieceVolume = 0.0;  // no crack cuts off a piece of smaller rest volume
@@ -136,7 +137,7 @@ struct World::State {
   void updatePieces(const TopologyChange& change, uint32_t centerVertex);
   void updatePriorityList(const std::vector<uint32_t>& touched, const CutPlane& plane, float reach);
   void logEvent(const StepContext& ctx, const TopologyChange& change, uint32_t centerVertex, float lambdaMax,
-                const CutPlane& plane);
+                const CutPlane& plane, const std::vector<uint32_t>& touched);
   void compactIfDue(TopologyChange& change);
 
   // Builds every cluster again (weights changed, or too many dead ones),

@@ -4,10 +4,14 @@
 // suite (every resolution and setting) as a benchmark; this is the part
 // that must not regress. Limits still missed are named, with the measured
 // value, in the table's `missing` column, and asserted to stay no worse.
+// Speed is judged at the end, as scripts/stress.py does; the frame-by-frame
+// watch (recorded as `unstable_frame`) still trips at the first cut's
+// recoil in nine of the ten scenes.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -23,6 +27,8 @@ struct Outcome {
   int bigPieces = 0;  // at least 1% of the volume
   int crumbs = 0;     // under 1%
   double crackArea = 0.0;  // rest area of the crack faces, each crack once
+  double crackX = 0.0;     // area-weighted rest x of the crack faces
+  int insideOut = 0;       // pieces whose surface encloses no volume now
   double tetGrowth = 0.0;
   double taffyShare = 0.0;  // surface edges over 3x their rest length
   RunHealth health;
@@ -57,11 +63,19 @@ Outcome runStressScene(const std::string& name, const std::vector<std::string>& 
     }
   for (double v : volume) (v >= 0.01 * total ? out.bigPieces : out.crumbs) += 1;
   const BoundarySurface& surface = world.surface();
-  for (std::size_t i = 0; i < surface.triangles.size(); ++i)
-    if (surface.tags[i] == FaceTag::Crack) {
-      const Tri& t = surface.triangles[i];
-      out.crackArea += 0.5 * triangleArea(mesh.restPos[t[0]], mesh.restPos[t[1]], mesh.restPos[t[2]]);
-    }
+  std::vector<double> enclosed(pieces, 0.0);
+  for (std::size_t i = 0; i < surface.triangles.size(); ++i) {
+    const Tri& t = surface.triangles[i];
+    const Vec3d a = world.positions()[t[0]].cast<double>(), b = world.positions()[t[1]].cast<double>(),
+                c = world.positions()[t[2]].cast<double>();
+    enclosed[surface.piece[i]] += dot(a, cross(b, c)) / 6.0;
+    if (surface.tags[i] != FaceTag::Crack) continue;
+    const double area = 0.5 * triangleArea(mesh.restPos[t[0]], mesh.restPos[t[1]], mesh.restPos[t[2]]);
+    out.crackArea += area;
+    out.crackX += area * double(mesh.restPos[t[0]].x + mesh.restPos[t[1]].x + mesh.restPos[t[2]].x) / 3.0;
+  }
+  if (out.crackArea > 0.0) out.crackX /= out.crackArea;
+  for (double v : enclosed) out.insideOut += !(v > 0.0);
   out.taffyShare = out.health.surfaceEdges ? double(out.health.stretchedSurfaceEdges) / double(out.health.surfaceEdges) : 0.0;
   return out;
 }
@@ -74,10 +88,13 @@ struct Case {
   double maxTetGrowth;                 // 1.5, or the measured value where that limit is still missed
   double maxTaffyShare;                // 0.001, or the measured value where missed
   uint32_t maxEvents;                  // measured, with room: more cuts means shredding
+  double crackX;                       // where along x the crack must be (±0.2 m); NaN: not asserted
   const char* missing;                 // the issue's limits this scene still misses, measured
 };
 
 void PrintTo(const Case& c, std::ostream* os) { *os << c.scene; }
+
+constexpr double kAnywhere = std::numeric_limits<double>::quiet_NaN();
 
 class StressScene : public ::testing::TestWithParam<Case> {};
 
@@ -89,17 +106,24 @@ TEST_P(StressScene, OutcomeWithinTheIssuesLimits) {
   RecordProperty("tet_growth", std::to_string(o.tetGrowth));
   RecordProperty("taffy_share", std::to_string(o.taffyShare));
   RecordProperty("max_speed", std::to_string(o.health.maxSpeed));
+  RecordProperty("crack_x", std::to_string(o.crackX));
+  // The watch's first frame over the speed limit: the recoil of the first
+  // cut passes it in most scenes (named in docs/fracture-quality.md); the
+  // end state is judged, as scripts/stress.py does.
+  RecordProperty("unstable_frame", o.health.unstableFrame);
   if (*c.missing) RecordProperty("missing", c.missing);
   // No escapes.
   EXPECT_EQ(o.health.nonFinite, 0u);
   EXPECT_EQ(o.health.escapedVertices, 0u);
   EXPECT_LE(o.health.maxSpeed, o.health.speedLimit);
+  EXPECT_EQ(o.insideOut, 0);
   // No taffy: it breaks into at least two big pieces, strands do not stretch.
   EXPECT_GE(o.bigPieces, 2);
   EXPECT_LE(o.taffyShare, c.maxTaffyShare);
   // One crack where one is expected.
   EXPECT_LE(o.crumbs, 1);
   if (c.crossSection > 0) EXPECT_LE(o.crackArea / c.crossSection, c.crackLimit);
+  if (!std::isnan(c.crackX)) EXPECT_NEAR(o.crackX, c.crackX, 0.2);
   EXPECT_LE(o.tetGrowth, c.maxTetGrowth);
   EXPECT_LE(o.events, c.maxEvents);
 }
@@ -107,21 +131,25 @@ TEST_P(StressScene, OutcomeWithinTheIssuesLimits) {
 INSTANTIATE_TEST_SUITE_P(
     Small, StressScene,
     ::testing::Values(
-        Case{"bar_tetgen_coarse", {}, 0.16, 1.3, 1.5, 0.001, 3, ""},
-        Case{"bar_grid_coarse", {}, 0.16, 1.3, 1.5, 0.001, 3, ""},
-        Case{"notched_bar", {"mesh.switches=pq1.414a0.004"}, 0.112, 1.5, 1.5, 0.001, 3, ""},
-        Case{"holed_bar", {"mesh.switches=pq1.414a0.004"}, 0.096, 1.5, 1.5, 0.001, 4, ""},
-        Case{"cantilever_driven", {"mesh.cells=[10,2,2]"}, 0.16, 1.5, 1.5, 0.001, 3, ""},
+        Case{"bar_tetgen_coarse", {}, 0.16, 1.3, 1.5, 0.001, 3, kAnywhere, ""},
+        Case{"bar_grid_coarse", {}, 0.16, 1.3, 1.5, 0.001, 3, kAnywhere, ""},
+        // Coarser than its own mesh (a0.001), the bar breaks at the grip, not
+        // at the notch (a full-section crack there is 1.43 of the ligament).
+        Case{"notched_bar", {}, 0.112, 1.5, 1.5, 0.001, 3, 1.0, ""},
+        Case{"holed_bar", {"mesh.switches=pq1.414a0.004"}, 0.096, 1.5, 1.5, 0.001, 4, 1.0, ""},
+        Case{"cantilever_driven", {"mesh.cells=[10,2,2]"}, 0.16, 1.5, 1.5, 0.001, 3, kAnywhere, ""},
         // At 10 x 2 x 2 cells no cluster passes the threshold: a cluster
         // through the whole depth sees bending as a turn, not a stretch.
-        Case{"cantilever_force", {}, 0.16, 1.5, 1.5, 0.03, 3,
+        Case{"cantilever_force", {}, 0.16, 1.5, 1.5, 0.03, 3, kAnywhere,
              "taffy: 2.4% of surface edges over 3x at the end (limit 0.1%)"},
-        Case{"sphere_poles", {"mesh.switches=pq1.414a0.008"}, 0.0, 0.0, 1.5, 0.001, 3, ""},
+        Case{"sphere_poles", {"mesh.switches=pq1.414a0.008"}, 0.0, 0.0, 1.5, 0.001, 3, kAnywhere,
+             "breaks at a cap's edge, not at the equator"},
         // Coarser, the corner that comes off is under 1% of the cube.
-        Case{"cube_corner", {}, 0.0, 0.0, 1.5, 0.001, 4, ""},
-        Case{"cube_two_faces", {"mesh.switches=pq1.414a0.008"}, 1.0, 1.5, 2.1, 0.001, 3,
-             "tets: one cut across the whole cube doubles them (2.04x, limit 1.5x)"},
-        Case{"twisted_bar", {"mesh.cells=[10,2,2]"}, 0.0, 0.0, 1.9, 0.001, 4,
+        Case{"cube_corner", {}, 0.0, 0.0, 1.5, 0.001, 4, kAnywhere, ""},
+        Case{"cube_two_faces", {"mesh.switches=pq1.414a0.008"}, 1.0, 1.5, 2.1, 0.001, 3, kAnywhere,
+             "tets: one cut across the whole cube doubles them (2.04x, limit 1.5x); it breaks at x = 0.07, "
+             "next to a pulled face, not across the middle"},
+        Case{"twisted_bar", {"mesh.cells=[10,2,2]"}, 0.0, 0.0, 1.9, 0.001, 4, kAnywhere,
              "tets: 1.82x (limit 1.5x); at 20 x 4 x 4 cells it shreds (41 cuts)"}),
     [](const ::testing::TestParamInfo<Case>& info) { return std::string(info.param.scene); });
 
