@@ -133,6 +133,18 @@ TEST(FractureWorld, WithoutTheRunningCrackTheTearTakesManyCuts) {
   expectWorldInvariants(world, 1.0, 1000.0);
 }
 
+// cube_pull's end (thesis §7.1.2): three pieces, the two halves of the
+// lower block and the top slab, with every invariant.
+void expectSlabAndTwoHalves(const World& world) {
+  EXPECT_EQ(world.pieceCount(), 3u);
+  std::vector<double> volume = pieceVolumes(world);
+  ASSERT_EQ(volume.size(), 3u);
+  EXPECT_GT(volume[0], 0.4);  // the halves
+  EXPECT_GT(volume[1], 0.4);
+  EXPECT_GT(volume[2], 0.05);  // the top slab
+  expectWorldInvariants(world, 1.0, 1000.0);
+}
+
 // The thesis's path (one cluster per step, no running crack) separates
 // too: its front breaks once stretched across the crack past the running
 // threshold, so the tear and the sideways split finish, in 34 cuts, with
@@ -142,13 +154,7 @@ TEST(FractureWorld, ThesisPathSeparatesTheSamePieces) {
   if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
   World world = sceneWorld("cube_pull", 300, {"fracture.run=false"});
   EXPECT_EQ(world.fractureEvents(), 34u);
-  EXPECT_EQ(world.pieceCount(), 3u);
-  std::vector<double> volume = pieceVolumes(world);
-  ASSERT_EQ(volume.size(), 3u);
-  EXPECT_GT(volume[0], 0.4);
-  EXPECT_GT(volume[1], 0.4);
-  EXPECT_GT(volume[2], 0.05);
-  expectWorldInvariants(world, 1.0, 1000.0);
+  expectSlabAndTwoHalves(world);
   EXPECT_LT(fastestSpeed(world), 10.0f);  // measured 3.9 m/s
 }
 
@@ -161,15 +167,9 @@ TEST(FractureWorld, CubePullLowerPieceBreaksAgain) {
   if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
   World world = sceneWorld("cube_pull", 300);
   EXPECT_EQ(world.fractureEvents(), 6u);
-  EXPECT_EQ(world.pieceCount(), 3u);
-  std::vector<double> volume = pieceVolumes(world);
-  ASSERT_EQ(volume.size(), 3u);
-  EXPECT_GT(volume[0], 0.4);  // the halves
-  EXPECT_GT(volume[1], 0.4);
-  EXPECT_GT(volume[2], 0.05);  // the top slab
+  expectSlabAndTwoHalves(world);
   EXPECT_LE(world.mesh().tetCount(), 3 * world.mesh().validTetCount());  // dead tets do not pile up
   EXPECT_GE(world.compactions(), 1u);
-  expectWorldInvariants(world, 1.0, 1000.0);
   EXPECT_LT(fastestSpeed(world), 15.0f);  // measured 10.1 m/s; the handles move at 0.4
   EXPECT_LT(test::maxEdgeStrain(world.mesh(), world.positions()), 2.0);  // no strand stretched past 3x
 }
@@ -217,13 +217,7 @@ TEST(FractureWorld, ColoredGaussSeidelTearsCubePullAndKeepsInvariants) {
   if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
   World world = sceneWorld("cube_pull", 300, {"solver.sweep=gauss_seidel_colored", "solver.threads=2"});
   EXPECT_EQ(world.fractureEvents(), 5u);
-  EXPECT_EQ(world.pieceCount(), 3u);
-  std::vector<double> volume = pieceVolumes(world);
-  ASSERT_EQ(volume.size(), 3u);
-  EXPECT_GT(volume[0], 0.4);
-  EXPECT_GT(volume[1], 0.4);
-  EXPECT_GT(volume[2], 0.05);
-  expectWorldInvariants(world, 1.0, 1000.0);
+  expectSlabAndTwoHalves(world);
   EXPECT_LT(fastestSpeed(world), 100.0f);
 }
 
