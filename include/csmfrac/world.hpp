@@ -20,7 +20,7 @@ namespace csmfrac {
 struct FractureCandidate {
   uint32_t cluster = 0;
   float lambdaMax = 0.0f;
-  Vec3f restNormal{};    // crack normal, rest frame
+  Vec3f restNormal{};    // crack normal, rest frame: the largest stretch of its neighbourhood
   Vec3f restCentroid{};  // crack plane point, rest frame
   Vec3f centroid{};      // current centroid
 };

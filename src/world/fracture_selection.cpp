@@ -8,8 +8,8 @@
 // except that a cluster ahead of the last crack (the priority list of
 // §4.3 step 6) goes first while it is stretched across that crack past
 // the front's threshold and at least priority_ratio times as much as the
-// largest candidate (selectThesis). A pick that cuts nothing is not the end of the step: the
-// next one is tried, kThesisAttempts at most. Multi mode: up to
+// largest candidate (selectThesis). A pick that cuts nothing is not the
+// end of the step: the next one is tried, kThesisAttempts at most. Multi mode: up to
 // max_per_step clusters, largest first, each at least a cluster radius from
 // the cracks made earlier in the step, with its stretch and direction
 // measured again on the current mesh before it breaks (the thesis's §7.2
@@ -84,9 +84,10 @@ void World::State::selectThesis(const StepContext& ctx) {
   // crack grows into one flat surface instead of a staircase of facets
   // (the thesis reuses the broken cluster's direction for its neighbours).
   // The front is the priority list (thesis §4.3 step 6); a front cluster
-  // breaks once it is stretched across the crack's plane past the running
-  // crack's threshold, 1 + run_fraction (threshold - 1), not only past the
-  // threshold: the stress at a crack's tip is far above what the coarse
+  // breaks once it is stretched across the crack's plane past the
+  // threshold, and with fracture.run=false (no running crack to carry the
+  // front) already past the running crack's threshold, 1 + run_fraction
+  // (threshold - 1), not only past the threshold: the stress at a crack's tip is far above what the coarse
   // clusters there measure, and a front that waits for the full threshold
   // lets the ligament ahead of it stretch into taffy and the grips start
   // cracks of their own. It wins while that stretch is at least
@@ -103,6 +104,7 @@ void World::State::selectThesis(const StepContext& ctx) {
     uint32_t cluster;
     float stretch;
     bool continuesCrack;
+    Vec3f normal;  // a candidate's crack normal (a front pick takes the crack's plane)
   };
   std::vector<Pick> order;
   if (!priority.empty() && !fracture.crackPlanes.empty()) {
@@ -114,19 +116,19 @@ void World::State::selectThesis(const StepContext& ctx) {
       const uint32_t k = v < clusters.clusterOfVertex.size() ? clusters.clusterOfVertex[v] : kInvalidIndex;
       if (k == kInvalidIndex || clusters.cooldown[k] > 0) continue;
       const float stretch = normalStretch(clusters, k, normal);
-      if (stretch >= across) order.push_back({k, stretch, true});
+      if (stretch >= across) order.push_back({k, stretch, true, Vec3f{}});
     }
     std::sort(order.begin(), order.end(), [](const Pick& a, const Pick& b) {
       return a.stretch != b.stretch ? a.stretch > b.stretch : a.cluster < b.cluster;
     });
   }
-  for (const FractureCandidate& c : candidates) order.push_back({c.cluster, c.lambdaMax, false});
+  for (const FractureCandidate& c : candidates) order.push_back({c.cluster, c.lambdaMax, false, c.restNormal});
   const std::size_t tries = std::min(order.size(), std::size_t(kThesisAttempts));
   for (std::size_t i = 0; i < tries; ++i) {
     const Pick& pick = order[i];
     const uint32_t center = sim.clusters.centerVertex[pick.cluster];
     const CutPlane plane =
-        pick.continuesCrack ? fracture.crackPlanes.back() : crackPlaneFor(pick.cluster, crackNormal(pick.cluster));
+        pick.continuesCrack ? fracture.crackPlanes.back() : crackPlaneFor(pick.cluster, pick.normal);
     const CutOutcome outcome =
         applyFracture(ctx, pick.cluster, sim.clusters.lambdaMax[pick.cluster], plane,
                       pick.continuesCrack ? FaceFallback::Never : FaceFallback::Follow)

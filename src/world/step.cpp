@@ -129,8 +129,7 @@ void World::State::stageDetect() {
   for (uint32_t c = 0; c < clusters.size(); ++c) {
     if (!clusters.valid[c] || clusters.cooldown[c] > 0) continue;
     if (clusters.lambdaMax[c] > threshold)
-      candidates.push_back({c, clusters.lambdaMax[c], clusters.crackNormalRest[c], clusters.restCentroid[c],
-                            clusters.centroid[c]});
+      candidates.push_back({c, clusters.lambdaMax[c], crackNormal(c), clusters.restCentroid[c], clusters.centroid[c]});
   }
   std::sort(candidates.begin(), candidates.end(), [](const FractureCandidate& a, const FractureCandidate& b) {
     return a.lambdaMax != b.lambdaMax ? a.lambdaMax > b.lambdaMax : a.cluster < b.cluster;
