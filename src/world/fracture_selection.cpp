@@ -207,9 +207,8 @@ CutPlane World::State::crackPlaneFor(uint32_t c, const Vec3f& restNormal) const 
     // Only a crack near the cluster (its cut's region, grown by the
     // cluster's radius): a plane is not a crack beyond where it was cut.
     const std::array<Vec3f, 2>& box = fracture.crackExtents[i];
-    const double grow = radius;
-    if (point.x < box[0].x - grow || point.y < box[0].y - grow || point.z < box[0].z - grow ||
-        point.x > box[1].x + grow || point.y > box[1].y + grow || point.z > box[1].z + grow)
+    if (point.x < box[0].x - radius || point.y < box[0].y - radius || point.z < box[0].z - radius ||
+        point.x > box[1].x + radius || point.y > box[1].y + radius || point.z > box[1].z + radius)
       continue;
     const bool sameDirection = std::abs(dot(p.normal, normal)) >= kSameCrackCos;
     if (!sameDirection && !(normalStretch(clusters, c, p.normal) > across)) continue;
@@ -228,7 +227,9 @@ float World::State::runThreshold() const {
 
 Vec3f World::State::crackNormal(uint32_t c) const {
   // The stretch of the cluster and of the clusters centred at its members,
-  // averaged by mass: one cluster's direction depends on how the mesh
+  // averaged by mass and by how far each is stretched past 1 (relaxed
+  // clusters beside an open crack say nothing of the load): one cluster's
+  // direction depends on how the mesh
   // happens to lie around its centre (a corner tet, a sliver), the
   // neighbourhood's on the load. The crack starts where one cluster
   // passes the threshold, across the direction its neighbourhood is
