@@ -87,6 +87,7 @@ struct FractureSettings {
   bool run = true;             // a crack runs on through neighbouring clusters stretched along its normal
   double runFraction = 0.25;   // ... stretched past 1 + runFraction * (threshold - 1)
   double priorityRatio = 0.5;  // thesis mode: a crack-front candidate wins while its stretch is at least this times the largest
+  double recoil = 0.0;         // share of the strain a cut releases that becomes speed (1: the thesis, all of it)
 };
 
 struct WorldSettings {

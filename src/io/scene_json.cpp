@@ -35,7 +35,7 @@ constexpr RealRange kThresholdRange{1.0, kInf, true, true};   // gamma: (1, inf)
 // would become inf and 1e-300 zero.
 constexpr RealRange kDensityRange{1e-6, 1e9, false, false};
 constexpr RealRange kSnapRange{0.0, 0.45, false, false};    // snap: [0, 0.45]
-constexpr RealRange kUnitRange{0.0, 1.0, false, false};     // priority_ratio, run_fraction: [0, 1]
+constexpr RealRange kUnitRange{0.0, 1.0, false, false};     // priority_ratio, run_fraction, recoil: [0, 1]
 constexpr RealRange kMinPieceRange{0.0, 1000.0, false, false};  // min_piece: [0, 1000] median tet volumes
 constexpr RealRange kAngleRange{-36000.0, 36000.0, false, false};  // keyframe angle: a hundred turns either way, in degrees
 constexpr std::int64_t kIntMax = std::numeric_limits<int>::max();
@@ -189,13 +189,12 @@ SolverSettings readSolver(const SceneNode& node) {
 }
 
 FractureSettings readFracture(const SceneNode& node) {
-  node.expectObject({"enabled", "mode", "max_per_step", "cooldown_steps", "threshold", "snap", "priority_ratio", "min_piece", "run", "run_fraction"});
+  node.expectObject({"enabled", "mode", "max_per_step", "cooldown_steps", "threshold", "snap", "priority_ratio", "min_piece", "run", "run_fraction", "recoil"});
   FractureSettings fracture;
   if (auto v = node.find("enabled")) fracture.enabled = v->boolean();
-  if (auto v = node.find("mode")) {
+  if (auto v = node.find("mode"))
     fracture.mode = v->choice<FractureMode>({{toString(FractureMode::Thesis), FractureMode::Thesis},
                                              {toString(FractureMode::Multi), FractureMode::Multi}});
-  }
   if (auto v = node.find("max_per_step")) fracture.maxPerStep = v->integer(1, 1000);
   if (auto v = node.find("cooldown_steps")) fracture.cooldownSteps = v->integer(0, 100000);
   if (auto v = node.find("threshold")) fracture.threshold = v->real(kThresholdRange);
@@ -204,6 +203,7 @@ FractureSettings readFracture(const SceneNode& node) {
   if (auto v = node.find("min_piece")) fracture.minPiece = v->real(kMinPieceRange);
   if (auto v = node.find("run")) fracture.run = v->boolean();
   if (auto v = node.find("run_fraction")) fracture.runFraction = v->real(kUnitRange);
+  if (auto v = node.find("recoil")) fracture.recoil = v->real(kUnitRange);
   return fracture;
 }
 

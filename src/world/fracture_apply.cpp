@@ -10,6 +10,8 @@
 //   clusters         rebuilt around the change, inheriting warm starts and
 //                    cooldowns; everything around the cut cools down
 //   pieces           labels split locally
+//   release          the free vertices of the pieces it touched relax in
+//                    position in the next step (fracture.recoil)
 //   priority list    the clusters the crack would run into next
 //   event log
 //   compaction       when dead tets pass kCompactDeadFraction
@@ -103,10 +105,25 @@ World::State::CutReport World::State::applyFracture(const StepContext& ctx, uint
     compactIfDue(change);
     return {CutOutcome::Refined, change.compaction.has_value()};
   }
+  markReleased(touched);
   updatePriorityList(touched, plane, reach);
   logEvent(ctx, change, centerVertex, lambdaMax, plane, touched);
   compactIfDue(change);
   return {CutOutcome::Cut, change.compaction.has_value()};
+}
+
+void World::State::markReleased(const std::vector<uint32_t>& touched) {
+  // Every free vertex of the pieces the cut touched, not only the region:
+  // with the crack open, the whole of each piece relaxes towards its rest
+  // shape.
+  if (!(settings.fracture.recoil < 1.0)) return;
+  sim.pieces.refresh(sim.mesh);  // where the cut left them stale, as the next step would
+  const std::vector<uint32_t>& pieceOf = sim.pieces.vertexPiece;
+  std::vector<uint8_t> split(sim.pieces.count, 0);
+  for (uint32_t v : touched)
+    if (v < pieceOf.size() && pieceOf[v] != kInvalidIndex) split[pieceOf[v]] = 1;
+  for (std::size_t v = 0; v < pieceOf.size(); ++v)
+    if (pieceOf[v] != kInvalidIndex && split[pieceOf[v]] && !sim.vertices.pinned[v]) sim.vertices.released[v] = 1;
 }
 
 void World::State::rebuildClustersAround(const TopologyChange& change, const std::vector<uint32_t>& touched,

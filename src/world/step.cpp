@@ -10,7 +10,9 @@
 //              torque of the sweeps' corrections removed from every free
 //              piece (src/sim/momentum_projection.cpp)
 //   integrate  v += alpha (g - x) / dt + dt f / m (eq. 4.16), internal
-//              damping of the non-rigid part of v, x += dt v (eq. 4.17)
+//              damping of the non-rigid part of v, x += dt v (eq. 4.17);
+//              in the step after a cut, the pieces it split take only
+//              fracture.recoil of the pull into v and the rest into x
 //   detect     clusters past the threshold and not cooling down become
 //              candidates (reads only)
 //   fracture   cooldowns tick, then selected candidates cut the mesh
@@ -99,10 +101,15 @@ void World::State::stageIntegrate(const StepContext& ctx) {
   const Vec3f gravity = settings.solver.gravity.cast<float>();
   const float keep = float(std::max(0.0, 1.0 - settings.solver.damping * settings.solver.dtSeconds));
   const float dt = ctx.dt;
+  // A vertex in a piece a cut has just split keeps only `recoil` of its
+  // goal pull as speed; the rest moves it straight to where the pull
+  // takes it (below).
+  std::vector<uint8_t>& released = sim.vertices.released;
+  const float recoil = float(settings.fracture.recoil);
   for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
     if (sim.vertices.pinned[v] || !mesh.vertexValid[v]) continue;
-    mesh.vel[v] =
-        mesh.vel[v] + (sim.work[v] - mesh.pos[v]) * ctx.alphaOverDt + (gravity + sim.vertices.externalAccel[v]) * dt;
+    const float pull = released[v] ? recoil * ctx.alphaOverDt : ctx.alphaOverDt;
+    mesh.vel[v] = mesh.vel[v] + (sim.work[v] - mesh.pos[v]) * pull + (gravity + sim.vertices.externalAccel[v]) * dt;
   }
   // Internal damping acts on the new velocities at the positions they
   // start from, before the positions move.
@@ -111,7 +118,12 @@ void World::State::stageIntegrate(const StepContext& ctx) {
   for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
     if (sim.vertices.pinned[v] || !mesh.vertexValid[v]) continue;
     mesh.vel[v] *= keep;
+    const Vec3f start = mesh.pos[v];
     mesh.pos[v] += mesh.vel[v] * dt;
+    if (released[v]) {
+      mesh.pos[v] += (sim.work[v] - start) * ((1.0f - recoil) * ctx.alphaOverDt * dt);
+      released[v] = 0;
+    }
     if (!isFinite(mesh.pos[v]))
       throw Error(ErrorKind::Simulation, "simulation diverged at step " + std::to_string(ctx.step) + ": vertex " +
                                         std::to_string(v) + " has a non-finite position (try a smaller dt)");

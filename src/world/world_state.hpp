@@ -135,6 +135,7 @@ struct World::State {
   void rebuildClustersAround(const TopologyChange& change, const std::vector<uint32_t>& regionVertices,
                              const RestQuat& brokenRotation);
   void updatePieces(const TopologyChange& change, uint32_t centerVertex);
+  void markReleased(const std::vector<uint32_t>& touched);  // VertexData::released, for the next step
   void updatePriorityList(const std::vector<uint32_t>& touched, const CutPlane& plane, float reach);
   void logEvent(const StepContext& ctx, const TopologyChange& change, uint32_t centerVertex, float lambdaMax,
                 const CutPlane& plane, const std::vector<uint32_t>& touched);

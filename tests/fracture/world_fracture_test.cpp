@@ -2,8 +2,10 @@
 // their invariants, and give the same result every time.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <map>
+#include <span>
 #include <string>
 
 #include "csmfrac/run.hpp"
@@ -213,6 +215,39 @@ TEST(FractureWorld, CubePullSideSeparatesCompletely) {
 // invariant. It sweeps in another order than Gauss-Seidel, yet breaks the
 // cube the same way: the slab and two halves, in 5 cuts (before cracks
 // kept to their plane: 128 cuts, and the lower piece did not split).
+// How far the fastest vertex of cube_pull gets over the speed
+// limit in its first `frames` frames: 3 x the handle's speed (0.4 m/s) plus
+// g t (the robust-fracture issue's "no escapes"); negative: under it.
+double worstSpeedOverLimit(const std::vector<std::string>& overrides, int frames) {
+  Scene scene = loadScene(test::shippedScenePath("cube_pull"), overrides);
+  World world = makeSceneWorld(scene);
+  double worst = -1e300;
+  for (int f = 1; f <= frames; ++f) {
+    world.stepFrame();
+    double top = 0.0;
+    const std::span<const Vec3f> vel = world.velocities();
+    for (std::size_t v = 0; v < vel.size(); ++v)
+      if (world.mesh().vertexValid[v]) top = std::max(top, double(norm(vel[v])));
+    worst = std::max(worst, top - (3.0 * 0.4 + 9.81 * world.time()));
+  }
+  return worst;
+}
+
+// The first cut (frame 17) frees the lower block from the held top. With
+// the thesis's integration (recoil 1) the strain it releases becomes speed
+// in one step: vertices under the top flap at 6-7 m/s. By default
+// (recoil 0) the split pieces relax in position, and no vertex moves
+// faster than the loads and gravity explain.
+TEST(FractureWorld, ACutRelaxesThePiecesItSplitsInsteadOfLaunchingThem) {
+  if (!test::hasCube494()) GTEST_SKIP() << test::cube494Path() << " not present";
+  const double relaxed = worstSpeedOverLimit({}, 60);
+  const double launched = worstSpeedOverLimit({"fracture.recoil=1"}, 60);
+  test::measured("top speed over the limit, recoil 0 (m/s)", relaxed);
+  test::measured("top speed over the limit, recoil 1 (m/s)", launched);
+  EXPECT_LT(relaxed, 0.0);
+  EXPECT_GT(launched, 1.0);
+}
+
 TEST(FractureWorld, ColoredGaussSeidelTearsCubePullAndKeepsInvariants) {
   if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
   World world = sceneWorld("cube_pull", 300, {"solver.sweep=gauss_seidel_colored", "solver.threads=2"});

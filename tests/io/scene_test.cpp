@@ -143,6 +143,7 @@ TEST(SceneDefaults, MinimalSceneHasEveryDefault) {
   EXPECT_EQ(f.minPiece, 2.0);
   EXPECT_TRUE(f.run);
   EXPECT_EQ(f.runFraction, 0.25);
+  EXPECT_EQ(f.recoil, 0.0);
 
   EXPECT_TRUE(scene.world.handles.empty());
   EXPECT_EQ(scene.output.dir, "out/my_scene");
@@ -162,7 +163,7 @@ TEST(SceneDefaults, WritingEveryDefaultGivesTheSameScene) {
                "cold_rotation_iterations": 30, "damping": 0},
     "fracture": {"enabled": true, "mode": "thesis", "max_per_step": 1, "cooldown_steps": 10,
                  "threshold": 1.5, "snap": 0.05, "priority_ratio": 0.5, "min_piece": 2, "run": true,
-                 "run_fraction": 0.25},
+                 "run_fraction": 0.25, "recoil": 0},
     "handles": [],
     "output": {"dir": "out/my_scene", "every": 1, "surface_obj": true, "rest_obj": true, "vtu": true}
   })";
@@ -185,6 +186,7 @@ TEST(SceneDefaults, WritingEveryDefaultGivesTheSameScene) {
   EXPECT_EQ(a.world.fracture.minPiece, b.world.fracture.minPiece);
   EXPECT_EQ(a.world.fracture.run, b.world.fracture.run);
   EXPECT_EQ(a.world.fracture.runFraction, b.world.fracture.runFraction);
+  EXPECT_EQ(a.world.fracture.recoil, b.world.fracture.recoil);
   EXPECT_EQ(a.output.dir, b.output.dir);
 }
 
@@ -403,6 +405,8 @@ TEST(SceneErrors, OutOfRangeNamesPathValueAndRange) {
       {"fracture.priority_ratio", "1.5", "[0, 1]"},
       {"fracture.run_fraction", "-1", "[0, 1]"},
       {"fracture.run_fraction", "2", "[0, 1]"},
+      {"fracture.recoil", "-0.5", "[0, 1]"},
+      {"fracture.recoil", "1.01", "[0, 1]"},
       {"fracture.min_piece", "-1", "[0, 1000]"},
       {"fracture.min_piece", "1001", "[0, 1000]"},
   };

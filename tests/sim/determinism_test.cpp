@@ -127,8 +127,13 @@ TEST(WorldDeterminism, FracturingSceneSameBitsOnOneAndTwoThreadsEveryStep) {
 // Moved by internal damping (material.damping, 10/s by default), then by
 // cracks that continue their plane and start across their neighbourhood's
 // stretch, then by fronts measured across their crack: 6 cuts, 3 pieces
-// and 1 compaction by frame 180 (were 22, 3, 2).
-constexpr uint64_t kCubePull180FramesHash = 0x905a615821372712ull;
+// and 1 compaction by frame 180 (were 22, 3, 2); then by cuts whose
+// released strain relaxes the split pieces in position instead of
+// launching them (fracture.recoil, 0 by default): the same 6 cuts, 3
+// pieces and 1 compaction. With recoil 1 the result is bit for bit the one
+// before that change.
+constexpr uint64_t kCubePull180FramesHash = 0x8cc493dc768b4cc9ull;
+constexpr uint64_t kCubePull180FramesFullRecoilHash = 0x905a615821372712ull;
 
 TEST(WorldDeterminism, CubePullStateHashIsPinned) {
   if (!test::hasCube494()) GTEST_SKIP() << test::cube494Path() << " not present";
@@ -143,6 +148,17 @@ TEST(WorldDeterminism, CubePullStateHashIsPinned) {
   EXPECT_EQ(world.stateHash(), kCubePull180FramesHash)
       << "state hash " << stateHashText(world.stateHash()) << ", pinned " << stateHashText(kCubePull180FramesHash)
       << ": the simulation's results changed";
+}
+
+TEST(WorldDeterminism, FullRecoilKeepsThePreviousResult) {
+  if (!test::hasCube494()) GTEST_SKIP() << test::cube494Path() << " not present";
+  const Scene scene = loadScene(test::shippedScenePath("cube_pull"), {"fracture.recoil=1"});
+  World world = makeSceneWorld(scene);
+  for (int f = 0; f < 180; ++f) world.stepFrame();
+  EXPECT_EQ(world.fractureEvents(), 6u);
+  EXPECT_EQ(world.stateHash(), kCubePull180FramesFullRecoilHash)
+      << "state hash " << stateHashText(world.stateHash()) << ", pinned "
+      << stateHashText(kCubePull180FramesFullRecoilHash);
 }
 
 }  // namespace

@@ -4,8 +4,9 @@
 // suite (every resolution and setting) as a benchmark; this is the part
 // that must not regress. Limits still missed are named, with the measured
 // value, in the table's `missing` column, and asserted to stay no worse.
-// Speed is judged at the end, as scripts/stress.py does; the frame-by-frame
-// watch (recorded as `unstable_frame`) still trips at the first cut's
+// Speed is judged frame by frame: the health watch (summary.json's
+// `unstable_frame`) must never trip. Before cuts relaxed the pieces they
+// split in position (fracture.recoil), it tripped at the first cut's
 // recoil in nine of the ten scenes.
 #include <gtest/gtest.h>
 
@@ -107,23 +108,25 @@ TEST_P(StressScene, OutcomeWithinTheIssuesLimits) {
   RecordProperty("taffy_share", std::to_string(o.taffyShare));
   RecordProperty("max_speed", std::to_string(o.health.maxSpeed));
   RecordProperty("crack_x", std::to_string(o.crackX));
-  // The watch's first frame over the speed limit: the recoil of the first
-  // cut passes it in most scenes (named in docs/fracture-quality.md); the
-  // end state is judged, as scripts/stress.py does.
   RecordProperty("unstable_frame", o.health.unstableFrame);
   if (*c.missing) RecordProperty("missing", c.missing);
   // No escapes.
   EXPECT_EQ(o.health.nonFinite, 0u);
   EXPECT_EQ(o.health.escapedVertices, 0u);
   EXPECT_LE(o.health.maxSpeed, o.health.speedLimit);
+  EXPECT_EQ(o.health.unstableFrame, 0) << o.health.unstable;
   EXPECT_EQ(o.insideOut, 0);
   // No taffy: it breaks into at least two big pieces, strands do not stretch.
   EXPECT_GE(o.bigPieces, 2);
   EXPECT_LE(o.taffyShare, c.maxTaffyShare);
   // One crack where one is expected.
   EXPECT_LE(o.crumbs, 1);
-  if (c.crossSection > 0) EXPECT_LE(o.crackArea / c.crossSection, c.crackLimit);
-  if (!std::isnan(c.crackX)) EXPECT_NEAR(o.crackX, c.crackX, 0.2);
+  if (c.crossSection > 0) {
+    EXPECT_LE(o.crackArea / c.crossSection, c.crackLimit);
+  }
+  if (!std::isnan(c.crackX)) {
+    EXPECT_NEAR(o.crackX, c.crackX, 0.2);
+  }
   EXPECT_LE(o.tetGrowth, c.maxTetGrowth);
   EXPECT_LE(o.events, c.maxEvents);
 }
