@@ -1,0 +1,163 @@
+#!/usr/bin/env python3
+"""Writes the closed surfaces of the third held-out stress set
+(scenes/stress/heldout3/, data/stress/heldout3/*.obj), which the scenes
+tetrahedralize with TetGen at load:
+
+  tapered_bar.obj   a wedge-shaped bar along x from x = 0 to 2, 0.3 thick
+                    (z = -0.15 to 0.15): 0.5 wide (y = -0.25 to 0.25) at
+                    x = 0, narrowing linearly to 0.2 wide (y = -0.1 to 0.1)
+                    at x = 2; section 0.15 at the wide end, 0.06 at the
+                    narrow end
+  double_notch_plate.obj
+                    a plate lying flat along x from x = 0 to 2, 0.6 wide
+                    (z = -0.3 to 0.3), 0.25 thick (y = 0 to 0.25), with two
+                    opposite V-notches at x = 1 cut in from its side edges
+                    z = -0.3 and z = 0.3: each 0.15 deep (tips at
+                    z = -0.15 and 0.15), 0.12 wide at the mouth; ligament
+                    0.3 x 0.25
+  slot_plate.obj    a thick plate lying flat along x from x = 0 to 1.6,
+                    0.9 wide (z = -0.45 to 0.45), 0.3 thick (y = 0 to 0.3),
+                    with a slot through its thickness at x = 0.8 running
+                    across the plate (along z) from z = -0.2 to 0.2, 0.1
+                    wide with round ends (radius 0.05, 6 segments each);
+                    ligaments 2 x 0.25 x 0.3
+
+The panel of shear_panel is a `grid_box` and needs no file.
+
+Plain Python, no dependencies; run from the repository root:
+  python3 scripts/make-heldout3-meshes.py
+Every surface is closed (each edge used once in each direction), wound
+outward and encloses a positive volume; this is checked before writing.
+The outlines are triangulated with meshgen.ear_clip and the surfaces
+checked with meshgen.check_closed_oriented, as make-heldout-meshes.py and
+make-stress-meshes.py do."""
+import math
+from pathlib import Path
+
+from meshgen import check_closed_oriented, ear_clip
+
+SLOT_END_STEPS = 3
+
+
+def signed_volume(vertices, faces):
+    vol = 0.0
+    for f in faces:
+        a = vertices[f[0]]
+        for i in range(1, len(f) - 1):
+            b, c = vertices[f[i]], vertices[f[i + 1]]
+            vol += (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
+                    a[2] * (b[0] * c[1] - b[1] * c[0])) / 6.0
+    return vol
+
+
+def write_obj(path, vertices, faces, comment):
+    check_closed_oriented(path, faces)
+    vol = signed_volume(vertices, faces)
+    assert vol > 0, f'{path}: encloses no volume ({vol})'
+    with open(path, 'w') as out:
+        out.write(f'# {comment}\n# volume {vol:.6g}\n# made by scripts/make-heldout3-meshes.py\n')
+        for v in vertices:
+            out.write('v %.9g %.9g %.9g\n' % tuple(v))
+        for f in faces:
+            out.write('f ' + ' '.join(str(i + 1) for i in f) + '\n')
+    return vol
+
+
+def prism(layer, cap, depth):
+    """Extrudes a 2D layer (points in the uv plane) along w by depth.
+    cap: counter-clockwise triangles covering the layer's region; the side
+    walls are put on the cap's boundary edges (those used by one triangle
+    only), each directed with the solid on its left. Triangles only."""
+    n = len(layer)
+    vertices = [(u, v, 0.0) for u, v in layer] + [(u, v, depth) for u, v in layer]
+    faces = []
+    directed = set()
+    for a, b, c in cap:
+        faces.append((c, b, a))              # w = 0: facing -w
+        faces.append((n + a, n + b, n + c))  # w = depth: facing +w
+        directed.update({(a, b), (b, c), (c, a)})
+    for a, b in sorted(directed):
+        if (b, a) in directed:
+            continue                         # inside the region
+        faces.append((a, b, n + b))
+        faces.append((a, n + b, n + a))
+    return vertices, faces
+
+
+def place(vertices, faces, transform):
+    """Maps the vertices; reverses the faces if the map turns the solid inside out."""
+    vertices = [transform(v) for v in vertices]
+    if signed_volume(vertices, faces) < 0:
+        faces = [tuple(reversed(f)) for f in faces]
+    return vertices, faces
+
+
+def union_layer(polygons):
+    """One layer from several simple counter-clockwise polygons that share
+    points along common edges: their points merged, their ear-clipped
+    triangles in the merged indices."""
+    layer, index, cap = [], {}, []
+    for poly in polygons:
+        ids = []
+        for u, v in poly:
+            key = (round(u, 9), round(v, 9))
+            if key not in index:
+                index[key] = len(layer)
+                layer.append((u, v))
+            ids.append(index[key])
+        cap += [(ids[a], ids[b], ids[c]) for a, b, c in ear_clip(poly)]
+    return layer, cap
+
+
+def tapered_bar():
+    outline = [(0.0, -0.25), (2.0, -0.1), (2.0, 0.1), (0.0, 0.25)]
+    v, f = prism(outline, ear_clip(outline), 0.3)
+    return place(v, f, lambda p: (p[0], p[1], p[2] - 0.15))
+
+
+def double_notch_plate():
+    # Built in (u, v, w) = (x, z, y): the plate's face in the xz plane,
+    # extruded along y by its thickness.
+    outline = [(0.0, -0.3), (0.94, -0.3), (1.0, -0.15), (1.06, -0.3), (2.0, -0.3),
+               (2.0, 0.3), (1.06, 0.3), (1.0, 0.15), (0.94, 0.3), (0.0, 0.3)]
+    v, f = prism(outline, ear_clip(outline), 0.25)
+    return place(v, f, lambda p: (p[0], p[2], p[1]))
+
+
+def slot_plate():
+    # Built in (u, v, w) = (x, z, y). The face with its slot is split along
+    # the slot's centre line x = 0.8 into two simple polygons, left and
+    # right (the mirror image), each ear-clipped.
+    length, half_width, cx, r, c = 1.6, 0.45, 0.8, 0.05, 0.15
+    bottom_end = [(cx + r * math.cos(math.radians(-90 - 90 * k / SLOT_END_STEPS)),
+                   -c + r * math.sin(math.radians(-90 - 90 * k / SLOT_END_STEPS)))
+                  for k in range(SLOT_END_STEPS + 1)]          # (0.8, -0.2) round to (0.75, -0.15)
+    top_end = [(cx + r * math.cos(math.radians(180 - 90 * k / SLOT_END_STEPS)),
+                c + r * math.sin(math.radians(180 - 90 * k / SLOT_END_STEPS)))
+               for k in range(SLOT_END_STEPS + 1)]             # (0.75, 0.15) round to (0.8, 0.2)
+    left = ([(0.0, -half_width), (cx, -half_width)] + bottom_end + top_end +
+            [(cx, half_width), (0.0, half_width)])
+    right = [(length - u, v) for u, v in reversed(left)]
+    layer, cap = union_layer([left, right])
+    v, f = prism(layer, cap, 0.3)
+    return place(v, f, lambda p: (p[0], p[2], p[1]))
+
+
+def main():
+    out = Path('data/stress/heldout3')
+    out.mkdir(parents=True, exist_ok=True)
+    meshes = [
+        ('tapered_bar.obj', tapered_bar(),
+         'wedge bar along x, 0 to 2: 0.5 wide at x = 0 to 0.2 wide at x = 2 (y), 0.3 thick (z -0.15..0.15)'),
+        ('double_notch_plate.obj', double_notch_plate(),
+         'plate x 0..2, z -0.3..0.3, y 0..0.25; V-notches 0.15 deep, 0.12 wide, from z = -0.3 and 0.3 at x = 1'),
+        ('slot_plate.obj', slot_plate(),
+         'plate x 0..1.6, z -0.45..0.45, y 0..0.3; slot along z at x = 0.8, z -0.2..0.2, 0.1 wide, round ends'),
+    ]
+    for name, (v, f), comment in meshes:
+        vol = write_obj(out / name, v, f, comment)
+        print(f'{out / name}: {len(v)} vertices, {len(f)} faces, volume {vol:.6g}')
+
+
+if __name__ == '__main__':
+    main()
