@@ -14,7 +14,6 @@ void VertexData::init(const TetMesh& mesh, const std::vector<HandleSpec>& handle
   pinned.assign(nv, 0);
   kinematicHandle.assign(nv, -1);
   externalAccel.assign(nv, Vec3f{});
-  released.assign(nv, 0);
   handleVertices.clear();
   handlePivot.clear();
   handlePose.assign(handles.size(), HandlePose{});
@@ -40,7 +39,6 @@ void VertexData::append(std::span<const VertexParents> parents) {
   pinned.resize(nv, 0);
   kinematicHandle.resize(nv, -1);
   externalAccel.resize(nv, Vec3f{});
-  released.resize(nv, 0);
   for (std::size_t v = first; v < nv; ++v) {
     const auto [a, b] = parents[v - first];
     if (kinematicHandle[a] >= 0 && kinematicHandle[a] == kinematicHandle[b]) {
@@ -68,7 +66,6 @@ void VertexData::remap(std::span<const uint32_t> oldToNew, std::size_t newCount)
   keep(pinned);
   keep(kinematicHandle);
   keep(externalAccel);
-  keep(released);
   for (std::vector<uint32_t>& list : handleVertices) {
     std::size_t n = 0;
     for (uint32_t v : list)

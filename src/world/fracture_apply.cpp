@@ -10,8 +10,8 @@
 //   clusters         rebuilt around the change, inheriting warm starts and
 //                    cooldowns; everything around the cut cools down
 //   pieces           labels split locally
-//   release          the free vertices of the pieces it touched relax in
-//                    position in the next step (fracture.recoil)
+//   release          the pieces it touched relax in position in the next
+//                    step (fracture.recoil; SimState::releaseSeeds)
 //   priority list    the clusters the crack would run into next
 //   event log
 //   compaction       when dead tets pass kCompactDeadFraction
@@ -113,17 +113,10 @@ World::State::CutReport World::State::applyFracture(const StepContext& ctx, uint
 }
 
 void World::State::markReleased(const std::vector<uint32_t>& touched) {
-  // Every free vertex of the pieces the cut touched, not only the region:
-  // with the crack open, the whole of each piece relaxes towards its rest
-  // shape.
+  // The pieces themselves are found in the next step, from current labels
+  // (a later cut of this step may split them again).
   if (!(settings.fracture.recoil < 1.0)) return;
-  sim.pieces.refresh(sim.mesh);  // where the cut left them stale, as the next step would
-  const std::vector<uint32_t>& pieceOf = sim.pieces.vertexPiece;
-  std::vector<uint8_t> split(sim.pieces.count, 0);
-  for (uint32_t v : touched)
-    if (v < pieceOf.size() && pieceOf[v] != kInvalidIndex) split[pieceOf[v]] = 1;
-  for (std::size_t v = 0; v < pieceOf.size(); ++v)
-    if (pieceOf[v] != kInvalidIndex && split[pieceOf[v]] && !sim.vertices.pinned[v]) sim.vertices.released[v] = 1;
+  sim.releaseSeeds.insert(sim.releaseSeeds.end(), touched.begin(), touched.end());
 }
 
 void World::State::rebuildClustersAround(const TopologyChange& change, const std::vector<uint32_t>& touched,
@@ -254,11 +247,12 @@ CompactionMap World::State::compact() {
   sim.deadTets = 0;
   sim.vertices.remap(map.vertex, sim.mesh.vertexCount());
   sim.work = sim.mesh.pos;
-  std::vector<uint32_t>& priority = fracture.priorityVertices;
-  std::size_t n = 0;
-  for (uint32_t v : priority)
-    if (map.vertex[v] != kInvalidIndex) priority[n++] = map.vertex[v];
-  priority.resize(n);
+  for (std::vector<uint32_t>* list : {&fracture.priorityVertices, &sim.releaseSeeds}) {
+    std::size_t n = 0;
+    for (uint32_t v : *list)
+      if (map.vertex[v] != kInvalidIndex) (*list)[n++] = map.vertex[v];
+    list->resize(n);
+  }
   // Clusters are rebuilt from the compacted mesh, as after a cut; warm
   // starts and cooldowns follow their centre vertex.
   sim.vertexTets = buildVertexTets(sim.mesh);

@@ -101,15 +101,21 @@ void World::State::stageIntegrate(const StepContext& ctx) {
   const Vec3f gravity = settings.solver.gravity.cast<float>();
   const float keep = float(std::max(0.0, 1.0 - settings.solver.damping * settings.solver.dtSeconds));
   const float dt = ctx.dt;
-  // A vertex in a piece a cut has just split keeps only `recoil` of its
-  // goal pull as speed; the rest moves it straight to where the pull
-  // takes it (below).
-  std::vector<uint8_t>& released = sim.vertices.released;
-  const float recoil = float(settings.fracture.recoil);
+  // In the step after a cut, a vertex of a piece it split keeps only
+  // fracture.recoil of its released pull as speed, and moves by the rest
+  // (src/sim/release_relaxation.hpp).
+  const bool release = !sim.releaseSeeds.empty();
+  std::vector<Vec3f>& shift = sim.release.shift;
+  if (release)
+    splitReleasedPull(mesh, sim.pieces.vertexPiece, sim.pieces.count, sim.vertices.pinned, sim.releaseSeeds,
+                      sim.work, gravity, sim.vertices.externalAccel, ctx.alphaOverDt, dt,
+                      float(settings.fracture.recoil), sim.release);
+  const float invDt = 1.0f / dt;
   for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
     if (sim.vertices.pinned[v] || !mesh.vertexValid[v]) continue;
-    const float pull = released[v] ? recoil * ctx.alphaOverDt : ctx.alphaOverDt;
-    mesh.vel[v] = mesh.vel[v] + (sim.work[v] - mesh.pos[v]) * pull + (gravity + sim.vertices.externalAccel[v]) * dt;
+    mesh.vel[v] =
+        mesh.vel[v] + (sim.work[v] - mesh.pos[v]) * ctx.alphaOverDt + (gravity + sim.vertices.externalAccel[v]) * dt;
+    if (release) mesh.vel[v] -= shift[v] * invDt;
   }
   // Internal damping acts on the new velocities at the positions they
   // start from, before the positions move.
@@ -118,15 +124,15 @@ void World::State::stageIntegrate(const StepContext& ctx) {
   for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
     if (sim.vertices.pinned[v] || !mesh.vertexValid[v]) continue;
     mesh.vel[v] *= keep;
-    const Vec3f start = mesh.pos[v];
     mesh.pos[v] += mesh.vel[v] * dt;
-    if (released[v]) {
-      mesh.pos[v] += (sim.work[v] - start) * ((1.0f - recoil) * ctx.alphaOverDt * dt);
-      released[v] = 0;
-    }
+    if (release) mesh.pos[v] += shift[v];
     if (!isFinite(mesh.pos[v]))
       throw Error(ErrorKind::Simulation, "simulation diverged at step " + std::to_string(ctx.step) + ": vertex " +
                                         std::to_string(v) + " has a non-finite position (try a smaller dt)");
+  }
+  if (release) {
+    restoreAngularMomentum(mesh, sim.pieces.vertexPiece, mesh.vel, sim.release);
+    sim.releaseSeeds.clear();
   }
 }
 

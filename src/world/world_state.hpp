@@ -18,6 +18,7 @@
 #include "sim/clusters.hpp"
 #include "sim/deformation_damping.hpp"
 #include "sim/momentum_projection.hpp"
+#include "sim/release_relaxation.hpp"
 #include "sim/sweeps.hpp"
 #include "sim/vertex_data.hpp"
 
@@ -66,6 +67,10 @@ struct SimState {
   ClusterColoring coloring;
   MomentumScratch momentum;
   DampingScratch damping;
+  ReleaseScratch release;
+  // Vertices the cuts of this step touched: the free vertices of their
+  // pieces relax in position in the next step (fracture.recoil).
+  std::vector<uint32_t> releaseSeeds;
 };
 
 struct FractureState {
@@ -135,7 +140,7 @@ struct World::State {
   void rebuildClustersAround(const TopologyChange& change, const std::vector<uint32_t>& regionVertices,
                              const RestQuat& brokenRotation);
   void updatePieces(const TopologyChange& change, uint32_t centerVertex);
-  void markReleased(const std::vector<uint32_t>& touched);  // VertexData::released, for the next step
+  void markReleased(const std::vector<uint32_t>& touched);  // SimState::releaseSeeds, for the next step
   void updatePriorityList(const std::vector<uint32_t>& touched, const CutPlane& plane, float reach);
   void logEvent(const StepContext& ctx, const TopologyChange& change, uint32_t centerVertex, float lambdaMax,
                 const CutPlane& plane, const std::vector<uint32_t>& touched);

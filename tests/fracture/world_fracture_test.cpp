@@ -210,11 +210,6 @@ TEST(FractureWorld, CubePullSideSeparatesCompletely) {
   EXPECT_LT(fastestSpeed(world), 100.0f);
 }
 
-// The coloured Gauss-Seidel sweep follows the cuts with its colouring
-// (the clusters rebuilt by a cut are recoloured) and keeps every
-// invariant. It sweeps in another order than Gauss-Seidel, yet breaks the
-// cube the same way: the slab and two halves, in 5 cuts (before cracks
-// kept to their plane: 128 cuts, and the lower piece did not split).
 // How far the fastest vertex of cube_pull gets over the speed
 // limit in its first `frames` frames: 3 x the handle's speed (0.4 m/s) plus
 // g t (the robust-fracture issue's "no escapes"); negative: under it.
@@ -248,6 +243,11 @@ TEST(FractureWorld, ACutRelaxesThePiecesItSplitsInsteadOfLaunchingThem) {
   EXPECT_GT(launched, 1.0);
 }
 
+// The coloured Gauss-Seidel sweep follows the cuts with its colouring
+// (the clusters rebuilt by a cut are recoloured) and keeps every
+// invariant. It sweeps in another order than Gauss-Seidel, yet breaks the
+// cube the same way: the slab and two halves, in 5 cuts (before cracks
+// kept to their plane: 128 cuts, and the lower piece did not split).
 TEST(FractureWorld, ColoredGaussSeidelTearsCubePullAndKeepsInvariants) {
   if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
   World world = sceneWorld("cube_pull", 300, {"solver.sweep=gauss_seidel_colored", "solver.threads=2"});

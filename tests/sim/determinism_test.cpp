@@ -130,9 +130,10 @@ TEST(WorldDeterminism, FracturingSceneSameBitsOnOneAndTwoThreadsEveryStep) {
 // and 1 compaction by frame 180 (were 22, 3, 2); then by cuts whose
 // released strain relaxes the split pieces in position instead of
 // launching them (fracture.recoil, 0 by default): the same 6 cuts, 3
-// pieces and 1 compaction. With recoil 1 the result is bit for bit the one
-// before that change.
-constexpr uint64_t kCubePull180FramesHash = 0x8cc493dc768b4cc9ull;
+// pieces and 1 compaction (then again when a held piece's pull that holds
+// up gravity stayed in its velocity, and a free piece's spin was kept).
+// With recoil 1 the result is bit for bit the one before that change.
+constexpr uint64_t kCubePull180FramesHash = 0xdb2086c5bed3420bull;
 constexpr uint64_t kCubePull180FramesFullRecoilHash = 0x905a615821372712ull;
 
 TEST(WorldDeterminism, CubePullStateHashIsPinned) {

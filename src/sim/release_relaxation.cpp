@@ -1,0 +1,67 @@
+// See the header. Both passes are over every vertex, and run only in the
+// step after a cut.
+#include "sim/release_relaxation.hpp"
+
+namespace csmfrac {
+
+void splitReleasedPull(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, uint32_t pieceCount,
+                       const std::vector<uint8_t>& pinned, const std::vector<uint32_t>& seeds,
+                       const std::vector<Vec3f>& goals, const Vec3f& gravity, const std::vector<Vec3f>& accel,
+                       float alphaOverDt, float dt, float recoil, ReleaseScratch& scratch) {
+  const std::size_t nv = mesh.vertexCount();
+  scratch.piece.assign(pieceCount, ReleaseScratch::Piece{});
+  scratch.shift.assign(nv, Vec3f{});
+  for (uint32_t v : seeds)
+    if (v < nv && vertexPiece[v] != kInvalidIndex) scratch.piece[vertexPiece[v]].released = true;
+  for (std::size_t v = 0; v < nv; ++v) {
+    const uint32_t p = vertexPiece[v];
+    if (p != kInvalidIndex && pinned[v]) scratch.piece[p].held = true;
+  }
+  const float keep = (1.0f - recoil) * dt;
+  for (std::size_t v = 0; v < nv; ++v) {
+    const uint32_t p = vertexPiece[v];
+    if (p == kInvalidIndex || !scratch.piece[p].released || pinned[v] || !mesh.vertexValid[v]) continue;
+    Vec3f pull = (goals[v] - mesh.pos[v]) * alphaOverDt;
+    if (scratch.piece[p].held) pull += (gravity + accel[v]) * dt;
+    scratch.shift[v] = pull * keep;
+  }
+}
+
+void restoreAngularMomentum(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, std::vector<Vec3f>& vel,
+                            ReleaseScratch& scratch) {
+  std::vector<ReleaseScratch::Piece>& piece = scratch.piece;
+  auto restores = [&](uint32_t p) { return p != kInvalidIndex && piece[p].released && !piece[p].held; };
+  for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
+    const uint32_t p = vertexPiece[v];
+    if (!restores(p) || !mesh.vertexValid[v]) continue;
+    const double m = mesh.mass[v];
+    piece[p].mass += m;
+    piece[p].moment += mesh.pos[v].cast<double>() * m;
+    piece[p].lost += cross(scratch.shift[v].cast<double>(), vel[v].cast<double>()) * m;
+  }
+  std::vector<Vec3d>& center = scratch.center;
+  center.assign(piece.size(), Vec3d{});
+  for (std::size_t p = 0; p < piece.size(); ++p)
+    if (piece[p].mass > 0.0) center[p] = piece[p].moment / piece[p].mass;
+  for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
+    const uint32_t p = vertexPiece[v];
+    if (!restores(p) || !mesh.vertexValid[v]) continue;
+    const double m = mesh.mass[v];
+    const Vec3d r = mesh.pos[v].cast<double>() - center[p];
+    piece[p].inertia += Mat3d::diagonal(dot(r, r) * m, dot(r, r) * m, dot(r, r) * m);
+    piece[p].inertia.addOuter(r * (-m), r);
+  }
+  std::vector<Vec3d>& spin = scratch.spin;
+  spin.assign(piece.size(), Vec3d{});
+  for (std::size_t p = 0; p < piece.size(); ++p) {
+    Mat3d inv;
+    if (restores(uint32_t(p)) && invert(piece[p].inertia, inv)) spin[p] = inv * (piece[p].lost * -1.0);
+  }
+  for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
+    const uint32_t p = vertexPiece[v];
+    if (!restores(p) || !mesh.vertexValid[v]) continue;
+    vel[v] += cross(spin[p], mesh.pos[v].cast<double>() - center[p]).cast<float>();
+  }
+}
+
+}  // namespace csmfrac

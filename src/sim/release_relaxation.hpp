@@ -1,0 +1,54 @@
+// The step after a cut (fracture.recoil, the robust-fracture issue): how the
+// pieces a cut split spring back. Before it, the material on both sides of
+// the crack was stretched; after it, their rebuilt clusters pull it back,
+// and the thesis's update would turn that whole pull into speed in one
+// step (a crack face 0.1 m from its rest shape leaves at 5.4 m/s). Here
+// only `recoil` of the released pull becomes speed; the rest moves the
+// vertex straight to where the pull takes it.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "core/mat3.hpp"
+#include "csmfrac/tet_mesh.hpp"
+
+namespace csmfrac {
+
+// Per piece and per vertex, kept between steps so a step allocates nothing.
+struct ReleaseScratch {
+  struct Piece {
+    bool held = false;      // holds a pinned vertex
+    bool released = false;  // holds a seed
+    double mass = 0.0;
+    Vec3d moment{};         // sum m x
+    Vec3d lost{};           // angular momentum the moves took, sum m shift x v
+    Mat3d inertia = Mat3d::zero();
+  };
+  std::vector<Piece> piece;
+  std::vector<Vec3d> center, spin;  // per piece
+  std::vector<Vec3f> shift;         // per vertex: its move this step, zero where not released
+};
+
+// Before the velocity update, with current piece labels: every free vertex
+// of a piece that holds one of `seeds` (the vertices the last step's cuts
+// touched) is released. The part of its goal pull p = alpha (g - x) / dt
+// that the cut released: in a piece no handle holds, all of it (the
+// momentum projection left that pull no net impulse or torque); in a held
+// piece, what is beyond holding up gravity and the force handles (a piece
+// hanging at rest needs p = -(gravity + accel) dt, and that part stays in
+// its velocity). Writes the move (1 - recoil) * released * dt into
+// scratch.shift (zero for every other vertex); the caller takes
+// p - shift / dt into the velocity and adds shift to the position.
+void splitReleasedPull(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, uint32_t pieceCount,
+                       const std::vector<uint8_t>& pinned, const std::vector<uint32_t>& seeds,
+                       const std::vector<Vec3f>& goals, const Vec3f& gravity, const std::vector<Vec3f>& accel,
+                       float alphaOverDt, float dt, float recoil, ReleaseScratch& scratch);
+
+// After the positions moved: every free piece that was released gets back,
+// as a spin about its centre, the angular momentum its moves took (a
+// spinning piece that contracts spins up, as it would).
+void restoreAngularMomentum(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, std::vector<Vec3f>& vel,
+                            ReleaseScratch& scratch);
+
+}  // namespace csmfrac
