@@ -184,8 +184,9 @@ uint64_t World::stateHash() const {
   add(mesh.tetValid.data(), mesh.tetValid.size());
   add(mesh.mass.data(), mesh.mass.size() * sizeof(float));
   // What the next steps start from besides the mesh: the clusters' warm
-  // starts and cooldowns, the pins (handles and grab), the time, and the
-  // crack front the next cut continues.
+  // starts and cooldowns, the pins (handles and grab), the time, the
+  // crack front the next cut continues, and the pieces the next step
+  // relaxes (fracture.recoil).
   const ClusterSet& cs = m_state->sim.clusters;
   add(cs.valid.data(), cs.valid.size());
   add(cs.rotation.data(), cs.rotation.size() * sizeof(RestQuat));
@@ -195,6 +196,7 @@ uint64_t World::stateHash() const {
   add(&m_state->time, sizeof(double));
   const FractureState& fs = m_state->fracture;
   add(fs.priorityVertices.data(), fs.priorityVertices.size() * sizeof(uint32_t));
+  add(m_state->sim.releaseSeeds.data(), m_state->sim.releaseSeeds.size() * sizeof(uint32_t));
   for (const CutPlane& p : fs.crackPlanes) {
     add(&p.point, sizeof(Vec3d));
     add(&p.normal, sizeof(Vec3d));
