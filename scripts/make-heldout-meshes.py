@@ -22,33 +22,13 @@ Every surface is closed, wound outward and encloses a positive volume
 import math
 from pathlib import Path
 
-from meshgen import check_closed_oriented, ear_clip
+from meshgen import ear_clip, place, write_checked_obj
 
 SIDES = 24
 
 
-def signed_volume(vertices, faces):
-    vol = 0.0
-    for f in faces:
-        a = vertices[f[0]]
-        for i in range(1, len(f) - 1):
-            b, c = vertices[f[i]], vertices[f[i + 1]]
-            vol += (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
-                    a[2] * (b[0] * c[1] - b[1] * c[0])) / 6.0
-    return vol
-
-
 def write_obj(path, vertices, faces, comment):
-    check_closed_oriented(path, faces)
-    vol = signed_volume(vertices, faces)
-    assert vol > 0, f'{path}: encloses no volume ({vol})'
-    with open(path, 'w') as out:
-        out.write(f'# {comment}\n# volume {vol:.6g}\n# made by scripts/make-heldout-meshes.py\n')
-        for v in vertices:
-            out.write('v %.9g %.9g %.9g\n' % tuple(v))
-        for f in faces:
-            out.write('f ' + ' '.join(str(i + 1) for i in f) + '\n')
-    return vol
+    return write_checked_obj(path, vertices, faces, comment, 'make-heldout-meshes.py')
 
 
 def prism(layer, cap, rings, depth):
@@ -66,14 +46,6 @@ def prism(layer, cap, rings, depth):
         for i in range(len(ring)):
             a, b = ring[i], ring[(i + 1) % len(ring)]
             faces.append((a, b, n + b, n + a))
-    return vertices, faces
-
-
-def place(vertices, faces, transform):
-    """Maps the vertices; reverses the faces if the map turns the solid inside out."""
-    vertices = [transform(v) for v in vertices]
-    if signed_volume(vertices, faces) < 0:
-        faces = [tuple(reversed(f)) for f in faces]
     return vertices, faces
 
 

@@ -24,44 +24,14 @@ outward and encloses a positive volume; this is checked before writing."""
 import math
 from pathlib import Path
 
+from meshgen import signed_volume as volume_of, write_checked_obj
+
 RING_SIDES = 32
 SHOULDER_STEPS = 6
 
 
-def volume_of(points, polygons):
-    """Signed volume enclosed by the polygons (positive when wound outward)."""
-    total = 0.0
-    for poly in polygons:
-        p0 = points[poly[0]]
-        for k in range(1, len(poly) - 1):
-            p1, p2 = points[poly[k]], points[poly[k + 1]]
-            total += (p0[0] * (p1[1] * p2[2] - p1[2] * p2[1])
-                      + p0[1] * (p1[2] * p2[0] - p1[0] * p2[2])
-                      + p0[2] * (p1[0] * p2[1] - p1[1] * p2[0])) / 6.0
-    return total
-
-
-def check_closed(name, polygons):
-    directed = {}
-    for poly in polygons:
-        for k in range(len(poly)):
-            e = (poly[k], poly[(k + 1) % len(poly)])
-            directed[e] = directed.get(e, 0) + 1
-    for (a, b), count in directed.items():
-        if count != 1 or directed.get((b, a)) != 1:
-            raise SystemExit(f'{name}: edge {a}-{b} is not used once each way (not closed or not oriented)')
-
-
 def save(path, points, triangles, note):
-    check_closed(path, triangles)
-    vol = volume_of(points, triangles)
-    if vol <= 0:
-        raise SystemExit(f'{path}: encloses no volume ({vol})')
-    lines = [f'# {note}', f'# volume {vol:.6g}', '# made by scripts/make-heldout2-meshes.py']
-    lines += ['v %.9g %.9g %.9g' % tuple(p) for p in points]
-    lines += ['f %d %d %d' % (a + 1, b + 1, c + 1) for a, b, c in triangles]
-    Path(path).write_text('\n'.join(lines) + '\n')
-    return vol
+    return write_checked_obj(path, points, triangles, note, 'make-heldout2-meshes.py')
 
 
 def area2(a, b, c):

@@ -1,5 +1,6 @@
-"""Shared by the mesh scripts (make-stress-meshes.py, make-heldout-meshes.py):
-the closed-surface check and triangulation of a simple polygon. Plain
+"""Shared by the mesh scripts (make-stress-meshes.py and the three
+make-heldout*-meshes.py): the closed-surface check, triangulation of a
+simple polygon, placing a solid, and writing a checked OBJ. Plain
 Python."""
 
 
@@ -40,3 +41,37 @@ def ear_clip(poly):
             raise RuntimeError('ear clipping failed')
     tris.append(tuple(idx))
     return tris
+
+
+def signed_volume(vertices, faces):
+    """Volume enclosed by polygon faces (positive when wound outward)."""
+    vol = 0.0
+    for f in faces:
+        a = vertices[f[0]]
+        for i in range(1, len(f) - 1):
+            b, c = vertices[f[i]], vertices[f[i + 1]]
+            vol += (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
+                    a[2] * (b[0] * c[1] - b[1] * c[0])) / 6.0
+    return vol
+
+
+def write_checked_obj(path, vertices, faces, comment, maker):
+    """Writes a closed, outward surface as OBJ (asserting both); returns its volume."""
+    check_closed_oriented(path, faces)
+    vol = signed_volume(vertices, faces)
+    assert vol > 0, f'{path}: encloses no volume ({vol})'
+    with open(path, 'w') as out:
+        out.write(f'# {comment}\n# volume {vol:.6g}\n# made by scripts/{maker}\n')
+        for v in vertices:
+            out.write('v %.9g %.9g %.9g\n' % tuple(v))
+        for f in faces:
+            out.write('f ' + ' '.join(str(i + 1) for i in f) + '\n')
+    return vol
+
+
+def place(vertices, faces, transform):
+    """Maps the vertices; reverses the faces if the map turns the solid inside out."""
+    vertices = [transform(v) for v in vertices]
+    if signed_volume(vertices, faces) < 0:
+        faces = [tuple(reversed(f)) for f in faces]
+    return vertices, faces
