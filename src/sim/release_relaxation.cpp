@@ -4,6 +4,51 @@
 
 namespace csmfrac {
 
+namespace {
+
+// The rigid acceleration the force handles give each released free piece
+// they pull on: A = sum m a / M, and dW = I^-1 sum m r x a about its centre.
+void rigidLoad(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, const std::vector<Vec3f>& accel,
+               ReleaseScratch& s) {
+  const std::size_t np = s.piece.size();
+  s.loadCenter.assign(np, Vec3d{});
+  s.loadLinear.assign(np, Vec3d{});
+  s.loadAngular.assign(np, Vec3d{});
+  s.loadForce.assign(np, Vec3d{});
+  s.loadTorque.assign(np, Vec3d{});
+  s.loadMass.assign(np, 0.0);
+  s.loadInertia.assign(np, Mat3d::zero());
+  for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
+    const uint32_t p = vertexPiece[v];
+    if (p == kInvalidIndex || !mesh.vertexValid[v] || !s.loadedCandidate(p)) continue;
+    const double m = mesh.mass[v];
+    s.loadMass[p] += m;
+    s.loadCenter[p] += mesh.pos[v].cast<double>() * m;
+    s.loadForce[p] += accel[v].cast<double>() * m;
+    if (accel[v].x != 0.0f || accel[v].y != 0.0f || accel[v].z != 0.0f) s.piece[p].loaded = true;
+  }
+  for (std::size_t p = 0; p < np; ++p)
+    if (s.piece[p].loaded && s.loadMass[p] > 0.0) {
+      s.loadCenter[p] = s.loadCenter[p] / s.loadMass[p];
+      s.loadLinear[p] = s.loadForce[p] / s.loadMass[p];
+    }
+  for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
+    const uint32_t p = vertexPiece[v];
+    if (p == kInvalidIndex || !mesh.vertexValid[v] || !s.piece[p].loaded) continue;
+    const double m = mesh.mass[v];
+    const Vec3d r = mesh.pos[v].cast<double>() - s.loadCenter[p];
+    s.loadTorque[p] += cross(r, accel[v].cast<double>()) * m;
+    s.loadInertia[p] += Mat3d::diagonal(dot(r, r) * m, dot(r, r) * m, dot(r, r) * m);
+    s.loadInertia[p].addOuter(r * (-m), r);
+  }
+  for (std::size_t p = 0; p < np; ++p) {
+    Mat3d inv;
+    if (s.piece[p].loaded && invert(s.loadInertia[p], inv)) s.loadAngular[p] = inv * s.loadTorque[p];
+  }
+}
+
+}  // namespace
+
 void splitReleasedPull(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, uint32_t pieceCount,
                        const std::vector<uint8_t>& pinned, const std::vector<uint32_t>& seeds,
                        const std::vector<Vec3f>& goals, const Vec3f& gravity, const std::vector<Vec3f>& accel,
@@ -12,17 +57,24 @@ void splitReleasedPull(const TetMesh& mesh, const std::vector<uint32_t>& vertexP
   scratch.piece.assign(pieceCount, ReleaseScratch::Piece{});
   scratch.shift.assign(nv, Vec3f{});
   for (uint32_t v : seeds)
-    if (v < nv && vertexPiece[v] != kInvalidIndex) scratch.piece[vertexPiece[v]].released = true;
+    if (v < nv && mesh.vertexValid[v] && vertexPiece[v] != kInvalidIndex) scratch.piece[vertexPiece[v]].released = true;
   for (std::size_t v = 0; v < nv; ++v) {
     const uint32_t p = vertexPiece[v];
     if (p != kInvalidIndex && pinned[v]) scratch.piece[p].held = true;
   }
+  rigidLoad(mesh, vertexPiece, accel, scratch);
   const float keep = (1.0f - recoil) * dt;
   for (std::size_t v = 0; v < nv; ++v) {
     const uint32_t p = vertexPiece[v];
     if (p == kInvalidIndex || !scratch.piece[p].released || pinned[v] || !mesh.vertexValid[v]) continue;
     Vec3f pull = (goals[v] - mesh.pos[v]) * alphaOverDt;
-    if (scratch.piece[p].held) pull += (gravity + accel[v]) * dt;
+    if (scratch.piece[p].held) {
+      pull += (gravity + accel[v]) * dt;
+    } else if (scratch.piece[p].loaded) {
+      const Vec3d r = mesh.pos[v].cast<double>() - scratch.loadCenter[p];
+      const Vec3d carried = accel[v].cast<double>() - scratch.loadLinear[p] - cross(scratch.loadAngular[p], r);
+      pull += (carried * double(dt)).cast<float>();
+    }
     scratch.shift[v] = pull * keep;
   }
 }

@@ -20,13 +20,20 @@ struct ReleaseScratch {
   struct Piece {
     bool held = false;      // holds a pinned vertex
     bool released = false;  // holds a seed
+    bool loaded = false;    // free, released, and a force handle pulls some of it
     double mass = 0.0;
     Vec3d moment{};         // sum m x
     Vec3d lost{};           // angular momentum the moves took, sum m shift x v
     Mat3d inertia = Mat3d::zero();
   };
   std::vector<Piece> piece;
+  bool loadedCandidate(uint32_t p) const { return piece[p].released && !piece[p].held; }
   std::vector<Vec3d> center, spin;  // per piece
+  // Per loaded piece: the rigid acceleration the force handles give it
+  // (linear, and angular about loadCenter), with the sums they come from.
+  std::vector<Vec3d> loadCenter, loadLinear, loadAngular, loadForce, loadTorque;
+  std::vector<double> loadMass;
+  std::vector<Mat3d> loadInertia;
   std::vector<Vec3f> shift;         // per vertex: its move this step, zero where not released
 };
 
@@ -34,10 +41,13 @@ struct ReleaseScratch {
 // of a piece that holds one of `seeds` (the vertices the last step's cuts
 // touched) is released. The part of its goal pull p = alpha (g - x) / dt
 // that the cut released: in a piece no handle holds, all of it (the
-// momentum projection left that pull no net impulse or torque); in a held
-// piece, what is beyond holding up gravity and the force handles (a piece
-// hanging at rest needs p = -(gravity + accel) dt, and that part stays in
-// its velocity). Writes the move (1 - recoil) * released * dt into
+// momentum projection left that pull no net impulse or torque) but what
+// carries the force handles' load through it (a free piece that a force
+// pulls at one end accelerates as a whole because its pull takes
+// (A + dW x r - accel) dt to every vertex, A and dW the rigid motion the
+// load gives it; that part stays in its velocity); in a held piece, what
+// is beyond holding up gravity and the force handles (a piece hanging at
+// rest needs p = -(gravity + accel) dt, and that part stays). Writes the move (1 - recoil) * released * dt into
 // scratch.shift (zero for every other vertex); the caller takes
 // p - shift / dt into the velocity and adds shift to the position.
 void splitReleasedPull(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, uint32_t pieceCount,
