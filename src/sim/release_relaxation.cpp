@@ -6,6 +6,12 @@ namespace csmfrac {
 
 namespace {
 
+// Adds point mass m at r (from the centre) to an inertia tensor.
+void addInertia(Mat3d& inertia, const Vec3d& r, double m) {
+  inertia += Mat3d::diagonal(dot(r, r) * m, dot(r, r) * m, dot(r, r) * m);
+  inertia.addOuter(r * (-m), r);
+}
+
 // The rigid acceleration the force handles give each released free piece
 // they pull on: A = sum m a / M, and dW = I^-1 sum m r x a about its centre.
 void rigidLoad(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, const std::vector<Vec3f>& accel,
@@ -38,8 +44,7 @@ void rigidLoad(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, co
     const double m = mesh.mass[v];
     const Vec3d r = mesh.pos[v].cast<double>() - s.loadCenter[p];
     s.loadTorque[p] += cross(r, accel[v].cast<double>()) * m;
-    s.loadInertia[p] += Mat3d::diagonal(dot(r, r) * m, dot(r, r) * m, dot(r, r) * m);
-    s.loadInertia[p].addOuter(r * (-m), r);
+    addInertia(s.loadInertia[p], r, m);
   }
   for (std::size_t p = 0; p < np; ++p) {
     Mat3d inv;
@@ -100,8 +105,7 @@ void restoreAngularMomentum(const TetMesh& mesh, const std::vector<uint32_t>& ve
     if (!restores(p) || !mesh.vertexValid[v]) continue;
     const double m = mesh.mass[v];
     const Vec3d r = mesh.pos[v].cast<double>() - center[p];
-    piece[p].inertia += Mat3d::diagonal(dot(r, r) * m, dot(r, r) * m, dot(r, r) * m);
-    piece[p].inertia.addOuter(r * (-m), r);
+    addInertia(piece[p].inertia, r, m);
   }
   std::vector<Vec3d>& spin = scratch.spin;
   spin.assign(piece.size(), Vec3d{});
