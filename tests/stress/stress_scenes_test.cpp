@@ -153,7 +153,7 @@ INSTANTIATE_TEST_SUITE_P(
              "tets: one cut across the whole cube doubles them (2.04x, limit 1.5x); it breaks at x = 0.07, "
              "next to a pulled face, not across the middle"},
         Case{"twisted_bar", {"mesh.cells=[10,2,2]"}, 0.0, 0.0, 1.9, 0.001, 4, kAnywhere,
-             "tets: 1.82x (limit 1.5x); at 20 x 4 x 4 cells it shreds (41 cuts)"}),
+             "tets: 1.82x (limit 1.5x); at 20 x 4 x 4 cells it cracks 26 times into 4 pieces"}),
     [](const ::testing::TestParamInfo<Case>& info) { return std::string(info.param.scene); });
 
 }  // namespace
