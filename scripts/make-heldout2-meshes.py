@@ -24,7 +24,7 @@ outward and encloses a positive volume; this is checked before writing."""
 import math
 from pathlib import Path
 
-from meshgen import signed_volume as volume_of, write_checked_obj
+from meshgen import ear_clip, signed_volume as volume_of, write_checked_obj
 
 RING_SIDES = 32
 SHOULDER_STEPS = 6
@@ -32,39 +32,6 @@ SHOULDER_STEPS = 6
 
 def save(path, points, triangles, note):
     return write_checked_obj(path, points, triangles, note, 'make-heldout2-meshes.py')
-
-
-def area2(a, b, c):
-    return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
-
-
-def triangulate(outline):
-    """Ear clipping of a simple counter-clockwise outline (2D points): index triples."""
-    left = list(range(len(outline)))
-    out = []
-    while len(left) > 3:
-        for pos in range(len(left)):
-            i, j, k = left[pos - 1], left[pos], left[(pos + 1) % len(left)]
-            a, b, c = outline[i], outline[j], outline[k]
-            if area2(a, b, c) <= 1e-12:
-                continue
-            blocked = False
-            for m in left:
-                if m in (i, j, k):
-                    continue
-                p = outline[m]
-                if area2(a, b, p) >= -1e-12 and area2(b, c, p) >= -1e-12 and area2(c, a, p) >= -1e-12:
-                    blocked = True
-                    break
-            if blocked:
-                continue
-            out.append((i, j, k))
-            del left[pos]
-            break
-        else:
-            raise SystemExit('triangulate: no ear found (outline not simple or not counter-clockwise)')
-    out.append(tuple(left))
-    return out
 
 
 def extrude_2d(flat, cap, loops, height):
@@ -144,7 +111,7 @@ def dog_bone():
 def t_part():
     outline = [(0.0, -0.8), (0.3, -0.8), (0.3, -0.15), (1.5, -0.15),
                (1.5, 0.15), (0.3, 0.15), (0.3, 0.8), (0.0, 0.8)]
-    pts, tris = extrude_2d(outline, triangulate(outline), [list(range(len(outline)))], 0.3)
+    pts, tris = extrude_2d(outline, ear_clip(outline), [list(range(len(outline)))], 0.3)
     # (u, v, w) -> (x, y, z) = (u, w, v): lying flat, 0.3 thick along y.
     return mapped(pts, tris, lambda p: (p[0], p[2], p[1]))
 

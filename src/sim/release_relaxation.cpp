@@ -1,4 +1,4 @@
-// See the header. Both passes are over every vertex, and run only in the
+// See the header. Every pass is over every vertex, and runs only in the
 // step after a cut.
 #include "sim/release_relaxation.hpp"
 
@@ -6,10 +6,29 @@ namespace csmfrac {
 
 namespace {
 
-// Adds point mass m at r (from the centre) to an inertia tensor.
-void addInertia(Mat3d& inertia, const Vec3d& r, double m) {
-  inertia += Mat3d::diagonal(dot(r, r) * m, dot(r, r) * m, dot(r, r) * m);
-  inertia.addOuter(r * (-m), r);
+// Mass, centre and inertia about the centre of every free released piece,
+// over its valid vertices where they are now.
+void freePieceInertia(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, ReleaseScratch& s) {
+  const std::size_t np = s.piece.size();
+  s.mass.assign(np, 0.0);
+  s.center.assign(np, Vec3d{});
+  s.inertia.assign(np, Mat3d::zero());
+  for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
+    const uint32_t p = vertexPiece[v];
+    if (!s.freeReleased(p) || !mesh.vertexValid[v]) continue;
+    s.mass[p] += mesh.mass[v];
+    s.center[p] += mesh.pos[v].cast<double>() * double(mesh.mass[v]);
+  }
+  for (std::size_t p = 0; p < np; ++p)
+    if (s.mass[p] > 0.0) s.center[p] = s.center[p] / s.mass[p];
+  for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
+    const uint32_t p = vertexPiece[v];
+    if (!s.freeReleased(p) || !mesh.vertexValid[v]) continue;
+    const double m = mesh.mass[v];
+    const Vec3d r = mesh.pos[v].cast<double>() - s.center[p];
+    s.inertia[p] += Mat3d::diagonal(dot(r, r) * m, dot(r, r) * m, dot(r, r) * m);
+    s.inertia[p].addOuter(r * (-m), r);
+  }
 }
 
 // The rigid acceleration the force handles give each released free piece
@@ -17,38 +36,25 @@ void addInertia(Mat3d& inertia, const Vec3d& r, double m) {
 void rigidLoad(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, const std::vector<Vec3f>& accel,
                ReleaseScratch& s) {
   const std::size_t np = s.piece.size();
-  s.loadCenter.assign(np, Vec3d{});
+  freePieceInertia(mesh, vertexPiece, s);
   s.loadLinear.assign(np, Vec3d{});
   s.loadAngular.assign(np, Vec3d{});
-  s.loadForce.assign(np, Vec3d{});
-  s.loadTorque.assign(np, Vec3d{});
-  s.loadMass.assign(np, 0.0);
-  s.loadInertia.assign(np, Mat3d::zero());
+  std::vector<Vec3d>& torque = s.spin;  // free until restoreAngularMomentum
+  torque.assign(np, Vec3d{});
   for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
     const uint32_t p = vertexPiece[v];
-    if (p == kInvalidIndex || !mesh.vertexValid[v] || !s.loadedCandidate(p)) continue;
+    if (!s.freeReleased(p) || !mesh.vertexValid[v]) continue;
     const double m = mesh.mass[v];
-    s.loadMass[p] += m;
-    s.loadCenter[p] += mesh.pos[v].cast<double>() * m;
-    s.loadForce[p] += accel[v].cast<double>() * m;
+    const Vec3d a = accel[v].cast<double>();
+    s.loadLinear[p] += a * m;
+    torque[p] += cross(mesh.pos[v].cast<double>() - s.center[p], a) * m;
     if (accel[v].x != 0.0f || accel[v].y != 0.0f || accel[v].z != 0.0f) s.piece[p].loaded = true;
-  }
-  for (std::size_t p = 0; p < np; ++p)
-    if (s.piece[p].loaded && s.loadMass[p] > 0.0) {
-      s.loadCenter[p] = s.loadCenter[p] / s.loadMass[p];
-      s.loadLinear[p] = s.loadForce[p] / s.loadMass[p];
-    }
-  for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
-    const uint32_t p = vertexPiece[v];
-    if (p == kInvalidIndex || !mesh.vertexValid[v] || !s.piece[p].loaded) continue;
-    const double m = mesh.mass[v];
-    const Vec3d r = mesh.pos[v].cast<double>() - s.loadCenter[p];
-    s.loadTorque[p] += cross(r, accel[v].cast<double>()) * m;
-    addInertia(s.loadInertia[p], r, m);
   }
   for (std::size_t p = 0; p < np; ++p) {
     Mat3d inv;
-    if (s.piece[p].loaded && invert(s.loadInertia[p], inv)) s.loadAngular[p] = inv * s.loadTorque[p];
+    if (!s.piece[p].loaded || !(s.mass[p] > 0.0)) continue;
+    s.loadLinear[p] = s.loadLinear[p] / s.mass[p];
+    if (invert(s.inertia[p], inv)) s.loadAngular[p] = inv * torque[p];
   }
 }
 
@@ -76,7 +82,7 @@ void splitReleasedPull(const TetMesh& mesh, const std::vector<uint32_t>& vertexP
     if (scratch.piece[p].held) {
       pull += (gravity + accel[v]) * dt;
     } else if (scratch.piece[p].loaded) {
-      const Vec3d r = mesh.pos[v].cast<double>() - scratch.loadCenter[p];
+      const Vec3d r = mesh.pos[v].cast<double>() - scratch.center[p];
       const Vec3d carried = accel[v].cast<double>() - scratch.loadLinear[p] - cross(scratch.loadAngular[p], r);
       pull += (carried * double(dt)).cast<float>();
     }
@@ -86,37 +92,23 @@ void splitReleasedPull(const TetMesh& mesh, const std::vector<uint32_t>& vertexP
 
 void restoreAngularMomentum(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, std::vector<Vec3f>& vel,
                             ReleaseScratch& scratch) {
-  std::vector<ReleaseScratch::Piece>& piece = scratch.piece;
-  auto restores = [&](uint32_t p) { return p != kInvalidIndex && piece[p].released && !piece[p].held; };
+  freePieceInertia(mesh, vertexPiece, scratch);
   for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
     const uint32_t p = vertexPiece[v];
-    if (!restores(p) || !mesh.vertexValid[v]) continue;
-    const double m = mesh.mass[v];
-    piece[p].mass += m;
-    piece[p].moment += mesh.pos[v].cast<double>() * m;
-    piece[p].lost += cross(scratch.shift[v].cast<double>(), vel[v].cast<double>()) * m;
-  }
-  std::vector<Vec3d>& center = scratch.center;
-  center.assign(piece.size(), Vec3d{});
-  for (std::size_t p = 0; p < piece.size(); ++p)
-    if (piece[p].mass > 0.0) center[p] = piece[p].moment / piece[p].mass;
-  for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
-    const uint32_t p = vertexPiece[v];
-    if (!restores(p) || !mesh.vertexValid[v]) continue;
-    const double m = mesh.mass[v];
-    const Vec3d r = mesh.pos[v].cast<double>() - center[p];
-    addInertia(piece[p].inertia, r, m);
+    if (!scratch.freeReleased(p) || !mesh.vertexValid[v]) continue;
+    scratch.piece[p].lost += cross(scratch.shift[v].cast<double>(), vel[v].cast<double>()) * double(mesh.mass[v]);
   }
   std::vector<Vec3d>& spin = scratch.spin;
-  spin.assign(piece.size(), Vec3d{});
-  for (std::size_t p = 0; p < piece.size(); ++p) {
+  spin.assign(scratch.piece.size(), Vec3d{});
+  for (std::size_t p = 0; p < scratch.piece.size(); ++p) {
     Mat3d inv;
-    if (restores(uint32_t(p)) && invert(piece[p].inertia, inv)) spin[p] = inv * (piece[p].lost * -1.0);
+    if (scratch.freeReleased(uint32_t(p)) && invert(scratch.inertia[p], inv))
+      spin[p] = inv * (scratch.piece[p].lost * -1.0);
   }
   for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
     const uint32_t p = vertexPiece[v];
-    if (!restores(p) || !mesh.vertexValid[v]) continue;
-    vel[v] += cross(spin[p], mesh.pos[v].cast<double>() - center[p]).cast<float>();
+    if (!scratch.freeReleased(p) || !mesh.vertexValid[v]) continue;
+    vel[v] += cross(spin[p], mesh.pos[v].cast<double>() - scratch.center[p]).cast<float>();
   }
 }
 

@@ -21,20 +21,20 @@ struct ReleaseScratch {
     bool held = false;      // holds a pinned vertex
     bool released = false;  // holds a seed
     bool loaded = false;    // free, released, and a force handle pulls some of it
-    double mass = 0.0;
-    Vec3d moment{};         // sum m x
     Vec3d lost{};           // angular momentum the moves took, sum m shift x v
-    Mat3d inertia = Mat3d::zero();
   };
   std::vector<Piece> piece;
-  bool loadedCandidate(uint32_t p) const { return piece[p].released && !piece[p].held; }
-  std::vector<Vec3d> center, spin;  // per piece
-  // Per loaded piece: the rigid acceleration the force handles give it
-  // (linear, and angular about loadCenter), with the sums they come from.
-  std::vector<Vec3d> loadCenter, loadLinear, loadAngular, loadForce, loadTorque;
-  std::vector<double> loadMass;
-  std::vector<Mat3d> loadInertia;
-  std::vector<Vec3f> shift;         // per vertex: its move this step, zero where not released
+  bool freeReleased(uint32_t p) const { return p != kInvalidIndex && piece[p].released && !piece[p].held; }
+  // Per free released piece, at the positions of the last call that set
+  // them: mass, centre and inertia about the centre.
+  std::vector<double> mass;
+  std::vector<Vec3d> center;
+  std::vector<Mat3d> inertia;
+  // Per loaded piece: the rigid acceleration the force handles give it,
+  // linear and angular about its centre; per free released piece, the spin
+  // that gives back the angular momentum its moves took.
+  std::vector<Vec3d> loadLinear, loadAngular, spin;
+  std::vector<Vec3f> shift;  // per vertex: its move this step, zero where not released
 };
 
 // Before the velocity update, with current piece labels: every free vertex
