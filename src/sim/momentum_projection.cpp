@@ -19,13 +19,7 @@
 namespace csmfrac {
 
 void projectMomentum(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, uint32_t pieceCount,
-                     const std::vector<uint8_t>& pinned, std::span<const Vec3f> start, std::vector<Vec3f>& goals,
-                     MomentumScratch& scratch) {
-  const auto correction = [&](std::size_t v) {
-    Vec3d c = (goals[v] - mesh.pos[v]).cast<double>();
-    if (!start.empty()) c -= start[v].cast<double>();
-    return c;
-  };
+                     const std::vector<uint8_t>& pinned, std::vector<Vec3f>& goals, MomentumScratch& scratch) {
 
   // assign() reuses the vectors' storage: no allocation once they are big enough.
   std::vector<MomentumScratch::Sums>& piece = scratch.piece;
@@ -37,7 +31,7 @@ void projectMomentum(const TetMesh& mesh, const std::vector<uint32_t>& vertexPie
     double m = mesh.mass[v];
     piece[p].mass += m;
     piece[p].moment += mesh.pos[v].cast<double>() * m;
-    piece[p].impulse += correction(v) * m;
+    piece[p].impulse += (goals[v] - mesh.pos[v]).cast<double>() * m;
   }
   std::vector<Vec3d>& center = scratch.center;
   std::vector<Vec3d>& torque = scratch.torque;
@@ -51,7 +45,7 @@ void projectMomentum(const TetMesh& mesh, const std::vector<uint32_t>& vertexPie
     if (p == kInvalidIndex || piece[p].held) continue;
     double m = mesh.mass[v];
     Vec3d r = mesh.pos[v].cast<double>() - center[p];
-    torque[p] += cross(r, correction(v)) * m;
+    torque[p] += cross(r, (goals[v] - mesh.pos[v]).cast<double>()) * m;
     double rr = dot(r, r);
     inertia[p] += Mat3d::diagonal(rr * m, rr * m, rr * m);
     Mat3d outer = Mat3d::zero();

@@ -3,7 +3,6 @@
 #pragma once
 
 #include <cstdint>
-#include <span>
 #include <vector>
 
 #include "core/mat3.hpp"
@@ -25,11 +24,8 @@ struct MomentumScratch {
   std::vector<uint8_t> apply;
 };
 
-// `vertexPiece` gives each vertex's piece (kInvalidIndex when in no valid
-// tet). The sweeps started from x + `start` (the loads' displacement; empty
-// when none): the correction is goals - x - start.
+// `vertexPiece` gives each vertex's piece (kInvalidIndex when in no valid tet).
 void projectMomentum(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, uint32_t pieceCount,
-                     const std::vector<uint8_t>& pinned, std::span<const Vec3f> start, std::vector<Vec3f>& goals,
-                     MomentumScratch& scratch);
+                     const std::vector<uint8_t>& pinned, std::vector<Vec3f>& goals, MomentumScratch& scratch);
 
 }  // namespace csmfrac

@@ -31,25 +31,24 @@ void freePieceInertia(const TetMesh& mesh, const std::vector<uint32_t>& vertexPi
   }
 }
 
-// The rigid motion the loads' displacement gives each released free piece
-// they act on: A = sum m d / M, and dW = I^-1 sum m r x d about its centre.
-void rigidLoad(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, std::span<const Vec3f> load,
+// The rigid acceleration the force handles give each released free piece
+// they pull on: A = sum m a / M, and dW = I^-1 sum m r x a about its centre.
+void rigidLoad(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, const std::vector<Vec3f>& accel,
                ReleaseScratch& s) {
   const std::size_t np = s.piece.size();
   freePieceInertia(mesh, vertexPiece, s);
   s.loadLinear.assign(np, Vec3d{});
   s.loadAngular.assign(np, Vec3d{});
-  if (load.empty()) return;
   std::vector<Vec3d>& torque = s.spin;  // free until restoreAngularMomentum
   torque.assign(np, Vec3d{});
   for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
     const uint32_t p = vertexPiece[v];
     if (!s.freeReleased(p) || !mesh.vertexValid[v]) continue;
     const double m = mesh.mass[v];
-    const Vec3d d = load[v].cast<double>();
-    s.loadLinear[p] += d * m;
-    torque[p] += cross(mesh.pos[v].cast<double>() - s.center[p], d) * m;
-    if (load[v].x != 0.0f || load[v].y != 0.0f || load[v].z != 0.0f) s.piece[p].loaded = true;
+    const Vec3d a = accel[v].cast<double>();
+    s.loadLinear[p] += a * m;
+    torque[p] += cross(mesh.pos[v].cast<double>() - s.center[p], a) * m;
+    if (accel[v].x != 0.0f || accel[v].y != 0.0f || accel[v].z != 0.0f) s.piece[p].loaded = true;
   }
   for (std::size_t p = 0; p < np; ++p) {
     Mat3d inv;
@@ -63,7 +62,7 @@ void rigidLoad(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, st
 
 void splitReleasedPull(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, uint32_t pieceCount,
                        const std::vector<uint8_t>& pinned, const std::vector<uint32_t>& seeds,
-                       const std::vector<Vec3f>& goals, const Vec3f& gravity, std::span<const Vec3f> load,
+                       const std::vector<Vec3f>& goals, const Vec3f& gravity, const std::vector<Vec3f>& accel,
                        float alphaOverDt, float dt, float recoil, ReleaseScratch& scratch) {
   const std::size_t nv = mesh.vertexCount();
   scratch.piece.assign(pieceCount, ReleaseScratch::Piece{});
@@ -74,18 +73,18 @@ void splitReleasedPull(const TetMesh& mesh, const std::vector<uint32_t>& vertexP
     const uint32_t p = vertexPiece[v];
     if (p != kInvalidIndex && pinned[v]) scratch.piece[p].held = true;
   }
-  rigidLoad(mesh, vertexPiece, load, scratch);
+  rigidLoad(mesh, vertexPiece, accel, scratch);
   const float keep = (1.0f - recoil) * dt;
   for (std::size_t v = 0; v < nv; ++v) {
     const uint32_t p = vertexPiece[v];
     if (p == kInvalidIndex || !scratch.piece[p].released || pinned[v] || !mesh.vertexValid[v]) continue;
     Vec3f pull = (goals[v] - mesh.pos[v]) * alphaOverDt;
     if (scratch.piece[p].held) {
-      pull += gravity * dt;
+      pull += (gravity + accel[v]) * dt;
     } else if (scratch.piece[p].loaded) {
       const Vec3d r = mesh.pos[v].cast<double>() - scratch.center[p];
-      const Vec3d carried = (scratch.loadLinear[p] + cross(scratch.loadAngular[p], r)) * double(alphaOverDt);
-      pull -= carried.cast<float>();
+      const Vec3d carried = accel[v].cast<double>() - scratch.loadLinear[p] - cross(scratch.loadAngular[p], r);
+      pull += (carried * double(dt)).cast<float>();
     }
     scratch.shift[v] = pull * keep;
   }

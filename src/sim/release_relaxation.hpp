@@ -8,7 +8,6 @@
 #pragma once
 
 #include <cstdint>
-#include <span>
 #include <vector>
 
 #include "core/mat3.hpp"
@@ -31,8 +30,8 @@ struct ReleaseScratch {
   std::vector<double> mass;
   std::vector<Vec3d> center;
   std::vector<Mat3d> inertia;
-  // Per loaded piece: the rigid motion of the loads' displacement, linear
-  // and angular about its centre; per free released piece, the spin
+  // Per loaded piece: the rigid acceleration the force handles give it,
+  // linear and angular about its centre; per free released piece, the spin
   // that gives back the angular momentum its moves took.
   std::vector<Vec3d> loadLinear, loadAngular, spin;
   std::vector<Vec3f> shift;  // per vertex: its move this step, zero where not released
@@ -41,20 +40,19 @@ struct ReleaseScratch {
 // Before the velocity update, with current piece labels: every free vertex
 // of a piece that holds one of `seeds` (the vertices the last step's cuts
 // touched) is released. The part of its goal pull p = alpha (g - x) / dt
-// that the cut released: in a piece no handle holds, all of it but the
-// rigid motion the loads give it (the sweeps started from x + `load`, the
-// force handles' displacement, empty when none; the momentum projection
-// left p the impulse and torque of that displacement, so a free piece a
-// force pulls at one end accelerates as a whole, and that part, (A + dW x
-// r) alpha / dt with A and dW the rigid motion of `load`, stays in its
-// velocity); in a held piece, what is beyond holding up gravity (a piece
-// hanging at rest needs p = -gravity dt, and that part stays). Writes the
-// move (1 - recoil) * released * dt into scratch.shift (zero for every
-// other vertex); the caller takes p - shift / dt into the velocity and
-// adds shift to the position.
+// that the cut released: in a piece no handle holds, all of it (the
+// momentum projection left that pull no net impulse or torque) but what
+// carries the force handles' load through it (a free piece that a force
+// pulls at one end accelerates as a whole because its pull takes
+// (A + dW x r - accel) dt to every vertex, A and dW the rigid motion the
+// load gives it; that part stays in its velocity); in a held piece, what
+// is beyond holding up gravity and the force handles (a piece hanging at
+// rest needs p = -(gravity + accel) dt, and that part stays). Writes the move (1 - recoil) * released * dt into
+// scratch.shift (zero for every other vertex); the caller takes
+// p - shift / dt into the velocity and adds shift to the position.
 void splitReleasedPull(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, uint32_t pieceCount,
                        const std::vector<uint8_t>& pinned, const std::vector<uint32_t>& seeds,
-                       const std::vector<Vec3f>& goals, const Vec3f& gravity, std::span<const Vec3f> load,
+                       const std::vector<Vec3f>& goals, const Vec3f& gravity, const std::vector<Vec3f>& accel,
                        float alphaOverDt, float dt, float recoil, ReleaseScratch& scratch);
 
 // After the positions moved: every free piece that was released gets back,

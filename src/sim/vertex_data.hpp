@@ -21,7 +21,6 @@ struct VertexData {
   std::vector<uint8_t> pinned;           // held by a kinematic handle or the grab: the sweeps leave it
   std::vector<int32_t> kinematicHandle;  // fixed or scripted handle holding it, -1 if none
   std::vector<Vec3f> externalAccel;      // from force handles, this step
-  bool loaded = false;                   // some force handle acts this step
   std::vector<std::vector<uint32_t>> handleVertices;  // per handle, ascending
   std::vector<double> handleMass;        // per handle: mass of its valid vertices
   std::vector<Vec3d> handlePivot;        // per handle: its rotation pivot (scripted handles)

@@ -1,18 +1,15 @@
 // One world step (thesis §4.1–4.3), read top to bottom:
 //   handles    kinematic vertices (fixed, scripted, grabbed) move to where
 //              they must be at t + dt; force handles whose window holds t
-//              set this step's external accelerations a (a force acts over
+//              set this step's external accelerations (a force acts over
 //              the step that starts inside its window)
 //   sweeps     shape matching over all clusters (Gauss-Seidel, Jacobi or
-//              coloured Gauss-Seidel), from the positions displaced by the
-//              loads, x + dt^2 a / alpha, so the sweeps carry a force
-//              through the material; the last sweep stores each cluster's
-//              stretch analysis
+//              coloured Gauss-Seidel); the last sweep stores each
+//              cluster's stretch analysis
 //   momentum   piece labels brought up to date, then the net impulse and
 //              torque of the sweeps' corrections removed from every free
 //              piece (src/sim/momentum_projection.cpp)
-//   integrate  v += alpha (g - x) / dt + dt gravity (eq. 4.16; the loads
-//              are in g - x, giving dt a), internal
+//   integrate  v += alpha (g - x) / dt + dt f / m (eq. 4.16), internal
 //              damping of the non-rigid part of v, x += dt v (eq. 4.17);
 //              in the step after a cut, the pieces it split take only
 //              fracture.recoil of the pull into v and the rest into x
@@ -67,7 +64,6 @@ void World::State::stageHandles(const StepContext& ctx) {
     vd.pinned[v] = 1;
   }
   std::fill(vd.externalAccel.begin(), vd.externalAccel.end(), Vec3f{});
-  vd.loaded = false;
   for (std::size_t h = 0; h < settings.handles.size(); ++h) {
     const HandleSpec& spec = settings.handles[h];
     if (spec.type != HandleSpec::Type::Force) continue;
@@ -75,13 +71,11 @@ void World::State::stageHandles(const StepContext& ctx) {
     // The total force is spread by mass: every selected vertex gets F / M.
     const Vec3f accel = (spec.force / vd.handleMass[h]).cast<float>();
     for (uint32_t v : vd.handleVertices[h]) vd.externalAccel[v] += accel;
-    vd.loaded = true;
   }
 }
 
-void World::State::stageSweeps(const StepContext& ctx) {
+void World::State::stageSweeps() {
   sim.work = sim.mesh.pos;
-  applyLoads(ctx);
   SweepParams params;
   params.iterations = settings.material.iterations;
   params.warmRotationIterations = settings.solver.rotationIterations;
@@ -97,29 +91,9 @@ void World::State::stageSweeps(const StepContext& ctx) {
   }
 }
 
-// The force handles' loads enter the solve: their vertices start the sweeps
-// displaced by dt^2 a / alpha, so the clusters spread the load through the
-// material in the same iterations that hold it together, and the update
-// alpha (p - x) / dt gives them the impulse dt a. Applied after the sweeps
-// instead (the thesis's v += dt f / m), a load runs ahead of the material
-// by dt^2 a / alpha every step and drags its vertices out of the piece.
-void World::State::applyLoads(const StepContext& ctx) {
-  const VertexData& vd = sim.vertices;
-  sim.loadShift.clear();
-  if (!vd.loaded) return;
-  const float scale = ctx.dt * ctx.dt / float(settings.material.alpha);
-  sim.loadShift.assign(sim.mesh.vertexCount(), Vec3f{});
-  for (std::size_t v = 0; v < sim.mesh.vertexCount(); ++v) {
-    if (vd.pinned[v] || !sim.mesh.vertexValid[v]) continue;
-    sim.loadShift[v] = vd.externalAccel[v] * scale;
-    sim.work[v] += sim.loadShift[v];
-  }
-}
-
 void World::State::stageMomentum() {
   sim.pieces.refresh(sim.mesh);
-  projectMomentum(sim.mesh, sim.pieces.vertexPiece, sim.pieces.count, sim.vertices.pinned, sim.loadShift, sim.work,
-                  sim.momentum);
+  projectMomentum(sim.mesh, sim.pieces.vertexPiece, sim.pieces.count, sim.vertices.pinned, sim.work, sim.momentum);
 }
 
 void World::State::stageIntegrate(const StepContext& ctx) {
@@ -134,12 +108,13 @@ void World::State::stageIntegrate(const StepContext& ctx) {
   std::vector<Vec3f>& shift = sim.release.shift;
   if (release)
     splitReleasedPull(mesh, sim.pieces.vertexPiece, sim.pieces.count, sim.vertices.pinned, sim.releaseSeeds,
-                      sim.work, gravity, sim.loadShift, ctx.alphaOverDt, dt, float(settings.fracture.recoil),
-                      sim.release);
+                      sim.work, gravity, sim.vertices.externalAccel, ctx.alphaOverDt, dt,
+                      float(settings.fracture.recoil), sim.release);
   const float invDt = 1.0f / dt;
   for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
     if (sim.vertices.pinned[v] || !mesh.vertexValid[v]) continue;
-    mesh.vel[v] = mesh.vel[v] + (sim.work[v] - mesh.pos[v]) * ctx.alphaOverDt + gravity * dt;
+    mesh.vel[v] =
+        mesh.vel[v] + (sim.work[v] - mesh.pos[v]) * ctx.alphaOverDt + (gravity + sim.vertices.externalAccel[v]) * dt;
     if (release) mesh.vel[v] -= shift[v] * invDt;
   }
   // Internal damping acts on the new velocities at the positions they
@@ -196,7 +171,7 @@ void World::step() {
   }
   {
     ScopedTimer timer(profile.stageMs[kSweeps]);
-    s.stageSweeps(ctx);
+    s.stageSweeps();
   }
   {
     ScopedTimer timer(profile.stageMs[kMomentum]);

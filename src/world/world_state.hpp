@@ -63,9 +63,6 @@ struct SimState {
   std::size_t deadTets = 0;  // invalid tets stored (counted as cuts kill them)
   // Scratch, kept between steps so a step allocates nothing.
   std::vector<Vec3f> work;  // working positions p of the sweeps
-  // This step's displacement of the force handles' vertices that the sweeps
-  // start from, dt^2 a / alpha; empty when no force acts.
-  std::vector<Vec3f> loadShift;
   JacobiScratch jacobi;
   ClusterColoring coloring;
   MomentumScratch momentum;
@@ -115,8 +112,7 @@ struct World::State {
 
   // Stages of a step (src/world/step.cpp), in order.
   void stageHandles(const StepContext& ctx);
-  void stageSweeps(const StepContext& ctx);
-  void applyLoads(const StepContext& ctx);
+  void stageSweeps();
   void stageMomentum();
   void stageIntegrate(const StepContext& ctx);
   void stageDetect();

@@ -151,41 +151,6 @@ TEST(WorldHandles, ForceHandleAddsImpulse) {
   test::measured("worst relative impulse error", worst);
 }
 
-// A free bar pulled at one end by a force that would move the loaded
-// vertices 0.2 m a step on their own (2 cells): the load enters the solve,
-// so the clusters carry it through the bar, which accelerates as a whole
-// at F / M with its loaded end in shape. When the force acted after the
-// sweeps instead, the loaded layer ran ahead of the bar by dt^2 a / alpha
-// (about 2 cells) and its edges ended 3-4x their rest length.
-TEST(WorldHandles, AForceCarriesTheWholeObjectWithoutStretchingItsEnd) {
-  const double force = 1300.0;  // N, on the x = 1 layer: 2 kg of a 40 kg bar, 650 m/s^2 on its own
-  WorldSettings settings = test::freeSettings(SweepType::GaussSeidel, 100, 0.9);
-  settings.handles = {test::forceBox("pull", {0.99, -1, -1}, {2, 2, 2}, {force, 0.0, 0.0}, 1.0)};
-  World world(test::gridBox({0, 0, 0}, {1.0, 0.2, 0.2}, 10, 2, 2), settings);
-  const int steps = 20;
-  for (int i = 0; i < steps; ++i) world.step();
-  const TetMesh& mesh = world.mesh();
-  const test::Momentum m = test::momentum(mesh, world.positions(), world.velocities());
-  double mass = 0.0;
-  for (float vm : mesh.mass) mass += vm;
-  const double dt = settings.solver.dtSeconds;
-  EXPECT_NEAR(m.linear.x(), force * dt * steps, 1e-3 * force * dt * steps);
-  double worst = 1.0;
-  for (uint32_t t = 0; t < mesh.tetCount(); ++t)
-    for (int a = 0; a < 4; ++a)
-      for (int b = a + 1; b < 4; ++b) {
-        const uint32_t i = mesh.tets[t][a], j = mesh.tets[t][b];
-        worst = std::max(worst, double(norm(world.positions()[i] - world.positions()[j]) /
-                                       norm(mesh.restPos[i] - mesh.restPos[j])));
-      }
-  test::measured("worst edge stretch", worst);
-  EXPECT_LT(worst, 1.5);
-  // The bar's far end moves with it: its speed is the bar's, F t / M.
-  const double expected = force * dt * steps / mass;
-  for (std::size_t v = 0; v < mesh.vertexCount(); ++v)
-    if (mesh.restPos[v].x < 0.01f) EXPECT_NEAR(world.velocities()[v].x, expected, 0.25 * expected) << "vertex " << v;
-}
-
 TEST(WorldHandles, EmptySelectionThrowsNamingHandle) {
   WorldSettings settings = pullSettings();
   settings.handles.push_back(test::fixedBox("grip-between-vertices", {0.3, 0.3, 0.3}, {0.45, 0.45, 0.45}));

@@ -22,14 +22,15 @@ Vec3d angularMomentum(const TetMesh& mesh, const std::vector<Vec3f>& x, const st
 
 // One release step as stageIntegrate takes it (no damping).
 void releaseStep(TetMesh& mesh, const std::vector<uint8_t>& pinned, const std::vector<Vec3f>& goals,
-                 const Vec3f& gravity, float recoil, bool restore, const std::vector<Vec3f>& load = {}) {
+                 const Vec3f& gravity, float recoil, bool restore, std::vector<Vec3f> accel = {}) {
   const std::vector<uint32_t> piece(mesh.vertexCount(), 0);
   const std::vector<uint32_t> seeds{0};
+  if (accel.empty()) accel.assign(mesh.vertexCount(), Vec3f{});
   ReleaseScratch scratch;
-  splitReleasedPull(mesh, piece, 1, pinned, seeds, goals, gravity, load, kAlpha / kDt, kDt, recoil, scratch);
+  splitReleasedPull(mesh, piece, 1, pinned, seeds, goals, gravity, accel, kAlpha / kDt, kDt, recoil, scratch);
   for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
     if (pinned[v]) continue;
-    mesh.vel[v] = mesh.vel[v] + (goals[v] - mesh.pos[v]) * (kAlpha / kDt) + gravity * kDt -
+    mesh.vel[v] = mesh.vel[v] + (goals[v] - mesh.pos[v]) * (kAlpha / kDt) + (gravity + accel[v]) * kDt -
                   scratch.shift[v] * (1.0f / kDt);
     mesh.pos[v] = mesh.pos[v] + mesh.vel[v] * kDt + scratch.shift[v];
   }
@@ -80,11 +81,10 @@ TEST(ReleaseRelaxation, AHeldPieceAtRestGetsNoKick) {
 }
 
 // A free grid box that a force handle pulls at its +x end, accelerating as
-// a whole: the sweeps started from its vertices displaced by the load,
-// dt^2 accel / alpha, and spread that into the rigid motion (A + dW x r)
-// the load gives it, so its pull is (A + dW x r) dt per vertex. None of
-// that is released: after the step every vertex moves with that rigid
-// motion.
+// a whole: its pull carries the load from the pulled end to the rest,
+// (A + dW x r - accel) dt per vertex, A and dW the rigid motion the load
+// gives it. None of that is released: after the step every vertex moves
+// with that rigid motion.
 TEST(ReleaseRelaxation, AFreePieceUnderAForceKeepsThePullThatCarriesIt) {
   TetMesh mesh = test::gridBox({-0.5, -0.5, -0.5}, {1.0, 1.0, 1.0}, 3, 3, 3);
   const std::size_t nv = mesh.vertexCount();
@@ -111,14 +111,13 @@ TEST(ReleaseRelaxation, AFreePieceUnderAForceKeepsThePullThatCarriesIt) {
   Mat3d inv;
   ASSERT_TRUE(invert(inertia, inv));
   const Vec3d linear = force / mass, angular = inv * torque;
-  std::vector<Vec3f> rigid(nv), goals(nv), load(nv);
+  std::vector<Vec3f> rigid(nv), goals(nv);
   for (std::size_t v = 0; v < nv; ++v) {
     rigid[v] = (linear + cross(angular, mesh.pos[v].cast<double>() - center)).cast<float>();
     mesh.vel[v] = Vec3f{};
-    goals[v] = mesh.pos[v] + rigid[v] * (kDt * kDt / kAlpha);
-    load[v] = accel[v] * (kDt * kDt / kAlpha);
+    goals[v] = mesh.pos[v] + (rigid[v] - accel[v]) * (kDt * kDt / kAlpha);
   }
-  releaseStep(mesh, pinned, goals, Vec3f{}, 0.0f, true, load);
+  releaseStep(mesh, pinned, goals, Vec3f{}, 0.0f, true, accel);
   for (std::size_t v = 0; v < nv; ++v) EXPECT_LT(norm(mesh.vel[v] - rigid[v] * kDt), 1e-4f) << "vertex " << v;
 }
 
