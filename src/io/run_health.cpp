@@ -20,6 +20,10 @@ namespace {
 constexpr double kReachMargin = 0.1;
 // Speeds are float: a free fall at exactly g t reads a rounding over it.
 constexpr double kSpeedSlack = 1.0 + 1e-4;
+// What gravity explains by time t: a body turning about a grip as it falls
+// moves its far end faster than a free fall (a uniform rod hinged at one end
+// starts with its tip at 3/2 g), so gravity explains 3/2 g t, not g t.
+constexpr double kLeverFactor = 1.5;
 // A surface edge this many times its rest length is taffy, not a crack.
 constexpr double kTaffyStretch = 3.0;
 
@@ -48,7 +52,7 @@ struct LoadBounds {
 LoadBounds loadBounds(const World& world, const LoadReach& reach) {
   const double t = world.time();
   const double extraSpeed = forceSpeed(world.settings(), world.handleVertices(), world.mesh(), t);
-  return {kSpeedFactor * (reach.handleSpeed + extraSpeed) + reach.gravity * t, extraSpeed * t};
+  return {kSpeedFactor * (reach.handleSpeed + extraSpeed) + kLeverFactor * reach.gravity * t, extraSpeed * t};
 }
 
 // How far outside the box p is, less any part along gravity (falling).

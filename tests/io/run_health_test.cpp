@@ -50,12 +50,27 @@ TEST(RunHealth, PulledBarStaysHealthy) {
   EXPECT_GT(h.surfaceEdges, 100u);
   EXPECT_GT(h.maxSpeed, 0.0);
   EXPECT_LT(h.maxSpeed, h.speedLimit);
-  // 30 frames of 1/60 s: 3 x 0.2 m/s plus 9.81 m/s^2 x 0.5 s.
-  EXPECT_NEAR(h.speedLimit, 0.6 + 9.81 * 0.5, 1e-9);
+  // 30 frames of 1/60 s: 3 x 0.2 m/s plus 3/2 x 9.81 m/s^2 x 0.5 s.
+  EXPECT_NEAR(h.speedLimit, 0.6 + 1.5 * 9.81 * 0.5, 1e-9);
   EXPECT_GT(h.worstTetStretch, 1.0);
   EXPECT_LT(h.worstTetStretch, 1.5);
   EXPECT_GT(h.worstEdgeStretch, 1.0);
   EXPECT_LT(h.worstEdgeStretch, 1.5);
+}
+
+// A cantilever sagging under its own weight is healthy. Its top edge next
+// to the wall turns about the wall as it falls and starts a little faster
+// than a free fall (0.165 m/s after one step, against g dt = 0.164): with
+// gravity explaining only g t, the watch called this first scene of every
+// new user unstable at frame 1.
+TEST(RunHealth, ASaggingCantileverIsHealthy) {
+  World world(test::gridBox({0, 0, 0}, {2.0, 0.4, 0.4}, 20, 4, 4), test::heldBarSettings(SweepType::GaussSeidel, 100));
+  HealthWatch watch(world);
+  for (int frame = 1; frame <= 60; ++frame) {
+    world.stepFrame();
+    EXPECT_FALSE(watch.check(world, frame)) << watch.warning();
+  }
+  EXPECT_EQ(measureHealth(world, watch).unstableFrame, 0);
 }
 
 TEST(RunHealth, AnEscapedVertexIsNamedOnItsFrame) {
