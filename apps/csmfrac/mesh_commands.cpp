@@ -16,11 +16,22 @@ struct MeshArgs {
   std::string file;
   std::string out;
   std::string switches = kDefaultTetGenSwitches;
+  TetGenLimits limits{600.0, 0.0, "--tetgen-seconds", "--tetgen-memory-mb"};
 };
+
+// TetGen's budget, as options of both mesh commands.
+void addTetGenLimitOptions(CLI::App* command, MeshArgs& args) {
+  command->add_option("--tetgen-seconds", args.limits.seconds, "TetGen's time budget in seconds (default 600)")
+      ->check(CLI::PositiveNumber);
+  command
+      ->add_option("--tetgen-memory-mb", args.limits.memoryMb,
+                   "TetGen's memory budget in MB (default: half of this machine's memory)")
+      ->check(CLI::PositiveNumber);
+}
 
 int meshInfo(const MeshArgs& args) {
   BuildReport report;
-  TetMesh mesh = buildTetMesh(readMeshFile(args.file, args.switches), 1.0, &report);
+  TetMesh mesh = buildTetMesh(readMeshFile(args.file, args.switches, args.limits), 1.0, &report);
   Vec3f lo{std::numeric_limits<float>::max(), std::numeric_limits<float>::max(), std::numeric_limits<float>::max()};
   Vec3f hi = -lo;
   for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
@@ -64,7 +75,7 @@ int meshInfo(const MeshArgs& args) {
 
 int meshTetrahedralize(const MeshArgs& args) {
   TriangleSurface surface = readSurface(args.file);
-  RawTetMesh raw = tetrahedralize(surface, args.switches);
+  RawTetMesh raw = tetrahedralize(surface, args.switches, args.limits);
   raw.source = args.file;
   TetMesh mesh = buildTetMesh(raw);  // validate before writing anything
   writeTetGen(mesh, args.out);
@@ -84,6 +95,7 @@ void addMeshCommands(CLI::App& app, Action& action) {
   CLI::App* info = mesh->add_subcommand("info", "Print counts, volume and checks of a mesh or surface file");
   info->add_option("file", infoArgs->file, ".node/.ele, .msh, or a surface (.obj/.stl/.ply)")->required();
   info->add_option("--switches", infoArgs->switches, "TetGen switches for surface files");
+  addTetGenLimitOptions(info, *infoArgs);
   info->callback([infoArgs, &action] { action = [infoArgs] { return meshInfo(*infoArgs); }; });
 
   auto tetArgs = std::make_shared<MeshArgs>();
@@ -91,6 +103,7 @@ void addMeshCommands(CLI::App& app, Action& action) {
   tet->add_option("surface", tetArgs->file, "Surface file (.obj, .stl, .ply)")->required();
   tet->add_option("-o,--out", tetArgs->out, "Output .node (the .ele is written beside it)")->required();
   tet->add_option("--switches", tetArgs->switches, "TetGen switches (default pq1.414)");
+  addTetGenLimitOptions(tet, *tetArgs);
   tet->callback([tetArgs, &action] { action = [tetArgs] { return meshTetrahedralize(*tetArgs); }; });
 }
 

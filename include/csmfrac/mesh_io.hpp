@@ -34,13 +34,17 @@ RawTetMesh readGmsh(const std::string& path);
 // OBJ, STL (ascii or binary) or PLY (ascii, binary little/big endian).
 TriangleSurface readSurface(const std::string& path);
 
+
 // Tetrahedralizes a closed surface with the TetGen library.
-// `switches` as for the tetgen program (e.g. "pq1.414a0.01"); "Q" is added.
-RawTetMesh tetrahedralize(const TriangleSurface& surface, const std::string& switches);
+// `switches` as for the tetgen program (e.g. "pq1.414a0.01"; the ones
+// csmfrac accepts are listed in docs/scenes.md); "Q" is added.
+RawTetMesh tetrahedralize(const TriangleSurface& surface, const std::string& switches,
+                          const TetGenLimits& limits = {});
 
 
 // Any supported tet mesh or surface file, chosen by extension
 // (.node/.ele, .msh, .obj/.stl/.ply -> tetrahedralized with `switches`).
-RawTetMesh readMeshFile(const std::string& path, const std::string& switches = kDefaultTetGenSwitches);
+RawTetMesh readMeshFile(const std::string& path, const std::string& switches = kDefaultTetGenSwitches,
+                        const TetGenLimits& limits = {});
 
 }  // namespace csmfrac

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "csmfrac/generators.hpp"
 #include "csmfrac/settings.hpp"
 #include "csmfrac/tet_mesh.hpp"
 
@@ -16,6 +17,7 @@ struct MeshSource {
   Kind kind = Kind::File;
   std::string file;      // File: resolved against the scene's folder
   std::string switches;  // File (surfaces) and TetGenBox
+  TetGenLimits tetgen;   // File (surfaces) and TetGenBox: TetGen's budget
   double edgeLength = 1.0;              // SingleTet
   Vec3d origin{0, 0, 0}, size{1, 1, 1};  // GridBox, TetGenBox
   int cells[3] = {4, 4, 4};              // GridBox

@@ -6,12 +6,8 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cerrno>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <limits>
-#include <sstream>
 
 #include "csmfrac/error.hpp"
 #include "csmfrac/mesh_io.hpp"
@@ -19,6 +15,8 @@
 #include "io/scene_document.hpp"
 #include "io/scene_node.hpp"
 #include "io/scene_overrides.hpp"
+#include "io/text_lines.hpp"
+#include "mesh/tetgen_checks.hpp"
 
 namespace csmfrac {
 namespace {
@@ -68,6 +66,17 @@ std::string resolveAgainst(const std::string& baseDir, const std::string& file) 
 
 // ---- mesh ------------------------------------------------------------------
 
+// The keys of a mesh TetGen makes: its switches, checked here so that the
+// error names the key, and its budget.
+void readTetGenKeys(const SceneNode& node, MeshSource& mesh) {
+  if (auto switches = node.find("switches")) {
+    mesh.switches = switches->string();
+    if (const std::string why = checkTetGenSwitches(mesh.switches); !why.empty()) switches->fail(why);
+  }
+  if (auto v = node.find("tetgen_seconds")) mesh.tetgen.seconds = v->real(kPositive);
+  if (auto v = node.find("tetgen_memory_mb")) mesh.tetgen.memoryMb = v->real(kPositive);
+}
+
 void readMeshFileSource(const SceneNode& node, const std::string& baseDir, MeshSource& mesh) {
   const SceneNode file = node.required("file");
   const std::string name = file.nonEmptyString();
@@ -76,9 +85,11 @@ void readMeshFileSource(const SceneNode& node, const std::string& baseDir, MeshS
   if (!surface && !isOneOf(ext, kTetMeshExtensions)) {
     file.fail("\"" + name + "\" has no supported extension (.node, .ele, .msh, .obj, .stl or .ply)");
   }
-  if (auto switches = node.find("switches")) {
-    if (!surface) switches->fail("only used when \"file\" is a surface (.obj, .stl, .ply) to tetrahedralize");
-    mesh.switches = switches->string();
+  if (surface) {
+    readTetGenKeys(node, mesh);
+  } else {
+    for (const char* key : {"switches", "tetgen_seconds", "tetgen_memory_mb"})
+      node.rejectKey(key, "only used when \"file\" is a surface (.obj, .stl, .ply) to tetrahedralize");
   }
   mesh.kind = MeshSource::Kind::File;
   mesh.file = resolveAgainst(baseDir, name);
@@ -90,7 +101,8 @@ void readBoxExtent(const SceneNode& node, MeshSource& mesh) {
 }
 
 MeshSource readMesh(const SceneNode& node, const std::string& baseDir) {
-  node.expectObject({"file", "switches", "generator", "edge", "origin", "size", "cells", "reorder"});
+  node.expectObject({"file", "switches", "tetgen_seconds", "tetgen_memory_mb", "generator", "edge", "origin", "size",
+                     "cells", "reorder"});
   bool reorder = false;
   if (auto v = node.find("reorder")) reorder = v->choice<bool>({{"none", false}, {"morton", true}});
   const bool hasFile = node.has("file");
@@ -115,11 +127,12 @@ MeshSource readMesh(const SceneNode& node, const std::string& baseDir) {
   const std::string why = "is not used by generator \"" + generator.string() + "\"";
   switch (mesh.kind) {
     case MeshSource::Kind::SingleTet:
-      for (const char* key : {"origin", "size", "cells", "switches"}) node.rejectKey(key, why);
+      for (const char* key : {"origin", "size", "cells", "switches", "tetgen_seconds", "tetgen_memory_mb"})
+        node.rejectKey(key, why);
       if (auto edge = node.find("edge")) mesh.edgeLength = edge->real(kPositive);
       break;
     case MeshSource::Kind::GridBox:
-      for (const char* key : {"edge", "switches"}) node.rejectKey(key, why);
+      for (const char* key : {"edge", "switches", "tetgen_seconds", "tetgen_memory_mb"}) node.rejectKey(key, why);
       readBoxExtent(node, mesh);
       if (auto cells = node.find("cells")) {
         if (!cells->json().is_array() || cells->json().size() != 3) {
@@ -138,7 +151,7 @@ MeshSource readMesh(const SceneNode& node, const std::string& baseDir) {
       for (const char* key : {"edge", "cells"}) node.rejectKey(key, why);
       readBoxExtent(node, mesh);
       mesh.switches = kDefaultTetGenSwitches;
-      if (auto switches = node.find("switches")) mesh.switches = switches->string();
+      readTetGenKeys(node, mesh);
       break;
     case MeshSource::Kind::File:
       break;
@@ -368,19 +381,6 @@ Scene readScene(const Json& document, const std::string& sourceName, const std::
   return scene;
 }
 
-std::string readSceneText(const std::string& path) {
-  std::error_code ec;
-  if (fs::is_directory(path, ec)) {
-    throw Error(ErrorKind::Io, path + ": cannot read the scene file: it is a directory");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(ErrorKind::Io, path + ": cannot open the scene file: " + std::strerror(errno));
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw Error(ErrorKind::Io, path + ": cannot read the scene file: " + std::strerror(errno));
-  return text.str();
-}
-
 }  // namespace
 
 Scene parseScene(const std::string& jsonText, const std::string& sourceName, const std::string& baseDir,
@@ -392,7 +392,7 @@ Scene parseScene(const std::string& jsonText, const std::string& sourceName, con
 
 Scene loadScene(const std::string& path, const std::vector<std::string>& overrides) {
   const std::string baseDir = fs::path(path).parent_path().string();
-  Scene scene = parseScene(readSceneText(path), path, baseDir, overrides);
+  Scene scene = parseScene(io::readFileBytes(path, "the scene file"), path, baseDir, overrides);
   scene.path = path;
   return scene;
 }

@@ -16,13 +16,13 @@ const char* switchesOrDefault(const std::string& switches) {
 RawTetMesh buildSource(const MeshSource& mesh) {
   switch (mesh.kind) {
     case MeshSource::Kind::File:
-      return readMeshFile(mesh.file, switchesOrDefault(mesh.switches));
+      return readMeshFile(mesh.file, switchesOrDefault(mesh.switches), mesh.tetgen);
     case MeshSource::Kind::SingleTet:
       return makeSingleTet(mesh.edgeLength);
     case MeshSource::Kind::GridBox:
       return makeGridBox(mesh.origin, mesh.size, mesh.cells[0], mesh.cells[1], mesh.cells[2]);
     case MeshSource::Kind::TetGenBox:
-      return makeTetGenBox(mesh.origin, mesh.size, switchesOrDefault(mesh.switches));
+      return makeTetGenBox(mesh.origin, mesh.size, switchesOrDefault(mesh.switches), mesh.tetgen);
   }
   throw Error(ErrorKind::Usage, "loadSceneMesh: unknown mesh source kind");
 }

@@ -10,19 +10,19 @@
 
 namespace csmfrac {
 
-RawTetMesh tetrahedralize(const TriangleSurface& surface, const std::string& switches) {
+RawTetMesh tetrahedralize(const TriangleSurface& surface, const std::string& switches, const TetGenLimits& limits) {
   std::vector<std::vector<uint32_t>> facets;
   facets.reserve(surface.triangles.size());
   for (const Tri& tri : surface.triangles) facets.push_back({tri[0], tri[1], tri[2]});
-  return tetrahedralizePolygons(surface.points, facets, switches, surface.source);
+  return tetrahedralizePolygons(surface.points, facets, switches, surface.source, limits);
 }
 
-RawTetMesh readMeshFile(const std::string& path, const std::string& switches) {
+RawTetMesh readMeshFile(const std::string& path, const std::string& switches, const TetGenLimits& limits) {
   const std::string extension = io::fileExtension(path);
   if (extension == ".node" || extension == ".ele") return readTetGen(path);
   if (extension == ".msh") return readGmsh(path);
   if (extension == ".obj" || extension == ".stl" || extension == ".ply") {
-    return tetrahedralize(readSurface(path), switches);
+    return tetrahedralize(readSurface(path), switches, limits);
   }
   // readTetGen accepts a base name ("cube.1" as tetgen names its output);
   // allow it here too when the .node file exists.

@@ -1,23 +1,65 @@
 #include "io/text_lines.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 #include <iterator>
 
 #include "csmfrac/error.hpp"
 
 namespace csmfrac::io {
 
-std::string readFileBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw Error(ErrorKind::Io, locate(path, 0, std::string("cannot open file: ") + std::strerror(errno)));
+namespace {
+
+const char* fileKind(mode_t mode) {
+  if (S_ISFIFO(mode)) return "a FIFO";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a regular file";
+}
+
+// Closes the file on every path out of readFileBytes.
+struct FileDescriptor {
+  int fd;
+  ~FileDescriptor() {
+    if (fd >= 0) ::close(fd);
   }
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw Error(ErrorKind::Io, locate(path, 0, "cannot read file"));
+};
+
+}  // namespace
+
+std::string readFileBytes(const std::string& path, const std::string& noun, std::uint64_t maxBytes) {
+  const auto fail = [&](const std::string& why) { throw Error(ErrorKind::Io, locate(path, 0, why)); };
+  // Non-blocking, so that opening a FIFO does not wait for a writer.
+  FileDescriptor file{::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC)};
+  if (file.fd < 0) fail("cannot open " + noun + ": " + std::strerror(errno));
+  struct stat info {};
+  if (::fstat(file.fd, &info) != 0) fail("cannot read " + noun + ": " + std::strerror(errno));
+  if (S_ISDIR(info.st_mode)) fail("cannot read " + noun + ": it is a directory");
+  if (!S_ISREG(info.st_mode)) fail("cannot read " + noun + ": it is " + fileKind(info.st_mode) + ", not a regular file");
+  const auto tooBig = [&](std::uint64_t size) {
+    fail("cannot read " + noun + ": it is " + std::to_string(size) + " bytes, over the limit of " +
+         std::to_string(maxBytes) + " bytes");
+  };
+  if (std::uint64_t(info.st_size) > maxBytes) tooBig(std::uint64_t(info.st_size));
+  ::fcntl(file.fd, F_SETFL, ::fcntl(file.fd, F_GETFL) & ~O_NONBLOCK);
+  std::string bytes;
+  bytes.reserve(std::size_t(info.st_size));
+  char buffer[1 << 16];
+  while (true) {
+    const ssize_t got = ::read(file.fd, buffer, sizeof buffer);
+    if (got < 0 && errno == EINTR) continue;
+    if (got < 0) fail("cannot read " + noun + ": " + std::strerror(errno));
+    if (got == 0) break;
+    bytes.append(buffer, std::size_t(got));
+    if (bytes.size() > maxBytes) tooBig(bytes.size());  // it grew while being read
+  }
   return bytes;
 }
 

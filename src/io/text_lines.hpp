@@ -12,8 +12,17 @@
 
 namespace csmfrac::io {
 
-// Whole file as bytes; throws Error(Io) "<path>: cannot open file: <reason>".
-std::string readFileBytes(const std::string& path);
+// The most bytes any reader takes from one file (1 GiB): a larger file is
+// refused, not read until memory runs out.
+inline constexpr std::uint64_t kMaxInputBytes = std::uint64_t{1} << 30;
+
+// Whole file as bytes. Only a regular file (symlinks followed) of at most
+// `maxBytes` is read: a directory, a FIFO (it would block), a device such
+// as /dev/zero (it never ends) or a larger file throws Error(Io)
+// "<path>: cannot read <noun>: <why>", as does a file that cannot be opened
+// ("<path>: cannot open <noun>: <reason>").
+std::string readFileBytes(const std::string& path, const std::string& noun = "file",
+                          std::uint64_t maxBytes = kMaxInputBytes);
 
 class TextLines {
  public:

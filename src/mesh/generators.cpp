@@ -137,7 +137,8 @@ RawTetMesh makeGridBox(const Vec3d& origin, const Vec3d& size, int nx, int ny, i
   return raw;
 }
 
-RawTetMesh makeTetGenBox(const Vec3d& origin, const Vec3d& size, const std::string& switches) {
+RawTetMesh makeTetGenBox(const Vec3d& origin, const Vec3d& size, const std::string& switches,
+                         const TetGenLimits& limits) {
   requirePositiveSize(size, "makeTetGenBox");
   if (!isFinite(origin)) throw Error(ErrorKind::Usage, "makeTetGenBox: origin must be finite");
   // Corner c has offset bit 0 -> x, bit 1 -> y, bit 2 -> z.
@@ -150,7 +151,7 @@ RawTetMesh makeTetGenBox(const Vec3d& origin, const Vec3d& size, const std::stri
   const std::vector<std::vector<uint32_t>> faces = {
       {0, 2, 6, 4}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 3, 7, 6}, {0, 1, 3, 2}, {4, 5, 7, 6}};
   const std::string source = "makeTetGenBox(" + formatVec(origin) + ", " + formatVec(size) + ", \"" + switches + "\")";
-  return tetrahedralizePolygons(corners, faces, switches, source);
+  return tetrahedralizePolygons(corners, faces, switches, source, limits);
 }
 
 }  // namespace csmfrac

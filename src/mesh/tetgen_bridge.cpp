@@ -17,21 +17,29 @@
 #include "mesh/tetgen_bridge.hpp"
 
 #include <fcntl.h>
+#include <poll.h>
 #include <pthread.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <climits>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <new>
 #include <string>
 
 #include <tetgen.h>
 
 #include "csmfrac/error.hpp"
+#include "mesh/tetgen_checks.hpp"
 
 namespace csmfrac {
 namespace {
@@ -93,6 +101,8 @@ void onChildTerminate() {
       std::rethrow_exception(thrown);
     } catch (int code) {
       childExit(ResultHeader::kThrewInt, code);
+    } catch (const std::bad_alloc&) {
+      childExit(ResultHeader::kThrewInt, 1);  // TetGen's own code for out of memory
     } catch (...) {
     }
   }
@@ -142,12 +152,33 @@ void* runTetGen(void* arg) {
   ::_exit(sent ? 0 : 1);
 }
 
-// Forks, runs TetGen in the child, and returns everything the child sent.
-std::string runInChild(tetgenio& in, char* switches, const std::string& source, int& waitStatus) {
+double monotonicSeconds() {
+  timespec now{};
+  ::clock_gettime(CLOCK_MONOTONIC, &now);
+  return double(now.tv_sec) + 1e-9 * double(now.tv_nsec);
+}
+
+// The child's side of the budget: it dies with the parent (a killed csmfrac
+// leaves no TetGen behind), and its address space is capped.
+void limitChild(pid_t parent, double memoryBytes) {
+  ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (::getppid() != parent) ::_exit(1);  // the parent died before the line above
+  if (memoryBytes > 0.0) {
+    rlimit limit{};
+    limit.rlim_cur = limit.rlim_max = rlim_t(memoryBytes);
+    ::setrlimit(RLIMIT_AS, &limit);
+  }
+}
+
+// Forks, runs TetGen in the child, and returns everything the child sent;
+// `timedOut` when the child ran past limits.seconds and was killed.
+std::string runInChild(tetgenio& in, char* switches, const std::string& source, const TetGenLimits& limits,
+                       double memoryBytes, int& waitStatus, bool& timedOut) {
   int fds[2];
   if (::pipe2(fds, O_CLOEXEC) != 0) failMesh(source, std::string("cannot start TetGen: pipe: ") + std::strerror(errno));
   std::fflush(stdout);
   std::fflush(stderr);
+  const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) {
     const int error = errno;
@@ -156,6 +187,7 @@ std::string runInChild(tetgenio& in, char* switches, const std::string& source, 
     failMesh(source, std::string("cannot start TetGen: fork: ") + std::strerror(error));
   }
   if (pid == 0) {
+    limitChild(parent, memoryBytes);
     ::close(fds[0]);
     const int devNull = ::open("/dev/null", O_WRONLY | O_CLOEXEC);
     if (devNull >= 0) {
@@ -168,7 +200,20 @@ std::string runInChild(tetgenio& in, char* switches, const std::string& source, 
   ::close(fds[1]);
   std::string bytes;
   char buffer[1 << 16];
+  const double deadline = monotonicSeconds() + limits.seconds;
+  timedOut = false;
   while (true) {
+    const double left = deadline - monotonicSeconds();
+    if (left <= 0.0) {
+      timedOut = true;
+      ::kill(pid, SIGKILL);
+      break;
+    }
+    pollfd ready{fds[0], POLLIN, 0};
+    const int waitMs = int(std::min(left * 1000.0 + 1.0, 1000.0 * 60.0));
+    const int polled = ::poll(&ready, 1, waitMs);
+    if (polled < 0 && errno == EINTR) continue;
+    if (polled == 0) continue;  // the deadline is checked above
     const ssize_t got = ::read(fds[0], buffer, sizeof buffer);
     if (got < 0 && errno == EINTR) continue;
     if (got <= 0) break;
@@ -179,41 +224,6 @@ std::string runInChild(tetgenio& in, char* switches, const std::string& source, 
   while (::waitpid(pid, &waitStatus, 0) < 0 && errno == EINTR) {
   }
   return bytes;
-}
-
-// A closed surface around a volume needs at least 4 points that do not all
-// lie in one axis plane. TetGen aborts on a zero bounding-box extent (an
-// assert in its exact predicates) instead of reporting it, so it is caught
-// here; a flat but tilted surface TetGen does report (code 10).
-void requireVolume(const std::vector<Vec3d>& points, const std::string& source) {
-  if (points.size() < 4) {
-    failMesh(source, "surface is flat: " + std::to_string(points.size()) +
-                         " points cannot enclose a volume (at least 4 needed)");
-  }
-  Vec3d low = points[0];
-  Vec3d high = points[0];
-  for (const Vec3d& p : points) {
-    for (int axis = 0; axis < 3; ++axis) {
-      low[axis] = std::min(low[axis], p[axis]);
-      high[axis] = std::max(high[axis], p[axis]);
-    }
-  }
-  const Vec3d extent = high - low;
-  const double diagonal = norm(extent);
-  if (!(diagonal > 0.0)) {
-    failMesh(source, "surface is flat: all " + std::to_string(points.size()) +
-                         " points are at the same place, so it encloses no volume");
-  }
-  // Relative, so the check does not depend on the units of the model.
-  constexpr double kFlatTolerance = 1e-9;
-  for (int axis = 0; axis < 3; ++axis) {
-    if (extent[axis] <= kFlatTolerance * diagonal) {
-      char size[128];
-      std::snprintf(size, sizeof size, "%g x %g x %g", extent.x, extent.y, extent.z);
-      failMesh(source, std::string("surface is flat: its bounding box is ") + size + " (no extent in " +
-                           "xyz"[axis] + "), so it encloses no volume");
-    }
-  }
 }
 
 // Fills TetGen's input with the points and one polygon per facet.
@@ -300,11 +310,17 @@ RawTetMesh unpackResult(const std::string& bytes, int waitStatus, const std::str
   return raw;
 }
 
+// Half of the machine's memory: TetGen's default budget.
+double defaultMemoryBytes() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), pageSize = ::sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && pageSize > 0 ? 0.5 * double(pages) * double(pageSize) : 0.0;
+}
+
 }  // namespace
 
 RawTetMesh tetrahedralizePolygons(const std::vector<Vec3d>& points,
                                   const std::vector<std::vector<uint32_t>>& facets, const std::string& switches,
-                                  const std::string& source) {
+                                  const std::string& source, const TetGenLimits& limits) {
   if (points.empty() || facets.empty()) failMesh(source, "nothing to tetrahedralize: no points or no facets");
   if (points.size() > static_cast<std::size_t>(INT_MAX) || facets.size() > static_cast<std::size_t>(INT_MAX)) {
     failMesh(source, "too many points or facets for TetGen");
@@ -312,7 +328,13 @@ RawTetMesh tetrahedralizePolygons(const std::vector<Vec3d>& points,
   for (std::size_t i = 0; i < points.size(); ++i) {
     if (!isFinite(points[i])) failMesh(source, "point " + std::to_string(i) + " has a non-finite coordinate");
   }
+  TetGenSwitchInfo info;
+  if (const std::string why = checkTetGenSwitches(switches, &info); !why.empty())
+    failMesh(source, "TetGen switches \"" + switches + "\": " + why);
   requireVolume(points, source);
+  refuseHugeMesh(points, facets, info, switches, source);
+  if (!(limits.seconds > 0.0) || !std::isfinite(limits.seconds))
+    failMesh(source, limits.secondsName + " must be a positive number of seconds");
   tetgenio in;
   fillTetGenInput(in, points, facets, source);
 
@@ -322,9 +344,26 @@ RawTetMesh tetrahedralizePolygons(const std::vector<Vec3d>& points,
   std::vector<char> commandLine(allSwitches.begin(), allSwitches.end());
   commandLine.push_back('\0');
 
+  const double memoryBytes = limits.memoryMb > 0.0 ? limits.memoryMb * 1048576.0 : defaultMemoryBytes();
   int waitStatus = 0;
-  const std::string bytes = runInChild(in, commandLine.data(), source, waitStatus);
-  return unpackResult(bytes, waitStatus, "TetGen failed with switches \"" + allSwitches + "\": ", source);
+  bool timedOut = false;
+  const std::string bytes = runInChild(in, commandLine.data(), source, limits, memoryBytes, waitStatus, timedOut);
+  const std::string failed = "TetGen failed with switches \"" + allSwitches + "\": ";
+  if (timedOut) {
+    char text[160];
+    std::snprintf(text, sizeof text, "it ran past its budget of %g s (%s); a larger volume bound (a) makes fewer tets",
+                  limits.seconds, limits.secondsName.c_str());
+    failMesh(source, failed + text);
+  }
+  ResultHeader header;
+  if (bytes.size() >= sizeof header) std::memcpy(&header, bytes.data(), sizeof header);
+  if (header.status == ResultHeader::kThrewInt && header.code == 1) {
+    char text[200];
+    std::snprintf(text, sizeof text, "out of memory: its budget is %.0f MB (%s)", memoryBytes / 1048576.0,
+                  limits.memoryName.c_str());
+    failMesh(source, failed + text);
+  }
+  return unpackResult(bytes, waitStatus, failed, source);
 }
 
 }  // namespace csmfrac

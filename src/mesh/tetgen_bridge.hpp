@@ -7,15 +7,19 @@
 #include <string>
 #include <vector>
 
+#include "csmfrac/generators.hpp"
 #include "csmfrac/tet_mesh.hpp"
 
 namespace csmfrac {
 
 // Tetrahedralizes the volume bounded by `facets` (each one planar polygon of
-// indices into `points`) with TetGen `switches` ("Q" is added). Tets come out
-// positively oriented. Throws Error(Mesh) naming `source` when TetGen fails.
+// indices into `points`) with TetGen `switches` ("Q" is added), under
+// `limits`. Tets come out positively oriented. Throws Error(Mesh) naming
+// `source` when the switches are not valid (mesh/tetgen_switches.hpp), when
+// the volume bound alone means more than kMaxTetGenTets tets, when TetGen
+// runs past its time or memory budget, or when it fails.
 RawTetMesh tetrahedralizePolygons(const std::vector<Vec3d>& points,
                                   const std::vector<std::vector<uint32_t>>& facets, const std::string& switches,
-                                  const std::string& source);
+                                  const std::string& source, const TetGenLimits& limits = {});
 
 }  // namespace csmfrac

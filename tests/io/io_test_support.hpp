@@ -12,6 +12,7 @@
 #include <string>
 
 #include "csmfrac/error.hpp"
+#include "csmfrac/mesh_io.hpp"
 #include "csmfrac/tet_mesh.hpp"
 
 namespace csmfrac::test {
@@ -30,6 +31,21 @@ inline std::string writeFile(const std::filesystem::path& dir, const std::string
   out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   EXPECT_TRUE(out.good()) << "could not write fixture " << path;
   return path.string();
+}
+
+// The closed unit cube [0,1]^3 plus `offset`, as 12 outward triangles.
+inline TriangleSurface cubeSurface(const Vec3d& offset = {0, 0, 0}, const std::string& source = "test cube") {
+  TriangleSurface s;
+  for (uint32_t c = 0; c < 8; ++c) {
+    s.points.push_back(Vec3d{double(c & 1), double((c >> 1) & 1), double((c >> 2) & 1)} + offset);
+  }
+  const uint32_t quads[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
+  for (const auto& q : quads) {
+    s.triangles.push_back({q[0], q[1], q[2]});
+    s.triangles.push_back({q[0], q[2], q[3]});
+  }
+  s.source = source;
+  return s;
 }
 
 // The message of the csmfrac::Error that `f` throws ("" and a test failure

@@ -11,20 +11,7 @@ using test::expectConsistentMesh;
 using test::freshTempDir;
 using test::writeFile;
 
-// Closed unit cube [0,1]^3 plus an optional offset, as a triangle surface.
-TriangleSurface cubeSurface(const Vec3d& offset = {0, 0, 0}) {
-  TriangleSurface s;
-  for (uint32_t c = 0; c < 8; ++c) {
-    s.points.push_back(Vec3d{double(c & 1), double((c >> 1) & 1), double((c >> 2) & 1)} + offset);
-  }
-  const uint32_t quads[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
-  for (const auto& q : quads) {
-    s.triangles.push_back({q[0], q[1], q[2]});
-    s.triangles.push_back({q[0], q[2], q[3]});
-  }
-  s.source = "test cube";
-  return s;
-}
+using test::cubeSurface;
 
 TEST(IoTetrahedralize, UnitCubeIsFilledQuietlyAndPositively) {
   testing::internal::CaptureStdout();

@@ -1,0 +1,52 @@
+// What is checked before TetGen starts (mesh/tetgen_bridge.cpp): its
+// switches, a surface that encloses a volume, and the tets a volume bound
+// implies. TetGen itself ignores letters it does not know and takes any
+// number after a letter, so "pq1.414a-1zzz9999" ran, and "q0.5" or "a1e-9"
+// ran without bound. Only the switches that make sense for a closed surface
+// read from memory are accepted, each with its number in a range TetGen
+// finishes in.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "csmfrac/tet_mesh.hpp"
+
+namespace csmfrac {
+
+struct TetGenSwitchInfo {
+  bool plc = false;         // p: the input is a closed surface (always needed here)
+  double maxVolume = 0.0;   // a: the volume bound, 0 without one
+  double radiusEdge = 0.0;  // q: the radius-edge bound, 0 without q
+};
+
+// The switches TetGen accepts here, for messages.
+inline constexpr const char* kTetGenSwitchHelp =
+    "p, q[ratio[/angle]], a<volume>, Y, YY, M, T<tolerance>, O[level[/mask]], S<points>, C, j, z, Q, V";
+
+// Checks `switches`; returns "" and fills `info` when they are valid, or
+// one line saying what is wrong (the letter, its position and the rule).
+std::string checkTetGenSwitches(const std::string& switches, TetGenSwitchInfo* info = nullptr);
+
+// The fewest tets a volume bound allows: no tet is larger than the bound,
+// so a volume V needs at least V / bound of them.
+inline double tetCountLowerBound(double volume, double maxVolume) {
+  return maxVolume > 0.0 ? volume / maxVolume : 0.0;
+}
+
+// Refused before TetGen starts: a volume bound that alone means more tets
+// than this (2^24) is a typo, not a mesh anyone can simulate.
+inline constexpr double kMaxTetGenTets = double(std::uint64_t{1} << 24);
+
+// A closed surface around a volume needs at least 4 points that do not all
+// lie in one axis plane (TetGen aborts on a zero extent instead of
+// reporting it). Throws Error(Mesh) naming `source`.
+void requireVolume(const std::vector<Vec3d>& points, const std::string& source);
+
+// Throws Error(Mesh) naming `source` when the volume bound of `info` alone
+// means more than kMaxTetGenTets tets for the volume the facets enclose.
+void refuseHugeMesh(const std::vector<Vec3d>& points, const std::vector<std::vector<uint32_t>>& facets,
+                    const TetGenSwitchInfo& info, const std::string& switches, const std::string& source);
+
+}  // namespace csmfrac

@@ -1,0 +1,190 @@
+// Hostile input, bounded (the hostile-input issue, part 1): TetGen switches
+// are checked before TetGen starts, a volume bound that means too many tets
+// is refused, TetGen runs under a time and a memory budget and dies with its
+// parent, and the readers take only regular files of bounded size.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <thread>
+
+#include "csmfrac/mesh_io.hpp"
+#include "csmfrac/scene.hpp"
+#include "io/io_test_support.hpp"
+#include "io/text_lines.hpp"
+#include "mesh/tetgen_checks.hpp"
+
+namespace csmfrac {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+using test::errorMessage;
+using test::freshTempDir;
+using test::writeFile;
+
+TriangleSurface unitCube() { return test::cubeSurface({0, 0, 0}, "cube.obj"); }
+
+TEST(TetGenSwitches, AcceptedOnesGiveTheirBounds) {
+  TetGenSwitchInfo info;
+  EXPECT_EQ(checkTetGenSwitches("pq1.414a0.01", &info), "");
+  EXPECT_TRUE(info.plc);
+  EXPECT_DOUBLE_EQ(info.radiusEdge, 1.414);
+  EXPECT_DOUBLE_EQ(info.maxVolume, 0.01);
+  EXPECT_EQ(checkTetGenSwitches("pq", &info), "");
+  EXPECT_DOUBLE_EQ(info.radiusEdge, 2.0);  // TetGen's default
+  EXPECT_EQ(checkTetGenSwitches("pq1.2/10YYMT1e-8O2/7S100CjzQV"), "");
+  EXPECT_EQ(checkTetGenSwitches("pa1e-3q"), "");
+}
+
+// Each refusal names the letter, its position and the rule. TetGen itself
+// ignored unknown letters and took any number: "pq1.414a-1zzz9999" ran.
+TEST(TetGenSwitches, RefusalsNameTheLetterAndTheRule) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"pq1.414a-1zzz9999", "'a' at position 8: volume bound \"-1\" is not a positive number"},
+      {"pqa", "'a' at position 3: needs a volume bound"},
+      {"q1.414", "needs 'p'"},
+      {"pq0.5", "'q' at position 2: radius-edge ratio 0.5 is below 1"},
+      {"pq1.4/30", "minimum dihedral angle 30 is outside 0 to 20 degrees"},
+      {"pq1.4x", "'x' at position 6 is not a TetGen switch csmfrac supports (supported: p, q"},
+      {"pzz", "'z' at position 3: given twice"},
+      {"-pq", "'-' at position 1: give the switches without a leading -"},
+      {"pT", "'T' at position 2: needs a tolerance between 0 and 1"},
+      {"pS-1", "'S' at position 2: needs a whole number of Steiner points"},
+      {"pO11", "'O' at position 2: optimization level \"11\" is not a whole number from 0 to 10"},
+      {"pY2", "'Y' at position 2 takes no number (got \"2\")"},
+      {"p\x1b[2J", "byte at position 2 is not a TetGen switch"},
+  };
+  for (const auto& [switches, message] : cases) EXPECT_THAT(checkTetGenSwitches(switches), HasSubstr(message)) << switches;
+}
+
+TEST(TetGenSwitches, BadSwitchesAreRefusedBeforeTetGenNamingTheSource) {
+  EXPECT_THAT(errorMessage([] { tetrahedralize(unitCube(), "pq1.414a-1zzz9999"); }),
+              HasSubstr("cube.obj: TetGen switches \"pq1.414a-1zzz9999\": 'a' at position 8"));
+}
+
+// `mesh tetrahedralize cube.obj --switches pqa1e-9` ran without bound: a
+// unit cube in tets of at most 1e-9 is at least 1e9 tets.
+TEST(TetGenBudget, AVolumeBoundThatMeansTooManyTetsIsRefusedAtOnce) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::string message = errorMessage([] { tetrahedralize(unitCube(), "pqa1e-9"); });
+  EXPECT_THAT(message, AllOf(HasSubstr("cube.obj: TetGen switches \"pqa1e-9\""),
+                             HasSubstr("means at least 1e+09 tets, over the limit of 16777216")));
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 1.0);
+}
+
+// A bound under the limit that still takes long: killed at its budget,
+// with an error naming the budget's key.
+TEST(TetGenBudget, TetGenIsStoppedAtItsTimeBudget) {
+  TetGenLimits limits;
+  limits.seconds = 0.5;
+  const auto start = std::chrono::steady_clock::now();
+  const std::string message = errorMessage([&] { tetrahedralize(unitCube(), "pq1.414a2e-7", limits); });
+  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_THAT(message, HasSubstr("it ran past its budget of 0.5 s (mesh.tetgen_seconds)"));
+  EXPECT_LT(took, 3.0);
+}
+
+TEST(TetGenBudget, TetGenIsStoppedAtItsMemoryBudget) {
+  TetGenLimits limits;
+  limits.memoryMb = 300;
+  limits.memoryName = "--tetgen-memory-mb";
+  const std::string message = errorMessage([&] { tetrahedralize(unitCube(), "pq1.414a1e-6", limits); });
+  EXPECT_THAT(message, HasSubstr("out of memory: its budget is 300 MB (--tetgen-memory-mb)"));
+}
+
+// Number of running processes whose command line holds `marker`.
+int processesWith(const std::string& marker) {
+  int count = 0;
+  for (const fs::directory_entry& entry : fs::directory_iterator("/proc")) {
+    std::ifstream in(entry.path() / "cmdline", std::ios::binary);
+    std::string line((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (line.find(marker) != std::string::npos) ++count;
+  }
+  return count;
+}
+
+// A csmfrac killed while TetGen runs leaves no TetGen behind (it lived on
+// as an orphan using about 1 GB).
+TEST(TetGenBudget, TetGenDiesWithItsParent) {
+  const fs::path dir = freshTempDir("tetgen_orphan");
+  const std::string surface = writeFile(dir, "cube.obj",
+                                        "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+                                        "f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\n"
+                                        "f 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n");
+  const std::string out = (dir / ("orphan_marker_" + std::to_string(::getpid()) + ".node")).string();
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const int devNull = ::open("/dev/null", O_WRONLY);
+    ::dup2(devNull, STDOUT_FILENO);
+    ::dup2(devNull, STDERR_FILENO);
+    ::execl(CSMFRAC_CLI_PATH, CSMFRAC_CLI_PATH, "mesh", "tetrahedralize", surface.c_str(), "-o", out.c_str(),
+            "--switches", "pq1.414a2e-7", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // Wait until TetGen's process is there: the parent and its fork.
+  int seen = 0;
+  for (int i = 0; i < 100 && seen < 2; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    seen = processesWith(out);
+  }
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_EQ(seen, 2) << "TetGen's child process never started";
+  int left = 1;
+  for (int i = 0; i < 40 && left > 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    left = processesWith(out);
+  }
+  EXPECT_EQ(left, 0) << "TetGen outlived csmfrac";
+}
+
+// A directory, a FIFO (it would block forever), a device (it never ends)
+// and a file over the size limit are refused with one line each.
+TEST(BoundedReaders, OnlyRegularFilesOfBoundedSizeAreRead) {
+  const fs::path dir = freshTempDir("bounded_readers");
+  fs::create_directory(dir / "folder.obj");
+  ASSERT_EQ(::mkfifo((dir / "pipe.node").c_str(), 0600), 0);
+  fs::create_symlink("/dev/zero", dir / "zero.obj");
+  const std::string big = writeFile(dir, "big.obj", std::string(2048, '#'));
+  EXPECT_THAT(errorMessage([&] { readSurface((dir / "folder.obj").string()); }),
+              HasSubstr("folder.obj: cannot read file: it is a directory"));
+  EXPECT_THAT(errorMessage([&] { readTetGen((dir / "pipe.node").string()); }),
+              HasSubstr("pipe.node: cannot read file: it is a FIFO, not a regular file"));
+  EXPECT_THAT(errorMessage([&] { readSurface((dir / "zero.obj").string()); }),
+              HasSubstr("zero.obj: cannot read file: it is a character device, not a regular file"));
+  EXPECT_THAT(errorMessage([&] { io::readFileBytes(big, "file", 1024); }),
+              HasSubstr("big.obj: cannot read file: it is 2048 bytes, over the limit of 1024 bytes"));
+  EXPECT_EQ(io::readFileBytes(big, "file", 4096).size(), 2048u);
+  EXPECT_THAT(errorMessage([&] { loadScene((dir / "pipe.node").string()); }),
+              HasSubstr("pipe.node: cannot read the scene file: it is a FIFO, not a regular file"));
+}
+
+// The scene names the key of a bad switch or budget.
+TEST(BoundedReaders, SceneKeysOfTetGenAreChecked) {
+  const auto sceneError = [](const std::string& mesh) {
+    return errorMessage([&] { parseScene("{\"mesh\": " + mesh + "}", "s.json", "."); });
+  };
+  EXPECT_THAT(sceneError(R"({"generator": "tetgen_box", "switches": "pq1.414a-1"})"),
+              AllOf(HasSubstr("mesh.switches"), HasSubstr("'a' at position 8: volume bound \"-1\"")));
+  EXPECT_THAT(sceneError(R"({"file": "cube.obj", "tetgen_seconds": 0})"), HasSubstr("mesh.tetgen_seconds"));
+  EXPECT_THAT(sceneError(R"({"file": "cube.node", "tetgen_memory_mb": 100})"),
+              AllOf(HasSubstr("mesh.tetgen_memory_mb"), HasSubstr("only used when \"file\" is a surface")));
+  EXPECT_THAT(sceneError(R"({"generator": "grid_box", "tetgen_seconds": 5})"), HasSubstr("mesh.tetgen_seconds"));
+  const Scene scene = parseScene(R"({"mesh": {"generator": "tetgen_box", "tetgen_seconds": 5, "tetgen_memory_mb": 64}})",
+                                 "s.json", ".");
+  EXPECT_DOUBLE_EQ(scene.mesh.tetgen.seconds, 5.0);
+  EXPECT_DOUBLE_EQ(scene.mesh.tetgen.memoryMb, 64.0);
+}
+
+}  // namespace
+}  // namespace csmfrac
