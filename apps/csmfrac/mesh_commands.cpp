@@ -1,6 +1,7 @@
 // `csmfrac mesh info FILE` and `csmfrac mesh tetrahedralize SURFACE -o OUT.node`.
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <limits>
 #include <string>
@@ -19,14 +20,27 @@ struct MeshArgs {
   TetGenLimits limits{600.0, 0.0, "--tetgen-seconds", "--tetgen-memory-mb"};
 };
 
+// A finite number of at least `low` (CLI11's own checks let "nan" through).
+CLI::Validator atLeast(double low) {
+  return CLI::Validator(
+      [low](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double value = std::strtod(text.c_str(), &end);
+        if (end == text.c_str() || *end != '\0' || !std::isfinite(value) || !(value >= low))
+          return "must be a number of at least " + CLI::detail::to_string(low) + ", got " + text;
+        return "";
+      },
+      "NUMBER >= " + CLI::detail::to_string(low));
+}
+
 // TetGen's budget, as options of both mesh commands.
 void addTetGenLimitOptions(CLI::App* command, MeshArgs& args) {
   command->add_option("--tetgen-seconds", args.limits.seconds, "TetGen's time budget in seconds (default 600)")
-      ->check(CLI::PositiveNumber);
+      ->check(atLeast(0.001));
   command
       ->add_option("--tetgen-memory-mb", args.limits.memoryMb,
                    "TetGen's memory budget in MB (default: half of this machine's memory)")
-      ->check(CLI::PositiveNumber);
+      ->check(atLeast(kMinTetGenMemoryMb));
 }
 
 int meshInfo(const MeshArgs& args) {

@@ -14,6 +14,10 @@ inline constexpr const char* kDefaultTetGenSwitches = "pq1.414";
 // killed past it, and which dies with csmfrac): wall-clock seconds and
 // memory in MB (0: half of the machine's memory). The names are what
 // messages call each budget (a scene key, or a command-line option).
+// The smallest memory budget accepted: TetGen needs its 64 MiB thread stack
+// and working room beyond that.
+inline constexpr double kMinTetGenMemoryMb = 128.0;
+
 struct TetGenLimits {
   double seconds = 600.0;
   double memoryMb = 0.0;

@@ -74,7 +74,7 @@ void readTetGenKeys(const SceneNode& node, MeshSource& mesh) {
     if (const std::string why = checkTetGenSwitches(mesh.switches); !why.empty()) switches->fail(why);
   }
   if (auto v = node.find("tetgen_seconds")) mesh.tetgen.seconds = v->real(kPositive);
-  if (auto v = node.find("tetgen_memory_mb")) mesh.tetgen.memoryMb = v->real(kPositive);
+  if (auto v = node.find("tetgen_memory_mb")) mesh.tetgen.memoryMb = v->real({kMinTetGenMemoryMb, kInf, false, true});
 }
 
 void readMeshFileSource(const SceneNode& node, const std::string& baseDir, MeshSource& mesh) {

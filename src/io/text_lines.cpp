@@ -37,7 +37,7 @@ struct FileDescriptor {
 std::string readFileBytes(const std::string& path, const std::string& noun, std::uint64_t maxBytes) {
   const auto fail = [&](const std::string& why) { throw Error(ErrorKind::Io, locate(path, 0, why)); };
   // Non-blocking, so that opening a FIFO does not wait for a writer.
-  FileDescriptor file{::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC)};
+  FileDescriptor file{::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC)};
   if (file.fd < 0) fail("cannot open " + noun + ": " + std::strerror(errno));
   struct stat info {};
   if (::fstat(file.fd, &info) != 0) fail("cannot read " + noun + ": " + std::strerror(errno));

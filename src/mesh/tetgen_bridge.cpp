@@ -131,7 +131,8 @@ void* runTetGen(void* arg) {
   pthread_attr_init(&attributes);
   pthread_attr_setstacksize(&attributes, std::size_t{64} << 20);  // TetGen recurses in places
   pthread_t thread;
-  if (pthread_create(&thread, &attributes, runTetGen, &call) != 0) childExit(ResultHeader::kFailed, 0);
+  // Under the memory budget, no room for the thread's stack is running out of memory.
+  if (pthread_create(&thread, &attributes, runTetGen, &call) != 0) childExit(ResultHeader::kThrewInt, 1);
   pthread_join(thread, nullptr);
 
   ResultHeader header;
@@ -158,16 +159,30 @@ double monotonicSeconds() {
   return double(now.tv_sec) + 1e-9 * double(now.tv_nsec);
 }
 
+// The child's address space now, in bytes (it inherits the parent's), or 0.
+double addressSpaceBytes() {
+  std::FILE* statm = std::fopen("/proc/self/statm", "r");
+  if (!statm) return 0.0;
+  unsigned long pages = 0;
+  const int read = std::fscanf(statm, "%lu", &pages);
+  std::fclose(statm);
+  return read == 1 ? double(pages) * double(::sysconf(_SC_PAGE_SIZE)) : 0.0;
+}
+
 // The child's side of the budget: it dies with the parent (a killed csmfrac
-// leaves no TetGen behind), and its address space is capped.
+// leaves no TetGen behind), and TetGen may add `memoryBytes` of address
+// space to what the child already holds (the parent's, inherited).
 void limitChild(pid_t parent, double memoryBytes) {
   ::prctl(PR_SET_PDEATHSIG, SIGKILL);
   if (::getppid() != parent) ::_exit(1);  // the parent died before the line above
-  if (memoryBytes > 0.0) {
-    rlimit limit{};
-    limit.rlim_cur = limit.rlim_max = rlim_t(memoryBytes);
-    ::setrlimit(RLIMIT_AS, &limit);
-  }
+  rlimit limit{};
+  if (memoryBytes <= 0.0 || ::getrlimit(RLIMIT_AS, &limit) != 0) return;
+  const double total = addressSpaceBytes() + memoryBytes;
+  if (!(total < double(std::uint64_t{1} << 62))) return;  // no budget worth setting
+  rlim_t cap = rlim_t(total);
+  if (limit.rlim_max != RLIM_INFINITY && cap > limit.rlim_max) cap = limit.rlim_max;
+  limit.rlim_cur = cap;
+  ::setrlimit(RLIMIT_AS, &limit);
 }
 
 // Forks, runs TetGen in the child, and returns everything the child sent;
@@ -213,6 +228,10 @@ std::string runInChild(tetgenio& in, char* switches, const std::string& source, 
     const int waitMs = int(std::min(left * 1000.0 + 1.0, 1000.0 * 60.0));
     const int polled = ::poll(&ready, 1, waitMs);
     if (polled < 0 && errno == EINTR) continue;
+    if (polled < 0) {  // cannot wait for it: stop it rather than block
+      ::kill(pid, SIGKILL);
+      break;
+    }
     if (polled == 0) continue;  // the deadline is checked above
     const ssize_t got = ::read(fds[0], buffer, sizeof buffer);
     if (got < 0 && errno == EINTR) continue;
@@ -310,12 +329,6 @@ RawTetMesh unpackResult(const std::string& bytes, int waitStatus, const std::str
   return raw;
 }
 
-// Half of the machine's memory: TetGen's default budget.
-double defaultMemoryBytes() {
-  const long pages = ::sysconf(_SC_PHYS_PAGES), pageSize = ::sysconf(_SC_PAGE_SIZE);
-  return pages > 0 && pageSize > 0 ? 0.5 * double(pages) * double(pageSize) : 0.0;
-}
-
 }  // namespace
 
 RawTetMesh tetrahedralizePolygons(const std::vector<Vec3d>& points,
@@ -330,7 +343,7 @@ RawTetMesh tetrahedralizePolygons(const std::vector<Vec3d>& points,
   }
   TetGenSwitchInfo info;
   if (const std::string why = checkTetGenSwitches(switches, &info); !why.empty())
-    failMesh(source, "TetGen switches \"" + switches + "\": " + why);
+    failMesh(source, "TetGen switches \"" + printableSwitches(switches) + "\": " + why);
   requireVolume(points, source);
   refuseHugeMesh(points, facets, info, switches, source);
   if (!(limits.seconds > 0.0) || !std::isfinite(limits.seconds))
@@ -344,7 +357,7 @@ RawTetMesh tetrahedralizePolygons(const std::vector<Vec3d>& points,
   std::vector<char> commandLine(allSwitches.begin(), allSwitches.end());
   commandLine.push_back('\0');
 
-  const double memoryBytes = limits.memoryMb > 0.0 ? limits.memoryMb * 1048576.0 : defaultMemoryBytes();
+  const double memoryBytes = limits.memoryMb > 0.0 ? limits.memoryMb * 1048576.0 : defaultTetGenMemoryBytes();
   int waitStatus = 0;
   bool timedOut = false;
   const std::string bytes = runInChild(in, commandLine.data(), source, limits, memoryBytes, waitStatus, timedOut);

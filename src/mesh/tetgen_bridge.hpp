@@ -15,7 +15,7 @@ namespace csmfrac {
 // Tetrahedralizes the volume bounded by `facets` (each one planar polygon of
 // indices into `points`) with TetGen `switches` ("Q" is added), under
 // `limits`. Tets come out positively oriented. Throws Error(Mesh) naming
-// `source` when the switches are not valid (mesh/tetgen_switches.hpp), when
+// `source` when the switches are not valid (mesh/tetgen_checks.hpp), when
 // the volume bound alone means more than kMaxTetGenTets tets, when TetGen
 // runs past its time or memory budget, or when it fails.
 RawTetMesh tetrahedralizePolygons(const std::vector<Vec3d>& points,

@@ -8,15 +8,26 @@
 #include <cstdlib>
 #include <string_view>
 
+#include <unistd.h>
+
 #include "csmfrac/error.hpp"
 
 namespace csmfrac {
 
 namespace {
 
-bool isNumberChar(char c, bool slash) {
-  return (c >= '0' && c <= '9') || c == '.' || c == 'e' || c == 'E' || c == '+' || c == '-' || (slash && c == '/');
-}
+// TetGen 1.5 reads a number after a letter only when the next character is
+// a digit or '.', and then takes these characters: digits and '.' for q
+// (ratio and angle); also 'e', '+' and '-' for a and T. O and its mask
+// take one digit each, S plain digits here. The checks below read exactly
+// what TetGen will, so a number is never seen one way here and another
+// way there ("q.5e1" is 0.5 to TetGen, not 5).
+bool isDigit(char c) { return c >= '0' && c <= '9'; }
+bool startsNumber(char c) { return isDigit(c) || c == '.'; }
+bool inNumber(char c, bool exponent) { return startsNumber(c) || (exponent && (c == 'e' || c == '+' || c == '-')); }
+
+// Longest number accepted (TetGen copies each into a 1024-byte buffer).
+constexpr std::size_t kMaxNumberLength = 32;
 
 // The whole of `text` as a finite number.
 bool parseNumber(std::string_view text, double& value) {
@@ -31,72 +42,104 @@ std::string at(char letter, std::size_t position) {
   return std::string("'") + letter + "' at position " + std::to_string(position + 1);
 }
 
-// The number after letter (empty: none given): "" when allowed, else why not.
-std::string checkNumber(char letter, std::size_t position, std::string_view text, TetGenSwitchInfo& info) {
+// Reads the number TetGen would read at s[i] (none unless s[i] starts one).
+std::string_view numberAt(const std::string& s, std::size_t& i, bool exponent) {
+  const std::size_t start = i;
+  if (i < s.size() && startsNumber(s[i]))
+    while (i < s.size() && inNumber(s[i], exponent)) ++i;
+  return std::string_view(s).substr(start, i - start);
+}
+
+// Checks the number(s) after `letter` at s[i] and moves i past them; ""
+// when they are valid.
+std::string readNumbers(char letter, std::size_t position, const std::string& s, std::size_t& i,
+                        TetGenSwitchInfo& info) {
   const std::string where = at(letter, position);
   double value = 0.0;
+  const auto tooLong = [&](std::string_view n) { return n.size() > kMaxNumberLength; };
   switch (letter) {
     case 'q': {
       info.radiusEdge = 2.0;  // TetGen's default bound
-      if (text.empty()) return "";
-      const std::size_t slash = text.find('/');
-      const std::string_view ratio = text.substr(0, slash);
+      const std::string_view ratio = numberAt(s, i, false);
       if (!ratio.empty()) {
-        if (!parseNumber(ratio, value)) return where + ": \"" + std::string(ratio) + "\" is not a number";
+        if (tooLong(ratio) || !parseNumber(ratio, value)) return where + ": \"" + std::string(ratio) + "\" is not a number";
         if (!(value >= 1.0)) return where + ": radius-edge ratio " + std::string(ratio) + " is below 1 (TetGen may never finish)";
         info.radiusEdge = value;
       }
-      if (slash != std::string_view::npos) {
-        const std::string_view angle = text.substr(slash + 1);
-        if (!parseNumber(angle, value)) return where + ": dihedral angle \"" + std::string(angle) + "\" is not a number";
-        if (!(value >= 0.0 && value <= 20.0)) {
+      if (i < s.size() && s[i] == '/') {
+        const std::string_view angle = numberAt(s, ++i, false);
+        if (tooLong(angle) || !parseNumber(angle, value)) return where + ": needs a dihedral angle after '/', e.g. q1.414/10";
+        if (!(value <= 20.0)) {
           return where + ": minimum dihedral angle " + std::string(angle) + " is outside 0 to 20 degrees (TetGen may never finish)";
         }
       }
       return "";
     }
     case 'a':
-      if (text.empty()) return where + ": needs a volume bound, e.g. a0.001 (csmfrac has no region volumes)";
-      if (!parseNumber(text, value) || !(value > 0.0)) return where + ": volume bound \"" + std::string(text) + "\" is not a positive number";
-      info.maxVolume = value;
-      return "";
-    case 'T':
-      if (!parseNumber(text, value) || !(value > 0.0 && value < 1.0)) {
-        return where + ": needs a tolerance between 0 and 1, e.g. T1e-8 (got \"" + std::string(text) + "\")";
+    case 'T': {
+      const bool volume = letter == 'a';
+      const std::string_view number = numberAt(s, i, true);
+      const bool valid = !tooLong(number) && parseNumber(number, value) && value > 0.0 && (volume || value < 1.0);
+      if (valid) {
+        if (volume) info.maxVolume = value;
+        return "";
       }
-      return "";
-    case 'S':
-      if (!parseNumber(text, value) || !(value >= 0.0) || value != std::floor(value)) {
-        return where + ": needs a whole number of Steiner points, e.g. S1000 (got \"" + std::string(text) + "\")";
-      }
-      return "";
-    case 'O': {
-      if (text.empty()) return "";
-      const std::size_t slash = text.find('/');
-      const std::string_view level = text.substr(0, slash);
-      if (!level.empty() && (!parseNumber(level, value) || value != std::floor(value) || value < 0.0 || value > 10.0)) {
-        return where + ": optimization level \"" + std::string(level) + "\" is not a whole number from 0 to 10";
-      }
-      if (slash != std::string_view::npos) {
-        const std::string_view mask = text.substr(slash + 1);
-        if (!parseNumber(mask, value) || value != std::floor(value) || value < 0.0 || value > 7.0) {
-          return where + ": optimization mask \"" + std::string(mask) + "\" is not a whole number from 0 to 7";
-        }
-      }
+      if (volume && number.empty() && (i >= s.size() || (s[i] != '-' && s[i] != '+')))
+        return where + ": needs a volume bound, e.g. a0.001 (csmfrac has no region volumes)";
+      std::size_t end = i;
+      while (end < s.size() && inNumber(s[end], true)) ++end;  // what was meant, for the message
+      const std::string got(std::string_view(s).substr(i - number.size(), end - i + number.size()));
+      if (volume) return where + ": volume bound \"" + got + "\" is not a positive number";
+      return where + ": needs a tolerance between 0 and 1, e.g. T1e-8 (got \"" + got + "\")";
+    }
+    case 'S': {
+      const std::size_t start = i;
+      while (i < s.size() && isDigit(s[i])) ++i;
+      if (i == start || i - start > 9 || (i < s.size() && inNumber(s[i], true)))
+        return where + ": needs a whole number of Steiner points, e.g. S1000";
       return "";
     }
+    case 'O':
+      if (i < s.size() && isDigit(s[i])) ++i;
+      if (i < s.size() && s[i] == '/') {
+        ++i;
+        if (i >= s.size() || s[i] < '0' || s[i] > '7') return where + ": needs an optimization mask from 0 to 7 after '/'";
+        ++i;
+      }
+      if (i < s.size() && inNumber(s[i], false))
+        return where + ": optimization level and mask are one digit each (level 0-9, mask 0-7), e.g. O2/7";
+      return "";
     default:
-      if (!text.empty()) return where + " takes no number (got \"" + std::string(text) + "\")";
+      if (i < s.size() && inNumber(s[i], true)) return where + " takes no number";
       return "";
   }
 }
 
 }  // namespace
 
+std::string printableSwitches(const std::string& switches) {
+  static constexpr const char* kHex = "0123456789abcdef";
+  std::string out;
+  for (std::size_t i = 0; i < switches.size() && i < 64; ++i) {
+    const auto u = static_cast<unsigned char>(switches[i]);
+    if (u >= 0x20 && u < 0x7f && u != '"' && u != '\\') {
+      out += char(u);
+    } else {
+      out += "\\x";
+      out += kHex[u >> 4];
+      out += kHex[u & 15];
+    }
+  }
+  if (switches.size() > 64) out += "...";
+  return out;
+}
+
 std::string checkTetGenSwitches(const std::string& switches, TetGenSwitchInfo* out) {
   TetGenSwitchInfo info;
-  const std::string_view supported = "pqaYMTOSCjzQV";
-  const std::string_view withNumber = "qaTOS";
+  const std::string_view supported = "pqaYMTOSCzQV";
+  if (switches.size() > kMaxTetGenSwitchLength) {
+    return "longer than " + std::to_string(kMaxTetGenSwitchLength) + " characters";
+  }
   std::string seen;
   std::size_t i = 0;
   while (i < switches.size()) {
@@ -108,18 +151,11 @@ std::string checkTetGenSwitches(const std::string& switches, TetGenSwitchInfo* o
              " is not a TetGen switch csmfrac supports (supported: " + kTetGenSwitchHelp + ")";
     }
     const std::size_t position = i++;
-    if (letter == 'Y' && i < switches.size() && switches[i] == 'Y') ++i;  // YY
     if (seen.find(letter) != std::string::npos) return at(letter, position) + ": given twice";
     seen += letter;
-    std::size_t end = i;
-    if (withNumber.find(letter) != std::string_view::npos)
-      while (end < switches.size() && isNumberChar(switches[end], letter == 'q' || letter == 'O')) ++end;
-    else
-      while (end < switches.size() && isNumberChar(switches[end], false)) ++end;
-    const std::string why = checkNumber(letter, position, std::string_view(switches).substr(i, end - i), info);
+    const std::string why = readNumbers(letter, position, switches, i, info);
     if (!why.empty()) return why;
     if (letter == 'p') info.plc = true;
-    i = end;
   }
   if (!info.plc) return "needs 'p': the input is a closed surface (e.g. \"pq1.414\")";
   if (out) *out = info;
@@ -142,7 +178,29 @@ double enclosedVolume(const std::vector<Vec3d>& points, const std::vector<std::v
   return std::abs(six) / 6.0;
 }
 
+
+// A cgroup's memory limit (a container's), or 0 when there is none.
+double cgroupMemoryBytes() {
+  for (const char* path : {"/sys/fs/cgroup/memory.max", "/sys/fs/cgroup/memory/memory.limit_in_bytes"}) {
+    std::FILE* file = std::fopen(path, "r");
+    if (!file) continue;
+    double bytes = 0.0;
+    const int read = std::fscanf(file, "%lf", &bytes);
+    std::fclose(file);
+    if (read == 1 && bytes > 0.0 && bytes < 1e18) return bytes;
+  }
+  return 0.0;
+}
+
 }  // namespace
+
+// Half of the memory this machine (or container) has: TetGen's default budget.
+double defaultTetGenMemoryBytes() {
+  const long pages = ::sysconf(_SC_PHYS_PAGES), pageSize = ::sysconf(_SC_PAGE_SIZE);
+  double bytes = pages > 0 && pageSize > 0 ? double(pages) * double(pageSize) : 0.0;
+  if (const double cgroup = cgroupMemoryBytes(); cgroup > 0.0 && (bytes == 0.0 || cgroup < bytes)) bytes = cgroup;
+  return 0.5 * bytes;
+}
 
 // A closed surface around a volume needs at least 4 points that do not all
 // lie in one axis plane. TetGen aborts on a zero bounding-box extent (an
@@ -186,12 +244,10 @@ void refuseHugeMesh(const std::vector<Vec3d>& points, const std::vector<std::vec
   const double volume = enclosedVolume(points, facets);
   const double fewest = tetCountLowerBound(volume, info.maxVolume);
   if (fewest <= kMaxTetGenTets) return;
-  char text[320];
-  std::snprintf(text, sizeof text,
-                "TetGen switches \"%s\": the volume bound a%g on a volume of %g means at least %.3g tets, over the "
-                "limit of %.0f; use a larger bound",
-                switches.c_str(), info.maxVolume, volume, fewest, kMaxTetGenTets);
-  failMesh(source, text);
+  char numbers[160];
+  std::snprintf(numbers, sizeof numbers, "the volume bound a%g on a volume of %g means at least %.3g tets, over the limit of %.0f",
+                info.maxVolume, volume, fewest, kMaxTetGenTets);
+  failMesh(source, "TetGen switches \"" + printableSwitches(switches) + "\": " + numbers + "; use a larger bound");
 }
 
 }  // namespace csmfrac

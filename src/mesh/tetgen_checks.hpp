@@ -23,7 +23,14 @@ struct TetGenSwitchInfo {
 
 // The switches TetGen accepts here, for messages.
 inline constexpr const char* kTetGenSwitchHelp =
-    "p, q[ratio[/angle]], a<volume>, Y, YY, M, T<tolerance>, O[level[/mask]], S<points>, C, j, z, Q, V";
+    "p, q[ratio[/angle]], a<volume>, Y, M, T<tolerance>, O[level[/mask]], S<points>, C, z, Q, V";
+
+// Longest switch string accepted (TetGen copies it into a 1024-byte buffer).
+inline constexpr std::size_t kMaxTetGenSwitchLength = 256;
+
+// `switches` for a message: bytes outside printable ASCII (and quotes and
+// backslashes) as \xNN, cut after 64 characters.
+std::string printableSwitches(const std::string& switches);
 
 // Checks `switches`; returns "" and fills `info` when they are valid, or
 // one line saying what is wrong (the letter, its position and the rule).
@@ -38,6 +45,10 @@ inline double tetCountLowerBound(double volume, double maxVolume) {
 // Refused before TetGen starts: a volume bound that alone means more tets
 // than this (2^24) is a typo, not a mesh anyone can simulate.
 inline constexpr double kMaxTetGenTets = double(std::uint64_t{1} << 24);
+
+// Half of the memory this machine (or its container, where a cgroup limit
+// is lower) has: TetGen's default memory budget, in bytes.
+double defaultTetGenMemoryBytes();
 
 // A closed surface around a volume needs at least 4 points that do not all
 // lie in one axis plane (TetGen aborts on a zero extent instead of

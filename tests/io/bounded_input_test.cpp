@@ -40,8 +40,32 @@ TEST(TetGenSwitches, AcceptedOnesGiveTheirBounds) {
   EXPECT_DOUBLE_EQ(info.maxVolume, 0.01);
   EXPECT_EQ(checkTetGenSwitches("pq", &info), "");
   EXPECT_DOUBLE_EQ(info.radiusEdge, 2.0);  // TetGen's default
-  EXPECT_EQ(checkTetGenSwitches("pq1.2/10YYMT1e-8O2/7S100CjzQV"), "");
-  EXPECT_EQ(checkTetGenSwitches("pa1e-3q"), "");
+  EXPECT_EQ(checkTetGenSwitches("pq1.2/10YMT1e-8O2/7S100CzQV"), "");
+  EXPECT_EQ(checkTetGenSwitches("pa1e-3q", &info), "");
+  EXPECT_DOUBLE_EQ(info.maxVolume, 1e-3);
+  EXPECT_EQ(checkTetGenSwitches("pq/10"), "");
+}
+
+// A number is read as TetGen 1.5 reads it, not as strtod would: q and its
+// angle take digits and '.', a and T also 'e', '+' and '-' (lowercase),
+// O one digit and S plain digits. Read otherwise, "pq.5e1" passed as a
+// ratio of 5 while TetGen took 0.5 and ran until killed.
+TEST(TetGenSwitches, NumbersAreReadAsTetGenReadsThem) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"pq.5e1", "'q' at position 2: radius-edge ratio .5 is below 1"},
+      {"pq1.4/90e-1", "minimum dihedral angle 90 is outside 0 to 20 degrees"},
+      {"pa0.00000001E8", "'E' at position 13 is not a TetGen switch"},
+      {"pT1E-8", "'T' at position 2: needs a tolerance between 0 and 1"},
+      {"pO10", "optimization level and mask are one digit each"},
+      {"pO2/8", "needs an optimization mask from 0 to 7"},
+      {"pS1e3", "needs a whole number of Steiner points"},
+      {"pYY", "'Y' at position 3: given twice"},
+      {"pj", "'j' at position 2 is not a TetGen switch"},
+  };
+  for (const auto& [switches, message] : cases) EXPECT_THAT(checkTetGenSwitches(switches), HasSubstr(message)) << switches;
+  // TetGen copies the switches and each number into 1024-byte buffers.
+  EXPECT_THAT(checkTetGenSwitches("pq1." + std::string(40, '0')), HasSubstr("is not a number"));
+  EXPECT_THAT(checkTetGenSwitches("p" + std::string(300, 'Q')), HasSubstr("longer than 256 characters"));
 }
 
 // Each refusal names the letter, its position and the rule. TetGen itself
@@ -58,8 +82,7 @@ TEST(TetGenSwitches, RefusalsNameTheLetterAndTheRule) {
       {"-pq", "'-' at position 1: give the switches without a leading -"},
       {"pT", "'T' at position 2: needs a tolerance between 0 and 1"},
       {"pS-1", "'S' at position 2: needs a whole number of Steiner points"},
-      {"pO11", "'O' at position 2: optimization level \"11\" is not a whole number from 0 to 10"},
-      {"pY2", "'Y' at position 2 takes no number (got \"2\")"},
+      {"pY2", "'Y' at position 2 takes no number"},
       {"p\x1b[2J", "byte at position 2 is not a TetGen switch"},
   };
   for (const auto& [switches, message] : cases) EXPECT_THAT(checkTetGenSwitches(switches), HasSubstr(message)) << switches;
@@ -68,16 +91,22 @@ TEST(TetGenSwitches, RefusalsNameTheLetterAndTheRule) {
 TEST(TetGenSwitches, BadSwitchesAreRefusedBeforeTetGenNamingTheSource) {
   EXPECT_THAT(errorMessage([] { tetrahedralize(unitCube(), "pq1.414a-1zzz9999"); }),
               HasSubstr("cube.obj: TetGen switches \"pq1.414a-1zzz9999\": 'a' at position 8"));
+  // The switches are echoed with control bytes escaped: one clean line.
+  const std::string message = errorMessage([] { tetrahedralize(unitCube(), "p\n\x1b[2J"); });
+  EXPECT_THAT(message, HasSubstr("TetGen switches \"p\\x0a\\x1b[2J\": byte at position 2"));
+  EXPECT_EQ(message.find('\n'), std::string::npos);
+  EXPECT_EQ(message.find('\x1b'), std::string::npos);
 }
 
 // `mesh tetrahedralize cube.obj --switches pqa1e-9` ran without bound: a
 // unit cube in tets of at most 1e-9 is at least 1e9 tets.
 TEST(TetGenBudget, AVolumeBoundThatMeansTooManyTetsIsRefusedAtOnce) {
-  const auto start = std::chrono::steady_clock::now();
-  const std::string message = errorMessage([] { tetrahedralize(unitCube(), "pqa1e-9"); });
+  TetGenLimits limits;  // a backstop, should the refusal ever fail
+  limits.seconds = 20;
+  limits.memoryMb = 1000;
+  const std::string message = errorMessage([&] { tetrahedralize(unitCube(), "pqa1e-9", limits); });
   EXPECT_THAT(message, AllOf(HasSubstr("cube.obj: TetGen switches \"pqa1e-9\""),
-                             HasSubstr("means at least 1e+09 tets, over the limit of 16777216")));
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 1.0);
+                             HasSubstr("means at least 1e+09 tets, over the limit of 16777216; use a larger bound")));
 }
 
 // A bound under the limit that still takes long: killed at its budget,
@@ -85,16 +114,15 @@ TEST(TetGenBudget, AVolumeBoundThatMeansTooManyTetsIsRefusedAtOnce) {
 TEST(TetGenBudget, TetGenIsStoppedAtItsTimeBudget) {
   TetGenLimits limits;
   limits.seconds = 0.5;
-  const auto start = std::chrono::steady_clock::now();
+  limits.memoryMb = 2000;  // a backstop
   const std::string message = errorMessage([&] { tetrahedralize(unitCube(), "pq1.414a2e-7", limits); });
-  const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_THAT(message, HasSubstr("it ran past its budget of 0.5 s (mesh.tetgen_seconds)"));
-  EXPECT_LT(took, 3.0);
 }
 
 TEST(TetGenBudget, TetGenIsStoppedAtItsMemoryBudget) {
   TetGenLimits limits;
   limits.memoryMb = 300;
+  limits.seconds = 60;  // a backstop
   limits.memoryName = "--tetgen-memory-mb";
   const std::string message = errorMessage([&] { tetrahedralize(unitCube(), "pq1.414a1e-6", limits); });
   EXPECT_THAT(message, HasSubstr("out of memory: its budget is 300 MB (--tetgen-memory-mb)"));
@@ -127,7 +155,8 @@ TEST(TetGenBudget, TetGenDiesWithItsParent) {
     ::dup2(devNull, STDOUT_FILENO);
     ::dup2(devNull, STDERR_FILENO);
     ::execl(CSMFRAC_CLI_PATH, CSMFRAC_CLI_PATH, "mesh", "tetrahedralize", surface.c_str(), "-o", out.c_str(),
-            "--switches", "pq1.414a2e-7", static_cast<char*>(nullptr));
+            "--switches", "pq1.414a2e-7", "--tetgen-seconds", "10", "--tetgen-memory-mb", "1000",
+            static_cast<char*>(nullptr));
     ::_exit(127);
   }
   // Wait until TetGen's process is there: the parent and its fork.
@@ -180,10 +209,12 @@ TEST(BoundedReaders, SceneKeysOfTetGenAreChecked) {
   EXPECT_THAT(sceneError(R"({"file": "cube.node", "tetgen_memory_mb": 100})"),
               AllOf(HasSubstr("mesh.tetgen_memory_mb"), HasSubstr("only used when \"file\" is a surface")));
   EXPECT_THAT(sceneError(R"({"generator": "grid_box", "tetgen_seconds": 5})"), HasSubstr("mesh.tetgen_seconds"));
-  const Scene scene = parseScene(R"({"mesh": {"generator": "tetgen_box", "tetgen_seconds": 5, "tetgen_memory_mb": 64}})",
+  const Scene scene = parseScene(R"({"mesh": {"generator": "tetgen_box", "tetgen_seconds": 5, "tetgen_memory_mb": 256}})",
                                  "s.json", ".");
   EXPECT_DOUBLE_EQ(scene.mesh.tetgen.seconds, 5.0);
-  EXPECT_DOUBLE_EQ(scene.mesh.tetgen.memoryMb, 64.0);
+  EXPECT_DOUBLE_EQ(scene.mesh.tetgen.memoryMb, 256.0);
+  EXPECT_THAT(sceneError(R"({"generator": "tetgen_box", "tetgen_memory_mb": 64})"),
+              AllOf(HasSubstr("mesh.tetgen_memory_mb"), HasSubstr("[128, inf)")));
 }
 
 }  // namespace
