@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "csmfrac: error: %s (see csmfrac --help)\n", e.what());
+    std::fprintf(stderr, "csmfrac: error: %s (see csmfrac --help)\n", csmfrac::oneLine(e.what()).c_str());
     return 2;
   }
   try {
@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "csmfrac: error: %s\n", e.what());
     return e.kind() == csmfrac::ErrorKind::Usage ? 2 : 1;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "csmfrac: internal error: %s\n", e.what());
+    std::fprintf(stderr, "csmfrac: internal error: %s\n", csmfrac::oneLine(e.what()).c_str());
     return 1;
   }
 }

@@ -173,8 +173,8 @@ int renderMain(const RenderArgs& args) {
   }
 
   if (!args.quiet) {
-    std::printf("csmfrac: %s: %d frames simulated, %d drawn (%dx%d, %s) to %s\n", summary.scene.c_str(),
-                summary.frames, written, width, height, context->renderer().c_str(), outDir.string().c_str());
+    std::printf("csmfrac: %s: %d frames simulated, %d drawn (%dx%d, %s) to %s\n", oneLine(summary.scene).c_str(),
+                summary.frames, written, width, height, context->renderer().c_str(), oneLine(outDir.string()).c_str());
     std::printf("  %llu fracture events, %u piece%s\n", static_cast<unsigned long long>(summary.fractureEvents),
                 summary.pieces, summary.pieces == 1 ? "" : "s");
     if (!video.empty()) std::printf("  video: %s\n", video.c_str());

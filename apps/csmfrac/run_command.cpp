@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "csmfrac/error.hpp"
 #include "csmfrac/run.hpp"
 #include "progress_bar.hpp"
 
@@ -35,17 +36,17 @@ int runMain(const RunArgs& args) {
   // Shown even with --quiet: a run that blew up must say so.
   options.onWarning = [&](const std::string& warning) {
     progress.finish();  // the warning on a line of its own; the bar goes on below
-    std::fprintf(stderr, "csmfrac: warning: %s: %s\n", scene.path.c_str(), warning.c_str());
+    std::fprintf(stderr, "csmfrac: warning: %s\n", csmfrac::oneLine(scene.path + ": " + warning).c_str());
   };
   RunSummary s = runScene(scene, options);
   progress.finish();
   if (s.reorientedTets > 0)
-    std::fprintf(stderr, "csmfrac: note: %s: %zu inverted tets in the mesh were re-oriented\n", scene.path.c_str(),
-                 s.reorientedTets);
+    std::fprintf(stderr, "csmfrac: note: %s: %zu inverted tets in the mesh were re-oriented\n",
+                 csmfrac::oneLine(scene.path).c_str(), s.reorientedTets);
 
   if (!args.quiet) {
     std::printf("csmfrac: %s: %d frames simulated, %d written to %s (frames/, series.pvd, summary.json, timings.csv)\n",
-                s.scene.c_str(), s.frames, s.framesWritten, s.outputDir.c_str());
+                csmfrac::oneLine(s.scene).c_str(), s.frames, s.framesWritten, csmfrac::oneLine(s.outputDir).c_str());
     std::printf("  %zu vertices, %zu tets, %zu clusters, %u piece%s, %llu fracture events\n", s.vertices, s.tets,
                 s.clusters, s.pieces, s.pieces == 1 ? "" : "s", static_cast<unsigned long long>(s.fractureEvents));
     std::printf("  %.3f ms/frame mean (p95 %.3f, max %.3f), %.3f before first fracture; rest volume %.6g -> %.6g\n",

@@ -17,9 +17,16 @@ enum class ErrorKind {
   Graphics,    // no OpenGL context or window could be made (rendering, viewer)
 };
 
+// `text` as one clean line for a terminal: newline, carriage return and tab
+// as \n, \r and \t, every other control byte (and DEL) as \xNN. A message
+// that quotes a file, a scene string or an argument can then neither break
+// the line, move the cursor, nor end early at a NUL byte.
+std::string oneLine(const std::string& text);
+
+// Its message is one line (oneLine), whatever the input it quotes.
 class Error : public std::runtime_error {
  public:
-  Error(ErrorKind kind, const std::string& message) : std::runtime_error(message), m_kind(kind) {}
+  Error(ErrorKind kind, const std::string& message) : std::runtime_error(oneLine(message)), m_kind(kind) {}
   ErrorKind kind() const { return m_kind; }
 
  private:

@@ -4,6 +4,29 @@
 
 namespace csmfrac {
 
+std::string oneLine(const std::string& text) {
+  static constexpr const char* kHex = "0123456789abcdef";
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u >= 0x20 && u != 0x7f) {
+      out += c;
+    } else if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else {
+      out += "\\x";
+      out += kHex[u >> 4];
+      out += kHex[u & 15];
+    }
+  }
+  return out;
+}
+
 std::string locate(const std::string& file, std::size_t line, const std::string& message) {
   // Plain appends only: GCC 12 warns falsely (-Wrestrict) on "x" + std::string.
   std::string out(file);

@@ -1,7 +1,8 @@
 // Hostile input, bounded (the hostile-input issue, part 1): TetGen switches
 // are checked before TetGen starts, a volume bound that means too many tets
 // is refused, TetGen runs under a time and a memory budget and dies with its
-// parent, and the readers take only regular files of bounded size.
+// parent, the readers take only regular files of bounded size, and every
+// error message is one clean line whatever it quotes.
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/stat.h>
@@ -215,6 +216,21 @@ TEST(BoundedReaders, SceneKeysOfTetGenAreChecked) {
   EXPECT_DOUBLE_EQ(scene.mesh.tetgen.memoryMb, 256.0);
   EXPECT_THAT(sceneError(R"({"generator": "tetgen_box", "tetgen_memory_mb": 64})"),
               AllOf(HasSubstr("mesh.tetgen_memory_mb"), HasSubstr("[128, inf)")));
+}
+
+// Newlines, escape sequences and NUL bytes from a file, a scene string or an
+// argument are escaped in every message: before, a newline in a JSON key
+// made the error two lines, ESC reached the terminal raw, and \u0000 cut
+// the message short.
+TEST(OneLineMessages, ErrorsEscapeControlBytes) {
+  const std::string raw = std::string("a\nb\r\t\x1b[2J") + std::string(1, '\0') + "c\x7f";
+  EXPECT_STREQ(Error(ErrorKind::Parse, raw).what(), "a\\nb\\r\\t\\x1b[2J\\x00c\\x7f");
+  EXPECT_EQ(oneLine("caf\xc3\xa9 ok"), "caf\xc3\xa9 ok");  // UTF-8 is kept
+  const std::string newline = errorMessage([] { parseScene("{\"bad\\nkey\": 1}", "s.json", "."); });
+  EXPECT_THAT(newline, HasSubstr("s.json: unknown key \"bad\\nkey\""));
+  EXPECT_EQ(newline.find('\n'), std::string::npos);
+  const std::string nul = errorMessage([] { parseScene("{\"x\\u001b[31m\\u0000tail\": 1}", "s.json", "."); });
+  EXPECT_THAT(nul, HasSubstr("unknown key \"x\\x1b[31m\\x00tail\" (allowed here:"));
 }
 
 }  // namespace
