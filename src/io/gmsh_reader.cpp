@@ -187,6 +187,7 @@ class GmshReader {
         m_in.fail("bad node block header, expected \"<entityDim> <entityTag> <parametric> <numNodesInBlock>\"");
       }
       const int64_t dim = m_in.integer(0, "entity dimension");
+      if (dim < 0 || dim > 3) m_in.fail("entity dimension " + std::to_string(dim) + " is not 0, 1, 2 or 3");
       const int64_t parametric = m_in.integer(2, "parametric flag");
       const int64_t n = count(3, "nodes in block");
       if (found + n > total) {

@@ -58,7 +58,7 @@ TriangleSurface readObj(const std::string& path) {
   for (std::size_t t = 0; t < surface.triangles.size(); ++t) {
     for (uint32_t v : surface.triangles[t]) {
       if (v >= surface.points.size()) {
-        failAt(path, triangleLine[t], "vertex index " + std::to_string(v + 1) + " out of range (the file has " +
+        failAt(path, triangleLine[t], "vertex index " + std::to_string(std::uint64_t{v} + 1) + " out of range (the file has " +
                                           std::to_string(surface.points.size()) + " vertices)");
       }
     }

@@ -109,9 +109,13 @@ TriangleSurface readStlAscii(const std::string& path, std::string bytes) {
       state = State::OutsideSolid;
     } else if (keyword == "facet") {
       expect(state == State::InSolid, "'solid' before 'facet'");
+      // "facet normal nx ny nz": the normal is not used, but it must be one.
+      if (in.size() != 5 || toLower(in.token(1)) != "normal") in.fail("expected \"facet normal <nx> <ny> <nz>\"");
+      for (std::size_t k = 2; k < 5; ++k) in.real(k, "normal component");
       state = State::InFacet;
     } else if (keyword == "outer") {
       expect(state == State::InFacet, "'facet' before 'outer loop'");
+      if (in.size() != 2 || toLower(in.token(1)) != "loop") in.fail("expected \"outer loop\"");
       state = State::InLoop;
       cornerCount = 0;
     } else if (keyword == "vertex") {

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdarg>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 
 #include "csmfrac/error.hpp"
@@ -119,7 +120,12 @@ void readEleFile(const std::string& path, const NodeFile& nodes, RawTetMesh& raw
               std::to_string(expected) + " (index, " + std::to_string(corners) + " nodes, " +
               std::to_string(attributes) + " attributes as the header declares)");
     }
-    in.integer(0, "tetrahedron index");
+    const int64_t index = in.integer(0, "tetrahedron index");
+    // TetGen numbers its tets in order from the .node file's first index.
+    if (index != first + i) {
+      in.fail("tetrahedron index " + std::to_string(index) + ", expected " + std::to_string(first + i) +
+              " (tets are numbered in order from " + std::to_string(first) + ")");
+    }
     Tet tet{};
     // Second-order tets list their 4 corners first; the edge nodes are dropped.
     for (std::size_t k = 0; k < static_cast<std::size_t>(corners); ++k) {
@@ -208,6 +214,14 @@ void writeTetGen(const TetMesh& mesh, const std::string& path) {
   // written, both old files stay as they were. Only if the .ele was replaced
   // and the .node then fails does the pair mismatch (new .ele, old .node);
   // the error names the .node, and writing again repairs it.
+  // A target that exists but is no file (a directory, say) would fail only
+  // after the other was replaced: checked for both first.
+  for (const char* extension : {".ele", ".node"}) {
+    std::error_code ec;
+    const std::filesystem::file_status status = std::filesystem::status(base + extension, ec);
+    if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+      throw Error(ErrorKind::Io, locate(base + extension, 0, "cannot write: it exists and is not a regular file"));
+  }
   writeFileAtomic(base + ".ele", eleText);
   writeFileAtomic(base + ".node", nodeText);
 }

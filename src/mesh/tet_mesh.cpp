@@ -4,6 +4,7 @@
 // total mass equals density times the total rest volume by construction, and
 // fracture keeps it so by recomputing masses from the split tets.
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <cstdio>
 #include <unordered_map>
@@ -110,6 +111,15 @@ TetMesh buildTetMesh(const RawTetMesh& raw, double density, BuildReport* report)
   for (std::size_t i = 0; i < raw.points.size(); ++i) {
     if (!isFinite(raw.points[i]))
       throw Error(ErrorKind::Mesh, source + ": vertex " + std::to_string(i) + " has a non-finite coordinate");
+    // The simulation is in single precision: a larger coordinate would turn
+    // infinite, and its tets would be reported as degenerate instead.
+    for (int k = 0; k < 3; ++k)
+      if (std::abs(raw.points[i][k]) > double(std::numeric_limits<float>::max())) {
+        char value[64];
+        std::snprintf(value, sizeof value, " (%c = %g)", "xyz"[k], raw.points[i][k]);
+        throw Error(ErrorKind::Mesh, source + ": vertex " + std::to_string(i) +
+                                         " has a coordinate beyond single-precision range" + value);
+      }
   }
 
   BuildReport localReport;
@@ -141,12 +151,7 @@ TetMesh buildTetMesh(const RawTetMesh& raw, double density, BuildReport* report)
   }
 
   mesh.restPos.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    mesh.restPos[i] = raw.points[i].cast<float>();
-    if (!isFinite(mesh.restPos[i]))
-      throw Error(ErrorKind::Mesh, source + ": vertex " + std::to_string(i) +
-                                       " has a coordinate beyond single-precision range");
-  }
+  for (std::size_t i = 0; i < n; ++i) mesh.restPos[i] = raw.points[i].cast<float>();
   mesh.pos = mesh.restPos;
   mesh.vel.assign(n, Vec3f{});
   mesh.tetValid.assign(mesh.tets.size(), 1);

@@ -233,5 +233,45 @@ TEST(OneLineMessages, ErrorsEscapeControlBytes) {
   EXPECT_THAT(nul, HasSubstr("unknown key \"x\\x1b[31m\\x00tail\" (allowed here:"));
 }
 
+// Garbage that was read with exit 0, or misreported.
+TEST(StrictReaders, GarbageIsRefusedNamingTheLine) {
+  const fs::path dir = freshTempDir("strict_readers");
+  const std::string tet = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n";
+  EXPECT_THAT(errorMessage([&] { readSurface(writeFile(dir, "big_index.obj", tet + "f 1 2 4294967296\n")); }),
+              HasSubstr("vertex index 4294967296 out of range"));  // was "vertex index 0"
+  EXPECT_THAT(errorMessage([&] {
+                readSurface(writeFile(dir, "v9.ply", "ply\nformat ascii 9.9\nelement vertex 0\nend_header\n"));
+              }),
+              HasSubstr("v9.ply:2: unsupported PLY version '9.9' (only 1.0 exists)"));
+  const std::string loop = "outer loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid\n";
+  EXPECT_THAT(errorMessage([&] {
+                readSurface(writeFile(dir, "facet.stl", "solid x\nfacet normal 0 0 1 junk\n" + loop));
+              }),
+              HasSubstr("facet.stl:2: expected \"facet normal <nx> <ny> <nz>\""));
+  EXPECT_THAT(errorMessage([&] {
+                readSurface(writeFile(dir, "outer.stl", "solid x\nfacet normal 0 0 1\nouter loop junk\n" + loop.substr(11)));
+              }),
+              HasSubstr("outer.stl:3: expected \"outer loop\""));
+  writeFile(dir, "t.node", "4 3 0 0\n0 0 0 0\n1 1 0 0\n2 0 1 0\n3 0 0 1\n");
+  writeFile(dir, "t.ele", "1 4 0\n7 0 1 2 3\n");
+  EXPECT_THAT(errorMessage([&] { readTetGen((dir / "t.node").string()); }),
+              HasSubstr("t.ele:2: tetrahedron index 7, expected 0 (tets are numbered in order from 0)"));
+  const std::string gmsh = "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 4 1 4\n-2 1 0 4\n1\n2\n3\n4\n"
+                           "0 0 0\n1 0 0\n0 1 0\n0 0 1\n$EndNodes\n";
+  EXPECT_THAT(errorMessage([&] { readGmsh(writeFile(dir, "dim.msh", gmsh)); }),
+              HasSubstr("dim.msh:6: entity dimension -2 is not 0, 1, 2 or 3"));  // was "expected 18446744073709551614 values"
+}
+
+// `mesh tetrahedralize -o X.node` with X.node a directory wrote X.ele and
+// then failed: both targets are checked before either is written.
+TEST(StrictReaders, AWriteThatMustFailWritesNothing) {
+  const fs::path dir = freshTempDir("write_nothing");
+  fs::create_directory(dir / "x.node");
+  const TetMesh mesh = buildTetMesh(tetrahedralize(unitCube(), "pq1.414a0.1"));
+  EXPECT_THAT(errorMessage([&] { writeTetGen(mesh, (dir / "x.node").string()); }),
+              HasSubstr("x.node: cannot write: it exists and is not a regular file"));
+  EXPECT_FALSE(fs::exists(dir / "x.ele"));
+}
+
 }  // namespace
 }  // namespace csmfrac

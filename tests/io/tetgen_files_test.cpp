@@ -144,7 +144,7 @@ TEST(TetGenFiles, FailedWriteLeavesTheOldPairUntouched) {
   const TetMesh mesh = buildTetMesh(makeGridBox({0, 0, 0}, {1, 1, 1}, 1, 1, 1));
   ErrorKind kind{};
   const std::string message = errorMessage([&] { writeTetGen(mesh, (dir / "out").string()); }, &kind);
-  EXPECT_THAT(message, AllOf(HasSubstr((dir / "out.ele").string() + ": "), HasSubstr("cannot replace file")));
+  EXPECT_THAT(message, AllOf(HasSubstr((dir / "out.ele").string() + ": "), HasSubstr("cannot write: it exists and is not a regular file")));
   EXPECT_EQ(kind, ErrorKind::Io);
   EXPECT_EQ(fileText(node), oldNode);
   EXPECT_TRUE(std::filesystem::is_directory(dir / "out.ele" / "keep"));

@@ -52,7 +52,11 @@ TEST(MeshBuild, OverlappingTetsOnOneSideOfAFaceAreRejected) {
 TEST(MeshBuild, CoordinatesBeyondFloatRangeAreRejected) {
   std::vector<Vec3d> points = {{0, 0, 0}, {1e39, 0, 0}, {0, 1e39, 0}, {0, 0, 1e39}};
   EXPECT_EQ(buildError(rawOf(points, {{0, 1, 2, 3}})),
-            "m.ele: vertex 1 has a coordinate beyond single-precision range");
+            "m.ele: vertex 1 has a coordinate beyond single-precision range (x = 1e+39)");
+  // Checked before the tets: with an infinite corner the tet read as degenerate (volume -inf).
+  std::vector<Vec3d> far = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, -4e38}};
+  EXPECT_EQ(buildError(rawOf(far, {{0, 1, 2, 3}})),
+            "m.ele: vertex 3 has a coordinate beyond single-precision range (z = -4e+38)");
 }
 
 TEST(MeshBuild, NamedErrorsForIndexRepeatDuplicateAndFlatTets) {
