@@ -97,12 +97,13 @@ int benchMain(const BenchArgs& args) {
   for (std::size_t i = 0; i < jobs.size(); ++i) {
     const Job& job = jobs[i];
     std::fprintf(stderr, "csmfrac bench: [%zu/%zu] %s, %s, %d thread%s, %d frames\n", i + 1, jobs.size(),
-                 job.scene.name.c_str(), job.sweep.c_str(), job.threads, job.threads == 1 ? "" : "s", job.scene.frames);
+                 oneLine(job.scene.name).c_str(), job.sweep.c_str(), job.threads, job.threads == 1 ? "" : "s",
+                 job.scene.frames);
     RunOptions options;
     options.writeFiles = false;
     const RunSummary s = runScene(job.scene, options);
     const ThesisFigures* t = thesisFor(job.scene.name);
-    std::printf("%-16s %-13s %3d %5llu %6u | %9.3f %9.3f %9.3f %9.3f | %-9s %-9s %-9s\n", job.scene.name.c_str(),
+    std::printf("%-16s %-13s %3d %5llu %6u | %9.3f %9.3f %9.3f %9.3f | %-9s %-9s %-9s\n", oneLine(job.scene.name).c_str(),
                 job.sweep.c_str(), job.threads, static_cast<unsigned long long>(s.fractureEvents), s.pieces,
                 s.msPerFrameBeforeFirstFracture, s.msPerFrame.mean, s.msPerFrame.p95, s.msPerFrame.max,
                 t ? "faster by" : "", t ? ratioText(t->beforeFracture, s.msPerFrameBeforeFirstFracture).c_str() : "",
@@ -130,7 +131,7 @@ int benchMain(const BenchArgs& args) {
   }
   if (!args.json.empty()) {
     writeFileAtomic(args.json, report.dump(2) + "\n");
-    std::printf("csmfrac bench: report written to %s\n", args.json.c_str());
+    std::printf("csmfrac bench: report written to %s\n", oneLine(args.json).c_str());
   }
   return 0;
 }

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "csmfrac/error.hpp"
 #include "csmfrac/mesh_io.hpp"
 
 namespace csmfrac::cli {
@@ -74,7 +75,7 @@ int meshInfo(const MeshArgs& args) {
   bool closed = isClosedOriented(surface.triangles);
   double enclosed = enclosedVolume(mesh.restPos, surface.triangles);
 
-  std::printf("file:               %s\n", args.file.c_str());
+  std::printf("file:               %s\n", oneLine(args.file).c_str());
   std::printf("vertices:           %zu (%zu unused)\n", mesh.vertexCount(), report.unusedVertices);
   std::printf("tets:               %zu (%zu re-oriented)\n", mesh.tetCount(), report.reorientedTets);
   std::printf("pieces:             %u\n", pieces);
@@ -94,8 +95,8 @@ int meshTetrahedralize(const MeshArgs& args) {
   TetMesh mesh = buildTetMesh(raw);  // validate before writing anything
   writeTetGen(mesh, args.out);
   std::printf("%s: %zu surface triangles -> %zu vertices, %zu tets (switches \"%s\"), volume %.9g, written to %s\n",
-              args.file.c_str(), surface.triangles.size(), mesh.validVertexCount(), mesh.validTetCount(),
-              args.switches.c_str(), totalRestVolume(mesh), args.out.c_str());
+              oneLine(args.file).c_str(), surface.triangles.size(), mesh.validVertexCount(), mesh.validTetCount(),
+              oneLine(args.switches).c_str(), totalRestVolume(mesh), oneLine(args.out).c_str());
   return 0;
 }
 

@@ -169,7 +169,7 @@ int renderMain(const RenderArgs& args) {
                                 " -pattern_type glob -i 'frame_*.png' -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' "
                                 "-pix_fmt yuv420p -c:v libx264 render.mp4";
     if (std::system(command.c_str()) == 0) video = mp4.string();
-    else std::fprintf(stderr, "csmfrac: warning: ffmpeg failed; the PNG frames are in %s\n", outDir.string().c_str());
+    else std::fprintf(stderr, "csmfrac: warning: ffmpeg failed; the PNG frames are in %s\n", oneLine(outDir.string()).c_str());
   }
 
   if (!args.quiet) {
@@ -177,11 +177,11 @@ int renderMain(const RenderArgs& args) {
                 summary.frames, written, width, height, context->renderer().c_str(), oneLine(outDir.string()).c_str());
     std::printf("  %llu fracture events, %u piece%s\n", static_cast<unsigned long long>(summary.fractureEvents),
                 summary.pieces, summary.pieces == 1 ? "" : "s");
-    if (!video.empty()) std::printf("  video: %s\n", video.c_str());
+    if (!video.empty()) std::printf("  video: %s\n", oneLine(video).c_str());
     else if (!args.noVideo && !haveFfmpeg) std::printf("  no video: ffmpeg is not installed\n");
     else if (!args.noVideo) std::printf("  no video: ffmpeg failed (see above)\n");
   }
-  std::printf("contact sheet: %s\n", sheetPath.string().c_str());
+  std::printf("contact sheet: %s\n", oneLine(sheetPath.string()).c_str());
   return 0;
 }
 

@@ -18,7 +18,8 @@ enum class ErrorKind {
 };
 
 // `text` as one clean line for a terminal: newline, carriage return and tab
-// as \n, \r and \t, every other control byte (and DEL) as \xNN. A message
+// as \n, \r and \t, every other control byte (and DEL, and the C1 controls
+// U+0080 to U+009F in UTF-8) as \xNN. A message
 // that quotes a file, a scene string or an argument can then neither break
 // the line, move the cursor, nor end early at a NUL byte.
 std::string oneLine(const std::string& text);

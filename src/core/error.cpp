@@ -8,9 +8,17 @@ std::string oneLine(const std::string& text) {
   static constexpr const char* kHex = "0123456789abcdef";
   std::string out;
   out.reserve(text.size());
-  for (const char c : text) {
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
     const auto u = static_cast<unsigned char>(c);
-    if (u >= 0x20 && u != 0x7f) {
+    // A C1 control (U+0080 to U+009F, e.g. CSI) encoded in UTF-8.
+    const bool c1 = u == 0xc2 && i + 1 < text.size() && (static_cast<unsigned char>(text[i + 1]) & 0xe0) == 0x80;
+    if (c1) {
+      const auto next = static_cast<unsigned char>(text[++i]);
+      out += "\\xc2\\x";
+      out += kHex[next >> 4];
+      out += kHex[next & 15];
+    } else if (u >= 0x20 && u != 0x7f) {
       out += c;
     } else if (c == '\n') {
       out += "\\n";

@@ -148,7 +148,9 @@ PlyHeader readPlyHeader(const std::string& path, const std::string& bytes) {
       else if (words[1] == "binary_little_endian") header.format = PlyFormat::BinaryLittle;
       else if (words[1] == "binary_big_endian") header.format = PlyFormat::BinaryBig;
       else failAt(path, line, "unknown PLY format '" + std::string(words[1]) + "'");
-      if (words[2] != "1.0") failAt(path, line, "unsupported PLY version '" + std::string(words[2]) + "' (only 1.0 exists)");
+      double version = 0.0;
+      if (!parseReal(words[2], version) || version != 1.0)
+        failAt(path, line, "unsupported PLY version '" + std::string(words[2]) + "' (only 1.0 exists)");
       haveFormat = true;
     } else if (words[0] == "element") {
       int64_t count = 0;

@@ -109,13 +109,14 @@ TriangleSurface readStlAscii(const std::string& path, std::string bytes) {
       state = State::OutsideSolid;
     } else if (keyword == "facet") {
       expect(state == State::InSolid, "'solid' before 'facet'");
-      // "facet normal nx ny nz": the normal is not used, but it must be one.
-      if (in.size() != 5 || toLower(in.token(1)) != "normal") in.fail("expected \"facet normal <nx> <ny> <nz>\"");
-      for (std::size_t k = 2; k < 5; ++k) in.real(k, "normal component");
+      // "facet normal nx ny nz": the normal is not used (exporters write
+      // NaN in many spellings), but nothing else may follow "facet".
+      if (in.size() > 5 || (in.size() > 1 && toLower(in.token(1)) != "normal"))
+        in.fail("expected \"facet normal <nx> <ny> <nz>\"");
       state = State::InFacet;
     } else if (keyword == "outer") {
       expect(state == State::InFacet, "'facet' before 'outer loop'");
-      if (in.size() != 2 || toLower(in.token(1)) != "loop") in.fail("expected \"outer loop\"");
+      if (in.size() > 2 || (in.size() == 2 && toLower(in.token(1)) != "loop")) in.fail("expected \"outer loop\"");
       state = State::InLoop;
       cornerCount = 0;
     } else if (keyword == "vertex") {

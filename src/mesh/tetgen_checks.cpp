@@ -97,6 +97,8 @@ std::string readNumbers(char letter, std::size_t position, const std::string& s,
       while (i < s.size() && isDigit(s[i])) ++i;
       if (i == start || i - start > 9 || (i < s.size() && inNumber(s[i], true)))
         return where + ": needs a whole number of Steiner points, e.g. S1000";
+      // TetGen reads it as C does, so a leading 0 would make it octal ("S09" is 0).
+      if (s[start] == '0' && i - start > 1) return where + ": the number of Steiner points has a leading 0";
       return "";
     }
     case 'O':

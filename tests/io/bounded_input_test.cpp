@@ -60,6 +60,7 @@ TEST(TetGenSwitches, NumbersAreReadAsTetGenReadsThem) {
       {"pO10", "optimization level and mask are one digit each"},
       {"pO2/8", "needs an optimization mask from 0 to 7"},
       {"pS1e3", "needs a whole number of Steiner points"},
+      {"pS09", "the number of Steiner points has a leading 0"},  // octal to TetGen: 0
       {"pYY", "'Y' at position 3: given twice"},
       {"pj", "'j' at position 2 is not a TetGen switch"},
   };
@@ -225,7 +226,8 @@ TEST(BoundedReaders, SceneKeysOfTetGenAreChecked) {
 TEST(OneLineMessages, ErrorsEscapeControlBytes) {
   const std::string raw = std::string("a\nb\r\t\x1b[2J") + std::string(1, '\0') + "c\x7f";
   EXPECT_STREQ(Error(ErrorKind::Parse, raw).what(), "a\\nb\\r\\t\\x1b[2J\\x00c\\x7f");
-  EXPECT_EQ(oneLine("caf\xc3\xa9 ok"), "caf\xc3\xa9 ok");  // UTF-8 is kept
+  EXPECT_EQ(oneLine("caf\xc3\xa9 \xe2\x82\xac ok"), "caf\xc3\xa9 \xe2\x82\xac ok");  // UTF-8 is kept
+  EXPECT_EQ(oneLine("a\xc2\x9b" "31m"), "a\\xc2\\x9b31m");  // a C1 control (CSI) is not
   const std::string newline = errorMessage([] { parseScene("{\"bad\\nkey\": 1}", "s.json", "."); });
   EXPECT_THAT(newline, HasSubstr("s.json: unknown key \"bad\\nkey\""));
   EXPECT_EQ(newline.find('\n'), std::string::npos);
@@ -252,6 +254,9 @@ TEST(StrictReaders, GarbageIsRefusedNamingTheLine) {
                 readSurface(writeFile(dir, "outer.stl", "solid x\nfacet normal 0 0 1\nouter loop junk\n" + loop.substr(11)));
               }),
               HasSubstr("outer.stl:3: expected \"outer loop\""));
+  // Exporters write the normal in many spellings (NaN too); it is not read.
+  const std::string tri = "solid x\nfacet normal -1.#IND00e+000 0.0D+00 nan\n" + loop;
+  EXPECT_EQ(readSurface(writeFile(dir, "nan_normal.stl", tri)).triangles.size(), 1u);
   writeFile(dir, "t.node", "4 3 0 0\n0 0 0 0\n1 1 0 0\n2 0 1 0\n3 0 0 1\n");
   writeFile(dir, "t.ele", "1 4 0\n7 0 1 2 3\n");
   EXPECT_THAT(errorMessage([&] { readTetGen((dir / "t.node").string()); }),
