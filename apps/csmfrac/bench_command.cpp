@@ -91,6 +91,7 @@ int benchMain(const BenchArgs& args) {
     }
   }
 
+  if (!args.json.empty()) requireWritableFile(args.json);  // before the benchmarks, not after
   nlohmann::json report = nlohmann::json::array();
   std::printf("%-16s %-13s %3s %5s %6s | %9s %9s %9s %9s | %-9s %-9s %-9s\n", "scene", "sweep", "thr", "cuts", "pieces",
               "before", "mean", "p95", "max", "thesis", "before", "mean/max");

@@ -16,6 +16,12 @@ namespace csmfrac {
 // Writes `content` to `path` atomically (temp file + rename). Throws Error(Io).
 void writeFileAtomic(const std::string& path, const std::string& content);
 
+// Throws Error(Io) naming `path` when writeFileAtomic(path, ...) could not
+// succeed because of the path itself: it exists and is not a regular file
+// (a directory, say), or its folder does not exist or cannot be written.
+// For checking every output before a long job or a first write.
+void requireWritableFile(const std::string& path);
+
 // The boundary as OBJ: the used vertices at `positions`, then one
 // "o piece_K" block per piece with "usemtl surface" and "usemtl fracture"
 // groups. `mtllib` (may be empty) names a material library to reference.

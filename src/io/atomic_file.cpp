@@ -12,6 +12,20 @@
 
 namespace csmfrac {
 
+void requireWritableFile(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (fs::exists(status) && !fs::is_regular_file(status))
+    throw Error(ErrorKind::Io, locate(path, 0, "cannot write: it exists and is not a regular file"));
+  const fs::path parent = fs::path(path).parent_path();
+  const std::string folder = parent.empty() ? "." : parent.string();
+  if (!fs::is_directory(folder, ec))
+    throw Error(ErrorKind::Io, locate(path, 0, "cannot write: its folder " + folder + " does not exist"));
+  if (::access(folder.c_str(), W_OK) != 0)
+    throw Error(ErrorKind::Io, locate(path, 0, "cannot write: its folder " + folder + " is not writable"));
+}
+
 void writeFileAtomic(const std::string& path, const std::string& content) {
   // The process id keeps two runs writing into one folder off each other's
   // temporary files.

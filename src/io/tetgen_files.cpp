@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cstdarg>
 #include <cstdio>
-#include <filesystem>
 #include <string>
 
 #include "csmfrac/error.hpp"
@@ -216,12 +215,7 @@ void writeTetGen(const TetMesh& mesh, const std::string& path) {
   // the error names the .node, and writing again repairs it.
   // A target that exists but is no file (a directory, say) would fail only
   // after the other was replaced: checked for both first.
-  for (const char* extension : {".ele", ".node"}) {
-    std::error_code ec;
-    const std::filesystem::file_status status = std::filesystem::status(base + extension, ec);
-    if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
-      throw Error(ErrorKind::Io, locate(base + extension, 0, "cannot write: it exists and is not a regular file"));
-  }
+  for (const char* extension : {".ele", ".node"}) requireWritableFile(base + extension);
   writeFileAtomic(base + ".ele", eleText);
   writeFileAtomic(base + ".node", nodeText);
 }

@@ -15,6 +15,7 @@
 #include <string>
 #include <thread>
 
+#include "csmfrac/export.hpp"
 #include "csmfrac/mesh_io.hpp"
 #include "csmfrac/scene.hpp"
 #include "io/io_test_support.hpp"
@@ -276,6 +277,18 @@ TEST(StrictReaders, AWriteThatMustFailWritesNothing) {
   EXPECT_THAT(errorMessage([&] { writeTetGen(mesh, (dir / "x.node").string()); }),
               HasSubstr("x.node: cannot write: it exists and is not a regular file"));
   EXPECT_FALSE(fs::exists(dir / "x.ele"));
+}
+
+// `bench --json DIR` failed only after every benchmark had run: an output
+// that cannot be written is refused before the work (requireWritableFile).
+TEST(StrictReaders, AnOutputThatCannotBeWrittenIsRefusedFirst) {
+  const fs::path dir = freshTempDir("writable");
+  EXPECT_THAT(errorMessage([&] { requireWritableFile(dir.string()); }),
+              HasSubstr(": cannot write: it exists and is not a regular file"));
+  EXPECT_THAT(errorMessage([&] { requireWritableFile((dir / "missing" / "r.json").string()); }),
+              HasSubstr("r.json: cannot write: its folder " + (dir / "missing").string() + " does not exist"));
+  requireWritableFile((dir / "r.json").string());  // a new file in a folder that exists: fine
+  EXPECT_FALSE(fs::exists(dir / "r.json"));         // and nothing is written
 }
 
 }  // namespace

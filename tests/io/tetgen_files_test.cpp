@@ -122,7 +122,8 @@ TEST(TetGenFiles, WriteFailsOnUnwritablePath) {
   const TetMesh mesh = buildTetMesh(makeSingleTet());
   ErrorKind kind{};
   const std::string message = errorMessage([&] { writeTetGen(mesh, "/nonexistent_dir_csmfrac/x"); }, &kind);
-  EXPECT_EQ(message, "/nonexistent_dir_csmfrac/x.ele: cannot open for writing");  // .ele is written first
+  // Both targets are checked before either is written, .ele first.
+  EXPECT_EQ(message, "/nonexistent_dir_csmfrac/x.ele: cannot write: its folder /nonexistent_dir_csmfrac does not exist");
   EXPECT_EQ(kind, ErrorKind::Io);
 }
 
