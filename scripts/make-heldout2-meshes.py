@@ -22,16 +22,11 @@ Plain Python, no dependencies; run from the repository root:
 Every surface is closed (each edge used once in each direction), wound
 outward and encloses a positive volume; this is checked before writing."""
 import math
-from pathlib import Path
 
-from meshgen import ear_clip, signed_volume as volume_of, write_checked_obj
+from meshgen import ear_clip, signed_volume as volume_of, write_meshes
 
 RING_SIDES = 32
 SHOULDER_STEPS = 6
-
-
-def save(path, points, triangles, note):
-    return write_checked_obj(path, points, triangles, note, 'make-heldout2-meshes.py')
 
 
 def extrude_2d(flat, cap, loops, height):
@@ -117,8 +112,6 @@ def t_part():
 
 
 def main():
-    folder = Path('data/stress/heldout2')
-    folder.mkdir(parents=True, exist_ok=True)
     items = [
         ('ring.obj', ring(), 'thick ring: outer radius 0.6, inner 0.35 (32-gons), y = 0 to 0.25, axis along y'),
         ('dog_bone.obj', dog_bone(),
@@ -126,9 +119,7 @@ def main():
         ('t_part.obj', t_part(),
          'T lying flat, y = 0 to 0.3: crossbar x 0..0.3, z -0.8..0.8; stem x 0.3..1.5, z -0.15..0.15'),
     ]
-    for name, (pts, tris), note in items:
-        vol = save(folder / name, pts, tris, note)
-        print(f'{folder / name}: {len(pts)} vertices, {len(tris)} triangles, volume {vol:.6g}')
+    write_meshes('data/stress/heldout2', items, 'make-heldout2-meshes.py')
 
 
 if __name__ == '__main__':

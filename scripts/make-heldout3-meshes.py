@@ -32,53 +32,10 @@ The outlines are triangulated with meshgen.ear_clip and the surfaces
 checked with meshgen.check_closed_oriented, as make-heldout-meshes.py and
 make-stress-meshes.py do."""
 import math
-from pathlib import Path
 
-from meshgen import ear_clip, place, write_checked_obj
+from meshgen import ear_clip, place, prism, union_layer, write_meshes
 
 SLOT_END_STEPS = 3
-
-
-def write_obj(path, vertices, faces, comment):
-    return write_checked_obj(path, vertices, faces, comment, 'make-heldout3-meshes.py')
-
-
-def prism(layer, cap, depth):
-    """Extrudes a 2D layer (points in the uv plane) along w by depth.
-    cap: counter-clockwise triangles covering the layer's region; the side
-    walls are put on the cap's boundary edges (those used by one triangle
-    only), each directed with the solid on its left. Triangles only."""
-    n = len(layer)
-    vertices = [(u, v, 0.0) for u, v in layer] + [(u, v, depth) for u, v in layer]
-    faces = []
-    directed = set()
-    for a, b, c in cap:
-        faces.append((c, b, a))              # w = 0: facing -w
-        faces.append((n + a, n + b, n + c))  # w = depth: facing +w
-        directed.update({(a, b), (b, c), (c, a)})
-    for a, b in sorted(directed):
-        if (b, a) in directed:
-            continue                         # inside the region
-        faces.append((a, b, n + b))
-        faces.append((a, n + b, n + a))
-    return vertices, faces
-
-
-def union_layer(polygons):
-    """One layer from several simple counter-clockwise polygons that share
-    points along common edges: their points merged, their ear-clipped
-    triangles in the merged indices."""
-    layer, index, cap = [], {}, []
-    for poly in polygons:
-        ids = []
-        for u, v in poly:
-            key = (round(u, 9), round(v, 9))
-            if key not in index:
-                index[key] = len(layer)
-                layer.append((u, v))
-            ids.append(index[key])
-        cap += [(ids[a], ids[b], ids[c]) for a, b, c in ear_clip(poly)]
-    return layer, cap
 
 
 def tapered_bar():
@@ -116,8 +73,6 @@ def slot_plate():
 
 
 def main():
-    out = Path('data/stress/heldout3')
-    out.mkdir(parents=True, exist_ok=True)
     meshes = [
         ('tapered_bar.obj', tapered_bar(),
          'wedge bar along x, 0 to 2: 0.5 wide at x = 0 to 0.2 wide at x = 2 (y), 0.3 thick (z -0.15..0.15)'),
@@ -126,9 +81,7 @@ def main():
         ('slot_plate.obj', slot_plate(),
          'plate x 0..1.6, z -0.45..0.45, y 0..0.3; slot along z at x = 0.8, z -0.2..0.2, 0.1 wide, round ends'),
     ]
-    for name, (v, f), comment in meshes:
-        vol = write_obj(out / name, v, f, comment)
-        print(f'{out / name}: {len(v)} vertices, {len(f)} faces, volume {vol:.6g}')
+    write_meshes('data/stress/heldout3', meshes, 'make-heldout3-meshes.py')
 
 
 if __name__ == '__main__':

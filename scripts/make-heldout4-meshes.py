@@ -33,64 +33,16 @@ outward and encloses a positive volume; this is checked before writing.
 The outlines are triangulated with meshgen.ear_clip and the surfaces
 checked with meshgen.check_closed_oriented, as the other mesh scripts do."""
 import math
-from pathlib import Path
 
-from meshgen import ear_clip, place, write_checked_obj
+from meshgen import area_2d, ear_clip, place, prism, union_layer, write_meshes
 
 HOOK_STEP_DEGREES = 10.0     # arc segments of the hook's bowl, at most this many degrees each
-
-
-def write_obj(path, vertices, faces, comment):
-    return write_checked_obj(path, vertices, faces, comment, 'make-heldout4-meshes.py')
-
-
-def area_2d(poly):
-    return 0.5 * sum(poly[k - 1][0] * poly[k][1] - poly[k][0] * poly[k - 1][1] for k in range(len(poly)))
-
-
-def prism(layer, cap, depth):
-    """Extrudes a 2D layer (points in the uv plane) along w from 0 to depth.
-    cap: counter-clockwise triangles covering the layer's region; the side
-    walls are put on the cap's boundary edges (those used by one triangle
-    only), each directed with the solid on its left. Triangles only."""
-    n = len(layer)
-    vertices = [(u, v, 0.0) for u, v in layer] + [(u, v, depth) for u, v in layer]
-    faces = []
-    directed = set()
-    for a, b, c in cap:
-        faces.append((c, b, a))              # w = 0: facing -w
-        faces.append((n + a, n + b, n + c))  # w = depth: facing +w
-        directed.update({(a, b), (b, c), (c, a)})
-    for a, b in sorted(directed):
-        if (b, a) in directed:
-            continue                         # inside the region
-        faces.append((a, b, n + b))
-        faces.append((a, n + b, n + a))
-    return vertices, faces
 
 
 def outline_prism(outline, depth):
     """prism() of one simple counter-clockwise outline, ear-clipped."""
     assert area_2d(outline) > 0, 'outline must be counter-clockwise'
     return prism(outline, ear_clip(outline), depth)
-
-
-def union_layer(polygons):
-    """One layer from several simple counter-clockwise polygons that share
-    points along common edges: their points merged, their ear-clipped
-    triangles in the merged indices."""
-    layer, index, cap = [], {}, []
-    for poly in polygons:
-        assert area_2d(poly) > 0, 'polygons must be counter-clockwise'
-        ids = []
-        for u, v in poly:
-            key = (round(u, 9), round(v, 9))
-            if key not in index:
-                index[key] = len(layer)
-                layer.append((u, v))
-            ids.append(index[key])
-        cap += [(ids[a], ids[b], ids[c]) for a, b, c in ear_clip(poly)]
-    return layer, cap
 
 
 def cross_bar():
@@ -145,8 +97,6 @@ def crane_hook():
 
 
 def main():
-    out = Path('data/stress/heldout4')
-    out.mkdir(parents=True, exist_ok=True)
     meshes = [
         ('cross_bar.obj', cross_bar(),
          'bar along x, 0 to 2, plus-shaped section: arms 0.4 long, 0.16 thick along y and z (section 0.1024)'),
@@ -155,9 +105,7 @@ def main():
         ('crane_hook.obj', crane_hook(),
          'hook in the xy plane, z -0.1..0.1: shank x -0.1..0.1 up to y = 1.3 on an open ring r 0.25..0.45, tip at 160 deg'),
     ]
-    for name, (v, f), comment in meshes:
-        vol = write_obj(out / name, v, f, comment)
-        print(f'{out / name}: {len(v)} vertices, {len(f)} faces, volume {vol:.6g}')
+    write_meshes('data/stress/heldout4', meshes, 'make-heldout4-meshes.py')
 
 
 if __name__ == '__main__':

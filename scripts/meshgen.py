@@ -1,7 +1,9 @@
-"""Shared by the mesh scripts (make-stress-meshes.py and the three
+"""Shared by the mesh scripts (make-stress-meshes.py and the
 make-heldout*-meshes.py): the closed-surface check, triangulation of a
-simple polygon, placing a solid, and writing a checked OBJ. Plain
-Python."""
+simple polygon, extruding a layer, placing a solid, and writing checked
+OBJs. Plain Python."""
+
+from pathlib import Path
 
 
 def check_closed_oriented(path, faces):
@@ -75,3 +77,56 @@ def place(vertices, faces, transform):
     if signed_volume(vertices, faces) < 0:
         faces = [tuple(reversed(f)) for f in faces]
     return vertices, faces
+
+
+def area_2d(poly):
+    return 0.5 * sum(poly[k - 1][0] * poly[k][1] - poly[k][0] * poly[k - 1][1] for k in range(len(poly)))
+
+
+def prism(layer, cap, depth):
+    """Extrudes a 2D layer (points in the uv plane) along w from 0 to depth.
+    cap: counter-clockwise triangles covering the layer's region; the side
+    walls are put on the cap's boundary edges (those used by one triangle
+    only), each directed with the solid on its left. Triangles only."""
+    n = len(layer)
+    vertices = [(u, v, 0.0) for u, v in layer] + [(u, v, depth) for u, v in layer]
+    faces = []
+    directed = set()
+    for a, b, c in cap:
+        faces.append((c, b, a))              # w = 0: facing -w
+        faces.append((n + a, n + b, n + c))  # w = depth: facing +w
+        directed.update({(a, b), (b, c), (c, a)})
+    for a, b in sorted(directed):
+        if (b, a) in directed:
+            continue                         # inside the region
+        faces.append((a, b, n + b))
+        faces.append((a, n + b, n + a))
+    return vertices, faces
+
+
+def union_layer(polygons):
+    """One layer from several simple counter-clockwise polygons that share
+    points along common edges: their points merged, their ear-clipped
+    triangles in the merged indices."""
+    layer, index, cap = [], {}, []
+    for poly in polygons:
+        assert area_2d(poly) > 0, 'polygons must be counter-clockwise'
+        ids = []
+        for u, v in poly:
+            key = (round(u, 9), round(v, 9))
+            if key not in index:
+                index[key] = len(layer)
+                layer.append((u, v))
+            ids.append(index[key])
+        cap += [(ids[a], ids[b], ids[c]) for a, b, c in ear_clip(poly)]
+    return layer, cap
+
+
+def write_meshes(folder, meshes, maker):
+    """Writes every (name, (vertices, faces), comment) of `meshes` into
+    `folder` (made if missing) with write_checked_obj, and prints each."""
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    for name, (vertices, faces), comment in meshes:
+        volume = write_checked_obj(folder / name, vertices, faces, comment, maker)
+        print(f'{folder / name}: {len(vertices)} vertices, {len(faces)} triangles, volume {volume:.6g}')
