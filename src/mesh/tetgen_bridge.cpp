@@ -186,9 +186,9 @@ void limitChild(pid_t parent, double memoryBytes) {
 }
 
 // Forks, runs TetGen in the child, and returns everything the child sent;
-// `timedOut` when the child ran past limits.seconds and was killed.
-std::string runInChild(tetgenio& in, char* switches, const std::string& source, const TetGenLimits& limits,
-                       double memoryBytes, int& waitStatus, bool& timedOut) {
+// `timedOut` when the child ran past `seconds` and was killed.
+std::string runInChild(tetgenio& in, char* switches, const std::string& source, double seconds, double memoryBytes,
+                       int& waitStatus, bool& timedOut) {
   int fds[2];
   if (::pipe2(fds, O_CLOEXEC) != 0) failMesh(source, std::string("cannot start TetGen: pipe: ") + std::strerror(errno));
   std::fflush(stdout);
@@ -215,7 +215,7 @@ std::string runInChild(tetgenio& in, char* switches, const std::string& source, 
   ::close(fds[1]);
   std::string bytes;
   char buffer[1 << 16];
-  const double deadline = monotonicSeconds() + limits.seconds;
+  const double deadline = monotonicSeconds() + seconds;
   timedOut = false;
   while (true) {
     const double left = deadline - monotonicSeconds();
@@ -360,7 +360,7 @@ RawTetMesh tetrahedralizePolygons(const std::vector<Vec3d>& points,
   const double memoryBytes = limits.memoryMb > 0.0 ? limits.memoryMb * 1048576.0 : defaultTetGenMemoryBytes();
   int waitStatus = 0;
   bool timedOut = false;
-  const std::string bytes = runInChild(in, commandLine.data(), source, limits, memoryBytes, waitStatus, timedOut);
+  const std::string bytes = runInChild(in, commandLine.data(), source, limits.seconds, memoryBytes, waitStatus, timedOut);
   const std::string failed = "TetGen failed with switches \"" + allSwitches + "\": ";
   if (timedOut) {
     char text[160];
