@@ -103,6 +103,7 @@ int benchMain(const BenchArgs& args) {
     RunOptions options;
     options.writeFiles = false;
     const RunSummary s = runScene(job.scene, options);
+    if (s.interrupted) throw Error(ErrorKind::Interrupted, "bench stopped: interrupted (nothing written)");
     const ThesisFigures* t = thesisFor(job.scene.name);
     std::printf("%-16s %-13s %3d %5llu %6u | %9.3f %9.3f %9.3f %9.3f | %-9s %-9s %-9s\n", oneLine(job.scene.name).c_str(),
                 job.sweep.c_str(), job.threads, static_cast<unsigned long long>(s.fractureEvents), s.pieces,

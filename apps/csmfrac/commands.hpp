@@ -11,6 +11,12 @@ namespace csmfrac::cli {
 
 using Action = std::function<int()>;
 
+// Exit status of a command stopped by SIGINT or SIGTERM (128 + SIGINT, as
+// shells report it); 2 is a usage error, 1 any other error, and 3 a run
+// that turned unstable under --strict.
+inline constexpr int kInterruptedStatus = 130;
+inline constexpr int kUnstableStatus = 3;
+
 // --size WIDTHxHEIGHT, each side in [minSide, 8192]; throws a Usage error
 // naming the text and `example` otherwise.
 void parseSizeOption(const std::string& text, int minSide, const char* example, int& width, int& height);

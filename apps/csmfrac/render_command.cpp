@@ -11,6 +11,7 @@
 
 #include "commands.hpp"
 #include "csmfrac/error.hpp"
+#include "csmfrac/export.hpp"
 #include "csmfrac/run.hpp"
 #include "progress_bar.hpp"
 #include "render/headless_context.hpp"
@@ -78,6 +79,20 @@ std::string frameFile(int frame, int frames) {
   return name;
 }
 
+// Removes an earlier render's frames and video from `outDir` (creating it
+// if need be), so the folder shows this render only.
+void clearOldRender(const fs::path& outDir) {
+  std::error_code ec;
+  fs::create_directories(outDir, ec);
+  if (ec) throw Error(ErrorKind::Io, outDir.string() + ": cannot create directory: " + ec.message());
+  for (const fs::directory_entry& entry : fs::directory_iterator(outDir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (entry.is_regular_file() &&
+        ((name.rfind("frame_", 0) == 0 && entry.path().extension() == ".png") || name == "render.mp4"))
+      fs::remove(entry.path(), ec);
+  }
+}
+
 int renderMain(const RenderArgs& args) {
   int width = 0, height = 0;
   parseSizeOption(args.size, 16, "800x600", width, height);
@@ -94,15 +109,9 @@ int renderMain(const RenderArgs& args) {
   render::OffscreenTarget target(width, height);
   render::WorldPainter painter;
 
-  std::error_code ec;
-  fs::create_directories(outDir, ec);
-  if (ec) throw Error(ErrorKind::Io, outDir.string() + ": cannot create directory: " + ec.message());
-  for (const fs::directory_entry& entry : fs::directory_iterator(outDir, ec)) {  // frames of an earlier render
-    const std::string name = entry.path().filename().string();
-    if (entry.is_regular_file() &&
-        ((name.rfind("frame_", 0) == 0 && entry.path().extension() == ".png") || name == "render.mp4"))
-      fs::remove(entry.path(), ec);
-  }
+  // Checked now; an earlier render's frames there go only once the world
+  // is built and its first frame drawn (clearOldRender).
+  requireWritableFolder(outDir.string());
 
   // Frames drawn: 0, every, 2 every, ..., and the last. The contact sheet
   // shows up to 12 of them, evenly spaced, at half size.
@@ -137,6 +146,7 @@ int renderMain(const RenderArgs& args) {
       viewSet = true;
     }
     if (frame % args.every != 0 && frame != scene.frames) return;
+    if (written == 0) clearOldRender(outDir);
     target.bind();
     painter.paint(world, view, width, height);
     target.read(image.rgb);
@@ -147,6 +157,11 @@ int renderMain(const RenderArgs& args) {
   };
   RunSummary summary = runScene(scene, options);
   progress.finish();
+  if (summary.interrupted) {  // the frames drawn so far stay; no sheet or video of half a run
+    std::fprintf(stderr, "csmfrac: %s: interrupted after frame %d; %d frames drawn in %s\n",
+                 oneLine(scene.path).c_str(), summary.frames, written, oneLine(outDir.string()).c_str());
+    return kInterruptedStatus;
+  }
 
   const uint8_t background[3] = {uint8_t(render::kBackground.r * 255.0f + 0.5f),
                                  uint8_t(render::kBackground.g * 255.0f + 0.5f),

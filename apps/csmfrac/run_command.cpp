@@ -19,6 +19,7 @@ struct RunArgs {
   int threads = 0;
   std::vector<std::string> sets;
   bool quiet = false;
+  bool strict = false;
 };
 
 int runMain(const RunArgs& args) {
@@ -40,6 +41,11 @@ int runMain(const RunArgs& args) {
   };
   RunSummary s = runScene(scene, options);
   progress.finish();
+  if (s.interrupted) {
+    std::fprintf(stderr, "csmfrac: %s: interrupted after frame %d; summary.json in %s says so\n",
+                 csmfrac::oneLine(scene.path).c_str(), s.frames, csmfrac::oneLine(s.outputDir).c_str());
+    return kInterruptedStatus;
+  }
   if (s.reorientedTets > 0)
     std::fprintf(stderr, "csmfrac: note: %s: %zu inverted tets in the mesh were re-oriented\n",
                  csmfrac::oneLine(scene.path).c_str(), s.reorientedTets);
@@ -53,7 +59,7 @@ int runMain(const RunArgs& args) {
                 s.msPerFrame.mean, s.msPerFrame.p95, s.msPerFrame.max, s.msPerFrameBeforeFirstFracture,
                 s.restVolumeInitial, s.restVolumeFinal);
   }
-  return 0;
+  return args.strict && s.health.unstableFrame != 0 ? kUnstableStatus : 0;
 }
 
 }  // namespace
@@ -67,6 +73,8 @@ void addRunCommand(CLI::App& app, Action& action) {
   run->add_option("--threads", args->threads, "Worker threads (overrides solver.threads)")->check(CLI::Range(1, 256));
   run->add_option("--set", args->sets, "Override a scene value: key.path=value (repeatable)");
   run->add_flag("--quiet,-q", args->quiet, "No progress bar and no summary");
+  run->add_flag("--strict", args->strict,
+                "Exit with status 3 when the run turned unstable (the warning; summary.json health.unstable)");
   run->callback([args, &action] { action = [args] { return runMain(*args); }; });
 }
 

@@ -15,6 +15,7 @@ enum class ErrorKind {
   Usage,     // wrong use of the API or CLI
   Simulation,  // the simulation itself failed (diverged)
   Graphics,    // no OpenGL context or window could be made (rendering, viewer)
+  Interrupted,  // stopped by interruptRequested() (SIGINT or SIGTERM in the CLI)
 };
 
 // `text` as one clean line for a terminal: newline, carriage return and tab
@@ -33,6 +34,14 @@ class Error : public std::runtime_error {
  private:
   ErrorKind m_kind;
 };
+
+// A stop asked for from outside, e.g. by a signal handler (both calls are
+// async-signal-safe). A run stops at its next frame boundary and marks its
+// summary interrupted; a TetGen child is killed and the call throws
+// Error(Interrupted). clearInterrupt() is for tests and embedding programs.
+void requestInterrupt() noexcept;
+bool interruptRequested() noexcept;
+void clearInterrupt() noexcept;
 
 // "file:line: message" (line omitted when 0).
 std::string locate(const std::string& file, std::size_t line, const std::string& message);

@@ -22,6 +22,12 @@ void writeFileAtomic(const std::string& path, const std::string& content);
 // For checking every output before a long job or a first write.
 void requireWritableFile(const std::string& path);
 
+// Throws Error(Io) naming `path` when it could not be used as an output
+// folder: it exists and is not a folder, or cannot be written, or it does
+// not exist and its nearest existing parent is not a writable folder.
+// Creates nothing.
+void requireWritableFolder(const std::string& path);
+
 // The boundary as OBJ: the used vertices at `positions`, then one
 // "o piece_K" block per piece with "usemtl surface" and "usemtl fracture"
 // groups. `mtllib` (may be empty) names a material library to reference.

@@ -28,14 +28,15 @@ struct RunHealth {
   std::size_t invertedTets = 0;       // valid tets with a signed volume <= 0 now
   std::size_t nonFinite = 0;          // vertices with a non-finite position or velocity
   std::size_t escapedVertices = 0;    // vertices where no load can put them (falling aside)
-  int unstableFrame = 0;              // first frame that broke one of the three above or the speed limit; 0: none
+  int unstableFrame = 0;              // first frame with a non-finite, escaped or too fast vertex, over 0.1% of the volume in inverted tets, or a tet edge over 100x; 0: none
   std::string unstable;               // what happened then (the warning printed once)
 };
 
 struct RunSummary {
   std::string scene;
   std::string outputDir;
-  int frames = 0;
+  int frames = 0;  // simulated: the scene's count, or fewer when interrupted
+  bool interrupted = false;  // stopped early by interruptRequested() (SIGINT in the CLI)
   uint64_t steps = 0;
   std::size_t vertices = 0, tets = 0, clusters = 0;  // valid ones at the end
   std::size_t tetsInitial = 0;                       // valid tets as loaded
@@ -78,7 +79,10 @@ struct RunOptions {
 World makeSceneWorld(const Scene& scene, BuildReport* report = nullptr);
 
 // Builds the mesh and world first, so bad input fails before anything is
-// written; then creates the output directory and writes as it goes.
+// written, and checks that the output folder can be made and written; an
+// earlier run's results there are replaced when the first frame is done.
+// Stops at a frame boundary once interruptRequested(), with the summary
+// written and marked interrupted.
 RunSummary runScene(const Scene& scene, const RunOptions& options = {});
 
 // A state hash as summary.json and `csmfrac bench` print it (16 hex digits).

@@ -90,6 +90,12 @@ class ClusterView {
   const ClusterSet* m_set;
 };
 
+// The vertices `handle` selects on `mesh` (in the rest frame, sorted), as
+// the world will hold them. Throws Error(Scene) when it selects none or
+// names a vertex id the mesh does not have: a way to check a handle before
+// building a world.
+std::vector<uint32_t> selectHandleVertices(const TetMesh& mesh, const HandleSpec& handle);
+
 class World {
  public:
   // Takes the mesh (masses are recomputed from `settings.material.density`).

@@ -1,8 +1,19 @@
 #include "csmfrac/error.hpp"
 
+#include <atomic>
 #include <cstdio>
 
 namespace csmfrac {
+
+namespace {
+// Lock-free, so setting it from a signal handler is safe.
+std::atomic<int> g_interrupt{0};
+static_assert(std::atomic<int>::is_always_lock_free);
+}  // namespace
+
+void requestInterrupt() noexcept { g_interrupt.store(1, std::memory_order_relaxed); }
+bool interruptRequested() noexcept { return g_interrupt.load(std::memory_order_relaxed) != 0; }
+void clearInterrupt() noexcept { g_interrupt.store(0, std::memory_order_relaxed); }
 
 std::string oneLine(const std::string& text) {
   static constexpr const char* kHex = "0123456789abcdef";

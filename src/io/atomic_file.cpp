@@ -26,6 +26,25 @@ void requireWritableFile(const std::string& path) {
     throw Error(ErrorKind::Io, locate(path, 0, "cannot write: its folder " + folder + " is not writable"));
 }
 
+void requireWritableFolder(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path at = path.empty() ? fs::path(".") : fs::path(path);
+  // The folder itself, or the nearest parent that exists (which the run
+  // would create the rest in).
+  while (!fs::exists(fs::symlink_status(at, ec)) && at.has_relative_path() && at.has_parent_path() &&
+         at.parent_path() != at)
+    at = at.parent_path();
+  if (!fs::exists(at, ec)) at = ".";
+  const bool itself = fs::absolute(at, ec) == fs::absolute(path, ec);
+  const std::string which = itself ? "" : " (its parent " + at.string() + ")";
+  if (!fs::is_directory(at, ec))
+    throw Error(ErrorKind::Io, path + ": cannot write output there: " + (itself ? "it" : "its parent " + at.string()) +
+                                   " exists and is not a folder");
+  if (::access(at.c_str(), W_OK | X_OK) != 0)
+    throw Error(ErrorKind::Io, path + ": cannot write output there: the folder" + which + " is not writable");
+}
+
 void writeFileAtomic(const std::string& path, const std::string& content) {
   // The process id keeps two runs writing into one folder off each other's
   // temporary files.

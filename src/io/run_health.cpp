@@ -26,6 +26,31 @@ constexpr double kSpeedSlack = 1.0 + 1e-4;
 constexpr double kLeverFactor = 1.5;
 // A surface edge this many times its rest length is taffy, not a crack.
 constexpr double kTaffyStretch = 3.0;
+// A tet edge this many times its rest length is past anything a material
+// does before it breaks: the run is unstable (or a strand the fracture
+// failed to cut), whatever the loads.
+constexpr double kAbsurdStretch = 100.0;
+
+// Tets turned inside out that hold more than this share of the rest volume
+// are a collapse. Fewer are a sliver at a grip squeezed through itself for
+// a frame or two, which shape matching (no volume term) allows.
+constexpr double kInvertedShare = 1e-3;
+
+// Lengths and speeds in double: a float norm overflows to inf from 1.8e19
+// on, long before the values themselves stop being finite.
+double length(const Vec3f& v) { return norm(v.cast<double>()); }
+double distance(const Vec3f& a, const Vec3f& b) { return norm(a.cast<double>() - b.cast<double>()); }
+
+// The longest edge of tet t over its rest length.
+double edgeStretch(const TetMesh& mesh, const Tet& k) {
+  double worst = 0.0;
+  for (int a = 0; a < 4; ++a)
+    for (int b = a + 1; b < 4; ++b) {
+      const double rest = distance(mesh.restPos[k[a]], mesh.restPos[k[b]]);
+      if (rest > 0.0) worst = std::max(worst, distance(mesh.pos[k[a]], mesh.pos[k[b]]) / rest);
+    }
+  return worst;
+}
 
 // Speed force handles can have given their vertices by time t: F / M over
 // the part of their window that has passed.
@@ -139,46 +164,94 @@ LoadReach loadReach(const World& world) {
   return reach;
 }
 
-bool HealthWatch::check(const World& world, int frame) {
-  if (m_frame != 0) return false;
-  const TetMesh& mesh = world.mesh();
-  const LoadBounds bounds = loadBounds(world, m_reach);
-  const double limit = bounds.speedLimit * kSpeedSlack;
-  const double forceReach = bounds.forceReach;
-  // The worst vertex of the worst kind: non-finite, then the farthest
-  // escaped, then the fastest over the limit.
-  enum Kind { kNone, kFast, kEscaped, kNonFinite };
-  Kind kind = kNone;
+namespace {
+
+// The worst thing in one frame, of the worst kind: a non-finite vertex,
+// then the farthest escape, then an inverted tet, then the most stretched
+// tet edge past kAbsurdStretch, then the fastest vertex over the limit.
+struct FrameProblem {
+  enum Kind { kNone, kFast, kStretched, kInverted, kEscaped, kNonFinite } kind = kNone;
   double worst = 0.0;
-  std::size_t at = 0;
-  for (std::size_t v = 0; v < mesh.vertexCount() && kind != kNonFinite; ++v) {
+  std::size_t at = 0;  // a vertex, or for kInverted and kStretched a tet
+  void offer(Kind k, double value, std::size_t where) {
+    if (k > kind || (k == kind && value > worst)) kind = k, worst = value, at = where;
+  }
+};
+
+FrameProblem vertexProblem(const TetMesh& mesh, const LoadReach& reach, const LoadBounds& bounds) {
+  const double limit = bounds.speedLimit * kSpeedSlack;
+  FrameProblem p;
+  for (std::size_t v = 0; v < mesh.vertexCount() && p.kind != FrameProblem::kNonFinite; ++v) {
     if (!mesh.vertexValid[v]) continue;
-    const double speed = norm(mesh.vel[v].cast<double>());
-    if (!isFinite(mesh.pos[v]) || !std::isfinite(speed)) {
-      kind = kNonFinite;
-      at = v;
-    } else if (const double d = escapeDistance(mesh.pos[v], m_reach, forceReach); d > 0.0) {
-      if (kind < kEscaped || d > worst) kind = kEscaped, worst = d, at = v;
-    } else if (speed > limit && kind <= kFast && speed > worst) {
-      kind = kFast, worst = speed, at = v;
+    const double speed = length(mesh.vel[v]);
+    if (!isFinite(mesh.pos[v]) || !std::isfinite(speed))
+      p.offer(FrameProblem::kNonFinite, 0.0, v);
+    else if (const double d = escapeDistance(mesh.pos[v], reach, bounds.forceReach); d > 0.0)
+      p.offer(FrameProblem::kEscaped, d, v);
+    else if (speed > limit)
+      p.offer(FrameProblem::kFast, speed, v);
+  }
+  return p;
+}
+
+void tetProblem(const TetMesh& mesh, FrameProblem& p) {
+  const Vec3f* x = mesh.pos.data();
+  double restVolume = 0.0, invertedVolume = 0.0;
+  FrameProblem inverted;
+  for (uint32_t t = 0; t < mesh.tetCount(); ++t) {
+    if (!mesh.tetValid[t]) continue;
+    const Tet& k = mesh.tets[t];
+    restVolume += mesh.tetRestVolume[t];
+    if (!(signedTetVolume(x[k[0]], x[k[1]], x[k[2]], x[k[3]]) > 0.0)) {
+      invertedVolume += mesh.tetRestVolume[t];
+      inverted.offer(FrameProblem::kInverted, mesh.tetRestVolume[t], t);
+    } else if (const double s = edgeStretch(mesh, k); s > kAbsurdStretch) {
+      p.offer(FrameProblem::kStretched, s, t);
     }
   }
-  if (kind == kNone) return false;
-  const Vec3f r = mesh.restPos[at];
+  if (invertedVolume > kInvertedShare * restVolume) p.offer(FrameProblem::kInverted, inverted.worst, inverted.at);
+}
+
+std::string describe(const TetMesh& mesh, const FrameProblem& p, double limit) {
   char text[320];
-  if (kind == kNonFinite)
-    std::snprintf(text, sizeof text, "vertex %zu (rest %.3g, %.3g, %.3g) has a non-finite position or velocity", at,
+  if (p.kind == FrameProblem::kInverted || p.kind == FrameProblem::kStretched) {
+    const Tet& k = mesh.tets[p.at];
+    Vec3d c{};
+    for (uint32_t v : k) c += mesh.restPos[v].cast<double>() * 0.25;
+    if (p.kind == FrameProblem::kInverted)
+      std::snprintf(text, sizeof text, "tets holding over %.1f%% of the volume are inverted, the largest tet %zu (rest centre %.3g, %.3g, %.3g)",
+                    kInvertedShare * 100.0, p.at, c.x, c.y, c.z);
+    else
+      std::snprintf(text, sizeof text, "tet %zu (rest centre %.3g, %.3g, %.3g) has an edge stretched %.3gx", p.at,
+                    c.x, c.y, c.z, p.worst);
+    return text;
+  }
+  const Vec3f r = mesh.restPos[p.at];
+  if (p.kind == FrameProblem::kNonFinite)
+    std::snprintf(text, sizeof text, "vertex %zu (rest %.3g, %.3g, %.3g) has a non-finite position or velocity", p.at,
                   r.x, r.y, r.z);
-  else if (kind == kEscaped)
+  else if (p.kind == FrameProblem::kEscaped)
     std::snprintf(text, sizeof text, "vertex %zu (rest %.3g, %.3g, %.3g) is %.3g m beyond where the loads can put it",
-                  at, r.x, r.y, r.z, worst);
+                  p.at, r.x, r.y, r.z, p.worst);
   else
     std::snprintf(text, sizeof text,
                   "vertex %zu (rest %.3g, %.3g, %.3g) moves at %.3g m/s, over %.0fx the loads' speed plus gravity "
                   "(%.3g m/s)",
-                  at, r.x, r.y, r.z, worst, kSpeedFactor, limit);
+                  p.at, r.x, r.y, r.z, p.worst, kSpeedFactor, limit);
+  return text;
+}
+
+}  // namespace
+
+bool HealthWatch::check(const World& world, int frame) {
+  if (m_frame != 0) return false;
+  const TetMesh& mesh = world.mesh();
+  const LoadBounds bounds = loadBounds(world, m_reach);
+  FrameProblem p = vertexProblem(mesh, m_reach, bounds);
+  if (p.kind < FrameProblem::kInverted) tetProblem(mesh, p);
+  if (p.kind == FrameProblem::kNone) return false;
   m_frame = frame;
-  m_warning = "unstable from frame " + std::to_string(frame) + ": " + text;
+  m_warning = "unstable from frame " + std::to_string(frame) + ": " + describe(mesh, p, bounds.speedLimit * kSpeedSlack);
   return true;
 }
 
@@ -193,7 +266,7 @@ RunHealth measureHealth(const World& world, const HealthWatch& watch) {
       ++h.nonFinite;
       continue;
     }
-    h.maxSpeed = std::max(h.maxSpeed, double(norm(mesh.vel[v])));
+    h.maxSpeed = std::max(h.maxSpeed, length(mesh.vel[v]));
     if (escapeDistance(mesh.pos[v], watch.reach(), bounds.forceReach) > 0.0) ++h.escapedVertices;
   }
   for (uint32_t t4 = 0; t4 < mesh.tetCount(); ++t4) {
@@ -201,11 +274,7 @@ RunHealth measureHealth(const World& world, const HealthWatch& watch) {
     const Tet& k = mesh.tets[t4];
     const Vec3f* x = mesh.pos.data();
     if (!(signedTetVolume(x[k[0]], x[k[1]], x[k[2]], x[k[3]]) > 0.0)) ++h.invertedTets;
-    for (int a = 0; a < 4; ++a)
-      for (int b = a + 1; b < 4; ++b) {
-        const double rest = norm(mesh.restPos[k[a]] - mesh.restPos[k[b]]);
-        if (rest > 0.0) h.worstEdgeStretch = std::max(h.worstEdgeStretch, double(norm(x[k[a]] - x[k[b]])) / rest);
-      }
+    h.worstEdgeStretch = std::max(h.worstEdgeStretch, edgeStretch(mesh, k));
     h.worstTetStretch = std::max(h.worstTetStretch, principalStretch(mesh, t4));
   }
   std::unordered_set<uint64_t> seen;
@@ -214,8 +283,8 @@ RunHealth measureHealth(const World& world, const HealthWatch& watch) {
       const uint32_t a = std::min(tri[e], tri[(e + 1) % 3]), b = std::max(tri[e], tri[(e + 1) % 3]);
       if (!seen.insert((uint64_t(a) << 32) | b).second) continue;
       ++h.surfaceEdges;
-      const double rest = norm(mesh.restPos[a] - mesh.restPos[b]);
-      if (rest > 0.0 && norm(mesh.pos[a] - mesh.pos[b]) > kTaffyStretch * rest) ++h.stretchedSurfaceEdges;
+      const double rest = distance(mesh.restPos[a], mesh.restPos[b]);
+      if (rest > 0.0 && distance(mesh.pos[a], mesh.pos[b]) > kTaffyStretch * rest) ++h.stretchedSurfaceEdges;
     }
   h.unstableFrame = watch.unstableFrame();
   h.unstable = watch.warning();

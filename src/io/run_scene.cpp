@@ -17,6 +17,7 @@
 #include "csmfrac/run.hpp"
 #include "csmfrac/world.hpp"
 #include "io/run_health.hpp"
+#include "io/scene_errors.hpp"
 
 namespace csmfrac {
 
@@ -60,24 +61,53 @@ void clearOldFrames(const fs::path& framesDir) {
 World makeSceneWorld(const Scene& scene, BuildReport* report) {
   std::vector<uint32_t> newIds;
   RawTetMesh raw = loadSceneMesh(scene, &newIds);
-  return World(buildTetMesh(raw, scene.world.material.density, report), sceneWorldSettings(scene, newIds));
+  TetMesh mesh = withSceneKey(scene, sceneMeshKey(scene),
+                              [&] { return buildTetMesh(raw, scene.world.material.density, report); });
+  const WorldSettings settings = sceneWorldSettings(scene, newIds);
+  // Each selection checked here, so its error names its handle's key (the
+  // world makes the same selections again: one pass over the vertices each).
+  for (std::size_t h = 0; h < settings.handles.size(); ++h)
+    withSceneKey(scene, "handles." + std::to_string(h) + ".select",
+                 [&] { (void)selectHandleVertices(mesh, settings.handles[h]); });
+  return withSceneKey(scene, sceneMeshKey(scene), [&] { return World(std::move(mesh), settings); });
 }
 
 namespace {
 
-// The files of one run: the folder prepared (an earlier run's results go
-// first: should this run fail half way, the folder holds its frames so far
-// and no summary, never a mix of two runs), timings.csv streamed to a
-// temporary file and renamed at the end, frames as they come, the summary
-// last, so its presence means the run finished.
+// The files of one run. The folder is checked when the run is set up, and
+// touched only when the first frame is done (start): an earlier run's
+// results stay whole until this run has a frame to replace them with, and a
+// run that fails before that leaves the folder as it was. Then the earlier
+// results go (should this run fail half way, the folder holds its frames so
+// far and no summary, never a mix of two runs), timings.csv is streamed to
+// a temporary file and renamed at the end, frames are written as they come,
+// the summary last, so its presence means the run finished (or stopped,
+// marked "interrupted"). The temporary file goes on every exit path.
 class RunFiles {
  public:
   RunFiles(const Scene& scene, const std::string& outDir)
       : m_scene(scene), m_outDir(outDir), m_framesDir(m_outDir / "frames"), m_csvPath(m_outDir / "timings.csv"),
         m_csvTmp(m_outDir / ("timings.csv.tmp" + std::to_string(::getpid()))) {
+    requireWritableFolder(m_outDir.string());
+    requireWritableFolder(m_framesDir.string());
+  }
+  ~RunFiles() {
+    if (!m_csv) return;
+    std::fclose(m_csv);
+    std::error_code ec;
+    fs::remove(m_csvTmp, ec);
+  }
+  RunFiles(const RunFiles&) = delete;
+  RunFiles& operator=(const RunFiles&) = delete;
+
+  // Clears the earlier run's results and opens timings.csv: once, when the
+  // first frame is there to write.
+  void start() {
+    if (m_started) return;
+    m_started = true;
     std::error_code ec;
     fs::create_directories(m_framesDir, ec);
-    if (ec) throw Error(ErrorKind::Io, outDir + ": cannot create output directory: " + ec.message());
+    if (ec) throw Error(ErrorKind::Io, m_outDir.string() + ": cannot create output directory: " + ec.message());
     for (const char* name : {"summary.json", "timings.csv", "series.pvd"}) fs::remove(m_outDir / name, ec);
     clearOldFrames(m_framesDir);
     writeFileAtomic((m_outDir / "materials.mtl").string(), surfaceMtlText());
@@ -88,14 +118,10 @@ class RunFiles {
     for (const char* name : World::fracturePartNames()) std::fprintf(m_csv, ",fracture_%s_ms", name);
     std::fprintf(m_csv, ",fracture_events,pieces\n");
   }
-  ~RunFiles() {
-    if (m_csv) std::fclose(m_csv);
-  }
-  RunFiles(const RunFiles&) = delete;
-  RunFiles& operator=(const RunFiles&) = delete;
 
   // The frame's surfaces and tets, as the scene's output settings ask.
   void writeFrame(const World& world, int frame) {
+    start();
     const Scene& scene = m_scene;
     const BoundarySurface& surface = world.surface();
     const std::string comment = "csmfrac " + scene.name + " frame " + std::to_string(frame);
@@ -113,6 +139,7 @@ class RunFiles {
   }
 
   void writeTimingRow(const World& world, int frame, double ms) {
+    start();
     std::fprintf(m_csv, "%d,%.6f,%.6f", frame, world.time(), ms);
     for (double stage : world.lastFrameProfile().stageMs) std::fprintf(m_csv, ",%.6f", stage);
     for (double part : world.lastFrameProfile().fractureMs) std::fprintf(m_csv, ",%.6f", part);
@@ -120,6 +147,7 @@ class RunFiles {
   }
 
   void finish(const RunSummary& summary) {
+    start();
     const bool csvOk = std::fclose(m_csv) == 0;
     m_csv = nullptr;
     if (!csvOk) throw Error(ErrorKind::Io, m_csvPath.string() + ": write failed (disk full?)");
@@ -134,6 +162,7 @@ class RunFiles {
   const Scene& m_scene;
   const fs::path m_outDir, m_framesDir, m_csvPath, m_csvTmp;
   std::FILE* m_csv = nullptr;
+  bool m_started = false;
   std::vector<std::pair<double, std::string>> m_pvdEntries;
 };
 
@@ -188,7 +217,7 @@ void summarizeWorld(const World& world, RunSummary& summary) {
   summary.restVolumeFinal = totalRestVolume(mesh);
   summary.massFinal = totalMass(mesh);
   for (std::size_t v = 0; v < mesh.vertexCount(); ++v)
-    if (mesh.vertexValid[v]) summary.maxSpeed = std::max(summary.maxSpeed, double(norm(world.velocities()[v])));
+    if (mesh.vertexValid[v]) summary.maxSpeed = std::max(summary.maxSpeed, norm(world.velocities()[v].cast<double>()));
 }
 
 double secondsSince(std::chrono::steady_clock::time_point start) {
@@ -236,6 +265,11 @@ RunSummary runScene(const Scene& scene, const RunOptions& options) {
     if (options.onWorld) options.onWorld(world, frame);
     summary.outputSeconds += secondsSince(w0);
     if (options.onFrame) options.onFrame(frame, scene.frames);
+    if (interruptRequested() && frame < scene.frames) {  // stop here, with a summary of what was done
+      summary.interrupted = true;
+      summary.frames = frame;
+      break;
+    }
   }
   summarizeWorld(world, summary);
   summary.health = measureHealth(world, health);
@@ -255,6 +289,7 @@ std::string summaryJsonText(const RunSummary& s) {
   nlohmann::json j;
   j["scene"] = s.scene;
   j["frames"] = s.frames;
+  j["interrupted"] = s.interrupted;
   j["steps"] = s.steps;
   j["vertices"] = s.vertices;
   j["tets"] = s.tets;

@@ -5,6 +5,7 @@
 #include "csmfrac/error.hpp"
 #include "csmfrac/mesh_io.hpp"
 #include "csmfrac/scene.hpp"
+#include "io/scene_errors.hpp"
 
 namespace csmfrac {
 namespace {
@@ -30,22 +31,12 @@ RawTetMesh buildSource(const MeshSource& mesh) {
 }  // namespace
 
 RawTetMesh loadSceneMesh(const Scene& scene, std::vector<uint32_t>* newIds) {
-  RawTetMesh raw;
-  if (scene.path.empty()) {
-    raw = buildSource(scene.mesh);
-  } else {
-    try {
-      raw = buildSource(scene.mesh);
-    } catch (const Error& e) {
-      const char* key = scene.mesh.kind == MeshSource::Kind::File ? "mesh.file" : "mesh";
-      throw Error(e.kind(), scene.path + ": " + key + ": " + e.what());
-    }
-  }
+  RawTetMesh raw = withSceneKey(scene, sceneMeshKey(scene), [&] { return buildSource(scene.mesh); });
   std::vector<uint32_t> ids;
   if (scene.mesh.reorderMorton) {
     // Validated in the source's numbering first, so that an error names the
     // vertex or tet the file has (the cost: the mesh is built twice).
-    (void)buildTetMesh(raw, scene.world.material.density);
+    withSceneKey(scene, sceneMeshKey(scene), [&] { (void)buildTetMesh(raw, scene.world.material.density); });
     ids = reorderMorton(raw);
   }
   if (newIds) *newIds = std::move(ids);

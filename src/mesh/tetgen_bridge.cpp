@@ -217,7 +217,14 @@ std::string runInChild(tetgenio& in, char* switches, const std::string& source, 
   char buffer[1 << 16];
   const double deadline = monotonicSeconds() + seconds;
   timedOut = false;
+  bool interrupted = false;
   while (true) {
+    // A signal handler's request (the signal also ends poll with EINTR).
+    if (interruptRequested()) {
+      interrupted = true;
+      ::kill(pid, SIGKILL);
+      break;
+    }
     const double left = deadline - monotonicSeconds();
     if (left <= 0.0) {
       timedOut = true;
@@ -242,6 +249,7 @@ std::string runInChild(tetgenio& in, char* switches, const std::string& source, 
   waitStatus = 0;
   while (::waitpid(pid, &waitStatus, 0) < 0 && errno == EINTR) {
   }
+  if (interrupted) throw Error(ErrorKind::Interrupted, "TetGen stopped: interrupted");
   return bytes;
 }
 

@@ -32,7 +32,7 @@ void checkMasses(const TetMesh& mesh, double density) {
   if (mesh.validTetCount() == 0) throw Error(ErrorKind::Mesh, mesh.source + ": mesh has no valid tetrahedra");
   for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
     if (mesh.vertexValid[v] && !std::isnormal(mesh.mass[v]))
-      throw Error(ErrorKind::Usage, mesh.source + ": density " + std::to_string(density) +
+      throw Error(ErrorKind::Mesh, mesh.source + ": density " + std::to_string(density) +
                                         " gives vertex masses outside single-precision range");
   }
 }
@@ -53,6 +53,10 @@ void setBreakLimits(FractureState& fs, const SimState& sim, double minPiece) {
 }
 
 }  // namespace
+
+std::vector<uint32_t> selectHandleVertices(const TetMesh& mesh, const HandleSpec& handle) {
+  return selectVertices(mesh, handle.select, handle.name);
+}
 
 WeightMode weightModeFor(SweepType sweep) {
   return sweep == SweepType::Jacobi ? WeightMode::MassOverClusterCount : WeightMode::Mass;

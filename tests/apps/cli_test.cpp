@@ -483,3 +483,86 @@ TEST(AppsCli, ViewerRefusesBadOptionsAndSaysWhenThereIsNoDisplay) {
 }
 
 }  // namespace
+
+// A run stopped by SIGINT ends at a frame boundary with exit status 130, a
+// summary marked interrupted, timings.csv complete, and no temporary file.
+TEST(AppsCli, InterruptedRunStopsCleanlyAndSaysSo) {
+  fs::path dir = freshDir("interrupt");
+  writeText(dir / "bar.json", kBarScene);
+  const fs::path out = dir / "out";
+  // Signalled once the run has written its first frame (so the handler is
+  // in place), or after 20 s at most.
+  const std::string script = std::string(CSMFRAC_CLI_PATH) + " run " + (dir / "bar.json").string() +
+                             " --frames 10000000 -q --out " + out.string() + " 2>" + (dir / "err.txt").string() +
+                             " & p=$!; for i in $(seq 200); do [ -e " + (out / "timings.csv.tmp").string() +
+                             "$p ] && break; sleep 0.1; done; sleep 0.2; kill -INT $p; wait $p; echo $? >" +
+                             (dir / "rc.txt").string();
+  ASSERT_EQ(std::system(("bash -c '" + script + "'").c_str()), 0);
+  EXPECT_EQ(slurp(dir / "rc.txt"), "130\n");
+  const std::string err = slurp(dir / "err.txt");
+  EXPECT_NE(err.find("interrupted after frame "), std::string::npos) << err;
+  EXPECT_EQ(countMatches(err, std::regex("\n")), 1) << err;
+  const std::string summary = slurp(out / "summary.json");
+  EXPECT_NE(summary.find("\"interrupted\": true"), std::string::npos) << summary;
+  const std::string csv = slurp(out / "timings.csv");
+  const std::smatch frames = [&] {
+    std::smatch m;
+    std::regex_search(summary, m, std::regex("\"frames\": ([0-9]+)"));
+    return m;
+  }();
+  ASSERT_FALSE(frames.empty());
+  EXPECT_EQ(countMatches(csv, std::regex("\n")), std::stoi(frames[1]) + 1);  // the header and one row a frame
+  for (const auto& entry : fs::directory_iterator(out))
+    EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
+}
+
+// Errors found after the scene checks (a handle that selects nothing, masses
+// past single precision) name the scene and the key, exit 1, and leave the
+// earlier run's output whole; an output folder that cannot be one is refused
+// before anything is built or written.
+TEST(AppsCli, LateErrorsNameSceneAndKeyAndLeaveOutputAlone) {
+  fs::path dir = freshDir("late");
+  const std::string scene = (dir / "bar.json").string();
+  writeText(dir / "bar.json", kBarScene);
+  const std::string out = " --out " + (dir / "out").string();
+  ASSERT_EQ(runCli("run " + scene + out + " -q", dir).exitCode, 0);
+  const std::string summaryBefore = slurp(dir / "out" / "summary.json");
+
+  CommandResult r = runCli("run " + scene + out + " --set \"handles.1.select.box.min=[5,5,5]\"" +
+                               " --set \"handles.1.select.box.max=[6,6,6]\"",
+                           dir);
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_EQ(r.err, "csmfrac: error: " + scene + ": handles.1.select: handle \"right\" selects no vertex of the mesh\n");
+
+  r = runCli("run " + scene + out + " --set \"mesh.size=[1e13,1e13,1e13]\" --set handles=[]", dir);
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_EQ(r.err.rfind("csmfrac: error: " + scene + ": mesh: ", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find("outside single-precision range"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(dir / "out" / "summary.json"), summaryBefore);
+
+  writeText(dir / "a_file", "x");
+  r = runCli("run " + scene + " --out " + (dir / "a_file" / "sub").string(), dir);
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_EQ(r.err, "csmfrac: error: " + (dir / "a_file" / "sub").string() + ": cannot write output there: its parent " +
+                       (dir / "a_file").string() + " exists and is not a folder\n");
+  EXPECT_EQ(slurp(dir / "a_file"), "x");
+}
+
+// --strict: a run that turned unstable (here a 1e20 N force) finishes, says
+// so once, and exits 3; without --strict it exits 0 with the same warning.
+TEST(AppsCli, StrictTurnsAnUnstableRunIntoExitStatus3) {
+  fs::path dir = freshDir("strict");
+  const std::string scene = (dir / "bar.json").string();
+  writeText(dir / "bar.json", kBarScene);
+  const std::string force =
+      " --set \"handles.1={\\\"name\\\": \\\"push\\\", \\\"type\\\": \\\"force\\\", \\\"force\\\": [1e20, 0, 0], "
+      "\\\"select\\\": {\\\"box\\\": {\\\"min\\\": [0.99, -1, -1], \\\"max\\\": [1.01, 1, 1]}}}\"";
+  CommandResult r = runCli("run " + scene + " -q --out " + (dir / "a").string() + force, dir);
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: " + scene + ": unstable from frame 1: "), std::string::npos) << r.err;
+  r = runCli("run " + scene + " -q --strict --out " + (dir / "b").string() + force, dir);
+  EXPECT_EQ(r.exitCode, 3) << r.err;
+  EXPECT_EQ(countMatches(r.err, std::regex("\n")), 1) << r.err;
+  EXPECT_TRUE(fs::exists(dir / "b" / "summary.json"));
+  EXPECT_EQ(runCli("run " + scene + " -q --strict --out " + (dir / "c").string(), dir).exitCode, 0);
+}

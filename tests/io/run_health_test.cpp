@@ -1,6 +1,7 @@
 // Health of a run (summary.json "health"): a held bar stays healthy, and a
-// vertex put where no load can take it, or given a non-finite velocity, is
-// caught on the frame it happens, named, and counted at the end.
+// vertex put where no load can take it, or given a non-finite velocity, a
+// bar turned inside out and a tet stretched past 100x are caught on the
+// frame they happen, named, and counted at the end.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -127,6 +128,55 @@ TEST(RunHealth, NonFiniteAndFastVerticesAreCaught) {
   HealthWatch fastWatch(fast);
   ASSERT_TRUE(fastWatch.check(fast, 1));
   EXPECT_NE(fastWatch.warning().find("moves at 50 m/s"), std::string::npos) << fastWatch.warning();
+}
+
+TEST(RunHealth, SpeedsPastFloatSquaresStayFinite) {
+  // 1e20 m/s per axis is a finite float, but its square is not: the speed
+  // is measured in double, reported as what it is, never as non-finite.
+  TetMesh mesh = barMesh();
+  mesh.vel[3] = Vec3f{1e20f, 1e20f, 1e20f};
+  World world(std::move(mesh), test::heldBarSettings(SweepType::GaussSeidel, 1));
+  HealthWatch watch(world);
+  ASSERT_TRUE(watch.check(world, 1));
+  EXPECT_NE(watch.warning().find("vertex 3 "), std::string::npos) << watch.warning();
+  EXPECT_NE(watch.warning().find("moves at 1.73e+20 m/s"), std::string::npos) << watch.warning();
+  const RunHealth h = measureHealth(world, watch);
+  EXPECT_EQ(h.nonFinite, 0u);
+  EXPECT_NEAR(h.maxSpeed, std::sqrt(3.0) * 1e20, 1e15);
+}
+
+TEST(RunHealth, ABarTurnedInsideOutIsCaught) {
+  TetMesh mesh = barMesh();
+  for (std::size_t v = 0; v < mesh.vertexCount(); ++v) mesh.pos[v].x = 1.0f - mesh.restPos[v].x;  // mirrored in place
+  World world(std::move(mesh), test::heldBarSettings(SweepType::GaussSeidel, 1));
+  HealthWatch watch(world);
+  ASSERT_TRUE(watch.check(world, 4));
+  EXPECT_EQ(watch.unstableFrame(), 4);
+  EXPECT_NE(watch.warning().find("are inverted"), std::string::npos) << watch.warning();
+  EXPECT_EQ(measureHealth(world, watch).invertedTets, world.mesh().validTetCount());
+}
+
+TEST(RunHealth, ATetStretchedPast100xIsCaught) {
+  // A handle that may move 50 m over 1000 s: the stretched corner stays in
+  // the reach box and is still, so only its stretch tells.
+  TetMesh mesh = barMesh();
+  uint32_t corner = 0;
+  for (uint32_t v = 0; v < mesh.vertexCount(); ++v)
+    if (mesh.restPos[v].x + mesh.restPos[v].y + mesh.restPos[v].z >
+        mesh.restPos[corner].x + mesh.restPos[corner].y + mesh.restPos[corner].z)
+      corner = v;
+  mesh.pos[corner] += Vec3f{20.0f, 20.0f, 20.0f};  // outward: its tets grow, none turns over
+  World world(std::move(mesh), test::pulledBarSettings(1.0, {50, 0, 0}, 1000.0, 1));
+  HealthWatch watch(world);
+  ASSERT_TRUE(watch.check(world, 1)) << "not caught";
+  EXPECT_NE(watch.warning().find("has an edge stretched"), std::string::npos) << watch.warning();
+  const RunHealth h = measureHealth(world, watch);
+  EXPECT_EQ(h.invertedTets, 0u);
+  EXPECT_GT(h.worstEdgeStretch, 100.0);
+
+  World calm = pulledBar(barMesh());
+  HealthWatch calmWatch(calm);
+  EXPECT_FALSE(calmWatch.check(calm, 1)) << calmWatch.warning();
 }
 
 }  // namespace
