@@ -35,6 +35,12 @@ namespace csmfrac::cli {
 
 namespace {
 
+// GLFW's own words for its last error, kept for our one line instead of
+// printed: "X11: The DISPLAY environment variable is missing".
+std::string g_glfwError;
+
+std::string glfwReason() { return g_glfwError.empty() ? "" : " (GLFW: " + g_glfwError + ")"; }
+
 struct ViewArgs {
   std::string scene;
   std::string size = "1280x800";
@@ -92,11 +98,11 @@ class Viewer {
     m_scene = loadScene(args.scene, overrides);
     m_world = std::make_unique<World>(makeSceneWorld(m_scene));
 
-    glfwSetErrorCallback([](int, const char* message) { std::fprintf(stderr, "csmfrac: GLFW: %s\n", message); });
+    glfwSetErrorCallback([](int, const char* message) { g_glfwError = message ? message : ""; });
     if (!glfwInit())
-      throw Error(ErrorKind::Graphics,
-                  "view: cannot open a window (no display? on a machine without one, use `csmfrac render`, or run "
-                  "the viewer under xvfb-run)");
+      throw Error(ErrorKind::Graphics, "view: cannot open a window" + glfwReason() +
+                                           "; on a machine without a display use `csmfrac render`, or run the "
+                                           "viewer under xvfb-run");
     glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
     glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
     glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
@@ -105,7 +111,7 @@ class Viewer {
     m_window = glfwCreateWindow(width, height, ("csmfrac: " + m_scene.name).c_str(), nullptr, nullptr);
     if (!m_window) {
       glfwTerminate();
-      throw Error(ErrorKind::Graphics, "view: cannot create a window with an OpenGL 3.3 core context");
+      throw Error(ErrorKind::Graphics, "view: cannot create a window with an OpenGL 3.3 core context" + glfwReason());
     }
     glfwMakeContextCurrent(m_window);
     glfwSwapInterval(args.frames > 0 ? 0 : 1);  // scripted runs do not wait for the display
@@ -161,7 +167,7 @@ class Viewer {
 
   int run() {
     auto last = std::chrono::steady_clock::now();
-    while (!glfwWindowShouldClose(m_window)) {
+    while (!glfwWindowShouldClose(m_window) && !interruptRequested()) {
       glfwPollEvents();
       int w = 0, h = 0, fbw = 0, fbh = 0;
       glfwGetWindowSize(m_window, &w, &h);

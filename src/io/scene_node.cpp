@@ -129,6 +129,11 @@ double SceneNode::real(const RealRange& range) const {
   if (!m_value->is_number()) failType("a number");
   const double value = m_value->get<double>();
   if (!range.contains(value)) fail(describeJsonValue(*m_value) + " is out of range " + range.text());
+  // Positions, offsets, forces and gravity end in single precision, where
+  // 1e39 is infinite: refused here, naming the key, rather than met later
+  // as a run that "diverged at step 0".
+  if (std::abs(value) > double(std::numeric_limits<float>::max()))
+    fail(describeJsonValue(*m_value) + " does not fit in single precision (largest 3.4e+38)");
   return value;
 }
 

@@ -479,7 +479,10 @@ TEST(AppsCli, ViewerRefusesBadOptionsAndSaysWhenThereIsNoDisplay) {
                             (dir / "no").string() + " does not exist\n");
   CommandResult noDisplay = runCli("view " + scene + " --frames 2", dir, "env -u DISPLAY -u WAYLAND_DISPLAY ");
   EXPECT_EQ(noDisplay.exitCode, 1);
-  EXPECT_NE(noDisplay.err.find("csmfrac: error: view: cannot open a window"), std::string::npos) << noDisplay.err;
+  // One line: GLFW's own message is part of ours, not printed before it.
+  EXPECT_EQ(noDisplay.err,
+            "csmfrac: error: view: cannot open a window (GLFW: X11: The DISPLAY environment variable is missing); on a "
+            "machine without a display use `csmfrac render`, or run the viewer under xvfb-run\n");
 }
 
 }  // namespace
