@@ -249,7 +249,7 @@ std::string runInChild(tetgenio& in, char* switches, const std::string& source, 
   waitStatus = 0;
   while (::waitpid(pid, &waitStatus, 0) < 0 && errno == EINTR) {
   }
-  if (interrupted) throw Error(ErrorKind::Interrupted, "TetGen stopped: interrupted");
+  if (interrupted) throw Error(ErrorKind::Interrupted, source + ": TetGen stopped: interrupted");
   return bytes;
 }
 

@@ -569,3 +569,26 @@ TEST(AppsCli, StrictTurnsAnUnstableRunIntoExitStatus3) {
   EXPECT_TRUE(fs::exists(dir / "b" / "summary.json"));
   EXPECT_EQ(runCli("run " + scene + " -q --strict --out " + (dir / "c").string(), dir).exitCode, 0);
 }
+
+// SIGINT while TetGen works: its child is killed with it, nothing is
+// written, one line says so, exit status 130.
+TEST(AppsCli, InterruptedTetGenLeavesNoChildAndNoFile) {
+  fs::path dir = freshDir("interrupt_tetgen");
+  writeText(dir / "cube.obj",
+            "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nv 0 0 1\nv 1 0 1\nv 0 1 1\nv 1 1 1\n"
+            "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n");
+  const fs::path node = dir / "interrupted_big.node";
+  // About a million tets: seconds of TetGen, signalled once its child runs.
+  const std::string script = std::string(CSMFRAC_CLI_PATH) + " mesh tetrahedralize " + (dir / "cube.obj").string() +
+                             " -o " + node.string() + " --switches pq1.2a2e-6 2>" + (dir / "err.txt").string() +
+                             " & p=$!; for i in $(seq 200); do pgrep -P $p >/dev/null && break; sleep 0.05; done;" +
+                             " sleep 0.3; kill -INT $p; wait $p; echo $? >" + (dir / "rc.txt").string() +
+                             "; sleep 0.2; pgrep -f \"^" + std::string(CSMFRAC_CLI_PATH) + " mesh tetrahedralize\" >" + (dir / "left.txt").string() + "; true";
+  ASSERT_EQ(std::system(("bash -c '" + script + "'").c_str()), 0);
+  EXPECT_EQ(slurp(dir / "rc.txt"), "130\n");
+  EXPECT_EQ(slurp(dir / "err.txt"),
+            "csmfrac: error: " + (dir / "cube.obj").string() + ": TetGen stopped: interrupted\n");
+  EXPECT_EQ(slurp(dir / "left.txt"), "");  // no orphaned TetGen process
+  EXPECT_FALSE(fs::exists(node));
+  EXPECT_FALSE(fs::exists(dir / "interrupted_big.ele"));
+}
