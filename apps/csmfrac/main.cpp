@@ -1,6 +1,9 @@
 // csmfrac: command-line front end. Errors end as one line on stderr and a
-// non-zero exit status: 2 for usage errors, 130 when interrupted, 1 for
-// everything else.
+// non-zero exit status: 2 for usage errors, 3 for an unstable run under
+// --strict, 1 for everything else; a command stopped by SIGINT or SIGTERM
+// cleans up and then ends by that signal (130 or 143 in a shell).
+#include <signal.h>
+
 #include <csignal>
 #include <cstdio>
 #include <exception>
@@ -10,28 +13,47 @@
 
 namespace {
 
+// The signal that asked the work to stop (0: none).
+volatile std::sig_atomic_t g_stopSignal = 0;
+
 // The first SIGINT or SIGTERM asks the work to stop at its next safe point
 // (a run at a frame boundary, with its summary marked interrupted and no
 // temporary file left; TetGen's child killed); a second one ends the
 // process at once, as the default would.
 extern "C" void onStopSignal(int signal) {
-  if (csmfrac::interruptRequested()) {
+  if (g_stopSignal != 0) {
     std::signal(signal, SIG_DFL);
     std::raise(signal);
     return;
   }
+  g_stopSignal = signal;
   csmfrac::requestInterrupt();
 }
 
+// A signal the process was started with ignored (a background job of a
+// non-interactive shell ignores SIGINT) stays ignored, by convention.
 void installStopHandlers() {
-  struct sigaction action {};
-  action.sa_handler = onStopSignal;
-  sigemptyset(&action.sa_mask);
-  action.sa_flags = 0;  // no SA_RESTART: a blocking wait returns EINTR and looks at the flag
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
+  for (int signal : {SIGINT, SIGTERM}) {
+    struct sigaction old {};
+    if (sigaction(signal, nullptr, &old) == 0 && old.sa_handler == SIG_IGN) continue;
+    struct sigaction action {};
+    action.sa_handler = onStopSignal;
+    sigemptyset(&action.sa_mask);
+    action.sa_flags = 0;  // no SA_RESTART: a blocking wait returns EINTR and looks at the flag
+    sigaction(signal, &action, nullptr);
+  }
 }
 
+// After a clean stop the process still ends by the signal, so that the
+// shell running it sees an interrupt (130 for SIGINT, 143 for SIGTERM) and
+// stops a script's loop, as it would had we not caught it.
+int endByStopSignal(int status) {
+  if (g_stopSignal == 0) return status;
+  std::fflush(nullptr);
+  std::signal(g_stopSignal, SIG_DFL);
+  std::raise(g_stopSignal);
+  return status;
+}
 
 }  // namespace
 
@@ -59,10 +81,10 @@ int main(int argc, char** argv) {
   }
   installStopHandlers();
   try {
-    return action ? action() : 2;
+    return endByStopSignal(action ? action() : 2);
   } catch (const csmfrac::Error& e) {
     std::fprintf(stderr, "csmfrac: error: %s\n", e.what());
-    if (e.kind() == csmfrac::ErrorKind::Interrupted) return csmfrac::cli::kInterruptedStatus;
+    if (e.kind() == csmfrac::ErrorKind::Interrupted) return endByStopSignal(csmfrac::cli::kInterruptedStatus);
     return e.kind() == csmfrac::ErrorKind::Usage ? 2 : 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "csmfrac: internal error: %s\n", csmfrac::oneLine(e.what()).c_str());

@@ -88,7 +88,8 @@ void clearOldRender(const fs::path& outDir) {
   for (const fs::directory_entry& entry : fs::directory_iterator(outDir, ec)) {
     const std::string name = entry.path().filename().string();
     if (entry.is_regular_file() &&
-        ((name.rfind("frame_", 0) == 0 && entry.path().extension() == ".png") || name == "render.mp4"))
+        ((name.rfind("frame_", 0) == 0 && entry.path().extension() == ".png") || name == "render.mp4" ||
+         name == "contact_sheet.png"))
       fs::remove(entry.path(), ec);
   }
 }
@@ -145,7 +146,8 @@ int renderMain(const RenderArgs& args) {
       view.frame.wireframe = args.wireframe;
       viewSet = true;
     }
-    if (frame % args.every != 0 && frame != scene.frames) return;
+    // The frame a run stops at (Ctrl-C) is drawn, as the last one is.
+    if (frame % args.every != 0 && frame != scene.frames && !interruptRequested()) return;
     if (written == 0) clearOldRender(outDir);
     target.bind();
     painter.paint(world, view, width, height);

@@ -206,7 +206,7 @@ class Viewer {
       glfwSwapBuffers(m_window);
     }
     if (!m_args.report.empty()) report();
-    return 0;
+    return interruptRequested() ? kInterruptedStatus : 0;  // main then ends by the signal
   }
 
  private:

@@ -41,13 +41,19 @@ constexpr double kInvertedShare = 1e-3;
 double length(const Vec3f& v) { return norm(v.cast<double>()); }
 double distance(const Vec3f& a, const Vec3f& b) { return norm(a.cast<double>() - b.cast<double>()); }
 
-// The longest edge of tet t over its rest length.
-double edgeStretch(const TetMesh& mesh, const Tet& k) {
+double squaredDistance(const Vec3f& a, const Vec3f& b) {
+  const Vec3d d = a.cast<double>() - b.cast<double>();
+  return dot(d, d);
+}
+
+// The square of the longest edge of tet k over its rest length (squares:
+// no root per edge, as this runs over every tet every frame).
+double edgeStretchSquared(const TetMesh& mesh, const Tet& k) {
   double worst = 0.0;
   for (int a = 0; a < 4; ++a)
     for (int b = a + 1; b < 4; ++b) {
-      const double rest = distance(mesh.restPos[k[a]], mesh.restPos[k[b]]);
-      if (rest > 0.0) worst = std::max(worst, distance(mesh.pos[k[a]], mesh.pos[k[b]]) / rest);
+      const double rest = squaredDistance(mesh.restPos[k[a]], mesh.restPos[k[b]]);
+      if (rest > 0.0) worst = std::max(worst, squaredDistance(mesh.pos[k[a]], mesh.pos[k[b]]) / rest);
     }
   return worst;
 }
@@ -205,8 +211,8 @@ void tetProblem(const TetMesh& mesh, FrameProblem& p) {
     if (!(signedTetVolume(x[k[0]], x[k[1]], x[k[2]], x[k[3]]) > 0.0)) {
       invertedVolume += mesh.tetRestVolume[t];
       inverted.offer(FrameProblem::kInverted, mesh.tetRestVolume[t], t);
-    } else if (const double s = edgeStretch(mesh, k); s > kAbsurdStretch) {
-      p.offer(FrameProblem::kStretched, s, t);
+    } else if (const double s2 = edgeStretchSquared(mesh, k); s2 > kAbsurdStretch * kAbsurdStretch) {
+      p.offer(FrameProblem::kStretched, std::sqrt(s2), t);
     }
   }
   if (invertedVolume > kInvertedShare * restVolume) p.offer(FrameProblem::kInverted, inverted.worst, inverted.at);
@@ -274,7 +280,7 @@ RunHealth measureHealth(const World& world, const HealthWatch& watch) {
     const Tet& k = mesh.tets[t4];
     const Vec3f* x = mesh.pos.data();
     if (!(signedTetVolume(x[k[0]], x[k[1]], x[k[2]], x[k[3]]) > 0.0)) ++h.invertedTets;
-    h.worstEdgeStretch = std::max(h.worstEdgeStretch, edgeStretch(mesh, k));
+    h.worstEdgeStretch = std::max(h.worstEdgeStretch, std::sqrt(edgeStretchSquared(mesh, k)));
     h.worstTetStretch = std::max(h.worstTetStretch, principalStretch(mesh, t4));
   }
   std::unordered_set<uint64_t> seen;

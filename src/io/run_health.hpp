@@ -27,8 +27,9 @@ LoadReach loadReach(const World& world);
 inline constexpr double kSpeedFactor = 3.0;
 
 // Watches a run frame by frame: the first frame where a vertex is
-// non-finite, left the reach box, or outruns the loads is kept, with what
-// happened, for one warning.
+// non-finite, left the reach box, or outruns the loads, where inverted tets
+// hold over 0.1% of the rest volume, or where a tet edge passes 100x its
+// rest length, is kept, with what happened, for one warning.
 class HealthWatch {
  public:
   explicit HealthWatch(const World& world) : m_reach(loadReach(world)) {}

@@ -92,10 +92,9 @@ class RunFiles {
     requireWritableFolder(m_framesDir.string());
   }
   ~RunFiles() {
-    if (!m_csv) return;
-    std::fclose(m_csv);
+    if (m_csv) std::fclose(m_csv);
     std::error_code ec;
-    fs::remove(m_csvTmp, ec);
+    if (m_started && !m_renamed) fs::remove(m_csvTmp, ec);  // a failed run, or a failed finish()
   }
   RunFiles(const RunFiles&) = delete;
   RunFiles& operator=(const RunFiles&) = delete;
@@ -154,6 +153,7 @@ class RunFiles {
     std::error_code ec;
     fs::rename(m_csvTmp, m_csvPath, ec);
     if (ec) throw Error(ErrorKind::Io, m_csvPath.string() + ": cannot replace file: " + ec.message());
+    m_renamed = true;
     if (m_scene.output.vtu) writeFileAtomic((m_outDir / "series.pvd").string(), pvdText(m_pvdEntries));
     writeFileAtomic((m_outDir / "summary.json").string(), summaryJsonText(summary));
   }
@@ -163,6 +163,7 @@ class RunFiles {
   const fs::path m_outDir, m_framesDir, m_csvPath, m_csvTmp;
   std::FILE* m_csv = nullptr;
   bool m_started = false;
+  bool m_renamed = false;  // timings.csv is in place: its temporary name is gone
   std::vector<std::pair<double, std::string>> m_pvdEntries;
 };
 
@@ -227,20 +228,22 @@ double secondsSince(std::chrono::steady_clock::time_point start) {
 }  // namespace
 
 RunSummary runScene(const Scene& scene, const RunOptions& options) {
-  // Everything that can fail on bad input happens before the first write.
+  // Everything that can fail on bad input happens before the first write,
+  // the output folder's check first (it is quick; a mesh can take minutes).
+  RunSummary summary;
+  summary.outputDir = options.outDir.empty() ? scene.output.dir : options.outDir;
+  std::optional<RunFiles> files;
+  if (options.writeFiles) files.emplace(scene, summary.outputDir);
   BuildReport report;
   World world = makeSceneWorld(scene, &report);
+  if (interruptRequested()) throw Error(ErrorKind::Interrupted, scene.path + ": interrupted before the first frame");
 
-  RunSummary summary;
   summary.reorientedTets = report.reorientedTets;
   summary.scene = scene.name;
-  summary.outputDir = options.outDir.empty() ? scene.output.dir : options.outDir;
   summary.frames = scene.frames;
   summary.restVolumeInitial = totalRestVolume(world.mesh());
   summary.tetsInitial = world.mesh().validTetCount();
   summary.massInitial = totalMass(world.mesh());
-  std::optional<RunFiles> files;
-  if (options.writeFiles) files.emplace(scene, summary.outputDir);
 
   RunTimings timings;
   HealthWatch health(world);
@@ -251,12 +254,14 @@ RunSummary runScene(const Scene& scene, const RunOptions& options) {
   }
   for (int frame = 1; frame <= scene.frames; ++frame) {
     const auto t0 = std::chrono::steady_clock::now();
-    world.stepFrame();
+    withSceneKey(scene, "solver", [&] { world.stepFrame(); });  // "simulation diverged at step N" names the scene
     const double ms = secondsSince(t0) * 1000.0;
     timings.add(world, ms);
+    // Read once: the frame a run stops at is written, as a last frame is.
+    const bool stop = interruptRequested() && frame < scene.frames;
 
     const auto w0 = std::chrono::steady_clock::now();
-    if (files && (frame % scene.output.every == 0 || frame == scene.frames)) {
+    if (files && (frame % scene.output.every == 0 || frame == scene.frames || stop)) {
       files->writeFrame(world, frame);
       ++summary.framesWritten;
     }
@@ -265,7 +270,7 @@ RunSummary runScene(const Scene& scene, const RunOptions& options) {
     if (options.onWorld) options.onWorld(world, frame);
     summary.outputSeconds += secondsSince(w0);
     if (options.onFrame) options.onFrame(frame, scene.frames);
-    if (interruptRequested() && frame < scene.frames) {  // stop here, with a summary of what was done
+    if (stop) {  // with a summary of what was done
       summary.interrupted = true;
       summary.frames = frame;
       break;

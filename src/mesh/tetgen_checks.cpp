@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <string_view>
 
 #include <unistd.h>
@@ -170,16 +171,67 @@ namespace {
   throw Error(ErrorKind::Mesh, locate(source, 0, message));
 }
 
-// The volume the facets enclose (each polygon fanned into triangles).
-double enclosedVolume(const std::vector<Vec3d>& points, const std::vector<std::vector<uint32_t>>& facets) {
-  double six = 0.0;
-  for (const std::vector<uint32_t>& f : facets)
-    for (std::size_t k = 1; k + 1 < f.size(); ++k)
-      if (f[0] < points.size() && f[k] < points.size() && f[k + 1] < points.size())
-        six += dot(points[f[0]], cross(points[f[k]], points[f[k + 1]]));
-  return std::abs(six) / 6.0;
+// Facets are rings of point indices, which TetGen takes running either way
+// (a box's rings here do). Turned so that each connected sheet runs
+// consistently (a shared edge runs opposite ways in its two facets), they
+// give a signed volume per sheet; unturned, the signs can cancel to 0 (a
+// box centred on the origin did, and slipped past the size check).
+struct Sheets {
+  std::vector<int> turn;           // +1 or -1 per facet
+  std::vector<std::size_t> sheet;  // per facet: the first facet of its sheet
+};
+
+Sheets orientSheets(const std::vector<std::vector<uint32_t>>& facets) {
+  auto edgeAt = [&](std::size_t f, std::size_t k) {
+    return std::pair{facets[f][k], facets[f][(k + 1) % facets[f].size()]};
+  };
+  std::map<std::pair<uint32_t, uint32_t>, std::vector<std::size_t>> byEdge;  // facets around each edge
+  for (std::size_t f = 0; f < facets.size(); ++f)
+    for (std::size_t k = 0; k < facets[f].size(); ++k) {
+      const auto [a, b] = edgeAt(f, k);
+      byEdge[{std::min(a, b), std::max(a, b)}].push_back(f);
+    }
+  Sheets out{std::vector<int>(facets.size(), 0), std::vector<std::size_t>(facets.size(), 0)};
+  for (std::size_t seed = 0; seed < facets.size(); ++seed) {
+    if (out.turn[seed] != 0) continue;
+    out.turn[seed] = 1;
+    std::vector<std::size_t> stack{seed};
+    while (!stack.empty()) {
+      const std::size_t f = stack.back();
+      stack.pop_back();
+      out.sheet[f] = seed;
+      for (std::size_t k = 0; k < facets[f].size(); ++k) {
+        const auto [a, b] = edgeAt(f, k);
+        for (std::size_t g : byEdge[{std::min(a, b), std::max(a, b)}]) {
+          if (out.turn[g] != 0) continue;
+          // g's own ring runs a -> b or b -> a; turned, it must run b -> a.
+          bool gForward = false;
+          for (std::size_t j = 0; j < facets[g].size(); ++j) gForward = gForward || edgeAt(g, j) == std::pair{a, b};
+          out.turn[g] = gForward ? -out.turn[f] : out.turn[f];
+          stack.push_back(g);
+        }
+      }
+    }
+  }
+  return out;
 }
 
+// The volume the facets enclose (each polygon fanned into triangles), each
+// sheet counted by its size: a cavity adds to the volume instead of taking
+// it away, so the tet count it implies is overestimated, never under.
+double enclosedVolume(const std::vector<Vec3d>& points, const std::vector<std::vector<uint32_t>>& facets) {
+  const Sheets sheets = orientSheets(facets);
+  std::map<std::size_t, double> six;  // six times the signed volume of each sheet
+  for (std::size_t fi = 0; fi < facets.size(); ++fi) {
+    const std::vector<uint32_t>& f = facets[fi];
+    for (std::size_t k = 1; k + 1 < f.size(); ++k)
+      if (f[0] < points.size() && f[k] < points.size() && f[k + 1] < points.size())
+        six[sheets.sheet[fi]] += sheets.turn[fi] * dot(points[f[0]], cross(points[f[k]], points[f[k + 1]]));
+  }
+  double total = 0.0;
+  for (const auto& [seed, value] : six) total += std::abs(value);
+  return total / 6.0;
+}
 
 // A cgroup's memory limit (a container's), or 0 when there is none.
 double cgroupMemoryBytes() {

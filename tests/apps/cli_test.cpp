@@ -479,10 +479,14 @@ TEST(AppsCli, ViewerRefusesBadOptionsAndSaysWhenThereIsNoDisplay) {
                             (dir / "no").string() + " does not exist\n");
   CommandResult noDisplay = runCli("view " + scene + " --frames 2", dir, "env -u DISPLAY -u WAYLAND_DISPLAY ");
   EXPECT_EQ(noDisplay.exitCode, 1);
-  // One line: GLFW's own message is part of ours, not printed before it.
-  EXPECT_EQ(noDisplay.err,
-            "csmfrac: error: view: cannot open a window (GLFW: X11: The DISPLAY environment variable is missing); on a "
-            "machine without a display use `csmfrac render`, or run the viewer under xvfb-run\n");
+  // One line: GLFW's own message (its words vary with its version) is part
+  // of ours, not printed before it.
+  EXPECT_TRUE(std::regex_match(noDisplay.err,
+                               std::regex("csmfrac: error: view: cannot open a window( \\(GLFW: [^\n]*\\))?; on a "
+                                          "machine without a display use `csmfrac render`, or run the viewer under "
+                                          "xvfb-run\n")))
+      << noDisplay.err;
+  EXPECT_NE(noDisplay.err.find("(GLFW: "), std::string::npos) << noDisplay.err;
 }
 
 }  // namespace
@@ -495,12 +499,16 @@ TEST(AppsCli, InterruptedRunStopsCleanlyAndSaysSo) {
   const fs::path out = dir / "out";
   // Signalled once the run has written its first frame (so the handler is
   // in place), or after 20 s at most.
-  const std::string script = std::string(CSMFRAC_CLI_PATH) + " run " + (dir / "bar.json").string() +
-                             " --frames 10000000 -q --out " + out.string() + " 2>" + (dir / "err.txt").string() +
-                             " & p=$!; for i in $(seq 200); do [ -e " + (out / "timings.csv.tmp").string() +
+  // `set -m`: a background job of a script ignores SIGINT otherwise (and
+  // csmfrac keeps an ignored SIGINT ignored). Unstopped, the run would end
+  // by itself in some 30 s and fail the test.
+  const std::string script = "set -m; " + std::string(CSMFRAC_CLI_PATH) + " run " + (dir / "bar.json").string() +
+                             " --frames 200000 --set output.every=100000 -q --out " + out.string() + " 2>" +
+                             (dir / "err.txt").string() + " & p=$!; for i in $(seq 200); do [ -e " +
+                             (out / "timings.csv.tmp").string() +
                              "$p ] && break; sleep 0.1; done; sleep 0.2; kill -INT $p; wait $p; echo $? >" +
                              (dir / "rc.txt").string();
-  ASSERT_EQ(std::system(("bash -c '" + script + "'").c_str()), 0);
+  ASSERT_EQ(std::system(("bash -c '" + script + "' 2>/dev/null").c_str()), 0);  // (bash's job notices)
   EXPECT_EQ(slurp(dir / "rc.txt"), "130\n");
   const std::string err = slurp(dir / "err.txt");
   EXPECT_NE(err.find("interrupted after frame "), std::string::npos) << err;
@@ -515,6 +523,9 @@ TEST(AppsCli, InterruptedRunStopsCleanlyAndSaysSo) {
   }();
   ASSERT_FALSE(frames.empty());
   EXPECT_EQ(countMatches(csv, std::regex("\n")), std::stoi(frames[1]) + 1);  // the header and one row a frame
+  char last[32];
+  std::snprintf(last, sizeof last, "surface_%05d.obj", std::stoi(frames[1]));
+  EXPECT_TRUE(fs::exists(out / "frames" / last)) << last << ": the frame it stopped at is written";
   for (const auto& entry : fs::directory_iterator(out))
     EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
 }
@@ -549,6 +560,10 @@ TEST(AppsCli, LateErrorsNameSceneAndKeyAndLeaveOutputAlone) {
   EXPECT_EQ(r.err, "csmfrac: error: " + (dir / "a_file" / "sub").string() + ": cannot write output there: its parent " +
                        (dir / "a_file").string() + " exists and is not a folder\n");
   EXPECT_EQ(slurp(dir / "a_file"), "x");
+  // The folder is checked before the mesh is read (a mesh can take minutes).
+  writeText(dir / "nomesh.json", R"({"mesh": {"file": "nope.node"}})");
+  r = runCli("run " + (dir / "nomesh.json").string() + " --out " + (dir / "a_file" / "sub").string(), dir);
+  EXPECT_NE(r.err.find("cannot write output there"), std::string::npos) << r.err;
 }
 
 // --strict: a run that turned unstable (here a 1e20 N force) finishes, says
@@ -579,16 +594,18 @@ TEST(AppsCli, InterruptedTetGenLeavesNoChildAndNoFile) {
             "f 1 3 4 2\nf 5 6 8 7\nf 1 2 6 5\nf 3 7 8 4\nf 1 5 7 3\nf 2 4 8 6\n");
   const fs::path node = dir / "interrupted_big.node";
   // About a million tets: seconds of TetGen, signalled once its child runs.
-  const std::string script = std::string(CSMFRAC_CLI_PATH) + " mesh tetrahedralize " + (dir / "cube.obj").string() +
-                             " -o " + node.string() + " --switches pq1.2a2e-6 2>" + (dir / "err.txt").string() +
-                             " & p=$!; for i in $(seq 200); do pgrep -P $p >/dev/null && break; sleep 0.05; done;" +
+  const std::string script = "set -m; " + std::string(CSMFRAC_CLI_PATH) + " mesh tetrahedralize " +
+                             (dir / "cube.obj").string() + " -o " + node.string() + " --switches pq1.2a2e-6 2>" +
+                             (dir / "err.txt").string() +
+                             " & p=$!; for i in $(seq 200); do c=$(pgrep -P $p) && break; sleep 0.05; done;" +
                              " sleep 0.3; kill -INT $p; wait $p; echo $? >" + (dir / "rc.txt").string() +
-                             "; sleep 0.2; pgrep -f \"^" + std::string(CSMFRAC_CLI_PATH) + " mesh tetrahedralize\" >" + (dir / "left.txt").string() + "; true";
-  ASSERT_EQ(std::system(("bash -c '" + script + "'").c_str()), 0);
+                             "; sleep 0.2; kill -0 $c 2>/dev/null && echo $c >" + (dir / "left.txt").string() +
+                             "; true";
+  ASSERT_EQ(std::system(("bash -c '" + script + "' 2>/dev/null").c_str()), 0);  // (bash's job notices)
   EXPECT_EQ(slurp(dir / "rc.txt"), "130\n");
   EXPECT_EQ(slurp(dir / "err.txt"),
             "csmfrac: error: " + (dir / "cube.obj").string() + ": TetGen stopped: interrupted\n");
-  EXPECT_EQ(slurp(dir / "left.txt"), "");  // no orphaned TetGen process
+  EXPECT_FALSE(fs::exists(dir / "left.txt")) << "TetGen's child outlived csmfrac";
   EXPECT_FALSE(fs::exists(node));
   EXPECT_FALSE(fs::exists(dir / "interrupted_big.ele"));
 }

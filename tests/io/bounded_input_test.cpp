@@ -110,6 +110,13 @@ TEST(TetGenBudget, AVolumeBoundThatMeansTooManyTetsIsRefusedAtOnce) {
   const std::string message = errorMessage([&] { tetrahedralize(unitCube(), "pqa1e-9", limits); });
   EXPECT_THAT(message, AllOf(HasSubstr("cube.obj: TetGen switches \"pqa1e-9\""),
                              HasSubstr("means at least 1e+09 tets, over the limit of 16777216; use a larger bound")));
+  // The box generator's face rings run either way round (TetGen does not
+  // mind); centred on the origin their signed volumes cancelled to 0 and
+  // the box slipped past the check. Wherever it lies, its volume is 2.
+  for (const Vec3d origin : {Vec3d{0, 0, 0}, Vec3d{-0.5, -1, -0.5}, Vec3d{3, -7, 2}}) {
+    const std::string box = errorMessage([&] { makeTetGenBox(origin, {1, 2, 1}, "pq1.414a1e-12", limits); });
+    EXPECT_THAT(box, HasSubstr("on a volume of 2 means at least 2e+12 tets")) << box;
+  }
 }
 
 // A bound under the limit that still takes long: killed at its budget,

@@ -156,6 +156,16 @@ TEST(RunHealth, ABarTurnedInsideOutIsCaught) {
   EXPECT_EQ(measureHealth(world, watch).invertedTets, world.mesh().validTetCount());
 }
 
+TEST(RunHealth, ASliverTurnedOverAtACornerIsNotACollapse) {
+  // 24000 tets: the corner's six tets hold 0.025% of the volume.
+  TetMesh mesh = test::gridBox({0, 0, 0}, {1.0, 0.25, 0.25}, 40, 10, 10);
+  mesh.pos[0] = Vec3f{0.04f, 0.04f, 0.04f};  // the corner at the origin pushed through its tets
+  World world(std::move(mesh), test::heldBarSettings(SweepType::GaussSeidel, 1));
+  HealthWatch watch(world);
+  EXPECT_FALSE(watch.check(world, 1)) << watch.warning();
+  EXPECT_GE(measureHealth(world, watch).invertedTets, 1u);  // counted at the end all the same
+}
+
 TEST(RunHealth, ATetStretchedPast100xIsCaught) {
   // A handle that may move 50 m over 1000 s: the stretched corner stays in
   // the reach box and is still, so only its stretch tells.
