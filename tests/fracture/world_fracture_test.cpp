@@ -12,6 +12,7 @@
 #include "csmfrac/scene.hpp"
 #include "csmfrac/world.hpp"
 #include "world/world_internal.hpp"
+#include "world/world_invariants.hpp"
 #include "test_meshes.hpp"
 #include "test_scenes.hpp"
 
@@ -26,55 +27,10 @@ World sceneWorld(const std::string& name, int frames, const std::vector<std::str
 }
 
 // Volume and mass conserved, every tet positive, each piece closed, and no cluster has members
-// in two pieces (clusters are rebuilt from connectivity after every cut).
+// in two pieces (clusters are rebuilt from connectivity after every cut): brokenInvariant, which
+// the soak run (bench/soak.cpp) holds its long runs to as well.
 void expectWorldInvariants(const World& world, double volume0, double mass0) {
-  const TetMesh& mesh = world.mesh();
-  EXPECT_NEAR(totalRestVolume(mesh), volume0, 1e-6 * volume0);
-  EXPECT_NEAR(totalMass(mesh), mass0, 1e-6 * mass0);
-  for (uint32_t t = 0; t < mesh.tetCount(); ++t) {
-    if (mesh.tetValid[t]) {
-      EXPECT_GT(mesh.tetRestVolume[t], 0.0) << "tet " << t;
-    }
-  }
-  uint32_t pieces = 0;
-  std::vector<uint32_t> tetPiece = computePieces(mesh, &pieces);
-  EXPECT_EQ(pieces, world.pieceCount());
-  // The world's own piece labels (kept through cuts, not recomputed) give
-  // the same partition: one label per piece, a different one for each.
-  {
-    const std::span<const uint32_t> label = world.vertexPieces();
-    std::vector<uint32_t> labelOfPiece(pieces, kInvalidIndex), pieceOfLabel(pieces, kInvalidIndex);
-    for (uint32_t t = 0; t < mesh.tetCount(); ++t) {
-      if (!mesh.tetValid[t]) continue;
-      for (uint32_t v : mesh.tets[t]) {
-        ASSERT_LT(label[v], pieces) << "vertex " << v;
-        if (labelOfPiece[tetPiece[t]] == kInvalidIndex) labelOfPiece[tetPiece[t]] = label[v];
-        if (pieceOfLabel[label[v]] == kInvalidIndex) pieceOfLabel[label[v]] = tetPiece[t];
-        EXPECT_EQ(labelOfPiece[tetPiece[t]], label[v]) << "vertex " << v;
-        EXPECT_EQ(pieceOfLabel[label[v]], tetPiece[t]) << "vertex " << v;
-      }
-    }
-  }
-  std::vector<uint32_t> vertexPiece(mesh.vertexCount(), kInvalidIndex);
-  for (uint32_t t = 0; t < mesh.tetCount(); ++t)
-    if (mesh.tetValid[t])
-      for (uint32_t v : mesh.tets[t]) vertexPiece[v] = tetPiece[t];
-  const ClusterSet& cs = clusterSetOf(world);
-  for (uint32_t c = 0; c < cs.size(); ++c) {
-    if (!cs.valid[c]) continue;
-    for (uint32_t s = cs.offsets[c]; s < cs.offsets[c + 1]; ++s)
-      EXPECT_EQ(vertexPiece[cs.memberVertex[s]], vertexPiece[cs.centerVertex[c]]) << "cluster " << c;
-  }
-  for (const FractureEvent& e : world.fractureLog()) EXPECT_GT(e.crackFaces, 0u) << "step " << e.step;  // an event opens a crack
-  const BoundarySurface& surface = world.surface();
-  std::vector<std::vector<Tri>> byPiece(pieces);
-  for (std::size_t i = 0; i < surface.triangles.size(); ++i) byPiece[surface.piece[i]].push_back(surface.triangles[i]);
-  for (uint32_t p = 0; p < pieces; ++p) EXPECT_TRUE(isClosedOriented(byPiece[p])) << "piece " << p;
-  for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
-    if (mesh.vertexValid[v]) {
-      EXPECT_TRUE(isFinite(world.positions()[v])) << "vertex " << v;
-    }
-  }
+  EXPECT_EQ(brokenInvariant(world, {volume0, mass0}), "");
 }
 
 // Thesis §7.1.1: the tet breaks across, then the lower piece breaks again
