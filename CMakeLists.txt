@@ -101,6 +101,15 @@ endif()
 add_executable(hello_fracture examples/hello_fracture.cpp)
 target_link_libraries(hello_fracture PRIVATE csmfrac::csmfrac csmfrac_warnings)
 
+# The soak (make soak; its short version is a ctest below): long runs with
+# seeded random drags, the world invariants asserted and the health
+# reported every 100 frames (bench/soak.cpp). It reads src/ internals
+# (HealthWatch, brokenInvariant) like the benchmarks do.
+add_executable(csmfrac_soak bench/soak.cpp bench/soak_drags.cpp)
+target_include_directories(csmfrac_soak PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_definitions(csmfrac_soak PRIVATE CSMFRAC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(csmfrac_soak PRIVATE csmfrac::csmfrac csmfrac_warnings CLI11::CLI11)
+
 if(CSMFRAC_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
@@ -122,6 +131,10 @@ if(CSMFRAC_BUILD_TESTS)
   # on it.
   gtest_discover_tests(csmfrac_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive")
   add_test(NAME example_hello_fracture COMMAND hello_fracture)
+  # The soak's short version: 300 frames of dragged cube_pull and a bar of
+  # about 5000 tets pulled apart, the invariants asserted (about 10 s).
+  add_test(NAME soak_short COMMAND csmfrac_soak --frames 300 --big-tets 5000 --big-frames 240 --hang-seconds 120)
+  set_tests_properties(soak_short PROPERTIES TIMEOUT 300 ENVIRONMENT "OMP_WAIT_POLICY=passive")
   # No function in src/ over about 80 lines and no file over 400, but for
   # the few the script names with a reason.
   find_package(Python3 COMPONENTS Interpreter)
@@ -154,3 +167,9 @@ if(CSMFRAC_BUILD_TESTS)
     set_tests_properties(core_math_compiles_for_device PROPERTIES SKIP_REGULAR_EXPRESSION "SKIPPED")
   endif()
 endif()
+
+# Fuzzing (fuzz/README.md): replaying the fuzz corpora is part of the test
+# suite in every build; -DCSMFRAC_FUZZ=ON (clang; `make fuzz`) adds the
+# libFuzzer targets themselves.
+option(CSMFRAC_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+add_subdirectory(fuzz)

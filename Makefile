@@ -10,7 +10,7 @@ DEMO_OUT ?= out/cube_pull
 # earlier on PATH, e.g. from pyenv, would not see it).
 PYTHON ?= $(shell test -x /usr/bin/python3 && echo /usr/bin/python3 || echo python3)
 
-.PHONY: all deps configure build demo test bench stress clean
+.PHONY: all deps configure build demo test bench stress soak fuzz test-asan clean
 
 all: build
 
@@ -48,6 +48,28 @@ bench: build
 # and to $(BUILD_DIR)/stress.md, the measurements to $(BUILD_DIR)/stress.json.
 stress: build
 	$(PYTHON) scripts/stress.py --csmfrac $(BUILD_DIR)/csmfrac --out out/stress --json $(BUILD_DIR)/stress.json | tee $(BUILD_DIR)/stress.md
+
+# The soak run (bench/soak.cpp; csmfrac_soak --help says what it asserts
+# and what it only reports): 10,000 frames of cube_pull with seeded random
+# drags and a bar of about 100k tets pulled to pieces, checked every 100
+# frames. About 30 minutes on 2 cores (the dragged cube grows to 24k tets);
+# its short version runs in `make test`.
+soak: build
+	./$(BUILD_DIR)/csmfrac_soak --frames 10000 --big-tets 100000 --big-frames 300
+
+# Fuzzing (fuzz/README.md): the libFuzzer targets, built with clang, ASan and
+# UBSan in build-fuzz/, each run FUZZ_SECONDS on a copy of its corpus; fails
+# on a finding. Never part of `make test`, which replays the corpora instead.
+FUZZ_SECONDS ?= 60
+fuzz:
+	@bash scripts/install-deps.sh --fuzz
+	FUZZ_SECONDS=$(FUZZ_SECONDS) JOBS=$(JOBS) bash fuzz/run-fuzzers.sh
+
+# The whole project and test suite built with ASan and UBSan in build-asan/,
+# then ctest there (scripts/sanitizers/test-asan.sh: options, suppressions).
+test-asan:
+	@bash scripts/install-deps.sh --fuzz
+	JOBS=$(JOBS) bash scripts/sanitizers/test-asan.sh
 
 clean:
 	rm -rf $(BUILD_DIR) out

@@ -20,11 +20,16 @@ packages=(
 # `--plot`: also what scripts/plot-bench.py needs (make bench).
 # `--video`: also ffmpeg, for the MP4 of `csmfrac render` (PNGs and the
 # contact sheet need nothing more).
+# `--fuzz`: also clang with libFuzzer and its sanitizer runtimes, clang's
+# OpenMP runtime (the library needs OpenMP whichever compiler builds it) and
+# llvm-symbolizer for readable sanitizer stacks (make fuzz, make test-asan;
+# gcc's own ASan/UBSan runtimes come with build-essential).
 for flag in "$@"; do
   case "$flag" in
     --plot) packages+=(python3 python3-matplotlib) ;;
     --video) packages+=(ffmpeg) ;;
-    *) echo "install-deps: unknown option $flag (known: --plot, --video)" >&2; exit 2 ;;
+    --fuzz) packages+=(clang-14 libclang-rt-14-dev libomp-14-dev llvm-14) ;;
+    *) echo "install-deps: unknown option $flag (known: --plot, --video, --fuzz)" >&2; exit 2 ;;
   esac
 done
 

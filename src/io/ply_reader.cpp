@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <charconv>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -295,6 +296,13 @@ std::vector<std::vector<int>> propertyRoles(const std::string& path, const PlyHe
   return roles;
 }
 
+// A vertex index as read, for messages. Not through int64_t: an ascii body
+// can hold any number (1e300), and casting one beyond int64_t is undefined.
+std::string indexText(double index) {
+  char text[32];
+  return std::string(text, std::to_chars(text, text + sizeof text, index).ptr);
+}
+
 // One list property of an element: a face's corners (fanned into
 // triangles) or a list nobody reads (its values skipped).
 void readListProperty(PlyValues& values, const PlyProperty& property, int role, std::size_t vertexCount,
@@ -312,7 +320,7 @@ void readListProperty(PlyValues& values, const PlyProperty& property, int role, 
     if (role != kCorners) continue;
     if (item != std::floor(item)) values.fail("malformed vertex index");
     if (item < 0 || item >= static_cast<double>(vertexCount)) {
-      values.fail("vertex index " + std::to_string(static_cast<int64_t>(item)) + " out of range (" +
+      values.fail("vertex index " + indexText(item) + " out of range (" +
                   std::to_string(vertexCount) + " vertices)");
     }
     polygon.push_back(static_cast<uint32_t>(item));

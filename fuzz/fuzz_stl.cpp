@@ -1,0 +1,11 @@
+// libFuzzer target: STL surfaces, ascii and binary (readSurface -> io::readStl).
+#include "csmfrac/mesh_io.hpp"
+#include "fuzz_support.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace csmfrac;
+  fuzz::refuseOnlyWithErrors([&] {
+    fuzz::checkSurface(readSurface(fuzz::writeInput("input.stl", fuzz::asText(data, size))));
+  });
+  return 0;
+}

@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# `make test-asan`: the whole project and its test suite built with
+# AddressSanitizer (with LeakSanitizer) and UndefinedBehaviorSanitizer by
+# the normal compiler (gcc) in build-asan/, then ctest there. A report fails
+# the test it comes from: ASan and LSan make the process exit non-zero,
+# UBSan too (halt_on_error). The suppression files next to this script
+# silence only reports traced to libraries, each with why.
+#
+# Environment: ASAN_BUILD_DIR (default build-asan), JOBS (build and ctest
+# parallelism), CTEST_ARGS (e.g. "-R Scene" for a part of the suite).
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+
+build=${ASAN_BUILD_DIR:-build-asan}
+jobs=${JOBS:-$(nproc 2>/dev/null || echo 2)}
+here="$PWD/scripts/sanitizers"
+flags="-fsanitize=address,undefined -fno-omit-frame-pointer"
+
+# Exported before the build as well: gtest_discover_tests runs the test
+# binary at build time to list its tests.
+export ASAN_OPTIONS="detect_leaks=1:check_initialization_order=1:strict_init_order=1:detect_stack_use_after_return=1:suppressions=$here/asan.supp"
+export LSAN_OPTIONS="suppressions=$here/lsan.supp:print_suppressions=1"
+export UBSAN_OPTIONS="suppressions=$here/ubsan.supp:print_stacktrace=1:halt_on_error=1"
+
+cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" -DCMAKE_SHARED_LINKER_FLAGS="$flags"
+cmake --build "$build" -j "$jobs"
+cd "$build"
+# shellcheck disable=SC2086
+ctest --output-on-failure -j "$jobs" ${CTEST_ARGS:-}
