@@ -28,7 +28,10 @@ struct RunHealth {
   std::size_t invertedTets = 0;       // valid tets with a signed volume <= 0 now
   std::size_t nonFinite = 0;          // vertices with a non-finite position or velocity
   std::size_t escapedVertices = 0;    // vertices where no load can put them (falling aside)
-  int unstableFrame = 0;              // first frame with a non-finite, escaped or too fast vertex, over 0.1% of the volume in inverted tets, or a tet edge over 100x; 0: none
+  // The first frame with a non-finite, escaped or too fast vertex, with
+  // inverted tets holding over 0.1% of the volume, or with a tet edge over
+  // 100x its rest length; 0: none.
+  int unstableFrame = 0;
   std::string unstable;               // what happened then (the warning printed once)
 };
 

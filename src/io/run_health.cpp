@@ -225,7 +225,9 @@ std::string describe(const TetMesh& mesh, const FrameProblem& p, double limit) {
     Vec3d c{};
     for (uint32_t v : k) c += mesh.restPos[v].cast<double>() * 0.25;
     if (p.kind == FrameProblem::kInverted)
-      std::snprintf(text, sizeof text, "tets holding over %.1f%% of the volume are inverted, the largest tet %zu (rest centre %.3g, %.3g, %.3g)",
+      std::snprintf(text, sizeof text,
+                    "tets holding over %.1f%% of the volume are inverted, the largest tet %zu (rest centre %.3g, "
+                    "%.3g, %.3g)",
                     kInvertedShare * 100.0, p.at, c.x, c.y, c.z);
     else
       std::snprintf(text, sizeof text, "tet %zu (rest centre %.3g, %.3g, %.3g) has an edge stretched %.3gx", p.at,
@@ -257,7 +259,8 @@ bool HealthWatch::check(const World& world, int frame) {
   if (p.kind < FrameProblem::kInverted) tetProblem(mesh, p);
   if (p.kind == FrameProblem::kNone) return false;
   m_frame = frame;
-  m_warning = "unstable from frame " + std::to_string(frame) + ": " + describe(mesh, p, bounds.speedLimit * kSpeedSlack);
+  m_warning =
+      "unstable from frame " + std::to_string(frame) + ": " + describe(mesh, p, bounds.speedLimit * kSpeedSlack);
   return true;
 }
 
