@@ -22,9 +22,20 @@ export ASAN_OPTIONS="detect_leaks=1:check_initialization_order=1:strict_init_ord
 export LSAN_OPTIONS="suppressions=$here/lsan.supp:print_suppressions=1"
 export UBSAN_OPTIONS="suppressions=$here/ubsan.supp:print_stacktrace=1:halt_on_error=1"
 
+# keep_libraries_loaded.c: why Mesa's driver must not be unloaded under LSan.
+mkdir -p "$build"
+keep="$(cd "$build" && pwd)/keep_libraries_loaded.o"
+cc -O1 -c "$here/keep_libraries_loaded.c" -o "$keep"
+link_flags="$flags $keep -Wl,--export-dynamic-symbol=dlclose"
+
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" -DCMAKE_SHARED_LINKER_FLAGS="$flags"
+  -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$link_flags" -DCMAKE_SHARED_LINKER_FLAGS="$flags"
 cmake --build "$build" -j "$jobs"
 cd "$build"
+# Left out: TetGen's memory budget is an address-space limit on its child,
+# and ASan's shadow memory (terabytes of address space, reserved before the
+# limit is set) makes it no limit (docs/reliability.md, "TetGen"); TetGen
+# then runs into its time budget and the test's message check fails.
+excluded='TetGenBudget.TetGenIsStoppedAtItsMemoryBudget'
 # shellcheck disable=SC2086
-ctest --output-on-failure -j "$jobs" ${CTEST_ARGS:-}
+ctest --output-on-failure -j "$jobs" -E "$excluded" ${CTEST_ARGS:-}
