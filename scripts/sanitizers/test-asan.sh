@@ -14,7 +14,10 @@ cd "$(dirname "$0")/../.."
 build=${ASAN_BUILD_DIR:-build-asan}
 jobs=${JOBS:-$(nproc 2>/dev/null || echo 2)}
 here="$PWD/scripts/sanitizers"
-flags="-fsanitize=address,undefined -fno-omit-frame-pointer"
+# gcc's "undefined" leaves out float-cast-overflow (clang's includes it): a
+# double beyond the integer's range cast to it, the PLY reader's fuzz
+# finding (fuzz/regressions/ply), which the replay then catches here too.
+flags="-fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer"
 
 # Exported before the build as well: gtest_discover_tests runs the test
 # binary at build time to list its tests.
