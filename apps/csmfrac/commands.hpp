@@ -21,6 +21,11 @@ inline constexpr int kUnstableStatus = 3;
 // naming the text and `example` otherwise.
 void parseSizeOption(const std::string& text, int minSide, const char* example, int& width, int& height);
 
+// For a command line CLI11 refused: "unknown command 'runn': did you mean
+// 'run'?" or "unknown option '--output': did you mean '--out'?" when a
+// command or option is close to what was typed, else "".
+std::string didYouMean(const CLI::App& app, int argc, char** argv);
+
 void addRunCommand(CLI::App& app, Action& action);
 void addMeshCommands(CLI::App& app, Action& action);
 void addBenchCommand(CLI::App& app, Action& action);

@@ -7,6 +7,7 @@
 #include <csignal>
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include "commands.hpp"
 #include "csmfrac/error.hpp"
@@ -76,7 +77,9 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::fprintf(stderr, "csmfrac: error: %s (see csmfrac --help)\n", csmfrac::oneLine(e.what()).c_str());
+    std::string message = csmfrac::cli::didYouMean(app, argc, argv);
+    if (message.empty()) message = e.what();
+    std::fprintf(stderr, "csmfrac: error: %s (see csmfrac --help)\n", csmfrac::oneLine(message).c_str());
     return 2;
   }
   installStopHandlers();

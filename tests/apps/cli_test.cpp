@@ -207,6 +207,28 @@ TEST(AppsCli, BadInputGivesOneLineAndLeavesEarlierOutputAlone) {
   EXPECT_NE(r.err.find("scene"), std::string::npos) << r.err;
 }
 
+// A mistyped command or option is named, with the closest one it could
+// have meant, in one line and with the usage status.
+TEST(AppsCli, MistypedCommandsAndOptionsGetADidYouMean) {
+  fs::path dir = freshDir("did_you_mean");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"runn scene.json", "unknown command 'runn': did you mean 'run'?"},
+      {"", "a command is required (run, mesh, bench, render, view)"},
+      {"foo", "unknown command 'foo' (the commands are run, mesh, bench, render, view)"},
+      {"mesh inf x.node", "unknown command 'mesh inf': did you mean 'mesh info'?"},
+      {"mesh", "'mesh' needs a command (info, tetrahedralize)"},
+      {"run scene.json --output x", "unknown option '--output': did you mean '--out'?"},
+      {"run scene.json --frmes=4", "unknown option '--frmes': did you mean '--frames'?"},
+      {"render scene.json --pices", "unknown option '--pices': did you mean '--pieces'?"},
+      {"--versin", "unknown option '--versin': did you mean '--version'?"},
+  };
+  for (const auto& [args, message] : cases) {
+    CommandResult r = runCli(args, dir);
+    EXPECT_EQ(r.exitCode, 2) << args;
+    EXPECT_EQ(r.err, "csmfrac: error: " + message + " (see csmfrac --help)\n") << args;
+  }
+}
+
 // The same scene twice: identical summary.json (timings aside) and
 // identical OBJ bytes, fracture included.
 TEST(AppsCli, SameSceneTwiceGivesIdenticalOutput) {
