@@ -9,12 +9,33 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-option(CSMFRAC_BUILD_TESTS "Build the GoogleTest suite" ON)
+# What to build besides the library. The renderer and the viewer are on by
+# default; off, the library and the csmfrac tool (without `render` and
+# `view`) build with only the core dependencies: Eigen, TetGen,
+# nlohmann-json, OpenMP and, for the tool, CLI11. Tests, benchmarks and the
+# examples are on by default only in a build of csmfrac itself, not when a
+# parent project pulls it in with add_subdirectory.
+option(CSMFRAC_BUILD_RENDER "Build the offscreen renderer (csmfrac render; EGL, OpenGL, stb)" ON)
+option(CSMFRAC_BUILD_VIEWER "Build the interactive viewer (csmfrac view; GLFW, Dear ImGui; needs the renderer)" ON)
+option(CSMFRAC_BUILD_TOOL "Build the csmfrac command-line tool (CLI11)" ON)
+option(CSMFRAC_BUILD_TESTS "Build the GoogleTest suite (needs the renderer, the viewer and the tool)"
+  ${PROJECT_IS_TOP_LEVEL})
+option(CSMFRAC_BUILD_EXAMPLES "Build the examples and the soak run" ${PROJECT_IS_TOP_LEVEL})
 option(CSMFRAC_WERROR "Treat warnings as errors" OFF)
+if(CSMFRAC_BUILD_VIEWER AND NOT CSMFRAC_BUILD_RENDER)
+  message(FATAL_ERROR "CSMFRAC_BUILD_VIEWER needs CSMFRAC_BUILD_RENDER: the viewer draws with the renderer")
+endif()
+if(CSMFRAC_BUILD_TESTS AND NOT (CSMFRAC_BUILD_RENDER AND CSMFRAC_BUILD_VIEWER AND CSMFRAC_BUILD_TOOL))
+  message(FATAL_ERROR "CSMFRAC_BUILD_TESTS needs CSMFRAC_BUILD_RENDER, CSMFRAC_BUILD_VIEWER and CSMFRAC_BUILD_TOOL "
+    "(the suite tests them too); configure with -DCSMFRAC_BUILD_TESTS=OFF for a library-only build")
+endif()
 
+include(GNUInstallDirs)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(CLI11 REQUIRED)
+if(CSMFRAC_BUILD_TOOL OR CSMFRAC_BUILD_EXAMPLES)
+  find_package(CLI11 REQUIRED)
+endif()
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_path(TETGEN_INCLUDE_DIR tetgen.h REQUIRED)
 find_library(TETGEN_LIBRARY NAMES tet REQUIRED)
@@ -37,59 +58,84 @@ add_library(csmfrac_lib STATIC ${CSMFRAC_SOURCES})
 # warning about vector arguments of its inlined helpers.
 set_source_files_properties(src/core/rotation_batch.cpp PROPERTIES
   COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off;-Wno-psabi")
-set_target_properties(csmfrac_lib PROPERTIES OUTPUT_NAME csmfrac)
+set_target_properties(csmfrac_lib PROPERTIES OUTPUT_NAME csmfrac EXPORT_NAME csmfrac)
 add_library(csmfrac::csmfrac ALIAS csmfrac_lib)
 target_include_directories(csmfrac_lib
-  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${TETGEN_INCLUDE_DIR})
 target_compile_definitions(csmfrac_lib PRIVATE TETLIBRARY)
 # No fused multiply-add contraction anywhere (on a target with FMA it would
 # round differently from the eight-lane rotations and break bit-identity
 # between the sweeps' paths; on baseline x86-64 it changes nothing).
 target_compile_options(csmfrac_lib PRIVATE -ffp-contract=off)
+# Header-only and build-only dependencies stay out of the installed
+# target; TetGen and OpenMP are what a program linking the static library
+# needs (csmfracConfig.cmake finds OpenMP again).
 target_link_libraries(csmfrac_lib
-  PUBLIC OpenMP::OpenMP_CXX
-  PRIVATE csmfrac_warnings Eigen3::Eigen nlohmann_json::nlohmann_json ${TETGEN_LIBRARY})
+  PUBLIC OpenMP::OpenMP_CXX ${TETGEN_LIBRARY}
+  PRIVATE $<BUILD_INTERFACE:csmfrac_warnings> $<BUILD_INTERFACE:Eigen3::Eigen>
+          $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 
 # Rendering (offscreen through EGL, and the viewer): OpenGL 3.3 core from
 # glvnd's libOpenGL, EGL, stb's image writer (Debian's libstb).
-find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
-file(GLOB CSMFRAC_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/render/*.cpp)
-add_library(csmfrac_render STATIC ${CSMFRAC_RENDER_SOURCES})
-target_include_directories(csmfrac_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(csmfrac_render
-  PUBLIC csmfrac::csmfrac Eigen3::Eigen OpenGL::OpenGL OpenGL::EGL PkgConfig::STB
-  PRIVATE csmfrac_warnings)
+if(CSMFRAC_BUILD_RENDER)
+  find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+  file(GLOB CSMFRAC_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/render/*.cpp)
+  add_library(csmfrac_render STATIC ${CSMFRAC_RENDER_SOURCES})
+  target_include_directories(csmfrac_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_link_libraries(csmfrac_render
+    PUBLIC csmfrac::csmfrac Eigen3::Eigen OpenGL::OpenGL OpenGL::EGL PkgConfig::STB
+    PRIVATE csmfrac_warnings)
+endif()
 
 # The viewer (csmfrac view): GLFW and Dear ImGui from Debian. libimgui-dev
 # ships ImGui's GLFW and OpenGL 3 backends as sources; they are compiled here.
-find_package(glfw3 3.3 REQUIRED)
-pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
-find_path(IMGUI_BACKEND_SOURCES imgui_impl_glfw.cpp
-  PATHS /usr/share/doc/libimgui-dev/examples/backends NO_DEFAULT_PATH)
-if(NOT IMGUI_BACKEND_SOURCES)
-  message(FATAL_ERROR "ImGui's backend sources (imgui_impl_glfw.cpp, imgui_impl_opengl3.cpp) were not found in "
-    "/usr/share/doc/libimgui-dev/examples/backends: install libimgui-dev (scripts/install-deps.sh), and keep "
-    "/usr/share/doc when the system excludes documentation (dpkg path-exclude)")
+if(CSMFRAC_BUILD_VIEWER)
+  find_package(glfw3 3.3 REQUIRED)
+  pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+  find_path(IMGUI_BACKEND_SOURCES imgui_impl_glfw.cpp
+    PATHS /usr/share/doc/libimgui-dev/examples/backends NO_DEFAULT_PATH)
+  if(NOT IMGUI_BACKEND_SOURCES)
+    message(FATAL_ERROR "ImGui's backend sources (imgui_impl_glfw.cpp, imgui_impl_opengl3.cpp) were not found in "
+      "/usr/share/doc/libimgui-dev/examples/backends: install libimgui-dev (scripts/install-deps.sh), and keep "
+      "/usr/share/doc when the system excludes documentation (dpkg path-exclude)")
+  endif()
+  add_library(csmfrac_imgui_backends STATIC
+    ${IMGUI_BACKEND_SOURCES}/imgui_impl_glfw.cpp ${IMGUI_BACKEND_SOURCES}/imgui_impl_opengl3.cpp)
+  target_include_directories(csmfrac_imgui_backends SYSTEM PUBLIC /usr/include/imgui/backends)
+  target_link_libraries(csmfrac_imgui_backends PUBLIC PkgConfig::IMGUI glfw ${CMAKE_DL_LIBS})
 endif()
-add_library(csmfrac_imgui_backends STATIC
-  ${IMGUI_BACKEND_SOURCES}/imgui_impl_glfw.cpp ${IMGUI_BACKEND_SOURCES}/imgui_impl_opengl3.cpp)
-target_include_directories(csmfrac_imgui_backends SYSTEM PUBLIC /usr/include/imgui/backends)
-target_link_libraries(csmfrac_imgui_backends PUBLIC PkgConfig::IMGUI glfw ${CMAKE_DL_LIBS})
 
-file(GLOB CSMFRAC_APP_SOURCES CONFIGURE_DEPENDS
-  ${CMAKE_CURRENT_SOURCE_DIR}/apps/csmfrac/*.cpp)
-add_executable(csmfrac_cli ${CSMFRAC_APP_SOURCES})
-set_target_properties(csmfrac_cli PROPERTIES OUTPUT_NAME csmfrac)
-target_include_directories(csmfrac_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(csmfrac_cli PRIVATE csmfrac::csmfrac csmfrac_render csmfrac_imgui_backends csmfrac_warnings
-  CLI11::CLI11 nlohmann_json::nlohmann_json)
+# The tool: `render` and `view` only where their parts are built
+# (CSMFRAC_WITH_RENDER, CSMFRAC_WITH_VIEWER).
+if(CSMFRAC_BUILD_TOOL)
+  file(GLOB CSMFRAC_APP_SOURCES CONFIGURE_DEPENDS
+    ${CMAKE_CURRENT_SOURCE_DIR}/apps/csmfrac/*.cpp)
+  add_executable(csmfrac_cli ${CSMFRAC_APP_SOURCES})
+  set_target_properties(csmfrac_cli PROPERTIES OUTPUT_NAME csmfrac)
+  target_include_directories(csmfrac_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_link_libraries(csmfrac_cli PRIVATE csmfrac::csmfrac csmfrac_warnings CLI11::CLI11
+    nlohmann_json::nlohmann_json)
+  if(CSMFRAC_BUILD_RENDER)
+    target_link_libraries(csmfrac_cli PRIVATE csmfrac_render)
+    target_compile_definitions(csmfrac_cli PRIVATE CSMFRAC_WITH_RENDER=1)
+  else()
+    list(REMOVE_ITEM CSMFRAC_APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/apps/csmfrac/render_command.cpp)
+  endif()
+  if(CSMFRAC_BUILD_VIEWER)
+    target_link_libraries(csmfrac_cli PRIVATE csmfrac_imgui_backends)
+    target_compile_definitions(csmfrac_cli PRIVATE CSMFRAC_WITH_VIEWER=1)
+  else()
+    list(REMOVE_ITEM CSMFRAC_APP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/apps/csmfrac/view_command.cpp)
+  endif()
+  set_property(TARGET csmfrac_cli PROPERTY SOURCES ${CSMFRAC_APP_SOURCES})
+endif()
 
 # Micro-benchmarks (Google Benchmark, Debian's libbenchmark-dev): run by
 # `make bench`, never by ctest except for one quick smoke run below.
-option(CSMFRAC_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ON)
+option(CSMFRAC_BUILD_BENCH "Build the Google Benchmark micro-benchmarks" ${PROJECT_IS_TOP_LEVEL})
 if(CSMFRAC_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_executable(csmfrac_bench bench/micro_benchmarks.cpp)
@@ -98,23 +144,26 @@ if(CSMFRAC_BUILD_BENCH)
   target_link_libraries(csmfrac_bench PRIVATE csmfrac::csmfrac csmfrac_warnings benchmark::benchmark)
 endif()
 
-add_executable(hello_fracture examples/hello_fracture.cpp)
-target_link_libraries(hello_fracture PRIVATE csmfrac::csmfrac csmfrac_warnings)
+if(CSMFRAC_BUILD_EXAMPLES)
+  add_executable(hello_fracture examples/hello_fracture.cpp)
+  target_link_libraries(hello_fracture PRIVATE csmfrac::csmfrac csmfrac_warnings)
 
-# The soak (make soak; its short version is a ctest below): long runs with
-# seeded random drags, the world invariants asserted and the health
-# reported every 100 frames (bench/soak.cpp). It reads src/ internals
-# (HealthWatch, brokenInvariant) like the benchmarks do.
-add_executable(csmfrac_soak bench/soak.cpp bench/soak_drags.cpp)
-target_include_directories(csmfrac_soak PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_compile_definitions(csmfrac_soak PRIVATE CSMFRAC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(csmfrac_soak PRIVATE csmfrac::csmfrac csmfrac_warnings CLI11::CLI11)
+  # The soak (make soak; its short version is a ctest below): long runs with
+  # seeded random drags, the world invariants asserted and the health
+  # reported every 100 frames (bench/soak.cpp). It reads src/ internals
+  # (HealthWatch, brokenInvariant) like the benchmarks do.
+  add_executable(csmfrac_soak bench/soak.cpp bench/soak_drags.cpp)
+  target_include_directories(csmfrac_soak PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_compile_definitions(csmfrac_soak PRIVATE CSMFRAC_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  target_link_libraries(csmfrac_soak PRIVATE csmfrac::csmfrac csmfrac_warnings CLI11::CLI11)
+endif()
 
 if(CSMFRAC_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   file(GLOB_RECURSE CSMFRAC_TEST_SOURCES CONFIGURE_DEPENDS
     ${CMAKE_CURRENT_SOURCE_DIR}/tests/*.cpp)
+  list(FILTER CSMFRAC_TEST_SOURCES EXCLUDE REGEX "/tests/install/")  # an outside project's
   add_executable(csmfrac_tests ${CSMFRAC_TEST_SOURCES})
   target_include_directories(csmfrac_tests PRIVATE
     ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/tests)
@@ -130,11 +179,22 @@ if(CSMFRAC_BUILD_TESTS)
   # sweep on 2 threads took 10.5 s instead of 0.23 s). Results do not depend
   # on it.
   gtest_discover_tests(csmfrac_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive")
+  if(CSMFRAC_BUILD_EXAMPLES)
   add_test(NAME example_hello_fracture COMMAND hello_fracture)
   # The soak's short version: 300 frames of dragged cube_pull and a bar of
   # about 5000 tets pulled apart, the invariants asserted (about 10 s).
   add_test(NAME soak_short COMMAND csmfrac_soak --frames 300 --big-tets 5000 --big-frames 240 --hang-seconds 120)
   set_tests_properties(soak_short PROPERTIES TIMEOUT 300 ENVIRONMENT "OMP_WAIT_POLICY=passive")
+  endif()
+  # csmfrac as an outside project uses it (tests/install/run.sh): installed
+  # and found by find_package and by pkg-config; and added by
+  # add_subdirectory without the renderer and the viewer (this one builds
+  # the library again, a minute or two).
+  add_test(NAME install_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/install/run.sh package
+    ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install-test/package)
+  add_test(NAME library_only_build COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/install/run.sh subdirectory
+    ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install-test/subdirectory)
+  set_tests_properties(install_package library_only_build PROPERTIES TIMEOUT 900)
   # No function in src/ over about 80 lines and no file over 400, but for
   # the few the script names with a reason.
   find_package(Python3 COMPONENTS Interpreter)
@@ -173,3 +233,29 @@ endif()
 # libFuzzer targets themselves.
 option(CSMFRAC_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 add_subdirectory(fuzz)
+
+# Installing (cmake --install build --prefix P): the library and its public
+# headers, the tool, csmfracConfig.cmake with the exported target
+# csmfrac::csmfrac (find_package(csmfrac)), and csmfrac.pc for pkg-config.
+install(TARGETS csmfrac_lib EXPORT csmfracTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/csmfrac DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+if(CSMFRAC_BUILD_TOOL)
+  install(TARGETS csmfrac_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+set(CSMFRAC_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/csmfrac)
+install(EXPORT csmfracTargets NAMESPACE csmfrac:: FILE csmfracTargets.cmake DESTINATION ${CSMFRAC_CMAKE_DIR})
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/csmfracConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/csmfracConfig.cmake
+  INSTALL_DESTINATION ${CSMFRAC_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/csmfracConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/csmfracConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/csmfracConfigVersion.cmake
+  DESTINATION ${CSMFRAC_CMAKE_DIR})
+# pkg-config: a static library, so Libs carries what linking it needs
+# (TetGen, OpenMP through -fopenmp) and Cflags the C++ standard its headers use.
+get_filename_component(CSMFRAC_TETGEN_DIR ${TETGEN_LIBRARY} DIRECTORY)
+# Relocatable: the prefix is found from where the .pc file is (${pcfiledir}).
+file(RELATIVE_PATH CSMFRAC_PC_TO_PREFIX /p/${CMAKE_INSTALL_LIBDIR}/pkgconfig /p)
+string(REGEX REPLACE "/$" "" CSMFRAC_PC_TO_PREFIX "${CSMFRAC_PC_TO_PREFIX}")
+configure_file(cmake/csmfrac.pc.in ${CMAKE_CURRENT_BINARY_DIR}/csmfrac.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/csmfrac.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

@@ -66,8 +66,12 @@ int main(int argc, char** argv) {
   csmfrac::cli::addRunCommand(app, action);
   csmfrac::cli::addMeshCommands(app, action);
   csmfrac::cli::addBenchCommand(app, action);
+#ifdef CSMFRAC_WITH_RENDER
   csmfrac::cli::addRenderCommand(app, action);
+#endif
+#ifdef CSMFRAC_WITH_VIEWER
   csmfrac::cli::addViewCommand(app, action);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
