@@ -39,6 +39,10 @@ cd "$build"
 # and ASan's shadow memory (terabytes of address space, reserved before the
 # limit is set) makes it no limit (docs/reliability.md, "TetGen"); TetGen
 # then runs into its time budget and the test's message check fails.
-excluded='TetGenBudget.TetGenIsStoppedAtItsMemoryBudget'
+# Also left out: the install tests, which build an outside project against
+# the library with the plain compiler flags: an instrumented libcsmfrac.a
+# does not link without the sanitizer runtimes, and packaging is no memory
+# question.
+excluded='TetGenBudget.TetGenIsStoppedAtItsMemoryBudget|install_package|library_only_build'
 # shellcheck disable=SC2086
 ctest --output-on-failure -j "$jobs" -E "$excluded" ${CTEST_ARGS:-}
