@@ -1,6 +1,7 @@
 // `csmfrac bench [SCENE...]`: runs the thesis experiments with both sweeps,
 // writes nothing but the optional JSON report, and prints ms/frame per stage
-// beside the thesis's own figures (DESIGN.md §6).
+// and the runs beside the thesis's own figures (DESIGN.md §6); the tables
+// themselves are in bench_table.hpp.
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -10,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bench_table.hpp"
 #include "commands.hpp"
 #include "csmfrac/error.hpp"
 #include "csmfrac/export.hpp"
@@ -58,11 +60,56 @@ std::vector<std::string> defaultScenes() {
   return out;
 }
 
-std::string ratioText(double thesis, double ours) {
-  if (!(thesis > 0.0) || !(ours > 0.0)) return "";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.1fx", thesis / ours);
-  return buf;
+// One run as the tables show it.
+BenchRun benchRunOf(const std::string& scene, const std::string& sweep, int threads, const RunSummary& s,
+                    const ThesisFigures* t) {
+  BenchRun run;
+  run.scene = oneLine(scene);
+  run.sweep = sweep;
+  run.threads = threads;
+  run.cuts = static_cast<unsigned long long>(s.fractureEvents);
+  run.pieces = s.pieces;
+  run.beforeFirstCut = s.msPerFrameBeforeFirstFracture;
+  run.frame = s.msPerFrame;
+  run.stages = s.stages;
+  run.fractureParts = s.fractureParts;
+  run.stateHash = stateHashText(s.stateHash);
+  if (t) run.thesis = BenchThesis{t->beforeFracture, t->mean, t->max, t->source};
+  return run;
+}
+
+// The run's entry in the --json report: its own summary fields (as in
+// summary.json), less the per-cut log, and the thesis's figures.
+nlohmann::json reportEntryOf(const std::string& scene, const std::string& sweep, int threads, const RunSummary& s,
+                             const ThesisFigures* t) {
+  const nlohmann::json summary = nlohmann::json::parse(summaryJsonText(s));
+  nlohmann::json entry = {{"scene", scene}, {"sweep", sweep}, {"threads", threads}};
+  for (const char* key : {"frames", "fracture_events", "pieces", "vertices", "tets", "ms_per_frame_before_first_fracture",
+                          "ms_per_frame", "stages_ms_per_frame", "fracture_parts_ms_per_frame", "state_hash"})
+    entry[key] = summary.at(key);
+  if (t) {
+    entry["thesis"] = {{"source", t->source}, {"mean", t->mean}, {"max", t->max}, {"unit", "ms/frame"}};
+    if (t->beforeFracture > 0.0) entry["thesis"]["before_first_fracture"] = t->beforeFracture;
+  }
+  return entry;
+}
+
+// The timings table, and the runs beside the thesis's figures where it has them.
+void printTables(const std::vector<BenchRun>& runs) {
+  if (runs.empty()) return;
+  std::fputs(benchTableText(runs).c_str(), stdout);
+  std::printf("ms/frame: simulation time per frame (before cut: mean over the frames before the first cut);\n"
+              "a stage's row: that stage's time per frame\n");
+  const std::string thesis = thesisTableText(runs);
+  if (thesis.empty()) return;
+  std::printf("\n%s", thesis.c_str());
+  std::vector<std::string> sources;  // one line per scene, in the runs' order
+  for (const BenchRun& run : runs) {
+    if (!run.thesis) continue;
+    const std::string line = run.scene + ": " + run.thesis->source;
+    if (std::find(sources.begin(), sources.end(), line) == sources.end()) sources.push_back(line);
+  }
+  for (const std::string& line : sources) std::printf("%s\n", line.c_str());
 }
 
 int benchMain(const BenchArgs& args) {
@@ -93,8 +140,9 @@ int benchMain(const BenchArgs& args) {
 
   if (!args.json.empty()) requireWritableFile(args.json);  // before the benchmarks, not after
   nlohmann::json report = nlohmann::json::array();
-  std::printf("%-16s %-13s %3s %5s %6s | %9s %9s %9s %9s | %-9s %-9s %-9s\n", "scene", "sweep", "thr", "cuts", "pieces",
-              "before", "mean", "p95", "max", "thesis", "before", "mean/max");
+  // The table's widths come from every cell, so it is printed once the runs
+  // are done (progress goes to stderr meanwhile).
+  std::vector<BenchRun> runs;
   for (std::size_t i = 0; i < jobs.size(); ++i) {
     const Job& job = jobs[i];
     std::fprintf(stderr, "csmfrac bench: [%zu/%zu] %s, %s, %d thread%s, %d frames\n", i + 1, jobs.size(),
@@ -103,34 +151,16 @@ int benchMain(const BenchArgs& args) {
     RunOptions options;
     options.writeFiles = false;
     const RunSummary s = runScene(job.scene, options);
-    if (s.interrupted) throw Error(ErrorKind::Interrupted, "bench stopped: interrupted (nothing written)");
-    const ThesisFigures* t = thesisFor(job.scene.name);
-    std::printf("%-16s %-13s %3d %5llu %6u | %9.3f %9.3f %9.3f %9.3f | %-9s %-9s %-9s\n", oneLine(job.scene.name).c_str(),
-                job.sweep.c_str(), job.threads, static_cast<unsigned long long>(s.fractureEvents), s.pieces,
-                s.msPerFrameBeforeFirstFracture, s.msPerFrame.mean, s.msPerFrame.p95, s.msPerFrame.max,
-                t ? "faster by" : "", t ? ratioText(t->beforeFracture, s.msPerFrameBeforeFirstFracture).c_str() : "",
-                t ? (ratioText(t->mean, s.msPerFrame.mean) + "/" + ratioText(t->max, s.msPerFrame.max)).c_str() : "");
-    for (const auto& [name, stats] : s.stages)
-      std::printf("%-16s   %-30s | %9s %9.3f %9.3f %9.3f |\n", "", name.c_str(), "", stats.mean, stats.p95, stats.max);
-    for (const auto& [name, stats] : s.fractureParts)
-      std::printf("%-16s     fracture %-21s | %9s %9.3f %9.3f %9.3f |\n", "", name.c_str(), "", stats.mean, stats.p95,
-                  stats.max);
-    // Equal hashes, equal results: a change of the simulation shows here first.
-    std::printf("%-16s   state hash %s\n", "", stateHashText(s.stateHash).c_str());
-
-    // The run's own summary fields (as in summary.json), less the per-cut log.
-    const nlohmann::json summary = nlohmann::json::parse(summaryJsonText(s));
-    nlohmann::json entry = {{"scene", job.scene.name}, {"sweep", job.sweep}, {"threads", job.threads}};
-    for (const char* key : {"frames", "fracture_events", "pieces", "vertices", "tets",
-                            "ms_per_frame_before_first_fracture", "ms_per_frame", "stages_ms_per_frame",
-                            "fracture_parts_ms_per_frame", "state_hash"})
-      entry[key] = summary.at(key);
-    if (t) {
-      entry["thesis"] = {{"source", t->source}, {"mean", t->mean}, {"max", t->max}};
-      if (t->beforeFracture > 0.0) entry["thesis"]["before_first_fracture"] = t->beforeFracture;
+    if (s.interrupted) {
+      printTables(runs);  // the runs that finished
+      throw Error(ErrorKind::Interrupted, "bench stopped: interrupted (nothing written)");
     }
-    report.push_back(entry);
+    const ThesisFigures* t = thesisFor(job.scene.name);
+    // Equal state hashes, equal results: a change of the simulation shows there first.
+    runs.push_back(benchRunOf(job.scene.name, job.sweep, job.threads, s, t));
+    report.push_back(reportEntryOf(job.scene.name, job.sweep, job.threads, s, t));
   }
+  printTables(runs);
   if (!args.json.empty()) {
     writeFileAtomic(args.json, report.dump(2) + "\n");
     std::printf("csmfrac bench: report written to %s\n", oneLine(args.json).c_str());
