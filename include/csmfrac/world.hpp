@@ -96,6 +96,20 @@ class ClusterView {
 // building a world.
 std::vector<uint32_t> selectHandleVertices(const TetMesh& mesh, const HandleSpec& handle);
 
+// A piece as a rigid body, where it is now (World::pieces).
+struct PieceInfo {
+  uint32_t piece = 0;     // its number in World::vertexPieces()
+  uint32_t vertices = 0;  // valid vertices
+  double mass = 0.0;      // kg
+  Vec3d centerOfMass;     // m
+  Vec3d linearVelocity;   // m/s, of the centre of mass
+  // rad/s about the centre of mass: the inertia tensor's inverse applied to
+  // the angular momentum (zero where the inertia is singular: one vertex)
+  Vec3d angularVelocity;
+  Vec3f boundsMin, boundsMax;  // of its vertices' positions
+  bool held = false;           // has a vertex a handle or a grab holds
+};
+
 class World {
  public:
   // Takes the mesh (masses are recomputed from `settings.material.density`).
@@ -164,6 +178,21 @@ class World {
   void grab(std::span<const uint32_t> vertices, std::span<const Vec3f> targets);
   void releaseGrab();
   std::span<const uint32_t> grabbedVertices() const;
+
+  // Every piece as a rigid body: mass, centre of mass, linear and angular
+  // velocity, bounds; in the order of vertexPieces()' numbers.
+  std::vector<PieceInfo> pieces() const;
+  // Writes to the motion of free vertices, for the next step (a game loop's
+  // impulse, a thrown piece). Held vertices (handles, grabs) move as their
+  // handle says: the vertex forms throw csmfrac::Error (Usage) for one, and
+  // for a vertex or piece that does not exist; the piece forms leave them
+  // alone. An impulse is in N s: a vertex gains impulse / its mass; a piece
+  // gains impulse / M at its centre and the spin I^-1 (r x impulse), r from
+  // the centre to `point`.
+  void setVertexVelocity(uint32_t vertex, const Vec3f& velocity);
+  void addVertexImpulse(uint32_t vertex, const Vec3f& impulse);
+  void setPieceVelocity(uint32_t piece, const Vec3d& linear, const Vec3d& angular);
+  void addPieceImpulse(uint32_t piece, const Vec3d& impulse, const Vec3d& point);
 
   LiveSettings liveSettings() const;
   // Takes effect from the next step. A sweep whose cluster weights differ

@@ -153,6 +153,12 @@ struct World::State {
   // vertex index; returns the map.
   CompactionMap compact();
   void topologyChanged() { surfaceCurrent = false; }
+
+  // Motion writes (src/world/world_pieces.cpp): `vertex` if it is valid and
+  // free, else a Usage error naming `what`; and a piece's free vertices set
+  // to (or, keep = 1, given) a rigid motion about its centre of mass.
+  uint32_t freeVertex(uint32_t vertex, const char* what) const;
+  void setPieceMotion(uint32_t piece, const Vec3d& linear, const Vec3d& angular, double keep, const char* what);
 };
 
 }  // namespace csmfrac
