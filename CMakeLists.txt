@@ -184,7 +184,10 @@ if(CSMFRAC_BUILD_TESTS)
   # The soak's short version: 300 frames of dragged cube_pull and a bar of
   # about 5000 tets pulled apart, the invariants asserted (about 10 s).
   add_test(NAME soak_short COMMAND csmfrac_soak --frames 300 --big-tets 5000 --big-frames 240 --hang-seconds 120)
-  set_tests_properties(soak_short PROPERTIES TIMEOUT 300 ENVIRONMENT "OMP_WAIT_POLICY=passive")
+  # About 11 s in a release build; make test-asan raises the limit (ASan
+  # runs it ten to twenty times slower, more on a loaded machine).
+  set(CSMFRAC_SOAK_TEST_TIMEOUT 300 CACHE STRING "Seconds soak_short may take before ctest stops it")
+  set_tests_properties(soak_short PROPERTIES TIMEOUT ${CSMFRAC_SOAK_TEST_TIMEOUT} ENVIRONMENT "OMP_WAIT_POLICY=passive")
   endif()
   # csmfrac as an outside project uses it (tests/install/run.sh): installed
   # and found by find_package and by pkg-config; and added by

@@ -31,7 +31,9 @@ keep="$(cd "$build" && pwd)/keep_libraries_loaded.o"
 cc -O1 -c "$here/keep_libraries_loaded.c" -o "$keep"
 link_flags="$flags $keep -Wl,--export-dynamic-symbol=dlclose"
 
-cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+# soak_short takes about 11 s in a release build and 3 to 5 minutes under
+# ASan on 2 busy cores: its limit is raised to 30 minutes here.
+cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCSMFRAC_SOAK_TEST_TIMEOUT=1800 \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$link_flags" -DCMAKE_SHARED_LINKER_FLAGS="$flags"
 cmake --build "$build" -j "$jobs"
 cd "$build"
