@@ -1,10 +1,13 @@
-// `csmfrac mesh info FILE` and `csmfrac mesh tetrahedralize SURFACE -o OUT.node`.
+// `csmfrac mesh info FILE` and `csmfrac mesh tetrahedralize SURFACE -o OUT` (OUT.node and OUT.ele).
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <cstdio>
+#include <filesystem>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "csmfrac/error.hpp"
@@ -44,9 +47,36 @@ void addTetGenLimitOptions(CLI::App* command, MeshArgs& args) {
       ->check(atLeast(kMinTetGenMemoryMb));
 }
 
-int meshInfo(const MeshArgs& args) {
-  BuildReport report;
-  TetMesh mesh = buildTetMesh(readMeshFile(args.file, args.switches, args.limits), 1.0, &report);
+// OBJ, STL and PLY are surfaces: `mesh info` reports their own edges
+// before it tetrahedralizes them.
+bool isSurfaceFile(const std::string& path) {
+  std::string extension = std::filesystem::path(path).extension().string();
+  for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return extension == ".obj" || extension == ".stl" || extension == ".ply";
+}
+
+// "closed, consistently oriented", or what is wrong with the surface.
+std::string closedness(const std::vector<Tri>& triangles, const SurfaceEdgeCounts& edges) {
+  if (const std::string problem = surfaceEdgeProblem(edges); !problem.empty()) return problem;
+  return isClosedOriented(triangles) ? "closed, consistently oriented" : "closed, not consistently oriented";
+}
+
+void printEdges(const char* label, const SurfaceEdgeCounts& edges) {
+  std::printf("%-20s%zu (%zu open in %zu %s, %zu non-manifold)\n", label, edges.edges, edges.openEdges, edges.holes,
+              edges.holes == 1 ? "hole" : "holes", edges.nonManifoldEdges);
+}
+
+// The surface's own lines; false when it is not closed and manifold, so
+// that TetGen would refuse it.
+bool printSurfaceInfo(const TriangleSurface& surface) {
+  const SurfaceEdgeCounts edges = countSurfaceEdges(surface.triangles);
+  std::printf("surface triangles:  %zu, %zu points (%s)\n", surface.triangles.size(), surface.points.size(),
+              closedness(surface.triangles, edges).c_str());
+  printEdges("surface edges:", edges);
+  return surfaceEdgeProblem(edges).empty();
+}
+
+void printTetMeshInfo(const TetMesh& mesh, const BuildReport& report) {
   Vec3f lo{std::numeric_limits<float>::max(), std::numeric_limits<float>::max(), std::numeric_limits<float>::max()};
   Vec3f hi = -lo;
   for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
@@ -72,19 +102,39 @@ int meshInfo(const MeshArgs& args) {
   BoundarySurface surface = extractBoundary(mesh);
   uint32_t pieces = 0;
   computePieces(mesh, &pieces);
-  bool closed = isClosedOriented(surface.triangles);
+  const SurfaceEdgeCounts edges = countSurfaceEdges(surface.triangles);
   double enclosed = enclosedVolume(mesh.restPos, surface.triangles);
 
-  std::printf("file:               %s\n", oneLine(args.file).c_str());
   std::printf("vertices:           %zu (%zu unused)\n", mesh.vertexCount(), report.unusedVertices);
   std::printf("tets:               %zu (%zu re-oriented)\n", mesh.tetCount(), report.reorientedTets);
   std::printf("pieces:             %u\n", pieces);
   std::printf("volume:             %.9g (enclosed by boundary: %.9g)\n", totalRestVolume(mesh), enclosed);
   std::printf("bounding box:       [%g %g %g] - [%g %g %g]\n", lo.x, lo.y, lo.z, hi.x, hi.y, hi.z);
-  std::printf("boundary triangles: %zu (%s)\n", surface.triangles.size(),
-              closed ? "closed, consistently oriented" : "NOT closed or not consistently oriented");
+  std::printf("boundary triangles: %zu (%s)\n", surface.triangles.size(), closedness(surface.triangles, edges).c_str());
+  printEdges("boundary edges:", edges);
   std::printf("tet volume:         min %.3g, max %.3g\n", minVol, maxVol);
   std::printf("edge length:        min %.3g, max %.3g\n", minEdge, maxEdge);
+}
+
+// A tet mesh file is reported as read; a surface first by its own edges,
+// then, when it is closed, as the mesh TetGen makes of it.
+int meshInfo(const MeshArgs& args) {
+  RawTetMesh raw;
+  if (isSurfaceFile(args.file)) {
+    const TriangleSurface surface = readSurface(args.file);
+    std::printf("file:               %s\n", oneLine(args.file).c_str());
+    if (!printSurfaceInfo(surface)) {
+      std::printf("tets:               none (TetGen needs a closed, manifold surface)\n");
+      return 0;
+    }
+    raw = tetrahedralize(surface, args.switches, args.limits);
+  } else {
+    raw = readMeshFile(args.file, args.switches, args.limits);
+    std::printf("file:               %s\n", oneLine(args.file).c_str());
+  }
+  BuildReport report;
+  const TetMesh mesh = buildTetMesh(raw, 1.0, &report);
+  printTetMeshInfo(mesh, report);
   return 0;
 }
 
@@ -94,9 +144,11 @@ int meshTetrahedralize(const MeshArgs& args) {
   raw.source = args.file;
   TetMesh mesh = buildTetMesh(raw);  // validate before writing anything
   writeTetGen(mesh, args.out);
-  std::printf("%s: %zu surface triangles -> %zu vertices, %zu tets (switches \"%s\"), volume %.9g, written to %s\n",
+  const TetGenFileNames written = tetGenFileNames(args.out);
+  std::printf("%s: %zu surface triangles -> %zu vertices, %zu tets (switches \"%s\"), volume %.9g, written to %s and %s\n",
               oneLine(args.file).c_str(), surface.triangles.size(), mesh.validVertexCount(), mesh.validTetCount(),
-              oneLine(args.switches).c_str(), totalRestVolume(mesh), oneLine(args.out).c_str());
+              oneLine(args.switches).c_str(), totalRestVolume(mesh), oneLine(written.node).c_str(),
+              oneLine(written.ele).c_str());
   return 0;
 }
 
@@ -116,7 +168,7 @@ void addMeshCommands(CLI::App& app, Action& action) {
   auto tetArgs = std::make_shared<MeshArgs>();
   CLI::App* tet = mesh->add_subcommand("tetrahedralize", "Tetrahedralize a closed surface with TetGen");
   tet->add_option("surface", tetArgs->file, "Surface file (.obj, .stl, .ply)")->required();
-  tet->add_option("-o,--out", tetArgs->out, "Output .node (the .ele is written beside it)")->required();
+  tet->add_option("-o,--out", tetArgs->out, "Output: OUT, OUT.node or OUT.ele; writes OUT.node and OUT.ele")->required();
   tet->add_option("--switches", tetArgs->switches, "TetGen switches (default pq1.414)");
   addTetGenLimitOptions(tet, *tetArgs);
   tet->callback([tetArgs, &action] { action = [tetArgs] { return meshTetrahedralize(*tetArgs); }; });

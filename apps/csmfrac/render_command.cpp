@@ -195,9 +195,13 @@ int renderMain(const RenderArgs& args) {
     std::printf("  %llu fracture events, %u piece%s\n", static_cast<unsigned long long>(summary.fractureEvents),
                 summary.pieces, summary.pieces == 1 ? "" : "s");
     if (!video.empty()) std::printf("  video: %s\n", oneLine(video).c_str());
-    else if (!args.noVideo && !haveFfmpeg) std::printf("  no video: ffmpeg is not installed\n");
-    else if (!args.noVideo) std::printf("  no video: ffmpeg failed (see above)\n");
+    else if (!args.noVideo && haveFfmpeg) std::printf("  no video: ffmpeg failed (see above)\n");
   }
+  // A warning, so --quiet does not hide it: the video was asked for.
+  if (!args.noVideo && !haveFfmpeg)
+    std::fprintf(stderr,
+                 "csmfrac: warning: no video: ffmpeg is not installed (scripts/install-deps.sh --video installs it; "
+                 "--no-video skips the video)\n");
   std::printf("contact sheet: %s\n", oneLine(sheetPath.string()).c_str());
   return 0;
 }

@@ -24,8 +24,13 @@ struct TriangleSurface {
 // Indices may be 0- or 1-based (taken from the first node index).
 RawTetMesh readTetGen(const std::string& path);
 // Writes base.node and base.ele (0-based) from the valid part of `mesh`.
-// `path` may end in .node or be the base name.
+// `path` may end in .node or .ele (any case) or be the base name; the
+// files written are those tetGenFileNames(path) names.
 void writeTetGen(const TetMesh& mesh, const std::string& path);
+struct TetGenFileNames {
+  std::string node, ele;  // base + ".node", base + ".ele"
+};
+TetGenFileNames tetGenFileNames(const std::string& path);
 
 // Gmsh ASCII 2.2 or 4.1; tetrahedra (4-node, and corners of 10-node) kept,
 // all other elements ignored.
@@ -37,7 +42,10 @@ TriangleSurface readSurface(const std::string& path);
 
 // Tetrahedralizes a closed surface with the TetGen library.
 // `switches` as for the tetgen program (e.g. "pq1.414a0.01"; the ones
-// csmfrac accepts are listed in docs/scenes.md); "Q" is added.
+// csmfrac accepts are listed in docs/scenes.md); "Q" is added. A surface
+// that is not closed and manifold (countSurfaceEdges, csmfrac/tet_mesh.hpp)
+// is refused before TetGen runs: "<source>: the surface is not closed: 4
+// open edges in 1 hole".
 RawTetMesh tetrahedralize(const TriangleSurface& surface, const std::string& switches,
                           const TetGenLimits& limits = {});
 

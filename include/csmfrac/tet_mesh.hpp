@@ -118,4 +118,21 @@ double enclosedVolume(const std::vector<Vec3f>& positions, const std::vector<Tri
 // direction (closed and consistently oriented).
 bool isClosedOriented(const std::vector<Tri>& triangles);
 
+// The edges of a triangle surface, for telling whether it is closed. An
+// edge used by one triangle only is open (it lies on the rim of a hole); one
+// used by more than two is non-manifold. A hole is a connected set of open
+// edges (a loop, or several loops that touch).
+struct SurfaceEdgeCounts {
+  std::size_t edges = 0;             // distinct edges
+  std::size_t openEdges = 0;         // used by one triangle
+  std::size_t holes = 0;             // connected sets of open edges
+  std::size_t nonManifoldEdges = 0;  // used by more than two triangles
+};
+SurfaceEdgeCounts countSurfaceEdges(const std::vector<Tri>& triangles);
+
+// "" for a closed, manifold surface; else what is wrong, in words:
+// "not closed: 4 open edges in 1 hole", "not manifold: 1 edge shared by
+// more than two faces", or both joined by ", and ".
+std::string surfaceEdgeProblem(const SurfaceEdgeCounts& counts);
+
 }  // namespace csmfrac

@@ -168,8 +168,13 @@ RawTetMesh readTetGen(const std::string& path) {
   return raw;
 }
 
-void writeTetGen(const TetMesh& mesh, const std::string& path) {
+TetGenFileNames tetGenFileNames(const std::string& path) {
   const std::string base = tetGenBase(path);
+  return {base + ".node", base + ".ele"};
+}
+
+void writeTetGen(const TetMesh& mesh, const std::string& path) {
+  const TetGenFileNames names = tetGenFileNames(path);
   std::vector<uint32_t> newIndex(mesh.vertexCount(), kInvalidIndex);
   std::size_t vertexCount = 0;
   for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
@@ -187,7 +192,7 @@ void writeTetGen(const TetMesh& mesh, const std::string& path) {
       const uint32_t v = mesh.tets[t][k];
       out[k] = v < newIndex.size() ? newIndex[v] : kInvalidIndex;
       if (out[k] == kInvalidIndex) {
-        throw Error(ErrorKind::Usage, locate(base + ".ele", 0,
+        throw Error(ErrorKind::Usage, locate(names.ele, 0,
                                              "valid tet " + std::to_string(t) + " uses invalid vertex " +
                                                  std::to_string(v)));
       }
@@ -215,9 +220,9 @@ void writeTetGen(const TetMesh& mesh, const std::string& path) {
   // the error names the .node, and writing again repairs it.
   // A target that exists but is no file (a directory, say) would fail only
   // after the other was replaced: checked for both first.
-  for (const char* extension : {".ele", ".node"}) requireWritableFile(base + extension);
-  writeFileAtomic(base + ".ele", eleText);
-  writeFileAtomic(base + ".node", nodeText);
+  for (const std::string* name : {&names.ele, &names.node}) requireWritableFile(*name);
+  writeFileAtomic(names.ele, eleText);
+  writeFileAtomic(names.node, nodeText);
 }
 
 }  // namespace csmfrac

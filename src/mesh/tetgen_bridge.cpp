@@ -353,11 +353,12 @@ RawTetMesh tetrahedralizePolygons(const std::vector<Vec3d>& points,
   if (const std::string why = checkTetGenSwitches(switches, &info); !why.empty())
     failMesh(source, "TetGen switches \"" + printableSwitches(switches) + "\": " + why);
   requireVolume(points, source);
+  tetgenio in;
+  fillTetGenInput(in, points, facets, source);  // checks every facet's indices
+  requireClosedSurface(facets, source);
   refuseHugeMesh(points, facets, info, switches, source);
   if (!(limits.seconds > 0.0) || !std::isfinite(limits.seconds))
     failMesh(source, limits.secondsName + " must be a positive number of seconds");
-  tetgenio in;
-  fillTetGenInput(in, points, facets, source);
 
   // Quiet, because TetGen otherwise prints its progress report to stdout.
   std::string allSwitches = switches;

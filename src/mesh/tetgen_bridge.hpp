@@ -16,7 +16,7 @@ namespace csmfrac {
 // indices into `points`) with TetGen `switches` ("Q" is added), under
 // `limits`. Tets come out positively oriented. Throws Error(Mesh) naming
 // `source` when the switches are not valid (mesh/tetgen_checks.hpp), when
-// the volume bound alone means more than kMaxTetGenTets tets, when TetGen
+// the facets do not make a closed, manifold surface, when the volume bound alone means more than kMaxTetGenTets tets, when TetGen
 // runs past its time or memory budget, or when it fails.
 RawTetMesh tetrahedralizePolygons(const std::vector<Vec3d>& points,
                                   const std::vector<std::vector<uint32_t>>& facets, const std::string& switches,

@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "csmfrac/error.hpp"
+#include "mesh/surface_edges.hpp"
 
 namespace csmfrac {
 
@@ -289,6 +290,11 @@ void requireVolume(const std::vector<Vec3d>& points, const std::string& source) 
                            "xyz"[axis] + "), so it encloses no volume");
     }
   }
+}
+
+void requireClosedSurface(const std::vector<std::vector<uint32_t>>& facets, const std::string& source) {
+  const std::string problem = surfaceEdgeProblem(countEdgeKeys(polygonEdgeKeys(facets)));
+  if (!problem.empty()) failMesh(source, "the surface is " + problem);
 }
 
 // A volume bound that alone means more tets than anyone can simulate is

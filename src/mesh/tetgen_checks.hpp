@@ -1,10 +1,10 @@
 // What is checked before TetGen starts (mesh/tetgen_bridge.cpp): its
-// switches, a surface that encloses a volume, and the tets a volume bound
-// implies. TetGen itself ignores letters it does not know and takes any
-// number after a letter, so "pq1.414a-1zzz9999" ran, and "q0.5" or "a1e-9"
-// ran without bound. Only the switches that make sense for a closed surface
-// read from memory are accepted, each with its number in a range TetGen
-// finishes in.
+// switches, a surface that is closed (mesh/surface_edges.hpp) and encloses
+// a volume, and the tets a volume bound implies. TetGen itself ignores
+// letters it does not know and takes any number after a letter, so
+// "pq1.414a-1zzz9999" ran, and "q0.5" or "a1e-9" ran without bound. Only
+// the switches that make sense for a closed surface read from memory are
+// accepted, each with its number in a range TetGen finishes in.
 #pragma once
 
 #include <cstdint>
@@ -54,6 +54,13 @@ double defaultTetGenMemoryBytes();
 // lie in one axis plane (TetGen aborts on a zero extent instead of
 // reporting it). Throws Error(Mesh) naming `source`.
 void requireVolume(const std::vector<Vec3d>& points, const std::string& source);
+
+// TetGen fills only a closed surface (given one with a hole, it reports no
+// tetrahedra and nothing more). Throws Error(Mesh) naming `source`, "the
+// surface is not closed: 4 open edges in 1 hole" (or not manifold: edges
+// shared by more than two facets), when an edge of the facets is not shared
+// by exactly two of them. The facets' indices must be in range.
+void requireClosedSurface(const std::vector<std::vector<uint32_t>>& facets, const std::string& source);
 
 // Throws Error(Mesh) naming `source` when the volume bound of `info` alone
 // means more than kMaxTetGenTets tets for the volume the facets enclose.

@@ -9,6 +9,7 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -299,6 +300,106 @@ TEST(AppsCli, MeshInfoAndTetrahedralize) {
 
 namespace {
 
+// A unit cube as OBJ quads, and the same cube without its top face (z = 1).
+const char* kCubeObj =
+    "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+    "f 1 4 3 2\nf 5 6 7 8\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n";
+const char* kOpenCubeObj =
+    "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+    "f 1 4 3 2\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n";
+
+}  // namespace
+
+// -o takes the base name, the .node or the .ele (any case); the message
+// names the two files written, and no others appear.
+TEST(AppsCli, MeshTetrahedralizeNamesBothFilesItWrites) {
+  const fs::path dir = freshDir("mesh_out_names");
+  writeText(dir / "cube.obj", kCubeObj);
+  const struct {
+    const char* out;
+    const char* base;
+  } cases[] = {{"a", "a"}, {"b.node", "b"}, {"c.ele", "c"}, {"d.ELE", "d"}, {"e.1", "e.1"}};
+  for (const auto& c : cases) {
+    const CommandResult r = runCli("mesh tetrahedralize " + (dir / "cube.obj").string() + " -o " +
+                                       (dir / c.out).string() + " --switches pq1.414a0.1",
+                                   dir);
+    ASSERT_EQ(r.exitCode, 0) << c.out << ": " << r.err;
+    const std::string node = (dir / (std::string(c.base) + ".node")).string();
+    const std::string ele = (dir / (std::string(c.base) + ".ele")).string();
+    const std::string tail = ", written to " + node + " and " + ele + "\n";
+    ASSERT_GE(r.out.size(), tail.size()) << r.out;
+    EXPECT_EQ(r.out.substr(r.out.size() - tail.size()), tail) << c.out;
+    EXPECT_EQ(r.out.rfind((dir / "cube.obj").string() + ": 12 surface triangles -> ", 0), 0u) << r.out;
+    EXPECT_TRUE(fs::exists(node)) << c.out;
+    EXPECT_TRUE(fs::exists(ele)) << c.out;
+  }
+  std::size_t files = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) files += entry.path().extension() != ".txt" ? 1 : 0;
+  EXPECT_EQ(files, 1u + 2u * std::size(cases));  // cube.obj and the pairs, no c.ele.ele or d.ELE.node
+}
+
+// An open surface is refused before TetGen runs, by `mesh tetrahedralize`
+// and by a scene's mesh.file alike, naming its open edges and holes.
+TEST(AppsCli, AnOpenSurfaceIsRefusedNamingItsOpenEdgesAndHoles) {
+  const fs::path dir = freshDir("mesh_open");
+  writeText(dir / "cube_open.obj", kOpenCubeObj);
+  const std::string obj = (dir / "cube_open.obj").string();
+  CommandResult r = runCli("mesh tetrahedralize " + obj + " -o " + (dir / "x.node").string(), dir);
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_EQ(r.err, "csmfrac: error: " + obj + ": the surface is not closed: 4 open edges in 1 hole\n");
+  EXPECT_EQ(r.out, "");
+  EXPECT_FALSE(fs::exists(dir / "x.node"));
+  EXPECT_FALSE(fs::exists(dir / "x.ele"));
+
+  writeText(dir / "open.json", R"({"frames": 2, "mesh": {"file": "cube_open.obj"},
+    "handles": [{"type": "fixed", "select": {"ids": [0]}}]})");
+  r = runCli("run " + (dir / "open.json").string() + " --out " + (dir / "out").string(), dir);
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_EQ(r.err, "csmfrac: error: " + (dir / "open.json").string() + ": mesh.file: " + obj +
+                       ": the surface is not closed: 4 open edges in 1 hole\n");
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+// `mesh info` reports a surface file's own edges (an open one is described,
+// not tetrahedralized) and a tet mesh's boundary: closed, manifold, open
+// edges.
+TEST(AppsCli, MeshInfoReportsWhetherSurfacesAndBoundariesAreClosed) {
+  const fs::path dir = freshDir("mesh_info_closed");
+  writeText(dir / "cube.obj", kCubeObj);
+  writeText(dir / "cube_open.obj", kOpenCubeObj);
+  CommandResult r = runCli("mesh info " + (dir / "cube.obj").string() + " --switches pq1.414a0.1", dir);
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.out.find("\nsurface triangles:  12, 8 points (closed, consistently oriented)\n"
+                       "surface edges:      18 (0 open in 0 holes, 0 non-manifold)\nvertices:"),
+            std::string::npos)
+      << r.out;
+  EXPECT_TRUE(std::regex_search(r.out, std::regex("\nboundary triangles: [0-9]+ \\(closed, consistently oriented\\)\n"
+                                                  "boundary edges:     [0-9]+ \\(0 open in 0 holes, 0 non-manifold\\)\n")))
+      << r.out;
+
+  r = runCli("mesh info " + (dir / "cube_open.obj").string(), dir);
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(r.out, "file:               " + (dir / "cube_open.obj").string() +
+                       "\n"
+                       "surface triangles:  10, 8 points (not closed: 4 open edges in 1 hole)\n"
+                       "surface edges:      17 (4 open in 1 hole, 0 non-manifold)\n"
+                       "tets:               none (TetGen needs a closed, manifold surface)\n");
+  EXPECT_EQ(r.err, "");
+
+  // Two tets that share only the edge 0-1: a valid mesh whose boundary is
+  // closed but not manifold (that edge has four boundary triangles).
+  writeText(dir / "edge.node", "6 3 0 0\n0 0 0 0\n1 1 0 0\n2 0 1 0\n3 0 0 1\n4 0 -1 0\n5 0 0 -1\n");
+  writeText(dir / "edge.ele", "2 4 0\n0 0 1 2 3\n1 0 1 4 5\n");
+  r = runCli("mesh info " + (dir / "edge.node").string(), dir);
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.out.find("\nboundary triangles: 8 (not manifold: 1 edge shared by more than two faces)\n"
+                       "boundary edges:     11 (0 open in 0 holes, 1 non-manifold)\n"),
+            std::string::npos)
+      << r.out;
+}
+
+namespace {
+
 // `csmfrac bench` runs each scene with both sweeps, writes nothing but its
 // report, and puts the thesis's figures beside the scenes that have them.
 TEST(AppsCli, BenchRunsBothSweepsAndWritesItsReport) {
@@ -324,7 +425,24 @@ TEST(AppsCli, BenchRunsBothSweepsAndWritesItsReport) {
   EXPECT_FALSE(report[0].contains("thesis"));
   EXPECT_EQ(report[2]["scene"], "single_tet");
   EXPECT_EQ(report[2]["thesis"]["mean"], 2.7);
+  EXPECT_EQ(report[2]["thesis"]["unit"], "ms/frame");
   EXPECT_NE(r.out.find("faster by"), std::string::npos);
+  // The timings table (tests/apps/bench_table_test.cpp tests its making):
+  // names, a line of units, a rule, and rows that keep to the rule's columns.
+  std::istringstream table(r.out);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(table, line) && !line.empty() && line.rfind("ms/frame:", 0) != 0;)
+    lines.push_back(line);
+  ASSERT_EQ(lines.size(), 3u + 4u * 12u) << r.out;  // header, units, rule; per run its row, 6 stages, 5 fracture parts
+  EXPECT_EQ(lines[0].rfind("scene / stage", 0), 0u) << r.out;
+  EXPECT_EQ(countMatches(lines[1], std::regex("ms/frame")), 4) << r.out;
+  for (const std::string& line : lines) {
+    EXPECT_LE(line.size(), lines[2].size()) << line;
+    for (std::size_t i = 0; i < line.size(); ++i) {
+      if (lines[2][i] != ' ') continue;  // inside a column
+      EXPECT_EQ(line[i], ' ') << "off its column at " << i << ": " << line << "\n" << r.out;
+    }
+  }
   EXPECT_FALSE(fs::exists(dir / "out"));  // no output directory: the scene's output.dir was not created
   EXPECT_FALSE(fs::exists("out/bar"));
 }
@@ -392,6 +510,23 @@ TEST(AppsCli, RenderMakesAnMp4WhenFfmpegIsInstalled) {
   EXPECT_NE(r.out.find("video: " + out + "/render.mp4"), std::string::npos) << r.out;
   ASSERT_TRUE(fs::exists(dir / "out" / "render.mp4"));
   EXPECT_GT(fs::file_size(dir / "out" / "render.mp4"), 1000u);
+}
+
+// Without ffmpeg the video that was asked for is missing, and --quiet does
+// not hide that: one warning on stderr, and the PNGs are still written.
+TEST(AppsCli, RenderWithoutFfmpegWarnsEvenWhenQuiet) {
+  if (const std::string why = noOffscreenGl(); !why.empty()) GTEST_SKIP() << why;
+  const fs::path dir = freshDir("render_no_ffmpeg");
+  writeText(dir / "bar.json", kBarScene);
+  const std::string out = (dir / "out").string();
+  CommandResult r = runCli("render " + (dir / "bar.json").string() + " --out " + out + " --every 6 --size 160x120 -q",
+                           dir, "env PATH=/nonexistent ");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(r.err,
+            "csmfrac: warning: no video: ffmpeg is not installed (scripts/install-deps.sh --video installs it; "
+            "--no-video skips the video)\n");
+  EXPECT_TRUE(fs::exists(dir / "out" / "contact_sheet.png"));
+  EXPECT_FALSE(fs::exists(dir / "out" / "render.mp4"));
 }
 
 TEST(AppsCli, RenderRefusesBadOptionsBeforeWriting) {

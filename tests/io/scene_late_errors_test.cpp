@@ -75,7 +75,7 @@ INSTANTIATE_TEST_SUITE_P(
                  "nope.node: cannot open file: No such file or directory"},
         LateCase{"degenerate_tet_in_file", R"({"mesh": {"file": "tiny.node"}})", "mesh.file", "repeats a vertex"},
         LateCase{"open_surface", R"({"mesh": {"file": "open.obj"}})", "mesh.file",
-                 "open.obj: TetGen failed with switches \"pq1.414Q\": no tetrahedra produced"},
+                 "open.obj: the surface is not closed: 4 open edges in 1 hole"},
         LateCase{"tetgen_box_far_too_fine",
                  R"({"mesh": {"generator": "tetgen_box", "size": [1, 1, 1], "switches": "pq1.414a1e-12"}})", "mesh",
                  "the volume bound a1e-12 on a volume of 1 means at least 1e+12 tets, over the limit of 16777216"},

@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "csmfrac/error.hpp"
 #include "csmfrac/mesh_io.hpp"
 #include "csmfrac/scene.hpp"
@@ -1054,6 +1056,36 @@ TEST(SceneDocs, KeyTableListsExactlyTheKeysTheReaderAccepts) {
   const std::set<std::string> documented = documentedKeys();
   for (const std::string& key : accepted) EXPECT_TRUE(documented.count(key)) << key << " is not in docs/scenes.md";
   for (const std::string& key : documented) EXPECT_TRUE(accepted.count(key)) << key << " is documented but unknown";
+}
+
+// The complete example holds every key of the objects that have no
+// alternatives (the mesh has one generator's keys, a selection one kind;
+// a handle's keys are those of one of its three handles).
+TEST(SceneDocs, CompleteExampleHoldsEveryKey) {
+  const nlohmann::json example = nlohmann::json::parse(docsExample());
+  nlohmann::json anyHandle = nlohmann::json::object();  // each handle type has keys of its own
+  for (const nlohmann::json& handle : example["handles"]) anyHandle.update(handle);
+  const std::vector<std::pair<std::string, const nlohmann::json*>> objects = {
+      {"", &example},
+      {"material", &example["material"]},
+      {"solver", &example["solver"]},
+      {"fracture", &example["fracture"]},
+      {"output", &example["output"]},
+      {"handles.1", &anyHandle},
+      {"handles.1.keyframes.2", &example["handles"][1]["keyframes"][2]},
+  };
+  for (const auto& [path, object] : objects) {
+    const std::string probe = path + (path.empty() ? "" : ".") + "zz_probe";
+    const Failure failure = failureOf(docsExample(), {probe + "=1"});
+    const std::string marker = "(allowed here: ";
+    const std::size_t at = failure.message.find(marker);
+    ASSERT_NE(at, std::string::npos) << failure.message;
+    std::istringstream list(failure.message.substr(at + marker.size(),
+                                                   failure.message.size() - at - marker.size() - 1));
+    std::string key;
+    while (std::getline(list >> std::ws, key, ','))
+      EXPECT_TRUE(object->contains(key)) << (path.empty() ? "" : path + ".") << key << " is not in the example";
+  }
 }
 
 }  // namespace

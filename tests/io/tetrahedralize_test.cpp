@@ -49,11 +49,13 @@ TEST(IoTetrahedralize, RejectsBadInputBeforeCallingTetGen) {
 }
 
 // A square listed twice, once per side: closed, but with no volume inside.
+// The two sides are split along different diagonals, so that every edge has
+// two triangles (closed and manifold) and only the flatness is wrong.
 // `lift` tilts it out of the z = 0 plane.
 TriangleSurface flatSquare(double lift) {
   TriangleSurface s;
   s.points = {{0, 0, 0}, {1, 0, lift}, {1, 1, lift}, {0, 1, 0}};
-  s.triangles = {{0, 1, 2}, {0, 2, 3}, {0, 2, 1}, {0, 3, 2}};
+  s.triangles = {{0, 1, 2}, {0, 2, 3}, {1, 0, 3}, {1, 3, 2}};
   s.source = "flat.obj";
   return s;
 }
@@ -113,6 +115,35 @@ TEST(IoTetrahedralize, TetGenPrintsNothingWhenItFails) {
   std::string message;
   EXPECT_EQ(printedBy([&] { message = errorMessage([] { tetrahedralize(flatSquare(1.0), "pq"); }); }), "");
   EXPECT_THAT(message, AllOf(HasSubstr("flat.obj: TetGen failed with switches \"pqQ\": "), HasSubstr("code 10")));
+}
+
+// TetGen used to get these and answer only "no tetrahedra produced"; they
+// are now refused before it runs, naming the open edges and holes.
+TEST(IoTetrahedralize, OpenOrNonManifoldSurfacesAreRefusedBeforeTetGen) {
+  TriangleSurface open = cubeSurface({0, 0, 0}, "cube_open.obj");
+  open.triangles.erase(open.triangles.begin(), open.triangles.begin() + 2);  // the face x = 0
+  std::string message;
+  ErrorKind kind{};
+  EXPECT_EQ(printedBy([&] { message = errorMessage([&] { tetrahedralize(open, "pq1.414"); }, &kind); }), "");
+  EXPECT_EQ(message, "cube_open.obj: the surface is not closed: 4 open edges in 1 hole");
+  EXPECT_EQ(kind, ErrorKind::Mesh);
+
+  // Checked before the volume bound: an open surface has no volume to bound.
+  EXPECT_EQ(errorMessage([&] { tetrahedralize(open, "pqa1e-12"); }),
+            "cube_open.obj: the surface is not closed: 4 open edges in 1 hole");
+
+  TriangleSurface doubled = cubeSurface({0, 0, 0}, "doubled.stl");
+  doubled.triangles.push_back(doubled.triangles[0]);
+  EXPECT_EQ(errorMessage([&] { tetrahedralize(doubled, "pq"); }),
+            "doubled.stl: the surface is not manifold: 3 edges shared by more than two faces");
+
+  // Through the file reader, as `csmfrac mesh tetrahedralize` and a
+  // scene's mesh.file call it: the cube without its top face (z = 1).
+  const auto dir = freshTempDir("open_obj");
+  const std::string obj = writeFile(dir, "cube_open.obj",
+                                    "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+                                    "f 1 4 3 2\nf 1 2 6 5\nf 2 3 7 6\nf 3 4 8 7\nf 4 1 5 8\n");
+  EXPECT_EQ(errorMessage([&] { readMeshFile(obj); }), obj + ": the surface is not closed: 4 open edges in 1 hole");
 }
 
 TEST(IoReadMeshFile, DispatchesOnExtensionIgnoringCase) {
