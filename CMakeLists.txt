@@ -5,22 +5,29 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-# What to build besides the library. The renderer and the viewer are on by
-# default; off, the library and the csmfrac tool (without `render` and
-# `view`) build with only the core dependencies: Eigen, TetGen,
-# nlohmann-json, OpenMP and, for the tool, CLI11. Tests, benchmarks and the
-# examples are on by default only in a build of csmfrac itself, not when a
-# parent project pulls it in with add_subdirectory.
-option(CSMFRAC_BUILD_RENDER "Build the offscreen renderer (csmfrac render; EGL, OpenGL, stb)" ON)
-option(CSMFRAC_BUILD_VIEWER "Build the interactive viewer (csmfrac view; GLFW, Dear ImGui; needs the renderer)" ON)
-option(CSMFRAC_BUILD_TOOL "Build the csmfrac command-line tool (CLI11)" ON)
-option(CSMFRAC_BUILD_TESTS "Build the GoogleTest suite (needs the renderer, the viewer and the tool)"
+# What to build besides the library. In a build of csmfrac itself
+# everything is on by default; in a parent project that adds it with
+# add_subdirectory, only the library, which needs only Eigen, TetGen,
+# nlohmann-json and OpenMP (the tool adds CLI11; the renderer OpenGL, EGL
+# and stb; the viewer GLFW and Dear ImGui). The tests need every part, so
+# they default to on only where every part is built.
+option(CSMFRAC_BUILD_RENDER "Build the offscreen renderer (csmfrac render; EGL, OpenGL, stb)" ${PROJECT_IS_TOP_LEVEL})
+option(CSMFRAC_BUILD_VIEWER "Build the interactive viewer (csmfrac view; GLFW, Dear ImGui; needs the renderer)"
   ${PROJECT_IS_TOP_LEVEL})
+option(CSMFRAC_BUILD_TOOL "Build the csmfrac command-line tool (CLI11)" ${PROJECT_IS_TOP_LEVEL})
+set(CSMFRAC_EVERY_PART OFF)
+if(PROJECT_IS_TOP_LEVEL AND CSMFRAC_BUILD_RENDER AND CSMFRAC_BUILD_VIEWER AND CSMFRAC_BUILD_TOOL)
+  set(CSMFRAC_EVERY_PART ON)
+endif()
+option(CSMFRAC_BUILD_TESTS "Build the GoogleTest suite (needs the renderer, the viewer and the tool)"
+  ${CSMFRAC_EVERY_PART})
 option(CSMFRAC_BUILD_EXAMPLES "Build the examples and the soak run" ${PROJECT_IS_TOP_LEVEL})
+option(CSMFRAC_INSTALL "Install the library, headers, tool and package files with cmake --install"
+  ${PROJECT_IS_TOP_LEVEL})
 option(CSMFRAC_WERROR "Treat warnings as errors" OFF)
 if(CSMFRAC_BUILD_VIEWER AND NOT CSMFRAC_BUILD_RENDER)
   message(FATAL_ERROR "CSMFRAC_BUILD_VIEWER needs CSMFRAC_BUILD_RENDER: the viewer draws with the renderer")
@@ -60,6 +67,7 @@ set_source_files_properties(src/core/rotation_batch.cpp PROPERTIES
   COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off;-Wno-psabi")
 set_target_properties(csmfrac_lib PROPERTIES OUTPUT_NAME csmfrac EXPORT_NAME csmfrac)
 add_library(csmfrac::csmfrac ALIAS csmfrac_lib)
+target_compile_features(csmfrac_lib PUBLIC cxx_std_20)  # the public headers use std::span, defaulted ==
 target_include_directories(csmfrac_lib
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${TETGEN_INCLUDE_DIR})
@@ -193,9 +201,14 @@ if(CSMFRAC_BUILD_TESTS)
   # and found by find_package and by pkg-config; and added by
   # add_subdirectory without the renderer and the viewer (this one builds
   # the library again, a minute or two).
-  add_test(NAME install_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/install/run.sh package
+  # With this build's CMake, compiler and generator.
+  set(CSMFRAC_INSTALL_TEST_ENV ${CMAKE_COMMAND} -E env CMAKE=${CMAKE_COMMAND} CXX=${CMAKE_CXX_COMPILER}
+    "GENERATOR=${CMAKE_GENERATOR}")
+  add_test(NAME install_package COMMAND ${CSMFRAC_INSTALL_TEST_ENV} bash
+    ${CMAKE_CURRENT_SOURCE_DIR}/tests/install/run.sh package
     ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install-test/package)
-  add_test(NAME library_only_build COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/install/run.sh subdirectory
+  add_test(NAME library_only_build COMMAND ${CSMFRAC_INSTALL_TEST_ENV} bash
+    ${CMAKE_CURRENT_SOURCE_DIR}/tests/install/run.sh subdirectory
     ${CMAKE_CURRENT_BINARY_DIR} ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install-test/subdirectory)
   set_tests_properties(install_package library_only_build PROPERTIES TIMEOUT 900)
   # No function in src/ over about 80 lines and no file over 400, but for
@@ -235,30 +248,34 @@ endif()
 # suite in every build; -DCSMFRAC_FUZZ=ON (clang; `make fuzz`) adds the
 # libFuzzer targets themselves.
 option(CSMFRAC_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
-add_subdirectory(fuzz)
+if(CSMFRAC_BUILD_TESTS OR CSMFRAC_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 # Installing (cmake --install build --prefix P): the library and its public
 # headers, the tool, csmfracConfig.cmake with the exported target
 # csmfrac::csmfrac (find_package(csmfrac)), and csmfrac.pc for pkg-config.
-install(TARGETS csmfrac_lib EXPORT csmfracTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY include/csmfrac DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-if(CSMFRAC_BUILD_TOOL)
-  install(TARGETS csmfrac_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(CSMFRAC_INSTALL)
+  install(TARGETS csmfrac_lib EXPORT csmfracTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY include/csmfrac DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  if(CSMFRAC_BUILD_TOOL)
+    install(TARGETS csmfrac_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endif()
+  set(CSMFRAC_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/csmfrac)
+  install(EXPORT csmfracTargets NAMESPACE csmfrac:: FILE csmfracTargets.cmake DESTINATION ${CSMFRAC_CMAKE_DIR})
+  include(CMakePackageConfigHelpers)
+  configure_package_config_file(cmake/csmfracConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/csmfracConfig.cmake
+    INSTALL_DESTINATION ${CSMFRAC_CMAKE_DIR})
+  write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/csmfracConfigVersion.cmake
+    COMPATIBILITY SameMinorVersion)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/csmfracConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/csmfracConfigVersion.cmake
+    DESTINATION ${CSMFRAC_CMAKE_DIR})
+  # pkg-config: a static library, so Libs carries what linking it needs
+  # (TetGen, OpenMP through -fopenmp) and Cflags the C++ standard its headers use.
+  get_filename_component(CSMFRAC_TETGEN_DIR ${TETGEN_LIBRARY} DIRECTORY)
+  # Relocatable: the prefix is found from where the .pc file is (${pcfiledir}).
+  file(RELATIVE_PATH CSMFRAC_PC_TO_PREFIX /p/${CMAKE_INSTALL_LIBDIR}/pkgconfig /p)
+  string(REGEX REPLACE "/$" "" CSMFRAC_PC_TO_PREFIX "${CSMFRAC_PC_TO_PREFIX}")
+  configure_file(cmake/csmfrac.pc.in ${CMAKE_CURRENT_BINARY_DIR}/csmfrac.pc @ONLY)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/csmfrac.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 endif()
-set(CSMFRAC_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/csmfrac)
-install(EXPORT csmfracTargets NAMESPACE csmfrac:: FILE csmfracTargets.cmake DESTINATION ${CSMFRAC_CMAKE_DIR})
-include(CMakePackageConfigHelpers)
-configure_package_config_file(cmake/csmfracConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/csmfracConfig.cmake
-  INSTALL_DESTINATION ${CSMFRAC_CMAKE_DIR})
-write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/csmfracConfigVersion.cmake
-  COMPATIBILITY SameMinorVersion)
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/csmfracConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/csmfracConfigVersion.cmake
-  DESTINATION ${CSMFRAC_CMAKE_DIR})
-# pkg-config: a static library, so Libs carries what linking it needs
-# (TetGen, OpenMP through -fopenmp) and Cflags the C++ standard its headers use.
-get_filename_component(CSMFRAC_TETGEN_DIR ${TETGEN_LIBRARY} DIRECTORY)
-# Relocatable: the prefix is found from where the .pc file is (${pcfiledir}).
-file(RELATIVE_PATH CSMFRAC_PC_TO_PREFIX /p/${CMAKE_INSTALL_LIBDIR}/pkgconfig /p)
-string(REGEX REPLACE "/$" "" CSMFRAC_PC_TO_PREFIX "${CSMFRAC_PC_TO_PREFIX}")
-configure_file(cmake/csmfrac.pc.in ${CMAKE_CURRENT_BINARY_DIR}/csmfrac.pc @ONLY)
-install(FILES ${CMAKE_CURRENT_BINARY_DIR}/csmfrac.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)

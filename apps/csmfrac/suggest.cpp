@@ -27,16 +27,29 @@ std::size_t editDistance(const std::string& a, const std::string& b) {
   return row[b.size()];
 }
 
-// The name among `names` closest to `typed`, or "" when none is close: at
-// most a third of the word's letters off (at least 1), or the one word a
-// prefix of the other with at least 3 letters in common.
+std::string withoutDashes(const std::string& word) {
+  const std::size_t start = word.find_first_not_of('-');
+  return start == std::string::npos ? "" : word.substr(start);
+}
+
+// The name among `names` closest to `typed`, or "" when none is close: the
+// only name that the word starts or ends (3 letters in common at least,
+// dashes not counted), else the nearest by edit distance, at most a third
+// of the word's letters off (at least 1).
 std::string closest(const std::string& typed, const std::vector<std::string>& names) {
-  std::string best;
-  std::size_t bestDistance = std::max<std::size_t>(1, typed.size() / 3) + 1;
+  const std::string word = withoutDashes(typed);
+  std::vector<std::string> prefixes;
   for (const std::string& name : names) {
-    const std::size_t shorter = std::min(name.size(), typed.size());
-    const bool prefix = shorter >= 3 && name.compare(0, shorter, typed, 0, shorter) == 0;
-    const std::size_t d = prefix ? 1 : editDistance(typed, name);
+    const std::string bare = withoutDashes(name);
+    const std::size_t shorter = std::min(bare.size(), word.size());
+    if (shorter >= 3 && bare.compare(0, shorter, word, 0, shorter) == 0) prefixes.push_back(name);
+  }
+  if (prefixes.size() == 1) return prefixes[0];
+  if (prefixes.size() > 1) return "";  // ambiguous: better no guess than a wrong one
+  std::string best;
+  std::size_t bestDistance = std::max<std::size_t>(1, word.size() / 3) + 1;
+  for (const std::string& name : names) {
+    const std::size_t d = editDistance(word, withoutDashes(name));
     if (d < bestDistance) {
       bestDistance = d;
       best = name;
@@ -82,6 +95,9 @@ std::string unknownCommand(const CLI::App& app, const std::string& typed, const 
 
 std::string didYouMean(const CLI::App& app, int argc, char** argv) {
   const std::string first = argc > 1 ? argv[1] : "";
+  // An empty word, a short option or the `--` separator before the
+  // command: CLI11's own message says it better.
+  if (argc > 1 && (first.empty() || first == "--" || (first[0] == '-' && first.rfind("--", 0) != 0))) return "";
   if (first.rfind("--", 0) == 0) {  // csmfrac's own options (--help, --version)
     const std::string word = first.substr(0, first.find('='));
     const std::vector<std::string> names = longOptionNames(app);
@@ -98,13 +114,16 @@ std::string didYouMean(const CLI::App& app, int argc, char** argv) {
   int i = 2;
   if (!commandNames(*command).empty()) {
     const std::string second = argc > 2 ? argv[2] : "";
-    if (std::string problem = unknownCommand(*command, second, first + " "); !problem.empty()) return problem;
-    command = command->get_subcommand(second);
-    i = 3;
+    if (second.rfind("-", 0) != 0 || argc == 2) {  // an option there is checked below, against `first`'s
+      if (std::string problem = unknownCommand(*command, second, first + " "); !problem.empty()) return problem;
+      command = command->get_subcommand(second);
+      i = 3;
+    }
   }
   const std::vector<std::string> names = longOptionNames(*command);
   for (; i < argc; ++i) {
     std::string word = argv[i];
+    if (word == "--") break;  // positionals from here on
     if (word.rfind("--", 0) != 0 || word.size() < 3) continue;
     word = word.substr(0, word.find('='));
     if (std::find(names.begin(), names.end(), word) != names.end()) continue;

@@ -180,7 +180,10 @@ class World {
   std::span<const uint32_t> grabbedVertices() const;
 
   // Every piece as a rigid body: mass, centre of mass, linear and angular
-  // velocity, bounds; in the order of vertexPieces()' numbers.
+  // velocity, bounds; in the order of vertexPieces()' numbers. A piece's
+  // number holds until the next step: a step that cuts may number the
+  // pieces anew (a cut, or a compaction after it), so a caller that keeps
+  // a piece between steps finds it again by one of its vertices.
   std::vector<PieceInfo> pieces() const;
   // Writes to the motion of free vertices, for the next step (a game loop's
   // impulse, a thrown piece). Held vertices (handles, grabs) move as their
@@ -188,7 +191,8 @@ class World {
   // for a vertex or piece that does not exist; the piece forms leave them
   // alone. An impulse is in N s: a vertex gains impulse / its mass; a piece
   // gains impulse / M at its centre and the spin I^-1 (r x impulse), r from
-  // the centre to `point`.
+  // the centre to `point` (with M the whole piece's mass, held vertices'
+  // included: a held piece takes less than `impulse`).
   void setVertexVelocity(uint32_t vertex, const Vec3f& velocity);
   void addVertexImpulse(uint32_t vertex, const Vec3f& impulse);
   void setPieceVelocity(uint32_t piece, const Vec3d& linear, const Vec3d& angular);

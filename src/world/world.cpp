@@ -112,6 +112,9 @@ void World::grab(std::span<const uint32_t> vertices, std::span<const Vec3f> targ
   sim.vertices.releaseGrab();
   sim.vertices.grabVertices.assign(vertices.begin(), vertices.end());
   sim.vertices.grabTargets.assign(targets.begin(), targets.end());
+  // Held from now on, as releaseGrab frees them at once: pieces() and the
+  // motion writes see the grab before the next step.
+  for (uint32_t v : vertices) sim.vertices.pinned[v] = 1;
 }
 
 void World::releaseGrab() { m_state->sim.vertices.releaseGrab(); }

@@ -99,7 +99,10 @@ void World::addVertexImpulse(uint32_t vertex, const Vec3f& impulse) {
   if (!isFinite(impulse)) throw Error(ErrorKind::Usage, "addVertexImpulse: the impulse is not finite");
   TetMesh& mesh = m_state->sim.mesh;
   const uint32_t v = m_state->freeVertex(vertex, "addVertexImpulse");
-  mesh.vel[v] += impulse / mesh.mass[v];
+  const Vec3f velocity = mesh.vel[v] + impulse / mesh.mass[v];
+  if (!isFinite(velocity))
+    throw Error(ErrorKind::Usage, "addVertexImpulse: the velocity it gives does not fit in single precision");
+  mesh.vel[v] = velocity;
 }
 
 // Free vertices of `piece` take v = linear + angular x (x - c), plus what
@@ -115,11 +118,19 @@ void World::State::setPieceMotion(uint32_t piece, const Vec3d& linear, const Vec
   const PieceSums sums = sumPieces(sim.mesh, sim.pieces.vertexPiece, sim.pieces.count, sim.vertices.pinned);
   const Vec3d c = sums.info[piece].centerOfMass;
   TetMesh& mesh = sim.mesh;
-  for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
-    if (sim.pieces.vertexPiece[v] != piece || !mesh.vertexValid[v] || sim.vertices.pinned[v]) continue;
+  auto moves = [&](std::size_t v) {
+    return sim.pieces.vertexPiece[v] == piece && mesh.vertexValid[v] && !sim.vertices.pinned[v];
+  };
+  auto newVelocity = [&](std::size_t v) {
     const Vec3d rigid = linear + cross(angular, mesh.pos[v].cast<double>() - c);
-    mesh.vel[v] = (mesh.vel[v].cast<double>() * keep + rigid).cast<float>();
-  }
+    return (mesh.vel[v].cast<double>() * keep + rigid).cast<float>();
+  };
+  // All or nothing: a motion past single precision anywhere changes nothing.
+  for (std::size_t v = 0; v < mesh.vertexCount(); ++v)
+    if (moves(v) && !isFinite(newVelocity(v)))
+      throw Error(ErrorKind::Usage, std::string(what) + ": the velocities it gives do not fit in single precision");
+  for (std::size_t v = 0; v < mesh.vertexCount(); ++v)
+    if (moves(v)) mesh.vel[v] = newVelocity(v);
 }
 
 void World::setPieceVelocity(uint32_t piece, const Vec3d& linear, const Vec3d& angular) {

@@ -228,6 +228,14 @@ TEST(AppsCli, MistypedCommandsAndOptionsGetADidYouMean) {
     EXPECT_EQ(r.exitCode, 2) << args;
     EXPECT_EQ(r.err, "csmfrac: error: " + message + " (see csmfrac --help)\n") << args;
   }
+  // No guess after `--`, for an ambiguous prefix (--s: --set or --strict),
+  // or before the command: CLI11's own one line, still status 2.
+  for (const std::string args : {"run scene.json -- --output x", "run scene.json --s", "-x run", "-- run"}) {
+    CommandResult r = runCli(args, dir);
+    EXPECT_EQ(r.exitCode, 2) << args;
+    EXPECT_EQ(r.err.find("did you mean"), std::string::npos) << args << ": " << r.err;
+    EXPECT_EQ(countMatches(r.err, std::regex("\n")), 1) << args;
+  }
 }
 
 // The same scene twice: identical summary.json (timings aside) and

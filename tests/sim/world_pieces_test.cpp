@@ -2,6 +2,9 @@
 // setVertexVelocity, addVertexImpulse, setPieceVelocity, addPieceImpulse).
 #include <gtest/gtest.h>
 
+#include <functional>
+#include <limits>
+#include <span>
 #include <string>
 
 #include "csmfrac/error.hpp"
@@ -118,6 +121,42 @@ TEST(WorldPieces, HeldVerticesKeepTheirHandlesMotion) {
                 " is held by a handle or a grab, which sets its motion");
 }
 
+// Two boxes apart, one mesh: a write to one piece leaves the other alone.
+TEST(WorldPieces, AWriteToOnePieceLeavesTheOtherAlone) {
+  RawTetMesh raw = makeGridBox({0, 0, 0}, {1.0, 0.5, 0.5}, 2, 1, 1);
+  const RawTetMesh second = makeGridBox({3, 0, 0}, {1.0, 0.5, 0.5}, 2, 1, 1);
+  const uint32_t offset = uint32_t(raw.points.size());
+  raw.points.insert(raw.points.end(), second.points.begin(), second.points.end());
+  for (Tet t : second.tets) {
+    for (uint32_t& v : t) v += offset;
+    raw.tets.push_back(t);
+  }
+  WorldSettings settings;
+  settings.solver.gravity = {0, 0, 0};
+  World world(buildTetMesh(raw, 1000.0), settings);
+  std::vector<PieceInfo> pieces = world.pieces();
+  ASSERT_EQ(pieces.size(), 2u);
+  const uint32_t far = world.vertexPieces()[offset];  // the box at x = 3
+  world.addPieceImpulse(far, {10.0, 0.0, 0.0}, pieces[far].centerOfMass);
+  world.setPieceVelocity(far, {0.0, 0.0, 2.0}, {0.0, 1.0, 0.0});
+  pieces = world.pieces();
+  expectNear(pieces[far].linearVelocity, {0.0, 0.0, 2.0}, 1e-5, "the written piece");
+  expectNear(pieces[1 - far].linearVelocity, {}, 0.0, "the other piece");
+  expectNear(pieces[1 - far].angularVelocity, {}, 0.0, "the other piece");
+}
+
+// A grab holds its vertices at once, not only from the next step.
+TEST(WorldPieces, AGrabbedVertexIsHeldAtOnce) {
+  World world = freeBox();
+  const uint32_t v = 3;
+  const Vec3f target = world.positions()[v];
+  world.grab(std::span<const uint32_t>(&v, 1), std::span<const Vec3f>(&target, 1));
+  EXPECT_TRUE(world.pieces()[0].held);
+  EXPECT_NE(errorOf([&] { world.setVertexVelocity(v, {1, 0, 0}); }), "");
+  world.releaseGrab();
+  EXPECT_FALSE(world.pieces()[0].held);
+}
+
 TEST(WorldPieces, WritesToWhatDoesNotExistAreUsageErrors) {
   World world = freeBox();
   EXPECT_EQ(errorOf([&] { world.addVertexImpulse(45, {1, 0, 0}); }),
@@ -128,6 +167,12 @@ TEST(WorldPieces, WritesToWhatDoesNotExistAreUsageErrors) {
             "addPieceImpulse: the impulse or its point is not finite");
   EXPECT_EQ(errorOf([&] { world.setVertexVelocity(0, {std::numeric_limits<float>::quiet_NaN(), 0, 0}); }),
             "setVertexVelocity: the velocity is not finite");
+  EXPECT_EQ(errorOf([&] { world.setPieceVelocity(0, {1e39, 0, 0}, {}); }),
+            "setPieceVelocity: the velocities it gives do not fit in single precision");
+  EXPECT_EQ(world.velocities()[0], (Vec3f{}));  // nothing changed
+  world.setVertexVelocity(0, {3e38f, 0, 0});
+  EXPECT_EQ(errorOf([&] { world.addVertexImpulse(0, {3e38f, 0, 0}); }),
+            "addVertexImpulse: the velocity it gives does not fit in single precision");
 }
 
 }  // namespace
