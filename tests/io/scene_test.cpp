@@ -1003,6 +1003,22 @@ std::set<std::string> documentedKeys() {
   return keys;
 }
 
+// The keys the reader accepts in the object at `path` of `scene` ("" for
+// the top level), read from its message for an unknown key there.
+std::vector<std::string> keysAllowedAt(const std::string& scene, const std::string& path) {
+  const std::string probe = path + (path.empty() ? "" : ".") + "zz_probe";
+  const Failure failure = failureOf(scene, {probe + "=1"});
+  EXPECT_TRUE(failure.thrown) << probe;
+  const std::string marker = "(allowed here: ";
+  const std::size_t at = failure.message.find(marker);
+  EXPECT_NE(at, std::string::npos) << failure.message;
+  if (at == std::string::npos) return {};
+  std::istringstream list(failure.message.substr(at + marker.size(), failure.message.size() - at - marker.size() - 1));
+  std::vector<std::string> keys;
+  for (std::string key; std::getline(list >> std::ws, key, ',');) keys.push_back(key);
+  return keys;
+}
+
 TEST(SceneDocs, CompleteExampleParses) {
   const std::string example = docsExample();
   ASSERT_FALSE(example.empty());
@@ -1041,18 +1057,8 @@ TEST(SceneDocs, KeyTableListsExactlyTheKeysTheReaderAccepts) {
       {"handles.1.keyframes.0", "handles[i].keyframes[k]."},
   };
   std::set<std::string> accepted;
-  for (const Probe& probe : probes) {
-    const std::string path = std::string(probe.objectPath) + (*probe.objectPath ? "." : "") + "zz_probe";
-    const Failure failure = failureOf(example, {path + "=1"});
-    ASSERT_TRUE(failure.thrown) << path;
-    const std::string marker = "(allowed here: ";
-    const std::size_t at = failure.message.find(marker);
-    ASSERT_NE(at, std::string::npos) << failure.message;
-    std::istringstream list(failure.message.substr(at + marker.size(),
-                                                   failure.message.size() - at - marker.size() - 1));
-    std::string key;
-    while (std::getline(list >> std::ws, key, ',')) accepted.insert(probe.docsPrefix + key);
-  }
+  for (const Probe& probe : probes)
+    for (const std::string& key : keysAllowedAt(example, probe.objectPath)) accepted.insert(probe.docsPrefix + key);
   const std::set<std::string> documented = documentedKeys();
   for (const std::string& key : accepted) EXPECT_TRUE(documented.count(key)) << key << " is not in docs/scenes.md";
   for (const std::string& key : documented) EXPECT_TRUE(accepted.count(key)) << key << " is documented but unknown";
@@ -1074,18 +1080,9 @@ TEST(SceneDocs, CompleteExampleHoldsEveryKey) {
       {"handles.1", &anyHandle},
       {"handles.1.keyframes.2", &example["handles"][1]["keyframes"][2]},
   };
-  for (const auto& [path, object] : objects) {
-    const std::string probe = path + (path.empty() ? "" : ".") + "zz_probe";
-    const Failure failure = failureOf(docsExample(), {probe + "=1"});
-    const std::string marker = "(allowed here: ";
-    const std::size_t at = failure.message.find(marker);
-    ASSERT_NE(at, std::string::npos) << failure.message;
-    std::istringstream list(failure.message.substr(at + marker.size(),
-                                                   failure.message.size() - at - marker.size() - 1));
-    std::string key;
-    while (std::getline(list >> std::ws, key, ','))
+  for (const auto& [path, object] : objects)
+    for (const std::string& key : keysAllowedAt(docsExample(), path))
       EXPECT_TRUE(object->contains(key)) << (path.empty() ? "" : path + ".") << key << " is not in the example";
-  }
 }
 
 }  // namespace
