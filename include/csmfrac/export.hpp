@@ -38,8 +38,11 @@ std::string surfaceObjText(const BoundarySurface& surface, std::span<const Vec3f
 std::string surfaceMtlText();
 
 // Valid tets at `positions` as a VTK XML UnstructuredGrid (ASCII), with
-// point data "velocity" and "rest_position" and cell data "piece".
-std::string tetsVtuText(const TetMesh& mesh, std::span<const Vec3f> positions, std::span<const Vec3f> velocities);
+// point data "velocity" and "rest_position" and cell data "piece":
+// `tetPiece[t]` for each stored tet t (World::tetPieceIds(), the stable
+// ids), or computePieces' numbers when it is empty.
+std::string tetsVtuText(const TetMesh& mesh, std::span<const Vec3f> positions, std::span<const Vec3f> velocities,
+                        std::span<const uint32_t> tetPiece = {});
 
 // ParaView collection: (time, relative file name) pairs.
 std::string pvdText(const std::vector<std::pair<double, std::string>>& entries);

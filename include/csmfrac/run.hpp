@@ -46,6 +46,9 @@ struct RunSummary {
   std::size_t reorientedTets = 0;  // inverted input tets flipped when the mesh was built
   uint32_t pieces = 0;
   std::vector<double> pieceRestVolumes;  // largest first
+  std::vector<PieceRecord> pieceHistory;  // every piece there has been, by stable id
+  std::vector<PieceInfo> finalPieces;     // the pieces at the end, as rigid bodies
+  std::vector<double> finalPieceRestVolumes;  // of finalPieces, in their order
   uint64_t fractureEvents = 0;
   uint64_t compactions = 0;
   double restVolumeInitial = 0.0, restVolumeFinal = 0.0;

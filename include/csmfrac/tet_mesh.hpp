@@ -102,7 +102,9 @@ struct BoundarySurface {
   std::vector<Tri> triangles;
   std::vector<FaceTag> tags;
   std::vector<uint32_t> ownerTet;
-  std::vector<uint32_t> piece;  // piece id of each triangle (see computePieces)
+  // piece of each triangle: computePieces' number from extractBoundary, the
+  // stable piece id from World::surface()
+  std::vector<uint32_t> piece;
 };
 BoundarySurface extractBoundary(const TetMesh& mesh);
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <memory>
 #include <span>
 #include <string>
@@ -42,6 +43,22 @@ struct FractureEvent {
   // The plane cut nothing, so the crack followed existing faces nearest the
   // plane (a neighbourhood refined by earlier cracks).
   bool alongFaces = false;
+  uint32_t piece = kInvalidIndex;  // id of the piece it cut (World::pieceHistory), as it was before the cut
+  // Ids of the parts, when the cut broke that piece apart (it then has an id
+  // no more); empty when the piece still holds together.
+  std::vector<uint32_t> newPieces;
+};
+
+// A piece in the fracture history (World::pieceHistory). Ids are stable: a
+// piece keeps its id until it breaks, and its parts get new ids that name it
+// as their parent. The pieces of the mesh as built are 0, 1, ... in the
+// order of their smallest tet.
+struct PieceRecord {
+  uint32_t id = 0;
+  uint32_t parent = kInvalidIndex;  // the piece it broke off from; none for the pieces as built
+  int64_t bornStep = -1;            // step (0-based) in which it broke off; -1 for the pieces as built
+  int64_t brokenStep = -1;          // step in which it broke apart; -1 while it lasts
+  double bornSeconds = 0.0;         // time at the start of bornStep (0 for the pieces as built)
 };
 
 // The settings that may change while a world runs (the viewer's controls).
@@ -99,6 +116,7 @@ std::vector<uint32_t> selectHandleVertices(const TetMesh& mesh, const HandleSpec
 // A piece as a rigid body, where it is now (World::pieces).
 struct PieceInfo {
   uint32_t piece = 0;     // its number in World::vertexPieces()
+  uint32_t id = 0;        // its stable id (World::pieceHistory)
   uint32_t vertices = 0;  // valid vertices
   double mass = 0.0;      // kg
   Vec3d centerOfMass;     // m
@@ -134,19 +152,37 @@ class World {
   double time() const;
   uint64_t stepCount() const;
 
-  // Boundary of the current mesh (cached until the topology changes).
+  // Boundary of the current mesh (cached until the topology changes); its
+  // `piece` per triangle is the stable piece id (pieceIds()).
   const BoundarySurface& surface() const;
   uint32_t pieceCount() const;
   // Piece of every vertex, in 0 .. pieceCount() - 1 (kInvalidIndex for a
   // vertex in no valid tet). Kept current through cuts without labelling
   // the whole mesh again; the numbering is not computePieces' numbering.
   std::span<const uint32_t> vertexPieces() const;
+  // The stable id of each piece number (see PieceRecord), and every piece
+  // there has been, by id (the pieces as built, then one record per part of
+  // each break, in the order of the breaks).
+  std::span<const uint32_t> pieceIds() const;
+  std::span<const PieceRecord> pieceHistory() const;
+  // The number a piece id has now, or kInvalidIndex when there is no such
+  // piece or it has broken.
+  uint32_t pieceNumber(uint32_t id) const;
+  // The stable piece id of every stored tet (kInvalidIndex for an invalid one).
+  std::vector<uint32_t> tetPieceIds() const;
 
   // Candidates found by the last step, largest lambdaMax first.
   const std::vector<FractureCandidate>& candidates() const;
-  // Fracture events applied so far, and their log.
+  // Fracture events applied so far, and their log: a queue that only grows,
+  // so a caller that keeps how many it has read reads the new ones as
+  // fractureLog()[read ..].
   uint64_t fractureEvents() const;
   const std::vector<FractureEvent>& fractureLog() const;
+  // Called with each fracture event as it is logged, inside step() (a game
+  // loop's sound or particles). It may read the event and the world's
+  // const accessors, but must not step or write to the world. An empty
+  // function removes the listener.
+  void setFractureListener(std::function<void(const FractureEvent&)> listener);
   // Compactions of dead tets and vertices so far (vertex ids change then;
   // FractureEvent::centerVertex keeps the id it had at the time of its cut).
   uint64_t compactions() const;

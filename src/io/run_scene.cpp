@@ -132,7 +132,7 @@ class RunFiles {
                       surfaceObjText(surface, world.restPositions(), "../materials.mtl", comment + " (rest)"));
     if (scene.output.vtu) {
       const std::string name = frameName("tets", frame, "vtu");
-      writeFileAtomic((m_framesDir / name).string(), tetsVtuText(world.mesh(), world.positions(), world.velocities()));
+      writeFileAtomic((m_framesDir / name).string(), tetsVtuText(world.mesh(), world.positions(), world.velocities(), world.tetPieceIds()));
       m_pvdEntries.emplace_back(world.time(), "frames/" + name);
     }
   }
@@ -210,6 +210,11 @@ void summarizeWorld(const World& world, RunSummary& summary) {
   for (uint32_t t = 0; t < mesh.tetCount(); ++t)
     if (mesh.tetValid[t]) summary.pieceRestVolumes[tetPiece[t]] += mesh.tetRestVolume[t];
   std::sort(summary.pieceRestVolumes.rbegin(), summary.pieceRestVolumes.rend());
+  summary.pieceHistory.assign(world.pieceHistory().begin(), world.pieceHistory().end());
+  summary.finalPieces = world.pieces();
+  summary.finalPieceRestVolumes.assign(summary.finalPieces.size(), 0.0);
+  for (uint32_t t = 0; t < mesh.tetCount(); ++t)
+    if (mesh.tetValid[t]) summary.finalPieceRestVolumes[world.vertexPieces()[mesh.tets[t][0]]] += mesh.tetRestVolume[t];
   summary.fractureEvents = world.fractureEvents();
   summary.events = world.fractureLog();
   summary.compactions = world.compactions();
@@ -282,76 +287,4 @@ RunSummary runScene(const Scene& scene, const RunOptions& options) {
   if (files) files->finish(summary);
   return summary;
 }
-
-std::string stateHashText(uint64_t hash) {
-  char text[17];
-  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
-  return text;
-}
-
-std::string summaryJsonText(const RunSummary& s) {
-  auto stats = [](const TimingStats& t) { return nlohmann::json{{"mean", t.mean}, {"p95", t.p95}, {"max", t.max}}; };
-  nlohmann::json j;
-  j["scene"] = s.scene;
-  j["frames"] = s.frames;
-  j["interrupted"] = s.interrupted;
-  j["steps"] = s.steps;
-  j["vertices"] = s.vertices;
-  j["tets"] = s.tets;
-  j["tets_initial"] = s.tetsInitial;
-  j["clusters"] = s.clusters;
-  j["mesh_reoriented_tets"] = s.reorientedTets;
-  j["pieces"] = s.pieces;
-  j["piece_rest_volumes"] = s.pieceRestVolumes;
-  j["fracture_events"] = s.fractureEvents;
-  nlohmann::json events = nlohmann::json::array();
-  for (const FractureEvent& e : s.events) {
-    auto vec = [](const Vec3f& v) { return nlohmann::json::array({v.x, v.y, v.z}); };
-    events.push_back({{"frame", e.step / uint64_t(std::max(1, s.substeps)) + 1},
-                      {"step", e.step},
-                      {"time", e.timeSeconds},
-                      {"center_vertex", e.centerVertex},
-                      {"lambda_max", e.lambdaMax},
-                      {"normal", vec(e.restNormal)},
-                      {"point", vec(e.restPoint)},
-                      {"tets_cut", e.tetsCut},
-                      {"tets_added", e.tetsAdded},
-                      {"vertices_added", e.verticesAdded},
-                      {"crack_faces", e.crackFaces},
-                      {"snapped_vertices", e.snappedVertices},
-                      {"along_faces", e.alongFaces}});
-  }
-  j["events"] = events;
-  j["compactions"] = s.compactions;
-  j["rest_volume_initial"] = s.restVolumeInitial;
-  j["rest_volume_final"] = s.restVolumeFinal;
-  j["mass_initial"] = s.massInitial;
-  j["mass_final"] = s.massFinal;
-  j["max_speed"] = s.maxSpeed;
-  j["ms_per_frame"] = stats(s.msPerFrame);
-  j["ms_per_frame_before_first_fracture"] = s.msPerFrameBeforeFirstFracture;
-  nlohmann::json stages = nlohmann::json::object();
-  for (const auto& [name, t] : s.stages) stages[name] = stats(t);
-  j["stages_ms_per_frame"] = stages;
-  nlohmann::json parts = nlohmann::json::object();
-  for (const auto& [name, t] : s.fractureParts) parts[name] = stats(t);
-  j["fracture_parts_ms_per_frame"] = parts;
-  j["state_hash"] = stateHashText(s.stateHash);
-  const RunHealth& h = s.health;
-  j["health"] = {{"max_speed", h.maxSpeed},
-                 {"speed_limit", h.speedLimit},
-                 {"worst_edge_stretch", h.worstEdgeStretch},
-                 {"worst_tet_stretch", h.worstTetStretch},
-                 {"surface_edges", h.surfaceEdges},
-                 {"surface_edges_over_3x", h.stretchedSurfaceEdges},
-                 {"inverted_tets", h.invertedTets},
-                 {"non_finite_vertices", h.nonFinite},
-                 {"escaped_vertices", h.escapedVertices},
-                 {"unstable_frame", h.unstableFrame},
-                 {"unstable", h.unstable}};
-  j["frames_written"] = s.framesWritten;
-  j["output_seconds"] = s.outputSeconds;
-  return j.dump(2) + "\n";
-}
-
 }  // namespace csmfrac

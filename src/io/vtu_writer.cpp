@@ -16,11 +16,16 @@ void appendVec(std::string& out, const Vec3f& v) {
 
 }  // namespace
 
-std::string tetsVtuText(const TetMesh& mesh, std::span<const Vec3f> positions, std::span<const Vec3f> velocities) {
+std::string tetsVtuText(const TetMesh& mesh, std::span<const Vec3f> positions, std::span<const Vec3f> velocities,
+                        std::span<const uint32_t> tetPiece) {
   // Points: every vertex (invalid ones too, so ids match the mesh); cells:
   // valid tets only.
-  uint32_t pieceCount = 0;
-  std::vector<uint32_t> piece = computePieces(mesh, &pieceCount);
+  std::vector<uint32_t> numbered;
+  if (tetPiece.size() != mesh.tetCount()) {
+    numbered = computePieces(mesh, nullptr);
+    tetPiece = numbered;
+  }
+  const std::span<const uint32_t> piece = tetPiece;
   std::size_t cells = mesh.validTetCount();
   std::string out;
   out.reserve(positions.size() * 90 + cells * 60 + 1024);

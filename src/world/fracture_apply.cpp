@@ -73,6 +73,7 @@ World::State::CutReport World::State::applyFracture(const StepContext& ctx, uint
   options.snap = reach < fracture.minBreakRadius ? kSmallClusterSnap : settings.fracture.snap;
   options.vertexTets = &sim.vertexTets;
   TopologyChange change;
+  std::pair<uint32_t, std::vector<uint32_t>> pieces;  // the piece cut, and its parts' ids if it broke
   {
     ScopedTimer timer(prof.fractureMs[StepProfile::kCut]);
     change = cutRegion(sim.mesh, sim.vertexTets, plane, region.tets, options, fallback, fracture.minPieceVolume);
@@ -99,7 +100,7 @@ World::State::CutReport World::State::applyFracture(const StepContext& ctx, uint
   {
     ScopedTimer timer(prof.fractureMs[StepProfile::kSeparate]);
     topologyChanged();
-    updatePieces(change, centerVertex);
+    pieces = updatePieces(ctx, change, centerVertex);
   }
   if (!change.separates()) {  // refined only: the mesh changed, nothing broke
     compactIfDue(change);
@@ -107,7 +108,7 @@ World::State::CutReport World::State::applyFracture(const StepContext& ctx, uint
   }
   markReleased(touched);
   updatePriorityList(touched, plane, reach);
-  logEvent(ctx, change, centerVertex, lambdaMax, plane, touched);
+  logEvent(ctx, change, centerVertex, lambdaMax, plane, touched, std::move(pieces));
   compactIfDue(change);
   return {CutOutcome::Cut, change.compaction.has_value()};
 }
@@ -178,19 +179,20 @@ void World::State::rebuildClustersAround(const TopologyChange& change, const std
   if (deadClusterFraction(clusters) > kCompactDeadFraction) rebuildAllClusters();
 }
 
-void World::State::updatePieces(const TopologyChange& change, uint32_t centerVertex) {
-  // Split locally where the labels are current, else left to the next full labelling.
+std::pair<uint32_t, std::vector<uint32_t>> World::State::updatePieces(const StepContext& ctx,
+                                                                      const TopologyChange& change,
+                                                                      uint32_t centerVertex) {
+  // Split locally: the labels are current for every vertex that existed
+  // before the cut (the centre vertex among them).
   PieceLabels& pieces = sim.pieces;
-  if (!pieces.current || centerVertex >= pieces.vertexPiece.size()) {
-    pieces.current = false;
-    return;
-  }
   std::vector<uint32_t> seeds(change.separation.copies);
   seeds.insert(seeds.end(), change.separation.copyOf.begin(), change.separation.copyOf.end());
-  splitPiecesAfterCut(sim.mesh, sim.vertexTets, seeds, pieces.vertexPiece[centerVertex], pieces.vertexPiece,
-                      pieces.count);
+  const uint32_t piece = pieces.vertexPiece[centerVertex], before = pieces.count;
+  const uint32_t id = pieces.id[piece];
+  splitPiecesAfterCut(sim.mesh, sim.vertexTets, seeds, piece, pieces.vertexPiece, pieces.count);
   for (uint32_t v : change.changedVertices)
     if (!sim.mesh.vertexValid[v]) pieces.vertexPiece[v] = kInvalidIndex;
+  return {id, pieces.renameParts(piece, before, ctx.step, ctx.t)};
 }
 
 void World::State::updatePriorityList(const std::vector<uint32_t>& touched, const CutPlane& plane, float reach) {
@@ -210,8 +212,11 @@ void World::State::updatePriorityList(const std::vector<uint32_t>& touched, cons
 }
 
 void World::State::logEvent(const StepContext& ctx, const TopologyChange& change, uint32_t centerVertex,
-                            float lambdaMax, const CutPlane& plane, const std::vector<uint32_t>& touched) {
+                            float lambdaMax, const CutPlane& plane, const std::vector<uint32_t>& touched,
+                            std::pair<uint32_t, std::vector<uint32_t>> pieces) {
   FractureEvent event;
+  event.piece = pieces.first;
+  event.newPieces = std::move(pieces.second);
   event.step = ctx.step;
   event.timeSeconds = ctx.tNext;
   event.centerVertex = centerVertex;
@@ -224,7 +229,7 @@ void World::State::logEvent(const StepContext& ctx, const TopologyChange& change
   event.crackFaces = uint32_t(change.cut.crackFaces.size());
   event.snappedVertices = uint32_t(change.cut.snappedVertices);
   event.alongFaces = change.followedFaces;
-  fracture.log.push_back(event);
+  fracture.log.push_back(std::move(event));
   fracture.crackPlanes.push_back(plane);
   // Where this crack is: a later cluster continues the plane only near it.
   std::array<Vec3f, 2> box{sim.mesh.restPos[centerVertex], sim.mesh.restPos[centerVertex]};
@@ -260,7 +265,7 @@ CompactionMap World::State::compact() {
       rebuildKeepingState(sim.clusters, sim.mesh, sim.vertexTets, weightModeFor(settings.solver.sweep), map.vertex);
   ++fracture.compactions;
   topologyChanged();
-  sim.pieces.current = false;
+  sim.pieces.remap(map.vertex, sim.mesh.vertexCount());
   return map;
 }
 

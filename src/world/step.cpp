@@ -92,7 +92,6 @@ void World::State::stageSweeps() {
 }
 
 void World::State::stageMomentum() {
-  sim.pieces.refresh(sim.mesh);
   projectMomentum(sim.mesh, sim.pieces.vertexPiece, sim.pieces.count, sim.vertices.pinned, sim.work, sim.momentum);
 }
 
@@ -185,6 +184,7 @@ void World::step() {
     ScopedTimer timer(profile.stageMs[kDetect]);
     s.stageDetect();
   }
+  const std::size_t loggedBefore = s.fracture.log.size();
   {
     ScopedTimer timer(profile.stageMs[kFracture]);
     s.stageFracture(ctx);
@@ -195,6 +195,9 @@ void World::step() {
   profile.fractureMs[StepProfile::kSelect] = std::max(0.0, profile.stageMs[kFracture] - parts);
   s.time = ctx.tNext;
   ++s.steps;
+  // The step is whole when the listener hears of its events.
+  if (s.fracture.listener)
+    for (std::size_t i = loggedBefore; i < s.fracture.log.size(); ++i) s.fracture.listener(s.fracture.log[i]);
 }
 
 void World::stepFrame() {

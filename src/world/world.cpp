@@ -77,6 +77,7 @@ World::World(TetMesh mesh, WorldSettings settings) : m_state(std::make_unique<St
     throw Error(ErrorKind::Mesh, sim.mesh.source + ": no cluster could be built (every 1-ring is flat or too small)");
   sim.vertices.init(sim.mesh, s.settings.handles);
   sim.work = sim.mesh.pos;
+  sim.pieces.label(sim.mesh);
 }
 
 World::~World() = default;
@@ -151,29 +152,75 @@ void World::State::rebuildAllClusters() {
   sim.clusters = rebuildKeepingState(sim.clusters, sim.mesh, sim.vertexTets, weightModeFor(settings.solver.sweep));
 }
 
-void PieceLabels::refresh(const TetMesh& mesh) {
-  if (current) return;
+void PieceLabels::label(const TetMesh& mesh) {
   labelVertexPieces(mesh, vertexPiece, count);
-  current = true;
+  id.resize(count);
+  history.clear();
+  for (uint32_t p = 0; p < count; ++p) {
+    id[p] = p;
+    history.push_back(PieceRecord{p});
+  }
+}
+
+void PieceLabels::remap(const std::vector<uint32_t>& vertexMap, std::size_t vertexCount) {
+  // A compaction drops only vertices in no valid tet: every piece keeps its
+  // number, and each kept vertex its label.
+  std::vector<uint32_t> moved(vertexCount, kInvalidIndex);
+  for (std::size_t v = 0; v < vertexMap.size() && v < vertexPiece.size(); ++v)
+    if (vertexMap[v] != kInvalidIndex) moved[vertexMap[v]] = vertexPiece[v];
+  vertexPiece = std::move(moved);
+}
+
+std::vector<uint32_t> PieceLabels::renameParts(uint32_t piece, uint32_t before, uint64_t step, double seconds) {
+  if (count == before) return {};
+  const uint32_t parent = id[piece];
+  history[parent].brokenStep = int64_t(step);
+  id.resize(count);
+  std::vector<uint32_t> parts{piece};
+  for (uint32_t p = before; p < count; ++p) parts.push_back(p);
+  std::vector<uint32_t> ids;
+  for (uint32_t p : parts) {
+    const uint32_t child = uint32_t(history.size());
+    id[p] = child;
+    history.push_back(PieceRecord{child, parent, int64_t(step), -1, seconds});
+    ids.push_back(child);
+  }
+  return ids;
 }
 
 const BoundarySurface& World::surface() const {
   State& s = *m_state;
   if (!s.surfaceCurrent) {
     s.surface = extractBoundary(s.sim.mesh);
+    const PieceLabels& pieces = s.sim.pieces;
+    for (std::size_t i = 0; i < s.surface.triangles.size(); ++i)
+      s.surface.piece[i] = pieces.id[pieces.vertexPiece[s.surface.triangles[i][0]]];
     s.surfaceCurrent = true;
   }
   return s.surface;
 }
 
-std::span<const uint32_t> World::vertexPieces() const {
-  m_state->sim.pieces.refresh(m_state->sim.mesh);
-  return m_state->sim.pieces.vertexPiece;
+std::span<const uint32_t> World::vertexPieces() const { return m_state->sim.pieces.vertexPiece; }
+uint32_t World::pieceCount() const { return m_state->sim.pieces.count; }
+std::span<const uint32_t> World::pieceIds() const { return m_state->sim.pieces.id; }
+std::span<const PieceRecord> World::pieceHistory() const { return m_state->sim.pieces.history; }
+
+uint32_t World::pieceNumber(uint32_t id) const {
+  const std::vector<uint32_t>& ids = m_state->sim.pieces.id;
+  const auto it = std::find(ids.begin(), ids.end(), id);
+  return it == ids.end() ? kInvalidIndex : uint32_t(it - ids.begin());
 }
 
-uint32_t World::pieceCount() const {
-  m_state->sim.pieces.refresh(m_state->sim.mesh);
-  return m_state->sim.pieces.count;
+std::vector<uint32_t> World::tetPieceIds() const {
+  const SimState& sim = m_state->sim;
+  std::vector<uint32_t> out(sim.mesh.tetCount(), kInvalidIndex);
+  for (std::size_t t = 0; t < out.size(); ++t)
+    if (sim.mesh.tetValid[t]) out[t] = sim.pieces.id[sim.pieces.vertexPiece[sim.mesh.tets[t][0]]];
+  return out;
+}
+
+void World::setFractureListener(std::function<void(const FractureEvent&)> listener) {
+  m_state->fracture.listener = std::move(listener);
 }
 
 uint64_t World::stateHash() const {

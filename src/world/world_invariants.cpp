@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <vector>
 
 #include "world/world_internal.hpp"
@@ -34,6 +35,24 @@ std::string restVolumesAndFinite(const World& world) {
   return {};
 }
 
+// Stable ids: one per piece number, each a piece of the history that has
+// not broken, and every piece of the history that has not broken is one.
+std::string pieceIds(const World& world) {
+  const std::span<const uint32_t> ids = world.pieceIds();
+  const std::span<const PieceRecord> history = world.pieceHistory();
+  if (ids.size() != world.pieceCount())
+    return std::to_string(ids.size()) + " piece ids for " + std::to_string(world.pieceCount()) + " pieces";
+  std::vector<uint8_t> seen(history.size(), 0);
+  for (uint32_t id : ids) {
+    if (id >= history.size() || history[id].id != id || history[id].brokenStep >= 0 || seen[id])
+      return "piece id " + std::to_string(id) + " is not one unbroken piece of the history";
+    seen[id] = 1;
+  }
+  for (const PieceRecord& r : history)
+    if (r.brokenStep < 0 && !seen[r.id]) return "piece " + std::to_string(r.id) + " has not broken but has no number";
+  return {};
+}
+
 // The world keeps its piece labels through cuts without relabelling; they
 // must give computePieces' partition: one label per piece, a different one
 // for each.
@@ -55,7 +74,7 @@ std::string pieceLabels(const World& world, const std::vector<uint32_t>& tetPiec
                ", which is not the label of its piece";
     }
   }
-  return {};
+  return pieceIds(world);
 }
 
 // Clusters are rebuilt from connectivity after every cut, so none spans a crack.
@@ -80,10 +99,12 @@ std::string cracksAndClosedPieces(const World& world, uint32_t pieces) {
   for (const FractureEvent& e : world.fractureLog())
     if (e.crackFaces == 0) return "the fracture event of step " + std::to_string(e.step) + " opened no crack face";
   const BoundarySurface& surface = world.surface();
-  std::vector<std::vector<Tri>> byPiece(pieces);
+  std::map<uint32_t, std::vector<Tri>> byPiece;  // by stable id
   for (std::size_t i = 0; i < surface.triangles.size(); ++i) byPiece[surface.piece[i]].push_back(surface.triangles[i]);
-  for (uint32_t p = 0; p < pieces; ++p)
-    if (!isClosedOriented(byPiece[p])) return "the boundary of piece " + std::to_string(p) + " is not closed and oriented";
+  if (byPiece.size() != pieces)
+    return "the surface has " + std::to_string(byPiece.size()) + " piece ids, the mesh " + std::to_string(pieces) + " pieces";
+  for (const auto& [id, tris] : byPiece)
+    if (!isClosedOriented(tris)) return "the boundary of piece " + std::to_string(id) + " is not closed and oriented";
   return {};
 }
 

@@ -74,8 +74,10 @@ PieceSums sumPieces(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiec
 
 std::vector<PieceInfo> World::pieces() const {
   State& s = *m_state;
-  s.sim.pieces.refresh(s.sim.mesh);
-  return sumPieces(s.sim.mesh, s.sim.pieces.vertexPiece, s.sim.pieces.count, s.sim.vertices.pinned).info;
+  std::vector<PieceInfo> info =
+      sumPieces(s.sim.mesh, s.sim.pieces.vertexPiece, s.sim.pieces.count, s.sim.vertices.pinned).info;
+  for (PieceInfo& piece : info) piece.id = s.sim.pieces.id[piece.piece];
+  return info;
 }
 
 uint32_t World::State::freeVertex(uint32_t vertex, const char* what) const {
@@ -109,7 +111,6 @@ void World::addVertexImpulse(uint32_t vertex, const Vec3f& impulse) {
 // `keep` says of the velocity they had (1: added, 0: replaced).
 void World::State::setPieceMotion(uint32_t piece, const Vec3d& linear, const Vec3d& angular, double keep,
                                   const char* what) {
-  sim.pieces.refresh(sim.mesh);
   if (piece >= sim.pieces.count)
     throw Error(ErrorKind::Usage, std::string(what) + ": piece " + std::to_string(piece) + " does not exist (" +
                                       std::to_string(sim.pieces.count) + " pieces)");
@@ -141,7 +142,6 @@ void World::addPieceImpulse(uint32_t piece, const Vec3d& impulse, const Vec3d& p
   State& s = *m_state;
   if (!isFinite(impulse) || !isFinite(point))
     throw Error(ErrorKind::Usage, "addPieceImpulse: the impulse or its point is not finite");
-  s.sim.pieces.refresh(s.sim.mesh);
   if (piece >= s.sim.pieces.count)
     throw Error(ErrorKind::Usage, "addPieceImpulse: piece " + std::to_string(piece) + " does not exist (" +
                                       std::to_string(s.sim.pieces.count) + " pieces)");

@@ -10,6 +10,7 @@
 
 #include <array>
 #include <chrono>
+#include <utility>
 #include <vector>
 
 #include "csmfrac/world.hpp"
@@ -45,13 +46,21 @@ struct StepContext {
   uint64_t step = 0;         // index of this step (0-based)
 };
 
-// The piece of every vertex (kInvalidIndex when in no valid tet). It changes
-// only with the topology, so it is kept, and split locally after a cut.
+// The piece of every vertex (kInvalidIndex when in no valid tet), and the
+// stable id of each piece. It changes only with the topology: labelled once
+// when the world is built, split locally after a cut, and carried through a
+// compaction's renumbering.
 struct PieceLabels {
   std::vector<uint32_t> vertexPiece;
   uint32_t count = 0;
-  bool current = false;  // false: label the whole mesh before the next read
-  void refresh(const TetMesh& mesh);
+  std::vector<uint32_t> id;          // stable id of each piece number
+  std::vector<PieceRecord> history;  // every piece there has been, by id
+  void label(const TetMesh& mesh);   // the whole mesh; ids 0 .. count - 1
+  void remap(const std::vector<uint32_t>& vertexMap, std::size_t vertexCount);
+  // Piece `piece` broke into itself and the numbers from `before` on (what
+  // splitPiecesAfterCut added): each part gets a new id naming the old one
+  // as its parent. Returns the new ids; none when nothing was added.
+  std::vector<uint32_t> renameParts(uint32_t piece, uint32_t before, uint64_t step, double seconds);
 };
 
 struct SimState {
@@ -79,6 +88,7 @@ struct FractureState {
   std::vector<CutPlane> crackPlanes;          // planes cut so far; the last is continued by priority clusters
   std::vector<std::array<Vec3f, 2>> crackExtents;  // per plane: rest bounding box (min, max) of its cut's region
   std::vector<FractureEvent> log;
+  std::function<void(const FractureEvent&)> listener;  // World::setFractureListener
   float minBreakRadius = 0.0f;  // smaller clusters break along existing faces (dense points)
   double minPieceVolume = 0.0;  // no crack cuts off a piece of smaller rest volume
   uint64_t compactions = 0;
@@ -139,11 +149,15 @@ struct World::State {
                           FaceFallback fallback);
   void rebuildClustersAround(const TopologyChange& change, const std::vector<uint32_t>& regionVertices,
                              const RestQuat& brokenRotation);
-  void updatePieces(const TopologyChange& change, uint32_t centerVertex);
+  // Splits the piece labels after a cut; returns the piece's id before it
+  // and the ids of its parts when it broke apart (FractureEvent).
+  std::pair<uint32_t, std::vector<uint32_t>> updatePieces(const StepContext& ctx, const TopologyChange& change,
+                                                          uint32_t centerVertex);
   void markReleased(const std::vector<uint32_t>& touched);  // SimState::releaseSeeds, for the next step
   void updatePriorityList(const std::vector<uint32_t>& touched, const CutPlane& plane, float reach);
   void logEvent(const StepContext& ctx, const TopologyChange& change, uint32_t centerVertex, float lambdaMax,
-                const CutPlane& plane, const std::vector<uint32_t>& touched);
+                const CutPlane& plane, const std::vector<uint32_t>& touched,
+                std::pair<uint32_t, std::vector<uint32_t>> pieces);
   void compactIfDue(TopologyChange& change);
 
   // Builds every cluster again (weights changed, or too many dead ones),

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -64,7 +65,7 @@ Outcome runStressScene(const std::string& name, const std::vector<std::string>& 
     }
   for (double v : volume) (v >= 0.01 * total ? out.bigPieces : out.crumbs) += 1;
   const BoundarySurface& surface = world.surface();
-  std::vector<double> enclosed(pieces, 0.0);
+  std::map<uint32_t, double> enclosed;  // by stable piece id
   for (std::size_t i = 0; i < surface.triangles.size(); ++i) {
     const Tri& t = surface.triangles[i];
     const Vec3d a = world.positions()[t[0]].cast<double>(), b = world.positions()[t[1]].cast<double>(),
@@ -76,7 +77,8 @@ Outcome runStressScene(const std::string& name, const std::vector<std::string>& 
     out.crackX += area * double(mesh.restPos[t[0]].x + mesh.restPos[t[1]].x + mesh.restPos[t[2]].x) / 3.0;
   }
   if (out.crackArea > 0.0) out.crackX /= out.crackArea;
-  for (double v : enclosed) out.insideOut += !(v > 0.0);
+  for (const auto& [id, v] : enclosed) out.insideOut += !(v > 0.0);
+  out.insideOut += pieces - uint32_t(enclosed.size());  // a piece with no surface encloses nothing
   out.taffyShare = out.health.surfaceEdges ? double(out.health.stretchedSurfaceEdges) / double(out.health.surfaceEdges) : 0.0;
   return out;
 }

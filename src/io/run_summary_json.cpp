@@ -1,0 +1,129 @@
+// summary.json (docs/output.md): the run's counts, piece ids, events,
+// timings and health, as written at the end of `csmfrac run`.
+#include <algorithm>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "csmfrac/run.hpp"
+
+namespace csmfrac {
+
+std::string stateHashText(uint64_t hash) {
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
+  return text;
+}
+
+namespace {
+
+// The frame whose output first shows the result of a step.
+int64_t frameOfStep(int64_t step, int substeps) { return step / int64_t(std::max(1, substeps)) + 1; }
+
+// piece_history and final_pieces (docs/output.md "Piece ids").
+void piecesJson(const RunSummary& s, nlohmann::json& j) {
+  auto frameOf = [&s](int64_t step) { return frameOfStep(step, s.substeps); };
+  auto vec = [](const auto& v) { return nlohmann::json::array({v.x, v.y, v.z}); };
+  nlohmann::json history = nlohmann::json::array();
+  for (const PieceRecord& r : s.pieceHistory) {
+    nlohmann::json rec = {{"id", r.id}, {"parent", nullptr}, {"born_frame", 0}, {"born_step", nullptr},
+                          {"broken_frame", nullptr}, {"broken_step", nullptr}};
+    if (r.parent != kInvalidIndex) rec["parent"] = r.parent;
+    if (r.bornStep >= 0) {
+      rec["born_step"] = r.bornStep;
+      rec["born_frame"] = frameOf(r.bornStep);
+    }
+    if (r.brokenStep >= 0) {
+      rec["broken_step"] = r.brokenStep;
+      rec["broken_frame"] = frameOf(r.brokenStep);
+    }
+    history.push_back(rec);
+  }
+  j["piece_history"] = history;
+  nlohmann::json finalPieces = nlohmann::json::array();
+  for (std::size_t i = 0; i < s.finalPieces.size(); ++i) {
+    const PieceInfo& p = s.finalPieces[i];
+    finalPieces.push_back({{"id", p.id},
+                           {"vertices", p.vertices},
+                           {"mass", p.mass},
+                           {"rest_volume", i < s.finalPieceRestVolumes.size() ? s.finalPieceRestVolumes[i] : 0.0},
+                           {"center_of_mass", vec(p.centerOfMass)},
+                           {"linear_velocity", vec(p.linearVelocity)},
+                           {"angular_velocity", vec(p.angularVelocity)},
+                           {"bounds_min", vec(p.boundsMin)},
+                           {"bounds_max", vec(p.boundsMax)},
+                           {"held", p.held}});
+  }
+  j["final_pieces"] = finalPieces;
+}
+
+}  // namespace
+
+std::string summaryJsonText(const RunSummary& s) {
+  auto stats = [](const TimingStats& t) { return nlohmann::json{{"mean", t.mean}, {"p95", t.p95}, {"max", t.max}}; };
+  nlohmann::json j;
+  j["scene"] = s.scene;
+  j["frames"] = s.frames;
+  j["interrupted"] = s.interrupted;
+  j["steps"] = s.steps;
+  j["vertices"] = s.vertices;
+  j["tets"] = s.tets;
+  j["tets_initial"] = s.tetsInitial;
+  j["clusters"] = s.clusters;
+  j["mesh_reoriented_tets"] = s.reorientedTets;
+  j["pieces"] = s.pieces;
+  j["piece_rest_volumes"] = s.pieceRestVolumes;
+  piecesJson(s, j);
+  j["fracture_events"] = s.fractureEvents;
+  nlohmann::json events = nlohmann::json::array();
+  auto vec = [](const Vec3f& v) { return nlohmann::json::array({v.x, v.y, v.z}); };
+  for (const FractureEvent& e : s.events) {
+    events.push_back({{"frame", frameOfStep(int64_t(e.step), s.substeps)},
+                      {"piece", e.piece},
+                      {"new_pieces", e.newPieces},
+                      {"step", e.step},
+                      {"time", e.timeSeconds},
+                      {"center_vertex", e.centerVertex},
+                      {"lambda_max", e.lambdaMax},
+                      {"normal", vec(e.restNormal)},
+                      {"point", vec(e.restPoint)},
+                      {"tets_cut", e.tetsCut},
+                      {"tets_added", e.tetsAdded},
+                      {"vertices_added", e.verticesAdded},
+                      {"crack_faces", e.crackFaces},
+                      {"snapped_vertices", e.snappedVertices},
+                      {"along_faces", e.alongFaces}});
+  }
+  j["events"] = events;
+  j["compactions"] = s.compactions;
+  j["rest_volume_initial"] = s.restVolumeInitial;
+  j["rest_volume_final"] = s.restVolumeFinal;
+  j["mass_initial"] = s.massInitial;
+  j["mass_final"] = s.massFinal;
+  j["max_speed"] = s.maxSpeed;
+  j["ms_per_frame"] = stats(s.msPerFrame);
+  j["ms_per_frame_before_first_fracture"] = s.msPerFrameBeforeFirstFracture;
+  nlohmann::json stages = nlohmann::json::object();
+  for (const auto& [name, t] : s.stages) stages[name] = stats(t);
+  j["stages_ms_per_frame"] = stages;
+  nlohmann::json parts = nlohmann::json::object();
+  for (const auto& [name, t] : s.fractureParts) parts[name] = stats(t);
+  j["fracture_parts_ms_per_frame"] = parts;
+  j["state_hash"] = stateHashText(s.stateHash);
+  const RunHealth& h = s.health;
+  j["health"] = {{"max_speed", h.maxSpeed},
+                 {"speed_limit", h.speedLimit},
+                 {"worst_edge_stretch", h.worstEdgeStretch},
+                 {"worst_tet_stretch", h.worstTetStretch},
+                 {"surface_edges", h.surfaceEdges},
+                 {"surface_edges_over_3x", h.stretchedSurfaceEdges},
+                 {"inverted_tets", h.invertedTets},
+                 {"non_finite_vertices", h.nonFinite},
+                 {"escaped_vertices", h.escapedVertices},
+                 {"unstable_frame", h.unstableFrame},
+                 {"unstable", h.unstable}};
+  j["frames_written"] = s.framesWritten;
+  j["output_seconds"] = s.outputSeconds;
+  return j.dump(2) + "\n";
+}
+
+}  // namespace csmfrac

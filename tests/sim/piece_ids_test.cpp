@@ -1,0 +1,137 @@
+// Stable piece ids and the fracture events that give them (World::pieceIds,
+// pieceHistory, pieceNumber, setFractureListener; FractureEvent::piece and
+// newPieces): a piece keeps its id until it breaks, through cuts that do
+// not separate it and through compactions, and its parts get new ids that
+// name it as their parent.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "csmfrac/run.hpp"
+#include "csmfrac/scene.hpp"
+#include "csmfrac/world.hpp"
+#include "world/world_invariants.hpp"
+#include "test_scenes.hpp"
+
+namespace csmfrac {
+namespace {
+
+std::set<uint32_t> idsOf(const World& world) { return {world.pieceIds().begin(), world.pieceIds().end()}; }
+
+// The id of the piece each vertex is in (kInvalidIndex for none).
+std::vector<uint32_t> vertexIds(const World& world) {
+  std::vector<uint32_t> out(world.vertexPieces().size(), kInvalidIndex);
+  for (std::size_t v = 0; v < out.size(); ++v)
+    if (world.vertexPieces()[v] != kInvalidIndex) out[v] = world.pieceIds()[world.vertexPieces()[v]];
+  return out;
+}
+
+TEST(PieceIds, AsBuiltThePiecesAreNumberedFromZeroWithNoParent) {
+  World world = makeSceneWorld(loadScene(test::shippedScenePath("cube_pull")));
+  ASSERT_EQ(world.pieceCount(), 1u);
+  EXPECT_EQ(idsOf(world), std::set<uint32_t>{0});
+  ASSERT_EQ(world.pieceHistory().size(), 1u);
+  const PieceRecord& r = world.pieceHistory()[0];
+  EXPECT_EQ(r.id, 0u);
+  EXPECT_EQ(r.parent, kInvalidIndex);
+  EXPECT_EQ(r.bornStep, -1);
+  EXPECT_EQ(r.brokenStep, -1);
+  EXPECT_EQ(world.pieceNumber(0), 0u);
+  EXPECT_EQ(world.pieceNumber(1), kInvalidIndex);
+  EXPECT_EQ(world.pieces()[0].id, 0u);
+}
+
+// cube_pull through its breaks and compactions: after every step each
+// piece that did not break keeps its id on the same vertices, each break
+// is one event whose new ids are the history's children of the piece it
+// cut, and the listener hears every event once, after its step.
+TEST(PieceIds, CubePullKeepsIdsUntilAPieceBreaksAndNamesTheParts) {
+  Scene scene = loadScene(test::shippedScenePath("cube_pull"));
+  World world = makeSceneWorld(scene);
+  const InvariantBaseline baseline = invariantBaseline(world);
+  std::vector<FractureEvent> heard;
+  uint64_t stepWhenHeard = 0;
+  bool heardMidStep = false;
+  world.setFractureListener([&](const FractureEvent& e) {
+    heard.push_back(e);
+    // The step is whole: its count has moved past the event's step.
+    if (world.stepCount() != e.step + 1) heardMidStep = true;
+    stepWhenHeard = world.stepCount();
+  });
+  std::size_t breaks = 0, compactionsSeen = 0;
+  const int steps = scene.frames * scene.world.solver.substeps;
+  for (int i = 0; i < steps; ++i) {
+    const std::vector<uint32_t> before = vertexIds(world);
+    const std::size_t logged = world.fractureLog().size();
+    const uint64_t compactions = world.compactions();
+    world.step();
+    std::set<uint32_t> broken;
+    for (std::size_t k = logged; k < world.fractureLog().size(); ++k) {
+      const FractureEvent& e = world.fractureLog()[k];
+      ASSERT_LT(e.piece, world.pieceHistory().size());
+      if (e.newPieces.empty()) continue;
+      ++breaks;
+      broken.insert(e.piece);
+      EXPECT_GE(e.newPieces.size(), 2u) << "step " << i;
+      EXPECT_EQ(world.pieceHistory()[e.piece].brokenStep, int64_t(e.step));
+      for (uint32_t child : e.newPieces) {
+        ASSERT_LT(child, world.pieceHistory().size());
+        EXPECT_EQ(world.pieceHistory()[child].parent, e.piece);
+        EXPECT_EQ(world.pieceHistory()[child].bornStep, int64_t(e.step));
+      }
+    }
+    compactionsSeen += world.compactions() - compactions;
+    // Vertices that were there before: their piece's id holds unless it
+    // broke in this step. A compaction renumbers vertices, so compare only
+    // steps without one.
+    if (world.compactions() == compactions) {
+      const std::vector<uint32_t> after = vertexIds(world);
+      for (std::size_t v = 0; v < before.size(); ++v) {
+        if (before[v] == kInvalidIndex || after[v] == kInvalidIndex || broken.count(before[v])) continue;
+        ASSERT_EQ(after[v], before[v]) << "vertex " << v << " at step " << i;
+      }
+    }
+    ASSERT_EQ(brokenInvariant(world, baseline), "") << "step " << i;
+  }
+  EXPECT_FALSE(heardMidStep);
+  EXPECT_EQ(stepWhenHeard, world.fractureLog().back().step + 1);
+  ASSERT_EQ(heard.size(), world.fractureLog().size());
+  for (std::size_t k = 0; k < heard.size(); ++k) {
+    EXPECT_EQ(heard[k].step, world.fractureLog()[k].step);
+    EXPECT_EQ(heard[k].newPieces, world.fractureLog()[k].newPieces);
+  }
+  // cube_pull: the slab tears off the top (one piece in two), then the
+  // lower part breaks again (the thesis's re-fracture): 1 + 2 + 2 records.
+  EXPECT_EQ(world.pieceCount(), 3u);
+  EXPECT_EQ(breaks, 2u);
+  EXPECT_EQ(world.pieceHistory().size(), 5u);
+  EXPECT_GE(compactionsSeen, 1u) << "the ids are not tested through a compaction";
+  // The surface carries the ids.
+  std::set<uint32_t> surfaceIds(world.surface().piece.begin(), world.surface().piece.end());
+  EXPECT_EQ(surfaceIds, idsOf(world));
+  for (const PieceInfo& p : world.pieces()) EXPECT_EQ(world.pieceNumber(p.id), p.piece);
+  const std::vector<uint32_t> tetIds = world.tetPieceIds();
+  const std::set<uint32_t> ids = idsOf(world);
+  for (std::size_t t = 0; t < tetIds.size(); ++t) {
+    if (world.mesh().tetValid[t]) {
+      EXPECT_TRUE(ids.count(tetIds[t])) << "tet " << t;
+    }
+  }
+}
+
+TEST(PieceIds, AnEmptyListenerIsRemoved) {
+  World world = makeSceneWorld(loadScene(test::shippedScenePath("single_tet")));
+  int calls = 0;
+  world.setFractureListener([&](const FractureEvent&) { ++calls; });
+  world.setFractureListener({});
+  for (int i = 0; i < 60; ++i) world.stepFrame();
+  EXPECT_GE(world.fractureEvents(), 1u);
+  EXPECT_EQ(calls, 0);
+}
+
+}  // namespace
+}  // namespace csmfrac
