@@ -12,7 +12,7 @@ endif()
 # What to build besides the library. In a build of csmfrac itself
 # everything is on by default; in a parent project that adds it with
 # add_subdirectory, only the library, which needs only Eigen, TetGen,
-# nlohmann-json and OpenMP (the tool adds CLI11; the renderer OpenGL, EGL
+# nlohmann-json, TinyGLTF and OpenMP (the tool adds CLI11; the renderer OpenGL, EGL
 # and stb; the viewer GLFW and Dear ImGui). The tests need every part, so
 # they default to on only where every part is built.
 option(CSMFRAC_BUILD_RENDER "Build the offscreen renderer (csmfrac render; EGL, OpenGL, stb)" ${PROJECT_IS_TOP_LEVEL})
@@ -46,6 +46,9 @@ endif()
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_path(TETGEN_INCLUDE_DIR tetgen.h REQUIRED)
 find_library(TETGEN_LIBRARY NAMES tet REQUIRED)
+# glTF output: TinyGLTF (Debian's libtinygltf-dev), header only, compiled
+# into the library in one file (src/io/tinygltf_impl.cpp).
+find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)
 
 add_library(csmfrac_warnings INTERFACE)
 target_compile_options(csmfrac_warnings INTERFACE -Wall -Wextra -Wpedantic)
@@ -65,12 +68,14 @@ add_library(csmfrac_lib STATIC ${CSMFRAC_SOURCES})
 # warning about vector arguments of its inlined helpers.
 set_source_files_properties(src/core/rotation_batch.cpp PROPERTIES
   COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off;-Wno-psabi")
+# TinyGLTF's own code: its warnings are not ours to fix.
+set_source_files_properties(src/io/tinygltf_impl.cpp PROPERTIES COMPILE_OPTIONS "-w")
 set_target_properties(csmfrac_lib PROPERTIES OUTPUT_NAME csmfrac EXPORT_NAME csmfrac)
 add_library(csmfrac::csmfrac ALIAS csmfrac_lib)
 target_compile_features(csmfrac_lib PUBLIC cxx_std_20)  # the public headers use std::span, defaulted ==
 target_include_directories(csmfrac_lib
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${TETGEN_INCLUDE_DIR})
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${TETGEN_INCLUDE_DIR} ${TINYGLTF_INCLUDE_DIR})
 target_compile_definitions(csmfrac_lib PRIVATE TETLIBRARY)
 # No fused multiply-add contraction anywhere (on a target with FMA it would
 # round differently from the eight-lane rotations and break bit-identity

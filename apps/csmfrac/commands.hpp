@@ -29,6 +29,7 @@ std::string didYouMean(const CLI::App& app, int argc, char** argv);
 void addRunCommand(CLI::App& app, Action& action);
 void addMeshCommands(CLI::App& app, Action& action);
 void addBenchCommand(CLI::App& app, Action& action);
+void addExportCommand(CLI::App& app, Action& action);
 void addRenderCommand(CLI::App& app, Action& action);
 void addViewCommand(CLI::App& app, Action& action);
 

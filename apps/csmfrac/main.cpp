@@ -66,6 +66,7 @@ int main(int argc, char** argv) {
   csmfrac::cli::addRunCommand(app, action);
   csmfrac::cli::addMeshCommands(app, action);
   csmfrac::cli::addBenchCommand(app, action);
+  csmfrac::cli::addExportCommand(app, action);
 #ifdef CSMFRAC_WITH_RENDER
   csmfrac::cli::addRenderCommand(app, action);
 #endif

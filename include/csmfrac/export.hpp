@@ -6,6 +6,7 @@
 
 #include <span>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -33,6 +34,38 @@ void requireWritableFolder(const std::string& path);
 // groups. `mtllib` (may be empty) names a material library to reference.
 std::string surfaceObjText(const BoundarySurface& surface, std::span<const Vec3f> positions,
                            const std::string& mtllib, const std::string& comment);
+
+// The boundary as binary glTF 2.0 (GLB): one node per piece, named
+// "piece_K" after `surface.piece` (the stable id, also in the node's extras
+// as "piece_id"), with a mesh of up to two triangle primitives, the outer
+// faces (material "surface") and the crack faces (material "fracture"),
+// sharing the piece's positions and normals (smooth within the renderer's
+// crease angle, flat on cracks). `comment` goes into asset.extras.
+std::string surfaceGlb(const BoundarySurface& surface, std::span<const Vec3f> positions, const std::string& comment);
+
+// Checks a GLB file's bytes against the glTF 2.0 specification (header,
+// chunks, buffers, views, accessors and their bounds, index ranges, unit
+// normals, meshes, nodes, scenes). Returns the first problem, or "".
+std::string glbProblem(std::string_view bytes);
+
+// A surface OBJ that csmfrac wrote (surfaceObjText), read back: its
+// positions, and its triangles with their tags ("usemtl fracture": crack)
+// and stable piece ids ("o piece_K"). Throws Error (Io, Mesh) naming the
+// file, and the line where there is one, for anything else.
+struct SurfaceFrame {
+  std::vector<Vec3f> positions;
+  BoundarySurface surface;  // ownerTet is empty: an OBJ has no tets
+};
+SurfaceFrame readSurfaceFrame(const std::string& objPath);
+
+// The frames of a run folder (`csmfrac run --out DIR`) that have a surface
+// OBJ, ascending. Throws Error(Io) when DIR/frames is not there.
+std::vector<int> runSurfaceFrames(const std::string& runDir);
+
+// Writes the GLB of frame `frame` of run folder `runDir`, from its surface
+// OBJ, to `outPath` (empty: DIR/frames/surface_NNNNN.glb beside the OBJ),
+// checks it with glbProblem, and returns the path written.
+std::string exportFrameGlb(const std::string& runDir, int frame, const std::string& outPath);
 
 // Material library for the two face kinds.
 std::string surfaceMtlText();

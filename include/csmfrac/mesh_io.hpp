@@ -18,6 +18,11 @@ struct TriangleSurface {
   std::vector<Vec3d> points;
   std::vector<Tri> triangles;
   std::string source;
+  // OBJ only: the names of its "o" objects and "usemtl" materials, and for
+  // each triangle the index of the object and material it is in
+  // (kInvalidIndex before the first such line). Empty for other formats.
+  std::vector<std::string> objects, materials;
+  std::vector<uint32_t> triangleObject, triangleMaterial;
 };
 
 // TetGen: `path` may name the .node, the .ele, or the common base name.

@@ -30,6 +30,7 @@ struct OutputSettings {
   bool surfaceObj = true;  // frames/surface_NNNNN.obj
   bool restObj = true;     // frames/rest_surface_NNNNN.obj
   bool vtu = true;         // frames/tets_NNNNN.vtu + series.pvd
+  bool glb = false;        // frames/surface_NNNNN.glb (binary glTF 2.0)
 };
 
 struct Scene {

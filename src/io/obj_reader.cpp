@@ -1,12 +1,14 @@
-// Wavefront OBJ surfaces: only "v" positions and "f" faces are read; normals,
-// texture coordinates, groups and materials are skipped, since TetGen needs
-// nothing but the closed boundary. Faces may refer to vertices defined later
+// Wavefront OBJ surfaces: "v" positions and "f" faces, and the "o" object
+// and "usemtl" material each face is in (csmfrac's own frames name their
+// pieces and crack faces so); normals, texture coordinates and groups are
+// skipped, since TetGen needs nothing but the closed boundary. Faces may refer to vertices defined later
 // in the file, so positive indices are range-checked only once the whole file
 // is read, and the error then points back at the face's own line.
 #include <cstddef>
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 #include "io/surface_readers.hpp"
@@ -22,6 +24,8 @@ TriangleSurface readObj(const std::string& path) {
   // checked once the whole file is read; this remembers where each came from.
   std::vector<std::size_t> triangleLine;
   std::vector<uint32_t> polygon;
+  uint32_t object = kInvalidIndex, material = kInvalidIndex;
+  std::unordered_map<std::string, uint32_t> objectIndex, materialIndex;
   bool any = false;
   while (in.next()) {
     any = true;
@@ -52,6 +56,18 @@ TriangleSurface readObj(const std::string& path) {
       }
       addFan(polygon, surface.triangles);
       triangleLine.resize(surface.triangles.size(), in.line());
+      surface.triangleObject.resize(surface.triangles.size(), object);
+      surface.triangleMaterial.resize(surface.triangles.size(), material);
+    } else if (keyword == "o" || keyword == "usemtl") {
+      // A name may hold spaces (other tools write them); it is the rest of the line.
+      std::string name;
+      for (std::size_t k = 1; k < in.size(); ++k) name += (k > 1 ? " " : "") + std::string(in.token(k));
+      const bool isObject = keyword == "o";
+      std::vector<std::string>& names = isObject ? surface.objects : surface.materials;
+      auto& index = isObject ? objectIndex : materialIndex;
+      const auto [it, added] = index.emplace(name, uint32_t(names.size()));
+      if (added) names.push_back(name);
+      (isObject ? object : material) = it->second;
     }
   }
   if (!any) in.fail("empty file, expected 'v' and 'f' lines");

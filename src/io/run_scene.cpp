@@ -51,7 +51,7 @@ void clearOldFrames(const fs::path& framesDir) {
   for (const auto& entry : fs::directory_iterator(framesDir, ec)) {
     std::string name = entry.path().filename().string();
     bool ours = (name.rfind("surface_", 0) == 0 || name.rfind("rest_surface_", 0) == 0 ||
-                 name.rfind("tets_", 0) == 0);
+                 name.rfind("tets_", 0) == 0);  // .obj, .glb, .vtu
     if (ours && entry.is_regular_file()) fs::remove(entry.path(), ec);
   }
 }
@@ -130,6 +130,9 @@ class RunFiles {
     if (scene.output.restObj)
       writeFileAtomic((m_framesDir / frameName("rest_surface", frame, "obj")).string(),
                       surfaceObjText(surface, world.restPositions(), "../materials.mtl", comment + " (rest)"));
+    if (scene.output.glb)
+      writeFileAtomic((m_framesDir / frameName("surface", frame, "glb")).string(),
+                      surfaceGlb(surface, world.positions(), comment));
     if (scene.output.vtu) {
       const std::string name = frameName("tets", frame, "vtu");
       writeFileAtomic((m_framesDir / name).string(), tetsVtuText(world.mesh(), world.positions(), world.velocities(), world.tetPieceIds()));

@@ -3,7 +3,6 @@
 // Reading goes text -> JSON document -> --set overrides -> these checks ->
 // plain structs (the PositionBasedDynamics pattern), so no struct ever holds
 // an unchecked value and every message names the key path at fault.
-
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
@@ -336,14 +335,15 @@ std::vector<HandleSpec> readHandles(const SceneNode& node) {
 std::string defaultOutputDir(const std::string& sceneName) { return "out/" + sceneName; }
 
 OutputSettings readOutput(const SceneNode& node, const std::string& sceneName) {
-  node.expectObject({"dir", "every", "surface_obj", "rest_obj", "vtu"});
+  node.expectObject({"dir", "every", "surface_obj", "rest_obj", "vtu", "glb"});
   OutputSettings output;
   output.dir = defaultOutputDir(sceneName);
   if (auto v = node.find("dir")) output.dir = v->nonEmptyString();
   if (auto v = node.find("every")) output.every = v->integer(1, kIntMax);
-  if (auto v = node.find("surface_obj")) output.surfaceObj = v->boolean();
-  if (auto v = node.find("rest_obj")) output.restObj = v->boolean();
-  if (auto v = node.find("vtu")) output.vtu = v->boolean();
+  const std::pair<const char*, bool*> files[] = {
+      {"surface_obj", &output.surfaceObj}, {"rest_obj", &output.restObj}, {"vtu", &output.vtu}, {"glb", &output.glb}};
+  for (const auto& [key, flag] : files)
+    if (auto v = node.find(key)) *flag = v->boolean();
   return output;
 }
 

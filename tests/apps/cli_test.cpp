@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "csmfrac/error.hpp"
+#include "csmfrac/export.hpp"
 #include "io/io_test_support.hpp"
 #include "render/headless_context.hpp"
 #include "render/image.hpp"
@@ -320,6 +321,34 @@ const char* kOpenCubeObj =
 
 // -o takes the base name, the .node or the .ele (any case); the message
 // names the two files written, and no others appear.
+// `export --glb` writes a frame of a run already made: the last by
+// default, a chosen one with --frame; and says clearly what it cannot do.
+TEST(AppsCli, ExportWritesAGlbOfARunsFrame) {
+  fs::path dir = freshDir("export");
+  writeText(dir / "bar.json", kBarScene);
+  const std::string out = (dir / "out").string();
+  ASSERT_EQ(runCli("run " + (dir / "bar.json").string() + " --out " + out + " -q", dir).exitCode, 0);
+  CommandResult r = runCli("export " + out + " --glb", dir);
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(r.out, "csmfrac: frame 12 of " + out + " written to " + out + "/frames/surface_00012.glb\n");
+  EXPECT_EQ(csmfrac::glbProblem(slurp(dir / "out" / "frames" / "surface_00012.glb")), "");
+  r = runCli("export " + out + " --glb --frame 5 -o " + (dir / "five.glb").string(), dir);
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(csmfrac::glbProblem(slurp(dir / "five.glb")), "");
+
+  r = runCli("export " + out + " --glb --frame 7", dir);  // output.every is 5: frame 7 was not written
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_EQ(r.err, "csmfrac: error: " + out + "/frames/surface_00007.obj: no such frame in the run (the scene's "
+                   "output.every or output.surface_obj may have left it out)\n");
+  r = runCli("export " + out, dir);
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_EQ(r.err, "csmfrac: error: export: say which format to write (--glb)\n");
+  r = runCli("export " + (dir / "nothing").string() + " --glb", dir);
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.err.find("nothing: not a run folder"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "out" / "frames" / "surface_00007.glb"));
+}
+
 TEST(AppsCli, MeshTetrahedralizeNamesBothFilesItWrites) {
   const fs::path dir = freshDir("mesh_out_names");
   writeText(dir / "cube.obj", kCubeObj);
