@@ -12,7 +12,7 @@ endif()
 # What to build besides the library. In a build of csmfrac itself
 # everything is on by default; in a parent project that adds it with
 # add_subdirectory, only the library, which needs only Eigen, TetGen,
-# nlohmann-json, TinyGLTF and OpenMP (the tool adds CLI11; the renderer OpenGL, EGL
+# nlohmann-json, TinyGLTF, zlib and OpenMP (the tool adds CLI11; the renderer OpenGL, EGL
 # and stb; the viewer GLFW and Dear ImGui). The tests need every part, so
 # they default to on only where every part is built.
 option(CSMFRAC_BUILD_RENDER "Build the offscreen renderer (csmfrac render; EGL, OpenGL, stb)" ${PROJECT_IS_TOP_LEVEL})
@@ -49,6 +49,8 @@ find_library(TETGEN_LIBRARY NAMES tet REQUIRED)
 # glTF output: TinyGLTF (Debian's libtinygltf-dev), header only, compiled
 # into the library in one file (src/io/tinygltf_impl.cpp).
 find_path(TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)
+# Compressed VTU frames.
+find_package(ZLIB REQUIRED)
 
 add_library(csmfrac_warnings INTERFACE)
 target_compile_options(csmfrac_warnings INTERFACE -Wall -Wextra -Wpedantic)
@@ -82,10 +84,10 @@ target_compile_definitions(csmfrac_lib PRIVATE TETLIBRARY)
 # between the sweeps' paths; on baseline x86-64 it changes nothing).
 target_compile_options(csmfrac_lib PRIVATE -ffp-contract=off)
 # Header-only and build-only dependencies stay out of the installed
-# target; TetGen and OpenMP are what a program linking the static library
-# needs (csmfracConfig.cmake finds OpenMP again).
+# target; TetGen, OpenMP and zlib are what a program linking the static
+# library needs (csmfracConfig.cmake finds OpenMP and zlib again).
 target_link_libraries(csmfrac_lib
-  PUBLIC OpenMP::OpenMP_CXX ${TETGEN_LIBRARY}
+  PUBLIC OpenMP::OpenMP_CXX ${TETGEN_LIBRARY} ZLIB::ZLIB
   PRIVATE $<BUILD_INTERFACE:csmfrac_warnings> $<BUILD_INTERFACE:Eigen3::Eigen>
           $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 
@@ -276,7 +278,7 @@ if(CSMFRAC_INSTALL)
   install(FILES ${CMAKE_CURRENT_BINARY_DIR}/csmfracConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/csmfracConfigVersion.cmake
     DESTINATION ${CSMFRAC_CMAKE_DIR})
   # pkg-config: a static library, so Libs carries what linking it needs
-  # (TetGen, OpenMP through -fopenmp) and Cflags the C++ standard its headers use.
+  # (TetGen, zlib, OpenMP through -fopenmp) and Cflags the C++ standard its headers use.
   get_filename_component(CSMFRAC_TETGEN_DIR ${TETGEN_LIBRARY} DIRECTORY)
   # Relocatable: the prefix is found from where the .pc file is (${pcfiledir}).
   file(RELATIVE_PATH CSMFRAC_PC_TO_PREFIX /p/${CMAKE_INSTALL_LIBDIR}/pkgconfig /p)

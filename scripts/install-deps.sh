@@ -6,7 +6,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build pkg-config
-  libeigen3-dev libtet1.5-dev nlohmann-json3-dev libcli11-dev libtinygltf-dev
+  libeigen3-dev libtet1.5-dev nlohmann-json3-dev libcli11-dev libtinygltf-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   # rendering and the viewer: OpenGL/EGL through glvnd, Mesa's software
   # rasterizer (llvmpipe) for machines without a GPU, stb's PNG writer,

@@ -63,19 +63,26 @@ SurfaceFrame readSurfaceFrame(const std::string& objPath);
 std::vector<int> runSurfaceFrames(const std::string& runDir);
 
 // Writes the GLB of frame `frame` of run folder `runDir`, from its surface
-// OBJ, to `outPath` (empty: DIR/frames/surface_NNNNN.glb beside the OBJ),
-// checks it with glbProblem, and returns the path written.
+// OBJ, to `outPath` (empty: DIR/export/surface_NNNNN.glb, so that a GLB the
+// run wrote itself is never replaced), checks it with glbProblem, and
+// returns the path written.
 std::string exportFrameGlb(const std::string& runDir, int frame, const std::string& outPath);
 
 // Material library for the two face kinds.
 std::string surfaceMtlText();
 
-// Valid tets at `positions` as a VTK XML UnstructuredGrid (ASCII), with
-// point data "velocity" and "rest_position" and cell data "piece":
-// `tetPiece[t]` for each stored tet t (World::tetPieceIds(), the stable
-// ids), or computePieces' numbers when it is empty.
+// How a VTU frame holds its arrays (the scene's output.format): Binary
+// puts them in the appended section, zlib-compressed in VTK's block layout
+// (what ParaView reads fastest, and about a tenth of the size); Ascii as
+// text in the XML.
+enum class VtuEncoding { Binary, Ascii };
+
+// Valid tets at `positions` as a VTK XML UnstructuredGrid, with point data
+// "velocity" and "rest_position" and cell data "piece": `tetPiece[t]` for
+// each stored tet t (World::tetPieceIds(), the stable ids), or
+// computePieces' numbers when it is empty.
 std::string tetsVtuText(const TetMesh& mesh, std::span<const Vec3f> positions, std::span<const Vec3f> velocities,
-                        std::span<const uint32_t> tetPiece = {});
+                        std::span<const uint32_t> tetPiece = {}, VtuEncoding encoding = VtuEncoding::Ascii);
 
 // ParaView collection: (time, relative file name) pairs.
 std::string pvdText(const std::vector<std::pair<double, std::string>>& entries);

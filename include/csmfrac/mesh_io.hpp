@@ -18,10 +18,12 @@ struct TriangleSurface {
   std::vector<Vec3d> points;
   std::vector<Tri> triangles;
   std::string source;
-  // OBJ only: the names of its "o" objects and "usemtl" materials, and for
-  // each triangle the index of the object and material it is in
-  // (kInvalidIndex before the first such line). Empty for other formats.
+  // OBJ only: the names of its "o" objects and "usemtl" materials, the line
+  // of each object's first "o", and for each triangle the index of the
+  // object and material it is in (kInvalidIndex before the first such line)
+  // and the line of its face. Empty for other formats.
   std::vector<std::string> objects, materials;
+  std::vector<std::size_t> objectLines, triangleLines;
   std::vector<uint32_t> triangleObject, triangleMaterial;
 };
 

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "csmfrac/export.hpp"
 #include "csmfrac/generators.hpp"
 #include "csmfrac/settings.hpp"
 #include "csmfrac/tet_mesh.hpp"
@@ -31,6 +32,7 @@ struct OutputSettings {
   bool restObj = true;     // frames/rest_surface_NNNNN.obj
   bool vtu = true;         // frames/tets_NNNNN.vtu + series.pvd
   bool glb = false;        // frames/surface_NNNNN.glb (binary glTF 2.0)
+  VtuEncoding format = VtuEncoding::Binary;  // "binary" or "ascii": how the VTU frames hold their arrays
 };
 
 struct Scene {

@@ -58,7 +58,7 @@ struct PieceRecord {
   uint32_t parent = kInvalidIndex;  // the piece it broke off from; none for the pieces as built
   int64_t bornStep = -1;            // step (0-based) in which it broke off; -1 for the pieces as built
   int64_t brokenStep = -1;          // step in which it broke apart; -1 while it lasts
-  double bornSeconds = 0.0;         // time at the start of bornStep (0 for the pieces as built)
+  double bornSeconds = 0.0;         // time it broke off: the end of bornStep, as its FractureEvent's (0 as built)
 };
 
 // The settings that may change while a world runs (the viewer's controls).
@@ -178,10 +178,14 @@ class World {
   // fractureLog()[read ..].
   uint64_t fractureEvents() const;
   const std::vector<FractureEvent>& fractureLog() const;
-  // Called with each fracture event as it is logged, inside step() (a game
-  // loop's sound or particles). It may read the event and the world's
-  // const accessors, but must not step or write to the world. An empty
-  // function removes the listener.
+  // Called with each fracture event at the end of the step that made it,
+  // inside step() (a game loop's sound or particles), in the order of the
+  // log. It may read the event and the world's const accessors, and replace
+  // or remove itself, but must not step or write to the world; if it
+  // throws, the exception leaves step() and the step's later events are not
+  // heard (they are in the log). In multi mode a later cut of the same step
+  // may break one of an event's newPieces again: pieceNumber() then says
+  // kInvalidIndex for it. An empty function removes the listener.
   void setFractureListener(std::function<void(const FractureEvent&)> listener);
   // Compactions of dead tets and vertices so far (vertex ids change then;
   // FractureEvent::centerVertex keeps the id it had at the time of its cut).
@@ -217,9 +221,10 @@ class World {
 
   // Every piece as a rigid body: mass, centre of mass, linear and angular
   // velocity, bounds; in the order of vertexPieces()' numbers. A piece's
-  // number holds until the next step: a step that cuts may number the
-  // pieces anew (a cut, or a compaction after it), so a caller that keeps
-  // a piece between steps finds it again by one of its vertices.
+  // number holds until the next step: a step that breaks pieces adds
+  // numbers and may move one, so a caller that keeps a piece between steps
+  // keeps its stable id (PieceInfo::id) and finds its number again with
+  // pieceNumber(id). The piece writes below take the number.
   std::vector<PieceInfo> pieces() const;
   // Writes to the motion of free vertices, for the next step (a game loop's
   // impulse, a thrown piece). Held vertices (handles, grabs) move as their

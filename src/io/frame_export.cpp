@@ -40,20 +40,23 @@ SurfaceFrame readSurfaceFrame(const std::string& objPath) {
   SurfaceFrame frame;
   frame.positions.reserve(obj.points.size());
   for (const Vec3d& p : obj.points) frame.positions.push_back(p.cast<float>());
-  if (obj.triangleObject.size() != obj.triangles.size())
-    throw Error(ErrorKind::Mesh, objPath + ": not a csmfrac surface OBJ (no \"o piece_K\" objects)");
   std::vector<uint32_t> objectId(obj.objects.size());
   for (std::size_t k = 0; k < obj.objects.size(); ++k) {
     objectId[k] = pieceIdOf(obj.objects[k]);
-    if (objectId[k] == kInvalidIndex)
-      throw Error(ErrorKind::Mesh, objPath + ": object \"" + obj.objects[k] + "\" is not named piece_K (K a piece id)");
+    if (objectId[k] == kInvalidIndex) {
+      const std::string& name = obj.objects[k];
+      throw Error(ErrorKind::Mesh, objPath + ":" + std::to_string(obj.objectLines[k]) + ": object \"" +
+                                       (name.size() > 64 ? name.substr(0, 64) + "..." : name) +
+                                       "\" is not named piece_K (K a piece id): not a surface csmfrac wrote");
+    }
   }
   BoundarySurface& s = frame.surface;
   s.triangles = obj.triangles;
   for (std::size_t i = 0; i < obj.triangles.size(); ++i) {
     const uint32_t object = obj.triangleObject[i], material = obj.triangleMaterial[i];
     if (object == kInvalidIndex)
-      throw Error(ErrorKind::Mesh, objPath + ": triangle " + std::to_string(i + 1) + " comes before any \"o piece_K\" line");
+      throw Error(ErrorKind::Mesh, objPath + ":" + std::to_string(obj.triangleLines[i]) +
+                                       ": a face before any \"o piece_K\" line: not a surface csmfrac wrote");
     s.piece.push_back(objectId[object]);
     const bool crack = material != kInvalidIndex && obj.materials[material] == "fracture";
     s.tags.push_back(crack ? FaceTag::Crack : FaceTag::Surface);
@@ -86,7 +89,15 @@ std::string exportFrameGlb(const std::string& runDir, int frame, const std::stri
     throw Error(ErrorKind::Io, obj.string() + ": no such frame in the run (the scene's output.every or " +
                                    "output.surface_obj may have left it out)");
   const SurfaceFrame surface = readSurfaceFrame(obj.string());
-  const std::string path = outPath.empty() ? (fs::path(runDir) / "frames" / surfaceObjName(frame, "glb")).string() : outPath;
+  // Not beside the OBJ: a run with output.glb has its own, full-precision
+  // GLB there, which one made from the OBJ's 7 digits must not replace.
+  std::string path = outPath;
+  if (path.empty()) {
+    const fs::path folder = fs::path(runDir) / "export";
+    fs::create_directories(folder, ec);
+    if (ec) throw Error(ErrorKind::Io, folder.string() + ": cannot create the folder: " + ec.message());
+    path = (folder / surfaceObjName(frame, "glb")).string();
+  }
   requireWritableFile(path);
   const std::string glb = surfaceGlb(surface.surface, surface.positions, "csmfrac export of " + obj.string());
   if (const std::string problem = glbProblem(glb); !problem.empty())

@@ -104,7 +104,9 @@ class Model {
     for (std::size_t i = 0; i < buffers.size(); ++i) {
       const std::string name = "buffer " + std::to_string(i);
       const std::size_t length = number(buffers[i], "byteLength", name, 0, true);
-      if (buffers[i].contains("uri")) fail(name + " refers to a file (" + buffers[i]["uri"].dump() + "), not the BIN chunk");
+      if (length == 0) fail(name + " has byteLength 0 (§5.10: at least 1)");
+      if (buffers[i].contains("uri"))
+        fail(name + " refers to a file (" + buffers[i]["uri"].dump() + "), not the BIN chunk");
       if (i != 0) fail(name + " has no data: only buffer 0 can be the BIN chunk");
       // §4.4.3.3: the chunk may be padded by up to 3 bytes past the buffer.
       if (length > m_bin.size() || m_bin.size() - length > 3)
@@ -123,7 +125,8 @@ class Model {
            std::to_string(size));
     if (v.contains("byteStride")) {
       const std::size_t stride = number(v, "byteStride", name, 0);
-      if (stride < 4 || stride > 252 || stride % 4) fail(name + ".byteStride " + std::to_string(stride) + " is not 4..252, a multiple of 4");
+      if (stride < 4 || stride > 252 || stride % 4)
+        fail(name + ".byteStride " + std::to_string(stride) + " is not 4..252, a multiple of 4");
     }
   }
 
@@ -140,8 +143,12 @@ class Model {
     const nlohmann::json& view = list("bufferViews")[ref(a["bufferView"], list("bufferViews"), name)];
     const std::size_t element = csize * ccount, stride = view.value("byteStride", element);
     const std::size_t offset = number(a, "byteOffset", name, 0), viewLength = view["byteLength"].get<std::size_t>();
-    if ((offset + view.value("byteOffset", std::size_t(0))) % csize) fail(name + " is not aligned to its component size");
-    if (offset > viewLength || (count - 1) * stride + element > viewLength - offset)
+    if (offset % csize || (offset + view.value("byteOffset", std::size_t(0))) % csize)
+      fail(name + " is not aligned to its component size");
+    if (stride < element)
+      fail(name + " elements of " + std::to_string(element) + " bytes overlap (byteStride " + std::to_string(stride) + ")");
+    // Without multiplying: a hostile count must not wrap around.
+    if (offset > viewLength || viewLength - offset < element || count - 1 > (viewLength - offset - element) / stride)
       fail(name + " (" + std::to_string(count) + " elements of " + std::to_string(element) + " bytes from " +
            std::to_string(offset) + ") overruns its bufferView of " + std::to_string(viewLength) + " bytes");
     for (const char* key : {"min", "max"})
@@ -153,7 +160,8 @@ class Model {
   const char* element(std::size_t i, std::size_t k) {
     const nlohmann::json& a = list("accessors")[i];
     const nlohmann::json& view = list("bufferViews")[a["bufferView"].get<std::size_t>()];
-    const std::size_t size = componentSize(a["componentType"].get<int>()) * componentCount(a["type"].get<std::string>());
+    const std::size_t size =
+        componentSize(a["componentType"].get<int>()) * componentCount(a["type"].get<std::string>());
     const std::size_t at = view.value("byteOffset", std::size_t(0)) + a.value("byteOffset", std::size_t(0)) +
                            k * view.value("byteStride", size);
     return m_bin.data() + at;
@@ -161,13 +169,15 @@ class Model {
 
   void requireFloatVec3(std::size_t i, const std::string& what) {
     const nlohmann::json& a = list("accessors")[i];
-    if (a["componentType"] != 5126 || a["type"] != "VEC3") fail(what + " (accessor " + std::to_string(i) + ") is not float VEC3");
+    if (a["componentType"] != 5126 || a["type"] != "VEC3")
+      fail(what + " (accessor " + std::to_string(i) + ") is not float VEC3");
   }
 
   void checkPositions(std::size_t i, const std::string& what) {
     requireFloatVec3(i, what);
     const nlohmann::json& a = list("accessors")[i];
-    if (!a.contains("min") || !a.contains("max")) fail(what + " (accessor " + std::to_string(i) + ") has no min and max (§5.1.1: required for POSITION)");
+    if (!a.contains("min") || !a.contains("max"))
+      fail(what + " (accessor " + std::to_string(i) + ") has no min and max (§5.1.1: required for POSITION)");
     double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
     for (std::size_t k = 0; k < a["count"].get<std::size_t>(); ++k) {
       float x[3];
@@ -179,7 +189,8 @@ class Model {
       }
     }
     for (int c = 0; c < 3; ++c)
-      if (float(a["min"][std::size_t(c)].get<double>()) != float(lo[c]) || float(a["max"][std::size_t(c)].get<double>()) != float(hi[c]))
+      if (float(a["min"][std::size_t(c)].get<double>()) != float(lo[c]) ||
+          float(a["max"][std::size_t(c)].get<double>()) != float(hi[c]))
         fail(what + " (accessor " + std::to_string(i) + ") min/max are not its data's bounds");
   }
 
@@ -190,7 +201,8 @@ class Model {
       std::memcpy(n, element(i, k), sizeof n);
       const double length = std::sqrt(double(n[0]) * n[0] + double(n[1]) * n[1] + double(n[2]) * n[2]);
       // §3.7.2.1: unit length; a degenerate face's zero normal is allowed by no one.
-      if (!(std::abs(length - 1.0) < 5e-4)) fail(what + " normal " + std::to_string(k) + " has length " + std::to_string(length));
+      if (!(std::abs(length - 1.0) < 5e-4))
+        fail(what + " normal " + std::to_string(k) + " has length " + std::to_string(length));
     }
   }
 
@@ -207,7 +219,8 @@ class Model {
       for (const auto& [key, value] : prim["attributes"].items()) {
         const std::size_t a = ref(value, list("accessors"), pname + " " + key);
         const std::size_t count = list("accessors")[a]["count"].get<std::size_t>();
-        if (vertices && count != vertices) fail(pname + " attribute " + key + " has " + std::to_string(count) + " elements, POSITION " + std::to_string(vertices));
+        if (vertices && count != vertices)
+          fail(pname + " attribute " + key + " has " + std::to_string(count) + " elements, POSITION " + std::to_string(vertices));
         vertices = count;
         if (key == "POSITION") checkPositions(a, pname + " POSITION");
         if (key == "NORMAL") checkNormals(a, pname + " NORMAL");
@@ -221,11 +234,13 @@ class Model {
       if (acc["type"] != "SCALAR" || (ctype != 5121 && ctype != 5123 && ctype != 5125))
         fail(pname + " indices (accessor " + std::to_string(ia) + ") are not unsigned SCALAR");
       const std::size_t count = acc["count"].get<std::size_t>();
-      if (mode == 4 && count % 3) fail(pname + " has " + std::to_string(count) + " triangle indices, not a multiple of 3");
+      if (mode == 4 && count % 3)
+        fail(pname + " has " + std::to_string(count) + " triangle indices, not a multiple of 3");
       for (std::size_t k = 0; k < count; ++k) {
         uint32_t v = 0;
         std::memcpy(&v, element(ia, k), componentSize(ctype));
-        if (v >= vertices) fail(pname + " index " + std::to_string(k) + " is " + std::to_string(v) + ", past its " + std::to_string(vertices) + " vertices");
+        if (v >= vertices)
+          fail(pname + " index " + std::to_string(k) + " is " + std::to_string(v) + ", past its " + std::to_string(vertices) + " vertices");
       }
     }
   }
@@ -254,9 +269,16 @@ std::string glbProblem(std::string_view b) {
       const std::size_t binLength = u32(b, at);
       if (u32(b, at + 4) != 0x004E4942u) fail("the second chunk is not BIN");
       if (binLength % 4) fail("the BIN chunk's length " + std::to_string(binLength) + " is not a multiple of 4");
-      if (binLength != b.size() - at - 8)
-        fail("the BIN chunk says " + std::to_string(binLength) + " bytes, " + std::to_string(b.size() - at - 8) + " follow");
+      if (binLength > b.size() - at - 8)
+        fail("the BIN chunk says " + std::to_string(binLength) + " bytes, " + std::to_string(b.size() - at - 8) +
+             " follow");
       bin = b.substr(at + 8, binLength);
+      // §4.4.3.1: chunks of unknown types may follow; they are skipped, but must fit.
+      for (at += 8 + binLength; at < b.size();) {
+        if (b.size() - at < 8 || u32(b, at) % 4 || u32(b, at) > b.size() - at - 8)
+          fail("the chunk at byte " + std::to_string(at) + " does not fit the file");
+        at += 8 + std::size_t(u32(b, at));
+      }
     }
     nlohmann::json j = nlohmann::json::parse(b.substr(20, jsonLength), nullptr, false);
     if (j.is_discarded()) fail("the JSON chunk is not JSON");

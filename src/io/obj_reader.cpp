@@ -21,8 +21,9 @@ TriangleSurface readObj(const std::string& path) {
   TriangleSurface surface;
   surface.source = path;
   // Faces may name vertices defined further down, so positive indices are
-  // checked once the whole file is read; this remembers where each came from.
-  std::vector<std::size_t> triangleLine;
+  // checked once the whole file is read; triangleLines remembers where each
+  // came from.
+  std::vector<std::size_t>& triangleLine = surface.triangleLines;
   std::vector<uint32_t> polygon;
   uint32_t object = kInvalidIndex, material = kInvalidIndex;
   std::unordered_map<std::string, uint32_t> objectIndex, materialIndex;
@@ -61,12 +62,16 @@ TriangleSurface readObj(const std::string& path) {
     } else if (keyword == "o" || keyword == "usemtl") {
       // A name may hold spaces (other tools write them); it is the rest of the line.
       std::string name;
-      for (std::size_t k = 1; k < in.size(); ++k) name += (k > 1 ? " " : "") + std::string(in.token(k));
+      for (std::size_t k = 1; k < in.size(); ++k) {
+        if (k > 1) name += ' ';
+        name += in.token(k);
+      }
       const bool isObject = keyword == "o";
       std::vector<std::string>& names = isObject ? surface.objects : surface.materials;
       auto& index = isObject ? objectIndex : materialIndex;
       const auto [it, added] = index.emplace(name, uint32_t(names.size()));
       if (added) names.push_back(name);
+      if (added && isObject) surface.objectLines.push_back(in.line());
       (isObject ? object : material) = it->second;
     }
   }

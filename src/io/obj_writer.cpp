@@ -1,11 +1,14 @@
 // Surface OBJ output. Vertices are written once (only those the surface
-// uses, in ascending id order); faces are grouped by piece and, inside a
+// uses, in ascending id order), then the shading normals (smooth within the
+// renderer's crease angle, flat on cracks: mesh/surface_normals.hpp), one
+// per distinct vertex and normal; faces are grouped by piece and, inside a
 // piece, by origin, so viewers can colour crack faces apart from the skin.
 #include <algorithm>
 #include <cstdio>
 #include <limits>
 
 #include "csmfrac/export.hpp"
+#include "mesh/surface_normals.hpp"
 
 namespace csmfrac {
 
@@ -16,7 +19,7 @@ std::string surfaceObjText(const BoundarySurface& surface, std::span<const Vec3f
     for (uint32_t v : tri) objIndex[v] = 0;
 
   std::string out;
-  out.reserve(surface.triangles.size() * 40 + 256);
+  out.reserve(surface.triangles.size() * 80 + 256);
   if (!comment.empty()) out += "# " + comment + "\n";
   if (!mtllib.empty()) out += "mtllib " + mtllib + "\n";
   char buf[128];
@@ -25,6 +28,15 @@ std::string surfaceObjText(const BoundarySurface& surface, std::span<const Vec3f
     if (objIndex[v] == kInvalidIndex) continue;
     objIndex[v] = next++;
     std::snprintf(buf, sizeof buf, "v %.7g %.7g %.7g\n", positions[v].x, positions[v].y, positions[v].z);
+    out += buf;
+  }
+
+  NormalScratch scratch;
+  std::vector<Vec3f> normals;
+  cornerNormals(positions, surface, kDefaultCreaseDegrees, true, scratch, normals);
+  const ShadedCorners corners = distinctCorners(surface, normals);
+  for (const Vec3f& n : corners.normal) {
+    std::snprintf(buf, sizeof buf, "vn %.4g %.4g %.4g\n", n.x, n.y, n.z);
     out += buf;
   }
 
@@ -49,7 +61,9 @@ std::string surfaceObjText(const BoundarySurface& surface, std::span<const Vec3f
       out += surface.tags[i] == FaceTag::Crack ? "usemtl fracture\n" : "usemtl surface\n";
     }
     const Tri& t = surface.triangles[i];
-    std::snprintf(buf, sizeof buf, "f %u %u %u\n", objIndex[t[0]], objIndex[t[1]], objIndex[t[2]]);
+    const uint32_t* n = &corners.corner[3 * std::size_t(i)];
+    std::snprintf(buf, sizeof buf, "f %u//%u %u//%u %u//%u\n", objIndex[t[0]], n[0] + 1, objIndex[t[1]], n[1] + 1,
+                  objIndex[t[2]], n[2] + 1);
     out += buf;
   }
   return out;

@@ -135,7 +135,8 @@ class RunFiles {
                       surfaceGlb(surface, world.positions(), comment));
     if (scene.output.vtu) {
       const std::string name = frameName("tets", frame, "vtu");
-      writeFileAtomic((m_framesDir / name).string(), tetsVtuText(world.mesh(), world.positions(), world.velocities(), world.tetPieceIds()));
+      writeFileAtomic((m_framesDir / name).string(), tetsVtuText(world.mesh(), world.positions(), world.velocities(),
+                                                                  world.tetPieceIds(), scene.output.format));
       m_pvdEntries.emplace_back(world.time(), "frames/" + name);
     }
   }

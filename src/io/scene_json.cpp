@@ -1,8 +1,6 @@
-// Scene schema: the one place that says which keys a scene file has, their
-// types, defaults and ranges; docs/scenes.md mirrors it key for key.
-// Reading goes text -> JSON document -> --set overrides -> these checks ->
-// plain structs (the PositionBasedDynamics pattern), so no struct ever holds
-// an unchecked value and every message names the key path at fault.
+// Scene schema: the keys of a scene file, their types, defaults and ranges
+// (docs/scenes.md mirrors it). Text -> JSON -> --set -> these checks -> plain
+// structs: no struct holds an unchecked value; each message names its key path.
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
@@ -335,7 +333,7 @@ std::vector<HandleSpec> readHandles(const SceneNode& node) {
 std::string defaultOutputDir(const std::string& sceneName) { return "out/" + sceneName; }
 
 OutputSettings readOutput(const SceneNode& node, const std::string& sceneName) {
-  node.expectObject({"dir", "every", "surface_obj", "rest_obj", "vtu", "glb"});
+  node.expectObject({"dir", "every", "surface_obj", "rest_obj", "vtu", "glb", "format"});
   OutputSettings output;
   output.dir = defaultOutputDir(sceneName);
   if (auto v = node.find("dir")) output.dir = v->nonEmptyString();
@@ -344,6 +342,8 @@ OutputSettings readOutput(const SceneNode& node, const std::string& sceneName) {
       {"surface_obj", &output.surfaceObj}, {"rest_obj", &output.restObj}, {"vtu", &output.vtu}, {"glb", &output.glb}};
   for (const auto& [key, flag] : files)
     if (auto v = node.find(key)) *flag = v->boolean();
+  if (auto v = node.find("format"))
+    output.format = v->choice<VtuEncoding>({{"binary", VtuEncoding::Binary}, {"ascii", VtuEncoding::Ascii}});
   return output;
 }
 

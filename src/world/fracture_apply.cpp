@@ -192,7 +192,7 @@ std::pair<uint32_t, std::vector<uint32_t>> World::State::updatePieces(const Step
   splitPiecesAfterCut(sim.mesh, sim.vertexTets, seeds, piece, pieces.vertexPiece, pieces.count);
   for (uint32_t v : change.changedVertices)
     if (!sim.mesh.vertexValid[v]) pieces.vertexPiece[v] = kInvalidIndex;
-  return {id, pieces.renameParts(piece, before, ctx.step, ctx.t)};
+  return {id, pieces.renameParts(piece, before, ctx.step, ctx.tNext)};
 }
 
 void World::State::updatePriorityList(const std::vector<uint32_t>& touched, const CutPlane& plane, float reach) {

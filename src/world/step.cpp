@@ -195,9 +195,12 @@ void World::step() {
   profile.fractureMs[StepProfile::kSelect] = std::max(0.0, profile.stageMs[kFracture] - parts);
   s.time = ctx.tNext;
   ++s.steps;
-  // The step is whole when the listener hears of its events.
-  if (s.fracture.listener)
-    for (std::size_t i = loggedBefore; i < s.fracture.log.size(); ++i) s.fracture.listener(s.fracture.log[i]);
+  // The step is whole when the listener hears of its events. A copy is
+  // called, so that a listener may replace or remove itself.
+  if (s.fracture.listener && loggedBefore < s.fracture.log.size()) {
+    const std::function<void(const FractureEvent&)> listener = s.fracture.listener;
+    for (std::size_t i = loggedBefore; i < s.fracture.log.size(); ++i) listener(s.fracture.log[i]);
+  }
 }
 
 void World::stepFrame() {

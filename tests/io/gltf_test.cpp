@@ -12,6 +12,7 @@
 #include "csmfrac/error.hpp"
 #include "csmfrac/export.hpp"
 #include "io/tinygltf.hpp"
+#include "mesh/surface_normals.hpp"
 #include "io_test_support.hpp"
 #include "test_meshes.hpp"
 
@@ -130,6 +131,20 @@ TEST(Gltf, TheValidatorNamesEachKindOfDamage) {
 
   EXPECT_EQ(damaged([](Glb& g) { g.json["asset"]["version"] = "1.0"; }), "asset.version is not \"2.0\"");
   EXPECT_EQ(damaged([](Glb& g) { g.json["scenes"][0] = nullptr; }), "scenes[0] is not an object");
+  // A count that would wrap size_t around when multiplied by the stride.
+  EXPECT_EQ(damaged([](Glb& g) { g.json["accessors"][0]["count"] = uint64_t(0x1555555555555556ull); })
+                .rfind("accessor 0 (1537228672809129302 elements", 0),
+            0u);
+  EXPECT_EQ(damaged([](Glb& g) { g.json["buffers"][0]["byteLength"] = 0; }), "buffer 0 has byteLength 0 (§5.10: at least 1)");
+  EXPECT_EQ(damaged([](Glb& g) { g.json["bufferViews"][0]["byteStride"] = 4; }),
+            "accessor 0 elements of 12 bytes overlap (byteStride 4)");
+  // A chunk of an unknown type after BIN is allowed (§4.4.3.1), if it fits.
+  EXPECT_EQ(glbProblem([&] {
+              std::string b = good + word(4) + word(0x12345678) + "abcd";
+              b.replace(8, 4, word(uint32_t(b.size())));
+              return b;
+            }()),
+            "");
   const std::size_t binSize = split(good).bin.size();
   EXPECT_EQ(damaged([](Glb& g) { g.json["buffers"][0]["byteLength"] = g.bin.size() + 100; }),
             "buffer 0 is " + std::to_string(binSize + 100) + " bytes, the BIN chunk " + std::to_string(binSize));
@@ -163,6 +178,26 @@ TEST(Gltf, TheValidatorNamesEachKindOfDamage) {
             0u);
 }
 
+// A face of no area (a flattened tet) has no direction: its corners get
+// a unit normal all the same, so the file stays valid.
+TEST(Gltf, AFaceOfNoAreaStillGetsUnitNormals) {
+  BoundarySurface s;
+  s.triangles = {{0, 1, 2}, {0, 2, 3}};
+  s.tags = {FaceTag::Crack, FaceTag::Surface};
+  s.piece = {0, 0};
+  s.ownerTet = {0, 0};
+  const std::vector<Vec3f> pos = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {0, 1, 0}};  // triangle 0 is a line
+  std::vector<Vec3f> normals;
+  NormalScratch scratch;
+  cornerNormals(pos, s, kDefaultCreaseDegrees, true, scratch, normals);
+  ASSERT_EQ(normals.size(), 6u);
+  EXPECT_EQ(normals[0], (Vec3f{0, 0, 0}));  // the line's corners: no normal
+  EXPECT_NEAR(norm(normals[3] - Vec3f{0, 0, 1}), 0.0f, 1e-6f);
+  const ShadedCorners corners = distinctCorners(s, normals);
+  EXPECT_EQ(corners.vertex.size(), 6u);  // vertices 0 and 2 are in both faces, with different normals
+  EXPECT_EQ(glbProblem(surfaceGlb(s, pos, "")), "");
+}
+
 TEST(Gltf, AnEmptySurfaceIsAValidFileWithNoNodes) {
   const std::string glb = surfaceGlb(BoundarySurface{}, {}, "");
   EXPECT_EQ(glbProblem(glb), "");
@@ -173,10 +208,10 @@ TEST(Gltf, ReadingAFrameBackRefusesAnObjThatIsNotOurs) {
   const std::filesystem::path dir = test::freshTempDir("gltf_frame");
   const std::string notOurs = test::writeFile(dir, "a.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\no cube\nf 1 2 3\n");
   EXPECT_THAT([&] { readSurfaceFrame(notOurs); },
-              testing::ThrowsMessage<Error>(testing::HasSubstr("a.obj: object \"cube\" is not named piece_K")));
+              testing::ThrowsMessage<Error>(testing::HasSubstr("a.obj:4: object \"cube\" is not named piece_K")));
   const std::string noObject = test::writeFile(dir, "b.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
   EXPECT_THAT([&] { readSurfaceFrame(noObject); },
-              testing::ThrowsMessage<Error>(testing::HasSubstr("b.obj: triangle 1 comes before any \"o piece_K\" line")));
+              testing::ThrowsMessage<Error>(testing::HasSubstr("b.obj:4: a face before any \"o piece_K\" line")));
   const std::string ours =
       test::writeFile(dir, "c.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\no piece_12\nusemtl surface\nf 1 3 2\nusemtl fracture\nf 1 2 4\n");
   const SurfaceFrame frame = readSurfaceFrame(ours);

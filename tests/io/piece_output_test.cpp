@@ -110,7 +110,7 @@ std::set<uint32_t> historyIdsAt(const nlohmann::json& history, int frame) {
 
 TEST(PieceOutput, CubePullNamesTheSamePiecesInEveryFileAtEveryFrame) {
   const std::filesystem::path dir = test::freshTempDir("piece_output");
-  const Scene scene = loadScene(test::shippedScenePath("cube_pull"), {"output.rest_obj=false", "output.glb=true"});
+  const Scene scene = loadScene(test::shippedScenePath("cube_pull"), {"output.rest_obj=false", "output.glb=true", "output.format=ascii"});
   RunOptions options;
   options.outDir = dir.string();
   const RunSummary summary = runScene(scene, options);

@@ -479,7 +479,8 @@ TEST(SceneErrors, WrongTypesNamePathAndType) {
   expectSceneError(withMesh(R"("output": {"surface_obj": 0})"), "output.surface_obj", "expected true or false");
   expectSceneError(withMesh(R"("output": {"rest_obj": null})"), "output.rest_obj", "expected true or false");
   expectSceneError(withMesh(R"("output": {"every": 2.0})"), "output.every", "expected an integer");
-  expectSceneError(withMesh(R"("output": {"format": "obj"})"), "unknown key \"output.format\"", "allowed here");
+  expectSceneError(withMesh(R"("output": {"formats": "obj"})"), "unknown key \"output.formats\"", "allowed here");
+  expectSceneError(withMesh(R"("output": {"format": "obj"})"), "output.format", "\"obj\" is not one of \"binary\" or \"ascii\"");
 }
 
 // ---- handles --------------------------------------------------------------------

@@ -22,6 +22,54 @@ namespace {
 
 std::set<uint32_t> idsOf(const World& world) { return {world.pieceIds().begin(), world.pieceIds().end()}; }
 
+// Rest volume of each piece, by stable id: a cut that does not break a
+// piece and a compaction keep it exactly, whatever they renumber.
+std::map<uint32_t, double> volumeById(const World& world) {
+  std::map<uint32_t, double> out;
+  const std::vector<uint32_t> ids = world.tetPieceIds();
+  for (std::size_t t = 0; t < ids.size(); ++t)
+    if (world.mesh().tetValid[t]) out[ids[t]] += world.mesh().tetRestVolume[t];
+  return out;
+}
+
+// Steps `world` through `steps`, asserting after each that every piece
+// that did not break kept its id and its rest volume (to rounding), and
+// that every break named its parts. Returns the breaks and compactions.
+std::pair<std::size_t, std::size_t> stepCheckingIds(World& world, int steps) {
+  const InvariantBaseline baseline = invariantBaseline(world);
+  std::size_t breaks = 0, compactions = 0;
+  for (int i = 0; i < steps; ++i) {
+    const std::map<uint32_t, double> before = volumeById(world);
+    const std::size_t logged = world.fractureLog().size();
+    const uint64_t compacted = world.compactions();
+    world.step();
+    std::set<uint32_t> broken;
+    for (std::size_t k = logged; k < world.fractureLog().size(); ++k) {
+      const FractureEvent& e = world.fractureLog()[k];
+      EXPECT_LT(e.piece, world.pieceHistory().size());
+      if (e.newPieces.empty()) continue;
+      ++breaks;
+      broken.insert(e.piece);
+      for (uint32_t child : e.newPieces) EXPECT_EQ(world.pieceHistory()[child].parent, e.piece) << "step " << i;
+    }
+    compactions += world.compactions() - compacted;
+    const std::map<uint32_t, double> after = volumeById(world);
+    for (const auto& [id, volume] : before) {
+      if (broken.count(id)) {
+        EXPECT_FALSE(after.count(id)) << "piece " << id << " broke at step " << i << " but still has tets";
+        continue;
+      }
+      EXPECT_TRUE(after.count(id)) << "piece " << id << " lost its id at step " << i;
+      if (after.count(id)) {
+        EXPECT_NEAR(after.at(id), volume, 1e-9 * volume) << "piece " << id << " at step " << i;
+      }
+    }
+    EXPECT_EQ(brokenInvariant(world, baseline), "") << "step " << i;
+    if (testing::Test::HasFailure()) break;
+  }
+  return {breaks, compactions};
+}
+
 // The id of the piece each vertex is in (kInvalidIndex for none).
 std::vector<uint32_t> vertexIds(const World& world) {
   std::vector<uint32_t> out(world.vertexPieces().size(), kInvalidIndex);
@@ -121,6 +169,36 @@ TEST(PieceIds, CubePullKeepsIdsUntilAPieceBreaksAndNamesTheParts) {
       EXPECT_TRUE(ids.count(tetIds[t])) << "tet " << t;
     }
   }
+}
+
+// Through a compaction each piece keeps its id on the same tets (by rest
+// volume), and multi mode, which cuts several clusters a step, names the
+// parts of every break it makes.
+TEST(PieceIds, IdsHoldThroughCompactionsAndSeveralCutsAStep) {
+  for (const char* mode : {"thesis", "multi"}) {
+    SCOPED_TRACE(mode);
+    Scene scene = loadScene(test::shippedScenePath("cube_pull"), {std::string("fracture.mode=") + mode});
+    World world = makeSceneWorld(scene);
+    const auto [breaks, compactions] = stepCheckingIds(world, scene.frames * scene.world.solver.substeps);
+    EXPECT_GE(breaks, 2u);
+    EXPECT_GE(compactions, 1u);
+    std::size_t parts = 0;
+    for (const FractureEvent& e : world.fractureLog()) parts += e.newPieces.size();
+    EXPECT_EQ(world.pieceHistory().size(), 1 + parts);
+  }
+}
+
+// A listener may remove itself while it is called.
+TEST(PieceIds, AListenerMayRemoveItself) {
+  World world = makeSceneWorld(loadScene(test::shippedScenePath("single_tet")));
+  int calls = 0;
+  world.setFractureListener([&](const FractureEvent&) {
+    ++calls;
+    world.setFractureListener({});
+  });
+  for (int i = 0; i < 120; ++i) world.stepFrame();
+  EXPECT_GE(world.fractureEvents(), 2u);
+  EXPECT_EQ(calls, 1);
 }
 
 TEST(PieceIds, AnEmptyListenerIsRemoved) {
