@@ -41,7 +41,7 @@ void addExportCommand(CLI::App& app, Action& action) {
   command->add_flag("--glb", args->glb, "Binary glTF 2.0: one node piece_<id> per piece (docs/output.md)");
   command->add_option("--frame", args->frame, "Frame number (default: the last one written)")
       ->check(CLI::Range(1, 99999999));
-  command->add_option("--out,-o", args->out, "File to write (default: RUN/frames/surface_NNNNN.glb)");
+  command->add_option("--out,-o", args->out, "File to write (default: RUN/export/surface_NNNNN.glb)");
   command->add_flag("--quiet,-q", args->quiet, "Print nothing but errors");
   command->callback([args, &action] { action = [args] { return exportMain(*args); }; });
 }

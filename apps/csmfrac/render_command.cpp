@@ -1,10 +1,16 @@
-// `csmfrac render SCENE`: simulate a scene and draw it off screen (EGL, no
-// display needed): one PNG per drawn frame, contact_sheet.png (a grid of a
-// few of them), and render.mp4 when ffmpeg is installed.
+// `csmfrac render SCENE` simulates a scene and draws it off screen (EGL, no
+// display needed); `csmfrac render --from RUN_DIR` draws a run already
+// simulated, from its surface OBJs. Either writes one PNG per drawn frame,
+// contact_sheet.png (a grid of a few of them, each labelled with its frame
+// and time), and render.mp4 when ffmpeg is installed. The camera follows
+// the pieces.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -28,6 +34,7 @@ namespace {
 
 struct RenderArgs {
   std::string scene;
+  std::string from;  // a run folder to draw instead of a scene
   std::string out;
   std::string size = "800x600";
   int every = 5;
@@ -70,6 +77,12 @@ std::string quoted(const std::string& s) {  // for the shell
   return out + "'";
 }
 
+std::string frameObjName(int frame) {
+  char name[48];
+  std::snprintf(name, sizeof name, "surface_%05d.obj", frame);
+  return name;
+}
+
 // frame_00042.png: five digits, more when the scene has more frames, so
 // that the names sort in frame order (ffmpeg takes them in that order).
 std::string frameFile(int frame, int frames) {
@@ -94,106 +107,146 @@ void clearOldRender(const fs::path& outDir) {
   }
 }
 
-int renderMain(const RenderArgs& args) {
-  int width = 0, height = 0;
-  parseSizeOption(args.size, 16, "800x600", width, height);
-  CameraChoice camera;
-  if (!args.camera.empty()) camera = parseCamera(args.camera);
-  std::vector<std::string> overrides = args.sets;
-  if (args.frames > 0) overrides.push_back("frames=" + std::to_string(args.frames));
-  if (args.threads > 0) overrides.push_back("solver.threads=" + std::to_string(args.threads));
-  Scene scene = loadScene(args.scene, overrides);
-  const fs::path outDir = args.out.empty() ? fs::path(scene.output.dir) / "render" : fs::path(args.out);
+// Frames drawn: those of `available` that are multiples of `every`, and
+// the last. The contact sheet shows up to 12 of them, evenly spaced.
+struct FramePlan {
+  std::vector<int> drawn, sheet;
+};
 
-  // The context first: without one nothing is simulated or written.
-  std::unique_ptr<render::HeadlessContext> context = render::HeadlessContext::create();
-  render::OffscreenTarget target(width, height);
-  render::WorldPainter painter;
-
-  // Checked now; an earlier render's frames there go only once the world
-  // is built and its first frame drawn (clearOldRender).
-  requireWritableFolder(outDir.string());
-
-  // Frames drawn: 0, every, 2 every, ..., and the last. The contact sheet
-  // shows up to 12 of them, evenly spaced, at half size.
-  std::vector<int> drawn;
-  for (int f = 0; f <= scene.frames; f += args.every) drawn.push_back(f);
-  if (drawn.back() != scene.frames) drawn.push_back(scene.frames);
-  const int sheetCount = int(std::min<std::size_t>(12, drawn.size()));
-  std::vector<int> sheetFrames;
+FramePlan planFrames(const std::vector<int>& available, int every) {
+  FramePlan plan;
+  for (int f : available)
+    if (f % every == 0 || f == available.back()) plan.drawn.push_back(f);
+  const int sheetCount = int(std::min<std::size_t>(12, plan.drawn.size()));
   for (int k = 0; k < sheetCount; ++k)
-    sheetFrames.push_back(drawn[sheetCount == 1 ? 0 : std::size_t(k) * (drawn.size() - 1) / std::size_t(sheetCount - 1)]);
-  const int shrinkBy = width >= 320 ? 2 : 1;
-  std::vector<render::Image> sheet;
+    plan.sheet.push_back(
+        plan.drawn[sheetCount == 1 ? 0 : std::size_t(k) * (plan.drawn.size() - 1) / std::size_t(sheetCount - 1)]);
+  return plan;
+}
 
-  render::WorldView view;
-  bool viewSet = false;
-  render::Image image{width, height, {}};
-  int written = 0;
-  ProgressBar progress(!args.quiet);
-  RunOptions options;
-  options.writeFiles = false;
-  options.onFrame = [&](int frame, int frames) { progress.update(frame, frames); };
-  options.onWorld = [&](const World& world, int frame) {
-    if (!viewSet) {
-      view = render::defaultView(world);
-      if (!args.camera.empty()) {
-        view.camera.azimuth = camera.azimuth;
-        view.camera.elevation = camera.elevation;
-        if (camera.distance > 0.0f) view.camera.distance = camera.distance;
-      }
-      view.surface.pieceColors = args.pieces;
-      view.frame.wireframe = args.wireframe;
-      viewSet = true;
-    }
-    // The frame a run stops at (Ctrl-C) is drawn, as the last one is.
-    if (frame % args.every != 0 && frame != scene.frames && !interruptRequested()) return;
-    if (written == 0) clearOldRender(outDir);
-    target.bind();
-    painter.paint(world, view, width, height);
-    target.read(image.rgb);
-    render::writePng((outDir / frameFile(frame, scene.frames)).string(), image);
-    ++written;
-    if (std::find(sheetFrames.begin(), sheetFrames.end(), frame) != sheetFrames.end())
-      sheet.push_back(render::shrink(image, shrinkBy));
-  };
-  RunSummary summary = runScene(scene, options);
-  progress.finish();
-  if (summary.interrupted) {  // the frames drawn so far stay; no sheet or video of half a run
-    std::fprintf(stderr, "csmfrac: %s: interrupted after frame %d; %d frames drawn in %s\n",
-                 oneLine(scene.path).c_str(), summary.frames, written, oneLine(outDir.string()).c_str());
-    return kInterruptedStatus;
+// Draws frames into PNGs and keeps the contact sheet's tiles, labelled
+// with their frame and time.
+class FrameDrawer {
+ public:
+  FrameDrawer(const RenderArgs& args, int width, int height, fs::path outDir, FramePlan plan, int frames)
+      : m_args(args), m_width(width), m_height(height), m_outDir(std::move(outDir)), m_plan(std::move(plan)),
+        m_frames(frames), m_context(render::HeadlessContext::create()), m_target(width, height),
+        m_image{width, height, {}} {
+    if (!args.camera.empty()) m_camera = parseCamera(args.camera);
   }
 
-  const uint8_t background[3] = {uint8_t(render::kBackground.r * 255.0f + 0.5f),
-                                 uint8_t(render::kBackground.g * 255.0f + 0.5f),
-                                 uint8_t(render::kBackground.b * 255.0f + 0.5f)};
-  const fs::path sheetPath = outDir / "contact_sheet.png";
-  render::writePng(sheetPath.string(), render::contactSheet(sheet, 4, 4, background));
+  std::string renderer() const { return m_context->renderer(); }
+  int written() const { return m_written; }
+  bool wanted(int frame) const {
+    return std::find(m_plan.drawn.begin(), m_plan.drawn.end(), frame) != m_plan.drawn.end();
+  }
 
+  // The camera, from the rest shape, before the first frame.
+  void setRest(std::span<const Vec3f> rest) {
+    m_view = render::defaultView(rest, 0.0f);
+    m_restDistance = m_view.camera.distance;
+    if (!m_args.camera.empty()) {
+      m_view.camera.azimuth = m_camera.azimuth;
+      m_view.camera.elevation = m_camera.elevation;
+      if (m_camera.distance > 0.0f) m_view.camera.distance = m_camera.distance;
+    }
+    m_view.surface.pieceColors = m_args.pieces;
+    m_view.frame.wireframe = m_args.wireframe;
+  }
+
+  void draw(std::span<const Vec3f> positions, const BoundarySurface& surface, int frame, double seconds) {
+    if (m_written == 0) clearOldRender(m_outDir);
+    // The camera follows the pieces, unless --camera fixed its distance.
+    if (m_camera.distance > 0.0f) m_view.camera.distance = m_camera.distance;
+    else render::followPieces(m_view, m_restDistance, positions, surface);
+    m_target.bind();
+    m_painter.paint(positions, surface, m_view, m_width, m_height);
+    m_target.read(m_image.rgb);
+    render::writePng((m_outDir / frameFile(frame, m_frames)).string(), m_image);
+    ++m_written;
+    if (std::find(m_plan.sheet.begin(), m_plan.sheet.end(), frame) == m_plan.sheet.end()) return;
+    render::Image tile = render::shrink(m_image, m_width >= 320 ? 2 : 1);
+    char label[64];
+    if (seconds >= 0.0) std::snprintf(label, sizeof label, "frame %d   t = %.2f s", frame, seconds);
+    else std::snprintf(label, sizeof label, "frame %d", frame);
+    const uint8_t ink[3] = {226, 228, 234};  // light, on the dark background
+    render::drawText(tile, 6, 6, label, tile.width >= 300 ? 2 : 1, ink);
+    m_sheet.push_back(std::move(tile));
+  }
+
+  fs::path writeSheet() const {
+    const uint8_t background[3] = {uint8_t(render::kBackground.r * 255.0f + 0.5f),
+                                   uint8_t(render::kBackground.g * 255.0f + 0.5f),
+                                   uint8_t(render::kBackground.b * 255.0f + 0.5f)};
+    const fs::path sheetPath = m_outDir / "contact_sheet.png";
+    render::writePng(sheetPath.string(), render::contactSheet(m_sheet, 4, 4, background));
+    return sheetPath;
+  }
+
+ private:
+  const RenderArgs& m_args;
+  int m_width, m_height;
+  fs::path m_outDir;
+  FramePlan m_plan;
+  int m_frames;
+  CameraChoice m_camera;
+  std::unique_ptr<render::HeadlessContext> m_context;
+  render::OffscreenTarget m_target;
+  render::WorldPainter m_painter;
+  render::WorldView m_view;
+  float m_restDistance = 0.0f;
+  render::Image m_image;
+  std::vector<render::Image> m_sheet;
+  int m_written = 0;
+};
+
+// Real time: `fps` frames drawn per second (clamped to [1, 60]). Returns the
+// video's path, or "" (with a warning) when ffmpeg failed.
+std::string makeVideo(const fs::path& outDir, double fps) {
+  const fs::path mp4 = outDir / "render.mp4";
+  char rate[32];
+  std::snprintf(rate, sizeof rate, "%.3f", std::clamp(fps, 1.0, 60.0));
+  // Run inside the folder: its name may hold the glob's own characters.
+  const std::string command = "cd " + quoted(outDir.string()) + " && ffmpeg -y -loglevel error -framerate " +
+                              std::string(rate) +
+                              " -pattern_type glob -i 'frame_*.png' -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' "
+                              "-pix_fmt yuv420p -c:v libx264 render.mp4";
+  if (std::system(command.c_str()) == 0) return mp4.string();
+  std::fprintf(stderr, "csmfrac: warning: ffmpeg failed; the PNG frames are in %s\n", oneLine(outDir.string()).c_str());
+  return "";
+}
+
+// The time of each frame of a run, from its timings.csv (empty when it has none).
+std::map<int, double> runFrameTimes(const fs::path& runDir) {
+  std::map<int, double> times;
+  std::ifstream in(runDir / "timings.csv");
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    int frame = 0;
+    double seconds = 0.0;
+    if (std::sscanf(line.c_str(), "%d,%lf", &frame, &seconds) == 2) times[frame] = seconds;
+  }
+  return times;
+}
+
+struct Drawn {
+  std::string name;  // what was drawn: the scene's name or the run's folder
+  int frames = 0;    // simulated, or the run's last frame
+  double fps = 30.0;
+  std::string pieces;  // "6 fracture events, 3 pieces"
+};
+
+int finishRender(const RenderArgs& args, FrameDrawer& drawer, const Drawn& drawn, const fs::path& outDir, int width,
+                 int height) {
+  const fs::path sheetPath = drawer.writeSheet();
   std::string video;
   const bool haveFfmpeg = !args.noVideo && std::system("command -v ffmpeg >/dev/null 2>&1") == 0;
-  if (haveFfmpeg) {
-    // Real time: a drawn frame lasts `every` frames of dt * substeps each.
-    const double seconds = scene.world.solver.dtSeconds * scene.world.solver.substeps * args.every;
-    const double fps = std::clamp(1.0 / seconds, 1.0, 60.0);
-    const fs::path mp4 = outDir / "render.mp4";
-    char rate[32];
-    std::snprintf(rate, sizeof rate, "%.3f", fps);
-    // Run inside the folder: its name may hold the glob's own characters.
-    const std::string command = "cd " + quoted(outDir.string()) + " && ffmpeg -y -loglevel error -framerate " +
-                                std::string(rate) +
-                                " -pattern_type glob -i 'frame_*.png' -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' "
-                                "-pix_fmt yuv420p -c:v libx264 render.mp4";
-    if (std::system(command.c_str()) == 0) video = mp4.string();
-    else std::fprintf(stderr, "csmfrac: warning: ffmpeg failed; the PNG frames are in %s\n", oneLine(outDir.string()).c_str());
-  }
-
+  if (haveFfmpeg) video = makeVideo(outDir, drawn.fps);
   if (!args.quiet) {
-    std::printf("csmfrac: %s: %d frames simulated, %d drawn (%dx%d, %s) to %s\n", oneLine(summary.scene).c_str(),
-                summary.frames, written, width, height, context->renderer().c_str(), oneLine(outDir.string()).c_str());
-    std::printf("  %llu fracture events, %u piece%s\n", static_cast<unsigned long long>(summary.fractureEvents),
-                summary.pieces, summary.pieces == 1 ? "" : "s");
+    std::printf("csmfrac: %s: %d frames, %d drawn (%dx%d, %s) to %s\n", oneLine(drawn.name).c_str(), drawn.frames,
+                drawer.written(), width, height, drawer.renderer().c_str(), oneLine(outDir.string()).c_str());
+    if (!drawn.pieces.empty()) std::printf("  %s\n", drawn.pieces.c_str());
     if (!video.empty()) std::printf("  video: %s\n", oneLine(video).c_str());
     else if (!args.noVideo && haveFfmpeg) std::printf("  no video: ffmpeg failed (see above)\n");
   }
@@ -206,14 +259,113 @@ int renderMain(const RenderArgs& args) {
   return 0;
 }
 
+// --from RUN: the frames a run wrote, read back from its surface OBJs.
+int renderRun(const RenderArgs& args, int width, int height) {
+  const fs::path runDir = args.from;
+  const std::vector<int> available = runSurfaceFrames(runDir.string());
+  if (available.empty())
+    throw Error(ErrorKind::Io,
+                args.from + ": the run has no surface OBJ frames to draw (output.surface_obj was false?)");
+  const fs::path outDir = args.out.empty() ? runDir / "render" : fs::path(args.out);
+  requireWritableFolder(outDir.string());
+  const FramePlan plan = planFrames(available, args.every);
+  FrameDrawer drawer(args, width, height, outDir, plan, available.back());
+  const std::map<int, double> times = runFrameTimes(runDir);
+  // The rest shape frames the camera: the rest surface of the first frame, if written.
+  char name[64];
+  std::snprintf(name, sizeof name, "rest_surface_%05d.obj", available.front());
+  const fs::path restObj = runDir / "frames" / name;
+  std::error_code ec;
+  SurfaceFrame first = readSurfaceFrame(
+      (fs::is_regular_file(restObj, ec) ? restObj : runDir / "frames" / frameObjName(available.front())).string());
+  drawer.setRest(first.positions);
+  ProgressBar progress(!args.quiet);
+  int done = 0;
+  const int total = int(std::count_if(available.begin(), available.end(), [&](int f) { return drawer.wanted(f); }));
+  for (int frame : available) {
+    if (!drawer.wanted(frame)) continue;
+    if (interruptRequested()) {
+      progress.finish();
+      std::fprintf(stderr, "csmfrac: %s: interrupted; %d frames drawn in %s\n", oneLine(args.from).c_str(),
+                   drawer.written(), oneLine(outDir.string()).c_str());
+      return kInterruptedStatus;
+    }
+    const SurfaceFrame f = readSurfaceFrame((runDir / "frames" / frameObjName(frame)).string());
+    const auto t = times.find(frame);
+    drawer.draw(f.positions, f.surface, frame, t == times.end() ? -1.0 : t->second);
+    progress.update(++done, total);
+  }
+  progress.finish();
+  Drawn drawn{args.from, available.back(), 30.0, ""};
+  // Real time, from the times of the first and last frames drawn.
+  if (plan.drawn.size() >= 2 && times.count(plan.drawn.front()) && times.count(plan.drawn.back())) {
+    const double span = times.at(plan.drawn.back()) - times.at(plan.drawn.front());
+    if (span > 0.0) drawn.fps = double(plan.drawn.size() - 1) / span;
+  }
+  return finishRender(args, drawer, drawn, outDir, width, height);
+}
+
+int renderMain(const RenderArgs& args) {
+  int width = 0, height = 0;
+  parseSizeOption(args.size, 16, "800x600", width, height);
+  if (!args.camera.empty()) parseCamera(args.camera);  // checked before anything is drawn
+  if (args.from.empty() == args.scene.empty())
+    throw Error(ErrorKind::Usage, "render: give a scene to simulate or --from RUN_DIR to draw, not both or neither");
+  if (!args.from.empty()) {
+    if (!args.sets.empty() || args.frames > 0 || args.threads > 0)
+      throw Error(ErrorKind::Usage,
+                  "render --from draws a run as it was written: --set, --frames and --threads do not apply");
+    return renderRun(args, width, height);
+  }
+  std::vector<std::string> overrides = args.sets;
+  if (args.frames > 0) overrides.push_back("frames=" + std::to_string(args.frames));
+  if (args.threads > 0) overrides.push_back("solver.threads=" + std::to_string(args.threads));
+  Scene scene = loadScene(args.scene, overrides);
+  const fs::path outDir = args.out.empty() ? fs::path(scene.output.dir) / "render" : fs::path(args.out);
+  std::vector<int> available(std::size_t(scene.frames) + 1);
+  for (int f = 0; f <= scene.frames; ++f) available[std::size_t(f)] = f;
+  // The context first: without one nothing is simulated or written.
+  FrameDrawer drawer(args, width, height, outDir, planFrames(available, args.every), scene.frames);
+  // Checked now; an earlier render's frames there go only once the world
+  // is built and its first frame drawn (clearOldRender).
+  requireWritableFolder(outDir.string());
+
+  ProgressBar progress(!args.quiet);
+  RunOptions options;
+  options.writeFiles = false;
+  options.onFrame = [&](int frame, int frames) { progress.update(frame, frames); };
+  options.onWorld = [&](const World& world, int frame) {
+    if (frame == 0) drawer.setRest(world.restPositions());
+    // The frame a run stops at (Ctrl-C) is drawn, as the last one is.
+    if (!drawer.wanted(frame) && !interruptRequested()) return;
+    drawer.draw(world.positions(), world.surface(), frame, world.time());
+  };
+  RunSummary summary = runScene(scene, options);
+  progress.finish();
+  if (summary.interrupted) {  // the frames drawn so far stay; no sheet or video of half a run
+    std::fprintf(stderr, "csmfrac: %s: interrupted after frame %d; %d frames drawn in %s\n",
+                 oneLine(scene.path).c_str(), summary.frames, drawer.written(), oneLine(outDir.string()).c_str());
+    return kInterruptedStatus;
+  }
+  Drawn drawn{summary.scene, summary.frames, 0.0, ""};
+  // Real time: a drawn frame lasts `every` frames of dt * substeps each.
+  drawn.fps = 1.0 / (scene.world.solver.dtSeconds * scene.world.solver.substeps * args.every);
+  drawn.pieces = std::to_string(summary.fractureEvents) + " fracture events, " + std::to_string(summary.pieces) +
+                 (summary.pieces == 1 ? " piece" : " pieces");
+  return finishRender(args, drawer, drawn, outDir, width, height);
+}
+
 }  // namespace
 
 void addRenderCommand(CLI::App& app, Action& action) {
   auto args = std::make_shared<RenderArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "render", "Simulate a scene and draw it off screen: PNG frames, contact_sheet.png, render.mp4 (with ffmpeg)");
-  cmd->add_option("scene", args->scene, "Scene file (JSON, see docs/scenes.md)")->required();
-  cmd->add_option("--out,-o", args->out, "Output directory (default: the scene's output.dir/render)");
+      "render", "Draw a scene (simulated now) or a run (--from) off screen: PNG frames, contact_sheet.png (labelled), "
+                "render.mp4 (with ffmpeg)");
+  cmd->add_option("scene", args->scene, "Scene file (JSON, see docs/scenes.md) to simulate and draw");
+  cmd->add_option("--from", args->from, "Draw a run already simulated (csmfrac run --out DIR) instead of a scene");
+  cmd->add_option("--out,-o", args->out,
+                  "Output directory (default: the scene's output.dir/render, or RUN_DIR/render with --from)");
   cmd->add_option("--size", args->size, "Image size WIDTHxHEIGHT (default 800x600)");
   cmd->add_option("--every", args->every, "Draw every Nth frame (default 5; the last frame always)")
       ->check(CLI::Range(1, 1000000));

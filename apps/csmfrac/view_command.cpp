@@ -178,6 +178,10 @@ class Viewer {
 
       glBindFramebuffer(GL_FRAMEBUFFER, 0);
       m_view.frame.linesOnTop = m_showTets;  // the inner tets show through the surface
+      // The object in the middle of what the panel leaves free (the panel
+      // is at the right edge; its width is the last frame's).
+      const float covered = m_showPanel && w > 0 ? std::min(0.6f, m_panelWidth / float(w)) : 0.0f;
+      m_view.camera.centerX = -covered;
       m_painter->paint(*m_world, m_view, fbw, fbh, overlayLines(),
                        m_showTets ? render::Rgb{0.55f, 0.55f, 0.30f} : render::Rgb{0.85f, 0.85f, 0.35f});
       ImGui_ImplOpenGL3_NewFrame();
@@ -398,6 +402,7 @@ class Viewer {
     ImGui::SetNextWindowPos(ImVec2(display.x - 10.0f, 10.0f), ImGuiCond_FirstUseEver, ImVec2(1.0f, 0.0f));
     ImGui::SetNextWindowCollapsed(display.x < 1000.0f, ImGuiCond_FirstUseEver);
     ImGui::Begin("csmfrac", nullptr, ImGuiWindowFlags_AlwaysAutoResize);
+    m_panelWidth = ImGui::IsWindowCollapsed() ? 0.0f : ImGui::GetWindowSize().x + 20.0f;  // and its margins
     ImGui::PushItemWidth(150.0f);
     ImGui::Text("%s   t = %.2f s   step %llu", m_scene.name.c_str(), m_world->time(),
                 static_cast<unsigned long long>(m_world->stepCount()));
@@ -526,6 +531,7 @@ class Viewer {
   render::WorldView m_view;
   LiveSettings m_live;
   bool m_playing = true, m_stepOnce = false, m_showTets = false, m_showClusters = false, m_showPanel = true;
+  float m_panelWidth = 0.0f;  // screen pixels the panel covers at the right, with its margins
   float m_timeScale = 1.0f;
   double m_stepDebt = 0.0, m_fps = 0.0;
   int m_frame = 0;

@@ -39,6 +39,7 @@ Eigen::Matrix4f OrbitCamera::projection(float aspect) const {
   const float t = 1.0f / std::tan(0.5f * fovY * kDegree);
   Eigen::Matrix4f p = Eigen::Matrix4f::Zero();
   p(0, 0) = t / aspect;
+  p(0, 2) = -centerX;  // x_clip += centerX * w_clip (w_clip = -z_view): the target lands at centerX
   p(1, 1) = t;
   p(2, 2) = (farZ + nearZ) / (nearZ - farZ);
   p(2, 3) = 2.0f * farZ * nearZ / (nearZ - farZ);

@@ -16,6 +16,10 @@ struct OrbitCamera {
   float elevation = 22.0f;  // degrees
   float distance = 3.0f;
   float fovY = 35.0f;       // degrees
+  // Where the target appears across the image, in normalized device x (-1
+  // left edge, 0 middle, 1 right edge): a lens shift that leaves room for
+  // a panel at one side without turning the view.
+  float centerX = 0.0f;
 
   Vec3f eye() const;
   Eigen::Matrix4f view() const;

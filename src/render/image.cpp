@@ -1,9 +1,11 @@
 #include "render/image.hpp"
 
+#include <stb_easy_font.h>
 #include <stb_image.h>
 #include <stb_image_write.h>
 
 #include <algorithm>
+#include <cstring>
 
 #include "csmfrac/error.hpp"
 #include "csmfrac/export.hpp"
@@ -43,6 +45,28 @@ Image shrink(const Image& image, int factor) {
             uint8_t(sum / (factor * factor));
       }
   return out;
+}
+
+void drawText(Image& image, int x, int y, const std::string& text, int scale, const uint8_t rgb[3]) {
+  // stb_easy_font gives each glyph as axis-aligned quads of 4 vertices
+  // (x, y, z floats and 4 colour bytes each), in pixels from the origin.
+  std::string printable;
+  for (char c : text) printable += (c >= 32 && c < 127) ? c : '?';
+  std::vector<char> buffer(printable.size() * 270 + 64);  // stb's bound: about 270 bytes a glyph
+  const int quads = stb_easy_font_print(0.0f, 0.0f, printable.data(), nullptr, buffer.data(), int(buffer.size()));
+  for (int q = 0; q < quads; ++q) {
+    float lo[2] = {1e9f, 1e9f}, hi[2] = {-1e9f, -1e9f};
+    for (int v = 0; v < 4; ++v) {
+      float p[2];
+      std::memcpy(p, buffer.data() + (std::size_t(q) * 4 + std::size_t(v)) * 16, sizeof p);
+      for (int k = 0; k < 2; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+    }
+    const int x0 = std::max(0, x + int(lo[0]) * scale), x1 = std::min(image.width, x + int(hi[0]) * scale);
+    const int y0 = std::max(0, y + int(lo[1]) * scale), y1 = std::min(image.height, y + int(hi[1]) * scale);
+    for (int py = y0; py < y1; ++py)
+      for (int px = x0; px < x1; ++px)
+        std::copy_n(rgb, 3, image.rgb.data() + (std::size_t(py) * std::size_t(image.width) + std::size_t(px)) * 3);
+  }
 }
 
 Image contactSheet(const std::vector<Image>& images, int columns, int gap, const uint8_t background[3]) {

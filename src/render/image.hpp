@@ -23,6 +23,11 @@ Image readImage(const std::string& path);
 // `image` shrunk by an integer factor (the mean of each factor x factor block).
 Image shrink(const Image& image, int factor);
 
+// Writes `text` (ASCII) into `image` with its top left corner at (x, y),
+// in stb_easy_font's glyphs (about 6 x 7 pixels a character) magnified by
+// `scale`, in colour `rgb`; what falls outside the image is cut off.
+void drawText(Image& image, int x, int y, const std::string& text, int scale, const uint8_t rgb[3]);
+
 // The images side by side, `columns` per row, with a gap of `gap` pixels in
 // `background` colour; every image must have the size of the first.
 Image contactSheet(const std::vector<Image>& images, int columns, int gap, const uint8_t background[3]);

@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 namespace csmfrac::render {
 
-WorldView defaultView(const World& world, float aimLow) {
+WorldView defaultView(const World& world, float aimLow) { return defaultView(world.restPositions(), aimLow); }
+
+WorldView defaultView(std::span<const Vec3f> rest, float aimLow) {
   WorldView view;
-  const std::span<const Vec3f> rest = world.restPositions();
   view.camera = frameBounds(rest);
   float lo = rest.empty() ? 0.0f : rest[0].y, extent = 0.0f;
   Vec3f a = rest.empty() ? Vec3f{} : rest[0], b = a;
@@ -26,9 +28,29 @@ WorldView defaultView(const World& world, float aimLow) {
   return view;
 }
 
+void followPieces(WorldView& view, float minDistance, std::span<const Vec3f> positions,
+                  const BoundarySurface& surface) {
+  std::map<uint32_t, std::size_t> triangles;  // per piece
+  for (uint32_t p : surface.piece) ++triangles[p];
+  const std::size_t least = surface.triangles.size() / 100;
+  std::vector<Vec3f> points;
+  for (std::size_t i = 0; i < surface.triangles.size(); ++i)
+    if (triangles[surface.piece[i]] > least)
+      for (uint32_t v : surface.triangles[i]) points.push_back(positions[v]);
+  if (points.empty()) return;
+  const OrbitCamera framed = frameBounds(points);
+  view.camera.target = framed.target;
+  view.camera.distance = std::max(minDistance, framed.distance);
+}
+
 void WorldPainter::paint(const World& world, const WorldView& view, int width, int height,
                          const std::vector<Vec3f>& lines, Rgb lineColor) {
-  surfaceVertices(world.positions(), world.surface(), view.surface, m_scratch, m_vertices);
+  paint(world.positions(), world.surface(), view, width, height, lines, lineColor);
+}
+
+void WorldPainter::paint(std::span<const Vec3f> positions, const BoundarySurface& surface, const WorldView& view,
+                         int width, int height, const std::vector<Vec3f>& lines, Rgb lineColor) {
+  surfaceVertices(positions, surface, view.surface, m_scratch, m_vertices);
   m_renderer.draw(m_vertices, view.camera, width, height, view.frame, lines, lineColor);
 }
 

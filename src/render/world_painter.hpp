@@ -1,6 +1,7 @@
 // Draws a World as the renderer and the viewer show it.
 #pragma once
 
+#include <span>
 #include <vector>
 
 #include "csmfrac/world.hpp"
@@ -21,12 +22,25 @@ struct WorldView {
 // falling pieces in a fixed camera's view (the renderer); the viewer,
 // whose user moves the camera, aims at the centre.
 WorldView defaultView(const World& world, float aimLow = 0.3f);
+// The same for a rest shape given by its points (a run read back from files).
+WorldView defaultView(std::span<const Vec3f> rest, float aimLow = 0.3f);
+
+// Turns `view`'s camera to the pieces where they are now: aimed at the
+// centre of the bounds of the surface's pieces (pieces with under 1% of its
+// triangles left out, so a crumb flying off does not pull the view away),
+// from at least `minDistance` (the framing of the rest shape) and far
+// enough to hold those bounds.
+void followPieces(WorldView& view, float minDistance, std::span<const Vec3f> positions,
+                  const BoundarySurface& surface);
 
 class WorldPainter {
  public:
   // Draws into the bound framebuffer (a current GL 3.3 core context needed).
   void paint(const World& world, const WorldView& view, int width, int height,
              const std::vector<Vec3f>& lines = {}, Rgb lineColor = {0.1f, 0.1f, 0.1f});
+  // A surface at `positions` (a frame read back from a run's files).
+  void paint(std::span<const Vec3f> positions, const BoundarySurface& surface, const WorldView& view, int width,
+             int height, const std::vector<Vec3f>& lines = {}, Rgb lineColor = {0.1f, 0.1f, 0.1f});
 
  private:
   SurfaceRenderer m_renderer;

@@ -117,6 +117,10 @@ TEST(AppsCli, RunWritesEveryFileAndTheyAgreeWithSummary) {
     // the 4x1x1 box surface: 2*(4*1 + 4*1 + 1*1) quads = 18 quads = 36 triangles
     EXPECT_EQ(countMatches(obj, std::regex("\nf ")), 36) << name;
     EXPECT_EQ(countMatches(obj, std::regex("\nv ")), 20) << name;
+    // Normals: the box's faces meet at 90 degrees, past the crease angle, so
+    // its 8 corners have 3 each and the 12 other (edge) vertices 2 each.
+    EXPECT_EQ(countMatches(obj, std::regex("\nvn ")), 8 * 3 + 12 * 2) << name;
+    EXPECT_EQ(countMatches(obj, std::regex("\nf [0-9]+//[0-9]+ [0-9]+//[0-9]+ [0-9]+//[0-9]+")), 36) << name;
     EXPECT_NE(obj.find("usemtl surface"), std::string::npos);
     std::snprintf(name, sizeof name, "rest_surface_%05d.obj", frame);
     EXPECT_EQ(countMatches(slurp(dir / "out" / "frames" / name), std::regex("\nf ")), 36) << name;
@@ -215,8 +219,8 @@ TEST(AppsCli, MistypedCommandsAndOptionsGetADidYouMean) {
   fs::path dir = freshDir("did_you_mean");
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"runn scene.json", "unknown command 'runn': did you mean 'run'?"},
-      {"", "a command is required (run, mesh, bench, render, view)"},
-      {"foo", "unknown command 'foo' (the commands are run, mesh, bench, render, view)"},
+      {"", "a command is required (run, mesh, bench, export, render, view)"},
+      {"foo", "unknown command 'foo' (the commands are run, mesh, bench, export, render, view)"},
       {"mesh inf x.node", "unknown command 'mesh inf': did you mean 'mesh info'?"},
       {"mesh", "'mesh' needs a command (info, tetrahedralize)"},
       {"run scene.json --output x", "unknown option '--output': did you mean '--out'?"},
@@ -319,8 +323,6 @@ const char* kOpenCubeObj =
 
 }  // namespace
 
-// -o takes the base name, the .node or the .ele (any case); the message
-// names the two files written, and no others appear.
 // `export --glb` writes a frame of a run already made: the last by
 // default, a chosen one with --frame; and says clearly what it cannot do.
 TEST(AppsCli, ExportWritesAGlbOfARunsFrame) {
@@ -330,8 +332,8 @@ TEST(AppsCli, ExportWritesAGlbOfARunsFrame) {
   ASSERT_EQ(runCli("run " + (dir / "bar.json").string() + " --out " + out + " -q", dir).exitCode, 0);
   CommandResult r = runCli("export " + out + " --glb", dir);
   ASSERT_EQ(r.exitCode, 0) << r.err;
-  EXPECT_EQ(r.out, "csmfrac: frame 12 of " + out + " written to " + out + "/frames/surface_00012.glb\n");
-  EXPECT_EQ(csmfrac::glbProblem(slurp(dir / "out" / "frames" / "surface_00012.glb")), "");
+  EXPECT_EQ(r.out, "csmfrac: frame 12 of " + out + " written to " + out + "/export/surface_00012.glb\n");
+  EXPECT_EQ(csmfrac::glbProblem(slurp(dir / "out" / "export" / "surface_00012.glb")), "");
   r = runCli("export " + out + " --glb --frame 5 -o " + (dir / "five.glb").string(), dir);
   ASSERT_EQ(r.exitCode, 0) << r.err;
   EXPECT_EQ(csmfrac::glbProblem(slurp(dir / "five.glb")), "");
@@ -346,9 +348,11 @@ TEST(AppsCli, ExportWritesAGlbOfARunsFrame) {
   r = runCli("export " + (dir / "nothing").string() + " --glb", dir);
   EXPECT_EQ(r.exitCode, 1);
   EXPECT_NE(r.err.find("nothing: not a run folder"), std::string::npos) << r.err;
-  EXPECT_FALSE(fs::exists(dir / "out" / "frames" / "surface_00007.glb"));
+  EXPECT_FALSE(fs::exists(dir / "out" / "export" / "surface_00007.glb"));
 }
 
+// -o takes the base name, the .node or the .ele (any case); the message
+// names the two files written, and no others appear.
 TEST(AppsCli, MeshTetrahedralizeNamesBothFilesItWrites) {
   const fs::path dir = freshDir("mesh_out_names");
   writeText(dir / "cube.obj", kCubeObj);
@@ -533,6 +537,42 @@ TEST(AppsCli, RenderWritesFramesAndAContactSheet) {
   const csmfrac::render::Image sheet = csmfrac::render::readImage((dir / "out" / "contact_sheet.png").string());
   EXPECT_EQ(sheet.width, 4 * 160 + 5 * 4);
   EXPECT_EQ(sheet.height, 120 + 2 * 4);
+}
+
+// --from draws a run already made, from its files: the frames it wrote
+// (every 5th here, and the last), with labelled sheet tiles; and says so
+// when it is given no run, or a scene as well.
+TEST(AppsCli, RenderFromARunDrawsItsWrittenFrames) {
+  if (const std::string why = noOffscreenGl(); !why.empty()) GTEST_SKIP() << why;
+  const fs::path dir = freshDir("render_from");
+  writeText(dir / "bar.json", kBarScene);  // 12 frames, output every 5
+  const std::string run = (dir / "run").string();
+  ASSERT_EQ(runCli("run " + (dir / "bar.json").string() + " --out " + run + " -q", dir).exitCode, 0);
+  CommandResult r = runCli("render --from " + run + " --every 5 --size 160x120 --no-video --quiet", dir);
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(r.out, "contact sheet: " + run + "/render/contact_sheet.png\n");
+  for (const char* name : {"frame_00005.png", "frame_00010.png", "frame_00012.png"})
+    EXPECT_TRUE(fs::exists(dir / "run" / "render" / name)) << name;
+  EXPECT_FALSE(fs::exists(dir / "run" / "render" / "frame_00000.png"));  // a run writes no frame 0
+  const csmfrac::render::Image sheet = csmfrac::render::readImage((dir / "run" / "render" / "contact_sheet.png").string());
+  EXPECT_EQ(sheet.width, 3 * 160 + 4 * 4);
+  // The label's ink (light grey) is in the top left corner of the first tile.
+  int ink = 0;
+  for (int y = 4; y < 24; ++y)
+    for (int x = 4; x < 120; ++x) ink += sheet.pixel(x, y)[0] == 226 && sheet.pixel(x, y)[2] == 234;
+  EXPECT_GT(ink, 30);
+
+  r = runCli("render --no-video", dir);
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_EQ(r.err, "csmfrac: error: render: give a scene to simulate or --from RUN_DIR to draw, not both or neither\n");
+  r = runCli("render " + (dir / "bar.json").string() + " --from " + run, dir);
+  EXPECT_EQ(r.exitCode, 2);
+  r = runCli("render --from " + run + " --set frames=3", dir);
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.err.find("--set, --frames and --threads do not apply"), std::string::npos) << r.err;
+  r = runCli("render --from " + (dir / "nothing").string(), dir);
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.err.find("nothing: not a run folder"), std::string::npos) << r.err;
 }
 
 TEST(AppsCli, RenderMakesAnMp4WhenFfmpegIsInstalled) {

@@ -2,6 +2,8 @@
 // Where no EGL context can be made the tests are skipped and say why.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <memory>
 
@@ -119,6 +121,27 @@ TEST(RenderOffscreen, CrackFacesShowAfterFracture) {
   const Counts n = classify(draw(world, 320, 240));
   EXPECT_GT(n.crack, n.total / 500);  // crack faces in sight
   EXPECT_GT(n.object, n.total / 100);
+}
+
+// Labels: text in its colour where it was put, magnified, cut at the edge.
+TEST(RenderOffscreen, TextIsDrawnWhereItWasPutAndCutAtTheEdge) {
+  Image image{60, 20, std::vector<uint8_t>(60 * 20 * 3, 255)};
+  const uint8_t ink[3] = {10, 20, 30};
+  drawText(image, 2, 3, "frame 1", 2, ink);
+  int inked = 0, minX = 60, minY = 20;
+  for (int y = 0; y < 20; ++y)
+    for (int x = 0; x < 60; ++x)
+      if (image.pixel(x, y)[2] == 30) {
+        ++inked;
+        minX = std::min(minX, x);
+        minY = std::min(minY, y);
+      }
+  EXPECT_GT(inked, 50);
+  EXPECT_GE(minX, 2);
+  EXPECT_GE(minY, 3);
+  EXPECT_EQ(image.pixel(0, 0)[0], 255);
+  drawText(image, 50, 15, "cut off at the edge", 3, ink);  // no write past the image
+  EXPECT_EQ(image.rgb.size(), 60u * 20u * 3u);
 }
 
 TEST(RenderOffscreen, PngRoundTripAndContactSheet) {

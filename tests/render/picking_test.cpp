@@ -33,6 +33,19 @@ TEST(RenderPicking, CentrePixelLooksAtTheTargetAndPixelsRoundTrip) {
   EXPECT_FALSE(projectToPixel(c, {0, 0, 10}, 640, 480).has_value());  // behind the eye
 }
 
+// The lens shift puts the target at centerX across the image (the viewer's
+// room for its panel), without turning the view, and picking follows it.
+TEST(RenderPicking, TheLensShiftMovesTheTargetAcrossTheImage) {
+  OrbitCamera c = camera();
+  c.centerX = -0.25f;
+  const auto px = projectToPixel(c, c.target, 1280, 800);
+  ASSERT_TRUE(px.has_value());
+  EXPECT_NEAR(px->first, (1.0 - 0.25) * 0.5 * 1280, 1e-3);
+  EXPECT_NEAR(px->second, 400.0, 1e-3);
+  const Ray ray = pixelRay(c, px->first, px->second, 1280, 800);
+  EXPECT_NEAR(norm(ray.direction - Vec3f{0, 0, -1}), 0.0f, 1e-5f);  // still straight at the target
+}
+
 // Orbiting over the top does not roll the picture: the screen's right
 // stays the orbit's right from the horizon to 89 degrees up or down.
 TEST(RenderPicking, NoRollNearThePoles) {
