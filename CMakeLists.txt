@@ -26,6 +26,7 @@ endif()
 option(CSMFRAC_BUILD_TESTS "Build the GoogleTest suite (needs the renderer, the viewer and the tool)"
   ${CSMFRAC_EVERY_PART})
 option(CSMFRAC_BUILD_EXAMPLES "Build the examples and the soak run" ${PROJECT_IS_TOP_LEVEL})
+option(CSMFRAC_BUILD_PYTHON "Build the Python module csmfrac (pybind11, numpy; build/python/)" ${PROJECT_IS_TOP_LEVEL})
 option(CSMFRAC_INSTALL "Install the library, headers, tool and package files with cmake --install"
   ${PROJECT_IS_TOP_LEVEL})
 option(CSMFRAC_WERROR "Treat warnings as errors" OFF)
@@ -38,6 +39,12 @@ if(CSMFRAC_BUILD_TESTS AND NOT (CSMFRAC_BUILD_RENDER AND CSMFRAC_BUILD_VIEWER AN
 endif()
 
 include(GNUInstallDirs)
+# Every Python this build uses (the module, its tests, the code-shape check)
+# is Debian's /usr/bin/python3, the one python3-numpy and pybind11-dev are
+# for, not a pyenv or venv python that is first on the PATH.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python csmfrac builds its module for and tests with")
+endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 if(CSMFRAC_BUILD_TOOL OR CSMFRAC_BUILD_EXAMPLES)
@@ -63,7 +70,6 @@ endif()
 file(GLOB_RECURSE CSMFRAC_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 list(FILTER CSMFRAC_SOURCES EXCLUDE REGEX "/src/render/")  # the rendering library, below
-add_library(csmfrac_lib STATIC ${CSMFRAC_SOURCES})
 # The eight-lane rotation extraction: square roots without errno (so they
 # become one vector instruction; the values are the same), no contraction
 # into FMA (it would round differently from the scalar code), and no
@@ -72,24 +78,42 @@ set_source_files_properties(src/core/rotation_batch.cpp PROPERTIES
   COMPILE_OPTIONS "-fno-math-errno;-ffp-contract=off;-Wno-psabi")
 # TinyGLTF's own code: its warnings are not ours to fix.
 set_source_files_properties(src/io/tinygltf_impl.cpp PROPERTIES COMPILE_OPTIONS "-w")
+# What every build of the library's sources gets: csmfrac_lib, and the
+# position-independent copy the Python module links (below).
+function(csmfrac_library_settings target)
+  target_compile_features(${target} PUBLIC cxx_std_20)  # the public headers use std::span, defaulted ==
+  target_include_directories(${target}
+    PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${TETGEN_INCLUDE_DIR} ${TINYGLTF_INCLUDE_DIR})
+  target_compile_definitions(${target} PRIVATE TETLIBRARY)
+  # No fused multiply-add contraction anywhere (on a target with FMA it
+  # would round differently from the eight-lane rotations and break
+  # bit-identity between the sweeps' paths; on baseline x86-64 it changes
+  # nothing).
+  target_compile_options(${target} PRIVATE -ffp-contract=off)
+  # Header-only and build-only dependencies stay out of the installed
+  # target; TetGen, OpenMP and zlib are what a program linking the static
+  # library needs (csmfracConfig.cmake finds OpenMP and zlib again).
+  target_link_libraries(${target}
+    PUBLIC OpenMP::OpenMP_CXX ${TETGEN_LIBRARY} ZLIB::ZLIB
+    PRIVATE $<BUILD_INTERFACE:csmfrac_warnings> $<BUILD_INTERFACE:Eigen3::Eigen>
+            $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+endfunction()
+add_library(csmfrac_lib STATIC ${CSMFRAC_SOURCES})
 set_target_properties(csmfrac_lib PROPERTIES OUTPUT_NAME csmfrac EXPORT_NAME csmfrac)
 add_library(csmfrac::csmfrac ALIAS csmfrac_lib)
-target_compile_features(csmfrac_lib PUBLIC cxx_std_20)  # the public headers use std::span, defaulted ==
-target_include_directories(csmfrac_lib
-  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${TETGEN_INCLUDE_DIR} ${TINYGLTF_INCLUDE_DIR})
-target_compile_definitions(csmfrac_lib PRIVATE TETLIBRARY)
-# No fused multiply-add contraction anywhere (on a target with FMA it would
-# round differently from the eight-lane rotations and break bit-identity
-# between the sweeps' paths; on baseline x86-64 it changes nothing).
-target_compile_options(csmfrac_lib PRIVATE -ffp-contract=off)
-# Header-only and build-only dependencies stay out of the installed
-# target; TetGen, OpenMP and zlib are what a program linking the static
-# library needs (csmfracConfig.cmake finds OpenMP and zlib again).
-target_link_libraries(csmfrac_lib
-  PUBLIC OpenMP::OpenMP_CXX ${TETGEN_LIBRARY} ZLIB::ZLIB
-  PRIVATE $<BUILD_INTERFACE:csmfrac_warnings> $<BUILD_INTERFACE:Eigen3::Eigen>
-          $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+csmfrac_library_settings(csmfrac_lib)
+# The Python module is a shared object, so it links a position-independent
+# build of the same sources. The library itself is not built so, to keep
+# the executables' code as it was measured: one -fPIC
+# -fno-semantic-interposition build ran cube_pull at 12.2 ms/frame against
+# 9.7 (docs/performance.md); this plain -fPIC copy measured the same as the
+# library.
+if(CSMFRAC_BUILD_PYTHON)
+  add_library(csmfrac_pic STATIC EXCLUDE_FROM_ALL ${CSMFRAC_SOURCES})
+  set_target_properties(csmfrac_pic PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  csmfrac_library_settings(csmfrac_pic)
+endif()
 
 # Rendering (offscreen through EGL, and the viewer): OpenGL 3.3 core from
 # glvnd's libOpenGL, EGL, stb's image writer (Debian's libstb).
@@ -254,6 +278,10 @@ endif()
 # Fuzzing (fuzz/README.md): replaying the fuzz corpora is part of the test
 # suite in every build; -DCSMFRAC_FUZZ=ON (clang; `make fuzz`) adds the
 # libFuzzer targets themselves.
+if(CSMFRAC_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+
 option(CSMFRAC_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 if(CSMFRAC_BUILD_TESTS OR CSMFRAC_FUZZ)
   add_subdirectory(fuzz)

@@ -16,6 +16,8 @@ packages=(
   # the code-shape check in the test suite (scripts/check-code-shape.py) and
   # the stress suite (scripts/stress.py)
   python3
+  # the Python module (python/, docs/python.md) and its tests and example
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib
 )
 # `--plot`: also what scripts/plot-bench.py needs (make bench).
 # `--video`: also ffmpeg, for the MP4 of `csmfrac render` (PNGs and the

@@ -32,8 +32,9 @@ cc -O1 -c "$here/keep_libraries_loaded.c" -o "$keep"
 link_flags="$flags $keep -Wl,--export-dynamic-symbol=dlclose"
 
 # soak_short takes about 11 s in a release build and 3 to 5 minutes under
-# ASan on 2 busy cores: its limit is raised to 30 minutes here.
-cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCSMFRAC_SOAK_TEST_TIMEOUT=1800 \
+# ASan on 2 busy cores: its limit is raised to 30 minutes here. No Python
+# module: an instrumented one cannot be loaded by Debian's plain python3.
+cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCSMFRAC_SOAK_TEST_TIMEOUT=1800 -DCSMFRAC_BUILD_PYTHON=OFF \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$link_flags" -DCMAKE_SHARED_LINKER_FLAGS="$flags"
 cmake --build "$build" -j "$jobs"
 cd "$build"

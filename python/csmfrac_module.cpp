@@ -1,0 +1,326 @@
+// The Python module `csmfrac` (pybind11): scenes, worlds built from a
+// scene or from numpy arrays, stepping, the state as numpy views (no
+// copies), the surface with stable piece ids, fracture events, pieces,
+// grabs, live settings, and the run and file writers. Errors are
+// csmfrac.Error with the library's one-line message. docs/python.md.
+#include <pybind11/functional.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <string>
+#include <vector>
+
+#include "csmfrac/error.hpp"
+#include "csmfrac/export.hpp"
+#include "csmfrac/run.hpp"
+#include "csmfrac/scene.hpp"
+#include "csmfrac/world.hpp"
+
+namespace py = pybind11;
+using namespace csmfrac;
+
+namespace {
+
+// A read-only (n, 3) float32 view of `data` that keeps `owner` alive. It is
+// valid until the world's next step (a cut may move the arrays).
+py::array vec3View(std::span<const Vec3f> data, py::handle owner) {
+  static_assert(sizeof(Vec3f) == 3 * sizeof(float));
+  py::array view(py::dtype::of<float>(), {py::ssize_t(data.size()), py::ssize_t(3)},
+                 {py::ssize_t(sizeof(Vec3f)), py::ssize_t(sizeof(float))}, reinterpret_cast<const float*>(data.data()),
+                 owner);
+  view.attr("flags").attr("writeable") = false;
+  return view;
+}
+
+template <typename T>
+py::array scalarView(std::span<const T> data, py::handle owner) {
+  py::array view(py::dtype::of<T>(), {py::ssize_t(data.size())}, {py::ssize_t(sizeof(T))}, data.data(), owner);
+  view.attr("flags").attr("writeable") = false;
+  return view;
+}
+
+py::tuple vec3(const Vec3d& v) { return py::make_tuple(v.x, v.y, v.z); }
+py::tuple vec3(const Vec3f& v) { return py::make_tuple(v.x, v.y, v.z); }
+
+py::dict eventDict(const FractureEvent& e) {
+  py::dict d;
+  d["step"] = e.step;
+  d["time"] = e.timeSeconds;
+  d["piece"] = e.piece;
+  d["new_pieces"] = e.newPieces;
+  d["center_vertex"] = e.centerVertex;
+  d["lambda_max"] = e.lambdaMax;
+  d["normal"] = vec3(e.restNormal);
+  d["point"] = vec3(e.restPoint);
+  d["tets_cut"] = e.tetsCut;
+  d["tets_added"] = e.tetsAdded;
+  d["vertices_added"] = e.verticesAdded;
+  d["crack_faces"] = e.crackFaces;
+  d["along_faces"] = e.alongFaces;
+  return d;
+}
+
+py::dict pieceDict(const PieceInfo& p) {
+  py::dict d;
+  d["id"] = p.id;
+  d["number"] = p.piece;
+  d["vertices"] = p.vertices;
+  d["mass"] = p.mass;
+  d["center_of_mass"] = vec3(p.centerOfMass);
+  d["linear_velocity"] = vec3(p.linearVelocity);
+  d["angular_velocity"] = vec3(p.angularVelocity);
+  d["bounds_min"] = vec3(p.boundsMin);
+  d["bounds_max"] = vec3(p.boundsMax);
+  d["held"] = p.held;
+  return d;
+}
+
+// The settings enums by the names scene files use ("gauss_seidel", "multi").
+template <typename E>
+E enumNamed(const std::string& name, std::initializer_list<E> values, const char* what) {
+  std::string known;
+  for (E e : values) {
+    if (name == toString(e)) return e;
+    known += std::string(known.empty() ? "" : ", ") + toString(e);
+  }
+  throw Error(ErrorKind::Usage, std::string(what) + ": \"" + name + "\" is not one of " + known);
+}
+
+Vec3f toVec3f(const std::array<double, 3>& a) { return {float(a[0]), float(a[1]), float(a[2])}; }
+
+// The world settings a scene's JSON keys give ("material", "solver",
+// "fracture", "handles"), read and checked by the scene reader itself.
+WorldSettings settingsFromDict(const py::object& settings) {
+  if (settings.is_none()) return WorldSettings{};
+  py::dict keys = py::dict(settings);
+  for (const auto& [key, value] : keys) {
+    const std::string k = py::str(key);
+    if (k != "material" && k != "solver" && k != "fracture" && k != "handles")
+      throw Error(ErrorKind::Usage, "World.from_arrays: settings key \"" + k +
+                                        "\" is not one of material, solver, fracture, handles");
+  }
+  keys = py::dict(keys);
+  keys["mesh"] = py::dict(py::arg("generator") = "single_tet");
+  const std::string text = py::str(py::module_::import("json").attr("dumps")(keys));
+  return parseScene(text, "settings", ".").world;
+}
+
+World worldFromArrays(const py::array_t<double, py::array::c_style | py::array::forcecast>& vertices,
+                      const py::array_t<int64_t, py::array::c_style | py::array::forcecast>& tets,
+                      const py::object& settings, double density) {
+  if (vertices.ndim() != 2 || vertices.shape(1) != 3)
+    throw Error(ErrorKind::Usage, "World.from_arrays: vertices must have shape (n, 3)");
+  if (tets.ndim() != 2 || tets.shape(1) != 4) throw Error(ErrorKind::Usage, "World.from_arrays: tets must have shape (m, 4)");
+  RawTetMesh raw;
+  raw.source = "arrays";
+  const auto v = vertices.unchecked<2>();
+  for (py::ssize_t i = 0; i < v.shape(0); ++i) raw.points.push_back({v(i, 0), v(i, 1), v(i, 2)});
+  const auto t = tets.unchecked<2>();
+  for (py::ssize_t i = 0; i < t.shape(0); ++i) {
+    Tet tet{};
+    for (int k = 0; k < 4; ++k) {
+      const int64_t id = t(i, k);
+      if (id < 0 || id >= int64_t(raw.points.size()))
+        throw Error(ErrorKind::Mesh, "arrays: tet " + std::to_string(i) + " names vertex " + std::to_string(id) +
+                                         ", not in 0.." + std::to_string(raw.points.size() - 1));
+      tet[std::size_t(k)] = uint32_t(id);
+    }
+    raw.tets.push_back(tet);
+  }
+  WorldSettings s = settingsFromDict(settings);
+  s.material.density = density;
+  return World(buildTetMesh(raw, density), s);
+}
+
+py::dict surfaceDict(const World& world) {
+  const BoundarySurface& s = world.surface();
+  py::array_t<uint32_t> triangles({py::ssize_t(s.triangles.size()), py::ssize_t(3)});
+  py::array_t<uint32_t> pieces(py::ssize_t(s.piece.size()));
+  py::array_t<bool> crack(py::ssize_t(s.tags.size()));
+  auto tri = triangles.mutable_unchecked<2>();
+  auto piece = pieces.mutable_unchecked<1>();
+  auto isCrack = crack.mutable_unchecked<1>();
+  for (std::size_t i = 0; i < s.triangles.size(); ++i) {
+    for (int k = 0; k < 3; ++k) tri(py::ssize_t(i), k) = s.triangles[i][std::size_t(k)];
+    piece(py::ssize_t(i)) = s.piece[i];
+    isCrack(py::ssize_t(i)) = s.tags[i] == FaceTag::Crack;
+  }
+  py::dict d;
+  d["triangles"] = triangles;
+  d["piece"] = pieces;
+  d["crack"] = crack;
+  return d;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(csmfrac, m) {
+  m.doc() = "csmfrac: real-time fracture of elastic solids with Clustered Shape Matching (docs/python.md)";
+  static py::exception<Error> error(m, "Error");
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const Error& e) {
+      error(e.what());
+    }
+  });
+
+  py::class_<Scene>(m, "Scene")
+      .def_readonly("name", &Scene::name)
+      .def_readonly("description", &Scene::description)
+      .def_readonly("frames", &Scene::frames)
+      .def_readonly("path", &Scene::path)
+      .def_property_readonly("output_dir", [](const Scene& s) { return s.output.dir; })
+      .def_property_readonly("dt", [](const Scene& s) { return s.world.solver.dtSeconds; })
+      .def_property_readonly("substeps", [](const Scene& s) { return s.world.solver.substeps; });
+  m.def("load_scene", &loadScene, py::arg("path"), py::arg("overrides") = std::vector<std::string>{},
+        "Reads and checks a scene file; overrides are \"key.path=value\" as for --set.");
+
+  py::class_<LiveSettings>(m, "LiveSettings")
+      .def(py::init<>())
+      .def_readwrite("alpha", &LiveSettings::alpha)
+      .def_readwrite("iterations", &LiveSettings::iterations)
+      .def_readwrite("threads", &LiveSettings::threads)
+      .def_readwrite("fracture", &LiveSettings::fracture)
+      .def_readwrite("threshold", &LiveSettings::threshold)
+      .def_property(
+          "sweep", [](const LiveSettings& l) { return std::string(toString(l.sweep)); },
+          [](LiveSettings& l, const std::string& name) {
+            l.sweep = enumNamed(name, {SweepType::GaussSeidel, SweepType::Jacobi, SweepType::ColoredGaussSeidel}, "sweep");
+          })
+      .def_property(
+          "mode", [](const LiveSettings& l) { return std::string(toString(l.mode)); },
+          [](LiveSettings& l, const std::string& name) {
+            l.mode = enumNamed(name, {FractureMode::Thesis, FractureMode::Multi}, "mode");
+          });
+
+  py::class_<World>(m, "World")
+      .def_static(
+          "from_scene", [](const Scene& scene) { return makeSceneWorld(scene); }, py::arg("scene"),
+          "The world a scene describes (its mesh loaded and built).")
+      .def_static("from_arrays", &worldFromArrays, py::arg("vertices"), py::arg("tets"),
+                  py::arg("settings") = py::none(), py::arg("density") = 1000.0,
+                  "A world from an (n, 3) vertex array and an (m, 4) tet array; settings holds a scene's "
+                  "\"material\", \"solver\", \"fracture\" and \"handles\" keys (docs/scenes.md).")
+      .def("step", &World::step, py::call_guard<py::gil_scoped_release>(), "One time step.")
+      .def("step_frame", &World::stepFrame, py::call_guard<py::gil_scoped_release>(),
+           "One output frame: solver.substeps steps.")
+      .def_property_readonly("time", &World::time)
+      .def_property_readonly(
+          "last_frame_ms",
+          [](const World& w) {
+            double ms = 0.0;
+            for (double stage : w.lastFrameProfile().stageMs) ms += stage;
+            return ms;
+          },
+          "Milliseconds the last step_frame spent in its stages, measured inside the library")
+      .def_property_readonly("step_count", &World::stepCount)
+      .def_property_readonly("positions", [](py::object self) { return vec3View(self.cast<const World&>().positions(), self); },
+                             "(n, 3) float32, read-only, no copy; valid until the next step")
+      .def_property_readonly("velocities", [](py::object self) { return vec3View(self.cast<const World&>().velocities(), self); })
+      .def_property_readonly("rest_positions",
+                             [](py::object self) { return vec3View(self.cast<const World&>().restPositions(), self); })
+      .def_property_readonly("vertex_valid", [](py::object self) {
+        const TetMesh& mesh = self.cast<const World&>().mesh();
+        return scalarView<uint8_t>(mesh.vertexValid, self);
+      })
+      .def_property_readonly("vertex_pieces",
+                             [](py::object self) { return scalarView<uint32_t>(self.cast<const World&>().vertexPieces(), self); })
+      .def_property_readonly("piece_ids", [](py::object self) { return scalarView<uint32_t>(self.cast<const World&>().pieceIds(), self); })
+      .def_property_readonly("piece_count", &World::pieceCount)
+      .def("surface", &surfaceDict, "The boundary: triangles (k, 3), piece (stable ids) and crack (bool) per triangle.")
+      .def("pieces", [](const World& w) {
+        py::list out;
+        for (const PieceInfo& p : w.pieces()) out.append(pieceDict(p));
+        return out;
+      })
+      .def("piece_history", [](const World& w) {
+        py::list out;
+        for (const PieceRecord& r : w.pieceHistory()) {
+          py::dict d;
+          d["id"] = r.id;
+          d["parent"] = r.parent == kInvalidIndex ? py::object(py::none()) : py::object(py::int_(r.parent));
+          d["born_step"] = r.bornStep;
+          d["broken_step"] = r.brokenStep;
+          out.append(d);
+        }
+        return out;
+      })
+      .def("piece_number", &World::pieceNumber, py::arg("id"))
+      .def(
+          "fracture_events",
+          [](const World& w, std::size_t since) {
+            py::list out;
+            const std::vector<FractureEvent>& log = w.fractureLog();
+            for (std::size_t i = since; i < log.size(); ++i) out.append(eventDict(log[i]));
+            return out;
+          },
+          py::arg("since") = 0, "Fracture events from number `since` on (a queue: keep how many you read).")
+      .def(
+          "set_fracture_listener",
+          [](World& w, py::object listener) {
+            if (listener.is_none()) return w.setFractureListener({});
+            w.setFractureListener([listener](const FractureEvent& e) {
+              py::gil_scoped_acquire gil;
+              listener(eventDict(e));
+            });
+          },
+          py::arg("listener"), "Called with each event (a dict) at the end of its step; None removes it.")
+      .def(
+          "grab",
+          [](World& w, const std::vector<uint32_t>& vertices, const std::vector<std::array<double, 3>>& targets) {
+            std::vector<Vec3f> t;
+            for (const auto& a : targets) t.push_back(toVec3f(a));
+            w.grab(vertices, t);
+          },
+          py::arg("vertices"), py::arg("targets"))
+      .def("release_grab", &World::releaseGrab)
+      .def(
+          "set_vertex_velocity",
+          [](World& w, uint32_t v, const std::array<double, 3>& vel) { w.setVertexVelocity(v, toVec3f(vel)); },
+          py::arg("vertex"), py::arg("velocity"))
+      .def(
+          "add_piece_impulse",
+          [](World& w, uint32_t piece, const std::array<double, 3>& j, const std::array<double, 3>& at) {
+            w.addPieceImpulse(piece, {j[0], j[1], j[2]}, {at[0], at[1], at[2]});
+          },
+          py::arg("piece"), py::arg("impulse"), py::arg("point"))
+      .def("live_settings", &World::liveSettings)
+      .def("set_live_settings", &World::setLiveSettings, py::arg("settings"))
+      .def("state_hash", [](const World& w) { return stateHashText(w.stateHash()); })
+      .def(
+          "write_obj",
+          [](const World& w, const std::string& path) {
+            writeFileAtomic(path, surfaceObjText(w.surface(), w.positions(), "", "csmfrac (Python)"));
+          },
+          py::arg("path"))
+      .def(
+          "write_glb",
+          [](const World& w, const std::string& path) {
+            writeFileAtomic(path, surfaceGlb(w.surface(), w.positions(), "csmfrac (Python)"));
+          },
+          py::arg("path"))
+      .def(
+          "write_vtu",
+          [](const World& w, const std::string& path) {
+            writeFileAtomic(path, tetsVtuText(w.mesh(), w.positions(), w.velocities(), w.tetPieceIds(), VtuEncoding::Binary));
+          },
+          py::arg("path"));
+
+  m.def(
+      "run_scene",
+      [](const Scene& scene, const std::string& out) {
+        RunOptions options;
+        options.outDir = out;
+        RunSummary s;
+        {
+          py::gil_scoped_release release;
+          s = runScene(scene, options);
+        }
+        return py::module_::import("json").attr("loads")(summaryJsonText(s));
+      },
+      py::arg("scene"), py::arg("out") = "", "Runs a scene as `csmfrac run` does; returns summary.json as a dict.");
+  m.def("glb_problem", [](const py::bytes& b) { return glbProblem(std::string(b)); }, py::arg("data"),
+        "The first way GLB bytes break the glTF 2.0 specification, or \"\".");
+}

@@ -1,0 +1,138 @@
+"""The Python module: scenes, worlds from arrays, numpy views, pieces and
+events, grabs, live settings, writers, and errors as csmfrac.Error."""
+import json
+import os
+import pathlib
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import csmfrac
+
+SOURCE = pathlib.Path(os.environ.get("CSMFRAC_SOURCE_DIR", pathlib.Path(__file__).resolve().parents[2]))
+CUBE_PULL = str(SOURCE / "scenes" / "cube_pull.json")
+
+
+def box(n=2, size=1.0):
+    """An n x n x n grid of cubes of 6 tets each, as numpy arrays."""
+    g = np.linspace(0.0, size, n + 1)
+    pts = np.array([[x, y, z] for z in g for y in g for x in g])
+    idx = lambda i, j, k: i + (n + 1) * (j + (n + 1) * k)
+    tets = []
+    for k in range(n):
+        for j in range(n):
+            for i in range(n):
+                c = [idx(i + a, j + b, k + d) for d in (0, 1) for b in (0, 1) for a in (0, 1)]
+                # Six tets around the cube's 0-7 diagonal, all positive.
+                for p, q in ((1, 3), (3, 2), (2, 6), (6, 4), (4, 5), (5, 1)):
+                    tets.append([c[0], c[p], c[q], c[7]])
+    return pts, np.array(tets)
+
+
+def test_scene_world_steps_and_views_without_copies():
+    scene = csmfrac.load_scene(CUBE_PULL, ["frames=10"])
+    assert scene.name == "cube_pull" and scene.frames == 10
+    world = csmfrac.World.from_scene(scene)
+    pos = world.positions
+    assert pos.shape == (495, 3) and pos.dtype == np.float32
+    assert not pos.flags.writeable and not pos.flags.owndata  # a view of the world's memory
+    assert np.shares_memory(world.positions, pos)
+    rest = world.rest_positions.copy()
+    for _ in range(5):
+        world.step_frame()
+    assert world.step_count == 5 and world.time == pytest.approx(5 / 60)
+    moved = np.abs(world.positions - rest).max()
+    assert 0.01 < moved < 0.5  # the handles pulled it
+    assert world.velocities.shape == (world.positions.shape[0], 3)
+    with pytest.raises(ValueError):
+        world.positions[0, 0] = 1.0  # read-only
+
+
+def test_cube_pull_breaks_with_stable_ids_events_and_a_listener():
+    world = csmfrac.World.from_scene(csmfrac.load_scene(CUBE_PULL))
+    heard = []
+    world.set_fracture_listener(heard.append)
+    for _ in range(300):
+        world.step_frame()
+    events = world.fracture_events()
+    assert len(events) >= 2 and len(heard) == len(events)
+    breaks = [e for e in events if e["new_pieces"]]
+    assert len(breaks) == 2
+    history = world.piece_history()
+    assert len(history) == 5 and history[0]["parent"] is None
+    for e in breaks:
+        for child in e["new_pieces"]:
+            assert history[child]["parent"] == e["piece"]
+    assert world.piece_count == 3
+    surface = world.surface()
+    assert set(np.unique(surface["piece"])) == set(world.piece_ids.tolist())
+    assert surface["triangles"].shape[1] == 3 and surface["crack"].any()
+    pieces = world.pieces()
+    assert sorted(p["id"] for p in pieces) == sorted(world.piece_ids.tolist())
+    assert sum(p["mass"] for p in pieces) == pytest.approx(1000.0, rel=1e-4)
+    assert world.fracture_events(since=len(events)) == []  # the queue: read from where you left off
+
+
+def test_world_from_arrays_with_settings_grab_and_live_settings():
+    pts, tets = box(2)
+    world = csmfrac.World.from_arrays(pts, tets, {"solver": {"gravity": [0, 0, 0]}, "fracture": {"enabled": False}})
+    assert world.positions.shape == (27, 3)
+    assert np.allclose(world.rest_positions, pts)
+    live = world.live_settings()
+    live.iterations = 20
+    live.sweep = "jacobi"
+    world.set_live_settings(live)
+    assert world.live_settings().iterations == 20 and world.live_settings().sweep == "jacobi"
+    corner = int(np.argmax(pts.sum(axis=1)))
+    world.grab([corner], [[1.2, 1.2, 1.2]])
+    for _ in range(10):
+        world.step()
+    assert np.allclose(world.positions[corner], [1.2, 1.2, 1.2], atol=1e-5)
+    world.release_grab()
+    world.set_vertex_velocity(0, [0.0, 0.0, 1.0])
+    assert world.velocities[0, 2] == pytest.approx(1.0)
+
+
+def test_errors_are_csmfrac_errors_with_the_librarys_message(tmp_path):
+    with pytest.raises(csmfrac.Error, match="no_such.json"):
+        csmfrac.load_scene(str(tmp_path / "no_such.json"))
+    with pytest.raises(csmfrac.Error, match=r"solver\.sweep"):
+        csmfrac.load_scene(CUBE_PULL, ["solver.sweep=pbd"])
+    pts, tets = box(1)
+    with pytest.raises(csmfrac.Error, match="tet 0 names vertex 99"):
+        csmfrac.World.from_arrays(pts, np.array([[0, 1, 2, 99]]))
+    with pytest.raises(csmfrac.Error, match="settings key \"output\""):
+        csmfrac.World.from_arrays(pts, tets, {"output": {}})
+    with pytest.raises(csmfrac.Error, match=r"material\.alpha"):
+        csmfrac.World.from_arrays(pts, tets, {"material": {"alpha": 7}})
+    world = csmfrac.World.from_arrays(pts, tets)
+    live = world.live_settings()
+    with pytest.raises(csmfrac.Error, match="\"pbd\" is not one of"):
+        live.sweep = "pbd"
+    with pytest.raises(csmfrac.Error, match="vertex 1000 does not exist"):
+        world.grab([1000], [[0, 0, 0]])
+
+
+def test_writers_and_run_scene(tmp_path):
+    world = csmfrac.World.from_scene(csmfrac.load_scene(CUBE_PULL))
+    world.write_obj(str(tmp_path / "a.obj"))
+    world.write_glb(str(tmp_path / "a.glb"))
+    world.write_vtu(str(tmp_path / "a.vtu"))
+    assert (tmp_path / "a.obj").read_text().count("\no piece_0") == 1
+    assert csmfrac.glb_problem((tmp_path / "a.glb").read_bytes()) == ""
+    assert b"vtkZLibDataCompressor" in (tmp_path / "a.vtu").read_bytes()
+    summary = csmfrac.run_scene(csmfrac.load_scene(CUBE_PULL, ["frames=5", "output.vtu=false"]), str(tmp_path / "run"))
+    assert summary["frames"] == 5 and summary["pieces"] == 1
+    assert json.loads((tmp_path / "run" / "summary.json").read_text())["state_hash"] == summary["state_hash"]
+
+
+def test_the_example_tears_a_cube_and_saves_a_picture(tmp_path):
+    pytest.importorskip("matplotlib")
+    out = tmp_path / "tear.png"
+    result = subprocess.run([sys.executable, str(SOURCE / "examples" / "tear_cube.py"), str(out)],
+                            capture_output=True, text=True, env=dict(os.environ), timeout=300)
+    assert result.returncode == 0, result.stderr
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert "3 pieces" in result.stdout
