@@ -32,8 +32,11 @@ void requireWritableFolder(const std::string& path);
 // The boundary as OBJ: the used vertices at `positions`, then one
 // "o piece_K" block per piece with "usemtl surface" and "usemtl fracture"
 // groups. `mtllib` (may be empty) names a material library to reference.
+// `normals`: shading normals ("vn", faces as "f v//vn"), smooth within the
+// renderer's crease angle and flat on cracks, each distinct one (to three
+// decimals) written once.
 std::string surfaceObjText(const BoundarySurface& surface, std::span<const Vec3f> positions,
-                           const std::string& mtllib, const std::string& comment);
+                           const std::string& mtllib, const std::string& comment, bool normals = true);
 
 // The boundary as binary glTF 2.0 (GLB): one node per piece, named
 // "piece_K" after `surface.piece` (the stable id, also in the node's extras
@@ -73,7 +76,7 @@ std::string surfaceMtlText();
 
 // How a VTU frame holds its arrays (the scene's output.format): Binary
 // puts them in the appended section, zlib-compressed in VTK's block layout
-// (what ParaView reads fastest, and about a tenth of the size); Ascii as
+// (what ParaView reads fastest, and under a third of the size); Ascii as
 // text in the XML.
 enum class VtuEncoding { Binary, Ascii };
 

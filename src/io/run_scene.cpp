@@ -129,7 +129,7 @@ class RunFiles {
                       surfaceObjText(surface, world.positions(), "../materials.mtl", comment));
     if (scene.output.restObj)
       writeFileAtomic((m_framesDir / frameName("rest_surface", frame, "obj")).string(),
-                      surfaceObjText(surface, world.restPositions(), "../materials.mtl", comment + " (rest)"));
+                      surfaceObjText(surface, world.restPositions(), "../materials.mtl", comment + " (rest)", false));
     if (scene.output.glb)
       writeFileAtomic((m_framesDir / frameName("surface", frame, "glb")).string(),
                       surfaceGlb(surface, world.positions(), comment));

@@ -73,7 +73,10 @@ void appendCompressed(std::string& out, const std::vector<unsigned char>& bytes)
     const std::size_t from = b * kBlockBytes, size = std::min(kBlockBytes, bytes.size() - from);
     uLongf packed = compressBound(uLong(size));
     std::string block(packed, '\0');
-    if (compress2(reinterpret_cast<Bytef*>(block.data()), &packed, bytes.data() + from, uLong(size), 6) != Z_OK)
+    // The fastest level: it writes cube_pull's frames 2x faster than level 6,
+    // for 4% more bytes (docs/performance.md).
+    const int level = Z_BEST_SPEED;
+    if (compress2(reinterpret_cast<Bytef*>(block.data()), &packed, bytes.data() + from, uLong(size), level) != Z_OK)
       throw Error(ErrorKind::Io, "VTU: zlib could not compress a block");
     header.push_back(packed);
     data.append(block.data(), packed);

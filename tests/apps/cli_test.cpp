@@ -117,13 +117,16 @@ TEST(AppsCli, RunWritesEveryFileAndTheyAgreeWithSummary) {
     // the 4x1x1 box surface: 2*(4*1 + 4*1 + 1*1) quads = 18 quads = 36 triangles
     EXPECT_EQ(countMatches(obj, std::regex("\nf ")), 36) << name;
     EXPECT_EQ(countMatches(obj, std::regex("\nv ")), 20) << name;
-    // Normals: the box's faces meet at 90 degrees, past the crease angle, so
-    // its 8 corners have 3 each and the 12 other (edge) vertices 2 each.
-    EXPECT_EQ(countMatches(obj, std::regex("\nvn ")), 8 * 3 + 12 * 2) << name;
+    // Normals (the pulled bar's faces are nearly flat: a few dozen, far
+    // fewer than its 108 corners; ObjOutput.AFlatFacesCornersShareOneNormal
+    // counts them at rest).
+    EXPECT_GE(countMatches(obj, std::regex("\nvn ")), 6) << name;
+    EXPECT_LE(countMatches(obj, std::regex("\nvn ")), 60) << name;
     EXPECT_EQ(countMatches(obj, std::regex("\nf [0-9]+//[0-9]+ [0-9]+//[0-9]+ [0-9]+//[0-9]+")), 36) << name;
     EXPECT_NE(obj.find("usemtl surface"), std::string::npos);
     std::snprintf(name, sizeof name, "rest_surface_%05d.obj", frame);
     EXPECT_EQ(countMatches(slurp(dir / "out" / "frames" / name), std::regex("\nf ")), 36) << name;
+    EXPECT_EQ(countMatches(slurp(dir / "out" / "frames" / name), std::regex("\nvn ")), 0) << name;  // none at rest
     std::snprintf(name, sizeof name, "tets_%05d.vtu", frame);
     std::string vtu = slurp(dir / "out" / "frames" / name);
     EXPECT_NE(vtu.find("NumberOfPoints=\"20\" NumberOfCells=\"24\""), std::string::npos) << name;

@@ -198,6 +198,21 @@ TEST(Gltf, AFaceOfNoAreaStillGetsUnitNormals) {
   EXPECT_EQ(glbProblem(surfaceGlb(s, pos, "")), "");
 }
 
+// The OBJ's normals: a box's faces meet past the crease angle, so each face
+// is flat and its corners share its one normal, written once: six in all.
+TEST(ObjOutput, AFlatFacesCornersShareOneNormal) {
+  const TetMesh mesh = test::gridBox({0, 0, 0}, {1, 1, 1}, 2, 2, 2);
+  const BoundarySurface surface = extractBoundary(mesh);
+  const std::string obj = surfaceObjText(surface, mesh.restPos, "", "");
+  std::size_t normals = 0;
+  for (std::size_t at = obj.find("\nvn "); at != std::string::npos; at = obj.find("\nvn ", at + 1)) ++normals;
+  EXPECT_EQ(normals, 6u);
+  EXPECT_NE(obj.find("\nvn 0.000 0.000 1.000\n"), std::string::npos);
+  EXPECT_NE(obj.find("\nvn -1.000 0.000 0.000\n"), std::string::npos);
+  EXPECT_EQ(obj.find("-0.000"), std::string::npos);  // -0 is written as 0, so equal directions print alike
+  EXPECT_EQ(surfaceObjText(surface, mesh.restPos, "", "", false).find("vn "), std::string::npos);
+}
+
 TEST(Gltf, AnEmptySurfaceIsAValidFileWithNoNodes) {
   const std::string glb = surfaceGlb(BoundarySurface{}, {}, "");
   EXPECT_EQ(glbProblem(glb), "");
