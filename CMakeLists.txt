@@ -42,7 +42,7 @@ include(GNUInstallDirs)
 # Every Python this build uses (the module, its tests, the code-shape check)
 # is Debian's /usr/bin/python3, the one python3-numpy and pybind11-dev are
 # for, not a pyenv or venv python that is first on the PATH.
-if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+if(PROJECT_IS_TOP_LEVEL AND NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python csmfrac builds its module for and tests with")
 endif()
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

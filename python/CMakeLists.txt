@@ -2,8 +2,14 @@
 # (pybind11-dev), built for Debian's /usr/bin/python3 with numpy, into
 # build/python/ (PYTHONPATH=build/python python3 -c "import csmfrac").
 # (The top-level CMakeLists.txt points Python3_EXECUTABLE at /usr/bin/python3.)
-find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
-find_package(pybind11 2.6 CONFIG REQUIRED)
+# Without them the rest builds, and says what the module needs.
+find_package(Python3 COMPONENTS Interpreter Development.Module)
+find_package(pybind11 2.6 CONFIG QUIET)
+if(NOT Python3_Development.Module_FOUND OR NOT pybind11_FOUND)
+  message(WARNING "csmfrac: the Python module is not built: it needs python3-dev and pybind11-dev "
+    "(bash scripts/install-deps.sh installs them; -DCSMFRAC_BUILD_PYTHON=OFF silences this)")
+  return()
+endif()
 # NO_EXTRAS: no link-time optimization (a thin wrapper gains nothing from it,
 # and GCC warns about its serial LTRANS jobs).
 pybind11_add_module(csmfrac_python NO_EXTRAS csmfrac_module.cpp)

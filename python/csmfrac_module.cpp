@@ -8,6 +8,8 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -93,6 +95,7 @@ Vec3f toVec3f(const std::array<double, 3>& a) { return {float(a[0]), float(a[1])
 // "fracture", "handles"), read and checked by the scene reader itself.
 WorldSettings settingsFromDict(const py::object& settings) {
   if (settings.is_none()) return WorldSettings{};
+  if (!py::isinstance<py::dict>(settings)) throw Error(ErrorKind::Usage, "World.from_arrays: settings must be a dict");
   py::dict keys = py::dict(settings);
   for (const auto& [key, value] : keys) {
     const std::string k = py::str(key);
@@ -107,11 +110,16 @@ WorldSettings settingsFromDict(const py::object& settings) {
 }
 
 World worldFromArrays(const py::array_t<double, py::array::c_style | py::array::forcecast>& vertices,
-                      const py::array_t<int64_t, py::array::c_style | py::array::forcecast>& tets,
-                      const py::object& settings, double density) {
-  if (vertices.ndim() != 2 || vertices.shape(1) != 3)
-    throw Error(ErrorKind::Usage, "World.from_arrays: vertices must have shape (n, 3)");
-  if (tets.ndim() != 2 || tets.shape(1) != 4) throw Error(ErrorKind::Usage, "World.from_arrays: tets must have shape (m, 4)");
+                      const py::array& tetArray, const py::object& settings, const py::object& density) {
+  if (vertices.ndim() != 2 || vertices.shape(1) != 3 || vertices.shape(0) == 0)
+    throw Error(ErrorKind::Usage, "World.from_arrays: vertices must have shape (n, 3) with n > 0");
+  const char kind = tetArray.dtype().kind();
+  if (kind != 'i' && kind != 'u')
+    throw Error(ErrorKind::Usage, "World.from_arrays: tets must be integers (vertex numbers), not dtype " +
+                                      std::string(py::str(tetArray.dtype())));
+  const auto tets = py::array_t<int64_t, py::array::c_style | py::array::forcecast>::ensure(tetArray);
+  if (tets.ndim() != 2 || tets.shape(1) != 4 || tets.shape(0) == 0)
+    throw Error(ErrorKind::Usage, "World.from_arrays: tets must have shape (m, 4) with m > 0");
   RawTetMesh raw;
   raw.source = "arrays";
   const auto v = vertices.unchecked<2>();
@@ -129,8 +137,15 @@ World worldFromArrays(const py::array_t<double, py::array::c_style | py::array::
     raw.tets.push_back(tet);
   }
   WorldSettings s = settingsFromDict(settings);
-  s.material.density = density;
-  return World(buildTetMesh(raw, density), s);
+  if (!density.is_none()) {
+    if (!settings.is_none() && py::dict(settings).contains("material") &&
+        py::dict(py::dict(settings)["material"]).contains("density"))
+      throw Error(ErrorKind::Usage, "World.from_arrays: density given twice (the argument and material.density)");
+    s.material.density = density.cast<double>();
+    if (!(s.material.density > 0.0) || !std::isfinite(s.material.density))
+      throw Error(ErrorKind::Usage, "World.from_arrays: density must be a positive number");
+  }
+  return World(buildTetMesh(raw, s.material.density), s);
 }
 
 py::dict surfaceDict(const World& world) {
@@ -157,14 +172,7 @@ py::dict surfaceDict(const World& world) {
 
 PYBIND11_MODULE(csmfrac, m) {
   m.doc() = "csmfrac: real-time fracture of elastic solids with Clustered Shape Matching (docs/python.md)";
-  static py::exception<Error> error(m, "Error");
-  py::register_exception_translator([](std::exception_ptr p) {
-    try {
-      if (p) std::rethrow_exception(p);
-    } catch (const Error& e) {
-      error(e.what());
-    }
-  });
+  py::register_exception<Error>(m, "Error");
 
   py::class_<Scene>(m, "Scene")
       .def_readonly("name", &Scene::name)
@@ -200,9 +208,10 @@ PYBIND11_MODULE(csmfrac, m) {
           "from_scene", [](const Scene& scene) { return makeSceneWorld(scene); }, py::arg("scene"),
           "The world a scene describes (its mesh loaded and built).")
       .def_static("from_arrays", &worldFromArrays, py::arg("vertices"), py::arg("tets"),
-                  py::arg("settings") = py::none(), py::arg("density") = 1000.0,
-                  "A world from an (n, 3) vertex array and an (m, 4) tet array; settings holds a scene's "
-                  "\"material\", \"solver\", \"fracture\" and \"handles\" keys (docs/scenes.md).")
+                  py::arg("settings") = py::none(), py::arg("density") = py::none(),
+                  "A world from an (n, 3) vertex array and an (m, 4) integer tet array; settings holds a scene's "
+                  "\"material\", \"solver\", \"fracture\" and \"handles\" keys (docs/scenes.md); density "
+                  "(kg/m^3) is material.density's default of 1000 unless given here or there.")
       .def("step", &World::step, py::call_guard<py::gil_scoped_release>(), "One time step.")
       .def("step_frame", &World::stepFrame, py::call_guard<py::gil_scoped_release>(),
            "One output frame: solver.substeps steps.")
@@ -247,7 +256,13 @@ PYBIND11_MODULE(csmfrac, m) {
         }
         return out;
       })
-      .def("piece_number", &World::pieceNumber, py::arg("id"))
+      .def(
+          "piece_number",
+          [](const World& w, uint32_t id) -> py::object {
+            const uint32_t number = w.pieceNumber(id);
+            return number == kInvalidIndex ? py::object(py::none()) : py::object(py::int_(number));
+          },
+          py::arg("id"), "The number piece `id` has now, or None when it has broken or never was.")
       .def(
           "fracture_events",
           [](const World& w, std::size_t since) {
@@ -261,9 +276,17 @@ PYBIND11_MODULE(csmfrac, m) {
           "set_fracture_listener",
           [](World& w, py::object listener) {
             if (listener.is_none()) return w.setFractureListener({});
-            w.setFractureListener([listener](const FractureEvent& e) {
+            if (!PyCallable_Check(listener.ptr())) throw Error(ErrorKind::Usage, "set_fracture_listener: not callable");
+            // step() runs without the GIL and copies the listener: the
+            // Python object is held by a shared pointer, whose copies touch
+            // no Python refcount, and it is released with the GIL held.
+            std::shared_ptr<py::object> held(new py::object(listener), [](py::object* o) {
               py::gil_scoped_acquire gil;
-              listener(eventDict(e));
+              delete o;
+            });
+            w.setFractureListener([held](const FractureEvent& e) {
+              py::gil_scoped_acquire gil;
+              (*held)(eventDict(e));
             });
           },
           py::arg("listener"), "Called with each event (a dict) at the end of its step; None removes it.")

@@ -107,16 +107,17 @@ void clearOldRender(const fs::path& outDir) {
   }
 }
 
-// Frames drawn: those of `available` that are multiples of `every`, and
-// the last. The contact sheet shows up to 12 of them, evenly spaced.
+// Frames drawn: every `every`th of `available` (a scene's frames 0, 1, 2,
+// ..., so 0, N, 2N; a run's written frames, whatever its output.every),
+// and the last. The contact sheet shows up to 12 of them, evenly spaced.
 struct FramePlan {
   std::vector<int> drawn, sheet;
 };
 
 FramePlan planFrames(const std::vector<int>& available, int every) {
   FramePlan plan;
-  for (int f : available)
-    if (f % every == 0 || f == available.back()) plan.drawn.push_back(f);
+  for (std::size_t i = 0; i < available.size(); ++i)
+    if (i % std::size_t(every) == 0 || i + 1 == available.size()) plan.drawn.push_back(available[i]);
   const int sheetCount = int(std::min<std::size_t>(12, plan.drawn.size()));
   for (int k = 0; k < sheetCount; ++k)
     plan.sheet.push_back(
@@ -296,7 +297,7 @@ int renderRun(const RenderArgs& args, int width, int height) {
     progress.update(++done, total);
   }
   progress.finish();
-  Drawn drawn{args.from, available.back(), 30.0, ""};
+  Drawn drawn{args.from, int(available.size()), 30.0, ""};
   // Real time, from the times of the first and last frames drawn.
   if (plan.drawn.size() >= 2 && times.count(plan.drawn.front()) && times.count(plan.drawn.back())) {
     const double span = times.at(plan.drawn.back()) - times.at(plan.drawn.front());

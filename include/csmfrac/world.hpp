@@ -181,7 +181,8 @@ class World {
   // Called with each fracture event at the end of the step that made it,
   // inside step() (a game loop's sound or particles), in the order of the
   // log. It may read the event and the world's const accessors, and replace
-  // or remove itself, but must not step or write to the world; if it
+  // or remove itself (from then on it hears no more, and a replacement
+  // hears from the next step), but must not step or write to the world; if it
   // throws, the exception leaves step() and the step's later events are not
   // heard (they are in the log). In multi mode a later cut of the same step
   // may break one of an event's newPieces again: pieceNumber() then says

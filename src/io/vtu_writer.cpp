@@ -66,8 +66,10 @@ void appendAscii(std::string& out, const VtuArray& a) {
 constexpr std::size_t kBlockBytes = 1 << 15;
 
 void appendCompressed(std::string& out, const std::vector<unsigned char>& bytes) {
-  const std::size_t blocks = std::max<std::size_t>(1, (bytes.size() + kBlockBytes - 1) / kBlockBytes);
-  std::vector<uint64_t> header{blocks, kBlockBytes, bytes.size() - (blocks - 1) * kBlockBytes};
+  // No blocks for no bytes; a last block of 0 bytes in the header means a
+  // full one, as VTK reads it.
+  const std::size_t blocks = (bytes.size() + kBlockBytes - 1) / kBlockBytes;
+  std::vector<uint64_t> header{blocks, kBlockBytes, bytes.size() % kBlockBytes};
   std::string data;
   for (std::size_t b = 0; b < blocks; ++b) {
     const std::size_t from = b * kBlockBytes, size = std::min(kBlockBytes, bytes.size() - from);

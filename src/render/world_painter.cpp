@@ -35,8 +35,11 @@ void followPieces(WorldView& view, float minDistance, std::span<const Vec3f> pos
   const std::size_t least = surface.triangles.size() / 100;
   std::vector<Vec3f> points;
   for (std::size_t i = 0; i < surface.triangles.size(); ++i)
-    if (triangles[surface.piece[i]] > least)
+    if (triangles[surface.piece[i]] >= least)
       for (uint32_t v : surface.triangles[i]) points.push_back(positions[v]);
+  if (points.empty())  // shattered into crumbs: all of them
+    for (const Tri& t : surface.triangles)
+      for (uint32_t v : t) points.push_back(positions[v]);
   if (points.empty()) return;
   const OrbitCamera framed = frameBounds(points);
   view.camera.target = framed.target;

@@ -196,10 +196,13 @@ void World::step() {
   s.time = ctx.tNext;
   ++s.steps;
   // The step is whole when the listener hears of its events. A copy is
-  // called, so that a listener may replace or remove itself.
+  // called, so that a listener may replace or remove itself; the one it
+  // was replaced by hears from the next step on.
   if (s.fracture.listener && loggedBefore < s.fracture.log.size()) {
     const std::function<void(const FractureEvent&)> listener = s.fracture.listener;
-    for (std::size_t i = loggedBefore; i < s.fracture.log.size(); ++i) listener(s.fracture.log[i]);
+    const uint64_t generation = s.fracture.listenerGeneration;
+    for (std::size_t i = loggedBefore; i < s.fracture.log.size() && s.fracture.listenerGeneration == generation; ++i)
+      listener(s.fracture.log[i]);
   }
 }
 

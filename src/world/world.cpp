@@ -221,6 +221,7 @@ std::vector<uint32_t> World::tetPieceIds() const {
 
 void World::setFractureListener(std::function<void(const FractureEvent&)> listener) {
   m_state->fracture.listener = std::move(listener);
+  ++m_state->fracture.listenerGeneration;
 }
 
 uint64_t World::stateHash() const {

@@ -89,6 +89,7 @@ struct FractureState {
   std::vector<std::array<Vec3f, 2>> crackExtents;  // per plane: rest bounding box (min, max) of its cut's region
   std::vector<FractureEvent> log;
   std::function<void(const FractureEvent&)> listener;  // World::setFractureListener
+  uint64_t listenerGeneration = 0;                     // counts setFractureListener calls
   float minBreakRadius = 0.0f;  // smaller clusters break along existing faces (dense points)
   double minPieceVolume = 0.0;  // no crack cuts off a piece of smaller rest volume
   uint64_t compactions = 0;

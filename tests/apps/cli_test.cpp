@@ -542,16 +542,16 @@ TEST(AppsCli, RenderWritesFramesAndAContactSheet) {
   EXPECT_EQ(sheet.height, 120 + 2 * 4);
 }
 
-// --from draws a run already made, from its files: the frames it wrote
-// (every 5th here, and the last), with labelled sheet tiles; and says so
-// when it is given no run, or a scene as well.
+// --from draws a run already made, from its files: every Nth frame it
+// wrote (it wrote 5, 10 and 12), and the last, with labelled sheet tiles;
+// and says so when it is given no run, or a scene as well.
 TEST(AppsCli, RenderFromARunDrawsItsWrittenFrames) {
   if (const std::string why = noOffscreenGl(); !why.empty()) GTEST_SKIP() << why;
   const fs::path dir = freshDir("render_from");
   writeText(dir / "bar.json", kBarScene);  // 12 frames, output every 5
   const std::string run = (dir / "run").string();
   ASSERT_EQ(runCli("run " + (dir / "bar.json").string() + " --out " + run + " -q", dir).exitCode, 0);
-  CommandResult r = runCli("render --from " + run + " --every 5 --size 160x120 --no-video --quiet", dir);
+  CommandResult r = runCli("render --from " + run + " --every 1 --size 160x120 --no-video --quiet", dir);
   ASSERT_EQ(r.exitCode, 0) << r.err;
   EXPECT_EQ(r.out, "contact sheet: " + run + "/render/contact_sheet.png\n");
   for (const char* name : {"frame_00005.png", "frame_00010.png", "frame_00012.png"})
@@ -564,6 +564,12 @@ TEST(AppsCli, RenderFromARunDrawsItsWrittenFrames) {
   for (int y = 4; y < 24; ++y)
     for (int x = 4; x < 120; ++x) ink += sheet.pixel(x, y)[0] == 226 && sheet.pixel(x, y)[2] == 234;
   EXPECT_GT(ink, 30);
+  // Every second written frame, and the last: 5 and 12.
+  r = runCli("render --from " + run + " --every 2 --size 160x120 --no-video --quiet --out " + (dir / "two").string(), dir);
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir / "two" / "frame_00005.png"));
+  EXPECT_FALSE(fs::exists(dir / "two" / "frame_00010.png"));
+  EXPECT_TRUE(fs::exists(dir / "two" / "frame_00012.png"));
 
   r = runCli("render --no-video", dir);
   EXPECT_EQ(r.exitCode, 2);

@@ -85,7 +85,8 @@ Arrays binaryArrays(const std::string& text) {
     for (uint64_t b = 0; b < blocks; ++b) {
       uint64_t packed;
       std::memcpy(&packed, p + 24 + 8 * b, 8);
-      uLongf size = uLongf(b + 1 == blocks ? lastSize : blockSize);
+      // VTK's rule: the last block's size, 0 meaning a full block.
+      uLongf size = uLongf(b + 1 == blocks && lastSize != 0 ? lastSize : blockSize);
       std::string raw(size, '\0');
       EXPECT_EQ(uncompress(reinterpret_cast<Bytef*>(raw.data()), &size, reinterpret_cast<const Bytef*>(block), uLong(packed)),
                 Z_OK);
@@ -95,6 +96,17 @@ Arrays binaryArrays(const std::string& text) {
     out[nameOf(tag)] = bytes;
   }
   return out;
+}
+
+// With every tet invalid the cell arrays are empty: a header of no blocks,
+// as VTK writes it, and the arrays after it still where their offsets say.
+TEST(Vtu, EmptyArraysHaveNoBlocks) {
+  TetMesh mesh = test::gridBox({0, 0, 0}, {1, 1, 1}, 1, 1, 1);
+  for (auto& valid : mesh.tetValid) valid = 0;
+  const std::string binary = tetsVtuText(mesh, mesh.restPos, mesh.restPos, {}, VtuEncoding::Binary);
+  const Arrays b = binaryArrays(binary);
+  EXPECT_EQ(b.at("types").size(), 0u);
+  EXPECT_EQ(b.at("points").size(), mesh.vertexCount() * 12);
 }
 
 TEST(Vtu, TheBinaryFrameHoldsTheAsciiFramesArraysAndIsSmaller) {

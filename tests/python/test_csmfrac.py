@@ -73,6 +73,8 @@ def test_cube_pull_breaks_with_stable_ids_events_and_a_listener():
     assert sorted(p["id"] for p in pieces) == sorted(world.piece_ids.tolist())
     assert sum(p["mass"] for p in pieces) == pytest.approx(1000.0, rel=1e-4)
     assert world.fracture_events(since=len(events)) == []  # the queue: read from where you left off
+    assert world.piece_number(0) is None  # piece 0 broke
+    assert world.piece_number(world.piece_ids[0]) == 0
 
 
 def test_world_from_arrays_with_settings_grab_and_live_settings():
@@ -93,6 +95,38 @@ def test_world_from_arrays_with_settings_grab_and_live_settings():
     world.release_grab()
     world.set_vertex_velocity(0, [0.0, 0.0, 1.0])
     assert world.velocities[0, 2] == pytest.approx(1.0)
+
+
+def test_a_listener_may_remove_itself_even_when_it_is_the_last_reference():
+    scene = csmfrac.load_scene(CUBE_PULL, ["fracture.threshold=1.05", "frames=30"])
+    world = csmfrac.World.from_scene(scene)
+    calls = []
+
+    class Once:
+        def __call__(self, event):
+            calls.append(event)
+            world.set_fracture_listener(None)  # drops the only reference to self
+
+    world.set_fracture_listener(Once())
+    for _ in range(scene.frames):
+        world.step_frame()
+    assert world.fracture_events() and len(calls) == 1
+
+
+def test_from_arrays_density_and_dtypes():
+    pts, tets = box(1)
+    mass = lambda w: sum(p["mass"] for p in w.pieces())
+    assert mass(csmfrac.World.from_arrays(pts, tets)) == pytest.approx(1000.0)
+    assert mass(csmfrac.World.from_arrays(pts, tets, {"material": {"density": 500}})) == pytest.approx(500.0)
+    assert mass(csmfrac.World.from_arrays(pts, tets, density=250)) == pytest.approx(250.0)
+    with pytest.raises(csmfrac.Error, match="density given twice"):
+        csmfrac.World.from_arrays(pts, tets, {"material": {"density": 500}}, density=250)
+    with pytest.raises(csmfrac.Error, match="tets must be integers"):
+        csmfrac.World.from_arrays(pts, tets.astype(float) + 0.5)
+    with pytest.raises(csmfrac.Error, match="vertices must have shape"):
+        csmfrac.World.from_arrays(np.zeros((0, 3)), tets)
+    with pytest.raises(csmfrac.Error, match="settings must be a dict"):
+        csmfrac.World.from_arrays(pts, tets, [1, 2])
 
 
 def test_errors_are_csmfrac_errors_with_the_librarys_message(tmp_path):

@@ -32,14 +32,25 @@ std::map<uint32_t, double> volumeById(const World& world) {
   return out;
 }
 
+// The id of the piece each vertex is in (kInvalidIndex for none).
+std::vector<uint32_t> vertexIds(const World& world) {
+  std::vector<uint32_t> out(world.vertexPieces().size(), kInvalidIndex);
+  for (std::size_t v = 0; v < out.size(); ++v)
+    if (world.vertexPieces()[v] != kInvalidIndex) out[v] = world.pieceIds()[world.vertexPieces()[v]];
+  return out;
+}
+
 // Steps `world` through `steps`, asserting after each that every piece
-// that did not break kept its id and its rest volume (to rounding), and
-// that every break named its parts. Returns the breaks and compactions.
+// that did not break kept its id and its rest volume (to rounding) and, in
+// a step without a compaction (which renumbers vertices), its vertices;
+// and that every break named two or more parts as the history's children
+// of the piece it cut. Returns the breaks and compactions.
 std::pair<std::size_t, std::size_t> stepCheckingIds(World& world, int steps) {
   const InvariantBaseline baseline = invariantBaseline(world);
   std::size_t breaks = 0, compactions = 0;
   for (int i = 0; i < steps; ++i) {
     const std::map<uint32_t, double> before = volumeById(world);
+    const std::vector<uint32_t> vertexBefore = vertexIds(world);
     const std::size_t logged = world.fractureLog().size();
     const uint64_t compacted = world.compactions();
     world.step();
@@ -50,9 +61,21 @@ std::pair<std::size_t, std::size_t> stepCheckingIds(World& world, int steps) {
       if (e.newPieces.empty()) continue;
       ++breaks;
       broken.insert(e.piece);
-      for (uint32_t child : e.newPieces) EXPECT_EQ(world.pieceHistory()[child].parent, e.piece) << "step " << i;
+      EXPECT_GE(e.newPieces.size(), 2u) << "step " << i;
+      EXPECT_EQ(world.pieceHistory()[e.piece].brokenStep, int64_t(e.step));
+      for (uint32_t child : e.newPieces) {
+        EXPECT_EQ(world.pieceHistory()[child].parent, e.piece) << "step " << i;
+        EXPECT_EQ(world.pieceHistory()[child].bornStep, int64_t(e.step));
+      }
     }
     compactions += world.compactions() - compacted;
+    if (world.compactions() == compacted) {
+      const std::vector<uint32_t> vertexAfter = vertexIds(world);
+      for (std::size_t v = 0; v < vertexBefore.size(); ++v) {
+        if (vertexBefore[v] == kInvalidIndex || vertexAfter[v] == kInvalidIndex || broken.count(vertexBefore[v])) continue;
+        EXPECT_EQ(vertexAfter[v], vertexBefore[v]) << "vertex " << v << " at step " << i;
+      }
+    }
     const std::map<uint32_t, double> after = volumeById(world);
     for (const auto& [id, volume] : before) {
       if (broken.count(id)) {
@@ -70,14 +93,6 @@ std::pair<std::size_t, std::size_t> stepCheckingIds(World& world, int steps) {
   return {breaks, compactions};
 }
 
-// The id of the piece each vertex is in (kInvalidIndex for none).
-std::vector<uint32_t> vertexIds(const World& world) {
-  std::vector<uint32_t> out(world.vertexPieces().size(), kInvalidIndex);
-  for (std::size_t v = 0; v < out.size(); ++v)
-    if (world.vertexPieces()[v] != kInvalidIndex) out[v] = world.pieceIds()[world.vertexPieces()[v]];
-  return out;
-}
-
 TEST(PieceIds, AsBuiltThePiecesAreNumberedFromZeroWithNoParent) {
   World world = makeSceneWorld(loadScene(test::shippedScenePath("cube_pull")));
   ASSERT_EQ(world.pieceCount(), 1u);
@@ -93,14 +108,11 @@ TEST(PieceIds, AsBuiltThePiecesAreNumberedFromZeroWithNoParent) {
   EXPECT_EQ(world.pieces()[0].id, 0u);
 }
 
-// cube_pull through its breaks and compactions: after every step each
-// piece that did not break keeps its id on the same vertices, each break
-// is one event whose new ids are the history's children of the piece it
-// cut, and the listener hears every event once, after its step.
+// cube_pull through its breaks and compactions (stepCheckingIds), with the
+// listener hearing every event once, after its step.
 TEST(PieceIds, CubePullKeepsIdsUntilAPieceBreaksAndNamesTheParts) {
   Scene scene = loadScene(test::shippedScenePath("cube_pull"));
   World world = makeSceneWorld(scene);
-  const InvariantBaseline baseline = invariantBaseline(world);
   std::vector<FractureEvent> heard;
   uint64_t stepWhenHeard = 0;
   bool heardMidStep = false;
@@ -110,41 +122,7 @@ TEST(PieceIds, CubePullKeepsIdsUntilAPieceBreaksAndNamesTheParts) {
     if (world.stepCount() != e.step + 1) heardMidStep = true;
     stepWhenHeard = world.stepCount();
   });
-  std::size_t breaks = 0, compactionsSeen = 0;
-  const int steps = scene.frames * scene.world.solver.substeps;
-  for (int i = 0; i < steps; ++i) {
-    const std::vector<uint32_t> before = vertexIds(world);
-    const std::size_t logged = world.fractureLog().size();
-    const uint64_t compactions = world.compactions();
-    world.step();
-    std::set<uint32_t> broken;
-    for (std::size_t k = logged; k < world.fractureLog().size(); ++k) {
-      const FractureEvent& e = world.fractureLog()[k];
-      ASSERT_LT(e.piece, world.pieceHistory().size());
-      if (e.newPieces.empty()) continue;
-      ++breaks;
-      broken.insert(e.piece);
-      EXPECT_GE(e.newPieces.size(), 2u) << "step " << i;
-      EXPECT_EQ(world.pieceHistory()[e.piece].brokenStep, int64_t(e.step));
-      for (uint32_t child : e.newPieces) {
-        ASSERT_LT(child, world.pieceHistory().size());
-        EXPECT_EQ(world.pieceHistory()[child].parent, e.piece);
-        EXPECT_EQ(world.pieceHistory()[child].bornStep, int64_t(e.step));
-      }
-    }
-    compactionsSeen += world.compactions() - compactions;
-    // Vertices that were there before: their piece's id holds unless it
-    // broke in this step. A compaction renumbers vertices, so compare only
-    // steps without one.
-    if (world.compactions() == compactions) {
-      const std::vector<uint32_t> after = vertexIds(world);
-      for (std::size_t v = 0; v < before.size(); ++v) {
-        if (before[v] == kInvalidIndex || after[v] == kInvalidIndex || broken.count(before[v])) continue;
-        ASSERT_EQ(after[v], before[v]) << "vertex " << v << " at step " << i;
-      }
-    }
-    ASSERT_EQ(brokenInvariant(world, baseline), "") << "step " << i;
-  }
+  const auto [breaks, compactionsSeen] = stepCheckingIds(world, scene.frames * scene.world.solver.substeps);
   EXPECT_FALSE(heardMidStep);
   EXPECT_EQ(stepWhenHeard, world.fractureLog().back().step + 1);
   ASSERT_EQ(heard.size(), world.fractureLog().size());
