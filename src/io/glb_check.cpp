@@ -6,9 +6,11 @@
 // values, POSITION bounds, unit normals, meshes, nodes, scenes), and names
 // the first problem.
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "csmfrac/export.hpp"
 
@@ -66,15 +68,29 @@ class Model {
     for (std::size_t i = 0; i < list("accessors").size(); ++i) checkAccessor(i);
     for (std::size_t i = 0; i < list("meshes").size(); ++i) checkMesh(i);
     const nlohmann::json& nodes = list("nodes");
+    // §5.25: the nodes make disjoint trees: each node the child of one
+    // parent at most, and no node its own ancestor.
+    std::vector<std::size_t> parent(nodes.size(), SIZE_MAX);
     for (std::size_t i = 0; i < nodes.size(); ++i) {
       const std::string name = "node " + std::to_string(i);
       if (nodes[i].contains("mesh")) ref(nodes[i]["mesh"], list("meshes"), name);
-      for (const nlohmann::json& c : nodes[i].value("children", nlohmann::json::array())) ref(c, nodes, name);
+      for (const nlohmann::json& c : nodes[i].value("children", nlohmann::json::array())) {
+        const std::size_t child = ref(c, nodes, name);
+        if (child == i) fail(name + " is its own child");
+        if (parent[child] != SIZE_MAX) fail("node " + std::to_string(child) + " has two parents");
+        parent[child] = i;
+      }
+    }
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+      std::size_t up = parent[i];
+      for (std::size_t steps = 0; up != SIZE_MAX; up = parent[up])
+        if (up == i || ++steps > nodes.size()) fail("node " + std::to_string(i) + " is its own ancestor");
     }
     const nlohmann::json& scenes = list("scenes");
     for (std::size_t i = 0; i < scenes.size(); ++i)
       for (const nlohmann::json& n : scenes[i].value("nodes", nlohmann::json::array()))
-        ref(n, nodes, "scene " + std::to_string(i));
+        if (parent[ref(n, nodes, "scene " + std::to_string(i))] != SIZE_MAX)
+          fail("scene " + std::to_string(i) + " lists node " + n.dump() + ", which is another node's child");
     if (m_j.contains("scene")) ref(m_j["scene"], scenes, "the default scene");
   }
 
@@ -230,6 +246,9 @@ class Model {
       if (!prim.contains("indices")) continue;
       const std::size_t ia = ref(prim["indices"], list("accessors"), pname + " indices");
       const nlohmann::json& acc = list("accessors")[ia];
+      // §5.11: the view of an index accessor has no stride.
+      if (list("bufferViews")[acc["bufferView"].get<std::size_t>()].contains("byteStride"))
+        fail(pname + " indices (accessor " + std::to_string(ia) + ") are in a bufferView with a byteStride");
       const int ctype = acc["componentType"].get<int>();
       if (acc["type"] != "SCALAR" || (ctype != 5121 && ctype != 5123 && ctype != 5125))
         fail(pname + " indices (accessor " + std::to_string(ia) + ") are not unsigned SCALAR");

@@ -138,6 +138,21 @@ TEST(Gltf, TheValidatorNamesEachKindOfDamage) {
   EXPECT_EQ(damaged([](Glb& g) { g.json["buffers"][0]["byteLength"] = 0; }), "buffer 0 has byteLength 0 (§5.10: at least 1)");
   EXPECT_EQ(damaged([](Glb& g) { g.json["bufferViews"][0]["byteStride"] = 4; }),
             "accessor 0 elements of 12 bytes overlap (byteStride 4)");
+  // The node trees: one parent each, no cycle, and scene roots are roots.
+  EXPECT_EQ(damaged([](Glb& g) { g.json["nodes"][0]["children"] = {1}; }),
+            "scene 0 lists node 1, which is another node's child");
+  EXPECT_EQ(damaged([](Glb& g) {
+              g.json["nodes"][0]["children"] = {1};
+              g.json["nodes"][1]["children"] = {0};
+            }),
+            "node 0 is its own ancestor");
+  EXPECT_EQ(damaged([](Glb& g) { g.json["nodes"][0]["children"] = {0}; }), "node 0 is its own child");
+  // An index accessor's view has no byteStride.
+  EXPECT_NE(damaged([](Glb& g) {
+              const std::size_t ia = g.json["meshes"][0]["primitives"][0]["indices"].get<std::size_t>();
+              g.json["bufferViews"][g.json["accessors"][ia]["bufferView"].get<std::size_t>()]["byteStride"] = 4;
+            }).find("are in a bufferView with a byteStride"),
+            std::string::npos);
   // A chunk of an unknown type after BIN is allowed (§4.4.3.1), if it fits.
   EXPECT_EQ(glbProblem([&] {
               std::string b = good + word(4) + word(0x12345678) + "abcd";
