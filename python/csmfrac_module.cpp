@@ -8,6 +8,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -42,40 +43,12 @@ py::array scalarView(std::span<const T> data, py::handle owner) {
   return view;
 }
 
-py::tuple vec3(const Vec3d& v) { return py::make_tuple(v.x, v.y, v.z); }
-py::tuple vec3(const Vec3f& v) { return py::make_tuple(v.x, v.y, v.z); }
+// Events and pieces as the library writes them into summary.json (the
+// same keys), through Python's json module.
+py::object fromJson(const std::string& text) { return py::module_::import("json").attr("loads")(text); }
 
-py::dict eventDict(const FractureEvent& e) {
-  py::dict d;
-  d["step"] = e.step;
-  d["time"] = e.timeSeconds;
-  d["piece"] = e.piece;
-  d["new_pieces"] = e.newPieces;
-  d["center_vertex"] = e.centerVertex;
-  d["lambda_max"] = e.lambdaMax;
-  d["normal"] = vec3(e.restNormal);
-  d["point"] = vec3(e.restPoint);
-  d["tets_cut"] = e.tetsCut;
-  d["tets_added"] = e.tetsAdded;
-  d["vertices_added"] = e.verticesAdded;
-  d["crack_faces"] = e.crackFaces;
-  d["along_faces"] = e.alongFaces;
-  return d;
-}
-
-py::dict pieceDict(const PieceInfo& p) {
-  py::dict d;
-  d["id"] = p.id;
-  d["number"] = p.piece;
-  d["vertices"] = p.vertices;
-  d["mass"] = p.mass;
-  d["center_of_mass"] = vec3(p.centerOfMass);
-  d["linear_velocity"] = vec3(p.linearVelocity);
-  d["angular_velocity"] = vec3(p.angularVelocity);
-  d["bounds_min"] = vec3(p.boundsMin);
-  d["bounds_max"] = vec3(p.boundsMax);
-  d["held"] = p.held;
-  return d;
+py::object eventsList(std::span<const FractureEvent> events, int substeps) {
+  return fromJson(fractureEventsJsonText(events, substeps));
 }
 
 // The settings enums by the names scene files use ("gauss_seidel", "multi").
@@ -240,8 +213,9 @@ PYBIND11_MODULE(csmfrac, m) {
       .def_property_readonly("piece_count", &World::pieceCount)
       .def("surface", &surfaceDict, "The boundary: triangles (k, 3), piece (stable ids) and crack (bool) per triangle.")
       .def("pieces", [](const World& w) {
-        py::list out;
-        for (const PieceInfo& p : w.pieces()) out.append(pieceDict(p));
+        const std::vector<PieceInfo> pieces = w.pieces();
+        py::list out = fromJson(piecesJsonText(pieces));
+        for (std::size_t i = 0; i < pieces.size(); ++i) out[i]["number"] = pieces[i].piece;
         return out;
       })
       .def("piece_history", [](const World& w) {
@@ -266,10 +240,8 @@ PYBIND11_MODULE(csmfrac, m) {
       .def(
           "fracture_events",
           [](const World& w, std::size_t since) {
-            py::list out;
             const std::vector<FractureEvent>& log = w.fractureLog();
-            for (std::size_t i = since; i < log.size(); ++i) out.append(eventDict(log[i]));
-            return out;
+            return eventsList(std::span(log).subspan(std::min(since, log.size())), w.settings().solver.substeps);
           },
           py::arg("since") = 0, "Fracture events from number `since` on (a queue: keep how many you read).")
       .def(
@@ -284,9 +256,10 @@ PYBIND11_MODULE(csmfrac, m) {
               py::gil_scoped_acquire gil;
               delete o;
             });
-            w.setFractureListener([held](const FractureEvent& e) {
+            const int substeps = w.settings().solver.substeps;  // fixed for the world's life
+            w.setFractureListener([held, substeps](const FractureEvent& e) {
               py::gil_scoped_acquire gil;
-              (*held)(eventDict(e));
+              (*held)(eventsList(std::span(&e, 1), substeps)[py::int_(0)]);
             });
           },
           py::arg("listener"), "Called with each event (a dict) at the end of its step; None removes it.")

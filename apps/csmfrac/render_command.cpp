@@ -77,12 +77,6 @@ std::string quoted(const std::string& s) {  // for the shell
   return out + "'";
 }
 
-std::string frameObjName(int frame) {
-  char name[48];
-  std::snprintf(name, sizeof name, "surface_%05d.obj", frame);
-  return name;
-}
-
 // frame_00042.png: five digits, more when the scene has more frames, so
 // that the names sort in frame order (ffmpeg takes them in that order).
 std::string frameFile(int frame, int frames) {
@@ -273,12 +267,10 @@ int renderRun(const RenderArgs& args, int width, int height) {
   FrameDrawer drawer(args, width, height, outDir, plan, available.back());
   const std::map<int, double> times = runFrameTimes(runDir);
   // The rest shape frames the camera: the rest surface of the first frame, if written.
-  char name[64];
-  std::snprintf(name, sizeof name, "rest_surface_%05d.obj", available.front());
-  const fs::path restObj = runDir / "frames" / name;
+  const fs::path restObj = runDir / "frames" / frameFileName("rest_surface", available.front(), "obj");
   std::error_code ec;
   SurfaceFrame first = readSurfaceFrame(
-      (fs::is_regular_file(restObj, ec) ? restObj : runDir / "frames" / frameObjName(available.front())).string());
+      (fs::is_regular_file(restObj, ec) ? restObj : runDir / "frames" / frameFileName("surface", available.front(), "obj")).string());
   drawer.setRest(first.positions);
   ProgressBar progress(!args.quiet);
   int done = 0;
@@ -291,7 +283,7 @@ int renderRun(const RenderArgs& args, int width, int height) {
                    drawer.written(), oneLine(outDir.string()).c_str());
       return kInterruptedStatus;
     }
-    const SurfaceFrame f = readSurfaceFrame((runDir / "frames" / frameObjName(frame)).string());
+    const SurfaceFrame f = readSurfaceFrame((runDir / "frames" / frameFileName("surface", frame, "obj")).string());
     const auto t = times.find(frame);
     drawer.draw(f.positions, f.surface, frame, t == times.end() ? -1.0 : t->second);
     progress.update(++done, total);

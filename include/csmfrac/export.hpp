@@ -14,6 +14,10 @@
 
 namespace csmfrac {
 
+// The name of a frame's file in a run's frames/ folder: "surface_00042.obj"
+// for ("surface", 42, "obj").
+std::string frameFileName(const char* stem, int frame, const char* ext);
+
 // Writes `content` to `path` atomically (temp file + rename). Throws Error(Io).
 void writeFileAtomic(const std::string& path, const std::string& content);
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <functional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -48,7 +49,6 @@ struct RunSummary {
   std::vector<double> pieceRestVolumes;  // largest first
   std::vector<PieceRecord> pieceHistory;  // every piece there has been, by stable id
   std::vector<PieceInfo> finalPieces;     // the pieces at the end, as rigid bodies
-  std::vector<double> finalPieceRestVolumes;  // of finalPieces, in their order
   uint64_t fractureEvents = 0;
   uint64_t compactions = 0;
   double restVolumeInitial = 0.0, restVolumeFinal = 0.0;
@@ -96,5 +96,10 @@ std::string stateHashText(uint64_t hash);
 
 // The summary as written to summary.json.
 std::string summaryJsonText(const RunSummary& summary);
+// Fracture events and pieces as JSON arrays, exactly as summary.json's
+// "events" and "final_pieces" hold them (the Python module hands them out
+// so). `substeps` gives each event's frame.
+std::string fractureEventsJsonText(std::span<const FractureEvent> events, int substeps);
+std::string piecesJsonText(std::span<const PieceInfo> pieces);
 
 }  // namespace csmfrac

@@ -119,6 +119,7 @@ struct PieceInfo {
   uint32_t id = 0;        // its stable id (World::pieceHistory)
   uint32_t vertices = 0;  // valid vertices
   double mass = 0.0;      // kg
+  double restVolume = 0.0;  // m^3, of its valid tets at rest
   Vec3d centerOfMass;     // m
   Vec3d linearVelocity;   // m/s, of the centre of mass
   // rad/s about the centre of mass: the inertia tensor's inverse applied to

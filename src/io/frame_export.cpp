@@ -14,13 +14,13 @@ namespace csmfrac {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-std::string surfaceObjName(int frame, const char* ext) {
+std::string frameFileName(const char* stem, int frame, const char* ext) {
   char name[64];
-  std::snprintf(name, sizeof name, "surface_%05d.%s", frame, ext);
+  std::snprintf(name, sizeof name, "%s_%05d.%s", stem, frame, ext);
   return name;
 }
+
+namespace {
 
 // K of "piece_K", or kInvalidIndex.
 uint32_t pieceIdOf(const std::string& name) {
@@ -75,7 +75,7 @@ std::vector<int> runSurfaceFrames(const std::string& runDir) {
     int frame = 0;
     char tail[8] = {};
     if (std::sscanf(name.c_str(), "surface_%d.%7s", &frame, tail) == 2 && std::string(tail) == "obj" &&
-        name == surfaceObjName(frame, "obj"))
+        name == frameFileName("surface", frame, "obj"))
       out.push_back(frame);
   }
   std::sort(out.begin(), out.end());
@@ -83,7 +83,7 @@ std::vector<int> runSurfaceFrames(const std::string& runDir) {
 }
 
 std::string exportFrameGlb(const std::string& runDir, int frame, const std::string& outPath) {
-  const fs::path obj = fs::path(runDir) / "frames" / surfaceObjName(frame, "obj");
+  const fs::path obj = fs::path(runDir) / "frames" / frameFileName("surface", frame, "obj");
   std::error_code ec;
   if (!fs::is_regular_file(obj, ec))
     throw Error(ErrorKind::Io, obj.string() + ": no such frame in the run (the scene's output.every or " +
@@ -96,7 +96,7 @@ std::string exportFrameGlb(const std::string& runDir, int frame, const std::stri
     const fs::path folder = fs::path(runDir) / "export";
     fs::create_directories(folder, ec);
     if (ec) throw Error(ErrorKind::Io, folder.string() + ": cannot create the folder: " + ec.message());
-    path = (folder / surfaceObjName(frame, "glb")).string();
+    path = (folder / frameFileName("surface", frame, "glb")).string();
   }
   requireWritableFile(path);
   const std::string glb = surfaceGlb(surface.surface, surface.positions, "csmfrac export of " + obj.string());

@@ -38,12 +38,6 @@ TimingStats timingStats(std::vector<double> samples) {
 
 namespace {
 
-std::string frameName(const char* prefix, int frame, const char* ext) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%s_%05d.%s", prefix, frame, ext);
-  return buf;
-}
-
 // Removes frame files of an earlier run so the directory shows this run only.
 void clearOldFrames(const fs::path& framesDir) {
   std::error_code ec;
@@ -125,16 +119,16 @@ class RunFiles {
     const BoundarySurface& surface = world.surface();
     const std::string comment = "csmfrac " + scene.name + " frame " + std::to_string(frame);
     if (scene.output.surfaceObj)
-      writeFileAtomic((m_framesDir / frameName("surface", frame, "obj")).string(),
+      writeFileAtomic((m_framesDir / frameFileName("surface", frame, "obj")).string(),
                       surfaceObjText(surface, world.positions(), "../materials.mtl", comment));
     if (scene.output.restObj)
-      writeFileAtomic((m_framesDir / frameName("rest_surface", frame, "obj")).string(),
+      writeFileAtomic((m_framesDir / frameFileName("rest_surface", frame, "obj")).string(),
                       surfaceObjText(surface, world.restPositions(), "../materials.mtl", comment + " (rest)", false));
     if (scene.output.glb)
-      writeFileAtomic((m_framesDir / frameName("surface", frame, "glb")).string(),
+      writeFileAtomic((m_framesDir / frameFileName("surface", frame, "glb")).string(),
                       surfaceGlb(surface, world.positions(), comment));
     if (scene.output.vtu) {
-      const std::string name = frameName("tets", frame, "vtu");
+      const std::string name = frameFileName("tets", frame, "vtu");
       writeFileAtomic((m_framesDir / name).string(), tetsVtuText(world.mesh(), world.positions(), world.velocities(),
                                                                   world.tetPieceIds(), scene.output.format));
       m_pvdEntries.emplace_back(world.time(), "frames/" + name);
@@ -208,17 +202,10 @@ void summarizeWorld(const World& world, RunSummary& summary) {
   summary.tets = mesh.validTetCount();
   summary.clusters = world.clusters().validCount();
   summary.pieces = world.pieceCount();
-  uint32_t pieces = 0;
-  const std::vector<uint32_t> tetPiece = computePieces(mesh, &pieces);
-  summary.pieceRestVolumes.assign(pieces, 0.0);
-  for (uint32_t t = 0; t < mesh.tetCount(); ++t)
-    if (mesh.tetValid[t]) summary.pieceRestVolumes[tetPiece[t]] += mesh.tetRestVolume[t];
-  std::sort(summary.pieceRestVolumes.rbegin(), summary.pieceRestVolumes.rend());
   summary.pieceHistory.assign(world.pieceHistory().begin(), world.pieceHistory().end());
   summary.finalPieces = world.pieces();
-  summary.finalPieceRestVolumes.assign(summary.finalPieces.size(), 0.0);
-  for (uint32_t t = 0; t < mesh.tetCount(); ++t)
-    if (mesh.tetValid[t]) summary.finalPieceRestVolumes[world.vertexPieces()[mesh.tets[t][0]]] += mesh.tetRestVolume[t];
+  for (const PieceInfo& piece : summary.finalPieces) summary.pieceRestVolumes.push_back(piece.restVolume);
+  std::sort(summary.pieceRestVolumes.rbegin(), summary.pieceRestVolumes.rend());
   summary.fractureEvents = world.fractureEvents();
   summary.events = world.fractureLog();
   summary.compactions = world.compactions();

@@ -19,10 +19,9 @@ namespace {
 // The frame whose output first shows the result of a step.
 int64_t frameOfStep(int64_t step, int substeps) { return step / int64_t(std::max(1, substeps)) + 1; }
 
-// piece_history and final_pieces (docs/output.md "Piece ids").
-void piecesJson(const RunSummary& s, nlohmann::json& j) {
+// piece_history (docs/output.md "Piece ids").
+void historyJson(const RunSummary& s, nlohmann::json& j) {
   auto frameOf = [&s](int64_t step) { return frameOfStep(step, s.substeps); };
-  auto vec = [](const auto& v) { return nlohmann::json::array({v.x, v.y, v.z}); };
   nlohmann::json history = nlohmann::json::array();
   for (const PieceRecord& r : s.pieceHistory) {
     nlohmann::json rec = {{"id", r.id}, {"parent", nullptr}, {"born_frame", 0}, {"born_step", nullptr},
@@ -39,21 +38,48 @@ void piecesJson(const RunSummary& s, nlohmann::json& j) {
     history.push_back(rec);
   }
   j["piece_history"] = history;
-  nlohmann::json finalPieces = nlohmann::json::array();
-  for (std::size_t i = 0; i < s.finalPieces.size(); ++i) {
-    const PieceInfo& p = s.finalPieces[i];
-    finalPieces.push_back({{"id", p.id},
-                           {"vertices", p.vertices},
-                           {"mass", p.mass},
-                           {"rest_volume", i < s.finalPieceRestVolumes.size() ? s.finalPieceRestVolumes[i] : 0.0},
-                           {"center_of_mass", vec(p.centerOfMass)},
-                           {"linear_velocity", vec(p.linearVelocity)},
-                           {"angular_velocity", vec(p.angularVelocity)},
-                           {"bounds_min", vec(p.boundsMin)},
-                           {"bounds_max", vec(p.boundsMax)},
-                           {"held", p.held}});
-  }
-  j["final_pieces"] = finalPieces;
+}
+
+nlohmann::json vec3(const Vec3f& v) { return nlohmann::json::array({v.x, v.y, v.z}); }
+nlohmann::json vec3(const Vec3d& v) { return nlohmann::json::array({v.x, v.y, v.z}); }
+
+// "final_pieces": each piece as a rigid body.
+nlohmann::json piecesArray(std::span<const PieceInfo> pieces) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const PieceInfo& p : pieces)
+    out.push_back({{"id", p.id},
+                   {"vertices", p.vertices},
+                   {"mass", p.mass},
+                   {"rest_volume", p.restVolume},
+                   {"center_of_mass", vec3(p.centerOfMass)},
+                   {"linear_velocity", vec3(p.linearVelocity)},
+                   {"angular_velocity", vec3(p.angularVelocity)},
+                   {"bounds_min", vec3(p.boundsMin)},
+                   {"bounds_max", vec3(p.boundsMax)},
+                   {"held", p.held}});
+  return out;
+}
+
+// "events": one object per cut.
+nlohmann::json eventsArray(std::span<const FractureEvent> events, int substeps) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const FractureEvent& e : events)
+    out.push_back({{"frame", frameOfStep(int64_t(e.step), substeps)},
+                   {"piece", e.piece},
+                   {"new_pieces", e.newPieces},
+                   {"step", e.step},
+                   {"time", e.timeSeconds},
+                   {"center_vertex", e.centerVertex},
+                   {"lambda_max", e.lambdaMax},
+                   {"normal", vec3(e.restNormal)},
+                   {"point", vec3(e.restPoint)},
+                   {"tets_cut", e.tetsCut},
+                   {"tets_added", e.tetsAdded},
+                   {"vertices_added", e.verticesAdded},
+                   {"crack_faces", e.crackFaces},
+                   {"snapped_vertices", e.snappedVertices},
+                   {"along_faces", e.alongFaces}});
+  return out;
 }
 
 }  // namespace
@@ -72,28 +98,10 @@ std::string summaryJsonText(const RunSummary& s) {
   j["mesh_reoriented_tets"] = s.reorientedTets;
   j["pieces"] = s.pieces;
   j["piece_rest_volumes"] = s.pieceRestVolumes;
-  piecesJson(s, j);
+  historyJson(s, j);
+  j["final_pieces"] = piecesArray(s.finalPieces);
   j["fracture_events"] = s.fractureEvents;
-  nlohmann::json events = nlohmann::json::array();
-  auto vec = [](const Vec3f& v) { return nlohmann::json::array({v.x, v.y, v.z}); };
-  for (const FractureEvent& e : s.events) {
-    events.push_back({{"frame", frameOfStep(int64_t(e.step), s.substeps)},
-                      {"piece", e.piece},
-                      {"new_pieces", e.newPieces},
-                      {"step", e.step},
-                      {"time", e.timeSeconds},
-                      {"center_vertex", e.centerVertex},
-                      {"lambda_max", e.lambdaMax},
-                      {"normal", vec(e.restNormal)},
-                      {"point", vec(e.restPoint)},
-                      {"tets_cut", e.tetsCut},
-                      {"tets_added", e.tetsAdded},
-                      {"vertices_added", e.verticesAdded},
-                      {"crack_faces", e.crackFaces},
-                      {"snapped_vertices", e.snappedVertices},
-                      {"along_faces", e.alongFaces}});
-  }
-  j["events"] = events;
+  j["events"] = eventsArray(s.events, s.substeps);
   j["compactions"] = s.compactions;
   j["rest_volume_initial"] = s.restVolumeInitial;
   j["rest_volume_final"] = s.restVolumeFinal;
@@ -125,5 +133,11 @@ std::string summaryJsonText(const RunSummary& s) {
   j["output_seconds"] = s.outputSeconds;
   return j.dump(2) + "\n";
 }
+
+std::string fractureEventsJsonText(std::span<const FractureEvent> events, int substeps) {
+  return eventsArray(events, substeps).dump();
+}
+
+std::string piecesJsonText(std::span<const PieceInfo> pieces) { return piecesArray(pieces).dump(); }
 
 }  // namespace csmfrac

@@ -77,6 +77,9 @@ std::vector<PieceInfo> World::pieces() const {
   std::vector<PieceInfo> info =
       sumPieces(s.sim.mesh, s.sim.pieces.vertexPiece, s.sim.pieces.count, s.sim.vertices.pinned).info;
   for (PieceInfo& piece : info) piece.id = s.sim.pieces.id[piece.piece];
+  const TetMesh& mesh = s.sim.mesh;
+  for (std::size_t t = 0; t < mesh.tetCount(); ++t)
+    if (mesh.tetValid[t]) info[s.sim.pieces.vertexPiece[mesh.tets[t][0]]].restVolume += mesh.tetRestVolume[t];
   return info;
 }
 

@@ -72,6 +72,9 @@ def test_cube_pull_breaks_with_stable_ids_events_and_a_listener():
     pieces = world.pieces()
     assert sorted(p["id"] for p in pieces) == sorted(world.piece_ids.tolist())
     assert sum(p["mass"] for p in pieces) == pytest.approx(1000.0, rel=1e-4)
+    assert sum(p["rest_volume"] for p in pieces) == pytest.approx(1.0, rel=1e-6)
+    assert [p["number"] for p in pieces] == [0, 1, 2]
+    assert events[0]["frame"] == events[0]["step"] + 1  # the keys of summary.json's events
     assert world.fracture_events(since=len(events)) == []  # the queue: read from where you left off
     assert world.piece_number(0) is None  # piece 0 broke
     assert world.piece_number(world.piece_ids[0]) == 0

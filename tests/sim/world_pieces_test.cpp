@@ -50,6 +50,7 @@ TEST(WorldPieces, AResttingBoxIsOnePieceWithItsMassCentreAndBounds) {
   EXPECT_EQ(p.piece, 0u);
   EXPECT_EQ(p.vertices, 5u * 3u * 3u);
   EXPECT_NEAR(p.mass, 1000.0 * 0.25, 1e-3);
+  EXPECT_NEAR(p.restVolume, 0.25, 1e-9);
   expectNear(p.centerOfMass, {0.5, 0.25, 0.25}, 1e-6, "centre");
   expectNear(p.linearVelocity, {}, 1e-12, "linear");
   expectNear(p.angularVelocity, {}, 1e-12, "angular");
