@@ -10,12 +10,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "csmfrac/error.hpp"
 #include "csmfrac/export.hpp"
+#include "csmfrac/mesh_io.hpp"
 #include "csmfrac/run.hpp"
 #include "csmfrac/scene.hpp"
 #include "csmfrac/world.hpp"
@@ -121,7 +123,21 @@ World worldFromArrays(const py::array_t<double, py::array::c_style | py::array::
   return World(buildTetMesh(raw, s.material.density), s);
 }
 
-py::dict surfaceDict(const World& world) {
+// The UVs of the world's surface, 3 per triangle: from the scene's input
+// surface for a world made by World.from_scene (kept on it as _texcoords),
+// box-mapped otherwise.
+std::vector<TexCoord> texcoordsOf(const py::object& self) {
+  const World& world = self.cast<const World&>();
+  std::vector<TexCoord> uv;
+  if (py::hasattr(self, "_texcoords"))
+    self.attr("_texcoords").cast<const TexcoordSource&>().assign(world.surface(), world.restPositions(), uv);
+  else
+    TexcoordSource(world.restPositions()).assign(world.surface(), world.restPositions(), uv);
+  return uv;
+}
+
+py::dict surfaceDict(const py::object& self) {
+  const World& world = self.cast<const World&>();
   const BoundarySurface& s = world.surface();
   py::array_t<uint32_t> triangles({py::ssize_t(s.triangles.size()), py::ssize_t(3)});
   py::array_t<uint32_t> pieces(py::ssize_t(s.piece.size()));
@@ -134,10 +150,14 @@ py::dict surfaceDict(const World& world) {
     piece(py::ssize_t(i)) = s.piece[i];
     isCrack(py::ssize_t(i)) = s.tags[i] == FaceTag::Crack;
   }
+  const std::vector<TexCoord> uv = texcoordsOf(self);
+  py::array_t<float> uvs({py::ssize_t(s.triangles.size()), py::ssize_t(3), py::ssize_t(2)});
+  if (!uv.empty()) std::memcpy(uvs.mutable_data(), uv.data(), uv.size() * sizeof(TexCoord));
   py::dict d;
   d["triangles"] = triangles;
   d["piece"] = pieces;
   d["crack"] = crack;
+  d["uv"] = uvs;
   return d;
 }
 
@@ -176,10 +196,19 @@ PYBIND11_MODULE(csmfrac, m) {
             l.mode = enumNamed(name, {FractureMode::Thesis, FractureMode::Multi}, "mode");
           });
 
-  py::class_<World>(m, "World")
+  py::class_<TexcoordSource>(m, "_Texcoords");  // held by a World from a scene: its input surface's UVs
+  py::class_<World>(m, "World", py::dynamic_attr())
       .def_static(
-          "from_scene", [](const Scene& scene) { return makeSceneWorld(scene); }, py::arg("scene"),
-          "The world a scene describes (its mesh loaded and built).")
+          "from_scene",
+          [](const Scene& scene) {
+            TriangleSurface input;
+            World world = makeSceneWorld(scene, nullptr, &input);
+            TexcoordSource uv = sceneTexcoords(world, input);
+            py::object self = py::cast(std::move(world));
+            self.attr("_texcoords") = py::cast(std::move(uv));
+            return self;
+          },
+          py::arg("scene"), "The world a scene describes (its mesh loaded and built).")
       .def_static("from_arrays", &worldFromArrays, py::arg("vertices"), py::arg("tets"),
                   py::arg("settings") = py::none(), py::arg("density") = py::none(),
                   "A world from an (n, 3) vertex array and an (m, 4) integer tet array; settings holds a scene's "
@@ -211,7 +240,7 @@ PYBIND11_MODULE(csmfrac, m) {
                              [](py::object self) { return scalarView<uint32_t>(self.cast<const World&>().vertexPieces(), self); })
       .def_property_readonly("piece_ids", [](py::object self) { return scalarView<uint32_t>(self.cast<const World&>().pieceIds(), self); })
       .def_property_readonly("piece_count", &World::pieceCount)
-      .def("surface", &surfaceDict, "The boundary: triangles (k, 3), piece (stable ids) and crack (bool) per triangle.")
+      .def("surface", &surfaceDict, "The boundary: triangles (k, 3), piece (stable ids) and crack (bool) per triangle, uv (k, 3, 2) per corner.")
       .def("pieces", [](const World& w) {
         const std::vector<PieceInfo> pieces = w.pieces();
         py::list out = fromJson(piecesJsonText(pieces));
@@ -287,16 +316,20 @@ PYBIND11_MODULE(csmfrac, m) {
       .def("state_hash", [](const World& w) { return stateHashText(w.stateHash()); })
       .def(
           "write_obj",
-          [](const World& w, const std::string& path) {
-            writeFileAtomic(path, surfaceObjText(w.surface(), w.positions(), "", "csmfrac (Python)"));
+          [](const py::object& self, const std::string& path, bool uv) {
+            const World& w = self.cast<const World&>();
+            const std::vector<TexCoord> uvs = uv ? texcoordsOf(self) : std::vector<TexCoord>{};
+            writeFileAtomic(path, surfaceObjText(w.surface(), w.positions(), "", "csmfrac (Python)", true, uvs));
           },
-          py::arg("path"))
+          py::arg("path"), py::arg("uv") = true)
       .def(
           "write_glb",
-          [](const World& w, const std::string& path) {
-            writeFileAtomic(path, surfaceGlb(w.surface(), w.positions(), "csmfrac (Python)"));
+          [](const py::object& self, const std::string& path, bool uv) {
+            const World& w = self.cast<const World&>();
+            const std::vector<TexCoord> uvs = uv ? texcoordsOf(self) : std::vector<TexCoord>{};
+            writeFileAtomic(path, surfaceGlb(w.surface(), w.positions(), "csmfrac (Python)", uvs));
           },
-          py::arg("path"))
+          py::arg("path"), py::arg("uv") = true)
       .def(
           "write_vtu",
           [](const World& w, const std::string& path) {

@@ -25,6 +25,11 @@ struct TriangleSurface {
   std::vector<std::string> objects, materials;
   std::vector<std::size_t> objectLines, triangleLines;
   std::vector<uint32_t> triangleObject, triangleMaterial;
+  // OBJ only: the "vt" texture coordinates, and for each triangle the vt of
+  // its three corners (kInvalidIndex for a face written without them).
+  // triangleTexcoords is empty when no face has any.
+  std::vector<TexCoord> texcoords;
+  std::vector<std::array<uint32_t, 3>> triangleTexcoords;
 };
 
 // TetGen: `path` may name the .node, the .ele, or the common base name.

@@ -32,6 +32,7 @@ struct OutputSettings {
   bool restObj = true;     // frames/rest_surface_NNNNN.obj
   bool vtu = true;         // frames/tets_NNNNN.vtu + series.pvd
   bool glb = false;        // frames/surface_NNNNN.glb (binary glTF 2.0)
+  bool uv = true;          // texture coordinates in the surface OBJ and GLB (TexcoordSource, export.hpp)
   VtuEncoding format = VtuEncoding::Binary;  // "binary" or "ascii": how the VTU frames hold their arrays
 };
 
@@ -55,8 +56,11 @@ Scene parseScene(const std::string& jsonText, const std::string& sourceName,
 // Builds the raw mesh the scene asks for (reads the file or runs the
 // generator), renumbered along a Morton curve when mesh.reorder is
 // "morton"; `newIds`, when given, gets the new id of every vertex of the
-// source (empty when nothing was renumbered).
-RawTetMesh loadSceneMesh(const Scene& scene, std::vector<uint32_t>* newIds = nullptr);
+// source (empty when nothing was renumbered); `inputSurface`, when given,
+// gets the surface file the mesh was tetrahedralized from (left as it was
+// for any other source).
+RawTetMesh loadSceneMesh(const Scene& scene, std::vector<uint32_t>* newIds = nullptr,
+                         TriangleSurface* inputSurface = nullptr);
 
 // The scene's world settings for its loaded mesh: handles that select
 // vertex ids (the source's numbering) get the ids of the renumbered mesh.

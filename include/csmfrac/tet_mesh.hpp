@@ -19,6 +19,8 @@ namespace csmfrac {
 
 using Tet = std::array<uint32_t, 4>;
 using Tri = std::array<uint32_t, 3>;
+// A texture coordinate (u, v), as OBJ's "vt" and glTF's TEXCOORD_0 hold it.
+using TexCoord = std::array<float, 2>;
 // A vertex added by a cut: the two ends of the edge it split, or, for a
 // separation copy, its original twice (a copy of an edge vertex: that edge).
 using VertexParents = std::array<uint32_t, 2>;

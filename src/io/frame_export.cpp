@@ -61,6 +61,15 @@ SurfaceFrame readSurfaceFrame(const std::string& objPath) {
     const bool crack = material != kInvalidIndex && obj.materials[material] == "fracture";
     s.tags.push_back(crack ? FaceTag::Crack : FaceTag::Surface);
   }
+  // UVs only when every corner has one: a glTF attribute covers all vertices.
+  bool everyCorner = !obj.triangleTexcoords.empty();
+  for (const auto& corners : obj.triangleTexcoords)
+    for (uint32_t t : corners) everyCorner = everyCorner && t != kInvalidIndex;
+  if (everyCorner) {
+    frame.uv.reserve(3 * obj.triangles.size());
+    for (const auto& corners : obj.triangleTexcoords)
+      for (uint32_t t : corners) frame.uv.push_back(obj.texcoords[t]);
+  }
   return frame;
 }
 
@@ -99,7 +108,7 @@ std::string exportFrameGlb(const std::string& runDir, int frame, const std::stri
     path = (folder / frameFileName("surface", frame, "glb")).string();
   }
   requireWritableFile(path);
-  const std::string glb = surfaceGlb(surface.surface, surface.positions, "csmfrac export of " + obj.string());
+  const std::string glb = surfaceGlb(surface.surface, surface.positions, "csmfrac export of " + obj.string(), surface.uv);
   if (const std::string problem = glbProblem(glb); !problem.empty())
     throw Error(ErrorKind::Io, path + ": the GLB written would be invalid: " + problem);
   writeFileAtomic(path, glb);

@@ -222,6 +222,32 @@ class Model {
     }
   }
 
+  // §3.6.2.4: a vertex attribute starts, and strides, on 4-byte boundaries.
+  void checkVertexAlignment(std::size_t i, const std::string& what) {
+    const nlohmann::json& a = list("accessors")[i];
+    const nlohmann::json& view = list("bufferViews")[a["bufferView"].get<std::size_t>()];
+    if ((view.value("byteOffset", std::size_t(0)) + a.value("byteOffset", std::size_t(0))) % 4 ||
+        view.value("byteStride", std::size_t(0)) % 4)
+      fail(what + " (accessor " + std::to_string(i) + ") is not aligned to 4 bytes, as a vertex attribute must be");
+  }
+
+  // §3.7.2.1: TEXCOORD_n is float VEC2 (or normalized unsigned byte/short);
+  // ours are float, and must be finite.
+  void checkTexcoords(std::size_t i, const std::string& what) {
+    const nlohmann::json& a = list("accessors")[i];
+    const int ctype = a["componentType"].get<int>();
+    const bool normalized = (ctype == 5121 || ctype == 5123) && a.value("normalized", false);
+    if (a["type"] != "VEC2" || (ctype != 5126 && !normalized))
+      fail(what + " (accessor " + std::to_string(i) + ") is not float or normalized unsigned VEC2");
+    if (ctype != 5126) return;
+    for (std::size_t k = 0; k < a["count"].get<std::size_t>(); ++k) {
+      float uv[2];
+      std::memcpy(uv, element(i, k), sizeof uv);
+      if (!std::isfinite(uv[0]) || !std::isfinite(uv[1]))
+        fail(what + " texture coordinate " + std::to_string(k) + " is not finite");
+    }
+  }
+
   void checkMesh(std::size_t m) {
     const nlohmann::json& mesh = list("meshes")[m];
     const std::string name = "mesh " + std::to_string(m);
@@ -238,8 +264,10 @@ class Model {
         if (vertices && count != vertices)
           fail(pname + " attribute " + key + " has " + std::to_string(count) + " elements, POSITION " + std::to_string(vertices));
         vertices = count;
+        checkVertexAlignment(a, pname + " " + key);
         if (key == "POSITION") checkPositions(a, pname + " POSITION");
         if (key == "NORMAL") checkNormals(a, pname + " NORMAL");
+        if (key.rfind("TEXCOORD_", 0) == 0) checkTexcoords(a, pname + " " + key);
       }
       const int mode = prim.value("mode", 4);
       if (prim.contains("material")) ref(prim["material"], list("materials"), pname);

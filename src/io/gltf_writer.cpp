@@ -1,8 +1,8 @@
 // Binary glTF 2.0 of a boundary surface (DESIGN.md §4, docs/output.md): one
 // node and mesh per piece, named piece_<id>; in each mesh up to two
 // triangle primitives, the outer faces (material "surface") and the crack
-// faces (material "fracture"), sharing the piece's POSITION and NORMAL
-// accessors. Normals are the renderer's (mesh/surface_normals.hpp), so
+// faces (material "fracture"), sharing the piece's POSITION, NORMAL and
+// (where there are UVs) TEXCOORD_0 accessors. Normals are the renderer's (mesh/surface_normals.hpp), so
 // Blender or a game engine shades a piece as `csmfrac render` does. The
 // model is built with TinyGLTF and written as GLB.
 #include <algorithm>
@@ -63,8 +63,9 @@ tinygltf::Material material(const std::string& name, const std::array<double, 4>
 void addPiece(tinygltf::Model& model, tinygltf::Scene& scene, uint32_t id, const std::vector<uint32_t>& tris,
               const BoundarySurface& surface, std::span<const Vec3f> positions, const ShadedCorners& corners,
               std::vector<uint32_t>& local) {
-  std::vector<float> pos, nrm;
+  std::vector<float> pos, nrm, tex;
   std::vector<uint32_t> used;
+  const bool withUv = !corners.uv.empty();
   std::array<std::vector<uint32_t>, 2> indices;  // outer, crack
   for (uint32_t i : tris)
     for (int c = 0; c < 3; ++c) {
@@ -77,6 +78,7 @@ void addPiece(tinygltf::Model& model, tinygltf::Scene& scene, uint32_t id, const
         const Vec3f n = squaredNorm(corners.normal[k]) > 0.0f ? corners.normal[k] : Vec3f{0.0f, 0.0f, 1.0f};
         pos.insert(pos.end(), {x.x, x.y, x.z});
         nrm.insert(nrm.end(), {n.x, n.y, n.z});
+        if (withUv) tex.insert(tex.end(), {corners.uv[k][0], corners.uv[k][1]});
       }
       indices[surface.tags[i] == FaceTag::Crack].push_back(local[k]);
     }
@@ -95,6 +97,10 @@ void addPiece(tinygltf::Model& model, tinygltf::Scene& scene, uint32_t id, const
     }
   const int nrmAccessor = addAccessor(model, addView(model, nrm.data(), nrm.size() * sizeof(float), kArrayBuffer),
                                       TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, count);
+  const int texAccessor =
+      withUv ? addAccessor(model, addView(model, tex.data(), tex.size() * sizeof(float), kArrayBuffer),
+                           TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC2, count)
+             : -1;
   tinygltf::Mesh mesh;
   mesh.name = "piece_" + std::to_string(id);
   for (int kind = 0; kind < 2; ++kind) {
@@ -103,6 +109,7 @@ void addPiece(tinygltf::Model& model, tinygltf::Scene& scene, uint32_t id, const
     tinygltf::Primitive prim;
     prim.attributes["POSITION"] = posAccessor;
     prim.attributes["NORMAL"] = nrmAccessor;
+    if (withUv) prim.attributes["TEXCOORD_0"] = texAccessor;
     prim.indices = addAccessor(model, addView(model, idx.data(), idx.size() * sizeof(uint32_t), kElementArrayBuffer),
                                TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, idx.size());
     prim.material = kind;
@@ -120,7 +127,8 @@ void addPiece(tinygltf::Model& model, tinygltf::Scene& scene, uint32_t id, const
 
 }  // namespace
 
-std::string surfaceGlb(const BoundarySurface& surface, std::span<const Vec3f> positions, const std::string& comment) {
+std::string surfaceGlb(const BoundarySurface& surface, std::span<const Vec3f> positions, const std::string& comment,
+                       std::span<const TexCoord> uv) {
   tinygltf::Model model;
   model.asset.version = "2.0";
   model.asset.generator = "csmfrac";
@@ -134,7 +142,7 @@ std::string surfaceGlb(const BoundarySurface& surface, std::span<const Vec3f> po
   NormalScratch scratch;
   std::vector<Vec3f> normals;
   cornerNormals(positions, surface, kDefaultCreaseDegrees, true, scratch, normals);
-  const ShadedCorners corners = distinctCorners(surface, normals);
+  const ShadedCorners corners = distinctCorners(surface, normals, uv);
 
   // Triangles of each piece, in ascending id order.
   std::map<uint32_t, std::vector<uint32_t>> byPiece;

@@ -14,6 +14,7 @@
 
 #include "csmfrac/error.hpp"
 #include "csmfrac/export.hpp"
+#include "csmfrac/mesh_io.hpp"
 #include "csmfrac/run.hpp"
 #include "csmfrac/world.hpp"
 #include "io/run_health.hpp"
@@ -52,9 +53,9 @@ void clearOldFrames(const fs::path& framesDir) {
 
 }  // namespace
 
-World makeSceneWorld(const Scene& scene, BuildReport* report) {
+World makeSceneWorld(const Scene& scene, BuildReport* report, TriangleSurface* inputSurface) {
   std::vector<uint32_t> newIds;
-  RawTetMesh raw = loadSceneMesh(scene, &newIds);
+  RawTetMesh raw = loadSceneMesh(scene, &newIds, inputSurface);
   TetMesh mesh = withSceneKey(scene, sceneMeshKey(scene),
                               [&] { return buildTetMesh(raw, scene.world.material.density, report); });
   const WorldSettings settings = sceneWorldSettings(scene, newIds);
@@ -64,6 +65,10 @@ World makeSceneWorld(const Scene& scene, BuildReport* report) {
     withSceneKey(scene, "handles." + std::to_string(h) + ".select",
                  [&] { (void)selectHandleVertices(mesh, settings.handles[h]); });
   return withSceneKey(scene, sceneMeshKey(scene), [&] { return World(std::move(mesh), settings); });
+}
+
+TexcoordSource sceneTexcoords(const World& world, const TriangleSurface& inputSurface) {
+  return TexcoordSource(world.restPositions(), inputSurface);
 }
 
 namespace {
@@ -112,21 +117,26 @@ class RunFiles {
     std::fprintf(m_csv, ",fracture_events,pieces\n");
   }
 
+  void setTexcoords(TexcoordSource texcoords) { m_texcoords.emplace(std::move(texcoords)); }
+
   // The frame's surfaces and tets, as the scene's output settings ask.
   void writeFrame(const World& world, int frame) {
     start();
     const Scene& scene = m_scene;
     const BoundarySurface& surface = world.surface();
     const std::string comment = "csmfrac " + scene.name + " frame " + std::to_string(frame);
+    m_uv.clear();
+    if (m_texcoords && scene.output.uv && (scene.output.surfaceObj || scene.output.glb))
+      m_texcoords->assign(surface, world.restPositions(), m_uv);
     if (scene.output.surfaceObj)
       writeFileAtomic((m_framesDir / frameFileName("surface", frame, "obj")).string(),
-                      surfaceObjText(surface, world.positions(), "../materials.mtl", comment));
+                      surfaceObjText(surface, world.positions(), "../materials.mtl", comment, true, m_uv));
     if (scene.output.restObj)
       writeFileAtomic((m_framesDir / frameFileName("rest_surface", frame, "obj")).string(),
                       surfaceObjText(surface, world.restPositions(), "../materials.mtl", comment + " (rest)", false));
     if (scene.output.glb)
       writeFileAtomic((m_framesDir / frameFileName("surface", frame, "glb")).string(),
-                      surfaceGlb(surface, world.positions(), comment));
+                      surfaceGlb(surface, world.positions(), comment, m_uv));
     if (scene.output.vtu) {
       const std::string name = frameFileName("tets", frame, "vtu");
       writeFileAtomic((m_framesDir / name).string(), tetsVtuText(world.mesh(), world.positions(), world.velocities(),
@@ -163,6 +173,8 @@ class RunFiles {
   bool m_started = false;
   bool m_renamed = false;  // timings.csv is in place: its temporary name is gone
   std::vector<std::pair<double, std::string>> m_pvdEntries;
+  std::optional<TexcoordSource> m_texcoords;
+  std::vector<TexCoord> m_uv;  // this frame's, 3 per surface triangle
 };
 
 // Per-frame timing samples of a run, summarized at the end.
@@ -231,7 +243,9 @@ RunSummary runScene(const Scene& scene, const RunOptions& options) {
   std::optional<RunFiles> files;
   if (options.writeFiles) files.emplace(scene, summary.outputDir);
   BuildReport report;
-  World world = makeSceneWorld(scene, &report);
+  TriangleSurface input;
+  World world = makeSceneWorld(scene, &report, &input);
+  if (files) files->setTexcoords(sceneTexcoords(world, input));
   if (interruptRequested()) throw Error(ErrorKind::Interrupted, scene.path + ": interrupted before the first frame");
 
   summary.reorientedTets = report.reorientedTets;

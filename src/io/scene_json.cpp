@@ -333,13 +333,13 @@ std::vector<HandleSpec> readHandles(const SceneNode& node) {
 std::string defaultOutputDir(const std::string& sceneName) { return "out/" + sceneName; }
 
 OutputSettings readOutput(const SceneNode& node, const std::string& sceneName) {
-  node.expectObject({"dir", "every", "surface_obj", "rest_obj", "vtu", "glb", "format"});
+  node.expectObject({"dir", "every", "surface_obj", "rest_obj", "vtu", "glb", "uv", "format"});
   OutputSettings output;
   output.dir = defaultOutputDir(sceneName);
   if (auto v = node.find("dir")) output.dir = v->nonEmptyString();
   if (auto v = node.find("every")) output.every = v->integer(1, kIntMax);
-  const std::pair<const char*, bool*> files[] = {
-      {"surface_obj", &output.surfaceObj}, {"rest_obj", &output.restObj}, {"vtu", &output.vtu}, {"glb", &output.glb}};
+  const std::pair<const char*, bool*> files[] = {{"surface_obj", &output.surfaceObj}, {"rest_obj", &output.restObj},
+                                                  {"vtu", &output.vtu}, {"glb", &output.glb}, {"uv", &output.uv}};
   for (const auto& [key, flag] : files)
     if (auto v = node.find(key)) *flag = v->boolean();
   if (auto v = node.find("format"))

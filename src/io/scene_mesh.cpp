@@ -6,6 +6,7 @@
 #include "csmfrac/mesh_io.hpp"
 #include "csmfrac/scene.hpp"
 #include "io/scene_errors.hpp"
+#include "io/surface_readers.hpp"
 
 namespace csmfrac {
 namespace {
@@ -14,9 +15,13 @@ const char* switchesOrDefault(const std::string& switches) {
   return switches.empty() ? kDefaultTetGenSwitches : switches.c_str();
 }
 
-RawTetMesh buildSource(const MeshSource& mesh) {
+RawTetMesh buildSource(const MeshSource& mesh, TriangleSurface* inputSurface) {
   switch (mesh.kind) {
     case MeshSource::Kind::File:
+      if (inputSurface && io::isSurfaceFile(mesh.file)) {
+        *inputSurface = readSurface(mesh.file);
+        return tetrahedralize(*inputSurface, switchesOrDefault(mesh.switches), mesh.tetgen);
+      }
       return readMeshFile(mesh.file, switchesOrDefault(mesh.switches), mesh.tetgen);
     case MeshSource::Kind::SingleTet:
       return makeSingleTet(mesh.edgeLength);
@@ -30,8 +35,8 @@ RawTetMesh buildSource(const MeshSource& mesh) {
 
 }  // namespace
 
-RawTetMesh loadSceneMesh(const Scene& scene, std::vector<uint32_t>* newIds) {
-  RawTetMesh raw = withSceneKey(scene, sceneMeshKey(scene), [&] { return buildSource(scene.mesh); });
+RawTetMesh loadSceneMesh(const Scene& scene, std::vector<uint32_t>* newIds, TriangleSurface* inputSurface) {
+  RawTetMesh raw = withSceneKey(scene, sceneMeshKey(scene), [&] { return buildSource(scene.mesh, inputSurface); });
   std::vector<uint32_t> ids;
   if (scene.mesh.reorderMorton) {
     // Validated in the source's numbering first, so that an error names the

@@ -15,6 +15,11 @@
 
 namespace csmfrac {
 
+bool io::isSurfaceFile(const std::string& path) {
+  const std::string extension = io::fileExtension(path);
+  return extension == ".obj" || extension == ".stl" || extension == ".ply";
+}
+
 TriangleSurface readSurface(const std::string& path) {
   const std::string extension = io::fileExtension(path);
   TriangleSurface surface;

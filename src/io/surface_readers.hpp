@@ -15,6 +15,9 @@
 
 namespace csmfrac::io {
 
+// True for the extensions readSurface reads (.obj, .stl, .ply, any case).
+bool isSurfaceFile(const std::string& path);
+
 // Each reader returns what the file holds, possibly without any triangles;
 // readSurface() rejects an empty result for all formats at once.
 TriangleSurface readObj(const std::string& path);

@@ -6,6 +6,7 @@
 #include "csmfrac/error.hpp"
 #include "csmfrac/mesh_io.hpp"
 #include "mesh/tetgen_bridge.hpp"
+#include "io/surface_readers.hpp"
 #include "io/text_lines.hpp"
 
 namespace csmfrac {
@@ -21,9 +22,7 @@ RawTetMesh readMeshFile(const std::string& path, const std::string& switches, co
   const std::string extension = io::fileExtension(path);
   if (extension == ".node" || extension == ".ele") return readTetGen(path);
   if (extension == ".msh") return readGmsh(path);
-  if (extension == ".obj" || extension == ".stl" || extension == ".ply") {
-    return tetrahedralize(readSurface(path), switches, limits);
-  }
+  if (io::isSurfaceFile(path)) return tetrahedralize(readSurface(path), switches, limits);
   // readTetGen accepts a base name ("cube.1" as tetgen names its output);
   // allow it here too when the .node file exists.
   if (std::filesystem::exists(path + ".node")) return readTetGen(path);

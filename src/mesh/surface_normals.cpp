@@ -49,17 +49,17 @@ void cornerNormals(std::span<const Vec3f> pos, const BoundarySurface& surface, f
   }
 }
 
-ShadedCorners distinctCorners(const BoundarySurface& surface, std::span<const Vec3f> normals) {
+ShadedCorners distinctCorners(const BoundarySurface& surface, std::span<const Vec3f> normals,
+                              std::span<const TexCoord> uv) {
   struct Key {
-    uint32_t vertex, bits[3];
-    bool operator==(const Key& o) const {
-      return vertex == o.vertex && bits[0] == o.bits[0] && bits[1] == o.bits[1] && bits[2] == o.bits[2];
-    }
+    uint32_t vertex, bits[5];
+    bool operator==(const Key& o) const { return vertex == o.vertex && std::memcmp(bits, o.bits, sizeof bits) == 0; }
   };
   struct Hash {
     std::size_t operator()(const Key& k) const {
       uint64_t h = 1469598103934665603ull;
-      for (uint32_t w : {k.vertex, k.bits[0], k.bits[1], k.bits[2]}) h = (h ^ w) * 1099511628211ull;
+      h = (h ^ k.vertex) * 1099511628211ull;
+      for (uint32_t w : k.bits) h = (h ^ w) * 1099511628211ull;
       return std::size_t(h);
     }
   };
@@ -67,17 +67,21 @@ ShadedCorners distinctCorners(const BoundarySurface& surface, std::span<const Ve
   std::unordered_map<Key, uint32_t, Hash> index;
   index.reserve(surface.triangles.size() * 2);
   out.corner.resize(3 * surface.triangles.size());
+  const bool withUv = !uv.empty();
   for (std::size_t i = 0; i < surface.triangles.size(); ++i)
     for (int c = 0; c < 3; ++c) {
-      const Vec3f& n = normals[3 * i + std::size_t(c)];
+      const std::size_t k = 3 * i + std::size_t(c);
+      const Vec3f& n = normals[k];
       Key key{surface.triangles[i][std::size_t(c)], {}};
-      std::memcpy(key.bits, &n, sizeof key.bits);
+      std::memcpy(key.bits, &n, 3 * sizeof(uint32_t));
+      if (withUv) std::memcpy(key.bits + 3, uv[k].data(), 2 * sizeof(uint32_t));
       const auto [it, added] = index.emplace(key, uint32_t(out.vertex.size()));
       if (added) {
         out.vertex.push_back(key.vertex);
         out.normal.push_back(n);
+        if (withUv) out.uv.push_back(uv[k]);
       }
-      out.corner[3 * i + std::size_t(c)] = it->second;
+      out.corner[k] = it->second;
     }
   return out;
 }

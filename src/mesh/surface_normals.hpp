@@ -28,14 +28,18 @@ struct NormalScratch {
 void cornerNormals(std::span<const Vec3f> pos, const BoundarySurface& surface, float creaseDegrees, bool flatCracks,
                    NormalScratch& scratch, std::vector<Vec3f>& out);
 
-// The corners made distinct: a vertex id with one normal. `corner[3 i + c]`
-// indexes `vertex` and `normal`; corners of one vertex that share a normal
-// (bit for bit) share an entry. Entries are in order of first use.
+// The corners made distinct: a vertex id with one normal (and one texture
+// coordinate, where `uv` is given, 3 per triangle). `corner[3 i + c]`
+// indexes `vertex`, `normal` and `uv`; corners of one vertex that share a
+// normal and a texture coordinate (bit for bit) share an entry. Entries are
+// in order of first use.
 struct ShadedCorners {
   std::vector<uint32_t> vertex;
   std::vector<Vec3f> normal;
+  std::vector<TexCoord> uv;  // empty without `uv`
   std::vector<uint32_t> corner;
 };
-ShadedCorners distinctCorners(const BoundarySurface& surface, std::span<const Vec3f> normals);
+ShadedCorners distinctCorners(const BoundarySurface& surface, std::span<const Vec3f> normals,
+                              std::span<const TexCoord> uv = {});
 
 }  // namespace csmfrac

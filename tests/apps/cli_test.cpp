@@ -122,7 +122,12 @@ TEST(AppsCli, RunWritesEveryFileAndTheyAgreeWithSummary) {
     // counts them at rest).
     EXPECT_GE(countMatches(obj, std::regex("\nvn ")), 6) << name;
     EXPECT_LE(countMatches(obj, std::regex("\nvn ")), 60) << name;
-    EXPECT_EQ(countMatches(obj, std::regex("\nf [0-9]+//[0-9]+ [0-9]+//[0-9]+ [0-9]+//[0-9]+")), 36) << name;
+    // Box-mapped UVs (output.uv's default), from rest positions, so the same
+    // every frame: the y and z sides give 5 x 2 points each on [0,1]x[0,0.25]
+    // and [0,0.25]x[0,1], sharing 4, which are also the ends' 4: 16. Each
+    // face's corners are "v/vt/vn".
+    EXPECT_EQ(countMatches(obj, std::regex("\nvt ")), 16) << name;
+    EXPECT_EQ(countMatches(obj, std::regex("\nf [0-9]+/[0-9]+/[0-9]+ [0-9]+/[0-9]+/[0-9]+ [0-9]+/[0-9]+/[0-9]+")), 36) << name;
     EXPECT_NE(obj.find("usemtl surface"), std::string::npos);
     std::snprintf(name, sizeof name, "rest_surface_%05d.obj", frame);
     EXPECT_EQ(countMatches(slurp(dir / "out" / "frames" / name), std::regex("\nf ")), 36) << name;

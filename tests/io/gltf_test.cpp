@@ -11,6 +11,7 @@
 
 #include "csmfrac/error.hpp"
 #include "csmfrac/export.hpp"
+#include "glb_test_support.hpp"
 #include "io/tinygltf.hpp"
 #include "mesh/surface_normals.hpp"
 #include "io_test_support.hpp"
@@ -80,11 +81,7 @@ TEST(Gltf, WhatIsWrittenPassesTheValidatorAndReadsBackInTinyGltf) {
   const std::string glb = surfaceGlb(b.surface, b.pos, "test");
   EXPECT_EQ(glbProblem(glb), "");
   tinygltf::Model model;
-  tinygltf::TinyGLTF loader;
-  std::string err, warn;
-  ASSERT_TRUE(loader.LoadBinaryFromMemory(&model, &err, &warn, reinterpret_cast<const unsigned char*>(glb.data()),
-                                          unsigned(glb.size())))
-      << err;
+  ASSERT_TRUE(test::loadGlb(glb, model));
   ASSERT_EQ(model.nodes.size(), 2u);
   EXPECT_EQ(model.nodes[0].name, "piece_4");
   EXPECT_EQ(model.nodes[1].name, "piece_9");

@@ -17,6 +17,7 @@
 #include "csmfrac/export.hpp"
 #include "csmfrac/run.hpp"
 #include "csmfrac/scene.hpp"
+#include "glb_test_support.hpp"
 #include "io/tinygltf.hpp"
 #include "io_test_support.hpp"
 #include "test_scenes.hpp"
@@ -70,11 +71,7 @@ std::map<uint32_t, PieceShape> objShapes(const std::string& path) {
 
 std::map<uint32_t, PieceShape> glbShapes(const std::string& bytes) {
   tinygltf::Model model;
-  tinygltf::TinyGLTF loader;
-  std::string err, warn;
-  EXPECT_TRUE(loader.LoadBinaryFromMemory(&model, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
-                                          unsigned(bytes.size())))
-      << err;
+  test::loadGlb(bytes, model);
   std::map<uint32_t, PieceShape> out;
   for (const tinygltf::Node& node : model.nodes) {
     EXPECT_EQ(node.name.rfind("piece_", 0), 0u);

@@ -165,6 +165,27 @@ def test_writers_and_run_scene(tmp_path):
     assert json.loads((tmp_path / "run" / "summary.json").read_text())["state_hash"] == summary["state_hash"]
 
 
+def test_uvs_of_the_input_obj_reach_python_and_its_writers(tmp_path):
+    # The textured bar's atlas: its x = 0 end is island 0, u in [0.0067, 0.3267].
+    world = csmfrac.World.from_scene(csmfrac.load_scene(str(SOURCE / "scenes" / "textured_bar.json")))
+    s = world.surface()
+    assert s["uv"].shape == (len(s["triangles"]), 3, 2) and s["uv"].dtype == np.float32
+    rest = world.rest_positions
+    end = np.all(np.abs(rest[s["triangles"]][:, :, 0]) < 1e-6, axis=1)  # faces on x = 0
+    assert end.sum() > 0
+    u = s["uv"][end][:, :, 0]
+    assert u.min() >= 0.02 / 3 - 1e-6 and u.max() <= 0.98 / 3 + 1e-6
+    world.write_obj(str(tmp_path / "t.obj"))
+    world.write_obj(str(tmp_path / "n.obj"), uv=False)
+    assert "\nvt " in (tmp_path / "t.obj").read_text() and "\nvt " not in (tmp_path / "n.obj").read_text()
+    world.write_glb(str(tmp_path / "t.glb"))
+    assert b"TEXCOORD_0" in (tmp_path / "t.glb").read_bytes()
+    # A world from arrays has no input UVs: box mapping, inside the unit square.
+    pts, tets = box(2)
+    uv = csmfrac.World.from_arrays(pts, tets).surface()["uv"]
+    assert uv.min() == 0.0 and uv.max() == 1.0
+
+
 def test_the_example_tears_a_cube_and_saves_a_picture(tmp_path):
     pytest.importorskip("matplotlib")
     out = tmp_path / "tear.png"
