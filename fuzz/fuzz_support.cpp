@@ -100,6 +100,11 @@ void checkSurface(const TriangleSurface& surface) {
   for (const Tri& tri : surface.triangles) {
     for (uint32_t v : tri) require(v < surface.points.size(), "triangle corners in range");
   }
+  require(surface.triangleTexcoords.empty() || surface.triangleTexcoords.size() == surface.triangles.size(),
+          "texture coordinates for no triangle or for every one");
+  for (const auto& corners : surface.triangleTexcoords)
+    for (uint32_t t : corners) require(t == kInvalidIndex || t < surface.texcoords.size(), "texture coordinates in range");
+  for (const TexCoord& uv : surface.texcoords) require(std::isfinite(uv[0]) && std::isfinite(uv[1]), "finite UVs");
 }
 
 void checkAndBuild(const RawTetMesh& raw) {

@@ -58,6 +58,7 @@ class TexcoordSource {
   void assign(const BoundarySurface& surface, std::span<const Vec3f> rest, std::vector<TexCoord>& out) const;
 
  private:
+  void buildGrid();
   uint32_t inputTriangleAt(const Vec3f& p) const;
   TexCoord boxUv(const Vec3f& p, int axis, bool negative) const;
 
@@ -75,7 +76,8 @@ class TexcoordSource {
   Vec3f m_gridMin{};
   float m_cellSize = 1.0f, m_tolerance = 0.0f;
   std::array<int, 3> m_dims{};
-  std::vector<uint32_t> m_cellStart, m_cellTris;
+  std::vector<std::size_t> m_cellStart;
+  std::vector<uint32_t> m_cellTris;
 };
 
 // The boundary as OBJ: the used vertices at `positions`, then one
@@ -95,7 +97,8 @@ std::string surfaceObjText(const BoundarySurface& surface, std::span<const Vec3f
 // faces (material "surface") and the crack faces (material "fracture"),
 // sharing the piece's positions and normals (smooth within the renderer's
 // crease angle, flat on cracks) and, where `uv` is not empty (3 per
-// triangle), TEXCOORD_0. `comment` goes into asset.extras.
+// triangle, OBJ's convention: v up from the image's bottom), TEXCOORD_0 as
+// glTF has it (v down from the top: 1 - v). `comment` goes into asset.extras.
 std::string surfaceGlb(const BoundarySurface& surface, std::span<const Vec3f> positions, const std::string& comment,
                        std::span<const TexCoord> uv = {});
 

@@ -57,7 +57,9 @@ TriangleSurface readSurface(const std::string& path);
 // csmfrac accepts are listed in docs/scenes.md); "Q" is added. A surface
 // that is not closed and manifold (countSurfaceEdges, csmfrac/tet_mesh.hpp)
 // is refused before TetGen runs: "<source>: the surface is not closed: 4
-// open edges in 1 hole".
+// open edges in 1 hole". A surface with texture coordinates gets "M" too
+// (no merging of coplanar facets), so that every boundary face lies inside
+// one input triangle.
 RawTetMesh tetrahedralize(const TriangleSurface& surface, const std::string& switches,
                           const TetGenLimits& limits = {});
 

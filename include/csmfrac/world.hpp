@@ -156,6 +156,10 @@ class World {
   // Boundary of the current mesh (cached until the topology changes); its
   // `piece` per triangle is the stable piece id (pieceIds()).
   const BoundarySurface& surface() const;
+  // Grows each time a cut or a compaction changes the tets, and only then:
+  // surface() and anything made from it and the rest positions (UVs, say)
+  // are the same while it stays the same.
+  uint64_t topologyVersion() const;
   uint32_t pieceCount() const;
   // Piece of every vertex, in 0 .. pieceCount() - 1 (kInvalidIndex for a
   // vertex in no valid tet). Kept current through cuts without labelling

@@ -1,8 +1,8 @@
 # Opens csmfrac GLB frames in Blender (run by scripts/open-glb-in-tools.sh):
 #   blender -b --factory-startup --python scripts/tools/blender_glb_check.py -- [--render PNG] FILE.glb...
 # Prints one line "RESULT {json}" with, per file, what Blender's own glTF
-# importer made of it: the objects, their polygons, UV layers, materials and
-# the piece_id custom property. With --render, the last file is drawn with
+# importer made of it: the objects, their polygons, UV layers (and a sample
+# of the UVs), materials and the piece_id custom property. With --render, the last file is drawn with
 # Cycles on the CPU, a checker texture on its UVs, to PNG.
 import json
 import sys
@@ -31,9 +31,11 @@ for path in args:
         if o.type != "MESH":
             continue
         m = o.data
+        # Blender's own UVs (v up, as OBJ has them), the first 400 corners.
+        uvs = [list(d.uv) for d in m.uv_layers.active.data[:400]] if m.uv_layers else []
         objects.append({"name": o.name, "polygons": len(m.polygons), "uv_layers": [layer.name for layer in m.uv_layers],
                         "materials": [s.material.name for s in o.material_slots if s.material],
-                        "piece_id": o.get("piece_id")})
+                        "piece_id": o.get("piece_id"), "uv_sample": uvs})
     result[path] = {"status": sorted(status), "objects": objects}
 
 if render:
@@ -54,7 +56,7 @@ if render:
     lo = Vector((min(v[i] for o in meshes for v in o.bound_box) for i in range(3)))
     hi = Vector((max(v[i] for o in meshes for v in o.bound_box) for i in range(3)))
     center, size = (lo + hi) / 2, max(hi - lo)
-    bpy.ops.object.camera_add(location=center + Vector((0.9, -1.6, 1.1)) * size)
+    bpy.ops.object.camera_add(location=center + Vector((1.2, -2.2, 1.5)) * size)
     camera = bpy.context.object
     camera.rotation_euler = (center - camera.location).to_track_quat("-Z", "Y").to_euler()
     scene.camera = camera

@@ -2,7 +2,10 @@
 OBJ of the same frame (scripts/open-glb-in-tools.sh):
     compare_glb_tools.py OUT_DIR [blender] [threejs]
 Per file and tool: the same piece ids, the same triangles per piece, UVs and
-normals on every piece, and only the "surface" and "fracture" materials."""
+normals on every piece, UVs the way up the OBJ has them (each sampled UV is
+one of the OBJ's vt, after the tool's own convention: Blender's v runs up
+as OBJ's does, three.js keeps glTF's, which runs down), and only the
+"surface" and "fracture" materials."""
 import json
 import re
 import sys
@@ -10,20 +13,35 @@ from collections import Counter
 from pathlib import Path
 
 
+def key(u, v):
+    return (round(u * 1e4), round(v * 1e4))
+
+
 def obj_pieces(path):
-    """Triangles per piece id of a csmfrac surface OBJ, and whether it has UVs."""
-    triangles, piece, has_uv = Counter(), None, False
+    """Triangles per piece id of a csmfrac surface OBJ, and its UVs (rounded)."""
+    triangles, piece, uvs = Counter(), None, set()
     for line in Path(path).read_text().splitlines():
         if line.startswith("o piece_"):
             piece = int(line[8:])
         elif line.startswith("vt "):
-            has_uv = True
+            u, v = map(float, line.split()[1:3])
+            uvs.add(key(u, v))
         elif line.startswith("f "):
             triangles[piece] += 1
-    return triangles, has_uv
+    return triangles, uvs
 
 
-def blender_pieces(entry):
+def foreign_uvs(sample, uvs, flip):
+    """How many of a tool's sampled UVs are no vt of the OBJ (within 1e-4)."""
+    missing = 0
+    for u, v in sample:
+        v = 1.0 - v if flip else v
+        if not any((key(u, v)[0] + du, key(u, v)[1] + dv) in uvs for du in (-1, 0, 1) for dv in (-1, 0, 1)):
+            missing += 1
+    return missing
+
+
+def blender_pieces(entry, uvs):
     triangles, problems = Counter(), []
     for o in entry["objects"]:
         pid = int(re.fullmatch(r"piece_(\d+)", o["name"]).group(1))
@@ -32,6 +50,8 @@ def blender_pieces(entry):
             problems.append(f"{o['name']}: piece_id {o['piece_id']}")
         if not o["uv_layers"]:
             problems.append(f"{o['name']}: no UV layer")
+        if missing := foreign_uvs(o["uv_sample"], uvs, flip=False):
+            problems.append(f"{o['name']}: {missing} of {len(o['uv_sample'])} UVs are not the OBJ's")
         if not set(o["materials"]) <= {"surface", "fracture"}:
             problems.append(f"{o['name']}: materials {o['materials']}")
     if entry["status"] != ["FINISHED"]:
@@ -39,7 +59,7 @@ def blender_pieces(entry):
     return triangles, problems
 
 
-def threejs_pieces(meshes):
+def threejs_pieces(meshes, uvs):
     triangles, problems = Counter(), []
     for m in meshes:
         pid = m["piece_id"]
@@ -48,6 +68,8 @@ def threejs_pieces(meshes):
         triangles[pid] += m["triangles"]
         if not (m["uv"] and m["normal"]):
             problems.append(f"{m['name']}: uv {m['uv']}, normal {m['normal']}")
+        if missing := foreign_uvs(m["uv_sample"], uvs, flip=True):
+            problems.append(f"{m['name']}: {missing} of {len(m['uv_sample'])} UVs are not the OBJ's")
         if m["material"] not in ("surface", "fracture"):
             problems.append(f"{m['name']}: material {m['material']}")
     return triangles, problems
@@ -61,9 +83,9 @@ def main():
         for glb, entry in data.items():
             if glb == "render":
                 continue
-            expected, has_uv = obj_pieces(Path(glb).with_suffix(".obj"))
-            got, problems = (blender_pieces if tool == "blender" else threejs_pieces)(entry)
-            if not has_uv:
+            expected, uvs = obj_pieces(Path(glb).with_suffix(".obj"))
+            got, problems = (blender_pieces if tool == "blender" else threejs_pieces)(entry, uvs)
+            if not uvs:
                 problems.append("the OBJ of this frame has no vt lines")
             if got != expected:
                 problems.append(f"triangles per piece {dict(got)}, the OBJ has {dict(expected)}")

@@ -3,7 +3,8 @@
 // into a cache folder first):  node threejs_glb_check.mjs FILE.glb...
 // Prints one line "RESULT {json}": per file, each mesh three.js made (one per
 // glTF primitive, under a group per node), its triangles, whether it has
-// normals and UVs, its material, and the node's piece_id from extras.
+// normals and UVs (and a sample of them), its material, and the node's
+// piece_id from extras.
 import { readFileSync } from 'node:fs';
 import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 const out = {};
@@ -17,9 +18,13 @@ for (const path of process.argv.slice(2)) {
     const g = o.geometry;
     // A node with one primitive is the mesh itself; with more, a group of meshes.
     const node = o.userData.piece_id !== undefined ? o : o.parent;
+    // three.js keeps glTF's UVs (v down from the image's top): the first 400.
+    const uvSample = [];
+    for (let k = 0; g.attributes.uv && k < Math.min(400, g.attributes.uv.count); ++k)
+      uvSample.push([g.attributes.uv.getX(k), g.attributes.uv.getY(k)]);
     pieces.push({ name: o.name, node: node.name, triangles: g.index.count / 3, vertices: g.attributes.position.count,
                   uv: !!g.attributes.uv, normal: !!g.attributes.normal, material: o.material.name,
-                  piece_id: node.userData.piece_id });
+                  piece_id: node.userData.piece_id, uv_sample: uvSample });
   });
   out[path] = pieces;
 }

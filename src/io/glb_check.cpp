@@ -222,12 +222,14 @@ class Model {
     }
   }
 
-  // §3.6.2.4: a vertex attribute starts, and strides, on 4-byte boundaries.
+  // §3.6.2.4: a vertex attribute starts, and strides, on 4-byte boundaries
+  // (without a byteStride its elements are packed, so their size is the stride).
   void checkVertexAlignment(std::size_t i, const std::string& what) {
     const nlohmann::json& a = list("accessors")[i];
     const nlohmann::json& view = list("bufferViews")[a["bufferView"].get<std::size_t>()];
+    const std::size_t element = componentSize(a["componentType"].get<int>()) * componentCount(a["type"].get<std::string>());
     if ((view.value("byteOffset", std::size_t(0)) + a.value("byteOffset", std::size_t(0))) % 4 ||
-        view.value("byteStride", std::size_t(0)) % 4)
+        view.value("byteStride", element) % 4)
       fail(what + " (accessor " + std::to_string(i) + ") is not aligned to 4 bytes, as a vertex attribute must be");
   }
 

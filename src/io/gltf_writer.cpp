@@ -78,7 +78,8 @@ void addPiece(tinygltf::Model& model, tinygltf::Scene& scene, uint32_t id, const
         const Vec3f n = squaredNorm(corners.normal[k]) > 0.0f ? corners.normal[k] : Vec3f{0.0f, 0.0f, 1.0f};
         pos.insert(pos.end(), {x.x, x.y, x.z});
         nrm.insert(nrm.end(), {n.x, n.y, n.z});
-        if (withUv) tex.insert(tex.end(), {corners.uv[k][0], corners.uv[k][1]});
+        // glTF's v runs down the image from its top, OBJ's (and ours) up from its bottom.
+        if (withUv) tex.insert(tex.end(), {corners.uv[k][0], 1.0f - corners.uv[k][1]});
       }
       indices[surface.tags[i] == FaceTag::Crack].push_back(local[k]);
     }

@@ -6,7 +6,9 @@
 // later in the file, so positive indices are range-checked only once the
 // whole file is read, and the error then points back at the face's own line.
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
+#include <limits>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -93,6 +95,8 @@ TriangleSurface readObj(const std::string& path) {
         in.fail("texture coordinate line has " + std::to_string(in.size() - 1) + " values, expected \"vt u [v [w]]\"");
       }
       const double u = in.finiteReal(1, "u coordinate"), v = in.size() > 2 ? in.finiteReal(2, "v coordinate") : 0.0;
+      if (std::fabs(u) > std::numeric_limits<float>::max() || std::fabs(v) > std::numeric_limits<float>::max())
+        in.fail("texture coordinate out of range (at most 3.4e38 in size, a float's limit)");
       surface.texcoords.push_back({float(u), float(v)});
     } else if (keyword == "f") {
       readFace(in, surface, polygon, polygonUv);

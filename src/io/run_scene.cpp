@@ -125,9 +125,12 @@ class RunFiles {
     const Scene& scene = m_scene;
     const BoundarySurface& surface = world.surface();
     const std::string comment = "csmfrac " + scene.name + " frame " + std::to_string(frame);
-    m_uv.clear();
-    if (m_texcoords && scene.output.uv && (scene.output.surfaceObj || scene.output.glb))
+    // UVs come from rest positions: the same until a cut or compaction.
+    const bool withUv = m_texcoords && scene.output.uv && (scene.output.surfaceObj || scene.output.glb);
+    if (withUv && (m_uv.empty() || world.topologyVersion() != m_uvVersion)) {
       m_texcoords->assign(surface, world.restPositions(), m_uv);
+      m_uvVersion = world.topologyVersion();
+    }
     if (scene.output.surfaceObj)
       writeFileAtomic((m_framesDir / frameFileName("surface", frame, "obj")).string(),
                       surfaceObjText(surface, world.positions(), "../materials.mtl", comment, true, m_uv));
@@ -174,7 +177,8 @@ class RunFiles {
   bool m_renamed = false;  // timings.csv is in place: its temporary name is gone
   std::vector<std::pair<double, std::string>> m_pvdEntries;
   std::optional<TexcoordSource> m_texcoords;
-  std::vector<TexCoord> m_uv;  // this frame's, 3 per surface triangle
+  std::vector<TexCoord> m_uv;  // 3 per surface triangle, for World::topologyVersion() m_uvVersion
+  uint64_t m_uvVersion = 0;
 };
 
 // Per-frame timing samples of a run, summarized at the end.

@@ -1,8 +1,10 @@
 // Triangle surface readers: OBJ, STL (ascii and binary) and PLY (ascii and
 // both binary byte orders). They produce the closed input surface that
-// tetrahedralize() hands to TetGen, so they keep only what TetGen needs:
-// positions and triangles (polygons fan-triangulated). Everything else in
-// these formats (normals, texture coordinates, colours, groups) is skipped.
+// tetrahedralize() hands to TetGen, so they keep what TetGen needs:
+// positions and triangles (polygons fan-triangulated), and, from OBJ, the
+// texture coordinates the output carries on and the objects and materials
+// csmfrac's own frames name. Everything else in these formats (normals,
+// colours, groups) is skipped.
 //
 // This file only dispatches by extension and applies the check shared by all
 // formats; each format's parser lives in its own <format>_reader.cpp.

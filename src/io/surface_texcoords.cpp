@@ -43,6 +43,25 @@ float squaredDistanceToTriangle(const Vec3f& p, const Vec3f& a, const Vec3f& b, 
                    squaredDistanceToSegment(p, c, a)});
 }
 
+// Whether the triangle (a, b, c) meets the cube [-h, h]^3: no separating
+// axis among the cube's three, the triangle's normal and the nine crosses of
+// an edge with a cube axis (the separating axis theorem).
+bool triangleMeetsCube(const Vec3f& a, const Vec3f& b, const Vec3f& c, float h) {
+  for (int k = 0; k < 3; ++k)
+    if (std::min({a[k], b[k], c[k]}) > h || std::max({a[k], b[k], c[k]}) < -h) return false;
+  auto separates = [&](const Vec3f& axis) {
+    const float pa = dot(a, axis), pb = dot(b, axis), pc = dot(c, axis);
+    const float r = h * (std::fabs(axis.x) + std::fabs(axis.y) + std::fabs(axis.z));
+    return std::min({pa, pb, pc}) > r || std::max({pa, pb, pc}) < -r;
+  };
+  if (separates(cross(b - a, c - a))) return false;
+  const Vec3f unit[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  for (const Vec3f& edge : {b - a, c - b, a - c})
+    for (const Vec3f& u : unit)
+      if (separates(cross(u, edge))) return false;
+  return true;
+}
+
 void bounds(std::span<const Vec3f> points, Vec3f& lo, Vec3f& hi) {
   lo = Vec3f{1.0f, 1.0f, 1.0f} * std::numeric_limits<float>::max();
   hi = -lo;
@@ -80,51 +99,55 @@ TexcoordSource::TexcoordSource(std::span<const Vec3f> restPositions, const Trian
   }
   if (!m_anyInputUv) return;
 
-  // A grid of about one cell per triangle, cubic cells over the input's bounds.
+  buildGrid();
+}
+
+// A grid of about one cell per triangle, cubic cells over the input's
+// bounds; a triangle is listed in the cells it passes through (within the
+// tolerance), not in every cell of its bounding box, so that the long
+// slivers of a fan-triangulated polygon do not fill the grid.
+void TexcoordSource::buildGrid() {
   Vec3f hi;
   bounds(m_inputPoints, m_gridMin, hi);
   const Vec3f size = hi - m_gridMin;
   const float extent = std::max({size.x, size.y, size.z, 1e-30f});
-  const int perAxis = std::clamp(int(std::cbrt(double(n))), 1, 256);
+  const int perAxis = std::clamp(int(std::cbrt(double(m_inputTris.size()))), 1, 256);
   m_cellSize = extent / float(perAxis);
   for (int a = 0; a < 3; ++a) m_dims[std::size_t(a)] = std::clamp(int(size[a] / m_cellSize) + 1, 1, perAxis);
   // A face's centroid lies on its input triangle to float rounding; farther
   // than this, it is not on the input surface.
   m_tolerance = 1e-4f * extent;
-  auto cellRange = [&](const Tri& tri, std::array<int, 3>& lo, std::array<int, 3>& hiCell) {
+  const float half = 0.5f * m_cellSize + m_tolerance;
+  std::vector<std::pair<uint32_t, uint32_t>> entries;  // (cell, triangle)
+  for (uint32_t t = 0; t < m_inputTris.size(); ++t) {
+    const Tri& tri = m_inputTris[t];
+    std::array<int, 3> lo{}, hiCell{};
     for (int a = 0; a < 3; ++a) {
-      float mn = std::numeric_limits<float>::max(), mx = -mn;
-      for (uint32_t v : tri) {
-        mn = std::min(mn, m_inputPoints[v][a]);
-        mx = std::max(mx, m_inputPoints[v][a]);
-      }
+      const float mn = std::min({m_inputPoints[tri[0]][a], m_inputPoints[tri[1]][a], m_inputPoints[tri[2]][a]});
+      const float mx = std::max({m_inputPoints[tri[0]][a], m_inputPoints[tri[1]][a], m_inputPoints[tri[2]][a]});
       const int last = m_dims[std::size_t(a)] - 1;
       lo[std::size_t(a)] = std::clamp(int((mn - m_tolerance - m_gridMin[a]) / m_cellSize), 0, last);
       hiCell[std::size_t(a)] = std::clamp(int((mx + m_tolerance - m_gridMin[a]) / m_cellSize), 0, last);
     }
-  };
+    for (int z = lo[2]; z <= hiCell[2]; ++z)
+      for (int y = lo[1]; y <= hiCell[1]; ++y)
+        for (int x = lo[0]; x <= hiCell[0]; ++x) {
+          const Vec3f center = m_gridMin + Vec3f{float(x) + 0.5f, float(y) + 0.5f, float(z) + 0.5f} * m_cellSize;
+          if (!triangleMeetsCube(m_inputPoints[tri[0]] - center, m_inputPoints[tri[1]] - center,
+                                 m_inputPoints[tri[2]] - center, half))
+            continue;
+          entries.emplace_back(uint32_t((uint32_t(z) * uint32_t(m_dims[1]) + uint32_t(y)) * uint32_t(m_dims[0]) +
+                                        uint32_t(x)),
+                               t);
+        }
+  }
   const std::size_t cells = std::size_t(m_dims[0]) * std::size_t(m_dims[1]) * std::size_t(m_dims[2]);
   m_cellStart.assign(cells + 1, 0);
-  for (int pass = 0; pass < 2; ++pass) {
-    std::vector<uint32_t> fill;
-    if (pass == 1) {
-      for (std::size_t k = 0; k < cells; ++k) m_cellStart[k + 1] += m_cellStart[k];
-      m_cellTris.resize(m_cellStart[cells]);
-      fill.assign(m_cellStart.begin(), m_cellStart.end() - 1);
-    }
-    for (uint32_t t = 0; t < n; ++t) {
-      std::array<int, 3> lo{}, hiCell{};
-      cellRange(m_inputTris[t], lo, hiCell);
-      for (int z = lo[2]; z <= hiCell[2]; ++z)
-        for (int y = lo[1]; y <= hiCell[1]; ++y)
-          for (int x = lo[0]; x <= hiCell[0]; ++x) {
-            const std::size_t k = (std::size_t(z) * std::size_t(m_dims[1]) + std::size_t(y)) * std::size_t(m_dims[0]) +
-                                  std::size_t(x);
-            if (pass == 0) ++m_cellStart[k + 1];
-            else m_cellTris[fill[k]++] = t;
-          }
-    }
-  }
+  for (const auto& [cell, t] : entries) ++m_cellStart[cell + 1];
+  for (std::size_t k = 0; k < cells; ++k) m_cellStart[k + 1] += m_cellStart[k];
+  m_cellTris.resize(entries.size());
+  std::vector<std::size_t> fill(m_cellStart.begin(), m_cellStart.end() - 1);
+  for (const auto& [cell, t] : entries) m_cellTris[fill[cell]++] = t;
 }
 
 // The input triangle nearest p within the tolerance, or kInvalidIndex.
@@ -139,7 +162,7 @@ uint32_t TexcoordSource::inputTriangleAt(const Vec3f& p) const {
                         std::size_t(cell[0]);
   uint32_t best = kInvalidIndex;
   float bestDistance = m_tolerance * m_tolerance;
-  for (uint32_t i = m_cellStart[k]; i < m_cellStart[k + 1]; ++i) {
+  for (std::size_t i = m_cellStart[k]; i < m_cellStart[k + 1]; ++i) {
     const Tri& tri = m_inputTris[m_cellTris[i]];
     const float d = squaredDistanceToTriangle(p, m_inputPoints[tri[0]], m_inputPoints[tri[1]], m_inputPoints[tri[2]]);
     if (d <= bestDistance) {

@@ -15,7 +15,12 @@ RawTetMesh tetrahedralize(const TriangleSurface& surface, const std::string& swi
   std::vector<std::vector<uint32_t>> facets;
   facets.reserve(surface.triangles.size());
   for (const Tri& tri : surface.triangles) facets.push_back({tri[0], tri[1], tri[2]});
-  return tetrahedralizePolygons(surface.points, facets, switches, surface.source, limits);
+  // TetGen merges coplanar facets unless told not to (M), and then may lay a
+  // boundary face across two input triangles; with UVs, each must stay
+  // inside one, whose UVs it takes (TexcoordSource).
+  std::string all = switches;
+  if (!surface.triangleTexcoords.empty() && all.find('M') == std::string::npos) all += 'M';
+  return tetrahedralizePolygons(surface.points, facets, all, surface.source, limits);
 }
 
 RawTetMesh readMeshFile(const std::string& path, const std::string& switches, const TetGenLimits& limits) {

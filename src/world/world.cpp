@@ -97,6 +97,7 @@ const std::vector<FractureCandidate>& World::candidates() const { return m_state
 uint64_t World::fractureEvents() const { return m_state->fracture.log.size(); }
 const std::vector<FractureEvent>& World::fractureLog() const { return m_state->fracture.log; }
 uint64_t World::compactions() const { return m_state->fracture.compactions; }
+uint64_t World::topologyVersion() const { return m_state->topologyVersion; }
 const std::vector<std::vector<uint32_t>>& World::handleVertices() const { return m_state->sim.vertices.handleVertices; }
 
 void World::grab(std::span<const uint32_t> vertices, std::span<const Vec3f> targets) {

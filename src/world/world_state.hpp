@@ -120,6 +120,7 @@ struct World::State {
   StepProfile frameProfile;  // of the last stepFrame
   BoundarySurface surface;  // cached for World::surface()
   bool surfaceCurrent = false;
+  uint64_t topologyVersion = 0;  // World::topologyVersion()
 
   // Stages of a step (src/world/step.cpp), in order.
   void stageHandles(const StepContext& ctx);
@@ -167,7 +168,10 @@ struct World::State {
   // Drops invalid tets and vertices and renumbers everything that holds a
   // vertex index; returns the map.
   CompactionMap compact();
-  void topologyChanged() { surfaceCurrent = false; }
+  void topologyChanged() {
+    surfaceCurrent = false;
+    ++topologyVersion;
+  }
 
   // Motion writes (src/world/world_pieces.cpp): `vertex` if it is valid and
   // free, else a Usage error naming `what`; and a piece's free vertices set

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -17,6 +18,7 @@
 #include "csmfrac/mesh_io.hpp"
 #include "csmfrac/run.hpp"
 #include "csmfrac/scene.hpp"
+#include "csmfrac/world.hpp"
 #include "glb_test_support.hpp"
 #include "io/tinygltf.hpp"
 #include "io_test_support.hpp"
@@ -139,6 +141,8 @@ TEST(ObjTexcoords, BadTextureCoordinatesNameTheLine) {
   EXPECT_EQ(message("c.obj", "vt 0 0 0 0\n"),
             (dir / "c.obj").string() + ":4: texture coordinate line has 4 values, expected \"vt u [v [w]]\"");
   EXPECT_NE(message("d.obj", "vt 0 nan\n").find("d.obj:4: "), std::string::npos);
+  EXPECT_EQ(message("f.obj", "vt 1e39 0\n"), (dir / "f.obj").string() +
+                                                 ":4: texture coordinate out of range (at most 3.4e38 in size, a float's limit)");
   EXPECT_EQ(message("e.obj", "vt 0 0\nf 1/0 2/1 3/1\n"),
             (dir / "e.obj").string() + ":5: texture coordinate index 0 out of range (OBJ indices start at 1)");
 }
@@ -160,8 +164,14 @@ TEST(Texcoords, TheInputAtlasReachesEveryOuterFaceBeforeAndAfterCuts) {
   EXPECT_EQ(before.crack, 0u);
   EXPECT_LT(before.worstOuterError, 2e-6f);
 
-  for (int frame = 0; frame < scene.frames && world.pieceCount() < 2; ++frame) world.stepFrame();
+  // The UVs (like the surface) change only when the topology does.
+  const uint64_t version = world.topologyVersion();
+  world.stepFrame();
+  ASSERT_EQ(world.fractureEvents(), 0u);
+  EXPECT_EQ(world.topologyVersion(), version);
+  for (int frame = 1; frame < scene.frames && world.pieceCount() < 2; ++frame) world.stepFrame();
   ASSERT_GE(world.pieceCount(), 2u);
+  EXPECT_GT(world.topologyVersion(), version);
   source.assign(world.surface(), world.restPositions(), uv);
   const UvCheck after = checkBarUvs(world, uv);
   EXPECT_GT(after.crack, 20u);
@@ -169,6 +179,82 @@ TEST(Texcoords, TheInputAtlasReachesEveryOuterFaceBeforeAndAfterCuts) {
   EXPECT_LT(after.worstOuterError, 2e-6f);
   EXPECT_EQ(after.mirrored, 0u);
   EXPECT_EQ(after.outsideUnitSquare, 0u);
+}
+
+// A long box whose faces' UVs are not one linear map per flat side: its
+// +z side is two islands split along the diagonal (a seam inside a plane),
+// its -z side a trapezoid. TetGen merges coplanar facets unless told not to;
+// with UVs it is told (M), so every outer face lies inside one input
+// triangle and takes that triangle's UVs exactly, under the default
+// switches (without M, 7 of the 8 faces on each of those sides straddle
+// the diagonal and corners are off by up to 0.6).
+TEST(Texcoords, AFlatSideWithASeamOrATrapezoidKeepsItsUvs) {
+  const auto dir = test::freshTempDir("texcoords_seam");
+  std::string obj = "v 0 0 0\nv 5 0 0\nv 0 1 0\nv 5 1 0\nv 0 0 1\nv 5 0 1\nv 0 1 1\nv 5 1 1\n";
+  // +z (4 5 7 6): two islands; -z (0 2 3 1): a trapezoid; the rest one square.
+  obj += "vt 0 0\nvt 0.4 0\nvt 0.4 0.4\nvt 0.6 0.6\nvt 1 1\nvt 0.6 1\n";  // 1-6
+  obj += "vt 0 0.5\nvt 0.3 0.5\nvt 0.2 1\nvt 0.1 1\n";                      // 7-10
+  obj += "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n";                                // 11-14
+  obj += "f 5/1 6/2 8/3\nf 5/4 8/5 7/6\n";
+  obj += "f 1/7 3/8 4/9\nf 1/7 4/9 2/10\n";
+  for (const char* quad : {"1 5 7 3", "2 4 8 6", "1 2 6 5", "3 7 8 4"}) {
+    int v[4];
+    std::sscanf(quad, "%d %d %d %d", &v[0], &v[1], &v[2], &v[3]);
+    obj += "f " + std::to_string(v[0]) + "/11 " + std::to_string(v[1]) + "/12 " + std::to_string(v[2]) + "/13 " +
+           std::to_string(v[3]) + "/14\n";
+  }
+  const std::string path = test::writeFile(dir, "long.obj", obj);
+  const TriangleSurface input = readSurface(path);
+  World world(buildTetMesh(tetrahedralize(input, kDefaultTetGenSwitches), 1000.0), WorldSettings{});
+  const TexcoordSource source(world.restPositions(), input);
+
+  // The reference, found without the grid: the input triangle that holds
+  // all three corners of a face, and its UVs there.
+  auto check = [&](const BoundarySurface& s, std::span<const Vec3f> rest) {
+    std::vector<TexCoord> uv;
+    source.assign(s, rest, uv);
+    std::size_t straddling = 0, outer = 0;
+    float worst = 0.0f;
+    for (std::size_t i = 0; i < s.triangles.size(); ++i) {
+      if (s.tags[i] != FaceTag::Surface) continue;
+      ++outer;
+      std::size_t holder = input.triangles.size();
+      for (std::size_t t = 0; t < input.triangles.size() && holder == input.triangles.size(); ++t) {
+        const Vec3f a = input.points[input.triangles[t][0]].cast<float>(), b = input.points[input.triangles[t][1]].cast<float>(),
+                    c = input.points[input.triangles[t][2]].cast<float>();
+        const Vec3f n = normalized(cross(b - a, c - a));
+        bool inside = true;
+        for (uint32_t v : s.triangles[i]) {
+          const Vec3f p = rest[v];
+          inside = inside && std::fabs(dot(p - a, n)) < 1e-5f && dot(cross(b - a, p - a), n) > -1e-5f &&
+                   dot(cross(c - b, p - b), n) > -1e-5f && dot(cross(a - c, p - c), n) > -1e-5f;
+        }
+        if (inside) holder = t;
+      }
+      if (holder == input.triangles.size()) {
+        ++straddling;
+        continue;
+      }
+      const Tri& in = input.triangles[holder];
+      const Vec3f a = input.points[in[0]].cast<float>(), b = input.points[in[1]].cast<float>(),
+                  c = input.points[in[2]].cast<float>();
+      const float area = norm(cross(b - a, c - a));
+      for (std::size_t k = 0; k < 3; ++k) {
+        const Vec3f p = rest[s.triangles[i][k]];
+        const float wa = norm(cross(b - p, c - p)) / area, wb = norm(cross(c - p, a - p)) / area, wc = 1.0f - wa - wb;
+        for (std::size_t j = 0; j < 2; ++j) {
+          const float want = wa * input.texcoords[input.triangleTexcoords[holder][0]][j] +
+                             wb * input.texcoords[input.triangleTexcoords[holder][1]][j] +
+                             wc * input.texcoords[input.triangleTexcoords[holder][2]][j];
+          worst = std::max(worst, std::fabs(uv[3 * i + k][j] - want));
+        }
+      }
+    }
+    EXPECT_GT(outer, 24u);  // TetGen added boundary points: not the 12 input triangles
+    EXPECT_EQ(straddling, 0u);
+    EXPECT_LT(worst, 1e-5f);
+  };
+  check(world.surface(), world.restPositions());
 }
 
 // Box mapping alone (no input UVs): every face projected onto the plane it
@@ -268,6 +354,19 @@ TEST(Texcoords, ObjAndGlbCarryTheUvsAndReadBack) {
   EXPECT_EQ(primitives, 4u);  // two pieces, each with outer and crack faces
   EXPECT_GE(lo, 0.0f);
   EXPECT_LE(hi, 1.0f);
+  // glTF's v is OBJ's upside down: every GLB (u, v) is an OBJ (u, 1 - v).
+  std::set<std::pair<long, long>> objUv;
+  for (const TexCoord& t : uv) objUv.insert({std::lround(t[0] * 1e5f), std::lround((1.0f - t[1]) * 1e5f)});
+  std::size_t found = 0, total = 0;
+  for (const tinygltf::Mesh& mesh : model.meshes)
+    for (const tinygltf::Primitive& p : mesh.primitives) {
+      const tinygltf::Accessor& a = model.accessors[std::size_t(p.attributes.at("TEXCOORD_0"))];
+      const tinygltf::BufferView& v = model.bufferViews[std::size_t(a.bufferView)];
+      const float* data = reinterpret_cast<const float*>(model.buffers[0].data.data() + v.byteOffset + a.byteOffset);
+      for (std::size_t k = 0; k < a.count; ++k, ++total)
+        found += objUv.count({std::lround(data[2 * k] * 1e5f), std::lround(data[2 * k + 1] * 1e5f)});
+    }
+  EXPECT_EQ(found, total);
 }
 
 TEST(Texcoords, TheValidatorChecksTexcoordsAndVertexAlignment) {
@@ -310,6 +409,18 @@ TEST(Texcoords, TheValidatorChecksTexcoordsAndVertexAlignment) {
               j["accessors"][ta]["byteOffset"] = 2;
             }),
             what + " is not aligned to 4 bytes, as a vertex attribute must be");
+  // Packed 2-byte elements (no byteStride) stride by 2: not aligned either.
+  EXPECT_EQ(damaged([&](nlohmann::json& j, std::string&) {
+              j["accessors"][ta]["componentType"] = 5121;
+              j["accessors"][ta]["normalized"] = true;
+            }),
+            what + " is not aligned to 4 bytes, as a vertex attribute must be");
+  EXPECT_EQ(damaged([&](nlohmann::json& j, std::string&) {
+              j["accessors"][ta]["componentType"] = 5121;
+              j["accessors"][ta]["normalized"] = true;
+              j["bufferViews"][j["accessors"][ta]["bufferView"].get<std::size_t>()]["byteStride"] = 4;
+            }),
+            "");
   EXPECT_EQ(damaged([&](nlohmann::json& j, std::string& b) {
               const std::size_t at = j["bufferViews"][j["accessors"][ta]["bufferView"].get<std::size_t>()]
                                          .value("byteOffset", std::size_t(0));
