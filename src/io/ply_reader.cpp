@@ -1,6 +1,6 @@
 // PLY surfaces: ascii, binary_little_endian and binary_big_endian. The header
 // is parsed into plain element/property descriptions first and every
-// property's role (x, y, z, face corners, or skipped) is decided before any
+// property's role (x, y, z, face corners, UVs, or skipped) is decided before any
 // data is read, so a header lacking what TetGen needs fails at its own line.
 // One value reader then hides the three encodings, so the element walk that
 // builds points and fan-triangulated faces is written only once. Any other
@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -258,11 +259,14 @@ class PlyValues {
   std::size_t m_index = 0;
 };
 
-// Which property feeds x, y, z (0..2) or the face corners (kCorners) in
-// each element; kSkip marks one to skip. Decided for every element before
-// any data is read, so a header without x or vertex_indices fails at its line.
+// Which property feeds x, y, z (0..2), the face corners (kCorners) or a
+// vertex's texture coordinate (kU, kV: s/t, u/v or texture_u/texture_v, as
+// Blender and others write them) in each element; kSkip marks one to skip.
+// Decided for every element before any data is read, so a header without x
+// or vertex_indices fails at its line.
 constexpr int kSkip = -1;
 constexpr int kCorners = 3;
+constexpr int kU = 4, kV = 5;
 
 std::vector<std::vector<int>> propertyRoles(const std::string& path, const PlyHeader& header,
                                             const PlyElement* vertexElement) {
@@ -279,6 +283,12 @@ std::vector<std::vector<int>> propertyRoles(const std::string& path, const PlyHe
           property.name[0] <= 'z') {
         role[p] = property.name[0] - 'x';
         haveAxis[static_cast<std::size_t>(role[p])] = true;
+      } else if (isVertex && !property.isList && (property.name == "s" || property.name == "u" ||
+                                                  property.name == "texture_u")) {
+        role[p] = kU;
+      } else if (isVertex && !property.isList && (property.name == "t" || property.name == "v" ||
+                                                  property.name == "texture_v")) {
+        role[p] = kV;
       } else if (isFace && property.isList && !haveCorners &&
                  (property.name == "vertex_indices" || property.name == "vertex_index")) {
         if (!isIntegerType(property.type)) failAt(path, element.headerLine, "face vertex indices must be integers");
@@ -349,6 +359,9 @@ TriangleSurface readPly(const std::string& path) {
   surface.points.reserve(vertexCount);  // now bounded by the file size
   PlyValues values(path, bytes, header);
   std::vector<uint32_t> polygon;
+  const std::vector<int>& vertexRoles = roles[std::size_t(vertexElement - header.elements.data())];
+  const bool haveUv = std::count(vertexRoles.begin(), vertexRoles.end(), kU) == 1 &&
+                      std::count(vertexRoles.begin(), vertexRoles.end(), kV) == 1;
   for (std::size_t e = 0; e < header.elements.size(); ++e) {
     const PlyElement& element = header.elements[e];
     const std::vector<int>& role = roles[e];
@@ -356,6 +369,7 @@ TriangleSurface readPly(const std::string& path) {
     for (std::size_t i = 0; i < element.count; ++i) {
       values.setContext(element.name, i);
       Vec3d point{};
+      TexCoord uv{};
       for (std::size_t p = 0; p < element.properties.size(); ++p) {
         const PlyProperty& property = element.properties[p];
         if (property.isList) {
@@ -363,15 +377,23 @@ TriangleSurface readPly(const std::string& path) {
           continue;
         }
         const double value = values.read(property.type);
-        if (role[p] != kSkip) {
-          if (!std::isfinite(value)) values.fail("non-finite " + property.name + " coordinate");
+        if (role[p] == kSkip || (role[p] >= kU && !haveUv)) continue;
+        if (!std::isfinite(value)) values.fail("non-finite " + property.name + " coordinate");
+        if (role[p] < kCorners) {
           point[role[p]] = value;
+        } else {
+          if (std::fabs(value) > std::numeric_limits<float>::max())
+            values.fail(property.name + " texture coordinate out of range (at most 3.4e38 in size, a float's limit)");
+          uv[std::size_t(role[p] - kU)] = float(value);
         }
       }
       if (isVertex) surface.points.push_back(point);
+      if (isVertex && haveUv) surface.texcoords.push_back(uv);
     }
   }
   values.expectEnd();
+  // Per-vertex UVs: each corner takes its vertex's.
+  if (haveUv) surface.triangleTexcoords = surface.triangles;
   return surface;
 }
 

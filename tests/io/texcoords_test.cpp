@@ -147,6 +147,29 @@ TEST(ObjTexcoords, BadTextureCoordinatesNameTheLine) {
             (dir / "e.obj").string() + ":5: texture coordinate index 0 out of range (OBJ indices start at 1)");
 }
 
+// A PLY's per-vertex UVs (s/t, u/v or texture_u/texture_v) are each corner's.
+TEST(PlyTexcoords, PerVertexUvsAreEachCornersAndBadOnesNameTheElement) {
+  const auto dir = test::freshTempDir("ply_uv");
+  auto ply = [&](const std::string& name, const char* u, const char* v, const std::string& firstUv) {
+    return test::writeFile(dir, name,
+                           std::string("ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                                       "property float z\nproperty float ") + u + "\nproperty float " + v +
+                               "\nelement face 4\nproperty list uchar int vertex_indices\nend_header\n"
+                               "0 0 0 " + firstUv + "\n1 0 0 1 0\n0 1 0 0 1\n0 0 1 1 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
+  };
+  for (const auto& [u, v] : {std::pair{"s", "t"}, {"u", "v"}, {"texture_u", "texture_v"}}) {
+    const TriangleSurface s = readSurface(ply(std::string(u) + ".ply", u, v, "0.25 0.5"));
+    ASSERT_EQ(s.texcoords.size(), 4u) << u;
+    EXPECT_EQ(s.texcoords[0], (TexCoord{0.25f, 0.5f}));
+    EXPECT_EQ(s.triangleTexcoords, s.triangles);
+  }
+  // Only one of the pair: no UVs (and the value is not even looked at).
+  EXPECT_TRUE(readSurface(ply("half.ply", "s", "nx", "nan 0")).triangleTexcoords.empty());
+  EXPECT_NE(test::errorMessage([&] { (void)readSurface(ply("bad.ply", "s", "t", "1e39 0")); })
+                .find("s texture coordinate out of range"),
+            std::string::npos);
+}
+
 // The textured bar: its atlas reaches every outer face TetGen made, before
 // and after it breaks, exactly (to float rounding); crack faces are
 // box-mapped, inside the unit square, never mirrored.
