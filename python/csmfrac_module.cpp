@@ -27,8 +27,59 @@ using namespace csmfrac;
 
 namespace {
 
-// A read-only (n, 3) float32 view of `data` that keeps `owner` alive. It is
-// valid until the world's next step (a cut may move the arrays).
+// Views that never dangle. Each view's numpy base is a ViewBase, which
+// keeps its world alive and counts itself in the generation of views it was
+// made in. Before a step (which may move the arrays: a cut appends, a
+// compaction renumbers), if a view of the current generation is alive, the
+// world hands that generation the storage its views read
+// (World::detachArrays) and goes on with copies: the views keep showing
+// the state they showed, and a new generation starts. Without live views a
+// step copies nothing.
+struct ViewGeneration {
+  World::ArrayStorage storage;  // filled when the world moved on
+  int live = 0;                 // ViewBases of this generation alive
+};
+
+struct ViewBase {
+  ViewBase(std::shared_ptr<ViewGeneration> g, py::object w) : generation(std::move(g)), world(std::move(w)) {
+    ++generation->live;
+  }
+  ~ViewBase() { --generation->live; }
+  ViewBase(const ViewBase&) = delete;
+  ViewBase& operator=(const ViewBase&) = delete;
+  std::shared_ptr<ViewGeneration> generation;
+  py::object world;
+};
+
+std::shared_ptr<ViewGeneration> viewGeneration(const py::object& world) {
+  if (!py::hasattr(world, "_view_generation")) world.attr("_view_generation") = std::make_shared<ViewGeneration>();
+  return world.attr("_view_generation").cast<std::shared_ptr<ViewGeneration>>();
+}
+
+// Called with the GIL before every step.
+void retireViews(const py::object& world) {
+  if (!py::hasattr(world, "_view_generation")) return;
+  const std::shared_ptr<ViewGeneration> generation = viewGeneration(world);
+  if (generation->live == 0) return;
+  world.cast<World&>().detachArrays(generation->storage);
+  world.attr("_view_generation") = std::make_shared<ViewGeneration>();
+}
+
+// World::step or World::stepFrame, the views retired first (with the GIL),
+// then without the GIL.
+template <void (World::*Step)()>
+void stepWorld(const py::object& self) {
+  retireViews(self);
+  World& world = self.cast<World&>();
+  py::gil_scoped_release release;
+  (world.*Step)();
+}
+
+py::object viewBase(const py::object& world) {
+  return py::cast(std::make_unique<ViewBase>(viewGeneration(world), world));
+}
+
+// A read-only (n, 3) float32 view of `data`, based on `owner`.
 py::array vec3View(std::span<const Vec3f> data, py::handle owner) {
   static_assert(sizeof(Vec3f) == 3 * sizeof(float));
   py::array view(py::dtype::of<float>(), {py::ssize_t(data.size()), py::ssize_t(3)},
@@ -196,6 +247,8 @@ PYBIND11_MODULE(csmfrac, m) {
             l.mode = enumNamed(name, {FractureMode::Thesis, FractureMode::Multi}, "mode");
           });
 
+  py::class_<ViewGeneration, std::shared_ptr<ViewGeneration>>(m, "_ViewGeneration");
+  py::class_<ViewBase>(m, "_ViewBase");  // a view's numpy base: keeps its world and storage alive
   py::class_<TexcoordSource>(m, "_Texcoords");  // held by a World from a scene: its input surface's UVs
   py::class_<World>(m, "World", py::dynamic_attr())
       .def_static(
@@ -214,8 +267,8 @@ PYBIND11_MODULE(csmfrac, m) {
                   "A world from an (n, 3) vertex array and an (m, 4) integer tet array; settings holds a scene's "
                   "\"material\", \"solver\", \"fracture\" and \"handles\" keys (docs/scenes.md); density "
                   "(kg/m^3) is material.density's default of 1000 unless given here or there.")
-      .def("step", &World::step, py::call_guard<py::gil_scoped_release>(), "One time step.")
-      .def("step_frame", &World::stepFrame, py::call_guard<py::gil_scoped_release>(),
+      .def("step", &stepWorld<&World::step>, "One time step.")
+      .def("step_frame", &stepWorld<&World::stepFrame>,
            "One output frame: solver.substeps steps.")
       .def_property_readonly("time", &World::time)
       .def_property_readonly(
@@ -227,18 +280,23 @@ PYBIND11_MODULE(csmfrac, m) {
           },
           "Milliseconds the last step_frame spent in its stages, measured inside the library")
       .def_property_readonly("step_count", &World::stepCount)
-      .def_property_readonly("positions", [](py::object self) { return vec3View(self.cast<const World&>().positions(), self); },
-                             "(n, 3) float32, read-only, no copy; valid until the next step")
-      .def_property_readonly("velocities", [](py::object self) { return vec3View(self.cast<const World&>().velocities(), self); })
-      .def_property_readonly("rest_positions",
-                             [](py::object self) { return vec3View(self.cast<const World&>().restPositions(), self); })
-      .def_property_readonly("vertex_valid", [](py::object self) {
-        const TetMesh& mesh = self.cast<const World&>().mesh();
-        return scalarView<uint8_t>(mesh.vertexValid, self);
-      })
-      .def_property_readonly("vertex_pieces",
-                             [](py::object self) { return scalarView<uint32_t>(self.cast<const World&>().vertexPieces(), self); })
-      .def_property_readonly("piece_ids", [](py::object self) { return scalarView<uint32_t>(self.cast<const World&>().pieceIds(), self); })
+      .def_property_readonly(
+          "positions", [](py::object self) { return vec3View(self.cast<const World&>().positions(), viewBase(self)); },
+          "(n, 3) float32, read-only, no copy; a view kept past a step shows the state it showed (docs/python.md)")
+      .def_property_readonly(
+          "velocities", [](py::object self) { return vec3View(self.cast<const World&>().velocities(), viewBase(self)); })
+      .def_property_readonly(
+          "rest_positions",
+          [](py::object self) { return vec3View(self.cast<const World&>().restPositions(), viewBase(self)); })
+      .def_property_readonly(
+          "vertex_valid",
+          [](py::object self) { return scalarView<uint8_t>(self.cast<const World&>().mesh().vertexValid, viewBase(self)); })
+      .def_property_readonly(
+          "vertex_pieces",
+          [](py::object self) { return scalarView<uint32_t>(self.cast<const World&>().vertexPieces(), viewBase(self)); })
+      .def_property_readonly(
+          "piece_ids",
+          [](py::object self) { return scalarView<uint32_t>(self.cast<const World&>().pieceIds(), viewBase(self)); })
       .def_property_readonly("piece_count", &World::pieceCount)
       .def("surface", &surfaceDict, "The boundary: triangles (k, 3), piece (stable ids) and crack (bool) per triangle, uv (k, 3, 2) per corner.")
       .def("pieces", [](const World& w) {

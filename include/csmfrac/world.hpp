@@ -156,6 +156,17 @@ class World {
   // Boundary of the current mesh (cached until the topology changes); its
   // `piece` per triangle is the stable piece id (pieceIds()).
   const BoundarySurface& surface() const;
+  // For bindings that hand out views of the vertex arrays (the Python
+  // module): moves the storage of the arrays below into `keep` and goes on
+  // with copies of them, so that views into the old storage stay valid,
+  // showing the state of this moment, however the world later grows or
+  // compacts. One copy of each array.
+  struct ArrayStorage {
+    std::vector<Vec3f> positions, velocities, restPositions;
+    std::vector<uint8_t> vertexValid;
+    std::vector<uint32_t> vertexPieces, pieceIds;
+  };
+  void detachArrays(ArrayStorage& keep);
   // Grows each time a cut or a compaction changes the tets, and only then:
   // surface() and anything made from it and the rest positions (UVs, say)
   // are the same while it stays the same.

@@ -98,6 +98,21 @@ uint64_t World::fractureEvents() const { return m_state->fracture.log.size(); }
 const std::vector<FractureEvent>& World::fractureLog() const { return m_state->fracture.log; }
 uint64_t World::compactions() const { return m_state->fracture.compactions; }
 uint64_t World::topologyVersion() const { return m_state->topologyVersion; }
+
+void World::detachArrays(ArrayStorage& keep) {
+  State& s = *m_state;
+  // `keep` takes the buffer the views read; the world goes on with a copy.
+  auto detach = [](auto& own, auto& kept) {
+    kept.swap(own);
+    own = kept;
+  };
+  detach(s.sim.mesh.pos, keep.positions);
+  detach(s.sim.mesh.vel, keep.velocities);
+  detach(s.sim.mesh.restPos, keep.restPositions);
+  detach(s.sim.mesh.vertexValid, keep.vertexValid);
+  detach(s.sim.pieces.vertexPiece, keep.vertexPieces);
+  detach(s.sim.pieces.id, keep.pieceIds);
+}
 const std::vector<std::vector<uint32_t>>& World::handleVertices() const { return m_state->sim.vertices.handleVertices; }
 
 void World::grab(std::span<const uint32_t> vertices, std::span<const Vec3f> targets) {

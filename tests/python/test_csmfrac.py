@@ -186,6 +186,30 @@ def test_uvs_of_the_input_obj_reach_python_and_its_writers(tmp_path):
     assert uv.min() == 0.0 and uv.max() == 1.0
 
 
+def test_a_view_kept_past_cuts_and_compactions_stays_valid_and_unchanged():
+    world = csmfrac.World.from_scene(csmfrac.load_scene(CUBE_PULL))
+    first, first_copy = world.positions, world.positions.copy()
+    pieces_view, pieces_copy = world.vertex_pieces, world.vertex_pieces.copy()
+    base = first.__array_interface__["data"][0]
+    world.step()
+    # A view alive at a step keeps its storage; the world goes on with a copy.
+    assert world.positions.__array_interface__["data"][0] != base
+    for _ in range(299):
+        world.step_frame()
+    assert len(world.fracture_events()) >= 6 and world.piece_count == 3
+    assert len(world.positions) != len(first)  # cuts added vertices
+    np.testing.assert_array_equal(first, first_copy)  # still readable, still the state at frame 0
+    np.testing.assert_array_equal(pieces_view, pieces_copy)
+    # Views taken afresh show the world now, and without live views a step copies nothing.
+    del first, pieces_view
+    now = world.positions
+    assert not np.array_equal(now[: len(first_copy)], first_copy)
+    data = now.__array_interface__["data"][0]
+    del now
+    world.step()
+    assert world.positions.__array_interface__["data"][0] == data
+
+
 def test_the_example_tears_a_cube_and_saves_a_picture(tmp_path):
     pytest.importorskip("matplotlib")
     out = tmp_path / "tear.png"
