@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstring>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,15 +30,24 @@ namespace {
 
 // Views that never dangle. Each view's numpy base is a ViewBase, which
 // keeps its world alive and counts itself in the generation of views it was
-// made in. Before a step (which may move the arrays: a cut appends, a
-// compaction renumbers), if a view of the current generation is alive, the
-// world hands that generation the storage its views read
-// (World::detachArrays) and goes on with copies: the views keep showing
-// the state they showed, and a new generation starts. Without live views a
-// step copies nothing.
+// made in. Before each step (which may move the arrays: a cut appends, a
+// compaction renumbers), and after each fracture listener call (a listener
+// may take views in the middle of step_frame's substeps), if a view of the
+// current generation is alive, the world hands that generation the storage
+// its views read (World::detachArrays) and goes on with copies: the views
+// keep showing the state they showed, and a new generation starts. Without
+// live views nothing is copied.
 struct ViewGeneration {
   World::ArrayStorage storage;  // filled when the world moved on
   int live = 0;                 // ViewBases of this generation alive
+};
+
+// The World Python sees: the library's, with the state of its views and the
+// UVs of the surface it was made from kept in C++, out of Python's reach.
+struct PyWorld : World {
+  explicit PyWorld(World&& world) : World(std::move(world)) {}
+  std::shared_ptr<ViewGeneration> views = std::make_shared<ViewGeneration>();
+  std::optional<TexcoordSource> texcoords;  // World.from_scene: its input surface's UVs
 };
 
 struct ViewBase {
@@ -51,32 +61,26 @@ struct ViewBase {
   py::object world;
 };
 
-std::shared_ptr<ViewGeneration> viewGeneration(const py::object& world) {
-  if (!py::hasattr(world, "_view_generation")) world.attr("_view_generation") = std::make_shared<ViewGeneration>();
-  return world.attr("_view_generation").cast<std::shared_ptr<ViewGeneration>>();
-}
-
-// Called with the GIL before every step.
-void retireViews(const py::object& world) {
-  if (!py::hasattr(world, "_view_generation")) return;
-  const std::shared_ptr<ViewGeneration> generation = viewGeneration(world);
-  if (generation->live == 0) return;
-  world.cast<World&>().detachArrays(generation->storage);
-  world.attr("_view_generation") = std::make_shared<ViewGeneration>();
+// With the GIL. The next generation is made first, so that nothing after
+// the detach can fail.
+void retireViews(PyWorld& world) {
+  if (world.views->live == 0) return;
+  auto next = std::make_shared<ViewGeneration>();
+  world.detachArrays(world.views->storage);
+  world.views = std::move(next);
 }
 
 // World::step or World::stepFrame, the views retired first (with the GIL),
 // then without the GIL.
 template <void (World::*Step)()>
-void stepWorld(const py::object& self) {
-  retireViews(self);
-  World& world = self.cast<World&>();
+void stepWorld(PyWorld& world) {
+  retireViews(world);
   py::gil_scoped_release release;
   (world.*Step)();
 }
 
-py::object viewBase(const py::object& world) {
-  return py::cast(std::make_unique<ViewBase>(viewGeneration(world), world));
+py::object viewBase(const py::object& self) {
+  return py::cast(std::make_unique<ViewBase>(self.cast<PyWorld&>().views, self));
 }
 
 // A read-only (n, 3) float32 view of `data`, based on `owner`.
@@ -175,20 +179,17 @@ World worldFromArrays(const py::array_t<double, py::array::c_style | py::array::
 }
 
 // The UVs of the world's surface, 3 per triangle: from the scene's input
-// surface for a world made by World.from_scene (kept on it as _texcoords),
-// box-mapped otherwise.
-std::vector<TexCoord> texcoordsOf(const py::object& self) {
-  const World& world = self.cast<const World&>();
+// surface for a world made by World.from_scene, box-mapped otherwise.
+std::vector<TexCoord> texcoordsOf(const PyWorld& world) {
   std::vector<TexCoord> uv;
-  if (py::hasattr(self, "_texcoords"))
-    self.attr("_texcoords").cast<const TexcoordSource&>().assign(world.surface(), world.restPositions(), uv);
+  if (world.texcoords)
+    world.texcoords->assign(world.surface(), world.restPositions(), uv);
   else
     TexcoordSource(world.restPositions()).assign(world.surface(), world.restPositions(), uv);
   return uv;
 }
 
-py::dict surfaceDict(const py::object& self) {
-  const World& world = self.cast<const World&>();
+py::dict surfaceDict(const PyWorld& world) {
   const BoundarySurface& s = world.surface();
   py::array_t<uint32_t> triangles({py::ssize_t(s.triangles.size()), py::ssize_t(3)});
   py::array_t<uint32_t> pieces(py::ssize_t(s.piece.size()));
@@ -201,7 +202,7 @@ py::dict surfaceDict(const py::object& self) {
     piece(py::ssize_t(i)) = s.piece[i];
     isCrack(py::ssize_t(i)) = s.tags[i] == FaceTag::Crack;
   }
-  const std::vector<TexCoord> uv = texcoordsOf(self);
+  const std::vector<TexCoord> uv = texcoordsOf(world);
   py::array_t<float> uvs({py::ssize_t(s.triangles.size()), py::ssize_t(3), py::ssize_t(2)});
   if (!uv.empty()) std::memcpy(uvs.mutable_data(), uv.data(), uv.size() * sizeof(TexCoord));
   py::dict d;
@@ -247,22 +248,25 @@ PYBIND11_MODULE(csmfrac, m) {
             l.mode = enumNamed(name, {FractureMode::Thesis, FractureMode::Multi}, "mode");
           });
 
-  py::class_<ViewGeneration, std::shared_ptr<ViewGeneration>>(m, "_ViewGeneration");
   py::class_<ViewBase>(m, "_ViewBase");  // a view's numpy base: keeps its world and storage alive
-  py::class_<TexcoordSource>(m, "_Texcoords");  // held by a World from a scene: its input surface's UVs
-  py::class_<World>(m, "World", py::dynamic_attr())
+  py::class_<World>(m, "_World");        // the library's World; Python's World below is a PyWorld
+  py::class_<PyWorld, World>(m, "World")
       .def_static(
           "from_scene",
           [](const Scene& scene) {
             TriangleSurface input;
-            World world = makeSceneWorld(scene, nullptr, &input);
-            TexcoordSource uv = sceneTexcoords(world, input);
-            py::object self = py::cast(std::move(world));
-            self.attr("_texcoords") = py::cast(std::move(uv));
-            return self;
+            PyWorld world(makeSceneWorld(scene, nullptr, &input));
+            world.texcoords.emplace(sceneTexcoords(world, input));
+            return world;
           },
           py::arg("scene"), "The world a scene describes (its mesh loaded and built).")
-      .def_static("from_arrays", &worldFromArrays, py::arg("vertices"), py::arg("tets"),
+      .def_static(
+          "from_arrays",
+          [](const py::array_t<double, py::array::c_style | py::array::forcecast>& vertices,
+             const py::array& tets, const py::object& settings, const py::object& density) {
+            return PyWorld(worldFromArrays(vertices, tets, settings, density));
+          },
+          py::arg("vertices"), py::arg("tets"),
                   py::arg("settings") = py::none(), py::arg("density") = py::none(),
                   "A world from an (n, 3) vertex array and an (m, 4) integer tet array; settings holds a scene's "
                   "\"material\", \"solver\", \"fracture\" and \"handles\" keys (docs/scenes.md); density "
@@ -333,7 +337,7 @@ PYBIND11_MODULE(csmfrac, m) {
           py::arg("since") = 0, "Fracture events from number `since` on (a queue: keep how many you read).")
       .def(
           "set_fracture_listener",
-          [](World& w, py::object listener) {
+          [](PyWorld& w, py::object listener) {
             if (listener.is_none()) return w.setFractureListener({});
             if (!PyCallable_Check(listener.ptr())) throw Error(ErrorKind::Usage, "set_fracture_listener: not callable");
             // step() runs without the GIL and copies the listener: the
@@ -344,9 +348,12 @@ PYBIND11_MODULE(csmfrac, m) {
               delete o;
             });
             const int substeps = w.settings().solver.substeps;  // fixed for the world's life
-            w.setFractureListener([held, substeps](const FractureEvent& e) {
+            // The listener belongs to the world, so `world` outlives it.
+            PyWorld* world = &w;
+            w.setFractureListener([held, substeps, world](const FractureEvent& e) {
               py::gil_scoped_acquire gil;
               (*held)(eventsList(std::span(&e, 1), substeps)[py::int_(0)]);
+              retireViews(*world);  // views it took: the step may go on (substeps)
             });
           },
           py::arg("listener"), "Called with each event (a dict) at the end of its step; None removes it.")
@@ -374,17 +381,15 @@ PYBIND11_MODULE(csmfrac, m) {
       .def("state_hash", [](const World& w) { return stateHashText(w.stateHash()); })
       .def(
           "write_obj",
-          [](const py::object& self, const std::string& path, bool uv) {
-            const World& w = self.cast<const World&>();
-            const std::vector<TexCoord> uvs = uv ? texcoordsOf(self) : std::vector<TexCoord>{};
+          [](const PyWorld& w, const std::string& path, bool uv) {
+            const std::vector<TexCoord> uvs = uv ? texcoordsOf(w) : std::vector<TexCoord>{};
             writeFileAtomic(path, surfaceObjText(w.surface(), w.positions(), "", "csmfrac (Python)", true, uvs));
           },
           py::arg("path"), py::arg("uv") = true)
       .def(
           "write_glb",
-          [](const py::object& self, const std::string& path, bool uv) {
-            const World& w = self.cast<const World&>();
-            const std::vector<TexCoord> uvs = uv ? texcoordsOf(self) : std::vector<TexCoord>{};
+          [](const PyWorld& w, const std::string& path, bool uv) {
+            const std::vector<TexCoord> uvs = uv ? texcoordsOf(w) : std::vector<TexCoord>{};
             writeFileAtomic(path, surfaceGlb(w.surface(), w.positions(), "csmfrac (Python)", uvs));
           },
           py::arg("path"), py::arg("uv") = true)

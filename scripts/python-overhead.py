@@ -5,9 +5,10 @@ the library measured inside it (World.last_frame_ms), in the same run.
 
   PYTHONPATH=build/python /usr/bin/python3 scripts/python-overhead.py [--frames N] [--hold-view]
 
---hold-view keeps each frame's positions view alive across the next step,
-as a loop that plots `x = world.positions` does: each step then first moves
-the world to copies of its arrays, so the view stays valid (docs/python.md).
+--hold-view keeps each frame's positions view alive across the next
+step_frame, as a loop that plots `x = world.positions` does: each
+step_frame's first step then moves the world to copies of its arrays, so
+the view stays valid (docs/python.md).
 """
 import argparse
 import pathlib

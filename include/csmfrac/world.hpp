@@ -160,7 +160,8 @@ class World {
   // module): moves the storage of the arrays below into `keep` and goes on
   // with copies of them, so that views into the old storage stay valid,
   // showing the state of this moment, however the world later grows or
-  // compacts. One copy of each array.
+  // compacts. One copy of each array; `keep`'s earlier contents are
+  // dropped. Should a copy fail (out of memory), nothing has changed.
   struct ArrayStorage {
     std::vector<Vec3f> positions, velocities, restPositions;
     std::vector<uint8_t> vertexValid;

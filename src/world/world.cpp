@@ -101,17 +101,23 @@ uint64_t World::topologyVersion() const { return m_state->topologyVersion; }
 
 void World::detachArrays(ArrayStorage& keep) {
   State& s = *m_state;
-  // `keep` takes the buffer the views read; the world goes on with a copy.
-  auto detach = [](auto& own, auto& kept) {
+  TetMesh& mesh = s.sim.mesh;
+  PieceLabels& pieces = s.sim.pieces;
+  // The copies first: should one fail, nothing has changed. Then `keep`
+  // takes the buffers the views read and the world the copies, by swaps,
+  // which cannot fail.
+  ArrayStorage copies{mesh.pos, mesh.vel, mesh.restPos, mesh.vertexValid, pieces.vertexPiece, pieces.id};
+  keep = ArrayStorage{};
+  auto detach = [](auto& own, auto& kept, auto& copy) noexcept {
     kept.swap(own);
-    own = kept;
+    own.swap(copy);
   };
-  detach(s.sim.mesh.pos, keep.positions);
-  detach(s.sim.mesh.vel, keep.velocities);
-  detach(s.sim.mesh.restPos, keep.restPositions);
-  detach(s.sim.mesh.vertexValid, keep.vertexValid);
-  detach(s.sim.pieces.vertexPiece, keep.vertexPieces);
-  detach(s.sim.pieces.id, keep.pieceIds);
+  detach(mesh.pos, keep.positions, copies.positions);
+  detach(mesh.vel, keep.velocities, copies.velocities);
+  detach(mesh.restPos, keep.restPositions, copies.restPositions);
+  detach(mesh.vertexValid, keep.vertexValid, copies.vertexValid);
+  detach(pieces.vertexPiece, keep.vertexPieces, copies.vertexPieces);
+  detach(pieces.id, keep.pieceIds, copies.pieceIds);
 }
 const std::vector<std::vector<uint32_t>>& World::handleVertices() const { return m_state->sim.vertices.handleVertices; }
 

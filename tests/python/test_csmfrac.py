@@ -210,6 +210,27 @@ def test_a_view_kept_past_cuts_and_compactions_stays_valid_and_unchanged():
     assert world.positions.__array_interface__["data"][0] == data
 
 
+def test_views_a_listener_takes_between_substeps_stay_valid_and_unchanged():
+    # 60 substeps a frame: the listener hears cuts in the middle of step_frame,
+    # and the substeps after them go on cutting and moving the arrays.
+    world = csmfrac.World.from_scene(csmfrac.load_scene(CUBE_PULL, ["solver.substeps=60", "frames=5"]))
+    taken = []
+    world.set_fracture_listener(lambda event: taken.append((world.positions, world.positions.copy())))
+    for _ in range(5):
+        world.step_frame()
+    assert len(taken) >= 3
+    for view, copy in taken:
+        np.testing.assert_array_equal(view, copy)
+
+
+def test_the_world_keeps_its_view_state_out_of_reach():
+    world = csmfrac.World.from_scene(csmfrac.load_scene(CUBE_PULL))
+    with pytest.raises(AttributeError):
+        world._view_generation = None  # nothing a script can replace or delete
+    with pytest.raises(TypeError):
+        csmfrac.World.step(42)
+
+
 def test_the_example_tears_a_cube_and_saves_a_picture(tmp_path):
     pytest.importorskip("matplotlib")
     out = tmp_path / "tear.png"
