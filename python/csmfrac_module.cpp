@@ -256,7 +256,7 @@ PYBIND11_MODULE(csmfrac, m) {
           [](const Scene& scene) {
             TriangleSurface input;
             PyWorld world(makeSceneWorld(scene, nullptr, &input));
-            world.texcoords.emplace(sceneTexcoords(world, input));
+            world.texcoords.emplace(world.restPositions(), input);
             return world;
           },
           py::arg("scene"), "The world a scene describes (its mesh loaded and built).")

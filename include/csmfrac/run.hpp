@@ -83,12 +83,8 @@ struct RunOptions {
 // mesh.reorder asks), built and validated, handle ids translated to the
 // mesh's numbering (sceneWorldSettings). `report` gets what the build fixed;
 // `inputSurface` the surface file the mesh was made from, if it was
-// (loadSceneMesh), for sceneTexcoords.
+// (loadSceneMesh), for the output's UVs (TexcoordSource, export.hpp).
 World makeSceneWorld(const Scene& scene, BuildReport* report = nullptr, TriangleSurface* inputSurface = nullptr);
-
-// Where the scene's output UVs come from: the input surface's UVs on outer
-// faces where it had them, box mapping over `world`'s rest bounds elsewhere.
-TexcoordSource sceneTexcoords(const World& world, const TriangleSurface& inputSurface);
 
 // Builds the mesh and world first, so bad input fails before anything is
 // written, and checks that the output folder can be made and written; an

@@ -67,10 +67,6 @@ World makeSceneWorld(const Scene& scene, BuildReport* report, TriangleSurface* i
   return withSceneKey(scene, sceneMeshKey(scene), [&] { return World(std::move(mesh), settings); });
 }
 
-TexcoordSource sceneTexcoords(const World& world, const TriangleSurface& inputSurface) {
-  return TexcoordSource(world.restPositions(), inputSurface);
-}
-
 namespace {
 
 // The files of one run. The folder is checked when the run is set up, and
@@ -249,7 +245,7 @@ RunSummary runScene(const Scene& scene, const RunOptions& options) {
   BuildReport report;
   TriangleSurface input;
   World world = makeSceneWorld(scene, &report, &input);
-  if (files) files->setTexcoords(sceneTexcoords(world, input));
+  if (files) files->setTexcoords(TexcoordSource(world.restPositions(), input));
   if (interruptRequested()) throw Error(ErrorKind::Interrupted, scene.path + ": interrupted before the first frame");
 
   summary.reorientedTets = report.reorientedTets;

@@ -178,7 +178,7 @@ TEST(Texcoords, TheInputAtlasReachesEveryOuterFaceBeforeAndAfterCuts) {
   TriangleSurface input;
   World world = makeSceneWorld(scene, nullptr, &input);
   ASSERT_EQ(input.triangles.size(), 12u);
-  const TexcoordSource source = sceneTexcoords(world, input);
+  const TexcoordSource source(world.restPositions(), input);
   ASSERT_TRUE(source.hasInputUvs());
   std::vector<TexCoord> uv;
   source.assign(world.surface(), world.restPositions(), uv);
@@ -325,7 +325,7 @@ TEST(Texcoords, ObjAndGlbCarryTheUvsAndReadBack) {
   World world = makeSceneWorld(scene, nullptr, &input);
   for (int frame = 0; frame < scene.frames && world.pieceCount() < 2; ++frame) world.stepFrame();
   std::vector<TexCoord> uv;
-  sceneTexcoords(world, input).assign(world.surface(), world.restPositions(), uv);
+  TexcoordSource(world.restPositions(), input).assign(world.surface(), world.restPositions(), uv);
 
   const auto dir = test::freshTempDir("texcoords_round_trip");
   const std::string obj = test::writeFile(dir, "s.obj", surfaceObjText(world.surface(), world.positions(), "", "", true, uv));
