@@ -83,6 +83,7 @@ struct FractureSettings {
   int cooldownSteps = 10;
   double threshold = 1.5;    // gamma: principal stretch that breaks a cluster
   double snap = 0.05;        // vertices nearer the crack plane than snap * edge length are put on it
+  double seat = 0.45;        // an edge the plane cuts within seat of an end moves that end onto the plane
   double minPiece = 2.0;       // no crack cuts off a piece smaller than this many median tet volumes of the loaded mesh
   bool run = true;             // a crack runs on through neighbouring clusters stretched along its normal
   double runFraction = 0.25;   // ... stretched past 1 + runFraction * (threshold - 1)

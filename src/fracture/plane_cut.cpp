@@ -1,8 +1,10 @@
 // Plane cut of a tet mesh (thesis §5.1–5.3), done in the rest frame so that
 // every decision is made once, on geometry that never distorts.
 //
-// 1. Classify the region's vertices by signed distance to the plane, with
-//    snapping (CutOptions::snap) so no edge is cut next to its ends.
+// 1. Classify the region's vertices by signed distance to the plane; seat
+//    (CutOptions::seat, fracture/seat.cpp) the ends of edges cut near them
+//    onto the plane, then snap (CutOptions::snap) so no edge is cut next to
+//    its ends.
 // 2. Every region edge whose ends are strictly on opposite sides gets one new
 //    vertex (thesis §5.2: shared by every tet on the edge, so the crack is
 //    continuous). Edges are split one at a time in sorted order, each in
@@ -21,6 +23,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "fracture/seat.hpp"
 #include "mesh/face_key.hpp"
 
 namespace csmfrac {
@@ -240,6 +243,7 @@ CutResult cutMesh(TetMesh& mesh, const CutPlane& plane, const std::vector<uint32
   CutResult result;
   CutWork work;
   classifyVertices(mesh, plane, regionTets, options.snap, work, result);
+  seatVertices(mesh, regionTets, options, work.distance, work.side, result);
   const std::vector<uint64_t> crossing = crossingEdges(mesh, regionTets, options.snap, work, result);
   result.splitEdges = crossing.size();
   work.region.insert(regionTets.begin(), regionTets.end());

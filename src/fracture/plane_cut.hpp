@@ -20,6 +20,19 @@ struct CutOptions {
   // taken to lie on it: no edge is split within that distance of its end,
   // so no sliver tets and no crowded new vertices (thesis §7.2).
   double snap = 0.05;
+  // Seating (before snapping): a crossing edge the plane cuts within
+  // seat of one end moves that end onto the plane, along the edge, in the
+  // rest frame and now (position and velocity interpolated as a new vertex
+  // would be), instead of splitting the edge. Only where the move keeps
+  // every tet around the vertex at least kSeatKeepVolume of its volume and
+  // changes no outer shape: the vertex is inside the mesh, or on a flat side
+  // and moved along it, so the rest volume is kept exactly. The crack stays
+  // flat (snapping tilts it by up to snap of an edge) and the tets next to
+  // it are not slivers. 0: off.
+  double seat = 0.0;
+  // Vertices that may not move (held by a handle: their rest position is
+  // their target). Indexed by vertex; null: all may.
+  const std::vector<uint8_t>* fixedVertices = nullptr;
   // The mesh's current vertex -> tets adjacency, if the caller keeps one:
   // the tets around the split edges are then looked up instead of found by
   // a scan of every tet (which makes a cut O(mesh)).
@@ -32,10 +45,15 @@ struct CutResult {
   std::vector<uint32_t> newTets;        // tets appended by the splits
   std::vector<uint32_t> killedTets;     // tets invalidated by the splits
   std::vector<Tri> crackFaces;          // faces on the plane between opposite region tets (sorted ids)
-  std::size_t snappedVertices = 0;      // region vertices moved onto the plane by snapping
+  std::size_t snappedVertices = 0;      // region vertices taken to lie on the plane (seated or snapped)
+  std::vector<uint32_t> seatedVertices;  // vertices moved onto the plane (CutOptions::seat)
+  std::vector<uint32_t> reshapedTets;    // valid tets around them, whose rest volumes changed
   std::size_t splitEdges = 0;
   std::size_t skippedEdges = 0;         // crossing edges left whole: splitting would invert a tet in float
 };
+
+// Each tet around a seated vertex keeps at least this share of its rest volume.
+inline constexpr double kSeatKeepVolume = 0.3;
 
 // Splits every region edge that the plane crosses (each once, in sorted
 // order, in every valid tet holding it, so the mesh stays conforming) and

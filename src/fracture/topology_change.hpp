@@ -40,7 +40,7 @@ struct TopologyChange {
   std::optional<CompactionMap> compaction;
 
   // The plane cut nothing and the mesh is as it was.
-  bool empty() const { return cut.crackFaces.empty() && cut.newVertices.empty(); }
+  bool empty() const { return cut.crackFaces.empty() && cut.newVertices.empty() && cut.seatedVertices.empty(); }
   // Something separated (else edges may have been split, refining the mesh).
   bool separates() const { return !cut.crackFaces.empty(); }
 };

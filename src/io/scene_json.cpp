@@ -29,13 +29,12 @@ constexpr RealRange kThresholdRange{1.0, kInf, true, true};   // gamma: (1, inf)
 // kg/m^3, from aerogel-light to well past osmium; masses are floats, so 1e300
 // would become inf and 1e-300 zero.
 constexpr RealRange kDensityRange{1e-6, 1e9, false, false};
-constexpr RealRange kSnapRange{0.0, 0.45, false, false};    // snap: [0, 0.45]
+constexpr RealRange kSnapRange{0.0, 0.45, false, false};    // snap, seat: [0, 0.45]
 constexpr RealRange kUnitRange{0.0, 1.0, false, false};     // priority_ratio, run_fraction, recoil: [0, 1]
 constexpr RealRange kMinPieceRange{0.0, 1000.0, false, false};  // min_piece: [0, 1000] median tet volumes
 constexpr RealRange kAngleRange{-36000.0, 36000.0, false, false};  // keyframe angle: a hundred turns either way, in degrees
 constexpr std::int64_t kIntMax = std::numeric_limits<int>::max();
-// A run keeps a few bytes of timing per frame; ten million frames (46 hours
-// of simulated time at 60 fps) bounds that to well under a gigabyte.
+// A run keeps a few bytes of timing per frame; ten million frames (46 hours at 60 fps) stay under a gigabyte.
 constexpr std::int64_t kMaxFrames = 10'000'000;
 constexpr int kMaxGridCells = 1000;  // per axis; keeps a typo from allocating 10^10 tets
 // In all: 2^26 tets (~1 GB of tets, 32-bit indices); makeGridBox has the same limit.
@@ -199,7 +198,7 @@ SolverSettings readSolver(const SceneNode& node) {
 }
 
 FractureSettings readFracture(const SceneNode& node) {
-  node.expectObject({"enabled", "mode", "max_per_step", "cooldown_steps", "threshold", "snap", "priority_ratio", "min_piece", "run", "run_fraction", "recoil"});
+  node.expectObject({"enabled", "mode", "max_per_step", "cooldown_steps", "threshold", "snap", "seat", "priority_ratio", "min_piece", "run", "run_fraction", "recoil"});
   FractureSettings fracture;
   if (auto v = node.find("enabled")) fracture.enabled = v->boolean();
   if (auto v = node.find("mode"))
@@ -209,6 +208,7 @@ FractureSettings readFracture(const SceneNode& node) {
   if (auto v = node.find("cooldown_steps")) fracture.cooldownSteps = v->integer(0, 100000);
   if (auto v = node.find("threshold")) fracture.threshold = v->real(kThresholdRange);
   if (auto v = node.find("snap")) fracture.snap = v->real(kSnapRange);
+  if (auto v = node.find("seat")) fracture.seat = v->real(kSnapRange);
   if (auto v = node.find("priority_ratio")) fracture.priorityRatio = v->real(kUnitRange);
   if (auto v = node.find("min_piece")) fracture.minPiece = v->real(kMinPieceRange);
   if (auto v = node.find("run")) fracture.run = v->boolean();

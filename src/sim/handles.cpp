@@ -14,9 +14,11 @@ std::vector<uint32_t> selectVertices(const TetMesh& mesh, const Selection& sel, 
     case Selection::Kind::Box:
       for (std::size_t v = 0; v < n; ++v) {
         if (!mesh.vertexValid[v]) continue;
-        Vec3d x = mesh.restPos[v].cast<double>();
+        // Compared in float, as positions are stored: a bound written at a
+        // vertex layer (0.1) includes that layer (0.1f > 0.1), as documented.
+        const Vec3f& x = mesh.restPos[v];
         bool inside = true;
-        for (int k = 0; k < 3; ++k) inside = inside && x[k] >= sel.boxMin[k] && x[k] <= sel.boxMax[k];
+        for (int k = 0; k < 3; ++k) inside = inside && x[k] >= float(sel.boxMin[k]) && x[k] <= float(sel.boxMax[k]);
         if (inside) out.push_back(uint32_t(v));
       }
       break;

@@ -71,6 +71,8 @@ World::State::CutReport World::State::applyFracture(const StepContext& ctx, uint
 
   CutOptions options;
   options.snap = reach < fracture.minBreakRadius ? kSmallClusterSnap : settings.fracture.snap;
+  options.seat = settings.fracture.seat;
+  options.fixedVertices = &sim.vertices.pinned;
   options.vertexTets = &sim.vertexTets;
   TopologyChange change;
   std::pair<uint32_t, std::vector<uint32_t>> pieces;  // the piece cut, and its parts' ids if it broke

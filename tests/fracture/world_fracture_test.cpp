@@ -105,42 +105,44 @@ void expectSlabAndTwoHalves(const World& world) {
 
 // The thesis's path (one cluster per step, no running crack) separates
 // too: its front breaks once stretched across the crack past the running
-// threshold, so the tear and the sideways split finish, in 34 cuts, with
+// threshold, so the tear and the sideways split finish, in 45 cuts, with
 // the same three pieces as the running crack. (Before: 145+ cuts, one
-// piece, vertices at 1800 m/s.)
+// piece, vertices at 1800 m/s; 34 cuts before seating.)
 TEST(FractureWorld, ThesisPathSeparatesTheSamePieces) {
   if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
   World world = sceneWorld("cube_pull", 300, {"fracture.run=false"});
-  EXPECT_EQ(world.fractureEvents(), 34u);
+  EXPECT_EQ(world.fractureEvents(), 45u);
   expectSlabAndTwoHalves(world);
   EXPECT_LT(fastestSpeed(world), 10.0f);  // measured 3.9 m/s
 }
 
 // Thesis §7.1.2 in full: after the tear the right handle pulls the lower
 // piece sideways and it breaks again, into a left and a right half: three
-// pieces, the top slab and the two halves, in 6 cuts. (Before cracks kept
+// pieces, the top slab and the two halves, in 3 cuts. (Before cracks kept
 // to their plane it took 79 cuts and left a fourth, small chunk, with
-// 1082 tets inverted and edges stretched 1000x at the end.)
+// 1082 tets inverted and edges stretched 1000x at the end; before seating,
+// 6 cuts that doubled the tets, 1944 -> 3973, and needed a compaction.)
 TEST(FractureWorld, CubePullLowerPieceBreaksAgain) {
   if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
   World world = sceneWorld("cube_pull", 300);
-  EXPECT_EQ(world.fractureEvents(), 6u);
+  EXPECT_EQ(world.fractureEvents(), 3u);
   expectSlabAndTwoHalves(world);
   EXPECT_LE(world.mesh().tetCount(), 3 * world.mesh().validTetCount());  // dead tets do not pile up
-  EXPECT_GE(world.compactions(), 1u);
+  EXPECT_LE(world.mesh().validTetCount(), 1.5 * 1944);  // the issue's tet growth limit; measured 2739
   EXPECT_LT(fastestSpeed(world), 15.0f);  // measured 10.1 m/s; the handles move at 0.4
   EXPECT_LT(test::maxEdgeStrain(world.mesh(), world.positions()), 2.0);  // no strand stretched past 3x
 }
 
 // Thesis §7.1.3: pulled at the right face while the left is held, then up.
 // The thesis left the pieces joined by a cluster; here the cube comes off
-// the held face completely, in 3 cuts: the cube, the held plate, and a
-// small piece (0.4% of the volume) at the plate's foot, the one crumb the
-// robust-fracture issue allows (measured 0.962, 0.034, 0.0041).
+// the held face completely, in 2 cuts (3 before seating): the cube, the
+// held plate, and a small piece (0.4% of the volume) at the plate's foot,
+// the one crumb the robust-fracture issue allows (measured 0.962, 0.034,
+// 0.0041).
 TEST(FractureWorld, CubePullSideSeparatesCompletely) {
   if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
   World world = sceneWorld("cube_pull_side", 300);
-  EXPECT_EQ(world.fractureEvents(), 3u);
+  EXPECT_EQ(world.fractureEvents(), 2u);
   EXPECT_EQ(world.pieceCount(), 3u);
   std::vector<double> volume = pieceVolumes(world);
   ASSERT_EQ(volume.size(), 3u);
@@ -202,12 +204,12 @@ TEST(FractureWorld, ACutRelaxesThePiecesItSplitsInsteadOfLaunchingThem) {
 // The coloured Gauss-Seidel sweep follows the cuts with its colouring
 // (the clusters rebuilt by a cut are recoloured) and keeps every
 // invariant. It sweeps in another order than Gauss-Seidel, yet breaks the
-// cube the same way: the slab and two halves, in 5 cuts (before cracks
+// cube the same way: the slab and two halves, in 4 cuts (5 before seating; before cracks
 // kept to their plane: 128 cuts, and the lower piece did not split).
 TEST(FractureWorld, ColoredGaussSeidelTearsCubePullAndKeepsInvariants) {
   if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
   World world = sceneWorld("cube_pull", 300, {"solver.sweep=gauss_seidel_colored", "solver.threads=2"});
-  EXPECT_EQ(world.fractureEvents(), 5u);
+  EXPECT_EQ(world.fractureEvents(), 4u);
   expectSlabAndTwoHalves(world);
   EXPECT_LT(fastestSpeed(world), 100.0f);
 }

@@ -187,7 +187,8 @@ def test_uvs_of_the_input_obj_reach_python_and_its_writers(tmp_path):
 
 
 def test_a_view_kept_past_cuts_and_compactions_stays_valid_and_unchanged():
-    world = csmfrac.World.from_scene(csmfrac.load_scene(CUBE_PULL))
+    # Without seating cube_pull's cuts add enough tets for a compaction.
+    world = csmfrac.World.from_scene(csmfrac.load_scene(CUBE_PULL, ["fracture.seat=0"]))
     first, first_copy = world.positions, world.positions.copy()
     pieces_view, pieces_copy = world.vertex_pieces, world.vertex_pieces.copy()
     base = first.__array_interface__["data"][0]

@@ -133,8 +133,12 @@ TEST(WorldDeterminism, FracturingSceneSameBitsOnOneAndTwoThreadsEveryStep) {
 // pieces and 1 compaction (then again when a held piece's pull that holds
 // up gravity stayed in its velocity, and a free piece's spin was kept).
 // With recoil 1 the result is bit for bit the one before that change.
-constexpr uint64_t kCubePull180FramesHash = 0xdb2086c5bed3420bull;
-constexpr uint64_t kCubePull180FramesFullRecoilHash = 0x905a615821372712ull;
+// Then by seating (fracture.seat, 0.45 by default): 3 cuts, 3 pieces and no
+// compaction by frame 180; with seat 0 the result is bit for bit the one
+// before it.
+constexpr uint64_t kCubePull180FramesHash = 0x024629921678ee1cull;
+constexpr uint64_t kCubePull180FramesUnseatedHash = 0xdb2086c5bed3420bull;
+constexpr uint64_t kCubePull180FramesFullRecoilHash = 0x905a615821372712ull;  // with seat 0
 
 TEST(WorldDeterminism, CubePullStateHashIsPinned) {
   if (!test::hasCube494()) GTEST_SKIP() << test::cube494Path() << " not present";
@@ -143,17 +147,28 @@ TEST(WorldDeterminism, CubePullStateHashIsPinned) {
   const int frames = 180;
   for (int f = 0; f < frames; ++f) world.stepFrame();
   ASSERT_EQ(world.stepCount(), uint64_t(frames));
-  EXPECT_EQ(world.fractureEvents(), 6u);
+  EXPECT_EQ(world.fractureEvents(), 3u);
   EXPECT_EQ(world.pieceCount(), 3u);
-  EXPECT_EQ(world.compactions(), 1u);
+  EXPECT_EQ(world.compactions(), 0u);
   EXPECT_EQ(world.stateHash(), kCubePull180FramesHash)
       << "state hash " << stateHashText(world.stateHash()) << ", pinned " << stateHashText(kCubePull180FramesHash)
       << ": the simulation's results changed";
 }
 
+TEST(WorldDeterminism, UnseatedCutsKeepThePreviousResult) {
+  if (!test::hasCube494()) GTEST_SKIP() << test::cube494Path() << " not present";
+  World world = makeSceneWorld(loadScene(test::shippedScenePath("cube_pull"), {"fracture.seat=0"}));
+  for (int f = 0; f < 180; ++f) world.stepFrame();
+  EXPECT_EQ(world.fractureEvents(), 6u);
+  EXPECT_EQ(world.compactions(), 1u);
+  EXPECT_EQ(world.stateHash(), kCubePull180FramesUnseatedHash)
+      << "state hash " << stateHashText(world.stateHash()) << ", pinned "
+      << stateHashText(kCubePull180FramesUnseatedHash);
+}
+
 TEST(WorldDeterminism, FullRecoilKeepsThePreviousResult) {
   if (!test::hasCube494()) GTEST_SKIP() << test::cube494Path() << " not present";
-  const Scene scene = loadScene(test::shippedScenePath("cube_pull"), {"fracture.recoil=1"});
+  const Scene scene = loadScene(test::shippedScenePath("cube_pull"), {"fracture.recoil=1", "fracture.seat=0"});
   World world = makeSceneWorld(scene);
   for (int f = 0; f < 180; ++f) world.stepFrame();
   EXPECT_EQ(world.fractureEvents(), 6u);

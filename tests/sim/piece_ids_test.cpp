@@ -109,9 +109,11 @@ TEST(PieceIds, AsBuiltThePiecesAreNumberedFromZeroWithNoParent) {
 }
 
 // cube_pull through its breaks and compactions (stepCheckingIds), with the
-// listener hearing every event once, after its step.
+// listener hearing every event once, after its step. Without seating
+// (fracture.seat=0) its cuts add enough tets for a compaction; seated, they
+// add too few.
 TEST(PieceIds, CubePullKeepsIdsUntilAPieceBreaksAndNamesTheParts) {
-  Scene scene = loadScene(test::shippedScenePath("cube_pull"));
+  Scene scene = loadScene(test::shippedScenePath("cube_pull"), {"fracture.seat=0"});
   World world = makeSceneWorld(scene);
   std::vector<FractureEvent> heard;
   uint64_t stepWhenHeard = 0;
@@ -155,7 +157,8 @@ TEST(PieceIds, CubePullKeepsIdsUntilAPieceBreaksAndNamesTheParts) {
 TEST(PieceIds, IdsHoldThroughCompactionsAndSeveralCutsAStep) {
   for (const char* mode : {"thesis", "multi"}) {
     SCOPED_TRACE(mode);
-    Scene scene = loadScene(test::shippedScenePath("cube_pull"), {std::string("fracture.mode=") + mode});
+    Scene scene =
+        loadScene(test::shippedScenePath("cube_pull"), {std::string("fracture.mode=") + mode, "fracture.seat=0"});
     World world = makeSceneWorld(scene);
     const auto [breaks, compactions] = stepCheckingIds(world, scene.frames * scene.world.solver.substeps);
     EXPECT_GE(breaks, 2u);

@@ -1,0 +1,21 @@
+// Seating, the first step of a plane cut (plane_cut.cpp): vertices next to
+// the plane move onto it instead of their edges being split.
+#pragma once
+
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include "fracture/plane_cut.hpp"
+
+namespace csmfrac {
+
+// Moves region vertices onto the plane (CutOptions::seat) and marks them
+// on it: side 0, distance 0. `distance` and `side` are the signed rest
+// distances and sides of the region's vertices. Records the moved vertices
+// and the tets around them (CutResult::seatedVertices, reshapedTets).
+void seatVertices(TetMesh& mesh, const std::vector<uint32_t>& regionTets, const CutOptions& options,
+                  std::unordered_map<uint32_t, double>& distance, std::unordered_map<uint32_t, int>& side,
+                  CutResult& result);
+
+}  // namespace csmfrac
