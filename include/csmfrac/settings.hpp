@@ -84,6 +84,11 @@ struct FractureSettings {
   double threshold = 1.5;    // gamma: principal stretch that breaks a cluster
   double snap = 0.05;        // vertices nearer the crack plane than snap * edge length are put on it
   double seat = 0.45;        // an edge the plane cuts within seat of an end moves that end onto the plane
+  // Whether seating may move vertices of the outer surface (within a flat
+  // side). makeSceneWorld turns it off for an input surface with texture
+  // coordinates: a vertex moved within a side could leave the input
+  // triangle its UVs are looked up in (across a seam).
+  bool seatOuterSurface = true;
   double minPiece = 2.0;       // no crack cuts off a piece smaller than this many median tet volumes of the loaded mesh
   bool run = true;             // a crack runs on through neighbouring clusters stretched along its normal
   double runFraction = 0.25;   // ... stretched past 1 + runFraction * (threshold - 1)

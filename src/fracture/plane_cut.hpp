@@ -30,6 +30,9 @@ struct CutOptions {
   // flat (snapping tilts it by up to snap of an edge) and the tets next to
   // it are not slivers. 0: off.
   double seat = 0.0;
+  // Whether a vertex on an outer (FaceTag::Surface) boundary face may be
+  // seated; vertices on crack faces and inside may always be.
+  bool seatOuterSurface = true;
   // Vertices that may not move (held by a handle: their rest position is
   // their target). Indexed by vertex; null: all may.
   const std::vector<uint8_t>* fixedVertices = nullptr;
@@ -47,7 +50,13 @@ struct CutResult {
   std::vector<Tri> crackFaces;          // faces on the plane between opposite region tets (sorted ids)
   std::size_t snappedVertices = 0;      // region vertices taken to lie on the plane (seated or snapped)
   std::vector<uint32_t> seatedVertices;  // vertices moved onto the plane (CutOptions::seat)
-  std::vector<uint32_t> reshapedTets;    // valid tets around them, whose rest volumes changed
+  std::vector<uint32_t> reshapedTets;    // tets around them, whose rest volumes changed (later splits may kill some)
+  struct SeatUndo {
+    uint32_t vertex;
+    Vec3f rest, pos, vel;  // before the move
+  };
+  std::vector<SeatUndo> seatUndo;                         // per seated vertex, in order
+  std::vector<std::pair<uint32_t, double>> reshapedFrom;  // tet and rest volume before the first move
   std::size_t splitEdges = 0;
   std::size_t skippedEdges = 0;         // crossing edges left whole: splitting would invert a tet in float
 };

@@ -25,16 +25,18 @@ struct SeatMove {
 // crease whose neighbours do not line up) or where rounding p to float
 // moves it off an oblique side.
 bool seatKeepsShape(const TetMesh& mesh, const std::vector<uint32_t>& star, uint32_t v, const Vec3f& p,
-                    double volumeBefore, double volumeAfter) {
+                    double volumeBefore, double volumeAfter, bool outerSurface) {
   if (!(std::abs(volumeAfter - volumeBefore) <= 1e-9 * volumeBefore)) return false;
-  std::unordered_map<FaceKey, std::array<uint32_t, 4>, FaceKeyHash> faces;  // uses, then the face's vertices
+  // Per face through v: its uses, its vertices, and whether it is outer surface.
+  std::unordered_map<FaceKey, std::array<uint32_t, 5>, FaceKeyHash> faces;
   for (uint32_t t : star) {
     const Tet& tet = mesh.tets[t];
     for (int f = 0; f < 4; ++f) {
       const auto& fi = kTetFaces[f];
       const uint32_t a = tet[fi[0]], b = tet[fi[1]], c = tet[fi[2]];
       if (a != v && b != v && c != v) continue;
-      auto [it, inserted] = faces.try_emplace(sortedFaceKey(a, b, c), std::array<uint32_t, 4>{0, a, b, c});
+      const uint32_t outer = mesh.faceTag[t][f] == FaceTag::Surface;
+      auto [it, inserted] = faces.try_emplace(sortedFaceKey(a, b, c), std::array<uint32_t, 5>{0, a, b, c, outer});
       ++it->second[0];
     }
   }
@@ -42,6 +44,7 @@ bool seatKeepsShape(const TetMesh& mesh, const std::vector<uint32_t>& star, uint
   const double tolerance = 1e-6 * norm(to - x);
   for (const auto& [key, face] : faces) {
     if (face[0] != 1) continue;  // shared by two tets around v: inside
+    if (face[4] && !outerSurface) return false;
     const Vec3d a = mesh.restPos[face[1]].cast<double>(), b = mesh.restPos[face[2]].cast<double>(),
                 c = mesh.restPos[face[3]].cast<double>();
     if (!(std::abs(dot(to - x, normalized(cross(b - a, c - a)))) <= tolerance)) return false;
@@ -49,7 +52,8 @@ bool seatKeepsShape(const TetMesh& mesh, const std::vector<uint32_t>& star, uint
   return true;
 }
 
-bool trySeat(TetMesh& mesh, const std::vector<uint32_t>& star, const SeatMove& m, CutResult& result) {
+bool trySeat(TetMesh& mesh, const std::vector<uint32_t>& star, const SeatMove& m, bool outerSurface,
+             CutResult& result) {
   const Vec3f* x = mesh.restPos.data();
   auto lerp = [s = m.s](const Vec3f& p, const Vec3f& q) {
     return (p.cast<double>() + (q.cast<double>() - p.cast<double>()) * s).cast<float>();
@@ -66,7 +70,7 @@ bool trySeat(TetMesh& mesh, const std::vector<uint32_t>& star, const SeatMove& m
     before += mesh.tetRestVolume[star[i]];
     after += volumes[i];
   }
-  if (!seatKeepsShape(mesh, star, m.v, restP, before, after)) return false;
+  if (!seatKeepsShape(mesh, star, m.v, restP, before, after, outerSurface)) return false;
   // Now too, every tet around v keeps that share of its volume: where the
   // material around v is not deformed evenly (a stretched crack front), the
   // move would squash or turn over a tet the rest check passes.
@@ -81,10 +85,14 @@ bool trySeat(TetMesh& mesh, const std::vector<uint32_t>& star, const SeatMove& m
     const double now = signedTetVolume(p[0], p[1], p[2], p[3]);
     if (!(now > 0.0) || !(signedTetVolume(q[0], q[1], q[2], q[3]) >= kSeatKeepVolume * now)) return false;
   }
+  result.seatUndo.push_back({m.v, mesh.restPos[m.v], mesh.pos[m.v], mesh.vel[m.v]});
   mesh.restPos[m.v] = restP;
   mesh.pos[m.v] = posP;
   mesh.vel[m.v] = lerp(mesh.vel[m.v], mesh.vel[m.u]);
-  for (std::size_t i = 0; i < star.size(); ++i) mesh.tetRestVolume[star[i]] = volumes[i];
+  for (std::size_t i = 0; i < star.size(); ++i) {
+    result.reshapedFrom.emplace_back(star[i], mesh.tetRestVolume[star[i]]);
+    mesh.tetRestVolume[star[i]] = volumes[i];
+  }
   result.seatedVertices.push_back(m.v);
   result.reshapedTets.insert(result.reshapedTets.end(), star.begin(), star.end());
   return true;
@@ -121,7 +129,7 @@ void seatVertices(TetMesh& mesh, const std::vector<uint32_t>& regionTets, const 
   for (const SeatMove& m : moves) {
     if (side[m.v] == 0 || side[m.u] == 0) continue;  // seated by an earlier move
     if (fixed && m.v < fixed->size() && (*fixed)[m.v]) continue;
-    if (!trySeat(mesh, incident.at(m.v), m, result)) continue;
+    if (!trySeat(mesh, incident.at(m.v), m, options.seatOuterSurface, result)) continue;
     side[m.v] = 0;
     distance[m.v] = 0.0;
     ++result.snappedVertices;
@@ -131,5 +139,20 @@ void seatVertices(TetMesh& mesh, const std::vector<uint32_t>& regionTets, const 
                             result.reshapedTets.end());
 }
 
+
+void undoSeats(TetMesh& mesh, CutResult& result) {
+  for (auto it = result.reshapedFrom.rbegin(); it != result.reshapedFrom.rend(); ++it)
+    mesh.tetRestVolume[it->first] = it->second;
+  for (auto it = result.seatUndo.rbegin(); it != result.seatUndo.rend(); ++it) {
+    mesh.restPos[it->vertex] = it->rest;
+    mesh.pos[it->vertex] = it->pos;
+    mesh.vel[it->vertex] = it->vel;
+  }
+  result.snappedVertices -= result.seatedVertices.size();
+  result.seatedVertices.clear();
+  result.reshapedTets.clear();
+  result.seatUndo.clear();
+  result.reshapedFrom.clear();
+}
 
 }  // namespace csmfrac

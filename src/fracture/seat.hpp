@@ -18,4 +18,9 @@ void seatVertices(TetMesh& mesh, const std::vector<uint32_t>& regionTets, const 
                   std::unordered_map<uint32_t, double>& distance, std::unordered_map<uint32_t, int>& side,
                   CutResult& result);
 
+// Puts the seated vertices (positions, velocities) and the rest volumes of
+// their tets back, for a cut that seated but split no edge and kept no
+// crack face: the mesh is as before the cut.
+void undoSeats(TetMesh& mesh, CutResult& result);
+
 }  // namespace csmfrac

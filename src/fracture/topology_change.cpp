@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <unordered_map>
 
+#include "fracture/seat.hpp"
 #include "fracture/small_pieces.hpp"
 
 namespace csmfrac {
@@ -100,6 +101,9 @@ TopologyChange cutRegion(TetMesh& mesh, Csr& vertexTets, const CutPlane& plane, 
   TopologyChange change;
   change.firstNewVertex = uint32_t(mesh.vertexCount());
   change.cut = cutMesh(mesh, plane, regionTets, options);
+  // A cut that only seated vertices and made no crack face changes nothing.
+  const bool nothingSplit = change.cut.newVertices.empty();
+  if (nothingSplit && change.cut.crackFaces.empty()) undoSeats(mesh, change.cut);
   // Only where the plane split nothing: after splits the region's tets are
   // not the ones there now.
   if (change.empty() && fallback == FaceFallback::Follow) {
@@ -108,6 +112,7 @@ TopologyChange cutRegion(TetMesh& mesh, Csr& vertexTets, const CutPlane& plane, 
   }
   if (!change.cut.killedTets.empty()) updateAdjacencyAfterSplits(vertexTets, mesh, change.cut);
   keepCrumbsJoined(mesh, vertexTets, change.cut.crackFaces, minPieceVolume);
+  if (nothingSplit && change.cut.crackFaces.empty()) undoSeats(mesh, change.cut);  // every face kept joined
   return change;
 }
 

@@ -55,10 +55,13 @@ void clearOldFrames(const fs::path& framesDir) {
 
 World makeSceneWorld(const Scene& scene, BuildReport* report, TriangleSurface* inputSurface) {
   std::vector<uint32_t> newIds;
-  RawTetMesh raw = loadSceneMesh(scene, &newIds, inputSurface);
+  TriangleSurface local;
+  TriangleSurface& surface = inputSurface ? *inputSurface : local;
+  RawTetMesh raw = loadSceneMesh(scene, &newIds, &surface);
   TetMesh mesh = withSceneKey(scene, sceneMeshKey(scene),
                               [&] { return buildTetMesh(raw, scene.world.material.density, report); });
-  const WorldSettings settings = sceneWorldSettings(scene, newIds);
+  WorldSettings settings = sceneWorldSettings(scene, newIds);
+  if (!surface.texcoords.empty()) settings.fracture.seatOuterSurface = false;  // UVs are looked up on the sides
   // Each selection checked here, so its error names its handle's key (the
   // world makes the same selections again: one pass over the vertices each).
   for (std::size_t h = 0; h < settings.handles.size(); ++h)

@@ -72,6 +72,7 @@ World::State::CutReport World::State::applyFracture(const StepContext& ctx, uint
   CutOptions options;
   options.snap = reach < fracture.minBreakRadius ? kSmallClusterSnap : settings.fracture.snap;
   options.seat = settings.fracture.seat;
+  options.seatOuterSurface = settings.fracture.seatOuterSurface;
   options.fixedVertices = &sim.vertices.pinned;
   options.vertexTets = &sim.vertexTets;
   TopologyChange change;

@@ -8,9 +8,14 @@
 #include <random>
 
 #include "csmfrac/mesh_io.hpp"
+#include "csmfrac/run.hpp"
+#include "csmfrac/scene.hpp"
+#include "csmfrac/world.hpp"
 #include "fracture/cut_test_support.hpp"
 #include "fracture/plane_cut.hpp"
 #include "fracture/separation.hpp"
+#include "fracture/topology_change.hpp"
+#include "mesh/adjacency.hpp"
 #include "test_meshes.hpp"
 
 namespace csmfrac {
@@ -123,6 +128,82 @@ TEST(Seat, RandomCutsOfCube494KeepTheShapeAndTheVolume) {
   test::measured("seated_vertices", double(seatedTotal));
   EXPECT_GT(seatedTotal, 100u);
   EXPECT_GT(onSides, 10u);  // sides are seated on too, not only the inside
+}
+
+// With the outer surface kept (an input with texture coordinates: a vertex
+// moved within a side could leave the input triangle its UVs come from),
+// only the inside of the layer is seated: 3 x 3 of its 25 vertices.
+TEST(Seat, TheOuterSurfaceCanBeLeftAlone) {
+  TetMesh mesh = test::gridBox({0, 0, 0}, {1, 1, 1}, 4, 4, 4);
+  CutOptions options = seated();
+  options.seatOuterSurface = false;
+  CutResult cut = cutMesh(mesh, {{0, 0.55, 0}, {0, 1, 0}}, allValidTets(mesh), options);
+  EXPECT_EQ(cut.seatedVertices.size(), 9u);
+  for (uint32_t v : cut.seatedVertices)
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_GT(mesh.restPos[v][k], 0.0f) << "vertex " << v;
+      EXPECT_LT(mesh.restPos[v][k], 1.0f) << "vertex " << v;
+    }
+}
+
+TEST(Seat, AWorldFromAnInputWithUvsKeepsItsOuterSurface) {
+  const Scene textured = loadScene(std::string(CSMFRAC_SOURCE_DIR) + "/scenes/textured_bar.json");
+  EXPECT_FALSE(makeSceneWorld(textured).settings().fracture.seatOuterSurface);
+  const Scene plain = loadScene(std::string(CSMFRAC_SOURCE_DIR) + "/scenes/stress/bar_tetgen_coarse.json");
+  EXPECT_TRUE(makeSceneWorld(plain).settings().fracture.seatOuterSurface);
+}
+
+// A cut that seats but keeps no crack face (here every face would cut off
+// a crumb) is undone: positions, velocities and rest volumes as before.
+TEST(Seat, ACutThatKeepsNoCrackFaceMovesNothing) {
+  TetMesh mesh = test::gridBox({0, 0, 0}, {1, 1, 1}, 4, 4, 4);
+  Csr vertexTets = buildVertexTets(mesh);
+  const std::vector<Vec3f> rest = mesh.restPos, pos = mesh.pos;
+  const std::vector<double> volumes = mesh.tetRestVolume;
+  CutOptions options = seated();
+  options.vertexTets = &vertexTets;
+  const TopologyChange change =
+      cutRegion(mesh, vertexTets, {{0, 0.55, 0}, {0, 1, 0}}, allValidTets(mesh), options, FaceFallback::Follow, 1e9);
+  EXPECT_TRUE(change.cut.crackFaces.empty());
+  EXPECT_TRUE(change.cut.seatedVertices.empty());
+  EXPECT_TRUE(change.empty());
+  EXPECT_EQ(mesh.restPos, rest);
+  EXPECT_EQ(mesh.pos, pos);
+  EXPECT_EQ(mesh.tetRestVolume, volumes);
+}
+
+// On an L-shaped block the re-entrant crease is where a move that stays in
+// one side's plane, and keeps the volume, can still leave the surface: the
+// plane x = 1.05 cuts the edges from the crease (x = y = 1) along y = 1 a
+// fifth of the way; the vertices on the crease stay, those beside it move,
+// and every outer face stays on the L's surface.
+bool onLSurface(const Vec3f& p) {
+  auto at = [](float a, float b) { return std::abs(a - b) <= 1e-6f; };
+  if (p.x > 1.0f + 1e-6f && p.y > 1.0f + 1e-6f) return false;  // inside the removed quadrant
+  return at(p.x, 0) || at(p.y, 0) || at(p.z, 0) || at(p.z, 1) || (at(p.x, 2) && p.y <= 1.0f + 1e-6f) ||
+         (at(p.y, 2) && p.x <= 1.0f + 1e-6f) || (at(p.x, 1) && p.y >= 1.0f - 1e-6f) ||
+         (at(p.y, 1) && p.x >= 1.0f - 1e-6f);
+}
+
+TEST(Seat, ACutBesideAReentrantCreaseKeepsTheSurface) {
+  TetMesh mesh = test::gridBox({0, 0, 0}, {2, 2, 1}, 8, 8, 4);
+  for (uint32_t t = 0; t < mesh.tetCount(); ++t) {
+    Vec3d c{};
+    for (uint32_t v : mesh.tets[t]) c += mesh.restPos[v].cast<double>() * 0.25;
+    if (c.x > 1.0 && c.y > 1.0) mesh.tetValid[t] = 0;
+  }
+  computeRestVolumesAndMasses(mesh, 1000.0);
+  const double v0 = totalRestVolume(mesh), m0 = totalMass(mesh);
+  CutResult cut = cutMesh(mesh, {{1.05, 0, 0}, {1, 0, 0}}, allValidTets(mesh), seated());
+  EXPECT_EQ(cut.seatedVertices.size(), 20u);  // the x = 1 layer below the crease, not on it
+  const BoundarySurface surface = extractBoundary(mesh);
+  std::size_t off = 0;
+  for (std::size_t i = 0; i < surface.triangles.size(); ++i)
+    if (surface.tags[i] == FaceTag::Surface)
+      for (uint32_t v : surface.triangles[i]) off += !onLSurface(mesh.restPos[v]);
+  EXPECT_EQ(off, 0u) << "outer-face corners off the L's surface";
+  separateAlongCrack(mesh, cut.crackFaces);
+  expectInvariants(mesh, v0, m0, 1000.0, "beside the crease");
 }
 
 }  // namespace
