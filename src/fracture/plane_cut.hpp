@@ -24,7 +24,7 @@ struct CutOptions {
   // seat of one end moves that end onto the plane, along the edge, in the
   // rest frame and now (position and velocity interpolated as a new vertex
   // would be), instead of splitting the edge. Only where the move keeps
-  // every tet around the vertex at least kSeatKeepVolume of its volume and
+  // every tet around the vertex at least 30% of its volume (at rest and now) and
   // changes no outer shape: the vertex is inside the mesh, or on a flat side
   // and moved along it, so the rest volume is kept exactly. The crack stays
   // flat (snapping tilts it by up to snap of an edge) and the tets next to
@@ -50,19 +50,18 @@ struct CutResult {
   std::vector<Tri> crackFaces;          // faces on the plane between opposite region tets (sorted ids)
   std::size_t snappedVertices = 0;      // region vertices taken to lie on the plane (seated or snapped)
   std::vector<uint32_t> seatedVertices;  // vertices moved onto the plane (CutOptions::seat)
-  std::vector<uint32_t> reshapedTets;    // tets around them, whose rest volumes changed (later splits may kill some)
   struct SeatUndo {
     uint32_t vertex;
     Vec3f rest, pos, vel;  // before the move
   };
-  std::vector<SeatUndo> seatUndo;                         // per seated vertex, in order
-  std::vector<std::pair<uint32_t, double>> reshapedFrom;  // tet and rest volume before the first move
+  std::vector<SeatUndo> seatUndo;  // per seated vertex, in order
+  // The tets around the seated vertices, whose rest volumes changed (with
+  // repeats; later splits of the same cut may kill some), each with its
+  // rest volume before that move.
+  std::vector<std::pair<uint32_t, double>> reshapedFrom;
   std::size_t splitEdges = 0;
   std::size_t skippedEdges = 0;         // crossing edges left whole: splitting would invert a tet in float
 };
-
-// Each tet around a seated vertex keeps at least this share of its rest volume.
-inline constexpr double kSeatKeepVolume = 0.3;
 
 // Splits every region edge that the plane crosses (each once, in sorted
 // order, in every valid tet holding it, so the mesh stays conforming) and

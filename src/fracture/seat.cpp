@@ -12,6 +12,9 @@
 namespace csmfrac {
 namespace {
 
+// Each tet around a seated vertex keeps at least this share of its volume.
+constexpr double kSeatKeepVolume = 0.3;
+
 struct SeatMove {
   double s;  // edge parameter from v
   uint32_t v, u;
@@ -94,7 +97,6 @@ bool trySeat(TetMesh& mesh, const std::vector<uint32_t>& star, const SeatMove& m
     mesh.tetRestVolume[star[i]] = volumes[i];
   }
   result.seatedVertices.push_back(m.v);
-  result.reshapedTets.insert(result.reshapedTets.end(), star.begin(), star.end());
   return true;
 }
 
@@ -134,11 +136,7 @@ void seatVertices(TetMesh& mesh, const std::vector<uint32_t>& regionTets, const 
     distance[m.v] = 0.0;
     ++result.snappedVertices;
   }
-  std::sort(result.reshapedTets.begin(), result.reshapedTets.end());
-  result.reshapedTets.erase(std::unique(result.reshapedTets.begin(), result.reshapedTets.end()),
-                            result.reshapedTets.end());
 }
-
 
 void undoSeats(TetMesh& mesh, CutResult& result) {
   for (auto it = result.reshapedFrom.rbegin(); it != result.reshapedFrom.rend(); ++it)
@@ -150,7 +148,6 @@ void undoSeats(TetMesh& mesh, CutResult& result) {
   }
   result.snappedVertices -= result.seatedVertices.size();
   result.seatedVertices.clear();
-  result.reshapedTets.clear();
   result.seatUndo.clear();
   result.reshapedFrom.clear();
 }

@@ -13,7 +13,7 @@ namespace csmfrac {
 // Moves region vertices onto the plane (CutOptions::seat) and marks them
 // on it: side 0, distance 0. `distance` and `side` are the signed rest
 // distances and sides of the region's vertices. Records the moved vertices
-// and the tets around them (CutResult::seatedVertices, reshapedTets).
+// and what they were (CutResult::seatedVertices, seatUndo, reshapedFrom).
 void seatVertices(TetMesh& mesh, const std::vector<uint32_t>& regionTets, const CutOptions& options,
                   std::unordered_map<uint32_t, double>& distance, std::unordered_map<uint32_t, int>& side,
                   CutResult& result);

@@ -80,7 +80,8 @@ std::vector<uint32_t> changedVertices(const TetMesh& mesh, const Csr& vertexTets
   std::vector<uint32_t> changed;
   for (uint32_t t : change.cut.killedTets) changed.insert(changed.end(), mesh.tets[t].begin(), mesh.tets[t].end());
   for (uint32_t t : change.cut.newTets) changed.insert(changed.end(), mesh.tets[t].begin(), mesh.tets[t].end());
-  for (uint32_t t : change.cut.reshapedTets) changed.insert(changed.end(), mesh.tets[t].begin(), mesh.tets[t].end());
+  for (const auto& [t, volume] : change.cut.reshapedFrom)
+    changed.insert(changed.end(), mesh.tets[t].begin(), mesh.tets[t].end());
   const SeparationResult& sep = change.separation;
   for (std::size_t i = 0; i < sep.copies.size(); ++i) {
     changed.push_back(sep.copyOf[i]);

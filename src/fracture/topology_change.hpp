@@ -40,7 +40,9 @@ struct TopologyChange {
   std::optional<CompactionMap> compaction;
 
   // The plane cut nothing and the mesh is as it was.
-  bool empty() const { return cut.crackFaces.empty() && cut.newVertices.empty() && cut.seatedVertices.empty(); }
+  // (cutRegion undoes the seats of a cut that split nothing and kept no
+  // crack face, so a cut that seated is never empty.)
+  bool empty() const { return cut.crackFaces.empty() && cut.newVertices.empty(); }
   // Something separated (else edges may have been split, refining the mesh).
   bool separates() const { return !cut.crackFaces.empty(); }
 };
