@@ -74,6 +74,9 @@ struct SolverSettings {
   int rotationIterations = 2;     // rotation updates per cluster per sweep (warm-started, Newton-scaled)
   int coldRotationIterations = 30;  // iterations when a cluster has no warm start
   double damping = 0.0;           // fraction of velocity removed per second
+  // Jacobi sweep: Chebyshev acceleration with this estimate of plain Jacobi's
+  // spectral radius, in [0, 1) (0: plain Jacobi, the thesis's eq. 6.1)
+  double chebyshevRho = 0.999;
 };
 
 struct FractureSettings {

@@ -168,8 +168,7 @@ MaterialSettings readMaterial(const SceneNode& node) {
   return material;
 }
 
-// Only "cpu" runs today, so the value is checked and not stored: there is
-// nothing for the world to choose between yet.
+// Only "cpu" runs today: the value is checked, not stored (nothing to choose).
 void checkBackend(const SceneNode& node) {
   const std::string backend = node.string();
   if (backend == "cpu") return;
@@ -179,7 +178,7 @@ void checkBackend(const SceneNode& node) {
 
 SolverSettings readSolver(const SceneNode& node) {
   node.expectObject({"sweep", "backend", "dt", "gravity", "threads", "substeps", "rotation_iterations",
-                     "cold_rotation_iterations", "damping"});
+                     "cold_rotation_iterations", "damping", "chebyshev_rho"});
   SolverSettings solver;
   if (auto v = node.find("sweep")) {
     solver.sweep = v->choice<SweepType>({{toString(SweepType::GaussSeidel), SweepType::GaussSeidel},
@@ -194,6 +193,7 @@ SolverSettings readSolver(const SceneNode& node) {
   if (auto v = node.find("rotation_iterations")) solver.rotationIterations = v->integer(1, 100);
   if (auto v = node.find("cold_rotation_iterations")) solver.coldRotationIterations = v->integer(1, 1000);
   if (auto v = node.find("damping")) solver.damping = v->real(kDampingRange);
+  if (auto v = node.find("chebyshev_rho")) solver.chebyshevRho = v->real({0.0, 1.0, false, true});
   return solver;
 }
 

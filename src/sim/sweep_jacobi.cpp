@@ -3,6 +3,15 @@
 // same positions; (2) every vertex gathers the goals R q + c of the clusters
 // it belongs to, in the order of their centre vertices, and takes their mean. Both phases
 // write only their own index, so any thread count gives the same bits.
+//
+// Chebyshev acceleration (Wang 2015, "A Chebyshev semi-iterative approach
+// for accelerating projective and position-based dynamics"): from iteration
+// kChebyshevDelay on, the mean goal x^ is pushed past the iterate before:
+// x_k+1 = omega_k+1 (x^ - x_k-1) + x_k-1, with omega from the recurrence on
+// the estimate rho of plain Jacobi's spectral radius. Plain Jacobi averages
+// a vertex's 10 to 30 goals and so moves it a fraction of what one
+// Gauss-Seidel projection does; at 100 iterations it leaves a cantilever
+// sagging ten times as far (docs/fracture-quality.md).
 #include <algorithm>
 
 #include "core/simd4.hpp"
@@ -11,21 +20,62 @@
 
 namespace csmfrac {
 
+namespace {
+
+// Clusters [8 block, 8 block + 8): their rotations side by side (see
+// rotation_batch.hpp), then the goals of every member in slot order
+// (contiguous, so the gather reads one Vec3f per slot).
+void fitBlock(ClusterSet& cs, int64_t block, const Vec3f* pos, bool last, const SweepParams& params, Vec3f* goal) {
+  uint32_t ids[kRotationBatch];
+  int count = 0;
+  const int64_t end = std::min(int64_t(cs.size()), (block + 1) * kRotationBatch);
+  for (int64_t c = block * kRotationBatch; c < end; ++c)
+    if (cs.valid[std::size_t(c)]) ids[count++] = uint32_t(c);
+  ClusterFit fits[kRotationBatch];
+  fitClusterBatch(cs, ids, count, pos, params.warmRotationIterations, params.coldRotationIterations, fits);
+  const Vec3f* q = cs.memberRestOffset.data();
+  for (int i = 0; i < count; ++i) {
+    const uint32_t c = ids[i];
+    if (last) analyzeStretch(cs, c, fits[i]);
+    const simd::Cols r{simd::load3(fits[i].rotation.c0), simd::load3(fits[i].rotation.c1),
+                       simd::load3(fits[i].rotation.c2)};
+    const simd::f4 t = simd::load3(fits[i].centroid);
+    for (uint32_t s = cs.offsets[c]; s < cs.offsets[c + 1]; ++s) simd::store3(goal[s], simd::transform(r, q[s], t));
+  }
+}
+
+// omega of every iteration (1: a plain Jacobi step). The iterate before is
+// defined from iteration 1 on, so the acceleration may start there at the
+// earliest.
+void chebyshevOmegas(float rho, int iterations, std::vector<float>& omega) {
+  static_assert(kChebyshevDelay >= 1);
+  omega.assign(std::size_t(std::max(0, iterations)), 1.0f);
+  if (rho <= 0.0f) return;
+  for (int it = kChebyshevDelay; it < iterations; ++it)
+    omega[std::size_t(it)] = it == kChebyshevDelay ? 2.0f / (2.0f - rho * rho)
+                                                   : 4.0f / (4.0f - rho * rho * omega[std::size_t(it - 1)]);
+}
+
+}  // namespace
+
 void sweepJacobi(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_t>& pinned,
                  const SweepParams& params, JacobiScratch& scratch) {
   const int64_t nc = int64_t(cs.size());
   const int64_t nv = int64_t(p.size());
   scratch.goal.resize(cs.memberCount());
   scratch.next.resize(p.size());
-  const Vec3f* q = cs.memberRestOffset.data();
+  const bool accelerated = params.chebyshevRho > 0.0f;
+  if (accelerated) scratch.before.resize(p.size());
+  chebyshevOmegas(params.chebyshevRho, params.iterations, scratch.omega);
+  const float* omegas = scratch.omega.data();
   const Csr& slotRows = cs.vertexSlots;
-  const uint8_t* valid = cs.valid.data();
   Vec3f* goal = scratch.goal.data();
-  const uint32_t* offsets = cs.offsets.data();
   const uint8_t* pin = pinned.data();
-  // Ping-pong between p and scratch.next inside one parallel region: a
-  // region per phase would pay a thread fork/join 2 * iterations times.
-  Vec3f* buffers[2] = {p.data(), scratch.next.data()};
+  // Rotate between p, scratch.next and (accelerated) scratch.before inside
+  // one parallel region: a region per phase would pay a thread fork/join
+  // 2 * iterations times. Plain Jacobi ping-pongs between the first two.
+  Vec3f* buffers[3] = {p.data(), scratch.next.data(), scratch.before.data()};
+  const int ring = accelerated ? 3 : 2;
   const int iterations = params.iterations;
   const int64_t blocks = (nc + kRotationBatch - 1) / kRotationBatch;
   // A thread needs a few thousand clusters to outweigh the two barriers per
@@ -33,29 +83,12 @@ void sweepJacobi(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_
   // the thread count never changes the result.
   const int64_t perThread = params.minClustersPerThread > 0 ? params.minClustersPerThread : kJacobiClustersPerThread;
   const int threads = int(std::max<int64_t>(1, std::min<int64_t>(params.threads, nc / perThread)));
-  // Clusters [8 block, 8 block + 8): their rotations side by side (see
-  // rotation_batch.hpp), then the goals of every member in slot order
-  // (contiguous, so the gather reads one Vec3f per slot).
-  auto fitBlock = [&](int64_t block, const Vec3f* pos, bool last) {
-    uint32_t ids[kRotationBatch];
-    int count = 0;
-    const int64_t end = std::min(nc, (block + 1) * kRotationBatch);
-    for (int64_t c = block * kRotationBatch; c < end; ++c)
-      if (valid[c]) ids[count++] = uint32_t(c);
-    ClusterFit fits[kRotationBatch];
-    fitClusterBatch(cs, ids, count, pos, params.warmRotationIterations, params.coldRotationIterations, fits);
-    for (int i = 0; i < count; ++i) {
-      const uint32_t c = ids[i];
-      if (last) analyzeStretch(cs, c, fits[i]);
-      const simd::Cols r{simd::load3(fits[i].rotation.c0), simd::load3(fits[i].rotation.c1),
-                         simd::load3(fits[i].rotation.c2)};
-      const simd::f4 t = simd::load3(fits[i].centroid);
-      for (uint32_t s = offsets[c]; s < offsets[c + 1]; ++s) simd::store3(goal[s], simd::transform(r, q[s], t));
-    }
-  };
-  // Vertex v's mean goal. Its row holds valid clusters' slots only
-  // (buildClusters and rebuildClustersAt keep it so), in centre-vertex order.
-  auto gather = [&](int64_t v, const Vec3f* pos, Vec3f* next) {
+  // Vertex v's mean goal (pushed on from the iterate before when omega is
+  // not 1). Its row holds valid clusters' slots only (buildClusters and
+  // rebuildClustersAt keep it so), in centre-vertex order.
+  auto gather = [&](int64_t v, int it) {
+    const Vec3f* pos = buffers[it % ring];
+    Vec3f* next = buffers[(it + 1) % ring];
     const uint32_t* first = slotRows.begin(std::size_t(v));
     const uint32_t* end = slotRows.end(std::size_t(v));
     if (pin[v] || first == end) {
@@ -64,30 +97,35 @@ void sweepJacobi(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_
     }
     simd::f4 sum = simd::splat(0.0f);
     for (const uint32_t* k = first; k != end; ++k) sum += simd::load3(goal[*k]);
-    simd::store3(next[v], sum * (1.0f / float(end - first)));
+    const simd::f4 mean = sum * (1.0f / float(end - first));
+    if (omegas[it] == 1.0f) {
+      simd::store3(next[v], mean);
+    } else {
+      const simd::f4 old = simd::load3(buffers[(it + 2) % 3][v]);
+      simd::store3(next[v], (mean - old) * omegas[it] + old);
+    }
   };
   if (threads == 1) {  // no parallel region: on a small mesh its constructs cost as much as the sweep
     for (int it = 0; it < iterations; ++it) {
       const bool last = params.analyze && it + 1 == iterations;
-      const Vec3f* pos = buffers[it & 1];
-      Vec3f* next = buffers[(it + 1) & 1];
-      for (int64_t block = 0; block < blocks; ++block) fitBlock(block, pos, last);
-      for (int64_t v = 0; v < nv; ++v) gather(v, pos, next);
+      for (int64_t block = 0; block < blocks; ++block) fitBlock(cs, block, buffers[it % ring], last, params, goal);
+      for (int64_t v = 0; v < nv; ++v) gather(v, it);
     }
   } else {
 #pragma omp parallel num_threads(threads)
     for (int it = 0; it < iterations; ++it) {
       const bool last = params.analyze && it + 1 == iterations;
-      const Vec3f* pos = buffers[it & 1];
-      Vec3f* next = buffers[(it + 1) & 1];
 #pragma omp for schedule(static)
-      for (int64_t block = 0; block < blocks; ++block) fitBlock(block, pos, last);
+      for (int64_t block = 0; block < blocks; ++block) fitBlock(cs, block, buffers[it % ring], last, params, goal);
       // (implicit barrier: every cluster is fitted before any vertex gathers)
 #pragma omp for schedule(static)
-      for (int64_t v = 0; v < nv; ++v) gather(v, pos, next);
+      for (int64_t v = 0; v < nv; ++v) gather(v, it);
     }
   }
-  if (iterations % 2 == 1) p.swap(scratch.next);
+  // The result is in buffers[iterations % ring].
+  const int resultAt = iterations % ring;
+  if (resultAt == 1) p.swap(scratch.next);
+  if (resultAt == 2) p.swap(scratch.before);
 }
 
 }  // namespace csmfrac

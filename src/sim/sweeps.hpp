@@ -29,7 +29,14 @@ struct SweepParams {
   // default, see each sweep); tests set 1 to split even a small mesh.
   int minClustersPerThread = 0;
   bool analyze = true;  // stretch analysis on the last sweep
+  // Jacobi only: Chebyshev acceleration with this estimate of plain
+  // Jacobi's spectral radius, in [0, 1); 0 is plain Jacobi.
+  float chebyshevRho = 0.0f;
 };
+
+// The accelerated Jacobi sweep runs this many plain iterations first, while
+// the rotations settle (Wang 2015 waits as long).
+inline constexpr int kChebyshevDelay = 10;
 
 // Gauss-Seidel style (thesis CPU, §4.2): clusters in index order, each reads
 // the latest working positions and writes its goals back. `pinned[v]` != 0
@@ -40,10 +47,14 @@ void sweepGaussSeidel(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<u
 // Jacobi (thesis §6.1, eq. 6.1): every cluster reads the same positions;
 // every vertex then gathers its clusters' goals in slot order and averages
 // them. No atomics, so results are bit-identical for any thread count.
-// `scratch` holds every member slot's goal between the phases.
+// `scratch` holds every member slot's goal between the phases. With
+// params.chebyshevRho > 0 each vertex moves past its mean goal, from the
+// iterate before (see sweep_jacobi.cpp).
 struct JacobiScratch {
   std::vector<Vec3f> goal;  // per member slot: R q + c of its cluster
   std::vector<Vec3f> next;
+  std::vector<Vec3f> before;  // the iterate before the current one (accelerated only)
+  std::vector<float> omega;   // per iteration: 1, or the Chebyshev weight
 };
 void sweepJacobi(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_t>& pinned,
                  const SweepParams& params, JacobiScratch& scratch);

@@ -81,6 +81,7 @@ void World::State::stageSweeps() {
   params.warmRotationIterations = settings.solver.rotationIterations;
   params.coldRotationIterations = settings.solver.coldRotationIterations;
   params.threads = settings.solver.threads;
+  params.chebyshevRho = float(settings.solver.chebyshevRho);
   const std::vector<uint8_t>& pinned = sim.vertices.pinned;
   switch (settings.solver.sweep) {
     case SweepType::GaussSeidel: sweepGaussSeidel(sim.clusters, sim.work, pinned, params); break;

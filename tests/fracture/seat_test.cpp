@@ -87,8 +87,11 @@ TEST(Seat, FixedVerticesStayAndTheirEdgesAreSplit) {
   CutResult cut = cutMesh(mesh, {{0, 0.55, 0}, {0, 1, 0}}, allValidTets(mesh), options);
   EXPECT_EQ(cut.seatedVertices.size(), 20u);
   EXPECT_GT(cut.splitEdges, 0u);
-  for (uint32_t v = 0; v < fixed.size(); ++v)
-    if (fixed[v]) EXPECT_EQ(mesh.restPos[v], before[v]) << "vertex " << v;
+  for (uint32_t v = 0; v < fixed.size(); ++v) {
+    if (fixed[v]) {
+      EXPECT_EQ(mesh.restPos[v], before[v]) << "vertex " << v;
+    }
+  }
   for (uint32_t v : cut.seatedVertices) EXPECT_FALSE(fixed[v]) << "vertex " << v;
   separateAlongCrack(mesh, cut.crackFaces);
   expectInvariants(mesh, v0, m0, 1000.0, "fixed vertices");

@@ -162,7 +162,7 @@ TEST(SceneDefaults, WritingEveryDefaultGivesTheSameScene) {
     "material": {"density": 1000, "alpha": 0.9, "iterations": 100, "damping": 10},
     "solver": {"sweep": "gauss_seidel", "backend": "cpu", "dt": 0.016666666666666666,
                "gravity": [0, -9.81, 0], "threads": 1, "substeps": 1, "rotation_iterations": 2,
-               "cold_rotation_iterations": 30, "damping": 0},
+               "cold_rotation_iterations": 30, "damping": 0, "chebyshev_rho": 0.999},
     "fracture": {"enabled": true, "mode": "thesis", "max_per_step": 1, "cooldown_steps": 10,
                  "threshold": 1.5, "snap": 0.05, "priority_ratio": 0.5, "min_piece": 2, "run": true,
                  "run_fraction": 0.25, "recoil": 0},
@@ -181,6 +181,7 @@ TEST(SceneDefaults, WritingEveryDefaultGivesTheSameScene) {
   EXPECT_EQ(a.world.solver.gravity, b.world.solver.gravity);
   EXPECT_EQ(a.world.solver.rotationIterations, b.world.solver.rotationIterations);
   EXPECT_EQ(a.world.solver.coldRotationIterations, b.world.solver.coldRotationIterations);
+  EXPECT_EQ(a.world.solver.chebyshevRho, b.world.solver.chebyshevRho);
   EXPECT_EQ(a.world.fracture.threshold, b.world.fracture.threshold);
   EXPECT_EQ(a.world.fracture.cooldownSteps, b.world.fracture.cooldownSteps);
   EXPECT_EQ(a.world.fracture.snap, b.world.fracture.snap);
@@ -395,6 +396,8 @@ TEST(SceneErrors, OutOfRangeNamesPathValueAndRange) {
       {"material.damping", "1000", "[0, 1000)"},
       {"solver.damping", "-0.5", "[0, 1000)"},
       {"solver.damping", "1000", "[0, 1000)"},
+      {"solver.chebyshev_rho", "-0.1", "[0, 1)"},
+      {"solver.chebyshev_rho", "1", "[0, 1)"},
       {"fracture.max_per_step", "0", "[1, 1000]"},
       {"fracture.max_per_step", "1001", "[1, 1000]"},
       {"fracture.cooldown_steps", "-1", "[0, 100000]"},
@@ -434,7 +437,7 @@ TEST(SceneErrors, ValuesAtTheEdgeOfTheirRangeAreAccepted) {
   const Scene scene = parseScene(kMinimal, kSource, "",
                                  {"material.alpha=1", "material.density=1e9", "material.iterations=10000",
                                   "solver.dt=1",
-                                  "solver.threads=256", "solver.damping=0", "fracture.cooldown_steps=0",
+                                  "solver.threads=256", "solver.damping=0", "solver.chebyshev_rho=0", "fracture.cooldown_steps=0",
                                   "fracture.threshold=1.000001", "frames=10000000", "solver.substeps=1000"});
   EXPECT_EQ(scene.world.material.alpha, 1.0);
   EXPECT_EQ(scene.world.material.density, 1e9);
@@ -442,6 +445,7 @@ TEST(SceneErrors, ValuesAtTheEdgeOfTheirRangeAreAccepted) {
   EXPECT_EQ(scene.world.material.iterations, 10000);
   EXPECT_EQ(scene.world.solver.dtSeconds, 1.0);
   EXPECT_EQ(scene.world.solver.threads, 256);
+  EXPECT_EQ(scene.world.solver.chebyshevRho, 0.0);
   EXPECT_EQ(scene.world.fracture.cooldownSteps, 0);
   EXPECT_EQ(scene.world.fracture.threshold, 1.000001);
   EXPECT_EQ(scene.frames, 10000000);

@@ -56,8 +56,10 @@ Sag cantileverSag(SweepType sweep, int iterations, int steps) {
 // Two seconds (120 steps) under gravity, alpha 0.9, damping 2/s. Measured tip
 // sag at the end, iterations 1 / 2 / 5 / 10 / 20:
 //   Gauss-Seidel 0.200 / 0.103 / 0.053 / 0.023 / 0.0136 m
-//   Jacobi       1.31  / 0.730 / 0.289 / 0.159 / 0.069 m
-// (Jacobi is the softer sweep: an update reaches only the 1-ring per sweep.)
+//   Jacobi       1.31  / 0.731 / 0.286 / 0.156 / 0.013 m
+// (Jacobi is the softer sweep: an update reaches only the 1-ring per sweep.
+// Its Chebyshev acceleration starts at iteration 10, so at 20 it is nearly
+// as stiff as Gauss-Seidel; 0.069 m plain.)
 // Each step up cuts the sag by at least 40%; the test asks for 20%.
 TEST(WorldStiffness, MoreIterationsLessSag) {
   const int iterationCounts[] = {1, 2, 5, 10, 20};
@@ -84,6 +86,46 @@ TEST(WorldStiffness, MoreIterationsLessSag) {
       EXPECT_LT(previousSweep[i].final, sags[i].final) << "iterations " << iterationCounts[i];
     previousSweep = sags;
   }
+}
+
+// Chebyshev acceleration gives the Jacobi sweep about the stiffness of
+// Gauss-Seidel at the same iteration count. A 2 x 0.4 x 0.4 m cantilever
+// (20 x 4 x 4 cells, the stress suite's bar), 100 iterations, damping 2/s,
+// 2 s under gravity; mean tip sag over the second second:
+// Gauss-Seidel 0.075 m, Jacobi 0.87 m plain and 0.053 m accelerated
+// (rho 0.999, the default). The plain sweep's update shrinks by 0.9987 per
+// iteration on this bar once the fast modes are gone (measured over
+// iterations 1000-1200 of one step), so 0.999 is about its spectral radius.
+double barSag(SweepType sweep, double rho) {
+  TetMesh mesh = test::gridBox({0, 0, 0}, {2.0, 0.4, 0.4}, 20, 4, 4);
+  WorldSettings settings = test::heldBarSettings(sweep, 100);
+  settings.solver.damping = 2.0;
+  settings.solver.chebyshevRho = rho;
+  World world(std::move(mesh), settings);
+  std::vector<uint32_t> tip;
+  for (uint32_t v = 0; v < world.mesh().vertexCount(); ++v)
+    if (world.restPositions()[v].x > 1.99f) tip.push_back(v);
+  EXPECT_EQ(tip.size(), 25u);
+  double sum = 0.0;
+  for (int i = 0; i < 120; ++i) {
+    world.step();
+    if (i < 60) continue;
+    for (uint32_t v : tip) sum += double(world.restPositions()[v].y) - double(world.positions()[v].y);
+  }
+  return sum / (60.0 * double(tip.size()));
+}
+
+TEST(WorldStiffness, ChebyshevJacobiIsAsStiffAsGaussSeidel) {
+  const double gaussSeidel = barSag(SweepType::GaussSeidel, 0.999);  // rho is Jacobi's only
+  const double plain = barSag(SweepType::Jacobi, 0.0);
+  const double accelerated = barSag(SweepType::Jacobi, 0.999);
+  test::measured("Gauss-Seidel mean sag", gaussSeidel);
+  test::measured("Jacobi mean sag, plain", plain);
+  test::measured("Jacobi mean sag, Chebyshev", accelerated);
+  EXPECT_GT(plain, 5.0 * gaussSeidel);
+  EXPECT_GT(accelerated, 0.0);
+  EXPECT_LT(accelerated, 1.5 * gaussSeidel);
+  EXPECT_GT(accelerated, 0.5 * gaussSeidel);
 }
 
 // A randomly perturbed free object (no gravity, no handles, damping 3/s)

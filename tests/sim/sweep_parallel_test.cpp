@@ -66,6 +66,36 @@ TEST(SimSweepParallel, JacobiSameBitsOnOneAndTwoThreads) {
   EXPECT_GT(largestMove(p1, pr.p), 0.05);  // the sweep did move the vertices
 }
 
+// The accelerated sweep too, for iteration counts that end on each of its
+// three buffers; and it moves the vertices differently from plain Jacobi
+// once the acceleration starts (kChebyshevDelay), not before.
+TEST(SimSweepParallel, ChebyshevJacobiSameBitsOnOneAndTwoThreads) {
+  const Problem pr = makeProblem();
+  for (int iterations : {kChebyshevDelay, kChebyshevDelay + 2, kChebyshevDelay + 3, kChebyshevDelay + 4}) {
+    ClusterSet plain = test::clustersOf(pr.mesh, WeightMode::MassOverClusterCount), one = plain, two = plain;
+    std::vector<Vec3f> p0 = pr.p, p1 = pr.p, p2 = pr.p;
+    SweepParams params = paramsFor(1);
+    params.iterations = iterations;
+    JacobiScratch s0, s1, s2;
+    sweepJacobi(plain, p0, pr.pinned, params, s0);
+    params.chebyshevRho = 0.999f;
+    sweepJacobi(one, p1, pr.pinned, params, s1);
+    params.threads = 2;
+    sweepJacobi(two, p2, pr.pinned, params, s2);
+    EXPECT_TRUE(sameBits(p1, p2)) << iterations << " iterations";
+    EXPECT_EQ(std::memcmp(one.lambdaMax.data(), two.lambdaMax.data(), one.size() * sizeof(float)), 0);
+    if (iterations == kChebyshevDelay) {
+      EXPECT_TRUE(sameBits(p0, p1)) << "accelerated before iteration " << kChebyshevDelay;
+    } else {
+      EXPECT_GT(largestMove(p0, p1), 1e-4) << iterations << " iterations";
+    }
+    for (std::size_t v = 0; v < p1.size(); ++v) {
+      if (!pr.pinned[v]) continue;
+      ASSERT_EQ(p1[v], pr.p[v]) << "held vertex " << v << " moved";
+    }
+  }
+}
+
 // Every valid cluster placed exactly once, and no two of one colour sharing
 // a vertex.
 void expectProperColoring(const ClusterColoring& k, const ClusterSet& cs) {

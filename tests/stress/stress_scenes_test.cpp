@@ -170,5 +170,26 @@ INSTANTIATE_TEST_SUITE_P(
              "are inverted"}),
     [](const ::testing::TestParamInfo<Case>& info) { return std::string(info.param.scene); });
 
+// The Jacobi sweep breaks the fine TetGen bar once, as Gauss-Seidel does.
+// Plain Jacobi (solver.chebyshev_rho=0) is ten times as soft: the strain
+// stays at the grips, both ends tear off and a corner follows (4 cuts, 4
+// pieces, 622 vertices escaped). The full scene, at its own resolution.
+TEST(StressJacobi, FineTetGenBarBreaksOnceAsGaussSeidelDoes) {
+  const std::vector<std::string> jacobi = {"solver.sweep=jacobi"};
+  const Outcome accelerated = runStressScene("bar_tetgen_fine", jacobi);
+  EXPECT_EQ(accelerated.events, 1u);
+  EXPECT_EQ(accelerated.bigPieces, 2);
+  EXPECT_EQ(accelerated.crumbs, 0);
+  EXPECT_EQ(accelerated.health.escapedVertices, 0u);
+  EXPECT_EQ(accelerated.health.unstableFrame, 0) << accelerated.health.unstable;
+  EXPECT_LE(accelerated.crackArea / 0.16, 1.3);
+  std::vector<std::string> plainJacobi = jacobi;
+  plainJacobi.push_back("solver.chebyshev_rho=0");
+  const Outcome plain = runStressScene("bar_tetgen_fine", plainJacobi);
+  RecordProperty("plain_events", int(plain.events));
+  EXPECT_GT(plain.events, 1u);
+  EXPECT_GT(plain.bigPieces + plain.crumbs, 2);
+}
+
 }  // namespace
 }  // namespace csmfrac
