@@ -73,44 +73,37 @@ __attribute__((target_clones("avx2", "default"))) void sweepColoredGaussSeidel(C
   const int iterations = params.iterations;
   const int warm = params.warmRotationIterations, cold = params.coldRotationIterations;
   // Clusters group[first .. first + 8) of one colour, side by side.
-  auto block = [&](const std::vector<uint32_t>& group, std::size_t first, bool last) {
+  auto block = [&](const std::vector<uint32_t>& group, std::size_t first) {
     const int count = int(std::min<std::size_t>(kRotationBatch, group.size() - first));
     ClusterFit fits[kRotationBatch];
     fitClusterBatch(cs, group.data() + first, count, pos, warm, cold, fits);
-    for (int i = 0; i < count; ++i) {
-      if (last) analyzeStretch(cs, group[first + std::size_t(i)], fits[i]);
-      writeGoals(cs, group[first + std::size_t(i)], fits[i], pos, pin);
-    }
+    for (int i = 0; i < count; ++i) writeGoals(cs, group[first + std::size_t(i)], fits[i], pos, pin);
   };
-  auto overflow = [&](bool last) {
-    for (uint32_t c : coloring.overflow) {
-      ClusterFit fit = fitCluster(cs, c, pos, warm, cold);
-      if (last) analyzeStretch(cs, c, fit);
-      writeGoals(cs, c, fit, pos, pin);
-    }
+  auto overflow = [&] {
+    for (uint32_t c : coloring.overflow) writeGoals(cs, c, fitCluster(cs, c, pos, warm, cold), pos, pin);
   };
   if (threads == 1) {  // no parallel region: on a small mesh its constructs cost as much as the sweep
     for (int it = 0; it < iterations; ++it) {
-      const bool last = params.analyze && it + 1 == iterations;
       for (const std::vector<uint32_t>& group : coloring.groups)
-        for (std::size_t first = 0; first < group.size(); first += kRotationBatch) block(group, first, last);
-      overflow(last);
+        for (std::size_t first = 0; first < group.size(); first += kRotationBatch) block(group, first);
+      overflow();
     }
+    if (params.analyze) analyzeClusters(cs, p, params);
     return;
   }
 #pragma omp parallel num_threads(threads)
   for (int it = 0; it < iterations; ++it) {
-    const bool last = params.analyze && it + 1 == iterations;
     for (const std::vector<uint32_t>& group : coloring.groups) {
       const int64_t blocks = (int64_t(group.size()) + kRotationBatch - 1) / kRotationBatch;
       if (blocks == 0) continue;
 #pragma omp for schedule(static)
-      for (int64_t b = 0; b < blocks; ++b) block(group, std::size_t(b) * kRotationBatch, last);
+      for (int64_t b = 0; b < blocks; ++b) block(group, std::size_t(b) * kRotationBatch);
       // (implicit barrier: a colour is done before the next one reads its goals)
     }
 #pragma omp single
-    overflow(last);
+    overflow();
   }
+  if (params.analyze) analyzeClusters(cs, p, params);
 }
 
 }  // namespace csmfrac

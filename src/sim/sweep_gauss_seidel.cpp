@@ -20,15 +20,14 @@ __attribute__((target_clones("avx2", "default"))) void sweepGaussSeidel(ClusterS
   const std::vector<uint32_t>& byVertex = cs.clusterOfVertex;
   const uint32_t count = byVertex.empty() ? n : uint32_t(byVertex.size());
   for (int it = 0; it < params.iterations; ++it) {
-    const bool last = params.analyze && it + 1 == params.iterations;
     for (uint32_t i = 0; i < count; ++i) {
       const uint32_t c = byVertex.empty() ? i : byVertex[i];
       if (c == kInvalidIndex || !cs.valid[c]) continue;
       ClusterFit fit = fitCluster(cs, c, pos, params.warmRotationIterations, params.coldRotationIterations);
-      if (last) analyzeStretch(cs, c, fit);
       writeGoals(cs, c, fit, pos, pin);
     }
   }
+  if (params.analyze) analyzeClusters(cs, p, params);
 }
 
 }  // namespace csmfrac

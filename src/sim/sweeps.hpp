@@ -28,7 +28,9 @@ struct SweepParams {
   // A thread is started only for this many clusters (0: the sweep's own
   // default, see each sweep); tests set 1 to split even a small mesh.
   int minClustersPerThread = 0;
-  bool analyze = true;  // stretch analysis on the last sweep
+  // Stretch analysis (thesis §4.3): Jacobi in its last sweep, the
+  // Gauss-Seidel sweeps on their result (analyzeClusters).
+  bool analyze = true;
   // Jacobi only: Chebyshev acceleration with this estimate of plain
   // Jacobi's spectral radius, in [0, 1); 0 is plain Jacobi.
   float chebyshevRho = 0.0f;
@@ -37,6 +39,15 @@ struct SweepParams {
 // The accelerated Jacobi sweep runs this many plain iterations first, while
 // the rotations settle (Wang 2015 waits as long).
 inline constexpr int kChebyshevDelay = 10;
+
+// Every valid cluster's stretch analysis (lambdaMax, crack normal, stretch
+// tensor, centroid) on the working positions p, after the sweeps. A
+// Gauss-Seidel sweep fits each cluster on a configuration that is no one's
+// (the clusters before it in the order have moved its members, those after
+// it not yet), which over-reads the stretch (1.30 in a bar strained 1.20)
+// and tilts the crack normal; the sweeps' result is the configuration the
+// step goes on with. Costs one more fit per cluster per step.
+void analyzeClusters(ClusterSet& cs, const std::vector<Vec3f>& p, const SweepParams& params);
 
 // Gauss-Seidel style (thesis CPU, §4.2): clusters in index order, each reads
 // the latest working positions and writes its goals back. `pinned[v]` != 0

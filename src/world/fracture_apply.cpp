@@ -40,11 +40,37 @@ constexpr double kSmallClusterSnap = 0.45;
 constexpr double kFullRebuildShare = 0.25;
 
 struct CrackRegion {
-  std::vector<uint32_t> tets;      // ascending, unique
+  std::vector<uint32_t> tets;      // ascending, unique: the tets the plane may cut
   std::vector<uint32_t> vertices;  // of those tets, with repeats
 };
 
-CrackRegion crackRegion(const SimState& sim, const std::vector<uint32_t>& runClusters) {
+// Whether `plane` has vertices of tet t that one handle holds strictly on
+// both of its sides. What one handle holds moves with it rigidly and does
+// not strain, so no crack runs between two of its vertices: a plane that
+// reaches into a grip stops at its face instead of splitting the grip
+// between the pieces (which left the body still held past the crack and
+// tearing again beside it: sphere_poles, docs/fracture-quality.md).
+// Vertices of two different handles move apart, and may.
+bool splitsOneHandle(const SimState& sim, const CutPlane& plane, uint32_t t) {
+  const VertexData& vd = sim.vertices;
+  int32_t above[4], below[4];
+  int na = 0, nb = 0;
+  for (uint32_t v : sim.mesh.tets[t]) {
+    if (!vd.pinned[v]) continue;
+    const int32_t handle = vd.kinematicHandle[v];  // -1: grabbed (the grab moves as one)
+    const double d = dot(sim.mesh.restPos[v].cast<double>() - plane.point, plane.normal);
+    if (d > 0.0) above[na++] = handle;
+    if (d < 0.0) below[nb++] = handle;
+  }
+  for (int i = 0; i < na; ++i)
+    for (int j = 0; j < nb; ++j)
+      if (above[i] == below[j]) return true;
+  return false;
+}
+
+// The tets of the run's clusters, less those in which the plane would split
+// what one handle holds; the vertices are all the run's (they cool down).
+CrackRegion crackRegion(const SimState& sim, const std::vector<uint32_t>& runClusters, const CutPlane& plane) {
   const ClusterSet& clusters = sim.clusters;
   CrackRegion region;
   for (uint32_t k : runClusters)
@@ -56,6 +82,7 @@ CrackRegion crackRegion(const SimState& sim, const std::vector<uint32_t>& runClu
   region.tets.erase(std::unique(region.tets.begin(), region.tets.end()), region.tets.end());
   for (uint32_t t : region.tets)
     region.vertices.insert(region.vertices.end(), sim.mesh.tets[t].begin(), sim.mesh.tets[t].end());
+  std::erase_if(region.tets, [&](uint32_t t) { return splitsOneHandle(sim, plane, t); });
   return region;
 }
 
@@ -67,7 +94,7 @@ World::State::CutReport World::State::applyFracture(const StepContext& ctx, uint
   const uint32_t centerVertex = sim.clusters.centerVertex[c];
   const RestQuat brokenRotation = sim.clusters.rotation[c];
   const float reach = clusterRadius(sim.clusters, c);  // of the priority list
-  const CrackRegion region = crackRegion(sim, crackRun(c, plane));
+  const CrackRegion region = crackRegion(sim, crackRun(c, plane), plane);
 
   CutOptions options;
   options.snap = reach < fracture.minBreakRadius ? kSmallClusterSnap : settings.fracture.snap;

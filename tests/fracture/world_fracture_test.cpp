@@ -105,13 +105,14 @@ void expectSlabAndTwoHalves(const World& world) {
 
 // The thesis's path (one cluster per step, no running crack) separates
 // too: its front breaks once stretched across the crack past the running
-// threshold, so the tear and the sideways split finish, in 45 cuts, with
+// threshold, so the tear and the sideways split finish, in 35 cuts, with
 // the same three pieces as the running crack. (Before: 145+ cuts, one
-// piece, vertices at 1800 m/s; 34 cuts before seating.)
+// piece, vertices at 1800 m/s; 34 cuts before seating, 45 before the
+// Gauss-Seidel stretch was measured on the sweeps' result.)
 TEST(FractureWorld, ThesisPathSeparatesTheSamePieces) {
   if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
   World world = sceneWorld("cube_pull", 300, {"fracture.run=false"});
-  EXPECT_EQ(world.fractureEvents(), 45u);
+  EXPECT_EQ(world.fractureEvents(), 35u);
   expectSlabAndTwoHalves(world);
   EXPECT_LT(fastestSpeed(world), 10.0f);  // measured 3.9 m/s
 }
@@ -135,14 +136,14 @@ TEST(FractureWorld, CubePullLowerPieceBreaksAgain) {
 
 // Thesis §7.1.3: pulled at the right face while the left is held, then up.
 // The thesis left the pieces joined by a cluster; here the cube comes off
-// the held face completely, in 2 cuts (3 before seating): the cube, the
-// held plate, and a small piece (0.4% of the volume) at the plate's foot,
-// the one crumb the robust-fracture issue allows (measured 0.962, 0.034,
-// 0.0041).
+// the held face completely, in 5 cuts (3 before seating, 2 before the
+// stretch was measured on the sweeps' result): the cube, the held plate,
+// and a small piece (0.4% of the volume) at the plate's foot, the one
+// crumb the robust-fracture issue allows (measured 0.964, 0.031, 0.0041).
 TEST(FractureWorld, CubePullSideSeparatesCompletely) {
   if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
   World world = sceneWorld("cube_pull_side", 300);
-  EXPECT_EQ(world.fractureEvents(), 2u);
+  EXPECT_EQ(world.fractureEvents(), 5u);
   EXPECT_EQ(world.pieceCount(), 3u);
   std::vector<double> volume = pieceVolumes(world);
   ASSERT_EQ(volume.size(), 3u);
@@ -204,12 +205,13 @@ TEST(FractureWorld, ACutRelaxesThePiecesItSplitsInsteadOfLaunchingThem) {
 // The coloured Gauss-Seidel sweep follows the cuts with its colouring
 // (the clusters rebuilt by a cut are recoloured) and keeps every
 // invariant. It sweeps in another order than Gauss-Seidel, yet breaks the
-// cube the same way: the slab and two halves, in 4 cuts (5 before seating; before cracks
-// kept to their plane: 128 cuts, and the lower piece did not split).
+// cube the same way: the slab and two halves, in 16 cuts (4 before the
+// stretch was measured on the sweeps' result, 5 before seating; before
+// cracks kept to their plane: 128 cuts, and the lower piece did not split).
 TEST(FractureWorld, ColoredGaussSeidelTearsCubePullAndKeepsInvariants) {
   if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
   World world = sceneWorld("cube_pull", 300, {"solver.sweep=gauss_seidel_colored", "solver.threads=2"});
-  EXPECT_EQ(world.fractureEvents(), 4u);
+  EXPECT_EQ(world.fractureEvents(), 16u);
   expectSlabAndTwoHalves(world);
   EXPECT_LT(fastestSpeed(world), 100.0f);
 }

@@ -106,11 +106,12 @@ TEST(WorldDeterminism, FracturingSceneSameBitsOnOneAndTwoThreadsEveryStep) {
     }
     EXPECT_EQ(one.pieceCount(), two.pieceCount());
     EXPECT_EQ(one.stateHash(), two.stateHash());
-    // Not a comparison of two resting bars: the scene broke, several times.
+    // Not a comparison of two resting bars: the scene cracked, several
+    // times (4 or 5 cuts; since no crack splits a grip, the pulled face no
+    // longer tears off within the 20 steps, so it may still be one piece).
     test::measured(std::string(toString(sweep)) + " fracture events", double(one.fractureEvents()));
     test::measured(std::string(toString(sweep)) + " pieces", double(one.pieceCount()));
-    EXPECT_GE(one.fractureEvents(), 5u);
-    EXPECT_GT(one.pieceCount(), 1u);
+    EXPECT_GE(one.fractureEvents(), 4u);
   }
 }
 
@@ -134,11 +135,15 @@ TEST(WorldDeterminism, FracturingSceneSameBitsOnOneAndTwoThreadsEveryStep) {
 // up gravity stayed in its velocity, and a free piece's spin was kept).
 // With recoil 1 the result is bit for bit the one before that change.
 // Then by seating (fracture.seat, 0.45 by default): 3 cuts, 3 pieces and no
-// compaction by frame 180; with seat 0 the result is bit for bit the one
-// before it.
-constexpr uint64_t kCubePull180FramesHash = 0x024629921678ee1cull;
-constexpr uint64_t kCubePull180FramesUnseatedHash = 0xdb2086c5bed3420bull;
-constexpr uint64_t kCubePull180FramesFullRecoilHash = 0x905a615821372712ull;  // with seat 0
+// compaction by frame 180. Then by the Gauss-Seidel stretch measured on
+// the sweeps' result, and no crack splitting what one handle holds: 2 cuts
+// and 2 pieces by frame 180 (the lower piece splits later; 3 cuts and 3
+// pieces by frame 300). The seat-0 and recoil-1 variants below are pinned
+// too, so that the paths they take stay deterministic; they no longer
+// reproduce an earlier engine.
+constexpr uint64_t kCubePull180FramesHash = 0x99a78ef8b7273b8bull;
+constexpr uint64_t kCubePull180FramesUnseatedHash = 0x94e581f9cb05083aull;
+constexpr uint64_t kCubePull180FramesFullRecoilHash = 0x2eab81efb9cbdf94ull;  // with seat 0
 
 TEST(WorldDeterminism, CubePullStateHashIsPinned) {
   if (!test::hasCube494()) GTEST_SKIP() << test::cube494Path() << " not present";
@@ -147,31 +152,31 @@ TEST(WorldDeterminism, CubePullStateHashIsPinned) {
   const int frames = 180;
   for (int f = 0; f < frames; ++f) world.stepFrame();
   ASSERT_EQ(world.stepCount(), uint64_t(frames));
-  EXPECT_EQ(world.fractureEvents(), 3u);
-  EXPECT_EQ(world.pieceCount(), 3u);
+  EXPECT_EQ(world.fractureEvents(), 2u);
+  EXPECT_EQ(world.pieceCount(), 2u);
   EXPECT_EQ(world.compactions(), 0u);
   EXPECT_EQ(world.stateHash(), kCubePull180FramesHash)
       << "state hash " << stateHashText(world.stateHash()) << ", pinned " << stateHashText(kCubePull180FramesHash)
       << ": the simulation's results changed";
 }
 
-TEST(WorldDeterminism, UnseatedCutsKeepThePreviousResult) {
+TEST(WorldDeterminism, UnseatedCutsArePinned) {
   if (!test::hasCube494()) GTEST_SKIP() << test::cube494Path() << " not present";
   World world = makeSceneWorld(loadScene(test::shippedScenePath("cube_pull"), {"fracture.seat=0"}));
   for (int f = 0; f < 180; ++f) world.stepFrame();
-  EXPECT_EQ(world.fractureEvents(), 6u);
+  EXPECT_EQ(world.fractureEvents(), 14u);
   EXPECT_EQ(world.compactions(), 1u);
   EXPECT_EQ(world.stateHash(), kCubePull180FramesUnseatedHash)
       << "state hash " << stateHashText(world.stateHash()) << ", pinned "
       << stateHashText(kCubePull180FramesUnseatedHash);
 }
 
-TEST(WorldDeterminism, FullRecoilKeepsThePreviousResult) {
+TEST(WorldDeterminism, FullRecoilIsPinned) {
   if (!test::hasCube494()) GTEST_SKIP() << test::cube494Path() << " not present";
   const Scene scene = loadScene(test::shippedScenePath("cube_pull"), {"fracture.recoil=1", "fracture.seat=0"});
   World world = makeSceneWorld(scene);
   for (int f = 0; f < 180; ++f) world.stepFrame();
-  EXPECT_EQ(world.fractureEvents(), 6u);
+  EXPECT_EQ(world.fractureEvents(), 14u);
   EXPECT_EQ(world.stateHash(), kCubePull180FramesFullRecoilHash)
       << "state hash " << stateHashText(world.stateHash()) << ", pinned "
       << stateHashText(kCubePull180FramesFullRecoilHash);

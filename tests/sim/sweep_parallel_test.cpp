@@ -96,6 +96,41 @@ TEST(SimSweepParallel, ChebyshevJacobiSameBitsOnOneAndTwoThreads) {
   }
 }
 
+// The Gauss-Seidel sweeps measure the stretch on their result, not on the
+// half-updated positions of their last sweep (analyzeClusters): against a
+// plain loop that analyses each cluster as its last sweep fits it, the
+// result's stretch is the fit to the final positions, and it differs from
+// the last sweep's reading on this twisted, stretched box.
+TEST(SimSweepParallel, GaussSeidelAnalysisIsOfTheResult) {
+  const Problem pr = makeProblem();
+  const SweepParams params = paramsFor(1);
+  ClusterSet cs = test::clustersOf(pr.mesh, WeightMode::Mass);
+  std::vector<Vec3f> p = pr.p;
+  sweepGaussSeidel(cs, p, pr.pinned, params);
+
+  ClusterSet lastSweep = test::clustersOf(pr.mesh, WeightMode::Mass);  // fresh: index order is the sweep's
+  std::vector<Vec3f> q = pr.p;
+  for (int it = 0; it < params.iterations; ++it)
+    for (uint32_t c = 0; c < lastSweep.size(); ++c) {
+      if (!lastSweep.valid[c]) continue;
+      ClusterFit fit = fitCluster(lastSweep, c, q.data(), params.warmRotationIterations, params.coldRotationIterations);
+      if (it + 1 == params.iterations) analyzeStretch(lastSweep, c, fit);
+      writeGoals(lastSweep, c, fit, q.data(), pr.pinned.data());
+    }
+  ASSERT_TRUE(sameBits(p, q));  // the same sweeps
+  ClusterSet result = lastSweep;
+  analyzeClusters(result, q, params);
+  EXPECT_EQ(std::memcmp(cs.lambdaMax.data(), result.lambdaMax.data(), cs.size() * sizeof(float)), 0);
+  double largest = 0.0;
+  for (uint32_t c = 0; c < cs.size(); ++c)
+    if (cs.valid[c]) largest = std::max(largest, double(std::abs(lastSweep.lambdaMax[c] - cs.lambdaMax[c])));
+  test::measured("largest last-sweep minus result stretch", largest);
+  EXPECT_GT(largest, 1e-3);
+  ClusterSet two = lastSweep;
+  analyzeClusters(two, q, paramsFor(2));
+  EXPECT_EQ(std::memcmp(two.lambdaMax.data(), result.lambdaMax.data(), cs.size() * sizeof(float)), 0);
+}
+
 // Every valid cluster placed exactly once, and no two of one colour sharing
 // a vertex.
 void expectProperColoring(const ClusterColoring& k, const ClusterSet& cs) {
@@ -166,20 +201,25 @@ TEST(SimSweepParallel, ColoredGaussSeidelIsItsColourOrderOneByOne) {
   ClusterColoring order;
   updateColoring(order, reference, pr.mesh.vertexCount());
 
-  // The plain loop: scalar fits, one cluster after another, in colour order.
+  // The plain loop: scalar fits, one cluster after another, in colour
+  // order; then every cluster's analysis on the result, one by one.
   std::vector<Vec3f> expected = pr.p;
   const SweepParams params = paramsFor(1);
   for (int it = 0; it < params.iterations; ++it) {
-    const bool last = it + 1 == params.iterations;
     auto one = [&](uint32_t c) {
       ClusterFit fit = fitCluster(reference, c, expected.data(), params.warmRotationIterations,
                                   params.coldRotationIterations);
-      if (last) analyzeStretch(reference, c, fit);
       writeGoals(reference, c, fit, expected.data(), pr.pinned.data());
     };
     for (const std::vector<uint32_t>& group : order.groups)
       for (uint32_t c : group) one(c);
     for (uint32_t c : order.overflow) one(c);
+  }
+  for (uint32_t c = 0; c < reference.size(); ++c) {
+    if (!reference.valid[c]) continue;
+    const ClusterFit fit =
+        fitCluster(reference, c, expected.data(), params.warmRotationIterations, params.coldRotationIterations);
+    analyzeStretch(reference, c, fit);
   }
   EXPECT_GT(largestMove(expected, pr.p), 0.05);
 

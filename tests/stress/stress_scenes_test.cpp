@@ -33,8 +33,26 @@ struct Outcome {
   int insideOut = 0;       // pieces whose surface encloses no volume now
   double tetGrowth = 0.0;
   double taffyShare = 0.0;  // surface edges over 3x their rest length
+  int splitGrips = 0;       // handles whose held vertices ended in more than one piece
   RunHealth health;
 };
+
+// Handles whose held vertices lie in more than one piece: a crack split
+// what the handle moves rigidly (fixed and scripted handles).
+int splitGrips(const World& world) {
+  const std::span<const uint32_t> piece = world.vertexPieces();
+  int split = 0;
+  const std::vector<std::vector<uint32_t>>& handles = world.handleVertices();
+  for (std::size_t h = 0; h < handles.size(); ++h) {
+    if (world.settings().handles[h].type == HandleSpec::Type::Force) continue;  // a force holds nothing
+    std::vector<uint32_t> seen;
+    for (uint32_t v : handles[h])
+      if (v < piece.size() && piece[v] != kInvalidIndex) seen.push_back(piece[v]);
+    std::sort(seen.begin(), seen.end());
+    split += std::unique(seen.begin(), seen.end()) - seen.begin() > 1 ? 1 : 0;
+  }
+  return split;
+}
 
 double triangleArea(const Vec3f& a, const Vec3f& b, const Vec3f& c) {
   return 0.5 * double(norm(cross(b - a, c - a)));
@@ -79,6 +97,7 @@ Outcome runStressScene(const std::string& name, const std::vector<std::string>& 
   if (out.crackArea > 0.0) out.crackX /= out.crackArea;
   for (const auto& [id, v] : enclosed) out.insideOut += !(v > 0.0);
   out.insideOut += pieces - uint32_t(enclosed.size());  // a piece with no surface encloses nothing
+  out.splitGrips = splitGrips(world);
   out.taffyShare = out.health.surfaceEdges ? double(out.health.stretchedSurfaceEdges) / double(out.health.surfaceEdges) : 0.0;
   return out;
 }
@@ -97,6 +116,7 @@ struct Case {
   // any other kind, or none where one is listed, fails.
   const char* knownUnstable = "";
   int minBigPieces = 2;  // 2, or the measured count where the issue's limit is still missed
+  double crackXTolerance = 0.2;  // m; more where the limit is still missed
 };
 
 void PrintTo(const Case& c, std::ostream* os) { *os << c.scene; }
@@ -114,6 +134,7 @@ TEST_P(StressScene, OutcomeWithinTheIssuesLimits) {
   RecordProperty("taffy_share", std::to_string(o.taffyShare));
   RecordProperty("max_speed", std::to_string(o.health.maxSpeed));
   RecordProperty("crack_x", std::to_string(o.crackX));
+  RecordProperty("split_grips", o.splitGrips);
   RecordProperty("unstable_frame", o.health.unstableFrame);
   if (*c.missing) RecordProperty("missing", c.missing);
   // No escapes.
@@ -125,6 +146,8 @@ TEST_P(StressScene, OutcomeWithinTheIssuesLimits) {
   else
     EXPECT_EQ(o.health.unstableFrame, 0) << o.health.unstable;
   EXPECT_EQ(o.insideOut, 0);
+  // No crack splits what one handle holds rigidly.
+  EXPECT_EQ(o.splitGrips, 0);
   // No taffy: it breaks into at least two big pieces, strands do not stretch.
   EXPECT_GE(o.bigPieces, c.minBigPieces);
   EXPECT_LE(o.taffyShare, c.maxTaffyShare);
@@ -134,7 +157,7 @@ TEST_P(StressScene, OutcomeWithinTheIssuesLimits) {
     EXPECT_LE(o.crackArea / c.crossSection, c.crackLimit);
   }
   if (!std::isnan(c.crackX)) {
-    EXPECT_NEAR(o.crackX, c.crackX, 0.2);
+    EXPECT_NEAR(o.crackX, c.crackX, c.crackXTolerance);
   }
   EXPECT_LE(o.tetGrowth, c.maxTetGrowth);
   EXPECT_LE(o.events, c.maxEvents);
@@ -147,7 +170,12 @@ INSTANTIATE_TEST_SUITE_P(
         Case{"bar_grid_coarse", {}, 0.16, 1.3, 1.5, 0.001, 3, kAnywhere, ""},
         // Coarser than its own mesh (a0.001), the bar breaks at the grip, not
         // at the notch (a full-section crack there is 1.43 of the ligament).
-        Case{"notched_bar", {}, 0.112, 1.5, 1.5, 0.001, 3, 1.0, ""},
+        // Gauss-Seidel's own order puts its hottest cluster 0.24 m past the
+        // notch, on the bottom face; measured on the sweeps' result (since
+        // this session), that is where it cracks (Jacobi and the coloured
+        // sweep crack at the notch, x = 1.00-1.02).
+        Case{"notched_bar", {}, 0.112, 1.5, 1.5, 0.001, 3, 1.0,
+             "breaks at x = 1.24, 0.24 m from the notch, in 2 cuts", "", 2, 0.3},
         Case{"holed_bar", {"mesh.switches=pq1.414a0.004"}, 0.096, 1.5, 1.5, 0.001, 4, 1.0, ""},
         Case{"cantilever_driven", {"mesh.cells=[10,2,2]"}, 0.16, 1.5, 1.5, 0.001, 3, kAnywhere, ""},
         // At 10 x 2 x 2 cells no cluster passes the threshold: a cluster
@@ -156,7 +184,7 @@ INSTANTIATE_TEST_SUITE_P(
              "taffy: 2.4% of surface edges over 3x at the end (limit 0.1%); from frame 5 the force drags its "
              "vertices through the tip's tets, inverting them",
              "are inverted"},
-        Case{"sphere_poles", {"mesh.switches=pq1.414a0.008"}, 0.0, 0.0, 1.5, 0.001, 3, kAnywhere,
+        Case{"sphere_poles", {"mesh.switches=pq1.414a0.008"}, 0.0, 0.0, 1.5, 0.001, 4, kAnywhere,
              "breaks at a cap's edge, not at the equator"},
         // Coarser, the corner that comes off is under 1% of the cube.
         Case{"cube_corner", {}, 0.0, 0.0, 1.5, 0.001, 4, kAnywhere,
@@ -164,16 +192,20 @@ INSTANTIATE_TEST_SUITE_P(
         Case{"cube_two_faces", {"mesh.switches=pq1.414a0.008"}, 1.0, 1.5, 2.1, 0.001, 3, kAnywhere,
              "tets: one cut across the whole cube doubles them (2.04x, limit 1.5x); it breaks at x = 0.07, "
              "next to a pulled face, not across the middle"},
-        Case{"twisted_bar", {"mesh.cells=[10,2,2]"}, 0.0, 0.0, 1.8, 0.001, 6, kAnywhere,
-             "tets: 1.77x (limit 1.5x) in 6 cuts; at 20 x 4 x 4 cells it cracks twice and stays one piece; from "
-             "frame 69 tets at the held grip turn inside out as the bar twists",
-             "are inverted"}),
+        // A torsion crack is oblique: its plane, started at a grip's edge,
+        // reaches into the grip, and no crack splits what a handle holds.
+        Case{"twisted_bar", {"mesh.cells=[10,2,2]"}, 0.0, 0.0, 1.5, 0.007, 20, kAnywhere,
+             "no break: 19 cuts at the edges of the two grips, each stopped at the grip; taffy 0.63% (limit "
+             "0.1%); from frame 119 tets at the held grip turn inside out as the bar twists",
+             "are inverted", 1}),
     [](const ::testing::TestParamInfo<Case>& info) { return std::string(info.param.scene); });
 
 // The Jacobi sweep breaks the fine TetGen bar once, as Gauss-Seidel does.
 // Plain Jacobi (solver.chebyshev_rho=0) is ten times as soft: the strain
-// stays at the grips, both ends tear off and a corner follows (4 cuts, 4
-// pieces, 622 vertices escaped). The full scene, at its own resolution.
+// stays at the grips; after the pulled end tears off, the held end cracks
+// five times more and its tets turn inside out (6 cuts; before cracks were
+// kept out of the grips, both ends tore off: 4 pieces, 622 vertices
+// escaped). The full scene, at its own resolution.
 TEST(StressJacobi, FineTetGenBarBreaksOnceAsGaussSeidelDoes) {
   const std::vector<std::string> jacobi = {"solver.sweep=jacobi"};
   const Outcome accelerated = runStressScene("bar_tetgen_fine", jacobi);
@@ -187,8 +219,8 @@ TEST(StressJacobi, FineTetGenBarBreaksOnceAsGaussSeidelDoes) {
   plainJacobi.push_back("solver.chebyshev_rho=0");
   const Outcome plain = runStressScene("bar_tetgen_fine", plainJacobi);
   RecordProperty("plain_events", int(plain.events));
-  EXPECT_GT(plain.events, 1u);
-  EXPECT_GT(plain.bigPieces + plain.crumbs, 2);
+  EXPECT_GT(plain.events, 3u);
+  EXPECT_GT(plain.health.unstableFrame, 0);
 }
 
 }  // namespace
