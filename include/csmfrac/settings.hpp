@@ -75,7 +75,7 @@ struct SolverSettings {
   int coldRotationIterations = 30;  // iterations when a cluster has no warm start
   double damping = 0.0;           // fraction of velocity removed per second
   // Jacobi sweep: Chebyshev acceleration with this estimate of plain Jacobi's
-  // spectral radius, in [0, 1) (0: plain Jacobi, the thesis's eq. 6.1)
+  // spectral radius, in [0, 0.99999] (0: plain Jacobi, the thesis's eq. 6.1)
   double chebyshevRho = 0.999;
 };
 

@@ -193,7 +193,7 @@ SolverSettings readSolver(const SceneNode& node) {
   if (auto v = node.find("rotation_iterations")) solver.rotationIterations = v->integer(1, 100);
   if (auto v = node.find("cold_rotation_iterations")) solver.coldRotationIterations = v->integer(1, 1000);
   if (auto v = node.find("damping")) solver.damping = v->real(kDampingRange);
-  if (auto v = node.find("chebyshev_rho")) solver.chebyshevRho = v->real({0.0, 1.0, false, true});
+  if (auto v = node.find("chebyshev_rho")) solver.chebyshevRho = v->real({0.0, 0.99999, false, false});
   return solver;
 }
 

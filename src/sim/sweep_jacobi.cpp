@@ -6,7 +6,8 @@
 //
 // Chebyshev acceleration (Wang 2015, "A Chebyshev semi-iterative approach
 // for accelerating projective and position-based dynamics"): from iteration
-// kChebyshevDelay on, the mean goal x^ is pushed past the iterate before:
+// index kChebyshevDelay on (after that many plain ones), the mean goal x^ is
+// pushed past the iterate before:
 // x_k+1 = omega_k+1 (x^ - x_k-1) + x_k-1, with omega from the recurrence on
 // the estimate rho of plain Jacobi's spectral radius. Plain Jacobi averages
 // a vertex's 10 to 30 goals and so moves it a fraction of what one

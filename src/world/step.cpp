@@ -4,8 +4,9 @@
 //              set this step's external accelerations (a force acts over
 //              the step that starts inside its window)
 //   sweeps     shape matching over all clusters (Gauss-Seidel, Jacobi or
-//              coloured Gauss-Seidel); the last sweep stores each
-//              cluster's stretch analysis
+//              coloured Gauss-Seidel); each cluster's stretch analysis is
+//              stored by Jacobi's last sweep, or by a fit of every cluster
+//              to the Gauss-Seidel sweeps' result
 //   momentum   piece labels brought up to date, then the net impulse and
 //              torque of the sweeps' corrections removed from every free
 //              piece (src/sim/momentum_projection.cpp)
@@ -81,7 +82,8 @@ void World::State::stageSweeps() {
   params.warmRotationIterations = settings.solver.rotationIterations;
   params.coldRotationIterations = settings.solver.coldRotationIterations;
   params.threads = settings.solver.threads;
-  params.chebyshevRho = float(settings.solver.chebyshevRho);
+  // Below 1 in float too (at 1 the weight would stay at 2, undamped).
+  params.chebyshevRho = float(std::clamp(settings.solver.chebyshevRho, 0.0, 0.99999));
   const std::vector<uint8_t>& pinned = sim.vertices.pinned;
   switch (settings.solver.sweep) {
     case SweepType::GaussSeidel: sweepGaussSeidel(sim.clusters, sim.work, pinned, params); break;

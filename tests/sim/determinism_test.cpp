@@ -26,14 +26,15 @@ namespace {
 // A beam held at one end, sagging under gravity and pulled at the other: a
 // scene where every step changes every free vertex. 41 x 9 x 9 = 3321
 // vertices: enough clusters for the Jacobi sweep to start its second
-// thread (it takes one per 1024).
-World makeScene(int threads, SweepType sweep) {
+// thread (it takes one per 1024). 8 sweeps per step, or 14 so that the
+// Jacobi sweep's Chebyshev acceleration (from the 11th) runs too.
+World makeScene(int threads, SweepType sweep, int iterations = 8) {
   return World(test::gridBox({0, 0, 0}, {2.0, 0.5, 0.5}, 40, 8, 8),
-               test::pulledBarSettings(2.0, {0.3, 0.1, 0.0}, 0.5, 8, sweep, threads));
+               test::pulledBarSettings(2.0, {0.3, 0.1, 0.0}, 0.5, iterations, sweep, threads));
 }
 
-std::vector<Vec3f> run(int threads, SweepType sweep, int steps) {
-  World world = makeScene(threads, sweep);
+std::vector<Vec3f> run(int threads, SweepType sweep, int steps, int iterations = 8) {
+  World world = makeScene(threads, sweep, iterations);
   for (int i = 0; i < steps; ++i) world.step();
   return {world.positions().begin(), world.positions().end()};
 }
@@ -46,6 +47,10 @@ TEST(WorldDeterminism, JacobiBitIdenticalForAnyThreadCount) {
   // spin-waiting on an oversubscribed machine, so 2 it is.)
   ASSERT_EQ(one.size(), two.size());
   EXPECT_EQ(std::memcmp(one.data(), two.data(), one.size() * sizeof(Vec3f)), 0);
+  const std::vector<Vec3f> accelerated1 = run(1, SweepType::Jacobi, steps, 14);
+  const std::vector<Vec3f> accelerated2 = run(2, SweepType::Jacobi, steps, 14);
+  EXPECT_EQ(std::memcmp(accelerated1.data(), accelerated2.data(), accelerated1.size() * sizeof(Vec3f)), 0)
+      << "Chebyshev-accelerated";
 
   // Not a trivial comparison: the scene moved.
   const World rest = makeScene(1, SweepType::Jacobi);
@@ -71,9 +76,10 @@ TEST(WorldDeterminism, RepeatedRunsBitIdentical) {
 // The torn bar: 2 x 0.5 x 0.5 m in 44 x 13 x 13 cells (45 x 14 x 14 = 8820
 // vertices, a cluster each), held at x = 0 and pulled 0.5 m along x in
 // 0.5 s with 2 sweeps per step, so the stretch stays near the pulled face
-// and tears it off in pieces. Measured over 20 steps on one thread: first
-// cut in step 7 / 1 / 5, 10 / 8 / 8 cuts, 4 / 4 / 2 pieces (Gauss-Seidel /
-// Jacobi / coloured Gauss-Seidel).
+// and cracks it there. Measured over 20 steps on one thread: 4 / 5 / 5
+// cuts, 1 / 2 / 1 pieces (Gauss-Seidel / Jacobi / coloured Gauss-Seidel;
+// 10 / 8 / 8 cuts and 4 / 4 / 2 pieces before cracks were kept out of the
+// grip).
 World tornBar(SweepType sweep, int threads) {
   return World(test::gridBox({0, 0, 0}, {2.0, 0.5, 0.5}, 44, 13, 13),
                test::tornBarSettings(2.0, {0.5, 0.0, 0.0}, 0.5, 2, sweep, threads));
@@ -86,8 +92,8 @@ bool sameBits(std::span<const Vec3f> a, std::span<const Vec3f> b) {
 // Jolt's check: one scene on 1 and on 2 threads, stepped side by side and
 // compared bit for bit after every step, through cuts (which add vertices
 // and clusters, and recolour the rebuilt ones). The Gauss-Seidel sweep
-// runs on one thread whatever `threads` says; it is here so that a
-// threaded stage added later is covered too.
+// itself runs on one thread whatever `threads` says; its stretch analysis
+// on the result (analyzeClusters) and internal damping use both.
 TEST(WorldDeterminism, FracturingSceneSameBitsOnOneAndTwoThreadsEveryStep) {
   const int steps = 20;
   for (SweepType sweep : {SweepType::GaussSeidel, SweepType::Jacobi, SweepType::ColoredGaussSeidel}) {

@@ -59,10 +59,11 @@ TEST(WorldSteps, AStepAllocatesNothingGaussSeidel) {
   EXPECT_EQ(allocationsInSteps(world, 10), 0);
 }
 
-// Big enough (2601 clusters) for the Jacobi sweep to use both threads.
+// Big enough (2601 clusters) for the Jacobi sweep to use both threads; 14
+// iterations, so that its Chebyshev acceleration (from the 11th) runs too.
 TEST(WorldSteps, AStepAllocatesNothingJacobi) {
   World world(test::gridBox({0, 0, 0}, {1, 1, 0.5}, 16, 16, 8),
-              test::heldBarSettings(SweepType::Jacobi, 10, 2));
+              test::heldBarSettings(SweepType::Jacobi, 14, 2));
   allocationsInSteps(world, 3);
   EXPECT_EQ(allocationsInSteps(world, 10), 0);
 }

@@ -29,6 +29,7 @@ struct Sag {
 Sag cantileverSag(SweepType sweep, int iterations, int steps) {
   TetMesh mesh = test::gridBox({0, 0, 0}, {4.0, 1.0, 1.0}, 4, 1, 1);
   WorldSettings settings = test::heldBarSettings(sweep, iterations);
+  settings.solver.chebyshevRho = 0.0;  // the plain sweeps (acceleration: ChebyshevJacobiIsAsStiffAsGaussSeidel)
   settings.material.alpha = 0.9;
   settings.solver.damping = 2.0;
   World world(std::move(mesh), settings);
@@ -55,11 +56,11 @@ Sag cantileverSag(SweepType sweep, int iterations, int steps) {
 
 // Two seconds (120 steps) under gravity, alpha 0.9, damping 2/s. Measured tip
 // sag at the end, iterations 1 / 2 / 5 / 10 / 20:
-//   Gauss-Seidel 0.200 / 0.103 / 0.053 / 0.023 / 0.0136 m
-//   Jacobi       1.31  / 0.731 / 0.286 / 0.156 / 0.013 m
-// (Jacobi is the softer sweep: an update reaches only the 1-ring per sweep.
-// Its Chebyshev acceleration starts at iteration 10, so at 20 it is nearly
-// as stiff as Gauss-Seidel; 0.069 m plain.)
+//   Gauss-Seidel 0.201 / 0.101 / 0.048 / 0.024 / 0.0107 m
+//   Jacobi       1.31  / 0.731 / 0.286 / 0.156 / 0.069 m
+// (plain Jacobi is the softer sweep: an update reaches only the 1-ring per
+// sweep; the Gauss-Seidel stretch is measured on the result since the
+// ninth session, which does not move a position).
 // Each step up cuts the sag by at least 40%; the test asks for 20%.
 TEST(WorldStiffness, MoreIterationsLessSag) {
   const int iterationCounts[] = {1, 2, 5, 10, 20};
