@@ -33,7 +33,7 @@ The outlines are triangulated with meshgen.ear_clip and the surfaces
 checked with meshgen.check_closed_oriented, as the other mesh scripts do."""
 import math
 
-from meshgen import ear_clip, place, prism, write_meshes
+from meshgen import ear_clip, loft_faces, place, prism, write_meshes
 
 SIDES = 24                   # segments round the grooved cylinder
 
@@ -51,19 +51,7 @@ def grooved_cylinder():
             vertices.append((x, r * math.cos(t), r * math.sin(t)))
     c0, c1 = len(vertices), len(vertices) + 1
     vertices += [(profile[0][0], 0.0, 0.0), (profile[-1][0], 0.0, 0.0)]
-
-    def at(i, k):
-        return i * SIDES + k % SIDES
-
-    faces = []
-    for i in range(m - 1):
-        for k in range(SIDES):
-            faces.append((at(i, k), at(i + 1, k), at(i + 1, k + 1)))
-            faces.append((at(i, k), at(i + 1, k + 1), at(i, k + 1)))
-    for k in range(SIDES):
-        faces.append((c0, at(0, k), at(0, k + 1)))
-        faces.append((c1, at(m - 1, k + 1), at(m - 1, k)))
-    return place(vertices, faces, lambda p: p)
+    return place(vertices, loft_faces(m, SIDES, c0, c1), lambda p: p)
 
 
 def stepped_bar():

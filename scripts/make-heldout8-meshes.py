@@ -31,7 +31,7 @@ The outlines are triangulated with meshgen.ear_clip (through union_layer) and th
 checked with meshgen.check_closed_oriented, as the other mesh scripts do."""
 import math
 
-from meshgen import place, prism, union_layer, write_meshes
+from meshgen import loft_faces, place, prism, union_layer, write_meshes
 
 HOLE_HALF_STEPS = 12         # segments of each half of the hole (24-gon)
 
@@ -47,19 +47,7 @@ def grooved_square_bar():
     vertices = [(x, h * s, h * t) for x, h in profile for s, t in corners]
     c0, c1 = len(vertices), len(vertices) + 1
     vertices += [(profile[0][0], 0.0, 0.0), (profile[-1][0], 0.0, 0.0)]
-
-    def at(i, k):
-        return i * n + k % n
-
-    faces = []
-    for i in range(m - 1):
-        for k in range(n):
-            faces.append((at(i, k), at(i + 1, k), at(i + 1, k + 1)))
-            faces.append((at(i, k), at(i + 1, k + 1), at(i, k + 1)))
-    for k in range(n):
-        faces.append((c0, at(0, k), at(0, k + 1)))
-        faces.append((c1, at(m - 1, k + 1), at(m - 1, k)))
-    return place(vertices, faces, lambda p: p)
+    return place(vertices, loft_faces(m, n, c0, c1), lambda p: p)
 
 
 def i_beam():

@@ -71,6 +71,26 @@ def write_checked_obj(path, vertices, faces, comment, maker):
     return vol
 
 
+def loft_faces(rings, per_ring, cap0, cap1):
+    """Triangles of a tube of `rings` rings of `per_ring` vertices each
+    (ring i, vertex k at i * per_ring + k), closed by fans to the centre
+    vertices cap0 (before ring 0) and cap1 (after the last), outward when
+    the rings run along +x and each ring turns counter-clockwise seen
+    from +x."""
+    def at(i, k):
+        return i * per_ring + k % per_ring
+
+    faces = []
+    for i in range(rings - 1):
+        for k in range(per_ring):
+            faces.append((at(i, k), at(i + 1, k), at(i + 1, k + 1)))
+            faces.append((at(i, k), at(i + 1, k + 1), at(i, k + 1)))
+    for k in range(per_ring):
+        faces.append((cap0, at(0, k), at(0, k + 1)))
+        faces.append((cap1, at(rings - 1, k + 1), at(rings - 1, k)))
+    return faces
+
+
 def place(vertices, faces, transform):
     """Maps the vertices; reverses the faces if the map turns the solid inside out."""
     vertices = [transform(v) for v in vertices]
