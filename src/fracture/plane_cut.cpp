@@ -75,7 +75,7 @@ void classifyVertices(const TetMesh& mesh, const CutPlane& plane, const std::vec
       }
   }
   for (const auto& [v, edge] : shortestEdge) {
-    double d = dot(mesh.restPos[v].cast<double>() - plane.point, plane.normal);
+    double d = plane.distance(mesh.restPos[v].cast<double>());
     work.distance[v] = d;
     if (std::abs(d) <= snap * edge) {
       work.side[v] = 0;
@@ -271,7 +271,7 @@ std::vector<Tri> crackAlongFaces(TetMesh& mesh, const CutPlane& plane, const std
     const Tet& tet = mesh.tets[t];
     Vec3d centroid{};
     for (uint32_t v : tet) centroid += mesh.restPos[v].cast<double>();
-    const bool positive = dot(centroid * 0.25 - plane.point, plane.normal) >= 0.0;
+    const bool positive = plane.distance(centroid * 0.25) >= 0.0;
     for (int f = 0; f < 4; ++f) {
       const auto& fi = kTetFaces[f];
       FaceKey key = sortedFaceKey(tet[fi[0]], tet[fi[1]], tet[fi[2]]);

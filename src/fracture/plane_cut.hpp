@@ -13,6 +13,9 @@ namespace csmfrac {
 struct CutPlane {
   Vec3d point;   // rest frame
   Vec3d normal;  // unit
+
+  // Signed distance of rest position x, positive on the normal's side.
+  double distance(const Vec3d& x) const { return dot(x - point, normal); }
 };
 
 struct CutOptions {

@@ -5,6 +5,9 @@
 // F = Apq Aqq^-1, S = sym(R^T F), largest eigenpair of S.
 #pragma once
 
+#include <algorithm>
+#include <cstdint>
+
 #include "core/mat3.hpp"
 #include "core/rotation_batch.hpp"
 #include "core/rotation_extraction.hpp"
@@ -107,6 +110,16 @@ inline void fitClusterBatch(ClusterSet& cs, const uint32_t* ids, int count, cons
     cs.rotation[ids[lane[j]]] = storeQuat(rot[j]);
     fits[lane[j]].rotation = rot[j].toMatrix();
   }
+}
+
+// The valid clusters of block [8 block, 8 block + 8) into ids, in order;
+// returns how many.
+inline int validClustersOfBlock(const ClusterSet& cs, int64_t block, uint32_t* ids) {
+  int count = 0;
+  const int64_t end = std::min(int64_t(cs.size()), (block + 1) * kRotationBatch);
+  for (int64_t c = block * kRotationBatch; c < end; ++c)
+    if (cs.valid[std::size_t(c)]) ids[count++] = uint32_t(c);
+  return count;
 }
 
 // Gauss-Seidel's write-back: every free member of cluster c moves to its

@@ -2,8 +2,6 @@
 // sweeps.hpp): every valid cluster fitted once more to the final working
 // positions, eight rotations side by side, each block writing only its own
 // clusters, so the thread count never changes a bit.
-#include <algorithm>
-
 #include "sim/shape_match.hpp"
 #include "sim/sweeps.hpp"
 
@@ -12,14 +10,10 @@ namespace csmfrac {
 void analyzeClusters(ClusterSet& cs, const std::vector<Vec3f>& p, const SweepParams& params) {
   const int64_t nc = int64_t(cs.size());
   const int64_t blocks = (nc + kRotationBatch - 1) / kRotationBatch;
-  const int64_t perThread = params.minClustersPerThread > 0 ? params.minClustersPerThread : kJacobiClustersPerThread;
-  const int threads = int(std::max<int64_t>(1, std::min<int64_t>(params.threads, nc / perThread)));
+  const int threads = sweepThreads(params, nc, kJacobiClustersPerThread);
   auto block = [&](int64_t b) {
     uint32_t ids[kRotationBatch];
-    int count = 0;
-    const int64_t end = std::min(nc, (b + 1) * kRotationBatch);
-    for (int64_t c = b * kRotationBatch; c < end; ++c)
-      if (cs.valid[std::size_t(c)]) ids[count++] = uint32_t(c);
+    const int count = validClustersOfBlock(cs, b, ids);
     ClusterFit fits[kRotationBatch];
     fitClusterBatch(cs, ids, count, p.data(), params.warmRotationIterations, params.coldRotationIterations, fits);
     for (int i = 0; i < count; ++i) analyzeStretch(cs, ids[i], fits[i]);

@@ -66,10 +66,7 @@ __attribute__((target_clones("avx2", "default"))) void sweepColoredGaussSeidel(C
   for (const auto& group : coloring.groups) placed += group.size();
   // A colour is one barrier per sweep for every thread: a thread needs a few
   // thousand clusters to be worth it (the thread count never changes the result).
-  const std::size_t perThread = params.minClustersPerThread > 0 ? std::size_t(params.minClustersPerThread)
-                                                           : std::size_t(kColoredClustersPerThread);
-  const int threads =
-      int(std::max<std::size_t>(1, std::min<std::size_t>(std::size_t(std::max(1, params.threads)), placed / perThread)));
+  const int threads = sweepThreads(params, int64_t(placed), kColoredClustersPerThread);
   const int iterations = params.iterations;
   const int warm = params.warmRotationIterations, cold = params.coldRotationIterations;
   // Clusters group[first .. first + 8) of one colour, side by side.

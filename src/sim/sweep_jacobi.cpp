@@ -28,10 +28,7 @@ namespace {
 // (contiguous, so the gather reads one Vec3f per slot).
 void fitBlock(ClusterSet& cs, int64_t block, const Vec3f* pos, bool last, const SweepParams& params, Vec3f* goal) {
   uint32_t ids[kRotationBatch];
-  int count = 0;
-  const int64_t end = std::min(int64_t(cs.size()), (block + 1) * kRotationBatch);
-  for (int64_t c = block * kRotationBatch; c < end; ++c)
-    if (cs.valid[std::size_t(c)]) ids[count++] = uint32_t(c);
+  const int count = validClustersOfBlock(cs, block, ids);
   ClusterFit fits[kRotationBatch];
   fitClusterBatch(cs, ids, count, pos, params.warmRotationIterations, params.coldRotationIterations, fits);
   const Vec3f* q = cs.memberRestOffset.data();
@@ -82,8 +79,7 @@ void sweepJacobi(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_
   // A thread needs a few thousand clusters to outweigh the two barriers per
   // iteration (on cube494's 495 clusters, 2 threads were slower than 1);
   // the thread count never changes the result.
-  const int64_t perThread = params.minClustersPerThread > 0 ? params.minClustersPerThread : kJacobiClustersPerThread;
-  const int threads = int(std::max<int64_t>(1, std::min<int64_t>(params.threads, nc / perThread)));
+  const int threads = sweepThreads(params, nc, kJacobiClustersPerThread);
   // Vertex v's mean goal (pushed on from the iterate before when omega is
   // not 1). Its row holds valid clusters' slots only (buildClusters and
   // rebuildClustersAt keep it so), in centre-vertex order.

@@ -3,6 +3,8 @@
 // (shape_match.hpp) and differ only in order and threading.
 #pragma once
 
+#include <algorithm>
+#include <cstdint>
 #include <vector>
 
 #include "core/mat3.hpp"
@@ -35,6 +37,14 @@ struct SweepParams {
   // Jacobi's spectral radius, in [0, 1); 0 is plain Jacobi.
   float chebyshevRho = 0.0f;
 };
+
+// Threads a parallel sweep starts for `work` clusters: params.threads, but
+// one per params.minClustersPerThread (or `defaultPerThread`) at most, and
+// at least one. The thread count never changes a sweep's result.
+inline int sweepThreads(const SweepParams& params, int64_t work, int64_t defaultPerThread) {
+  const int64_t perThread = params.minClustersPerThread > 0 ? params.minClustersPerThread : defaultPerThread;
+  return int(std::max<int64_t>(1, std::min<int64_t>(std::max(1, params.threads), work / perThread)));
+}
 
 // The accelerated Jacobi sweep runs this many plain iterations first, while
 // the rotations settle (Wang 2015 waits as long).

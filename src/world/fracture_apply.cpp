@@ -58,7 +58,7 @@ bool splitsOneHandle(const SimState& sim, const CutPlane& plane, uint32_t t) {
   for (uint32_t v : sim.mesh.tets[t]) {
     if (!vd.pinned[v]) continue;
     const int32_t handle = vd.kinematicHandle[v];  // -1: grabbed (the grab moves as one)
-    const double d = dot(sim.mesh.restPos[v].cast<double>() - plane.point, plane.normal);
+    const double d = plane.distance(sim.mesh.restPos[v].cast<double>());
     if (d > 0.0) above[na++] = handle;
     if (d < 0.0) below[nb++] = handle;
   }
@@ -234,8 +234,7 @@ void World::State::updatePriorityList(const std::vector<uint32_t>& touched, cons
     for (const uint32_t* t = sim.vertexTets.begin(v); t != sim.vertexTets.end(v); ++t)
       for (uint32_t u : sim.mesh.tets[*t]) {
         if (std::binary_search(touched.begin(), touched.end(), u)) continue;
-        const double d = dot(sim.mesh.restPos[u].cast<double>() - plane.point, plane.normal);
-        if (std::abs(d) <= reach) priority.push_back(u);
+        if (std::abs(plane.distance(sim.mesh.restPos[u].cast<double>())) <= reach) priority.push_back(u);
       }
   std::sort(priority.begin(), priority.end());
   priority.erase(std::unique(priority.begin(), priority.end()), priority.end());

@@ -266,9 +266,7 @@ std::vector<uint32_t> World::State::crackRun(uint32_t c, const CutPlane& plane) 
       if (n == kInvalidIndex || !seen.insert(n).second) continue;
       if (clusters.cooldown[n] > 0 || !(clusters.lambdaMax[n] > threshold)) continue;
       if (std::abs(dot(normalized(clusters.crackNormalRest[n].cast<double>()), plane.normal)) < kRunCos) continue;
-      if (std::abs(dot(clusters.restCentroid[n].cast<double>() - plane.point, plane.normal)) >
-          clusterRadius(clusters, n))
-        continue;
+      if (std::abs(plane.distance(clusters.restCentroid[n].cast<double>())) > clusterRadius(clusters, n)) continue;
       run.push_back(n);
     }
   }
