@@ -19,6 +19,7 @@
 // the steps here are local to the cut too, with results bit-identical to
 // rebuilding everything (tests check it).
 #include <algorithm>
+#include <unordered_map>
 #include <unordered_set>
 
 #include "mesh/pieces.hpp"
@@ -44,20 +45,31 @@ struct CrackRegion {
   std::vector<uint32_t> vertices;  // of those tets, with repeats
 };
 
+// What moves vertex v rigidly with others: its scripted handle's index;
+// kFixedGroup for every fixed handle (none of them moves, so what two of
+// them hold between them does not strain either); -1 for the grab (it
+// moves as one) and for a vertex nothing holds.
+constexpr int32_t kFixedGroup = -2;
+int32_t motionGroup(const VertexData& vd, const std::vector<HandleSpec>& handles, uint32_t v) {
+  const int32_t h = vd.kinematicHandle[v];
+  return h >= 0 && handles[std::size_t(h)].type == HandleSpec::Type::Fixed ? kFixedGroup : h;
+}
+
 // Whether `plane` has vertices of tet t that one handle holds strictly on
 // both of its sides. What one handle holds moves with it rigidly and does
 // not strain, so no crack runs between two of its vertices: a plane that
 // reaches into a grip stops at its face instead of splitting the grip
 // between the pieces (which left the body still held past the crack and
 // tearing again beside it: sphere_poles, docs/fracture-quality.md).
-// Vertices of two different handles move apart, and may.
-bool splitsOneHandle(const SimState& sim, const CutPlane& plane, uint32_t t) {
+// All fixed handles count as one (motionGroup). Vertices of two scripted
+// handles, or of a fixed and a scripted one, move apart, and may.
+bool splitsOneHandle(const SimState& sim, const std::vector<HandleSpec>& handles, const CutPlane& plane, uint32_t t) {
   const VertexData& vd = sim.vertices;
   int32_t above[4], below[4];
   int na = 0, nb = 0;
   for (uint32_t v : sim.mesh.tets[t]) {
     if (!vd.pinned[v]) continue;
-    const int32_t handle = vd.kinematicHandle[v];  // -1: grabbed (the grab moves as one)
+    const int32_t handle = motionGroup(vd, handles, v);
     const double d = plane.distance(sim.mesh.restPos[v].cast<double>());
     if (d > 0.0) above[na++] = handle;
     if (d < 0.0) below[nb++] = handle;
@@ -70,7 +82,8 @@ bool splitsOneHandle(const SimState& sim, const CutPlane& plane, uint32_t t) {
 
 // The tets of the run's clusters, less those in which the plane would split
 // what one handle holds; the vertices are all the run's (they cool down).
-CrackRegion crackRegion(const SimState& sim, const std::vector<uint32_t>& runClusters, const CutPlane& plane) {
+CrackRegion crackRegion(const SimState& sim, const std::vector<HandleSpec>& handles,
+                        const std::vector<uint32_t>& runClusters, const CutPlane& plane) {
   const ClusterSet& clusters = sim.clusters;
   CrackRegion region;
   for (uint32_t k : runClusters)
@@ -82,8 +95,48 @@ CrackRegion crackRegion(const SimState& sim, const std::vector<uint32_t>& runClu
   region.tets.erase(std::unique(region.tets.begin(), region.tets.end()), region.tets.end());
   for (uint32_t t : region.tets)
     region.vertices.insert(region.vertices.end(), sim.mesh.tets[t].begin(), sim.mesh.tets[t].end());
-  std::erase_if(region.tets, [&](uint32_t t) { return splitsOneHandle(sim, plane, t); });
+  std::erase_if(region.tets, [&](uint32_t t) { return splitsOneHandle(sim, handles, plane, t); });
   return region;
+}
+
+// The copies of a held vertex on a crack: each stays held only where its
+// grip is, on the side whose tets hold other vertices of the same handle
+// off the crack. A crack along a grip's face (its held vertices snapped onto
+// the plane) would otherwise leave copies held on both sides, and the piece
+// beyond the face hanging on the grip by them. Where no copy, or every copy,
+// has its grip beside it (a grip that is one layer of vertices), all stay.
+void releaseCopiesOffGrips(SimState& sim, const std::vector<HandleSpec>& handles, const SeparationResult& sep) {
+  VertexData& vd = sim.vertices;
+  std::unordered_map<uint32_t, std::vector<uint32_t>> copies;  // held original -> it and its copies
+  std::unordered_set<uint32_t> onCrack;
+  for (std::size_t i = 0; i < sep.copies.size(); ++i) {
+    const uint32_t o = sep.copyOf[i];
+    if (vd.kinematicHandle[o] < 0) continue;
+    std::vector<uint32_t>& members = copies[o];
+    if (members.empty()) members.push_back(o);
+    members.push_back(sep.copies[i]);
+    onCrack.insert({o, sep.copies[i]});
+  }
+  auto gripBeside = [&](uint32_t u) {
+    for (const uint32_t* t = sim.vertexTets.begin(u); t != sim.vertexTets.end(u); ++t)
+      for (uint32_t w : sim.mesh.tets[*t])
+        if (w != u && !onCrack.count(w) && vd.kinematicHandle[w] >= 0 &&
+            motionGroup(vd, handles, w) == motionGroup(vd, handles, u))
+          return true;
+    return false;
+  };
+  for (const auto& [original, members] : copies) {
+    std::vector<uint32_t> loose;
+    for (uint32_t u : members)
+      if (!gripBeside(u)) loose.push_back(u);
+    if (loose.empty() || loose.size() == members.size()) continue;
+    for (uint32_t u : loose) {
+      std::vector<uint32_t>& list = vd.handleVertices[std::size_t(vd.kinematicHandle[u])];
+      list.erase(std::remove(list.begin(), list.end(), u), list.end());
+      vd.kinematicHandle[u] = -1;
+      vd.pinned[u] = 0;
+    }
+  }
 }
 
 }  // namespace
@@ -94,7 +147,7 @@ World::State::CutReport World::State::applyFracture(const StepContext& ctx, uint
   const uint32_t centerVertex = sim.clusters.centerVertex[c];
   const RestQuat brokenRotation = sim.clusters.rotation[c];
   const float reach = clusterRadius(sim.clusters, c);  // of the priority list
-  const CrackRegion region = crackRegion(sim, crackRun(c, plane), plane);
+  const CrackRegion region = crackRegion(sim, settings.handles, crackRun(c, plane), plane);
 
   CutOptions options;
   options.snap = reach < fracture.minBreakRadius ? kSmallClusterSnap : settings.fracture.snap;
@@ -114,6 +167,7 @@ World::State::CutReport World::State::applyFracture(const StepContext& ctx, uint
     ScopedTimer timer(prof.fractureMs[StepProfile::kSeparate]);
     separateCut(sim.mesh, sim.vertexTets, change);
     sim.vertices.append(change.parents);
+    releaseCopiesOffGrips(sim, settings.handles, change.separation);
     updateMassesAt(sim.mesh, sim.vertexTets, change.changedVertices, settings.material.density);
     sim.vertices.updateHandleMasses(sim.mesh);
   }

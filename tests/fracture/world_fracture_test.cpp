@@ -136,20 +136,20 @@ TEST(FractureWorld, CubePullLowerPieceBreaksAgain) {
 
 // Thesis §7.1.3: pulled at the right face while the left is held, then up.
 // The thesis left the pieces joined by a cluster; here the cube comes off
-// the held face completely, in 5 cuts (3 before seating, 2 before the
-// stretch was measured on the sweeps' result): the cube, the held plate,
-// and a small piece (0.4% of the volume) at the plate's foot, the one
-// crumb the robust-fracture issue allows (measured 0.964, 0.031, 0.0041).
+// the held face completely, in one cut along the grip's face: the cube and
+// the held plate (measured 0.969, 0.031). Before the copies of the grip's
+// face vertices were released on the cube's side it took 5 cuts and left
+// a 0.4% crumb at the plate's foot (3 before seating, 2 before the stretch
+// was measured on the sweeps' result).
 TEST(FractureWorld, CubePullSideSeparatesCompletely) {
   if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
   World world = sceneWorld("cube_pull_side", 300);
-  EXPECT_EQ(world.fractureEvents(), 5u);
-  EXPECT_EQ(world.pieceCount(), 3u);
+  EXPECT_EQ(world.fractureEvents(), 1u);
+  EXPECT_EQ(world.pieceCount(), 2u);
   std::vector<double> volume = pieceVolumes(world);
-  ASSERT_EQ(volume.size(), 3u);
+  ASSERT_EQ(volume.size(), 2u);
   EXPECT_GT(volume[0], 0.9);    // the cube, free of the held face
   EXPECT_GT(volume[1], 0.02);   // the held plate
-  EXPECT_GT(volume[2], 0.002);
   // The big piece holds no vertex of the fixed handle any more.
   uint32_t pieces = 0;
   std::vector<uint32_t> tetPiece = computePieces(world.mesh(), &pieces);
@@ -167,6 +167,30 @@ TEST(FractureWorld, CubePullSideSeparatesCompletely) {
   EXPECT_EQ(heldPiece[big], 0);
   expectWorldInvariants(world, 1.0, 1000.0);
   EXPECT_LT(fastestSpeed(world), 100.0f);
+}
+
+// The first crack of cube_pull_side runs along the held plate's face, with
+// the face's held vertices on the plane. Their copies on the cube's side
+// are let go by the handle in the same cut (only the plate's side has
+// held vertices off the crack), so right after it every vertex the fixed
+// handle holds is in one piece, and the cube is free. (Before, the copies
+// stayed held on both sides: the cube hung on the plate by them and tore
+// four more times beside it.)
+TEST(FractureWorld, ACrackAlongAGripFaceLeavesTheGripOnOneSide) {
+  if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
+  World world = sceneWorld("cube_pull_side", 0);
+  while (world.fractureEvents() == 0 && world.stepCount() < 3000) world.step();
+  ASSERT_EQ(world.fractureEvents(), 1u);
+  EXPECT_EQ(world.pieceCount(), 2u);
+  const std::span<const uint32_t> piece = world.vertexPieces();
+  for (std::size_t h = 0; h < world.handleVertices().size(); ++h) {
+    std::vector<uint32_t> seen;
+    for (uint32_t v : world.handleVertices()[h])
+      if (world.mesh().vertexValid[v]) seen.push_back(piece[v]);
+    std::sort(seen.begin(), seen.end());
+    seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
+    EXPECT_EQ(seen.size(), 1u) << "handle " << h << " holds vertices of " << seen.size() << " pieces";
+  }
 }
 
 // How far the fastest vertex of cube_pull gets over the issue's speed
@@ -205,13 +229,15 @@ TEST(FractureWorld, ACutRelaxesThePiecesItSplitsInsteadOfLaunchingThem) {
 // The coloured Gauss-Seidel sweep follows the cuts with its colouring
 // (the clusters rebuilt by a cut are recoloured) and keeps every
 // invariant. It sweeps in another order than Gauss-Seidel, yet breaks the
-// cube the same way: the slab and two halves, in 16 cuts (4 before the
-// stretch was measured on the sweeps' result, 5 before seating; before
-// cracks kept to their plane: 128 cuts, and the lower piece did not split).
+// cube the same way: the slab and two halves, in 3 cuts, as Gauss-Seidel
+// does (16 while a crack along a grip's face left the grip's copies held
+// on the far side as well, 4 before the stretch was measured on the
+// sweeps' result, 5 before seating; before cracks kept to their plane: 128
+// cuts, and the lower piece did not split).
 TEST(FractureWorld, ColoredGaussSeidelTearsCubePullAndKeepsInvariants) {
   if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
   World world = sceneWorld("cube_pull", 300, {"solver.sweep=gauss_seidel_colored", "solver.threads=2"});
-  EXPECT_EQ(world.fractureEvents(), 16u);
+  EXPECT_EQ(world.fractureEvents(), 3u);
   expectSlabAndTwoHalves(world);
   EXPECT_LT(fastestSpeed(world), 100.0f);
 }
