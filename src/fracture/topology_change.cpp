@@ -119,6 +119,16 @@ TopologyChange cutRegion(TetMesh& mesh, Csr& vertexTets, const CutPlane& plane, 
 
 void separateCut(TetMesh& mesh, Csr& vertexTets, TopologyChange& change) {
   change.separation = separateAlongCrack(mesh, change.cut.crackFaces, &vertexTets);
+  // Crack faces whose every vertex stays joined round the crack's edge (no
+  // copy made) open nothing: the tets on both sides still share them. Such
+  // a crack is no crack; what the cut seated goes back where it was, unless
+  // edges were split (then the mesh is refined, as by any cut that
+  // separates nothing).
+  if (change.separation.copies.empty() && !change.cut.crackFaces.empty()) {
+    change.cut.crackFaces.clear();
+    change.followedFaces = false;
+    if (change.cut.newVertices.empty()) undoSeats(mesh, change.cut);
+  }
   change.parents = newVertexParents(change, mesh.vertexCount());
   // Adjacency first: the changed vertices are read from it.
   if (!change.separation.copies.empty()) updateAdjacencyAfterSeparation(vertexTets, mesh, change.separation);

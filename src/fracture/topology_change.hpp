@@ -54,7 +54,10 @@ TopologyChange cutRegion(TetMesh& mesh, Csr& vertexTets, const CutPlane& plane, 
                          const CutOptions& options, FaceFallback fallback, double minPieceVolume);
 
 // Separates the mesh along the change's crack faces and fills in the
-// parents and the changed vertices. Call only when !change.empty().
+// parents and the changed vertices. Call only when !change.empty(). Crack
+// faces that copy no vertex (every one stays joined round the crack's edge)
+// are dropped, so the change is empty afterwards when it split no edge
+// either (its seats are undone then).
 void separateCut(TetMesh& mesh, Csr& vertexTets, TopologyChange& change);
 
 // Rest masses of exactly `vertices` from their tets (each gives density *

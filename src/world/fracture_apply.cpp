@@ -166,6 +166,16 @@ World::State::CutReport World::State::applyFracture(const StepContext& ctx, uint
   {
     ScopedTimer timer(prof.fractureMs[StepProfile::kSeparate]);
     separateCut(sim.mesh, sim.vertexTets, change);
+    if (change.empty()) {
+      // Its crack opened nothing (separateCut): the mesh is as it was. The
+      // region cools down as after a cut, so the same blocked crack is not
+      // tried again at once, and no event is logged.
+      for (uint32_t v : region.vertices) {
+        const uint32_t k = v < sim.clusters.clusterOfVertex.size() ? sim.clusters.clusterOfVertex[v] : kInvalidIndex;
+        if (k != kInvalidIndex) sim.clusters.cooldown[k] = settings.fracture.cooldownSteps;
+      }
+      return {CutOutcome::Stopped, false};
+    }
     sim.vertices.append(change.parents);
     releaseCopiesOffGrips(sim, settings.handles, change.separation);
     updateMassesAt(sim.mesh, sim.vertexTets, change.changedVertices, settings.material.density);

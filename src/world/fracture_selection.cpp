@@ -133,7 +133,7 @@ void World::State::selectThesis(const StepContext& ctx) {
         applyFracture(ctx, pick.cluster, sim.clusters.lambdaMax[pick.cluster], plane,
                       pick.continuesCrack ? FaceFallback::Never : FaceFallback::Follow)
             .outcome;
-    if (outcome != CutOutcome::Nothing) return;  // cut, or cluster ids changed
+    if (outcome != CutOutcome::Nothing) return;  // cut, stopped, or cluster ids changed
     if (pick.continuesCrack) {
       auto it = std::lower_bound(priority.begin(), priority.end(), center);
       if (it != priority.end() && *it == center) priority.erase(it);

@@ -142,7 +142,10 @@ struct World::State {
   // Nothing: the plane cut nothing and the mesh is as it was. Refined: edges
   // were split but every crack face would have cut off a crumb, so nothing
   // separated; cluster ids changed, no event is logged. Cut: an event.
-  enum class CutOutcome { Nothing, Refined, Cut };
+  // Nothing: the plane cut nothing. Stopped: it made a crack that opened
+  // nothing (no vertex copied), undone; the region cools down. Refined:
+  // edges split, nothing separated. Cut: a crack opened.
+  enum class CutOutcome { Nothing, Stopped, Refined, Cut };
   struct CutReport {
     CutOutcome outcome = CutOutcome::Nothing;
     bool compacted = false;  // vertex ids changed (the change's compaction map)

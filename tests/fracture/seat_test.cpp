@@ -175,6 +175,53 @@ TEST(Seat, ACutThatKeepsNoCrackFaceMovesNothing) {
   EXPECT_EQ(mesh.tetRestVolume, volumes);
 }
 
+// A crack of one face inside the mesh (the region is the two tets that
+// share it) copies no vertex: each of its corners stays joined round the
+// face's edges, so it opens nothing. separateCut drops it, and undoes the
+// seats of the vertices it moved onto the plane (before, such a crack was
+// logged as a fracture event every time its cluster came off cooldown:
+// 11 of three_point_bend's 19 events).
+TEST(Seat, ACrackThatCopiesNoVertexIsDropped) {
+  TetMesh mesh = test::gridBox({0, 0, 0}, {1, 1, 1}, 4, 4, 4);
+  Csr vertexTets = buildVertexTets(mesh);
+  // An inner face on y = 0.5 and the two tets holding it.
+  std::vector<uint32_t> region;
+  for (uint32_t t = 0; t < mesh.tetCount() && region.empty(); ++t) {
+    const Tet& a = mesh.tets[t];
+    int onLayer = 0;
+    bool inner = true;
+    for (uint32_t v : a) {
+      const Vec3f& x = mesh.restPos[v];
+      onLayer += std::abs(x.y - 0.5f) < 1e-6f;
+      inner = inner && x.x > 0.2f && x.x < 0.8f && x.z > 0.2f && x.z < 0.8f;
+    }
+    if (onLayer != 3 || !inner) continue;
+    for (uint32_t u = 0; u < mesh.tetCount(); ++u) {
+      int shared = 0;
+      for (uint32_t v : mesh.tets[u]) shared += std::count(a.begin(), a.end(), v) > 0 ? 1 : 0;
+      if (u != t && shared == 3) region = {std::min(t, u), std::max(t, u)};
+    }
+  }
+  ASSERT_EQ(region.size(), 2u);
+  const std::vector<Vec3f> rest = mesh.restPos;
+  const std::size_t vertices = mesh.vertexCount(), tets = mesh.tetCount();
+  CutOptions options = seated();
+  options.vertexTets = &vertexTets;
+  TopologyChange change =
+      cutRegion(mesh, vertexTets, {{0, 0.52, 0}, {0, 1, 0}}, region, options, FaceFallback::Follow, 0.0);
+  ASSERT_EQ(change.cut.crackFaces.size(), 1u);  // the three corners seated onto y = 0.52
+  EXPECT_EQ(change.cut.seatedVertices.size(), 3u);
+  EXPECT_FALSE(change.empty());
+  separateCut(mesh, vertexTets, change);
+  EXPECT_TRUE(change.separation.copies.empty());
+  EXPECT_TRUE(change.cut.crackFaces.empty());
+  EXPECT_TRUE(change.cut.seatedVertices.empty());
+  EXPECT_TRUE(change.empty());
+  EXPECT_EQ(mesh.vertexCount(), vertices);
+  EXPECT_EQ(mesh.tetCount(), tets);
+  EXPECT_EQ(mesh.restPos, rest);
+}
+
 // On an L-shaped block the re-entrant crease is where a move that stays in
 // one side's plane, and keeps the volume, can still leave the surface: the
 // plane x = 1.05 cuts the edges from the crease (x = y = 1) along y = 1 a

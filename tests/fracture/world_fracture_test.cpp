@@ -28,9 +28,11 @@ World sceneWorld(const std::string& name, int frames, const std::vector<std::str
 
 // Volume and mass conserved, every tet positive, each piece closed, and no cluster has members
 // in two pieces (clusters are rebuilt from connectivity after every cut): brokenInvariant, which
-// the soak run (bench/soak.cpp) holds its long runs to as well.
+// the soak run (bench/soak.cpp) holds its long runs to as well. And every logged event opened a
+// crack: it added vertices (a crack that copies none opens nothing and is not an event).
 void expectWorldInvariants(const World& world, double volume0, double mass0) {
   EXPECT_EQ(brokenInvariant(world, {volume0, mass0}), "");
+  for (const FractureEvent& e : world.fractureLog()) EXPECT_GT(e.verticesAdded, 0u) << "event at step " << e.step;
 }
 
 // Thesis §7.1.1: the tet breaks across, then the lower piece breaks again
@@ -105,14 +107,15 @@ void expectSlabAndTwoHalves(const World& world) {
 
 // The thesis's path (one cluster per step, no running crack) separates
 // too: its front breaks once stretched across the crack past the running
-// threshold, so the tear and the sideways split finish, in 35 cuts, with
+// threshold, so the tear and the sideways split finish, in 34 cuts, with
 // the same three pieces as the running crack. (Before: 145+ cuts, one
 // piece, vertices at 1800 m/s; 34 cuts before seating, 45 before the
-// Gauss-Seidel stretch was measured on the sweeps' result.)
+// Gauss-Seidel stretch was measured on the sweeps' result, 35 before a
+// crack that opens nothing stopped counting as a cut.)
 TEST(FractureWorld, ThesisPathSeparatesTheSamePieces) {
   if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
   World world = sceneWorld("cube_pull", 300, {"fracture.run=false"});
-  EXPECT_EQ(world.fractureEvents(), 35u);
+  EXPECT_EQ(world.fractureEvents(), 34u);
   expectSlabAndTwoHalves(world);
   EXPECT_LT(fastestSpeed(world), 10.0f);  // measured 3.9 m/s
 }

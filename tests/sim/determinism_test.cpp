@@ -113,11 +113,13 @@ TEST(WorldDeterminism, FracturingSceneSameBitsOnOneAndTwoThreadsEveryStep) {
     EXPECT_EQ(one.pieceCount(), two.pieceCount());
     EXPECT_EQ(one.stateHash(), two.stateHash());
     // Not a comparison of two resting bars: the scene cracked, several
-    // times (4 or 5 cuts; since no crack splits a grip, the pulled face no
-    // longer tears off within the 20 steps, so it may still be one piece).
+    // times (3 cuts with the Gauss-Seidel sweeps, 5 with Jacobi; since no
+    // crack splits a grip, the pulled face no longer tears off within the
+    // 20 steps, so it may still be one piece; before cracks that open
+    // nothing stopped counting as events, 4 or 5).
     test::measured(std::string(toString(sweep)) + " fracture events", double(one.fractureEvents()));
     test::measured(std::string(toString(sweep)) + " pieces", double(one.pieceCount()));
-    EXPECT_GE(one.fractureEvents(), 4u);
+    EXPECT_GE(one.fractureEvents(), 3u);
   }
 }
 

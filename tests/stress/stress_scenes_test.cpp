@@ -34,6 +34,7 @@ struct Outcome {
   double tetGrowth = 0.0;
   double taffyShare = 0.0;  // surface edges over 3x their rest length
   int splitGrips = 0;       // handles whose held vertices ended in more than one piece
+  int emptyEvents = 0;      // events that added no vertex: a crack that opened nothing
   RunHealth health;
 };
 
@@ -69,6 +70,7 @@ Outcome runStressScene(const std::string& name, const std::vector<std::string>& 
   }
   Outcome out;
   out.events = uint32_t(world.fractureEvents());
+  for (const FractureEvent& e : world.fractureLog()) out.emptyEvents += e.verticesAdded == 0 ? 1 : 0;
   out.health = measureHealth(world, watch);
   const TetMesh& mesh = world.mesh();
   out.tetGrowth = double(mesh.validTetCount()) / double(tets0);
@@ -148,6 +150,8 @@ TEST_P(StressScene, OutcomeWithinTheIssuesLimits) {
   EXPECT_EQ(o.insideOut, 0);
   // No crack splits what one handle holds rigidly.
   EXPECT_EQ(o.splitGrips, 0);
+  // Every event opened a crack (it copied vertices along it).
+  EXPECT_EQ(o.emptyEvents, 0);
   // No taffy: it breaks into at least two big pieces, strands do not stretch.
   EXPECT_GE(o.bigPieces, c.minBigPieces);
   EXPECT_LE(o.taffyShare, c.maxTaffyShare);
@@ -204,9 +208,10 @@ INSTANTIATE_TEST_SUITE_P(
 // (1 cut in the stress suite's default run).
 // Plain Jacobi (solver.chebyshev_rho=0) is ten times as soft: the strain
 // stays at the grips; after the pulled end tears off, the held end cracks
-// five times more and its tets turn inside out (6 cuts; before cracks were
-// kept out of the grips, both ends tore off: 4 pieces, 622 vertices
-// escaped). The full scene, at its own resolution.
+// once more and from frame 131 its tets turn inside out (2 cuts; 6 while
+// cracks that opened nothing counted as cuts; before cracks were kept out
+// of the grips, both ends tore off: 4 pieces, 622 vertices escaped). The
+// full scene, at its own resolution.
 TEST(StressJacobi, FineTetGenBarBreaksOnceAsGaussSeidelDoes) {
   const std::vector<std::string> jacobi = {"solver.sweep=jacobi"};
   const Outcome accelerated = runStressScene("bar_tetgen_fine", jacobi);
@@ -221,7 +226,7 @@ TEST(StressJacobi, FineTetGenBarBreaksOnceAsGaussSeidelDoes) {
   const Outcome plain = runStressScene("bar_tetgen_fine", plainJacobi);
   RecordProperty("plain_events", int(plain.events));
   RecordProperty("plain_unstable_frame", plain.health.unstableFrame);
-  EXPECT_GT(plain.events, 3u);
+  EXPECT_GT(plain.events, accelerated.events);  // the held end cracks too
 }
 
 }  // namespace
