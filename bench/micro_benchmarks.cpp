@@ -154,6 +154,24 @@ void BM_SweepGaussSeidel(benchmark::State& state) {
 }
 BENCHMARK(BM_SweepGaussSeidel)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
 
+// The stretch analysis every sweep ends a step with (analyzeClusters: one
+// more fit of every cluster, and its eigen-analysis), against one iteration
+// of the sweeps above.
+void BM_StretchAnalysis(benchmark::State& state) {
+  Prepared& m = prepared(int(state.range(0)), WeightMode::MassOverClusterCount);
+  state.SetLabel(kMeshes[state.range(0)].name);
+  ClusterSet cs = m.clusters;
+  const std::vector<Vec3f> p = deformed(m.mesh);
+  SweepParams params;
+  analyzeClusters(cs, p, params);
+  for (auto _ : state) {
+    analyzeClusters(cs, p, params);
+    benchmark::ClobberMemory();
+  }
+  setMemberCounters(state, cs);
+}
+BENCHMARK(BM_StretchAnalysis)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
+
 void BM_SweepJacobi(benchmark::State& state) {
   Prepared& m = prepared(int(state.range(0)), WeightMode::MassOverClusterCount);
   state.SetLabel(std::string(kMeshes[state.range(0)].name) + ", " + std::to_string(state.range(1)) + " threads");

@@ -16,8 +16,9 @@
 
 namespace csmfrac {
 
-// A cluster whose largest principal stretch passed the threshold on the
-// last sweep of the step and is not cooling down (thesis §4.3).
+// A cluster whose largest principal stretch passed the threshold after the
+// sweeps of the step (measured on their result) and is not cooling down
+// (thesis §4.3).
 struct FractureCandidate {
   uint32_t cluster = 0;
   float lambdaMax = 0.0f;
@@ -97,8 +98,8 @@ class ClusterView {
   bool valid(uint32_t c) const;
   uint32_t centerVertex(uint32_t c) const;
   std::span<const uint32_t> members(uint32_t c) const;  // vertex ids, ascending
-  Vec3f centroid(uint32_t c) const;                      // current, from the last sweep
-  float lambdaMax(uint32_t c) const;                     // largest principal stretch, last sweep
+  Vec3f centroid(uint32_t c) const;                      // current, on the sweeps' result
+  float lambdaMax(uint32_t c) const;                     // largest principal stretch, on the sweeps' result
   int cooldown(uint32_t c) const;                        // steps before it may break again
 
  private:

@@ -43,7 +43,7 @@ struct ClusterSet {
   std::vector<uint8_t> valid;
   std::vector<int32_t> cooldown;                // steps left before it may break
 
-  // Written on the last sweep of each step, read by fracture.
+  // Written after the sweeps of each step, on their result; read by fracture.
   std::vector<float> lambdaMax;        // largest principal stretch
   std::vector<Vec3f> crackNormalRest;  // its eigenvector, rest frame
   // The whole stretch S = sym(R^T F), rest frame: xx, yy, zz, xy, xz, yz.

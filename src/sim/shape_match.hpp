@@ -1,7 +1,7 @@
 // The per-cluster kernel shared by both sweeps (thesis eq. 4.4–4.8, 4.18):
 // weighted centroid c, Apq = sum w (p - c) q^T, rotation R by warm-started
 // extraction, goals g = R q + c. Also the stretch analysis of §4.3 (in
-// Jacobi's last sweep, after the Gauss-Seidel sweeps on their result):
+// analyzeClusters, on the sweeps' result):
 // F = Apq Aqq^-1, S = sym(R^T F), largest eigenpair of S.
 #pragma once
 

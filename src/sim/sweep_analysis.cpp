@@ -1,4 +1,4 @@
-// The stretch analysis of the Gauss-Seidel sweeps, on their result (see
+// The stretch analysis of every sweep, on its result (see
 // sweeps.hpp): every valid cluster fitted once more to the final working
 // positions, eight rotations side by side, each block writing only its own
 // clusters, so the thread count never changes a bit.

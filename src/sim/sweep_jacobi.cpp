@@ -26,7 +26,7 @@ namespace {
 // Clusters [8 block, 8 block + 8): their rotations side by side (see
 // rotation_batch.hpp), then the goals of every member in slot order
 // (contiguous, so the gather reads one Vec3f per slot).
-void fitBlock(ClusterSet& cs, int64_t block, const Vec3f* pos, bool last, const SweepParams& params, Vec3f* goal) {
+void fitBlock(ClusterSet& cs, int64_t block, const Vec3f* pos, const SweepParams& params, Vec3f* goal) {
   uint32_t ids[kRotationBatch];
   const int count = validClustersOfBlock(cs, block, ids);
   ClusterFit fits[kRotationBatch];
@@ -34,7 +34,6 @@ void fitBlock(ClusterSet& cs, int64_t block, const Vec3f* pos, bool last, const 
   const Vec3f* q = cs.memberRestOffset.data();
   for (int i = 0; i < count; ++i) {
     const uint32_t c = ids[i];
-    if (last) analyzeStretch(cs, c, fits[i]);
     const simd::Cols r{simd::load3(fits[i].rotation.c0), simd::load3(fits[i].rotation.c1),
                        simd::load3(fits[i].rotation.c2)};
     const simd::f4 t = simd::load3(fits[i].centroid);
@@ -104,16 +103,14 @@ void sweepJacobi(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_
   };
   if (threads == 1) {  // no parallel region: on a small mesh its constructs cost as much as the sweep
     for (int it = 0; it < iterations; ++it) {
-      const bool last = params.analyze && it + 1 == iterations;
-      for (int64_t block = 0; block < blocks; ++block) fitBlock(cs, block, buffers[it % ring], last, params, goal);
+      for (int64_t block = 0; block < blocks; ++block) fitBlock(cs, block, buffers[it % ring], params, goal);
       for (int64_t v = 0; v < nv; ++v) gather(v, it);
     }
   } else {
 #pragma omp parallel num_threads(threads)
     for (int it = 0; it < iterations; ++it) {
-      const bool last = params.analyze && it + 1 == iterations;
 #pragma omp for schedule(static)
-      for (int64_t block = 0; block < blocks; ++block) fitBlock(cs, block, buffers[it % ring], last, params, goal);
+      for (int64_t block = 0; block < blocks; ++block) fitBlock(cs, block, buffers[it % ring], params, goal);
       // (implicit barrier: every cluster is fitted before any vertex gathers)
 #pragma omp for schedule(static)
       for (int64_t v = 0; v < nv; ++v) gather(v, it);
@@ -123,6 +120,7 @@ void sweepJacobi(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_
   const int resultAt = iterations % ring;
   if (resultAt == 1) p.swap(scratch.next);
   if (resultAt == 2) p.swap(scratch.before);
+  if (params.analyze) analyzeClusters(cs, p, params);
 }
 
 }  // namespace csmfrac

@@ -30,8 +30,7 @@ struct SweepParams {
   // A thread is started only for this many clusters (0: the sweep's own
   // default, see each sweep); tests set 1 to split even a small mesh.
   int minClustersPerThread = 0;
-  // Stretch analysis (thesis §4.3): Jacobi in its last sweep, the
-  // Gauss-Seidel sweeps on their result (analyzeClusters).
+  // Stretch analysis (thesis §4.3) on the sweeps' result (analyzeClusters).
   bool analyze = true;
   // Jacobi only: Chebyshev acceleration with this estimate of plain
   // Jacobi's spectral radius, in [0, 1); 0 is plain Jacobi.
@@ -55,8 +54,10 @@ inline constexpr int kChebyshevDelay = 10;
 // Gauss-Seidel sweep fits each cluster on a configuration that is no one's
 // (the clusters before it in the order have moved its members, those after
 // it not yet), which over-reads the stretch (1.30 in a bar strained 1.20)
-// and tilts the crack normal; the sweeps' result is the configuration the
-// step goes on with. Costs one more fit per cluster per step.
+// and tilts the crack normal; an accelerated Jacobi iteration moves its
+// vertices past the configuration its fits read. The sweeps' result is the
+// configuration the step goes on with. Costs one more fit per cluster per
+// step. Every sweep calls it last.
 void analyzeClusters(ClusterSet& cs, const std::vector<Vec3f>& p, const SweepParams& params);
 
 // Gauss-Seidel style (thesis CPU, §4.2): clusters in index order, each reads

@@ -5,8 +5,8 @@
 //              the step that starts inside its window)
 //   sweeps     shape matching over all clusters (Gauss-Seidel, Jacobi or
 //              coloured Gauss-Seidel); each cluster's stretch analysis is
-//              stored by Jacobi's last sweep, or by a fit of every cluster
-//              to the Gauss-Seidel sweeps' result
+//              stored by one more fit of every cluster to the sweeps'
+//              result
 //   momentum   piece labels brought up to date, then the net impulse and
 //              torque of the sweeps' corrections removed from every free
 //              piece (src/sim/momentum_projection.cpp)

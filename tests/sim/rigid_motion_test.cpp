@@ -136,7 +136,9 @@ TEST(SimSweeps, RigidMotionIsFixedPointCube494) {
 }
 
 // Uniform stretch by 1.3 along a rest-frame axis, then a rotation. With the
-// Jacobi sweep every cluster reads the same affine deformation F = R D.
+// Jacobi sweep (every vertex pinned, so its result, which the analysis
+// reads, is the deformed mesh) every cluster reads the same affine
+// deformation F = R D.
 // sym(R_c^T F) has its largest eigenvalue at most the largest singular value
 // of F (1.3), with equality when the cluster's polar rotation R_c is R; R_c
 // differs from R by the small angle the anisotropy of Aqq causes.
@@ -148,7 +150,7 @@ TEST(SimSweeps, UniformStretchReadsAsPrincipalStretch) {
     Eigen::Matrix3d stretch = Eigen::Vector3d(1.0, 1.3, 1.0).asDiagonal();
     std::vector<Vec3f> p(mesh.vertexCount());
     for (std::size_t v = 0; v < p.size(); ++v) p[v] = toVec3f(r * stretch * toEigen(mesh.restPos[v]));
-    std::vector<uint8_t> pinned(p.size(), 0);
+    std::vector<uint8_t> pinned(p.size(), 1);
     SweepParams params;
     JacobiScratch scratch;
     sweepJacobi(cs, p, pinned, params, scratch);

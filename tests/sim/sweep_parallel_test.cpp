@@ -131,6 +131,38 @@ TEST(SimSweepParallel, GaussSeidelAnalysisIsOfTheResult) {
   EXPECT_EQ(std::memcmp(two.lambdaMax.data(), result.lambdaMax.data(), cs.size() * sizeof(float)), 0);
 }
 
+// The Jacobi sweep, plain and accelerated, measures the stretch on its
+// result as well: its analysis is analyzeClusters of the positions it ends
+// with, bit for bit, on any thread count (with the acceleration the result
+// lies past the configuration the last iteration's fits read).
+TEST(SimSweepParallel, JacobiAnalysisIsOfTheResult) {
+  const Problem pr = makeProblem();
+  for (float rho : {0.0f, 0.999f}) {
+    SCOPED_TRACE(rho);
+    SweepParams params = paramsFor(2);
+    params.iterations = 14;  // past the plain iterations the acceleration waits for
+    params.chebyshevRho = rho;
+    ClusterSet cs = test::clustersOf(pr.mesh, WeightMode::MassOverClusterCount);
+    ClusterSet warm = cs;
+    std::vector<Vec3f> p = pr.p;
+    JacobiScratch scratch;
+    sweepJacobi(cs, p, pr.pinned, params, scratch);
+    // The same sweeps without their analysis, then the analysis on one thread.
+    SweepParams noAnalysis = params;
+    noAnalysis.analyze = false;
+    std::vector<Vec3f> q = pr.p;
+    JacobiScratch other;
+    sweepJacobi(warm, q, pr.pinned, noAnalysis, other);
+    ASSERT_TRUE(sameBits(p, q));
+    analyzeClusters(warm, q, paramsFor(1));
+    EXPECT_EQ(std::memcmp(cs.lambdaMax.data(), warm.lambdaMax.data(), cs.size() * sizeof(float)), 0);
+    EXPECT_EQ(std::memcmp(cs.crackNormalRest.data(), warm.crackNormalRest.data(), cs.size() * sizeof(Vec3f)), 0);
+    double largest = 0.0;
+    for (uint32_t c = 0; c < cs.size(); ++c) largest = std::max(largest, double(cs.lambdaMax[c]));
+    EXPECT_GT(largest, 1.01);  // the box is stretched: the comparison is not of rest shapes
+  }
+}
+
 // Every valid cluster placed exactly once, and no two of one colour sharing
 // a vertex.
 void expectProperColoring(const ClusterColoring& k, const ClusterSet& cs) {
