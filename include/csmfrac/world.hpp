@@ -225,7 +225,10 @@ class World {
   // any change of results shows.
   uint64_t stateHash() const;
 
-  // Vertices each handle selected, in handle order (for tools and tests).
+  // Vertices each handle selected, in handle order, ascending, with the
+  // vertices cuts made from two of them (for tools and tests). A copy of a
+  // held vertex that a crack along the grip's face left on the far side is
+  // let go, and leaves the lists of the fixed and scripted handles.
   const std::vector<std::vector<uint32_t>>& handleVertices() const;
 
   // An interactive pull (the viewer's mouse): from the next step on, each

@@ -9,6 +9,7 @@
 
 #include "fracture/seat.hpp"
 #include "fracture/small_pieces.hpp"
+#include "mesh/face_key.hpp"
 
 namespace csmfrac {
 namespace {
@@ -95,6 +96,21 @@ std::vector<uint32_t> changedVertices(const TetMesh& mesh, const Csr& vertexTets
   return changed;
 }
 
+// The faces back to untagged (FaceTag::Surface, an inner face's tag) in
+// every valid tet holding them.
+void untagFaces(TetMesh& mesh, const Csr& vertexTets, const std::vector<Tri>& faces) {
+  for (const Tri& f : faces)
+    for (const uint32_t* t = vertexTets.begin(f[0]); t != vertexTets.end(f[0]); ++t) {
+      if (!mesh.tetValid[*t]) continue;
+      const Tet& tet = mesh.tets[*t];
+      for (int k = 0; k < 4; ++k) {
+        const auto& fi = kTetFaces[k];
+        if (sortedFaceKey(tet[fi[0]], tet[fi[1]], tet[fi[2]]) == sortedFaceKey(f[0], f[1], f[2]))
+          mesh.faceTag[*t][k] = FaceTag::Surface;
+      }
+    }
+}
+
 }  // namespace
 
 TopologyChange cutRegion(TetMesh& mesh, Csr& vertexTets, const CutPlane& plane, const std::vector<uint32_t>& regionTets,
@@ -125,6 +141,7 @@ void separateCut(TetMesh& mesh, Csr& vertexTets, TopologyChange& change) {
   // edges were split (then the mesh is refined, as by any cut that
   // separates nothing).
   if (change.separation.copies.empty() && !change.cut.crackFaces.empty()) {
+    untagFaces(mesh, vertexTets, change.cut.crackFaces);
     change.cut.crackFaces.clear();
     change.followedFaces = false;
     if (change.cut.newVertices.empty()) undoSeats(mesh, change.cut);

@@ -21,7 +21,7 @@ struct VertexData {
   std::vector<uint8_t> pinned;           // held by a kinematic handle or the grab: the sweeps leave it
   std::vector<int32_t> kinematicHandle;  // fixed or scripted handle holding it, -1 if none
   std::vector<Vec3f> externalAccel;      // from force handles, this step
-  std::vector<std::vector<uint32_t>> handleVertices;  // per handle, ascending
+  std::vector<std::vector<uint32_t>> handleVertices;  // per handle, ascending (see World::handleVertices)
   std::vector<double> handleMass;        // per handle: mass of its valid vertices
   std::vector<Vec3d> handlePivot;        // per handle: its rotation pivot (scripted handles)
   std::vector<uint32_t> grabVertices;    // World::grab: held at grabTargets
@@ -45,6 +45,16 @@ struct VertexData {
   void releaseGrab();
 
   std::size_t vertexCount() const { return pinned.size(); }
+
+  // What moves vertex v rigidly with others: its scripted handle's index;
+  // kFixedGroup for every fixed handle (none of them moves, so what two of
+  // them hold between them does not strain either); -1 for a vertex no
+  // fixed or scripted handle holds (the grab, or nothing).
+  static constexpr int32_t kFixedGroup = -2;
+  int32_t motionGroup(uint32_t v, const std::vector<HandleSpec>& handles) const {
+    const int32_t h = kinematicHandle[v];
+    return h >= 0 && handles[std::size_t(h)].type == HandleSpec::Type::Fixed ? kFixedGroup : h;
+  }
 };
 
 }  // namespace csmfrac

@@ -1,11 +1,15 @@
 // One cut, and everything it changes (thesis §5), as a list of small steps
 // over one TopologyChange value:
 //   crack region     tets around the members of the broken cluster and of
-//                    the clusters its crack runs through (crackRun)
+//                    the clusters its crack runs through (crackRun), less
+//                    those it would split a grip in (splitsOneHandle)
 //   cut              edge splits on the plane through the cluster's rest
 //                    centroid (or the faces nearest it), crumbs kept joined
-//   separate         vertices copied along the crack faces
-//   vertex data      handle membership and pins for the new vertices
+//   separate         vertices copied along the crack faces (a crack that
+//                    copies none opens nothing: dropped, CutOutcome::Stopped)
+//   vertex data      handle membership and pins for the new vertices; the
+//                    copies of a grip's vertices beyond its face let go
+//                    (releaseCopiesOffGrips)
 //   masses           of the vertices whose tets changed
 //   clusters         rebuilt around the change, inheriting warm starts and
 //                    cooldowns; everything around the cut cools down
@@ -45,31 +49,22 @@ struct CrackRegion {
   std::vector<uint32_t> vertices;  // of those tets, with repeats
 };
 
-// What moves vertex v rigidly with others: its scripted handle's index;
-// kFixedGroup for every fixed handle (none of them moves, so what two of
-// them hold between them does not strain either); -1 for the grab (it
-// moves as one) and for a vertex nothing holds.
-constexpr int32_t kFixedGroup = -2;
-int32_t motionGroup(const VertexData& vd, const std::vector<HandleSpec>& handles, uint32_t v) {
-  const int32_t h = vd.kinematicHandle[v];
-  return h >= 0 && handles[std::size_t(h)].type == HandleSpec::Type::Fixed ? kFixedGroup : h;
-}
-
 // Whether `plane` has vertices of tet t that one handle holds strictly on
 // both of its sides. What one handle holds moves with it rigidly and does
 // not strain, so no crack runs between two of its vertices: a plane that
 // reaches into a grip stops at its face instead of splitting the grip
 // between the pieces (which left the body still held past the crack and
 // tearing again beside it: sphere_poles, docs/fracture-quality.md).
-// All fixed handles count as one (motionGroup). Vertices of two scripted
-// handles, or of a fixed and a scripted one, move apart, and may.
+// All fixed handles count as one (VertexData::motionGroup). Vertices of
+// two scripted handles, or of a fixed and a scripted one, move apart, and
+// may.
 bool splitsOneHandle(const SimState& sim, const std::vector<HandleSpec>& handles, const CutPlane& plane, uint32_t t) {
   const VertexData& vd = sim.vertices;
   int32_t above[4], below[4];
   int na = 0, nb = 0;
   for (uint32_t v : sim.mesh.tets[t]) {
     if (!vd.pinned[v]) continue;
-    const int32_t handle = motionGroup(vd, handles, v);
+    const int32_t handle = vd.motionGroup(v, handles);
     const double d = plane.distance(sim.mesh.restPos[v].cast<double>());
     if (d > 0.0) above[na++] = handle;
     if (d < 0.0) below[nb++] = handle;
@@ -100,28 +95,37 @@ CrackRegion crackRegion(const SimState& sim, const std::vector<HandleSpec>& hand
 }
 
 // The copies of a held vertex on a crack: each stays held only where its
-// grip is, on the side whose tets hold other vertices of the same handle
-// off the crack. A crack along a grip's face (its held vertices snapped onto
-// the plane) would otherwise leave copies held on both sides, and the piece
-// beyond the face hanging on the grip by them. Where no copy, or every copy,
-// has its grip beside it (a grip that is one layer of vertices), all stay.
-void releaseCopiesOffGrips(SimState& sim, const std::vector<HandleSpec>& handles, const SeparationResult& sep) {
+// grip is, on the side whose tets hold other vertices held with it
+// (VertexData::motionGroup: the same scripted handle, or any fixed one)
+// off the crack.
+// A crack along a grip's face (its held vertices snapped onto the plane)
+// would otherwise leave copies held on both sides, and the piece beyond the
+// face hanging on the grip by them. Where no copy, or every copy, has its
+// grip beside it (a grip that is one layer of vertices), all stay. A
+// released vertex leaves every kinematic handle's list (a force handle's
+// list is the material it pulls, and keeps it), and stays pinned only if
+// the grab holds it.
+void releaseCopiesOffGrips(SimState& sim, const std::vector<HandleSpec>& handles, const TopologyChange& change) {
   VertexData& vd = sim.vertices;
+  const SeparationResult& sep = change.separation;
   std::unordered_map<uint32_t, std::vector<uint32_t>> copies;  // held original -> it and its copies
-  std::unordered_set<uint32_t> onCrack;
   for (std::size_t i = 0; i < sep.copies.size(); ++i) {
     const uint32_t o = sep.copyOf[i];
     if (vd.kinematicHandle[o] < 0) continue;
     std::vector<uint32_t>& members = copies[o];
     if (members.empty()) members.push_back(o);
     members.push_back(sep.copies[i]);
-    onCrack.insert({o, sep.copies[i]});
   }
+  if (copies.empty()) return;
+  // Every vertex on the crack, copied or not: none of them is the grip
+  // beside a copy.
+  std::unordered_set<uint32_t> onCrack(sep.copies.begin(), sep.copies.end());
+  for (const Tri& f : change.cut.crackFaces) onCrack.insert(f.begin(), f.end());
   auto gripBeside = [&](uint32_t u) {
     for (const uint32_t* t = sim.vertexTets.begin(u); t != sim.vertexTets.end(u); ++t)
       for (uint32_t w : sim.mesh.tets[*t])
         if (w != u && !onCrack.count(w) && vd.kinematicHandle[w] >= 0 &&
-            motionGroup(vd, handles, w) == motionGroup(vd, handles, u))
+            vd.motionGroup(w, handles) == vd.motionGroup(u, handles))
           return true;
     return false;
   };
@@ -131,10 +135,14 @@ void releaseCopiesOffGrips(SimState& sim, const std::vector<HandleSpec>& handles
       if (!gripBeside(u)) loose.push_back(u);
     if (loose.empty() || loose.size() == members.size()) continue;
     for (uint32_t u : loose) {
-      std::vector<uint32_t>& list = vd.handleVertices[std::size_t(vd.kinematicHandle[u])];
-      list.erase(std::remove(list.begin(), list.end(), u), list.end());
+      for (std::size_t h = 0; h < handles.size(); ++h) {
+        if (handles[h].type == HandleSpec::Type::Force) continue;
+        std::vector<uint32_t>& list = vd.handleVertices[h];
+        const auto it = std::lower_bound(list.begin(), list.end(), u);
+        if (it != list.end() && *it == u) list.erase(it);
+      }
       vd.kinematicHandle[u] = -1;
-      vd.pinned[u] = 0;
+      vd.pinned[u] = std::find(vd.grabVertices.begin(), vd.grabVertices.end(), u) != vd.grabVertices.end() ? 1 : 0;
     }
   }
 }
@@ -177,7 +185,7 @@ World::State::CutReport World::State::applyFracture(const StepContext& ctx, uint
       return {CutOutcome::Stopped, false};
     }
     sim.vertices.append(change.parents);
-    releaseCopiesOffGrips(sim, settings.handles, change.separation);
+    releaseCopiesOffGrips(sim, settings.handles, change);
     updateMassesAt(sim.mesh, sim.vertexTets, change.changedVertices, settings.material.density);
     sim.vertices.updateHandleMasses(sim.mesh);
   }

@@ -133,13 +133,18 @@ void World::State::selectThesis(const StepContext& ctx) {
         applyFracture(ctx, pick.cluster, sim.clusters.lambdaMax[pick.cluster], plane,
                       pick.continuesCrack ? FaceFallback::Never : FaceFallback::Follow)
             .outcome;
-    if (outcome != CutOutcome::Nothing) return;  // cut, stopped, or cluster ids changed
-    if (pick.continuesCrack) {
+    auto leavePriority = [&] {
       auto it = std::lower_bound(priority.begin(), priority.end(), center);
       if (it != priority.end() && *it == center) priority.erase(it);
-    } else {
+    };
+    // A front pick whose crack cannot open leaves the priority list, as one
+    // that cuts nothing does (the region it stopped in cools down).
+    if (outcome == CutOutcome::Stopped && pick.continuesCrack) leavePriority();
+    if (outcome != CutOutcome::Nothing) return;  // cut, stopped, or cluster ids changed
+    if (pick.continuesCrack)
+      leavePriority();
+    else
       sim.clusters.cooldown[pick.cluster] = fs.cooldownSteps;
-    }
   }
 }
 

@@ -139,12 +139,12 @@ struct World::State {
   std::vector<uint32_t> crackRun(uint32_t c, const CutPlane& plane) const;
 
   // One cut and everything it changes (src/world/fracture_apply.cpp).
-  // Nothing: the plane cut nothing and the mesh is as it was. Refined: edges
-  // were split but every crack face would have cut off a crumb, so nothing
-  // separated; cluster ids changed, no event is logged. Cut: an event.
-  // Nothing: the plane cut nothing. Stopped: it made a crack that opened
-  // nothing (no vertex copied), undone; the region cools down. Refined:
-  // edges split, nothing separated. Cut: a crack opened.
+  // Nothing: the plane cut nothing and the mesh is as it was. Stopped: its
+  // crack opened nothing (no vertex copied) and was undone; the mesh is as
+  // it was, the region cools down, no event is logged. Refined: edges were
+  // split but nothing separated (every crack face would have cut off a
+  // crumb, or none copied a vertex); cluster ids changed, no event is
+  // logged. Cut: a crack opened, an event.
   enum class CutOutcome { Nothing, Stopped, Refined, Cut };
   struct CutReport {
     CutOutcome outcome = CutOutcome::Nothing;

@@ -203,8 +203,7 @@ TEST(Seat, ACrackThatCopiesNoVertexIsDropped) {
     }
   }
   ASSERT_EQ(region.size(), 2u);
-  const std::vector<Vec3f> rest = mesh.restPos;
-  const std::size_t vertices = mesh.vertexCount(), tets = mesh.tetCount();
+  const TetMesh before = mesh;
   CutOptions options = seated();
   options.vertexTets = &vertexTets;
   TopologyChange change =
@@ -217,9 +216,14 @@ TEST(Seat, ACrackThatCopiesNoVertexIsDropped) {
   EXPECT_TRUE(change.cut.crackFaces.empty());
   EXPECT_TRUE(change.cut.seatedVertices.empty());
   EXPECT_TRUE(change.empty());
-  EXPECT_EQ(mesh.vertexCount(), vertices);
-  EXPECT_EQ(mesh.tetCount(), tets);
-  EXPECT_EQ(mesh.restPos, rest);
+  // The mesh is as it was, tags included.
+  EXPECT_EQ(mesh.vertexCount(), before.vertexCount());
+  EXPECT_EQ(mesh.tets, before.tets);
+  EXPECT_EQ(mesh.restPos, before.restPos);
+  EXPECT_EQ(mesh.pos, before.pos);
+  EXPECT_EQ(mesh.vel, before.vel);
+  EXPECT_EQ(mesh.tetRestVolume, before.tetRestVolume);
+  EXPECT_EQ(mesh.faceTag, before.faceTag);
 }
 
 // On an L-shaped block the re-entrant crease is where a move that stays in

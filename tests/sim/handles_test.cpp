@@ -12,6 +12,7 @@
 #include "csmfrac/error.hpp"
 #include "csmfrac/world.hpp"
 #include "sim/handles.hpp"
+#include "sim/vertex_data.hpp"
 #include "test_meshes.hpp"
 #include "test_scenes.hpp"
 
@@ -48,6 +49,35 @@ TEST(SimHandles, SelectionCountsOnGrid) {
   // Selected vertices really are the ones inside.
   for (uint32_t v : selectVertices(mesh, sphereSelection(c, 0.36), "s"))
     EXPECT_LE((toEigen(mesh.restPos[v]) - Eigen::Vector3d(0.5, 0.5, 0.5)).norm(), 0.36);
+}
+
+// What a crack may not split: the vertices of one scripted handle, or of
+// any fixed handles (none of them moves), move together; a force handle
+// holds nothing. On the unit grid: two fixed faces, a scripted one, a
+// force on the middle layer.
+TEST(SimHandles, FixedHandlesAreOneMotionGroup) {
+  TetMesh mesh = unitGrid();
+  std::vector<HandleSpec> handles(4);
+  handles[0].type = HandleSpec::Type::Fixed;
+  handles[0].select = boxSelection({-1, -1, -1}, {0.0, 2, 2});  // x = 0
+  handles[1].type = HandleSpec::Type::Fixed;
+  handles[1].select = boxSelection({-1, -1, -1}, {2, 0.0, 2});  // y = 0
+  handles[2].type = HandleSpec::Type::Scripted;
+  handles[2].select = boxSelection({1.0, -1, -1}, {2, 2, 2});  // x = 1
+  handles[3].type = HandleSpec::Type::Force;
+  handles[3].select = boxSelection({-1, 0.5, -1}, {2, 0.5, 2});  // y = 0.5
+  VertexData vd;
+  vd.init(mesh, handles);
+  auto at = [&](float x, float y, float z) {
+    for (uint32_t v = 0; v < mesh.vertexCount(); ++v)
+      if (mesh.restPos[v] == Vec3f{x, y, z}) return v;
+    return kInvalidIndex;
+  };
+  EXPECT_EQ(vd.motionGroup(at(0, 0.5f, 0.5f), handles), VertexData::kFixedGroup);
+  EXPECT_EQ(vd.motionGroup(at(0.5f, 0, 0.5f), handles), VertexData::kFixedGroup);  // the other fixed handle
+  EXPECT_EQ(vd.motionGroup(at(1, 0.5f, 0.5f), handles), 2);
+  EXPECT_EQ(vd.motionGroup(at(0.5f, 0.5f, 0.5f), handles), -1);  // under the force only
+  EXPECT_EQ(vd.motionGroup(at(0.5f, 0.25f, 0.5f), handles), -1);  // held by nothing
 }
 
 TEST(SimHandles, KeyframeOffsetInterpolates) {

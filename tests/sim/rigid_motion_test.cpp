@@ -136,9 +136,9 @@ TEST(SimSweeps, RigidMotionIsFixedPointCube494) {
 }
 
 // Uniform stretch by 1.3 along a rest-frame axis, then a rotation. With the
-// Jacobi sweep (every vertex pinned, so its result, which the analysis
-// reads, is the deformed mesh) every cluster reads the same affine
-// deformation F = R D.
+// Jacobi sweep's analysis (every vertex pinned, so the sweep's result,
+// which the analysis reads, is the deformed mesh: this checks the analysis,
+// not the sweep) every cluster reads the same affine deformation F = R D.
 // sym(R_c^T F) has its largest eigenvalue at most the largest singular value
 // of F (1.3), with equality when the cluster's polar rotation R_c is R; R_c
 // differs from R by the small angle the anisotropy of Aqq causes.

@@ -150,7 +150,8 @@ TEST_P(StressScene, OutcomeWithinTheIssuesLimits) {
   EXPECT_EQ(o.insideOut, 0);
   // No crack splits what one handle holds rigidly.
   EXPECT_EQ(o.splitGrips, 0);
-  // Every event opened a crack (it copied vertices along it).
+  // Every event added vertices (a crack that opened nothing added none and
+  // is not an event any more).
   EXPECT_EQ(o.emptyEvents, 0);
   // No taffy: it breaks into at least two big pieces, strands do not stretch.
   EXPECT_GE(o.bigPieces, c.minBigPieces);
