@@ -194,14 +194,15 @@ INSTANTIATE_TEST_SUITE_P(
         // Coarser, the corner that comes off is under 1% of the cube.
         Case{"cube_corner", {}, 0.0, 0.0, 1.5, 0.001, 4, kAnywhere,
              "no break: seated, the corner comes off at 0.998% of the cube (a big piece needs 1%)", "", 1},
-        Case{"cube_two_faces", {"mesh.switches=pq1.414a0.008"}, 1.0, 1.5, 2.1, 0.001, 3, kAnywhere,
-             "tets: one cut across the whole cube doubles them (2.04x, limit 1.5x); it breaks at x = 0.07, "
-             "next to a pulled face, not across the middle"},
+        Case{"cube_two_faces", {"mesh.switches=pq1.414a0.008"}, 1.0, 1.5, 1.8, 0.001, 3, kAnywhere,
+             "tets: one cut across the whole cube makes 1.71x the tets (limit 1.5x; 2.04x when this case was "
+             "written); it breaks at x = 0.07, next to a pulled face, not across the middle"},
         // A torsion crack is oblique: its plane, started at a grip's edge,
         // reaches into the grip, and no crack splits what a handle holds.
-        Case{"twisted_bar", {"mesh.cells=[10,2,2]"}, 0.0, 0.0, 1.5, 0.007, 20, kAnywhere,
-             "no break: 19 cuts at the edges of the two grips, each stopped at the grip; taffy 0.63% (limit "
-             "0.1%); from frame 119 tets at the held grip turn inside out as the bar twists",
+        Case{"twisted_bar", {"mesh.cells=[10,2,2]"}, 0.0, 0.0, 1.5, 0.007, 5, kAnywhere,
+             "no break: 2 cuts at the edges of the grips, each stopped at the grip (19 while cracks that opened "
+             "nothing counted as cuts); taffy 0.63% (limit 0.1%); from frame 119 tets at the held grip turn "
+             "inside out as the bar twists",
              "are inverted", 1}),
     [](const ::testing::TestParamInfo<Case>& info) { return std::string(info.param.scene); });
 
