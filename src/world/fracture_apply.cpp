@@ -178,10 +178,7 @@ World::State::CutReport World::State::applyFracture(const StepContext& ctx, uint
       // Its crack opened nothing (separateCut): the mesh is as it was. The
       // region cools down as after a cut, so the same blocked crack is not
       // tried again at once, and no event is logged.
-      for (uint32_t v : region.vertices) {
-        const uint32_t k = v < sim.clusters.clusterOfVertex.size() ? sim.clusters.clusterOfVertex[v] : kInvalidIndex;
-        if (k != kInvalidIndex) sim.clusters.cooldown[k] = settings.fracture.cooldownSteps;
-      }
+      coolDownAt(region.vertices);
       return {CutOutcome::Stopped, false};
     }
     sim.vertices.append(change.parents);
@@ -274,11 +271,16 @@ void World::State::rebuildClustersAround(const TopologyChange& change, const std
       copyClusterState(clusters, k, *from, previous[i]);
     }
   }
-  for (uint32_t v : touched) {
+  coolDownAt(touched);
+  if (deadClusterFraction(clusters) > kCompactDeadFraction) rebuildAllClusters();
+}
+
+void World::State::coolDownAt(const std::vector<uint32_t>& vertices) {
+  ClusterSet& clusters = sim.clusters;
+  for (uint32_t v : vertices) {
     const uint32_t k = v < clusters.clusterOfVertex.size() ? clusters.clusterOfVertex[v] : kInvalidIndex;
     if (k != kInvalidIndex) clusters.cooldown[k] = settings.fracture.cooldownSteps;
   }
-  if (deadClusterFraction(clusters) > kCompactDeadFraction) rebuildAllClusters();
 }
 
 std::pair<uint32_t, std::vector<uint32_t>> World::State::updatePieces(const StepContext& ctx,

@@ -133,18 +133,18 @@ void World::State::selectThesis(const StepContext& ctx) {
         applyFracture(ctx, pick.cluster, sim.clusters.lambdaMax[pick.cluster], plane,
                       pick.continuesCrack ? FaceFallback::Never : FaceFallback::Follow)
             .outcome;
-    auto leavePriority = [&] {
+    const bool stopped = outcome == CutOutcome::Stopped;
+    if (outcome != CutOutcome::Nothing && !stopped) return;  // cut, or cluster ids changed
+    // Cut nothing, or made a crack that cannot open: a front pick leaves the
+    // priority list; any other cools down (a stopped one's region already
+    // has). A stopped pick ends the step's tries, as a cut does.
+    if (pick.continuesCrack) {
       auto it = std::lower_bound(priority.begin(), priority.end(), center);
       if (it != priority.end() && *it == center) priority.erase(it);
-    };
-    // A front pick whose crack cannot open leaves the priority list, as one
-    // that cuts nothing does (the region it stopped in cools down).
-    if (outcome == CutOutcome::Stopped && pick.continuesCrack) leavePriority();
-    if (outcome != CutOutcome::Nothing) return;  // cut, stopped, or cluster ids changed
-    if (pick.continuesCrack)
-      leavePriority();
-    else
+    } else if (!stopped) {
       sim.clusters.cooldown[pick.cluster] = fs.cooldownSteps;
+    }
+    if (stopped) return;
   }
 }
 
