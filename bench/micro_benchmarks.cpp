@@ -25,6 +25,8 @@
 #include "mesh/adjacency.hpp"
 #include "csmfrac/world.hpp"
 #include "fracture/plane_cut.hpp"
+#include "sim/compliance.hpp"
+#include "sim/shape_match.hpp"
 #include "sim/sweeps.hpp"
 
 namespace csmfrac {
@@ -153,6 +155,25 @@ void BM_SweepGaussSeidel(benchmark::State& state) {
   timeSweeps(state, m.mesh, m.clusters, 1, sweepGaussSeidel);
 }
 BENCHMARK(BM_SweepGaussSeidel)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
+
+// The same sweep with the clusters' compliance (material.youngs_modulus, at
+// 4 MPa): every member write also reads and writes its slot's correction L,
+// and the rotations are extracted in one iteration of four (the others fit
+// with the rotation held). Four iterations per timed call: divide by 4.
+void BM_SweepGaussSeidelCompliant(benchmark::State& state) {
+  Prepared& m = prepared(int(state.range(0)), WeightMode::Mass);
+  state.SetLabel(kMeshes[state.range(0)].name);
+  ClusterCompliance compliance;
+  prepareCompliance(m.clusters, m.mesh.mass, 4e6, 1000.0, 1.0 / 60.0, compliance);
+  timeSweeps(state, m.mesh, m.clusters, 1, [&](ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_t>& pin,
+                                               SweepParams params) {
+    params.beta = compliance.beta.data();
+    params.lambda = compliance.lambda.data();
+    params.iterations = kHeldRotationIterations;
+    sweepGaussSeidel(cs, p, pin, params);
+  });
+}
+BENCHMARK(BM_SweepGaussSeidelCompliant)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
 
 // The stretch analysis every sweep ends a step with (analyzeClusters: one
 // more fit of every cluster, and its eigen-analysis), against one iteration

@@ -63,6 +63,13 @@ struct MaterialSettings {
   // velocity removed per second (1 - exp(-damping dt) per step); rigid
   // motion is kept (src/sim/deformation_damping.hpp).
   double damping = 10.0;
+  // Young's modulus in Pa (no Poisson effect): every cluster is a spring of
+  // this stiffness towards its goals, solved XPBD-style in the sweeps
+  // (src/sim/compliance.hpp), so the material is as stiff at 10 iterations
+  // as at 1000 once they converge, and a force handle's load strains it by
+  // about F / (E A). 0: the thesis's update, which moves every member onto
+  // its goal, a rigid limit that more iterations approach.
+  double youngsModulus = 0.0;
 };
 
 struct SolverSettings {

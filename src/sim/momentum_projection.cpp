@@ -11,7 +11,9 @@
 // that no handle holds: subtract the rigid motion a + w x r that carries the
 // sweep's total impulse and torque. The shape correction itself is
 // unchanged to first order. Pieces held by a handle exchange momentum with
-// it anyway and are left alone.
+// it anyway and are left alone. A force handle's load that entered the
+// solve (loadShift, see World::State::applyLoadsToSolve) is not the
+// sweeps' doing: corrections count from the shifted start.
 #include "sim/momentum_projection.hpp"
 
 #include "core/mat3.hpp"
@@ -19,7 +21,13 @@
 namespace csmfrac {
 
 void projectMomentum(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, uint32_t pieceCount,
-                     const std::vector<uint8_t>& pinned, std::vector<Vec3f>& goals, MomentumScratch& scratch) {
+                     const std::vector<uint8_t>& pinned, const std::vector<Vec3f>& loadShift, std::vector<Vec3f>& goals,
+                     MomentumScratch& scratch) {
+  // The correction of vertex v, from where the sweeps started it.
+  auto correction = [&](std::size_t v) {
+    const Vec3f start = loadShift.empty() ? mesh.pos[v] : mesh.pos[v] + loadShift[v];
+    return (goals[v] - start).cast<double>();
+  };
 
   // assign() reuses the vectors' storage: no allocation once they are big enough.
   std::vector<MomentumScratch::Sums>& piece = scratch.piece;
@@ -31,7 +39,7 @@ void projectMomentum(const TetMesh& mesh, const std::vector<uint32_t>& vertexPie
     double m = mesh.mass[v];
     piece[p].mass += m;
     piece[p].moment += mesh.pos[v].cast<double>() * m;
-    piece[p].impulse += (goals[v] - mesh.pos[v]).cast<double>() * m;
+    piece[p].impulse += correction(v) * m;
   }
   std::vector<Vec3d>& center = scratch.center;
   std::vector<Vec3d>& torque = scratch.torque;
@@ -45,7 +53,7 @@ void projectMomentum(const TetMesh& mesh, const std::vector<uint32_t>& vertexPie
     if (p == kInvalidIndex || piece[p].held) continue;
     double m = mesh.mass[v];
     Vec3d r = mesh.pos[v].cast<double>() - center[p];
-    torque[p] += cross(r, (goals[v] - mesh.pos[v]).cast<double>()) * m;
+    torque[p] += cross(r, correction(v)) * m;
     double rr = dot(r, r);
     inertia[p] += Mat3d::diagonal(rr * m, rr * m, rr * m);
     Mat3d outer = Mat3d::zero();

@@ -25,7 +25,10 @@ struct MomentumScratch {
 };
 
 // `vertexPiece` gives each vertex's piece (kInvalidIndex when in no valid tet).
+// `loadShift`: per vertex, how far a load moved it before the sweeps (empty:
+// nowhere); the sweeps' corrections count from there.
 void projectMomentum(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, uint32_t pieceCount,
-                     const std::vector<uint8_t>& pinned, std::vector<Vec3f>& goals, MomentumScratch& scratch);
+                     const std::vector<uint8_t>& pinned, const std::vector<Vec3f>& loadShift, std::vector<Vec3f>& goals,
+                     MomentumScratch& scratch);
 
 }  // namespace csmfrac

@@ -63,7 +63,7 @@ void rigidLoad(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, co
 void splitReleasedPull(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, uint32_t pieceCount,
                        const std::vector<uint8_t>& pinned, const std::vector<uint32_t>& seeds,
                        const std::vector<Vec3f>& goals, const Vec3f& gravity, const std::vector<Vec3f>& accel,
-                       float alphaOverDt, float dt, float recoil, ReleaseScratch& scratch) {
+                       bool loadsInGoals, float alphaOverDt, float dt, float recoil, ReleaseScratch& scratch) {
   const std::size_t nv = mesh.vertexCount();
   scratch.piece.assign(pieceCount, ReleaseScratch::Piece{});
   scratch.shift.assign(nv, Vec3f{});
@@ -79,11 +79,13 @@ void splitReleasedPull(const TetMesh& mesh, const std::vector<uint32_t>& vertexP
     const uint32_t p = vertexPiece[v];
     if (p == kInvalidIndex || !scratch.piece[p].released || pinned[v] || !mesh.vertexValid[v]) continue;
     Vec3f pull = (goals[v] - mesh.pos[v]) * alphaOverDt;
+    // A load in the goals is in the pull already.
+    const Vec3f after = loadsInGoals ? Vec3f{} : accel[v];
     if (scratch.piece[p].held) {
-      pull += (gravity + accel[v]) * dt;
+      pull += (gravity + after) * dt;
     } else if (scratch.piece[p].loaded) {
       const Vec3d r = mesh.pos[v].cast<double>() - scratch.center[p];
-      const Vec3d carried = accel[v].cast<double>() - scratch.loadLinear[p] - cross(scratch.loadAngular[p], r);
+      const Vec3d carried = after.cast<double>() - scratch.loadLinear[p] - cross(scratch.loadAngular[p], r);
       pull += (carried * double(dt)).cast<float>();
     }
     scratch.shift[v] = pull * keep;

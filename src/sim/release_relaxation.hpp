@@ -47,13 +47,15 @@ struct ReleaseScratch {
 // (A + dW x r - accel) dt to every vertex, A and dW the rigid motion the
 // load gives it; that part stays in its velocity); in a held piece, what
 // is beyond holding up gravity and the force handles (a piece hanging at
-// rest needs p = -(gravity + accel) dt, and that part stays). Writes the move (1 - recoil) * released * dt into
+// rest needs p = -(gravity + accel) dt, and that part stays). With
+// `loadsInGoals` the force handles' loads entered the solve and are in p
+// already (accel then only says which pieces are loaded). Writes the move (1 - recoil) * released * dt into
 // scratch.shift (zero for every other vertex); the caller takes
 // p - shift / dt into the velocity and adds shift to the position.
 void splitReleasedPull(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, uint32_t pieceCount,
                        const std::vector<uint8_t>& pinned, const std::vector<uint32_t>& seeds,
                        const std::vector<Vec3f>& goals, const Vec3f& gravity, const std::vector<Vec3f>& accel,
-                       float alphaOverDt, float dt, float recoil, ReleaseScratch& scratch);
+                       bool loadsInGoals, float alphaOverDt, float dt, float recoil, ReleaseScratch& scratch);
 
 // After the positions moved: every free piece that was released gets back,
 // as a spin about its centre, the angular momentum its moves took (a

@@ -86,10 +86,37 @@ inline ClusterFit fitCluster(ClusterSet& cs, uint32_t c, const Vec3f* p, int war
   return fit;
 }
 
+// With compliance the sweeps move each cluster only part of the way to its
+// goals, so its rotation changes a little in every iteration (on cube_pull
+// 80% of the fits take a rotation update, against 4% without): the sweeps
+// re-extract it only in every kHeldRotationIterations-th iteration, from
+// the first, and fit with the rotation held in between. The rotations still
+// converge with the positions; the analysis on the result extracts them
+// afresh. (Every 4th: the sweeps cost less than the rigid ones, and the
+// 2 m cantilever sags the same to 4 digits as with an update in every
+// iteration.)
+inline constexpr int kHeldRotationIterations = 4;
+inline bool holdsRotation(bool compliant, int iteration) {
+  return compliant && iteration % kHeldRotationIterations != 0;
+}
+
+// fitCluster, but with the cluster's last rotation where it has one.
+inline ClusterFit fitClusterHeld(ClusterSet& cs, uint32_t c, const Vec3f* p, int warmIterations, int coldIterations) {
+  if (!cs.rotationWarm[c]) return fitCluster(cs, c, p, warmIterations, coldIterations);
+  ClusterFit fit;
+  fitMoments(cs, c, p, fit);
+  fit.rotation = loadQuat(cs.rotation[c]).toMatrix();
+  return fit;
+}
+
 // fitCluster for clusters ids[0 .. count), count <= kRotationBatch, with
 // the warm rotations extracted side by side (bit-identical to one by one).
 inline void fitClusterBatch(ClusterSet& cs, const uint32_t* ids, int count, const Vec3f* p, int warmIterations,
-                            int coldIterations, ClusterFit* fits) {
+                            int coldIterations, ClusterFit* fits, bool holdRotation = false) {
+  if (holdRotation) {
+    for (int i = 0; i < count; ++i) fits[i] = fitClusterHeld(cs, ids[i], p, warmIterations, coldIterations);
+    return;
+  }
   Mat3f apq[kRotationBatch];
   Quatf rot[kRotationBatch];
   int lane[kRotationBatch];
@@ -133,6 +160,34 @@ inline void writeGoals(const ClusterSet& cs, uint32_t c, const ClusterFit& fit, 
     const uint32_t v = vid[s];
     if (!pin[v]) simd::store3(pos[v], simd::transform(r, q[s], t));
   }
+}
+
+// The compliant write-back (sim/compliance.hpp): every free member moves
+// dx = -(x - g + beta L) / (1 + beta) towards its goal g, and L += dx.
+inline void writeGoalsCompliant(const ClusterSet& cs, uint32_t c, const ClusterFit& fit, Vec3f* pos, const uint8_t* pin,
+                                float beta, Vec3f* lambda) {
+  const uint32_t* vid = cs.memberVertex.data();
+  const Vec3f* q = cs.memberRestOffset.data();
+  const simd::Cols r{simd::load3(fit.rotation.c0), simd::load3(fit.rotation.c1), simd::load3(fit.rotation.c2)};
+  const simd::f4 t = simd::load3(fit.centroid);
+  const simd::f4 b = simd::splat(beta), k = simd::splat(-1.0f / (1.0f + beta));
+  for (uint32_t s = cs.offsets[c]; s < cs.offsets[c + 1]; ++s) {
+    const uint32_t v = vid[s];
+    if (pin[v]) continue;
+    const simd::f4 x = simd::load3(pos[v]), l = simd::load3(lambda[s]);
+    const simd::f4 dx = ((x - simd::transform(r, q[s], t)) + l * b) * k;
+    simd::store3(pos[v], x + dx);
+    simd::store3(lambda[s], l + dx);
+  }
+}
+
+// Gauss-Seidel's write-back of cluster c, rigid or compliant.
+inline void writeBack(const ClusterSet& cs, uint32_t c, const ClusterFit& fit, Vec3f* pos, const uint8_t* pin,
+                      const float* beta, Vec3f* lambda) {
+  if (beta)
+    writeGoalsCompliant(cs, c, fit, pos, pin, beta[c], lambda);
+  else
+    writeGoals(cs, c, fit, pos, pin);
 }
 
 // Largest principal stretch and its rest-frame direction (thesis §4.3).

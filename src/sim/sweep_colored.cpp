@@ -69,21 +69,27 @@ __attribute__((target_clones("avx2", "default"))) void sweepColoredGaussSeidel(C
   const int threads = sweepThreads(params, int64_t(placed), kColoredClustersPerThread);
   const int iterations = params.iterations;
   const int warm = params.warmRotationIterations, cold = params.coldRotationIterations;
+  const float* beta = params.beta;
+  Vec3f* lambda = params.lambda;
   // Clusters group[first .. first + 8) of one colour, side by side.
-  auto block = [&](const std::vector<uint32_t>& group, std::size_t first) {
+  auto block = [&](const std::vector<uint32_t>& group, std::size_t first, bool held) {
     const int count = int(std::min<std::size_t>(kRotationBatch, group.size() - first));
     ClusterFit fits[kRotationBatch];
-    fitClusterBatch(cs, group.data() + first, count, pos, warm, cold, fits);
-    for (int i = 0; i < count; ++i) writeGoals(cs, group[first + std::size_t(i)], fits[i], pos, pin);
+    fitClusterBatch(cs, group.data() + first, count, pos, warm, cold, fits, held);
+    for (int i = 0; i < count; ++i) writeBack(cs, group[first + std::size_t(i)], fits[i], pos, pin, beta, lambda);
   };
-  auto overflow = [&] {
-    for (uint32_t c : coloring.overflow) writeGoals(cs, c, fitCluster(cs, c, pos, warm, cold), pos, pin);
+  auto overflow = [&](bool held) {
+    for (uint32_t c : coloring.overflow)
+      writeBack(cs, c, held ? fitClusterHeld(cs, c, pos, warm, cold) : fitCluster(cs, c, pos, warm, cold), pos, pin,
+                beta, lambda);
   };
+  const bool compliant = beta != nullptr;
   if (threads == 1) {  // no parallel region: on a small mesh its constructs cost as much as the sweep
     for (int it = 0; it < iterations; ++it) {
+      const bool held = holdsRotation(compliant, it);
       for (const std::vector<uint32_t>& group : coloring.groups)
-        for (std::size_t first = 0; first < group.size(); first += kRotationBatch) block(group, first);
-      overflow();
+        for (std::size_t first = 0; first < group.size(); first += kRotationBatch) block(group, first, held);
+      overflow(held);
     }
     if (params.analyze) analyzeClusters(cs, p, params);
     return;
@@ -94,11 +100,11 @@ __attribute__((target_clones("avx2", "default"))) void sweepColoredGaussSeidel(C
       const int64_t blocks = (int64_t(group.size()) + kRotationBatch - 1) / kRotationBatch;
       if (blocks == 0) continue;
 #pragma omp for schedule(static)
-      for (int64_t b = 0; b < blocks; ++b) block(group, std::size_t(b) * kRotationBatch);
+      for (int64_t b = 0; b < blocks; ++b) block(group, std::size_t(b) * kRotationBatch, holdsRotation(compliant, it));
       // (implicit barrier: a colour is done before the next one reads its goals)
     }
 #pragma omp single
-    overflow();
+    overflow(holdsRotation(compliant, it));
   }
   if (params.analyze) analyzeClusters(cs, p, params);
 }

@@ -20,11 +20,13 @@ __attribute__((target_clones("avx2", "default"))) void sweepGaussSeidel(ClusterS
   const std::vector<uint32_t>& byVertex = cs.clusterOfVertex;
   const uint32_t count = byVertex.empty() ? n : uint32_t(byVertex.size());
   for (int it = 0; it < params.iterations; ++it) {
+    const bool held = holdsRotation(params.beta != nullptr, it);
     for (uint32_t i = 0; i < count; ++i) {
       const uint32_t c = byVertex.empty() ? i : byVertex[i];
       if (c == kInvalidIndex || !cs.valid[c]) continue;
-      ClusterFit fit = fitCluster(cs, c, pos, params.warmRotationIterations, params.coldRotationIterations);
-      writeGoals(cs, c, fit, pos, pin);
+      ClusterFit fit = held ? fitClusterHeld(cs, c, pos, params.warmRotationIterations, params.coldRotationIterations)
+                            : fitCluster(cs, c, pos, params.warmRotationIterations, params.coldRotationIterations);
+      writeBack(cs, c, fit, pos, pin, params.beta, params.lambda);
     }
   }
   if (params.analyze) analyzeClusters(cs, p, params);

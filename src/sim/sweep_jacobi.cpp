@@ -26,11 +26,11 @@ namespace {
 // Clusters [8 block, 8 block + 8): their rotations side by side (see
 // rotation_batch.hpp), then the goals of every member in slot order
 // (contiguous, so the gather reads one Vec3f per slot).
-void fitBlock(ClusterSet& cs, int64_t block, const Vec3f* pos, const SweepParams& params, Vec3f* goal) {
+void fitBlock(ClusterSet& cs, int64_t block, const Vec3f* pos, const SweepParams& params, Vec3f* goal, bool held) {
   uint32_t ids[kRotationBatch];
   const int count = validClustersOfBlock(cs, block, ids);
   ClusterFit fits[kRotationBatch];
-  fitClusterBatch(cs, ids, count, pos, params.warmRotationIterations, params.coldRotationIterations, fits);
+  fitClusterBatch(cs, ids, count, pos, params.warmRotationIterations, params.coldRotationIterations, fits, held);
   const Vec3f* q = cs.memberRestOffset.data();
   for (int i = 0; i < count; ++i) {
     const uint32_t c = ids[i];
@@ -51,6 +51,56 @@ void chebyshevOmegas(float rho, int iterations, std::vector<float>& omega) {
   for (int it = kChebyshevDelay; it < iterations; ++it)
     omega[std::size_t(it)] = it == kChebyshevDelay ? 2.0f / (2.0f - rho * rho)
                                                    : 4.0f / (4.0f - rho * rho * omega[std::size_t(it - 1)]);
+}
+
+// With compliance (sim/compliance.hpp), the corrections L ride in a ring
+// beside the positions and take the same Chebyshev step, so x - x_start
+// stays the sum of the vertex's L over its clusters and the fixed point is
+// the compliant one (the Gauss-Seidel sweeps' too).
+struct CompliantGather {
+  const float* beta = nullptr;
+  const uint32_t* slotCluster = nullptr;
+  Vec3f* lambdas[3] = {nullptr, nullptr, nullptr};
+
+  // Every cluster of the vertex at x proposes dx = -(x - g + beta L) / (1 + beta);
+  // the vertex moves by their mean, each slot's L by its dx over the count.
+  simd::f4 step(simd::f4 x, const Vec3f* goal, const uint32_t* first, const uint32_t* end, int it, int ring,
+                float omega) const {
+    const Vec3f* lamIn = lambdas[it % ring];
+    Vec3f* lamOut = lambdas[(it + 1) % ring];
+    const Vec3f* lamOld = lambdas[(it + 2) % 3];
+    const float share = 1.0f / float(end - first);
+    simd::f4 sum = simd::splat(0.0f);
+    for (const uint32_t* k = first; k != end; ++k) {
+      const uint32_t s = *k;
+      const float b = beta[slotCluster[s]];
+      const simd::f4 l = simd::load3(lamIn[s]);
+      const simd::f4 dx = ((x - simd::load3(goal[s])) + l * b) * (-1.0f / (1.0f + b));
+      const simd::f4 next = l + dx * share;
+      if (omega == 1.0f) {
+        simd::store3(lamOut[s], next);
+      } else {
+        const simd::f4 old = simd::load3(lamOld[s]);
+        simd::store3(lamOut[s], (next - old) * omega + old);
+      }
+      sum += dx;
+    }
+    return x + sum * share;
+  }
+};
+
+CompliantGather compliantGather(const ClusterSet& cs, const SweepParams& params, JacobiScratch& scratch,
+                                bool accelerated) {
+  CompliantGather g;
+  if (!params.beta) return g;
+  scratch.lambdaNext.assign(cs.memberCount(), Vec3f{});
+  scratch.lambdaBefore.assign(accelerated ? cs.memberCount() : 0, Vec3f{});
+  g.beta = params.beta;
+  g.slotCluster = cs.memberCluster.data();
+  g.lambdas[0] = params.lambda;
+  g.lambdas[1] = scratch.lambdaNext.data();
+  g.lambdas[2] = scratch.lambdaBefore.data();
+  return g;
 }
 
 }  // namespace
@@ -79,6 +129,16 @@ void sweepJacobi(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_
   // iteration (on cube494's 495 clusters, 2 threads were slower than 1);
   // the thread count never changes the result.
   const int threads = sweepThreads(params, nc, kJacobiClustersPerThread);
+  const bool compliant = params.beta != nullptr;
+  const CompliantGather lambdaRing = compliantGather(cs, params, scratch, accelerated);
+  auto meanGoal = [&](const uint32_t* first, const uint32_t* end) {
+    simd::f4 sum = simd::splat(0.0f);
+    for (const uint32_t* k = first; k != end; ++k) sum += simd::load3(goal[*k]);
+    return sum * (1.0f / float(end - first));
+  };
+  auto compliantStep = [&](int64_t v, int it, const uint32_t* first, const uint32_t* end) {
+    return lambdaRing.step(simd::load3(buffers[it % ring][v]), goal, first, end, it, ring, omegas[it]);
+  };
   // Vertex v's mean goal (pushed on from the iterate before when omega is
   // not 1). Its row holds valid clusters' slots only (buildClusters and
   // rebuildClustersAt keep it so), in centre-vertex order.
@@ -91,9 +151,7 @@ void sweepJacobi(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_
       next[v] = pos[v];
       return;
     }
-    simd::f4 sum = simd::splat(0.0f);
-    for (const uint32_t* k = first; k != end; ++k) sum += simd::load3(goal[*k]);
-    const simd::f4 mean = sum * (1.0f / float(end - first));
+    const simd::f4 mean = compliant ? compliantStep(v, it, first, end) : meanGoal(first, end);
     if (omegas[it] == 1.0f) {
       simd::store3(next[v], mean);
     } else {
@@ -103,14 +161,16 @@ void sweepJacobi(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_
   };
   if (threads == 1) {  // no parallel region: on a small mesh its constructs cost as much as the sweep
     for (int it = 0; it < iterations; ++it) {
-      for (int64_t block = 0; block < blocks; ++block) fitBlock(cs, block, buffers[it % ring], params, goal);
+      for (int64_t block = 0; block < blocks; ++block)
+        fitBlock(cs, block, buffers[it % ring], params, goal, holdsRotation(compliant, it));
       for (int64_t v = 0; v < nv; ++v) gather(v, it);
     }
   } else {
 #pragma omp parallel num_threads(threads)
     for (int it = 0; it < iterations; ++it) {
 #pragma omp for schedule(static)
-      for (int64_t block = 0; block < blocks; ++block) fitBlock(cs, block, buffers[it % ring], params, goal);
+      for (int64_t block = 0; block < blocks; ++block)
+        fitBlock(cs, block, buffers[it % ring], params, goal, holdsRotation(compliant, it));
       // (implicit barrier: every cluster is fitted before any vertex gathers)
 #pragma omp for schedule(static)
       for (int64_t v = 0; v < nv; ++v) gather(v, it);

@@ -35,6 +35,11 @@ struct SweepParams {
   // Jacobi only: Chebyshev acceleration with this estimate of plain
   // Jacobi's spectral radius, in [0, 1); 0 is plain Jacobi.
   float chebyshevRho = 0.0f;
+  // The clusters' compliance (sim/compliance.hpp): beta per cluster and the
+  // per-slot corrections L, zero at the call. Null: every cluster moves its
+  // members onto their goals (the thesis's rigid update).
+  const float* beta = nullptr;
+  Vec3f* lambda = nullptr;
 };
 
 // Threads a parallel sweep starts for `work` clusters: params.threads, but
@@ -77,6 +82,9 @@ struct JacobiScratch {
   std::vector<Vec3f> next;
   std::vector<Vec3f> before;  // the iterate before the current one (accelerated only)
   std::vector<float> omega;   // per iteration: 1, or the Chebyshev weight
+  // With compliance: the per-slot corrections L of the next iterate and of
+  // the one before (params.lambda holds the current one at the start).
+  std::vector<Vec3f> lambdaNext, lambdaBefore;
 };
 void sweepJacobi(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_t>& pinned,
                  const SweepParams& params, JacobiScratch& scratch);

@@ -4,13 +4,15 @@
 //              set this step's external accelerations (a force acts over
 //              the step that starts inside its window)
 //   sweeps     shape matching over all clusters (Gauss-Seidel, Jacobi or
-//              coloured Gauss-Seidel); each cluster's stretch analysis is
-//              stored by one more fit of every cluster to the sweeps'
-//              result
+//              coloured Gauss-Seidel), rigid or, with a Young's modulus,
+//              compliant (then force loads start in the solve); each
+//              cluster's stretch analysis is stored by one more fit of
+//              every cluster to the sweeps' result
 //   momentum   piece labels brought up to date, then the net impulse and
 //              torque of the sweeps' corrections removed from every free
 //              piece (src/sim/momentum_projection.cpp)
-//   integrate  v += alpha (g - x) / dt + dt f / m (eq. 4.16), internal
+//   integrate  v += alpha (g - x) / dt + dt f / m (eq. 4.16; f only where
+//              the loads did not enter the solve), internal
 //              damping of the non-rigid part of v, x += dt v (eq. 4.17);
 //              in the step after a cut, the pieces it split take only
 //              fracture.recoil of the pull into v and the rest into x
@@ -75,8 +77,32 @@ void World::State::stageHandles(const StepContext& ctx) {
   }
 }
 
+// With compliance (material.youngs_modulus), the material has a stiffness
+// of its own, so a force handle's load goes into the solve: its vertices
+// start the sweeps shifted by dt^2 a / alpha, the sweeps spread the load
+// through the material, and the update alpha (p - x) / dt gives them the
+// impulse dt a. Without it (the thesis's rigid limit) the sweeps would
+// absorb any load, so the load acts after them, v += dt a, as in the thesis.
+void World::State::applyLoadsToSolve() {
+  sim.loadShift.clear();
+  if (!sim.compliance.enabled()) return;
+  const VertexData& vd = sim.vertices;
+  const float dt = float(settings.solver.dtSeconds);
+  const float scale = dt * dt / float(settings.material.alpha);
+  for (std::size_t v = 0; v < sim.mesh.vertexCount(); ++v) {
+    const Vec3f a = vd.externalAccel[v];
+    if (vd.pinned[v] || !sim.mesh.vertexValid[v] || (a.x == 0.0f && a.y == 0.0f && a.z == 0.0f)) continue;
+    if (sim.loadShift.empty()) sim.loadShift.assign(sim.mesh.vertexCount(), Vec3f{});
+    sim.loadShift[v] = a * scale;
+    sim.work[v] += sim.loadShift[v];
+  }
+}
+
 void World::State::stageSweeps() {
   sim.work = sim.mesh.pos;
+  prepareCompliance(sim.clusters, sim.mesh.mass, settings.material.youngsModulus, settings.material.density,
+                    settings.solver.dtSeconds, sim.compliance);
+  applyLoadsToSolve();
   SweepParams params;
   params.iterations = settings.material.iterations;
   params.warmRotationIterations = settings.solver.rotationIterations;
@@ -84,6 +110,10 @@ void World::State::stageSweeps() {
   params.threads = settings.solver.threads;
   // Below 1 in float too (at 1 the weight would stay at 2, undamped).
   params.chebyshevRho = float(std::clamp(settings.solver.chebyshevRho, 0.0, 0.99999));
+  if (sim.compliance.enabled()) {
+    params.beta = sim.compliance.beta.data();
+    params.lambda = sim.compliance.lambda.data();
+  }
   const std::vector<uint8_t>& pinned = sim.vertices.pinned;
   switch (settings.solver.sweep) {
     case SweepType::GaussSeidel: sweepGaussSeidel(sim.clusters, sim.work, pinned, params); break;
@@ -95,7 +125,8 @@ void World::State::stageSweeps() {
 }
 
 void World::State::stageMomentum() {
-  projectMomentum(sim.mesh, sim.pieces.vertexPiece, sim.pieces.count, sim.vertices.pinned, sim.work, sim.momentum);
+  projectMomentum(sim.mesh, sim.pieces.vertexPiece, sim.pieces.count, sim.vertices.pinned, sim.loadShift, sim.work,
+                  sim.momentum);
 }
 
 void World::State::stageIntegrate(const StepContext& ctx) {
@@ -110,13 +141,15 @@ void World::State::stageIntegrate(const StepContext& ctx) {
   std::vector<Vec3f>& shift = sim.release.shift;
   if (release)
     splitReleasedPull(mesh, sim.pieces.vertexPiece, sim.pieces.count, sim.vertices.pinned, sim.releaseSeeds,
-                      sim.work, gravity, sim.vertices.externalAccel, ctx.alphaOverDt, dt,
+                      sim.work, gravity, sim.vertices.externalAccel, !sim.loadShift.empty(), ctx.alphaOverDt, dt,
                       float(settings.fracture.recoil), sim.release);
   const float invDt = 1.0f / dt;
+  // Loads in the solve are in work - pos already (applyLoadsToSolve).
+  const bool loadsAfter = sim.loadShift.empty();
   for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
     if (sim.vertices.pinned[v] || !mesh.vertexValid[v]) continue;
-    mesh.vel[v] =
-        mesh.vel[v] + (sim.work[v] - mesh.pos[v]) * ctx.alphaOverDt + (gravity + sim.vertices.externalAccel[v]) * dt;
+    const Vec3f accel = loadsAfter ? gravity + sim.vertices.externalAccel[v] : gravity;
+    mesh.vel[v] = mesh.vel[v] + (sim.work[v] - mesh.pos[v]) * ctx.alphaOverDt + accel * dt;
     if (release) mesh.vel[v] -= shift[v] * invDt;
   }
   // Internal damping acts on the new velocities at the positions they

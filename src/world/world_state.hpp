@@ -17,6 +17,7 @@
 #include "fracture/topology_change.hpp"
 #include "mesh/adjacency.hpp"
 #include "sim/clusters.hpp"
+#include "sim/compliance.hpp"
 #include "sim/deformation_damping.hpp"
 #include "sim/momentum_projection.hpp"
 #include "sim/release_relaxation.hpp"
@@ -73,6 +74,10 @@ struct SimState {
   // Scratch, kept between steps so a step allocates nothing.
   std::vector<Vec3f> work;  // working positions p of the sweeps
   JacobiScratch jacobi;
+  ClusterCompliance compliance;  // material.youngs_modulus > 0
+  // With compliance, the force handles' loads enter the solve: each loaded
+  // vertex starts the sweeps shifted by dt^2 a / alpha (empty otherwise).
+  std::vector<Vec3f> loadShift;
   ClusterColoring coloring;
   MomentumScratch momentum;
   DampingScratch damping;
@@ -124,6 +129,7 @@ struct World::State {
 
   // Stages of a step (src/world/step.cpp), in order.
   void stageHandles(const StepContext& ctx);
+  void applyLoadsToSolve();
   void stageSweeps();
   void stageMomentum();
   void stageIntegrate(const StepContext& ctx);

@@ -355,7 +355,7 @@ TEST(SceneErrors, ExactMessageFormat) {
 
   const Failure typo = failureOf(withMesh(R"("material": {"alhpa": 0.5})"));
   ASSERT_TRUE(typo.thrown);
-  EXPECT_EQ(typo.message, "t.json: unknown key \"material.alhpa\" (allowed here: density, alpha, iterations, damping)");
+  EXPECT_EQ(typo.message, "t.json: unknown key \"material.alhpa\" (allowed here: density, alpha, iterations, damping, youngs_modulus)");
 
   const Failure type = failureOf(withMesh(R"("material": {"alpha": "high"})"));
   ASSERT_TRUE(type.thrown);

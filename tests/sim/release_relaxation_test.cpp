@@ -27,7 +27,7 @@ void releaseStep(TetMesh& mesh, const std::vector<uint8_t>& pinned, const std::v
   const std::vector<uint32_t> seeds{0};
   if (accel.empty()) accel.assign(mesh.vertexCount(), Vec3f{});
   ReleaseScratch scratch;
-  splitReleasedPull(mesh, piece, 1, pinned, seeds, goals, gravity, accel, kAlpha / kDt, kDt, recoil, scratch);
+  splitReleasedPull(mesh, piece, 1, pinned, seeds, goals, gravity, accel, false, kAlpha / kDt, kDt, recoil, scratch);
   for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
     if (pinned[v]) continue;
     mesh.vel[v] = mesh.vel[v] + (goals[v] - mesh.pos[v]) * (kAlpha / kDt) + (gravity + accel[v]) * kDt -

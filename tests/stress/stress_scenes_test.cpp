@@ -231,5 +231,25 @@ TEST(StressJacobi, FineTetGenBarBreaksOnceAsGaussSeidelDoes) {
   EXPECT_GT(plain.events, accelerated.events);  // the held end cracks too
 }
 
+// With a Young's modulus (material.youngs_modulus, 4 MPa), the force-loaded
+// cantilever's load enters the solve and strains the material: it breaks
+// at its root in one flat cut and the force no longer drags its vertices
+// out (with the thesis's rigid update: 2.4% of surface edges over 3x, tets
+// inverted from frame 5: the Small case above). The full scene.
+TEST(StressCompliant, ForceLoadedCantileverBreaksAtItsRootWithoutTaffy) {
+  const Outcome o = runStressScene("cantilever_force", {"material.youngs_modulus=4e6"});
+  RecordProperty("events", int(o.events));
+  RecordProperty("crack_x", std::to_string(o.crackX));
+  EXPECT_LE(o.events, 2u);
+  EXPECT_EQ(o.bigPieces, 2);
+  EXPECT_EQ(o.crumbs, 0);
+  EXPECT_LE(o.taffyShare, 0.001);
+  EXPECT_LE(o.crackArea / 0.16, 1.3);
+  EXPECT_LT(o.crackX, 0.3);  // at the root (held up to x = 0.1)
+  EXPECT_EQ(o.health.unstableFrame, 0) << o.health.unstable;
+  EXPECT_EQ(o.health.escapedVertices, 0u);
+  EXPECT_EQ(o.insideOut, 0);
+}
+
 }  // namespace
 }  // namespace csmfrac

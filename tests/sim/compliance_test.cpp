@@ -1,0 +1,169 @@
+// material.youngs_modulus (src/sim/compliance.hpp): clusters as springs of a
+// Young's modulus, solved XPBD-style in the sweeps. The material is then
+// the modulus's, not the iteration count's or the sweep's: a cantilever
+// sags as beam theory says, at any iteration count that converges and with
+// any sweep, and a force stretches a bar by about F L / (E A).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "csmfrac/world.hpp"
+#include "mesh/adjacency.hpp"
+#include "sim/clusters.hpp"
+#include "sim/compliance.hpp"
+#include "test_meshes.hpp"
+#include "test_scenes.hpp"
+
+namespace csmfrac {
+namespace {
+
+constexpr double kLength = 2.0, kSide = 0.4, kDensity = 1000.0, kYoungs = 4e6;
+
+// The 2 x 0.4 x 0.4 bar on a 20 x 4 x 4 grid with its x = 0 face held.
+WorldSettings barSettings(SweepType sweep, int iterations, double youngs) {
+  WorldSettings s = test::heldBarSettings(sweep, iterations);
+  s.material.youngsModulus = youngs;
+  s.material.density = kDensity;
+  s.solver.damping = 2.0;
+  return s;
+}
+
+TetMesh bar() { return test::gridBox({0, 0, 0}, {kLength, kSide, kSide}, 20, 4, 4, kDensity); }
+
+// Mean of `measure` over the second second of two, from rest.
+template <typename Measure>
+double settledMean(World& world, Measure measure) {
+  double sum = 0.0;
+  for (int i = 0; i < 120; ++i) {
+    world.step();
+    if (i >= 60) sum += measure();
+  }
+  return sum / 60.0;
+}
+
+double tipSag(SweepType sweep, int iterations, double youngs) {
+  World world(bar(), barSettings(sweep, iterations, youngs));
+  std::vector<uint32_t> tip;
+  for (uint32_t v = 0; v < world.mesh().vertexCount(); ++v)
+    if (world.restPositions()[v].x > float(kLength) - 0.01f) tip.push_back(v);
+  EXPECT_EQ(tip.size(), 25u);
+  return settledMean(world, [&] {
+    double s = 0.0;
+    for (uint32_t v : tip) s += double(world.restPositions()[v].y) - double(world.positions()[v].y);
+    return s / double(tip.size());
+  });
+}
+
+// Euler-Bernoulli: a cantilever under its own weight sags
+// rho g A L^4 / (8 E I) at its tip, I = side^4 / 12: 0.368 m at 4 MPa.
+// Measured at 100 Gauss-Seidel iterations: 0.391 m (and 0.075 m with the
+// thesis's rigid update, which is the iteration count's stiffness).
+TEST(Compliance, CantileverSagsAsBeamTheorySays) {
+  const double area = kSide * kSide, inertia = std::pow(kSide, 4) / 12.0;
+  const double theory = kDensity * 9.81 * area * std::pow(kLength, 4) / (8.0 * kYoungs * inertia);
+  const double sag = tipSag(SweepType::GaussSeidel, 100, kYoungs);
+  test::measured("beam theory sag", theory);
+  test::measured("Gauss-Seidel sag at 4 MPa", sag);
+  EXPECT_NEAR(sag, theory, 0.12 * theory);
+  // Three times as stiff sags about a third as far (0.133 m measured at 300
+  // iterations, which 12 MPa needs to converge).
+  const double stiffer = tipSag(SweepType::GaussSeidel, 300, 3.0 * kYoungs);
+  test::measured("Gauss-Seidel sag at 12 MPa", stiffer);
+  EXPECT_NEAR(stiffer, theory / 3.0, 0.15 * theory / 3.0);
+}
+
+// Once converged, the material does not depend on the iteration count or
+// the sweep. Measured at 4 MPa: Gauss-Seidel 0.391 m at 100 iterations and
+// 0.400 at 300; coloured 0.388; Chebyshev Jacobi 0.360 (its fits weigh
+// members by mass over cluster count). The rigid update at 100 / 300
+// iterations: 0.075 / 0.025 m (Gauss-Seidel), 0.053 m (Jacobi).
+TEST(Compliance, StiffnessIsTheModulusNotTheIterationsOrTheSweep) {
+  const double gs = tipSag(SweepType::GaussSeidel, 100, kYoungs);
+  const double gs300 = tipSag(SweepType::GaussSeidel, 300, kYoungs);
+  const double colored = tipSag(SweepType::ColoredGaussSeidel, 100, kYoungs);
+  const double jacobi = tipSag(SweepType::Jacobi, 100, kYoungs);
+  test::measured("sag GS 100", gs);
+  test::measured("sag GS 300", gs300);
+  test::measured("sag coloured 100", colored);
+  test::measured("sag Jacobi 100", jacobi);
+  EXPECT_NEAR(gs300, gs, 0.05 * gs);
+  EXPECT_NEAR(colored, gs, 0.05 * gs);
+  EXPECT_NEAR(jacobi, gs, 0.12 * gs);
+  // The rigid update's stiffness is its iteration count's: three times the
+  // sweeps, a third of the sag.
+  const double rigid = tipSag(SweepType::GaussSeidel, 100, 0.0);
+  const double rigid300 = tipSag(SweepType::GaussSeidel, 300, 0.0);
+  EXPECT_LT(rigid300, 0.5 * rigid);
+}
+
+// A force F along the bar, on its free end, no gravity: the bar stretches
+// by about F L' / (E A), L' the length between the held face and the loaded
+// layer. With the thesis's rigid update the force acts after the sweeps and
+// only drags its own vertices out, by (a - A) dt^2 / alpha a step.
+double stretchUnderForce(double youngs, double force) {
+  WorldSettings s = barSettings(SweepType::GaussSeidel, 100, youngs);
+  s.solver.gravity = {0.0, 0.0, 0.0};
+  s.handles.push_back(test::forceBox("load", {kLength - 0.01, -1, -1}, {kLength + 0.01, 2, 2}, {force, 0, 0}, 1e9));
+  World world(bar(), s);
+  std::vector<uint32_t> mid;
+  for (uint32_t v = 0; v < world.mesh().vertexCount(); ++v)
+    if (std::abs(world.restPositions()[v].x - 1.9f) < 0.01f) mid.push_back(v);
+  EXPECT_EQ(mid.size(), 25u);
+  auto meanX = [&](const std::vector<uint32_t>& ids) {
+    double sum = 0.0;
+    for (uint32_t v : ids) sum += double(world.positions()[v].x) - double(world.restPositions()[v].x);
+    return sum / double(ids.size());
+  };
+  // The layer at x = 1.9, inside the material, not the loaded face itself.
+  return settledMean(world, [&] { return meanX(mid); });
+}
+
+// Measured at 10% strain: 0.234 m against 0.19 (the ends and the grid's
+// 1-rings make the bar a little softer than the continuum); the rigid
+// update: 0.004 m (the material is as stiff as its 100 sweeps make it).
+TEST(Compliance, AForceStretchesABarByFLOverEA) {
+  const double area = kSide * kSide, force = 0.1 * kYoungs * area;  // 10% strain
+  const double expected = force * 1.9 / (kYoungs * area);            // 0.19 m at x = 1.9
+  const double stretch = stretchUnderForce(kYoungs, force);
+  const double rigid = stretchUnderForce(0.0, force);
+  test::measured("stretch at x = 1.9 under 0.1 E A", stretch);
+  test::measured("the same, rigid update", rigid);
+  EXPECT_NEAR(stretch, expected, 0.3 * expected);
+  EXPECT_LT(rigid, 0.25 * expected);
+  // Twice the force, twice the stretch (linear in F).
+  EXPECT_NEAR(stretchUnderForce(kYoungs, 2.0 * force), 2.0 * stretch, 0.1 * stretch);
+}
+
+// beta = rho tr(A) / (3 E dt^2 V), V the cluster's share of the volume; the
+// shares of all clusters add up to the mesh's volume.
+TEST(Compliance, BetaFollowsTheModulusAndTheClusterShape) {
+  TetMesh mesh = test::gridBox({0, 0, 0}, {1.0, 1.0, 1.0}, 2, 2, 2, kDensity);
+  const ClusterSet cs = buildClusters(mesh, buildOneRing(mesh, buildVertexTets(mesh)), WeightMode::Mass);
+  const double dt = 1.0 / 60.0;
+  ClusterCompliance a, b, off;
+  prepareCompliance(cs, mesh.mass, kYoungs, kDensity, dt, a);
+  prepareCompliance(cs, mesh.mass, 2.0 * kYoungs, kDensity, dt, b);
+  prepareCompliance(cs, mesh.mass, 0.0, kDensity, dt, off);
+  ASSERT_TRUE(a.enabled());
+  EXPECT_FALSE(off.enabled());
+  EXPECT_EQ(a.lambda.size(), cs.memberCount());
+  double shares = 0.0;
+  for (uint32_t c = 0; c < cs.size(); ++c) {
+    double trA = 0.0, share = 0.0;
+    for (uint32_t s = cs.offsets[c]; s < cs.offsets[c + 1]; ++s) {
+      const Vec3f q = cs.memberRestOffset[s];
+      const uint32_t v = cs.memberVertex[s];
+      trA += double(mesh.mass[v]) * double(q.x * q.x + q.y * q.y + q.z * q.z);
+      share += double(mesh.mass[v]) / double(a.count[v]);
+    }
+    shares += share / kDensity;
+    EXPECT_NEAR(a.beta[c], kDensity * trA / (3.0 * kYoungs * dt * dt * share), 1e-6 * a.beta[c]) << c;
+    EXPECT_NEAR(b.beta[c], 0.5 * a.beta[c], 1e-6 * a.beta[c]) << c;
+  }
+  EXPECT_NEAR(shares, 1.0, 1e-6);
+}
+
+}  // namespace
+}  // namespace csmfrac
