@@ -155,7 +155,12 @@ def main():
     ap.add_argument('--frames', type=int, default=0)
     ap.add_argument('--json', default='')
     ap.add_argument('--suite', default=str(ROOT / 'scenes' / 'stress' / 'suite.json'))
+    ap.add_argument('--set', action='append', default=[], metavar='KEY=VALUE',
+                    help='an override for every run, before the setting\'s own (e.g. material.youngs_modulus=4e6)')
     args = ap.parse_args()
+    for o in args.set:
+        if '=' not in o:
+            sys.exit(f'stress.py: --set: "{o}" is not KEY=VALUE')
     suite_path = Path(args.suite).resolve()
     suite = json.loads(suite_path.read_text())
     settings = suite['settings']
@@ -182,8 +187,8 @@ def main():
         for setting in pick_settings:
             print(f'stress.py: [{len(report) + 1}/{total}] {name}, {setting}', file=sys.stderr)
             out_dir = Path(args.out) / name / setting
-            r = run_one(args.csmfrac, suite_path.parent / entry['scene'], setting, settings[setting], out_dir,
-                        args.frames)
+            r = run_one(args.csmfrac, suite_path.parent / entry['scene'], setting, args.set + settings[setting],
+                        out_dir, args.frames)
             fails = judge(entry, r)
             failed += bool(fails)
             r.update(scene=name, setting=setting, fails=fails)
