@@ -164,7 +164,7 @@ void BM_SweepGaussSeidelCompliant(benchmark::State& state) {
   Prepared& m = prepared(int(state.range(0)), WeightMode::Mass);
   state.SetLabel(kMeshes[state.range(0)].name);
   ClusterCompliance compliance;
-  prepareCompliance(m.clusters, m.mesh.mass, 4e6, 1000.0, 1.0 / 60.0, compliance);
+  prepareCompliance(m.clusters, m.mesh.mass, {4e6, 1000.0, 1.0 / 60.0, 0.9}, compliance);
   timeSweeps(state, m.mesh, m.clusters, 1, [&](ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_t>& pin,
                                                SweepParams params) {
     params.beta = compliance.beta.data();

@@ -28,7 +28,7 @@ constexpr RealRange kThresholdRange{1.0, kInf, true, true};   // gamma: (1, inf)
 // kg/m^3, from aerogel-light to well past osmium; masses are floats, so 1e300
 // would become inf and 1e-300 zero.
 constexpr RealRange kDensityRange{1e-6, 1e9, false, false};
-constexpr RealRange kYoungsRange{0.0, 1e12, false, false};  // Pa: 0 (rigid, the thesis's) to diamond's 1e12
+constexpr RealRange kYoungsRange{1.0, 1e12, false, false};  // Pa: 0 (rigid) or [1, 1e12] (diamond's)
 constexpr RealRange kSnapRange{0.0, 0.45, false, false};    // snap, seat: [0, 0.45]
 constexpr RealRange kUnitRange{0.0, 1.0, false, false};     // priority_ratio, run_fraction, recoil: [0, 1]
 constexpr RealRange kMinPieceRange{0.0, 1000.0, false, false};  // min_piece: [0, 1000] median tet volumes
@@ -164,7 +164,7 @@ MaterialSettings readMaterial(const SceneNode& node) {
   if (auto v = node.find("alpha")) material.alpha = v->real(kStiffnessRange);
   if (auto v = node.find("iterations")) material.iterations = v->integer(1, 10000);
   if (auto v = node.find("damping")) material.damping = v->real(kDampingRange);
-  if (auto v = node.find("youngs_modulus")) material.youngsModulus = v->real(kYoungsRange);
+  if (auto v = node.find("youngs_modulus")) material.youngsModulus = v->realOrZero(kYoungsRange);
   return material;
 }
 

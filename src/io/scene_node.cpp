@@ -138,6 +138,13 @@ double SceneNode::real(const RealRange& range) const {
   return value;
 }
 
+double SceneNode::realOrZero(const RealRange& range) const {
+  if (m_value->is_number() && m_value->get<double>() == 0.0) return 0.0;
+  if (m_value->is_number() && !range.contains(m_value->get<double>()))
+    fail(describeJsonValue(*m_value) + " is out of range 0 or " + range.text());
+  return real(range);
+}
+
 int SceneNode::integer(std::int64_t low, std::int64_t high) const {
   if (!m_value->is_number_integer()) failType("an integer");
   // Unsigned values above INT64_MAX are out of every range we use.

@@ -59,6 +59,8 @@ class SceneNode {
   std::vector<SceneNode> elements() const;
 
   double real(const RealRange& range = kAnyReal) const;
+  // 0, or a number in `range` ("out of range 0 or [1, 1e+12]").
+  double realOrZero(const RealRange& range) const;
   int integer(std::int64_t low, std::int64_t high) const;
   std::uint32_t index() const;  // a non-negative integer that fits 32 bits
   bool boolean() const;

@@ -16,6 +16,7 @@
 #include <algorithm>
 
 #include "core/simd4.hpp"
+#include "sim/compliance.hpp"
 #include "sim/shape_match.hpp"
 #include "sim/sweeps.hpp"
 
@@ -62,18 +63,20 @@ struct CompliantGather {
   const uint32_t* slotCluster = nullptr;
   Vec3f* lambdas[3] = {nullptr, nullptr, nullptr};
 
-  // Every cluster of the vertex at x proposes dx = -(x - g + beta L) / (1 + beta);
-  // the vertex moves by their mean, each slot's L by its dx over the count.
+  // Every cluster of the vertex at x proposes dx = -(x - g + b L) / (1 + b),
+  // b = beta m / w = beta n (a Jacobi member weighs m over its n clusters);
+  // the vertex moves by their mean, each slot's L by its dx over n.
   simd::f4 step(simd::f4 x, const Vec3f* goal, const uint32_t* first, const uint32_t* end, int it, int ring,
                 float omega) const {
     const Vec3f* lamIn = lambdas[it % ring];
     Vec3f* lamOut = lambdas[(it + 1) % ring];
     const Vec3f* lamOld = lambdas[(it + 2) % 3];
-    const float share = 1.0f / float(end - first);
+    const float count = float(end - first);
+    const float share = 1.0f / count;
     simd::f4 sum = simd::splat(0.0f);
     for (const uint32_t* k = first; k != end; ++k) {
       const uint32_t s = *k;
-      const float b = beta[slotCluster[s]];
+      const float b = std::min(beta[slotCluster[s]] * count, kMaxBeta);
       const simd::f4 l = simd::load3(lamIn[s]);
       const simd::f4 dx = ((x - simd::load3(goal[s])) + l * b) * (-1.0f / (1.0f + b));
       const simd::f4 next = l + dx * share;

@@ -100,8 +100,10 @@ void World::State::applyLoadsToSolve() {
 
 void World::State::stageSweeps() {
   sim.work = sim.mesh.pos;
-  prepareCompliance(sim.clusters, sim.mesh.mass, settings.material.youngsModulus, settings.material.density,
-                    settings.solver.dtSeconds, sim.compliance);
+  prepareCompliance(sim.clusters, sim.mesh.mass,
+                    {settings.material.youngsModulus, settings.material.density, settings.solver.dtSeconds,
+                     settings.material.alpha},
+                    sim.compliance);
   applyLoadsToSolve();
   SweepParams params;
   params.iterations = settings.material.iterations;

@@ -357,6 +357,10 @@ TEST(SceneErrors, ExactMessageFormat) {
   ASSERT_TRUE(typo.thrown);
   EXPECT_EQ(typo.message, "t.json: unknown key \"material.alhpa\" (allowed here: density, alpha, iterations, damping, youngs_modulus)");
 
+  const Failure youngs = failureOf(withMesh(R"("material": {"youngs_modulus": 1e-40})"));
+  ASSERT_TRUE(youngs.thrown);
+  EXPECT_EQ(youngs.message, "t.json: material.youngs_modulus: 1e-40 is out of range 0 or [1, 1e+12]");
+
   const Failure type = failureOf(withMesh(R"("material": {"alpha": "high"})"));
   ASSERT_TRUE(type.thrown);
   EXPECT_EQ(type.message, "t.json: material.alpha: expected a number, got \"high\"");

@@ -13,6 +13,7 @@
 #include "mesh/adjacency.hpp"
 #include "sim/clusters.hpp"
 #include "sim/compliance.hpp"
+#include "sim/sweeps.hpp"
 #include "test_meshes.hpp"
 #include "test_scenes.hpp"
 
@@ -58,7 +59,7 @@ double tipSag(SweepType sweep, int iterations, double youngs) {
 
 // Euler-Bernoulli: a cantilever under its own weight sags
 // rho g A L^4 / (8 E I) at its tip, I = side^4 / 12: 0.368 m at 4 MPa.
-// Measured at 100 Gauss-Seidel iterations: 0.391 m (and 0.075 m with the
+// Measured at 100 Gauss-Seidel iterations: 0.358 m (and 0.075 m with the
 // thesis's rigid update, which is the iteration count's stiffness).
 TEST(Compliance, CantileverSagsAsBeamTheorySays) {
   const double area = kSide * kSide, inertia = std::pow(kSide, 4) / 12.0;
@@ -66,19 +67,18 @@ TEST(Compliance, CantileverSagsAsBeamTheorySays) {
   const double sag = tipSag(SweepType::GaussSeidel, 100, kYoungs);
   test::measured("beam theory sag", theory);
   test::measured("Gauss-Seidel sag at 4 MPa", sag);
-  EXPECT_NEAR(sag, theory, 0.12 * theory);
-  // Three times as stiff sags about a third as far (0.133 m measured at 300
-  // iterations, which 12 MPa needs to converge).
+  EXPECT_NEAR(sag, theory, 0.05 * theory);
+  // Three times as stiff sags a third as far (0.121 m measured at 300
+  // iterations, which 12 MPa needs to converge; theory 0.123).
   const double stiffer = tipSag(SweepType::GaussSeidel, 300, 3.0 * kYoungs);
   test::measured("Gauss-Seidel sag at 12 MPa", stiffer);
-  EXPECT_NEAR(stiffer, theory / 3.0, 0.15 * theory / 3.0);
+  EXPECT_NEAR(stiffer, theory / 3.0, 0.05 * theory / 3.0);
 }
 
 // Once converged, the material does not depend on the iteration count or
-// the sweep. Measured at 4 MPa: Gauss-Seidel 0.391 m at 100 iterations and
-// 0.400 at 300; coloured 0.388; Chebyshev Jacobi 0.360 (its fits weigh
-// members by mass over cluster count). The rigid update at 100 / 300
-// iterations: 0.075 / 0.025 m (Gauss-Seidel), 0.053 m (Jacobi).
+// the sweep. Measured at 4 MPa: Gauss-Seidel 0.358 m at 100 iterations and
+// 0.367 at 300; coloured 0.355; Chebyshev Jacobi 0.346. The rigid update
+// at 100 / 300 iterations: 0.075 / 0.025 m (Gauss-Seidel), 0.053 m (Jacobi).
 TEST(Compliance, StiffnessIsTheModulusNotTheIterationsOrTheSweep) {
   const double gs = tipSag(SweepType::GaussSeidel, 100, kYoungs);
   const double gs300 = tipSag(SweepType::GaussSeidel, 300, kYoungs);
@@ -90,7 +90,7 @@ TEST(Compliance, StiffnessIsTheModulusNotTheIterationsOrTheSweep) {
   test::measured("sag Jacobi 100", jacobi);
   EXPECT_NEAR(gs300, gs, 0.05 * gs);
   EXPECT_NEAR(colored, gs, 0.05 * gs);
-  EXPECT_NEAR(jacobi, gs, 0.12 * gs);
+  EXPECT_NEAR(jacobi, gs, 0.06 * gs);
   // The rigid update's stiffness is its iteration count's: three times the
   // sweeps, a third of the sag.
   const double rigid = tipSag(SweepType::GaussSeidel, 100, 0.0);
@@ -102,8 +102,9 @@ TEST(Compliance, StiffnessIsTheModulusNotTheIterationsOrTheSweep) {
 // by about F L' / (E A), L' the length between the held face and the loaded
 // layer. With the thesis's rigid update the force acts after the sweeps and
 // only drags its own vertices out, by (a - A) dt^2 / alpha a step.
-double stretchUnderForce(double youngs, double force) {
-  WorldSettings s = barSettings(SweepType::GaussSeidel, 100, youngs);
+double stretchUnderForce(double youngs, double force, SweepType sweep = SweepType::GaussSeidel, double alpha = 0.9) {
+  WorldSettings s = barSettings(sweep, 100, youngs);
+  s.material.alpha = alpha;
   s.solver.gravity = {0.0, 0.0, 0.0};
   s.handles.push_back(test::forceBox("load", {kLength - 0.01, -1, -1}, {kLength + 0.01, 2, 2}, {force, 0, 0}, 1e9));
   World world(bar(), s);
@@ -120,9 +121,10 @@ double stretchUnderForce(double youngs, double force) {
   return settledMean(world, [&] { return meanX(mid); });
 }
 
-// Measured at 10% strain: 0.234 m against 0.19 (the ends and the grid's
-// 1-rings make the bar a little softer than the continuum); the rigid
-// update: 0.004 m (the material is as stiff as its 100 sweeps make it).
+// Measured at 10% strain: 0.211 m against 0.19 (the ends and the grid's
+// 1-rings make the bar a little softer than the continuum), the same for
+// alpha 0.9 and 0.5, coloured 0.207, Jacobi 0.213; the rigid update:
+// 0.004 m (the material is as stiff as its 100 sweeps make it).
 TEST(Compliance, AForceStretchesABarByFLOverEA) {
   const double area = kSide * kSide, force = 0.1 * kYoungs * area;  // 10% strain
   const double expected = force * 1.9 / (kYoungs * area);            // 0.19 m at x = 1.9
@@ -130,25 +132,38 @@ TEST(Compliance, AForceStretchesABarByFLOverEA) {
   const double rigid = stretchUnderForce(0.0, force);
   test::measured("stretch at x = 1.9 under 0.1 E A", stretch);
   test::measured("the same, rigid update", rigid);
-  EXPECT_NEAR(stretch, expected, 0.3 * expected);
+  EXPECT_NEAR(stretch, expected, 0.15 * expected);
   EXPECT_LT(rigid, 0.25 * expected);
   // Twice the force, twice the stretch (linear in F).
   EXPECT_NEAR(stretchUnderForce(kYoungs, 2.0 * force), 2.0 * stretch, 0.1 * stretch);
+  // The modulus, not alpha nor the sweep, sets it.
+  const double softAlpha = stretchUnderForce(kYoungs, force, SweepType::GaussSeidel, 0.5);
+  const double colored = stretchUnderForce(kYoungs, force, SweepType::ColoredGaussSeidel);
+  const double jacobi = stretchUnderForce(kYoungs, force, SweepType::Jacobi);
+  test::measured("alpha 0.5", softAlpha);
+  test::measured("coloured", colored);
+  test::measured("Jacobi", jacobi);
+  EXPECT_NEAR(softAlpha, stretch, 0.05 * stretch);
+  EXPECT_NEAR(colored, stretch, 0.05 * stretch);
+  EXPECT_NEAR(jacobi, stretch, 0.05 * stretch);
 }
 
-// beta = rho tr(A) / (3 E dt^2 V), V the cluster's share of the volume; the
-// shares of all clusters add up to the mesh's volume.
+// beta = alpha rho tr(A) / (3 E dt^2 V), V the cluster's share of the
+// volume; the shares of all clusters add up to the mesh's volume. The
+// cluster counts are counted here again, from the member lists.
 TEST(Compliance, BetaFollowsTheModulusAndTheClusterShape) {
   TetMesh mesh = test::gridBox({0, 0, 0}, {1.0, 1.0, 1.0}, 2, 2, 2, kDensity);
   const ClusterSet cs = buildClusters(mesh, buildOneRing(mesh, buildVertexTets(mesh)), WeightMode::Mass);
-  const double dt = 1.0 / 60.0;
+  const double dt = 1.0 / 60.0, alpha = 0.9;
   ClusterCompliance a, b, off;
-  prepareCompliance(cs, mesh.mass, kYoungs, kDensity, dt, a);
-  prepareCompliance(cs, mesh.mass, 2.0 * kYoungs, kDensity, dt, b);
-  prepareCompliance(cs, mesh.mass, 0.0, kDensity, dt, off);
+  prepareCompliance(cs, mesh.mass, {kYoungs, kDensity, dt, alpha}, a);
+  prepareCompliance(cs, mesh.mass, {2.0 * kYoungs, kDensity, dt, alpha}, b);
+  prepareCompliance(cs, mesh.mass, {0.0, kDensity, dt, alpha}, off);
   ASSERT_TRUE(a.enabled());
   EXPECT_FALSE(off.enabled());
   EXPECT_EQ(a.lambda.size(), cs.memberCount());
+  std::vector<int> holders(mesh.vertexCount(), 0);
+  for (uint32_t v : cs.memberVertex) ++holders[v];
   double shares = 0.0;
   for (uint32_t c = 0; c < cs.size(); ++c) {
     double trA = 0.0, share = 0.0;
@@ -156,13 +171,52 @@ TEST(Compliance, BetaFollowsTheModulusAndTheClusterShape) {
       const Vec3f q = cs.memberRestOffset[s];
       const uint32_t v = cs.memberVertex[s];
       trA += double(mesh.mass[v]) * double(q.x * q.x + q.y * q.y + q.z * q.z);
-      share += double(mesh.mass[v]) / double(a.count[v]);
+      share += double(mesh.mass[v]) / double(holders[v]);
     }
     shares += share / kDensity;
-    EXPECT_NEAR(a.beta[c], kDensity * trA / (3.0 * kYoungs * dt * dt * share), 1e-6 * a.beta[c]) << c;
+    EXPECT_NEAR(a.beta[c], alpha * kDensity * trA / (3.0 * kYoungs * dt * dt * share), 1e-6 * a.beta[c]) << c;
     EXPECT_NEAR(b.beta[c], 0.5 * a.beta[c], 1e-6 * a.beta[c]) << c;
   }
   EXPECT_NEAR(shares, 1.0, 1e-6);
+}
+
+// The compliant sweeps give the same bits on 1 and 2 threads (the
+// threshold lowered so that the 2 x 0.4 x 0.4 bar's clusters split).
+TEST(Compliance, ThreadCountDoesNotChangeTheResult) {
+  for (SweepType sweep : {SweepType::Jacobi, SweepType::ColoredGaussSeidel}) {
+    std::vector<Vec3f> result[2];
+    for (int threads : {1, 2}) {
+      ClusterSet cs = buildClusters(bar(), buildOneRing(bar(), buildVertexTets(bar())),
+                                    sweep == SweepType::Jacobi ? WeightMode::MassOverClusterCount : WeightMode::Mass);
+      TetMesh mesh = bar();
+      std::vector<Vec3f> p = mesh.pos;
+      for (Vec3f& x : p) x = {x.x * 1.2f, x.y, x.z + 0.1f * x.x * x.x};  // stretched and bent
+      std::vector<uint8_t> pinned(p.size(), 0);
+      for (std::size_t v = 0; v < p.size(); ++v) pinned[v] = mesh.restPos[v].x < 0.01f;
+      ClusterCompliance compliance;
+      prepareCompliance(cs, mesh.mass, {kYoungs, kDensity, 1.0 / 60.0, 0.9}, compliance);
+      SweepParams params;
+      params.iterations = 13;
+      params.threads = threads;
+      params.minClustersPerThread = 1;
+      params.chebyshevRho = sweep == SweepType::Jacobi ? 0.99f : 0.0f;
+      params.beta = compliance.beta.data();
+      params.lambda = compliance.lambda.data();
+      if (sweep == SweepType::Jacobi) {
+        JacobiScratch scratch;
+        sweepJacobi(cs, p, pinned, params, scratch);
+      } else {
+        ClusterColoring coloring;
+        sweepColoredGaussSeidel(cs, p, pinned, params, coloring);
+      }
+      result[threads - 1] = p;
+    }
+    for (std::size_t v = 0; v < result[0].size(); ++v) {
+      ASSERT_EQ(result[0][v].x, result[1][v].x) << toString(sweep) << " vertex " << v;
+      ASSERT_EQ(result[0][v].y, result[1][v].y) << toString(sweep) << " vertex " << v;
+      ASSERT_EQ(result[0][v].z, result[1][v].z) << toString(sweep) << " vertex " << v;
+    }
+  }
 }
 
 }  // namespace
