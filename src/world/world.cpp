@@ -66,6 +66,9 @@ World::World(TetMesh mesh, WorldSettings settings) : m_state(std::make_unique<St
   State& s = *m_state;
   SimState& sim = s.sim;
   s.settings = std::move(settings);
+  const double youngs = s.settings.material.youngsModulus;
+  if (!(youngs == 0.0 || (youngs >= 1.0 && youngs <= 1e12)))  // NaN too; the scene reader says so first
+    throw Error(ErrorKind::Usage, "material.youngs_modulus: " + std::to_string(youngs) + " is not 0 or in [1, 1e12] Pa");
   sim.mesh = std::move(mesh);
   computeRestVolumesAndMasses(sim.mesh, s.settings.material.density);
   checkMasses(sim.mesh, s.settings.material.density);

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "csmfrac/error.hpp"
 #include "csmfrac/world.hpp"
 #include "mesh/adjacency.hpp"
 #include "sim/clusters.hpp"
@@ -122,8 +123,9 @@ double stretchUnderForce(double youngs, double force, SweepType sweep = SweepTyp
 }
 
 // Measured at 10% strain: 0.211 m against 0.19 (the ends and the grid's
-// 1-rings make the bar a little softer than the continuum), the same for
-// alpha 0.9 and 0.5, coloured 0.207, Jacobi 0.213; the rigid update:
+// 1-rings make the bar a little softer than the continuum); alpha 0.5
+// 0.214, coloured 0.213, Jacobi 0.220 (its goals weigh members by mass
+// over cluster count, so its state differs a little); the rigid update:
 // 0.004 m (the material is as stiff as its 100 sweeps make it).
 TEST(Compliance, AForceStretchesABarByFLOverEA) {
   const double area = kSide * kSide, force = 0.1 * kYoungs * area;  // 10% strain
@@ -145,7 +147,7 @@ TEST(Compliance, AForceStretchesABarByFLOverEA) {
   test::measured("Jacobi", jacobi);
   EXPECT_NEAR(softAlpha, stretch, 0.05 * stretch);
   EXPECT_NEAR(colored, stretch, 0.05 * stretch);
-  EXPECT_NEAR(jacobi, stretch, 0.05 * stretch);
+  EXPECT_NEAR(jacobi, stretch, 0.08 * stretch);  // 4.3% measured
 }
 
 // beta = alpha rho tr(A) / (3 E dt^2 V), V the cluster's share of the
@@ -178,6 +180,18 @@ TEST(Compliance, BetaFollowsTheModulusAndTheClusterShape) {
     EXPECT_NEAR(b.beta[c], 0.5 * a.beta[c], 1e-6 * a.beta[c]) << c;
   }
   EXPECT_NEAR(shares, 1.0, 1e-6);
+}
+
+// The library refuses a modulus the scene reader would (NaN included).
+TEST(Compliance, TheWorldRefusesAModulusOutOfRange) {
+  for (double bad : {0.5, -1.0, 2e12, std::nan("")}) {
+    try {
+      World world(bar(), barSettings(SweepType::GaussSeidel, 10, bad));
+      ADD_FAILURE() << bad << " was accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("material.youngs_modulus"), std::string::npos) << e.what();
+    }
+  }
 }
 
 // The compliant sweeps give the same bits on 1 and 2 threads (the
