@@ -71,12 +71,19 @@ inline void coldRotation(ClusterSet& cs, uint32_t c, ClusterFit& fit, int coldIt
   fit.rotation = rot.toMatrix();
 }
 
-// Fits cluster c to the working positions p and updates its warm start.
-inline ClusterFit fitCluster(ClusterSet& cs, uint32_t c, const Vec3f* p, int warmIterations, int coldIterations) {
+// Fits cluster c to the working positions p and updates its warm start;
+// with holdRotation (see holdsRotation below), a warm cluster keeps its
+// last rotation.
+inline ClusterFit fitCluster(ClusterSet& cs, uint32_t c, const Vec3f* p, int warmIterations, int coldIterations,
+                             bool holdRotation = false) {
   ClusterFit fit;
   fitMoments(cs, c, p, fit);
   if (!cs.rotationWarm[c]) {
     coldRotation(cs, c, fit, coldIterations);
+    return fit;
+  }
+  if (holdRotation) {
+    fit.rotation = loadQuat(cs.rotation[c]).toMatrix();
     return fit;
   }
   Quatf rot = loadQuat(cs.rotation[c]);
@@ -100,21 +107,12 @@ inline bool holdsRotation(bool compliant, int iteration) {
   return compliant && iteration % kHeldRotationIterations != 0;
 }
 
-// fitCluster, but with the cluster's last rotation where it has one.
-inline ClusterFit fitClusterHeld(ClusterSet& cs, uint32_t c, const Vec3f* p, int warmIterations, int coldIterations) {
-  if (!cs.rotationWarm[c]) return fitCluster(cs, c, p, warmIterations, coldIterations);
-  ClusterFit fit;
-  fitMoments(cs, c, p, fit);
-  fit.rotation = loadQuat(cs.rotation[c]).toMatrix();
-  return fit;
-}
-
 // fitCluster for clusters ids[0 .. count), count <= kRotationBatch, with
 // the warm rotations extracted side by side (bit-identical to one by one).
 inline void fitClusterBatch(ClusterSet& cs, const uint32_t* ids, int count, const Vec3f* p, int warmIterations,
                             int coldIterations, ClusterFit* fits, bool holdRotation = false) {
   if (holdRotation) {
-    for (int i = 0; i < count; ++i) fits[i] = fitClusterHeld(cs, ids[i], p, warmIterations, coldIterations);
+    for (int i = 0; i < count; ++i) fits[i] = fitCluster(cs, ids[i], p, warmIterations, coldIterations, true);
     return;
   }
   Mat3f apq[kRotationBatch];

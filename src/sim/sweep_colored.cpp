@@ -79,9 +79,7 @@ __attribute__((target_clones("avx2", "default"))) void sweepColoredGaussSeidel(C
     for (int i = 0; i < count; ++i) writeBack(cs, group[first + std::size_t(i)], fits[i], pos, pin, beta, lambda);
   };
   auto overflow = [&](bool held) {
-    for (uint32_t c : coloring.overflow)
-      writeBack(cs, c, held ? fitClusterHeld(cs, c, pos, warm, cold) : fitCluster(cs, c, pos, warm, cold), pos, pin,
-                beta, lambda);
+    for (uint32_t c : coloring.overflow) writeBack(cs, c, fitCluster(cs, c, pos, warm, cold, held), pos, pin, beta, lambda);
   };
   const bool compliant = beta != nullptr;
   if (threads == 1) {  // no parallel region: on a small mesh its constructs cost as much as the sweep

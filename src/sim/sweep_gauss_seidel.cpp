@@ -24,8 +24,7 @@ __attribute__((target_clones("avx2", "default"))) void sweepGaussSeidel(ClusterS
     for (uint32_t i = 0; i < count; ++i) {
       const uint32_t c = byVertex.empty() ? i : byVertex[i];
       if (c == kInvalidIndex || !cs.valid[c]) continue;
-      ClusterFit fit = held ? fitClusterHeld(cs, c, pos, params.warmRotationIterations, params.coldRotationIterations)
-                            : fitCluster(cs, c, pos, params.warmRotationIterations, params.coldRotationIterations);
+      ClusterFit fit = fitCluster(cs, c, pos, params.warmRotationIterations, params.coldRotationIterations, held);
       writeBack(cs, c, fit, pos, pin, params.beta, params.lambda);
     }
   }

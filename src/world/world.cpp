@@ -3,6 +3,7 @@
 // fracture_selection.cpp and fracture_apply.cpp.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "csmfrac/error.hpp"
 #include "mesh/pieces.hpp"
@@ -26,6 +27,12 @@ template <typename T>
 T median(std::vector<T> values) {
   std::nth_element(values.begin(), values.begin() + long(values.size() / 2), values.end());
   return values[values.size() / 2];
+}
+
+std::string formatGeneral(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", value);
+  return text;
 }
 
 void checkMasses(const TetMesh& mesh, double density) {
@@ -68,7 +75,7 @@ World::World(TetMesh mesh, WorldSettings settings) : m_state(std::make_unique<St
   s.settings = std::move(settings);
   const double youngs = s.settings.material.youngsModulus;
   if (!(youngs == 0.0 || (youngs >= 1.0 && youngs <= 1e12)))  // NaN too; the scene reader says so first
-    throw Error(ErrorKind::Usage, "material.youngs_modulus: " + std::to_string(youngs) + " is not 0 or in [1, 1e12] Pa");
+    throw Error(ErrorKind::Usage, "material.youngs_modulus: " + formatGeneral(youngs) + " is not 0 or in [1, 1e12] Pa");
   sim.mesh = std::move(mesh);
   computeRestVolumesAndMasses(sim.mesh, s.settings.material.density);
   checkMasses(sim.mesh, s.settings.material.density);
