@@ -213,6 +213,50 @@ py::dict surfaceDict(const PyWorld& world) {
   return d;
 }
 
+// The valid clusters as arrays: the centre vertex, the current centroid and
+// the largest principal stretch on the last sweep's result, the cooldown,
+// and the members as one array with offsets.
+py::dict clustersDict(const PyWorld& world) {
+  const ClusterView view = world.clusters();
+  std::vector<uint32_t> ids;
+  for (uint32_t c = 0; c < view.size(); ++c)
+    if (view.valid(c)) ids.push_back(c);
+  const auto k = py::ssize_t(ids.size());
+  py::array_t<uint32_t> center(k);
+  py::array_t<float> centroid({k, py::ssize_t(3)});
+  py::array_t<float> lambda(k);
+  py::array_t<int32_t> cooldown(k);
+  py::array_t<uint32_t> offsets(k + 1);
+  std::vector<uint32_t> members;
+  auto of = offsets.mutable_unchecked<1>();
+  of(0) = 0;
+  auto ce = center.mutable_unchecked<1>();
+  auto cm = centroid.mutable_unchecked<2>();
+  auto la = lambda.mutable_unchecked<1>();
+  auto co = cooldown.mutable_unchecked<1>();
+  for (py::ssize_t i = 0; i < k; ++i) {
+    const uint32_t c = ids[std::size_t(i)];
+    ce(i) = view.centerVertex(c);
+    const Vec3f x = view.centroid(c);
+    cm(i, 0) = x.x;
+    cm(i, 1) = x.y;
+    cm(i, 2) = x.z;
+    la(i) = view.lambdaMax(c);
+    co(i) = view.cooldown(c);
+    const std::span<const uint32_t> m = view.members(c);
+    members.insert(members.end(), m.begin(), m.end());
+    of(i + 1) = uint32_t(members.size());
+  }
+  py::dict d;
+  d["center"] = center;
+  d["centroid"] = centroid;
+  d["lambda_max"] = lambda;
+  d["cooldown"] = cooldown;
+  d["offsets"] = offsets;
+  d["members"] = py::array_t<uint32_t>(py::ssize_t(members.size()), members.data());
+  return d;
+}
+
 }  // namespace
 
 PYBIND11_MODULE(csmfrac, m) {
@@ -303,6 +347,8 @@ PYBIND11_MODULE(csmfrac, m) {
           [](py::object self) { return scalarView<uint32_t>(self.cast<const World&>().pieceIds(), viewBase(self)); })
       .def_property_readonly("piece_count", &World::pieceCount)
       .def("surface", &surfaceDict, "The boundary: triangles (k, 3), piece (stable ids) and crack (bool) per triangle, uv (k, 3, 2) per corner.")
+      .def("clusters", &clustersDict,
+           "The valid clusters: center (k,) vertex ids, centroid (k, 3) and lambda_max (k,) on the last sweep's result, cooldown (k,) steps, and their members: members[offsets[i]:offsets[i+1]] (vertex ids, ascending).")
       .def("pieces", [](const World& w) {
         const std::vector<PieceInfo> pieces = w.pieces();
         py::list out = fromJson(piecesJsonText(pieces));
