@@ -167,8 +167,7 @@ void BM_SweepGaussSeidelCompliant(benchmark::State& state) {
   prepareCompliance(m.clusters, m.mesh.mass, {4e6, 1000.0, 1.0 / 60.0, 0.9}, compliance);
   timeSweeps(state, m.mesh, m.clusters, 1, [&](ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_t>& pin,
                                                SweepParams params) {
-    params.beta = compliance.beta.data();
-    params.lambda = compliance.lambda.data();
+    useCompliance(params, compliance);
     params.iterations = kHeldRotationIterations;
     sweepGaussSeidel(cs, p, pin, params);
   });

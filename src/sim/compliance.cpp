@@ -1,6 +1,8 @@
 #include "sim/compliance.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 
 namespace csmfrac {
 
@@ -10,6 +12,42 @@ bool upToDate(const ClusterCompliance& out, const ClusterSet& cs, std::size_t ve
   return out.enabled() && out.buildId == cs.buildId && out.clusters == cs.size() &&
          out.invalid == cs.invalidCount && out.vertices == vertices && out.youngs == in.youngs &&
          out.density == in.density && out.dt == in.dt && out.alpha == in.alpha;
+}
+
+Eigen::Vector3d toEigen(const Vec3f& v) { return {double(v.x), double(v.y), double(v.z)}; }
+Vec3f toVec3f(const Eigen::Vector3d& v) { return {float(v.x()), float(v.y()), float(v.z())}; }
+
+// Cluster c's shape offsets d_i = q_i - M_c q_i and gains 1 / max(h_i, 1)
+// into `out` (see compliance.hpp); returns tr(A_c).
+double shapeOffsets(const ClusterSet& cs, uint32_t c, ClusterCompliance& out) {
+  Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
+  for (uint32_t s = cs.offsets[c]; s < cs.offsets[c + 1]; ++s) {
+    const Eigen::Vector3d q = toEigen(cs.memberRestOffset[s]);
+    a += double(cs.memberWeight[s]) * q * q.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(a);
+  const double mean = a.trace() / 3.0;
+  Eigen::Vector3d scale, inverse;
+  for (int k = 0; k < 3; ++k) {
+    const double spread = eig.eigenvalues()(k);
+    scale(k) = spread * kMaxShapeScale > mean ? mean / spread : kMaxShapeScale;
+    inverse(k) = spread > 0.0 ? 1.0 / spread : 0.0;
+  }
+  const Eigen::Matrix3d& e = eig.eigenvectors();
+  const Eigen::Matrix3d keep = Eigen::Matrix3d::Identity() - e * scale.asDiagonal() * e.transpose();
+  const Eigen::Matrix3d invA = e * inverse.asDiagonal() * e.transpose();
+  const std::array<float, 9>& m = cs.invAqq[c];  // the fit's, column-major
+  Eigen::Matrix3d invAqq;
+  invAqq << m[0], m[3], m[6], m[1], m[4], m[7], m[2], m[5], m[8];
+  for (uint32_t s = cs.offsets[c]; s < cs.offsets[c + 1]; ++s) {
+    const Eigen::Vector3d q = toEigen(cs.memberRestOffset[s]);
+    const Eigen::Vector3d d = keep * q;
+    out.shapeRest[s] = toVec3f(q - d);
+    out.shapeMoment[s] = toVec3f(invAqq * d);
+    const double h = 1.0 - double(cs.memberWeight[s]) * q.dot(invA * d);
+    out.gain[s] = float(1.0 / std::max(h, 1.0));
+  }
+  return a.trace();
 }
 
 }  // namespace
@@ -26,18 +64,23 @@ void prepareCompliance(const ClusterSet& cs, const std::vector<float>& mass, con
       if (cs.valid[c])
         for (uint32_t s = cs.offsets[c]; s < cs.offsets[c + 1]; ++s) ++out.count[cs.memberVertex[s]];
     out.beta.assign(cs.size(), 0.0f);
+    out.shapeRest = cs.memberRestOffset;
+    out.shapeMoment.assign(cs.memberCount(), Vec3f{});
+    out.gain.assign(cs.memberCount(), 1.0f);
+    out.step.assign(cs.memberCount(), -1.0f);
     // beta = alpha / (k dt^2) with k = 3 E V / tr(A), V = share / density.
     const double scale = in.alpha * in.density / (3.0 * in.youngs * in.dt * in.dt);
     for (uint32_t c = 0; c < cs.size(); ++c) {
       if (!cs.valid[c]) continue;
-      double trA = 0.0, share = 0.0;
+      double share = 0.0;
       for (uint32_t s = cs.offsets[c]; s < cs.offsets[c + 1]; ++s) {
         const uint32_t v = cs.memberVertex[s];
-        const Vec3d q = cs.memberRestOffset[s].cast<double>();
-        trA += double(cs.memberWeight[s]) * dot(q, q);
         share += double(mass[v]) / double(out.count[v]);
       }
+      const double trA = shapeOffsets(cs, c, out);
       out.beta[c] = share > 0.0 ? float(std::min(scale * trA / share, double(kMaxBeta))) : 0.0f;
+      for (uint32_t s = cs.offsets[c]; s < cs.offsets[c + 1]; ++s)
+        out.step[s] = -out.gain[s] / (1.0f + out.gain[s] * out.beta[c]);
     }
     out.buildId = cs.buildId;
     out.clusters = cs.size();

@@ -3,26 +3,45 @@
 // Chentanez 2016, "XPBD: position-based simulation of compliant constrained
 // dynamics", applied to a cluster's goals).
 //
-// Cluster c is a spring towards its goals, with the energy
-//   U_c = k_c / 2 * sum_i w_i |x_i - g_i|^2,
-// w_i the member's weight in the fit (its vertex mass m_i for the
-// Gauss-Seidel sweeps, m_i over its cluster count for Jacobi) and
-// g_i = R q_i + c its goal. Under a small strain e the deviation is e q_i,
-// so U_c = k_c / 2 * e : (e A_c) with A_c = sum w_i q_i q_i^T; for an
-// isotropic spread (A_c = tr(A_c) / 3 I) that is the energy mu |e|^2 V_c of
-// a material with shear modulus mu and no Poisson effect (nu = 0, E = 2 mu)
-// when
-//   k_c = 6 mu V_c / tr(A_c) = 3 E V_c / tr(A_c),
-// V_c the cluster's share of the volume: each member gives its vertex's
-// volume m_i / density divided by the number of clusters that hold it, so
-// the shares of all clusters add up to the body's volume.
+// The energy of cluster c. With A_c = sum w_i q_i q_i^T (w_i the member's
+// weight in the fit: its vertex mass m_i for the Gauss-Seidel sweeps, m_i
+// over its cluster count for Jacobi), F = Apq A_c^-1 the fitted
+// deformation and R the rotation nearest F,
+//   U_c = k_c / 2 [ sum w_i |x_i - c - F q_i|^2 + tr(A_c) / 3 |F - R|^2 ],
+//   k_c = 3 E V_c / tr(A_c):
+// the shape-matching penalty on what is not affine, plus, for the affine
+// part, E V_c / 2 |F - R|^2, the energy of the cluster's volume under a
+// uniform strain in a material of Young's modulus E with no Poisson effect,
+// the same in every direction whatever the cluster's shape. V_c is the
+// cluster's share of the volume: each member gives its vertex's volume
+// m_i / density divided by the number of clusters that hold it, so the
+// shares add up to the body's volume.
+//
+// Why not the thesis's goals R q + c alone (U = k / 2 sum w |x - R q - c|^2,
+// the first version of this model): under a small strain e their energy is
+// k / 2 e : (e A_c), a material's only where A_c is isotropic. A cluster
+// thin along n (one layer of a face, an edge) is soft along n, by
+// A_nn / (tr(A_c) / 3), and the strain gathers there: on the coarse TetGen
+// bar the clusters on the held face read 1.475 where the bar reads 1.34,
+// and the bar tore at its grips.
+//
+// The goals that give U_c the gradient k_c w_i (x_i - g_i):
+//   g_i = c + F q_i - (F - R) M_c q_i = c + R (q_i - d_i) + F d_i,
+// M_c = tr(A_c) / 3 A_c^-1, d_i = q_i - M_c q_i (sim/shape_match.hpp,
+// MemberGoals); an isotropic A_c gives d = 0, the thesis's goals. M_c's
+// eigenvalues are held to at most kMaxShapeScale: along a nearly flat
+// direction F is measured poorly, and that direction stays softer.
 //
 // In one step, each fit of cluster c moves its free members by
-//   dx_i = -(x_i - g_i + b_i L_i) / (1 + b_i),  L_i += dx_i,
+//   dx_i = -(x_i - g_i + b_i L_i) / (h_i + b_i),  L_i += dx_i,
 // with b_i = beta_c m_i / w_i, beta_c = alpha / (k_c dt^2), and L_i the
 // correction c has given member i so far this step (XPBD's multiplier over
-// the mass). The sweeps converge to the implicit step of those springs,
-// whatever their order or count: a member ends -b_i L_i from its goal.
+// the mass). h_i = max(1, 1 - w_i q_i^T A_c^-1 d_i) is how far the goal
+// moves away as the member moves (the centroid's and the rotation's share
+// left out, as the thesis's update leaves them out): above 1 where M_c
+// stiffens a thin direction, and a step of 1 there would overshoot. The
+// sweeps converge to the implicit step of those springs, whatever their
+// order or count: a member ends -b_i L_i from its goal.
 // alpha: the update takes alpha (p - x) / dt into the velocity (thesis eq.
 // 4.16), so a spring of alpha k would carry the loads; beta_c = alpha /
 // (k_c dt^2) makes it k_c for any alpha. beta_c = 0 is the thesis's update
@@ -35,11 +54,16 @@
 
 #include "core/mat3.hpp"
 #include "sim/clusters.hpp"
+#include "sim/sweeps.hpp"
 
 namespace csmfrac {
 
 struct ClusterCompliance {
   std::vector<float> beta;      // per cluster: alpha / (k_c dt^2); empty: every cluster rigid
+  std::vector<Vec3f> shapeRest;    // per member slot: q_i - d_i, d_i = q_i - M_c q_i
+  std::vector<Vec3f> shapeMoment;  // per member slot: Aqq^-1 d_i (MemberGoals)
+  std::vector<float> gain;         // per member slot: 1 / h_i
+  std::vector<float> step;         // per member slot: -1 / (h_i + beta_c), the Gauss-Seidel sweeps' dx per residual
   std::vector<Vec3f> lambda;    // per member slot: L_i, zeroed at every step's start
   std::vector<uint32_t> count;  // per vertex: valid clusters holding it (scratch)
   // What beta was computed for: rebuilt when clusters or masses change.
@@ -48,6 +72,11 @@ struct ClusterCompliance {
   double youngs = 0.0, density = 0.0, dt = 0.0, alpha = 0.0;
   bool enabled() const { return !beta.empty(); }
 };
+
+// The most M_c (above) may stiffen a thin direction of a cluster: up to
+// the mean spread tr(A_c) / 3 when its own spread is at least a third of
+// that.
+inline constexpr double kMaxShapeScale = 3.0;
 
 // The most beta may be: a modulus so small (below 1 Pa, which the scene
 // reader refuses) that it would be infinite in float is held here.
@@ -60,11 +89,22 @@ struct ComplianceInputs {
   double alpha = 1.0;    // material.alpha
 };
 
-// beta of every valid cluster of `cs` from the vertex masses `mass`;
-// recomputed only when the clusters, the masses or the inputs changed.
+// beta and the shape offsets of every valid cluster of `cs` from the vertex
+// masses `mass`; recomputed only when the clusters, the masses or the inputs changed.
 // youngs = 0 empties it. Also zeroes lambda (sized to the member slots)
 // for the step about to run.
 void prepareCompliance(const ClusterSet& cs, const std::vector<float>& mass, const ComplianceInputs& in,
                        ClusterCompliance& out);
+
+// Points the sweeps at `c` (prepared for this step): beta, L and the shape
+// offsets. A compliance that is not enabled leaves them null.
+inline void useCompliance(SweepParams& params, ClusterCompliance& c) {
+  if (!c.enabled()) return;
+  params.beta = c.beta.data();
+  params.lambda = c.lambda.data();
+  params.shape = {c.shapeRest.data(), c.shapeMoment.data()};
+  params.shapeGain = c.gain.data();
+  params.shapeStep = c.step.data();
+}
 
 }  // namespace csmfrac

@@ -14,6 +14,7 @@
 #include "core/simd4.hpp"
 #include "core/sym_eigen3.hpp"
 #include "sim/clusters.hpp"
+#include "sim/sweeps.hpp"
 
 namespace csmfrac {
 
@@ -62,24 +63,33 @@ inline void fitMoments(const ClusterSet& cs, uint32_t c, const Vec3f* p, Cluster
 }
 
 // Rotation of a cluster fitted for the first time: from the quaternion of
-// Apq, with up to coldIterations updates; it is warm from then on.
-inline void coldRotation(ClusterSet& cs, uint32_t c, ClusterFit& fit, int coldIterations) {
-  Quatf rot = coldStartRotation(fit.apq);
-  extractRotation(fit.apq, rot, coldIterations);
+// `source` (rotationSource), with up to coldIterations updates; it is warm
+// from then on.
+[[gnu::noinline]] inline void coldRotation(ClusterSet& cs, uint32_t c, ClusterFit& fit, int coldIterations,
+                                           const Mat3f& source) {
+  Quatf rot = coldStartRotation(source);
+  extractRotation(source, rot, coldIterations);
   cs.rotationWarm[c] = 1;
   cs.rotation[c] = storeQuat(rot);
   fit.rotation = rot.toMatrix();
+}
+
+// The matrix whose rotation a fit takes: Apq (thesis eq. 4.7), or with
+// `deformation` F = Apq Aqq^-1, the rotation nearest the fitted deformation
+// (the compliant sweeps, sim/compliance.hpp).
+inline Mat3f rotationSource(const ClusterSet& cs, uint32_t c, const ClusterFit& fit, bool deformation) {
+  return deformation ? fit.apq * loadMat(cs.invAqq[c]) : fit.apq;
 }
 
 // Fits cluster c to the working positions p and updates its warm start;
 // with holdRotation (see holdsRotation below), a warm cluster keeps its
 // last rotation.
 inline ClusterFit fitCluster(ClusterSet& cs, uint32_t c, const Vec3f* p, int warmIterations, int coldIterations,
-                             bool holdRotation = false) {
+                             bool holdRotation = false, bool deformation = false) {
   ClusterFit fit;
   fitMoments(cs, c, p, fit);
   if (!cs.rotationWarm[c]) {
-    coldRotation(cs, c, fit, coldIterations);
+    coldRotation(cs, c, fit, coldIterations, rotationSource(cs, c, fit, deformation));
     return fit;
   }
   if (holdRotation) {
@@ -87,7 +97,10 @@ inline ClusterFit fitCluster(ClusterSet& cs, uint32_t c, const Vec3f* p, int war
     return fit;
   }
   Quatf rot = loadQuat(cs.rotation[c]);
-  extractRotation(fit.apq, rot, warmIterations);
+  if (deformation)
+    extractRotation(rotationSource(cs, c, fit, true), rot, warmIterations);
+  else
+    extractRotation(fit.apq, rot, warmIterations);
   cs.rotation[c] = storeQuat(rot);
   fit.rotation = rot.toMatrix();
   return fit;
@@ -110,9 +123,11 @@ inline bool holdsRotation(bool compliant, int iteration) {
 // fitCluster for clusters ids[0 .. count), count <= kRotationBatch, with
 // the warm rotations extracted side by side (bit-identical to one by one).
 inline void fitClusterBatch(ClusterSet& cs, const uint32_t* ids, int count, const Vec3f* p, int warmIterations,
-                            int coldIterations, ClusterFit* fits, bool holdRotation = false) {
+                            int coldIterations, ClusterFit* fits, bool holdRotation = false,
+                            bool deformation = false) {
   if (holdRotation) {
-    for (int i = 0; i < count; ++i) fits[i] = fitCluster(cs, ids[i], p, warmIterations, coldIterations, true);
+    for (int i = 0; i < count; ++i)
+      fits[i] = fitCluster(cs, ids[i], p, warmIterations, coldIterations, true, deformation);
     return;
   }
   Mat3f apq[kRotationBatch];
@@ -123,10 +138,10 @@ inline void fitClusterBatch(ClusterSet& cs, const uint32_t* ids, int count, cons
     const uint32_t c = ids[i];
     fitMoments(cs, c, p, fits[i]);
     if (!cs.rotationWarm[c]) {
-      coldRotation(cs, c, fits[i], coldIterations);
+      coldRotation(cs, c, fits[i], coldIterations, rotationSource(cs, c, fits[i], deformation));
       continue;
     }
-    apq[n] = fits[i].apq;
+    apq[n] = rotationSource(cs, c, fits[i], deformation);
     rot[n] = loadQuat(cs.rotation[c]);
     lane[n++] = i;
   }
@@ -160,30 +175,55 @@ inline void writeGoals(const ClusterSet& cs, uint32_t c, const ClusterFit& fit, 
   }
 }
 
+// The goals of cluster c's members: R q + c, or, for the compliant sweeps
+// with the shape offsets (sim/compliance.hpp), c + R (q - d) + F d with
+// F = Apq Aqq^-1, computed as c + R qr + Apq e from the slots' qr = q - d
+// and e = Aqq^-1 d (so that no fit needs F for its goals).
+struct MemberGoals {
+  simd::Cols r, a;
+  simd::f4 t;
+  const Vec3f* q;  // q, or qr with the shape offsets
+  const Vec3f* e;  // null: R q + c
+  MemberGoals(const ClusterSet& cs, const ClusterFit& fit, const ShapeOffsets& shape)
+      : r{simd::load3(fit.rotation.c0), simd::load3(fit.rotation.c1), simd::load3(fit.rotation.c2)},
+        a{simd::load3(fit.apq.c0), simd::load3(fit.apq.c1), simd::load3(fit.apq.c2)},
+        t(simd::load3(fit.centroid)),
+        q(shape.rest ? shape.rest : cs.memberRestOffset.data()),
+        e(shape.rest ? shape.moment : nullptr) {}
+  simd::f4 operator()(uint32_t s) const {
+    const simd::f4 g = simd::transform(r, q[s], t);
+    return e ? g + simd::transform(a, e[s], simd::splat(0.0f)) : g;
+  }
+};
+
 // The compliant write-back (sim/compliance.hpp): every free member moves
-// dx = -(x - g + beta L) / (1 + beta) towards its goal g, and L += dx.
+// dx = -(x - g + beta L) / (h + beta) towards its goal g (MemberGoals with
+// the shape offsets), and L += dx; step[s] holds -1 / (h + beta) for the
+// Gauss-Seidel sweeps (ClusterCompliance::step).
 inline void writeGoalsCompliant(const ClusterSet& cs, uint32_t c, const ClusterFit& fit, Vec3f* pos, const uint8_t* pin,
-                                float beta, Vec3f* lambda) {
+                                const SweepParams& params) {
   const uint32_t* vid = cs.memberVertex.data();
-  const Vec3f* q = cs.memberRestOffset.data();
-  const simd::Cols r{simd::load3(fit.rotation.c0), simd::load3(fit.rotation.c1), simd::load3(fit.rotation.c2)};
-  const simd::f4 t = simd::load3(fit.centroid);
-  const simd::f4 b = simd::splat(beta), k = simd::splat(-1.0f / (1.0f + beta));
+  const MemberGoals goal(cs, fit, params.shape);
+  const simd::f4 b = simd::splat(params.beta[c]);
+  const float* step = params.shapeStep;
+  Vec3f* lambda = params.lambda;
   for (uint32_t s = cs.offsets[c]; s < cs.offsets[c + 1]; ++s) {
     const uint32_t v = vid[s];
     if (pin[v]) continue;
     const simd::f4 x = simd::load3(pos[v]), l = simd::load3(lambda[s]);
-    const simd::f4 dx = ((x - simd::transform(r, q[s], t)) + l * b) * k;
+    const simd::f4 dx = ((x - goal(s)) + l * b) * step[s];
     simd::store3(pos[v], x + dx);
     simd::store3(lambda[s], l + dx);
   }
 }
 
-// Gauss-Seidel's write-back of cluster c, rigid or compliant.
+// Gauss-Seidel's write-back of cluster c: rigid (the thesis's) or compliant
+// (fitted with `deformation`).
+template <bool Compliant>
 inline void writeBack(const ClusterSet& cs, uint32_t c, const ClusterFit& fit, Vec3f* pos, const uint8_t* pin,
-                      const float* beta, Vec3f* lambda) {
-  if (beta)
-    writeGoalsCompliant(cs, c, fit, pos, pin, beta[c], lambda);
+                      const SweepParams& params) {
+  if constexpr (Compliant)
+    writeGoalsCompliant(cs, c, fit, pos, pin, params);
   else
     writeGoals(cs, c, fit, pos, pin);
 }

@@ -12,10 +12,11 @@ void analyzeClusters(ClusterSet& cs, const std::vector<Vec3f>& p, const SweepPar
   const int64_t blocks = (nc + kRotationBatch - 1) / kRotationBatch;
   const int threads = sweepThreads(params, nc, kJacobiClustersPerThread);
   auto block = [&](int64_t b) {
-    uint32_t ids[kRotationBatch];
+    uint32_t ids[kRotationBatch] = {};
     const int count = validClustersOfBlock(cs, b, ids);
     ClusterFit fits[kRotationBatch];
-    fitClusterBatch(cs, ids, count, p.data(), params.warmRotationIterations, params.coldRotationIterations, fits);
+    fitClusterBatch(cs, ids, count, p.data(), params.warmRotationIterations, params.coldRotationIterations, fits,
+                    false, params.beta != nullptr);
     for (int i = 0; i < count; ++i) analyzeStretch(cs, ids[i], fits[i]);
   };
   if (threads == 1) {

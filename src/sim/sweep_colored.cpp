@@ -69,25 +69,36 @@ __attribute__((target_clones("avx2", "default"))) void sweepColoredGaussSeidel(C
   const int threads = sweepThreads(params, int64_t(placed), kColoredClustersPerThread);
   const int iterations = params.iterations;
   const int warm = params.warmRotationIterations, cold = params.coldRotationIterations;
-  const float* beta = params.beta;
-  Vec3f* lambda = params.lambda;
   // Clusters group[first .. first + 8) of one colour, side by side.
-  auto block = [&](const std::vector<uint32_t>& group, std::size_t first, bool held) {
+  auto block = [&]<bool Compliant>(const std::vector<uint32_t>& group, std::size_t first, bool held) {
     const int count = int(std::min<std::size_t>(kRotationBatch, group.size() - first));
     ClusterFit fits[kRotationBatch];
-    fitClusterBatch(cs, group.data() + first, count, pos, warm, cold, fits, held);
-    for (int i = 0; i < count; ++i) writeBack(cs, group[first + std::size_t(i)], fits[i], pos, pin, beta, lambda);
+    fitClusterBatch(cs, group.data() + first, count, pos, warm, cold, fits, held, Compliant);
+    for (int i = 0; i < count; ++i) writeBack<Compliant>(cs, group[first + std::size_t(i)], fits[i], pos, pin, params);
   };
-  auto overflow = [&](bool held) {
-    for (uint32_t c : coloring.overflow) writeBack(cs, c, fitCluster(cs, c, pos, warm, cold, held), pos, pin, beta, lambda);
+  auto overflow = [&]<bool Compliant>(bool held) {
+    for (uint32_t c : coloring.overflow)
+      writeBack<Compliant>(cs, c, fitCluster(cs, c, pos, warm, cold, held, Compliant), pos, pin, params);
   };
-  const bool compliant = beta != nullptr;
+  auto blockOf = [&](const std::vector<uint32_t>& group, std::size_t first, bool held) {
+    if (params.beta)
+      block.template operator()<true>(group, first, held);
+    else
+      block.template operator()<false>(group, first, held);
+  };
+  auto overflowOf = [&](bool held) {
+    if (params.beta)
+      overflow.template operator()<true>(held);
+    else
+      overflow.template operator()<false>(held);
+  };
+  const bool compliant = params.beta != nullptr;
   if (threads == 1) {  // no parallel region: on a small mesh its constructs cost as much as the sweep
     for (int it = 0; it < iterations; ++it) {
       const bool held = holdsRotation(compliant, it);
       for (const std::vector<uint32_t>& group : coloring.groups)
-        for (std::size_t first = 0; first < group.size(); first += kRotationBatch) block(group, first, held);
-      overflow(held);
+        for (std::size_t first = 0; first < group.size(); first += kRotationBatch) blockOf(group, first, held);
+      overflowOf(held);
     }
     if (params.analyze) analyzeClusters(cs, p, params);
     return;
@@ -98,11 +109,11 @@ __attribute__((target_clones("avx2", "default"))) void sweepColoredGaussSeidel(C
       const int64_t blocks = (int64_t(group.size()) + kRotationBatch - 1) / kRotationBatch;
       if (blocks == 0) continue;
 #pragma omp for schedule(static)
-      for (int64_t b = 0; b < blocks; ++b) block(group, std::size_t(b) * kRotationBatch, holdsRotation(compliant, it));
+      for (int64_t b = 0; b < blocks; ++b) blockOf(group, std::size_t(b) * kRotationBatch, holdsRotation(compliant, it));
       // (implicit barrier: a colour is done before the next one reads its goals)
     }
 #pragma omp single
-    overflow(holdsRotation(compliant, it));
+    overflowOf(holdsRotation(compliant, it));
   }
   if (params.analyze) analyzeClusters(cs, p, params);
 }

@@ -7,27 +7,38 @@
 
 namespace csmfrac {
 
-__attribute__((target_clones("avx2", "default"))) void sweepGaussSeidel(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_t>& pinned,
-                      const SweepParams& params) {
-  const uint32_t n = uint32_t(cs.size());
-  Vec3f* pos = p.data();
-  const uint8_t* pin = pinned.data();
+namespace {
+
+// The sweeps proper, rigid or compliant (inlined into both clones below).
+template <bool Compliant>
+[[gnu::always_inline]] inline void gaussSeidelIterations(ClusterSet& cs, Vec3f* pos, const uint8_t* pin, const SweepParams& params) {
   // Clusters in the order of their centre vertices, which is the order
   // buildClusters makes them in; clusters rebuilt after a cut are appended
   // to the arrays but keep their centre's place in the sweep (the order
   // changes how a Gauss-Seidel sweep converges, so it must not depend on
   // which clusters were rebuilt when).
   const std::vector<uint32_t>& byVertex = cs.clusterOfVertex;
-  const uint32_t count = byVertex.empty() ? n : uint32_t(byVertex.size());
+  const uint32_t count = byVertex.empty() ? uint32_t(cs.size()) : uint32_t(byVertex.size());
   for (int it = 0; it < params.iterations; ++it) {
-    const bool held = holdsRotation(params.beta != nullptr, it);
+    const bool held = holdsRotation(Compliant, it);
     for (uint32_t i = 0; i < count; ++i) {
       const uint32_t c = byVertex.empty() ? i : byVertex[i];
       if (c == kInvalidIndex || !cs.valid[c]) continue;
-      ClusterFit fit = fitCluster(cs, c, pos, params.warmRotationIterations, params.coldRotationIterations, held);
-      writeBack(cs, c, fit, pos, pin, params.beta, params.lambda);
+      const ClusterFit fit =
+          fitCluster(cs, c, pos, params.warmRotationIterations, params.coldRotationIterations, held, Compliant);
+      writeBack<Compliant>(cs, c, fit, pos, pin, params);
     }
   }
+}
+
+}  // namespace
+
+__attribute__((target_clones("avx2", "default"))) void sweepGaussSeidel(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_t>& pinned,
+                      const SweepParams& params) {
+  if (params.beta)
+    gaussSeidelIterations<true>(cs, p.data(), pinned.data(), params);
+  else
+    gaussSeidelIterations<false>(cs, p.data(), pinned.data(), params);
   if (params.analyze) analyzeClusters(cs, p, params);
 }
 

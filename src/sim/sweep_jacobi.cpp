@@ -28,17 +28,15 @@ namespace {
 // rotation_batch.hpp), then the goals of every member in slot order
 // (contiguous, so the gather reads one Vec3f per slot).
 void fitBlock(ClusterSet& cs, int64_t block, const Vec3f* pos, const SweepParams& params, Vec3f* goal, bool held) {
-  uint32_t ids[kRotationBatch];
+  uint32_t ids[kRotationBatch] = {};
   const int count = validClustersOfBlock(cs, block, ids);
   ClusterFit fits[kRotationBatch];
-  fitClusterBatch(cs, ids, count, pos, params.warmRotationIterations, params.coldRotationIterations, fits, held);
-  const Vec3f* q = cs.memberRestOffset.data();
+  fitClusterBatch(cs, ids, count, pos, params.warmRotationIterations, params.coldRotationIterations, fits, held,
+                  params.beta != nullptr);
   for (int i = 0; i < count; ++i) {
     const uint32_t c = ids[i];
-    const simd::Cols r{simd::load3(fits[i].rotation.c0), simd::load3(fits[i].rotation.c1),
-                       simd::load3(fits[i].rotation.c2)};
-    const simd::f4 t = simd::load3(fits[i].centroid);
-    for (uint32_t s = cs.offsets[c]; s < cs.offsets[c + 1]; ++s) simd::store3(goal[s], simd::transform(r, q[s], t));
+    const MemberGoals goals(cs, fits[i], params.beta ? params.shape : ShapeOffsets{});
+    for (uint32_t s = cs.offsets[c]; s < cs.offsets[c + 1]; ++s) simd::store3(goal[s], goals(s));
   }
 }
 
@@ -60,10 +58,11 @@ void chebyshevOmegas(float rho, int iterations, std::vector<float>& omega) {
 // the compliant one (the Gauss-Seidel sweeps' too).
 struct CompliantGather {
   const float* beta = nullptr;
+  const float* gain = nullptr;  // 1 / h per slot (sim/compliance.hpp)
   const uint32_t* slotCluster = nullptr;
   Vec3f* lambdas[3] = {nullptr, nullptr, nullptr};
 
-  // Every cluster of the vertex at x proposes dx = -(x - g + b L) / (1 + b),
+  // Every cluster of the vertex at x proposes dx = -(x - g + b L) / (h + b),
   // b = beta m / w = beta n (a Jacobi member weighs m over its n clusters);
   // the vertex moves by their mean, each slot's L by its dx over n.
   simd::f4 step(simd::f4 x, const Vec3f* goal, const uint32_t* first, const uint32_t* end, int it, int ring,
@@ -78,7 +77,8 @@ struct CompliantGather {
       const uint32_t s = *k;
       const float b = std::min(beta[slotCluster[s]] * count, kMaxBeta);
       const simd::f4 l = simd::load3(lamIn[s]);
-      const simd::f4 dx = ((x - simd::load3(goal[s])) + l * b) * (-1.0f / (1.0f + b));
+      const float h = gain ? gain[s] : 1.0f;
+      const simd::f4 dx = ((x - simd::load3(goal[s])) + l * b) * (-h / (1.0f + h * b));
       const simd::f4 next = l + dx * share;
       if (omega == 1.0f) {
         simd::store3(lamOut[s], next);
@@ -99,6 +99,7 @@ CompliantGather compliantGather(const ClusterSet& cs, const SweepParams& params,
   scratch.lambdaNext.assign(cs.memberCount(), Vec3f{});
   scratch.lambdaBefore.assign(accelerated ? cs.memberCount() : 0, Vec3f{});
   g.beta = params.beta;
+  g.gain = params.shapeGain;
   g.slotCluster = cs.memberCluster.data();
   g.lambdas[0] = params.lambda;
   g.lambdas[1] = scratch.lambdaNext.data();

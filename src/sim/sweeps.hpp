@@ -19,6 +19,13 @@ namespace csmfrac {
 inline constexpr int kJacobiClustersPerThread = 1024;
 inline constexpr int kColoredClustersPerThread = 4096;
 
+// The compliant goals' per-slot data (sim/compliance.hpp, MemberGoals):
+// qr = q - d and e = Aqq^-1 d; null: the thesis's goals R q + c.
+struct ShapeOffsets {
+  const Vec3f* rest = nullptr;
+  const Vec3f* moment = nullptr;
+};
+
 struct SweepParams {
   int iterations = 1;
   // Caps on rotation updates per cluster fit: warm (from the cluster's last
@@ -40,6 +47,9 @@ struct SweepParams {
   // members onto their goals (the thesis's rigid update).
   const float* beta = nullptr;
   Vec3f* lambda = nullptr;
+  ShapeOffsets shape;                // with beta (sim/compliance.hpp)
+  const float* shapeGain = nullptr;  // per member slot, 1 / h (Jacobi)
+  const float* shapeStep = nullptr;  // per member slot, -1 / (h + beta) (Gauss-Seidel)
 };
 
 // Threads a parallel sweep starts for `work` clusters: params.threads, but

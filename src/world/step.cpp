@@ -112,10 +112,7 @@ void World::State::stageSweeps() {
   params.threads = settings.solver.threads;
   // Below 1 in float too (at 1 the weight would stay at 2, undamped).
   params.chebyshevRho = float(std::clamp(settings.solver.chebyshevRho, 0.0, 0.99999));
-  if (sim.compliance.enabled()) {
-    params.beta = sim.compliance.beta.data();
-    params.lambda = sim.compliance.lambda.data();
-  }
+  useCompliance(params, sim.compliance);
   const std::vector<uint8_t>& pinned = sim.vertices.pinned;
   switch (settings.solver.sweep) {
     case SweepType::GaussSeidel: sweepGaussSeidel(sim.clusters, sim.work, pinned, params); break;

@@ -9,7 +9,11 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Eigenvalues>
+
 #include "csmfrac/error.hpp"
+#include "csmfrac/run.hpp"
+#include "csmfrac/scene.hpp"
 #include "csmfrac/world.hpp"
 #include "mesh/adjacency.hpp"
 #include "sim/clusters.hpp"
@@ -60,26 +64,34 @@ double tipSag(SweepType sweep, int iterations, double youngs) {
 
 // Euler-Bernoulli: a cantilever under its own weight sags
 // rho g A L^4 / (8 E I) at its tip, I = side^4 / 12: 0.368 m at 4 MPa.
-// Measured at 100 Gauss-Seidel iterations: 0.358 m (and 0.075 m with the
-// thesis's rigid update, which is the iteration count's stiffness).
+// Measured at 100 Gauss-Seidel iterations: 0.312 m, 15% short: this grid
+// has 4 cells across the section and bends stiffer than the continuum
+// (40 x 8 x 8 cells sag 0.358 m at 600 iterations,
+// docs/fracture-quality.md); the thesis's rigid update gives 0.075 m, the
+// iteration count's stiffness. The first version of the modulus, with the
+// thesis's goals (an anisotropic material, see sim/compliance.hpp), gave
+// 0.358 m here but stretched 11% too far under a force.
 TEST(Compliance, CantileverSagsAsBeamTheorySays) {
   const double area = kSide * kSide, inertia = std::pow(kSide, 4) / 12.0;
   const double theory = kDensity * 9.81 * area * std::pow(kLength, 4) / (8.0 * kYoungs * inertia);
   const double sag = tipSag(SweepType::GaussSeidel, 100, kYoungs);
   test::measured("beam theory sag", theory);
   test::measured("Gauss-Seidel sag at 4 MPa", sag);
-  EXPECT_NEAR(sag, theory, 0.05 * theory);
-  // Three times as stiff sags a third as far (0.121 m measured at 300
-  // iterations, which 12 MPa needs to converge; theory 0.123).
+  EXPECT_GT(sag, 0.8 * theory);
+  EXPECT_LT(sag, theory);
+  // Three times as stiff sags a third as far (0.105 m measured at 300
+  // iterations, which 12 MPa needs to converge; 0.328 m at 4 MPa and 300).
+  const double sag300 = tipSag(SweepType::GaussSeidel, 300, kYoungs);
   const double stiffer = tipSag(SweepType::GaussSeidel, 300, 3.0 * kYoungs);
   test::measured("Gauss-Seidel sag at 12 MPa", stiffer);
-  EXPECT_NEAR(stiffer, theory / 3.0, 0.05 * theory / 3.0);
+  EXPECT_NEAR(stiffer, sag300 / 3.0, 0.05 * sag300 / 3.0);
 }
 
 // Once converged, the material does not depend on the iteration count or
-// the sweep. Measured at 4 MPa: Gauss-Seidel 0.358 m at 100 iterations and
-// 0.367 at 300; coloured 0.355; Chebyshev Jacobi 0.346. The rigid update
-// at 100 / 300 iterations: 0.075 / 0.025 m (Gauss-Seidel), 0.053 m (Jacobi).
+// the sweep. Measured at 4 MPa: Gauss-Seidel 0.312 m at 100 iterations and
+// 0.328 at 300 (0.327 at 1000); coloured 0.313; Chebyshev Jacobi 0.310.
+// The rigid update at 100 / 300 iterations: 0.075 / 0.025 m
+// (Gauss-Seidel), 0.053 m (Jacobi).
 TEST(Compliance, StiffnessIsTheModulusNotTheIterationsOrTheSweep) {
   const double gs = tipSag(SweepType::GaussSeidel, 100, kYoungs);
   const double gs300 = tipSag(SweepType::GaussSeidel, 300, kYoungs);
@@ -89,9 +101,9 @@ TEST(Compliance, StiffnessIsTheModulusNotTheIterationsOrTheSweep) {
   test::measured("sag GS 300", gs300);
   test::measured("sag coloured 100", colored);
   test::measured("sag Jacobi 100", jacobi);
-  EXPECT_NEAR(gs300, gs, 0.05 * gs);
-  EXPECT_NEAR(colored, gs, 0.05 * gs);
-  EXPECT_NEAR(jacobi, gs, 0.06 * gs);
+  EXPECT_NEAR(gs300, gs, 0.07 * gs);
+  EXPECT_NEAR(colored, gs, 0.03 * gs);
+  EXPECT_NEAR(jacobi, gs, 0.03 * gs);
   // The rigid update's stiffness is its iteration count's: three times the
   // sweeps, a third of the sag.
   const double rigid = tipSag(SweepType::GaussSeidel, 100, 0.0);
@@ -122,11 +134,12 @@ double stretchUnderForce(double youngs, double force, SweepType sweep = SweepTyp
   return settledMean(world, [&] { return meanX(mid); });
 }
 
-// Measured at 10% strain: 0.211 m against 0.19 (the ends and the grid's
-// 1-rings make the bar a little softer than the continuum); alpha 0.5
-// 0.214, coloured 0.213, Jacobi 0.220 (its goals weigh members by mass
-// over cluster count, so its state differs a little); the rigid update:
-// 0.004 m (the material is as stiff as its 100 sweeps make it).
+// Measured at 10% strain: 0.189 m against 0.19; alpha 0.5 0.181 (not quite
+// converged at 100 iterations), coloured 0.188, Jacobi 0.190; the rigid
+// update: 0.004 m (the material is as stiff as its 100 sweeps make it).
+// The first version of the modulus (the thesis's goals, an anisotropic
+// material) stretched 0.211 m: this grid's clusters on the faces and edges
+// are long along the bar and were soft along it.
 TEST(Compliance, AForceStretchesABarByFLOverEA) {
   const double area = kSide * kSide, force = 0.1 * kYoungs * area;  // 10% strain
   const double expected = force * 1.9 / (kYoungs * area);            // 0.19 m at x = 1.9
@@ -134,7 +147,7 @@ TEST(Compliance, AForceStretchesABarByFLOverEA) {
   const double rigid = stretchUnderForce(0.0, force);
   test::measured("stretch at x = 1.9 under 0.1 E A", stretch);
   test::measured("the same, rigid update", rigid);
-  EXPECT_NEAR(stretch, expected, 0.15 * expected);
+  EXPECT_NEAR(stretch, expected, 0.04 * expected);
   EXPECT_LT(rigid, 0.25 * expected);
   // Twice the force, twice the stretch (linear in F).
   EXPECT_NEAR(stretchUnderForce(kYoungs, 2.0 * force), 2.0 * stretch, 0.1 * stretch);
@@ -145,9 +158,9 @@ TEST(Compliance, AForceStretchesABarByFLOverEA) {
   test::measured("alpha 0.5", softAlpha);
   test::measured("coloured", colored);
   test::measured("Jacobi", jacobi);
-  EXPECT_NEAR(softAlpha, stretch, 0.05 * stretch);
-  EXPECT_NEAR(colored, stretch, 0.05 * stretch);
-  EXPECT_NEAR(jacobi, stretch, 0.08 * stretch);  // 4.3% measured
+  EXPECT_NEAR(softAlpha, stretch, 0.07 * stretch);  // 4.1% measured
+  EXPECT_NEAR(colored, stretch, 0.03 * stretch);
+  EXPECT_NEAR(jacobi, stretch, 0.03 * stretch);
 }
 
 // beta = alpha rho tr(A) / (3 E dt^2 V), V the cluster's share of the
@@ -182,6 +195,80 @@ TEST(Compliance, BetaFollowsTheModulusAndTheClusterShape) {
   EXPECT_NEAR(shares, 1.0, 1e-6);
 }
 
+// The shape offsets make every cluster's affine energy isotropic: with
+// M q = q - d, M A = sum w (q - d) q^T is tr(A) / 3 I, save along a
+// direction whose spread is under a third of the mean, which M stiffens by
+// kMaxShapeScale only; and no gain is above 1. The cells are long along x,
+// so the 1-rings are not isotropic (16 of the 45 are within the limit, 29
+// past it).
+TEST(Compliance, ShapeOffsetsMakeTheAffineEnergyIsotropic) {
+  TetMesh mesh = test::gridBox({0, 0, 0}, {2.0, 0.6, 0.6}, 4, 2, 2, kDensity);
+  const ClusterSet cs = buildClusters(mesh, buildOneRing(mesh, buildVertexTets(mesh)), WeightMode::Mass);
+  ClusterCompliance comp;
+  prepareCompliance(cs, mesh.mass, {kYoungs, kDensity, 1.0 / 60.0, 0.9}, comp);
+  ASSERT_EQ(comp.shapeRest.size(), cs.memberCount());
+  int isotropic = 0, flat = 0;
+  for (uint32_t c = 0; c < cs.size(); ++c) {
+    Eigen::Matrix3d a = Eigen::Matrix3d::Zero(), ma = Eigen::Matrix3d::Zero();
+    for (uint32_t s = cs.offsets[c]; s < cs.offsets[c + 1]; ++s) {
+      const Eigen::Vector3d q = test::toEigen(cs.memberRestOffset[s]);
+      const Eigen::Vector3d mq = test::toEigen(comp.shapeRest[s]);
+      a += double(cs.memberWeight[s]) * q * q.transpose();
+      ma += double(cs.memberWeight[s]) * mq * q.transpose();
+      EXPECT_GT(comp.gain[s], 0.0f);
+      EXPECT_LE(comp.gain[s], 1.0f);
+    }
+    const double mean = a.trace() / 3.0;
+    const Eigen::Vector3d spread = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(a).eigenvalues();
+    if (spread(0) * kMaxShapeScale >= mean * 1.001) {
+      ++isotropic;
+      EXPECT_LT((ma - mean * Eigen::Matrix3d::Identity()).norm(), 1e-4 * mean) << c;
+    } else if (spread(0) * kMaxShapeScale < mean * 0.999) {
+      ++flat;  // M A's smallest eigenvalue is 3 spread(0), under the mean
+      const Eigen::Vector3d held = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(0.5 * (ma + ma.transpose())).eigenvalues();
+      EXPECT_NEAR(held(0), kMaxShapeScale * spread(0), 1e-4 * mean) << c;
+      EXPECT_NEAR(held(2), mean, 1e-4 * mean) << c;
+    }
+  }
+  EXPECT_GT(isotropic, 0);
+  EXPECT_GT(flat, 0);
+}
+
+// The coarse TetGen bar pulled along x with fracture off: every cluster
+// reads about the same stretch. Measured at step 105 (0.7 m of pull), the
+// largest over the mean: Gauss-Seidel 1.045, coloured 1.044, Jacobi 1.037;
+// with the thesis's goals (the first version of the modulus) 1.097, the
+// largest on the held face, where the bar then tore.
+TEST(Compliance, AHeldFaceReadsNoMoreThanTheBar) {
+  for (const char* sweep : {"gauss_seidel", "gauss_seidel_colored", "jacobi"}) {
+    const Scene scene = loadScene(std::string(CSMFRAC_SOURCE_DIR) + "/scenes/stress/bar_tetgen_coarse.json",
+                                  {"material.youngs_modulus=4e6", "fracture.enabled=false",
+                                   std::string("solver.sweep=") + sweep});
+    World world = makeSceneWorld(scene);
+    for (int i = 0; i < 105; ++i) world.step();
+    const ClusterView view = world.clusters();
+    double sum = 0.0, largest = 0.0, face = 0.0;
+    int count = 0, onFace = 0;
+    for (uint32_t c = 0; c < view.size(); ++c) {
+      if (!view.valid(c)) continue;
+      const double l = view.lambdaMax(c);
+      sum += l;
+      ++count;
+      largest = std::max(largest, l);
+      if (world.restPositions()[view.centerVertex(c)].x < 0.1f) {
+        face += l;
+        ++onFace;
+      }
+    }
+    ASSERT_GT(onFace, 0);
+    const double mean = sum / count;
+    test::measured(std::string(sweep) + ": largest stretch over the mean", largest / mean);
+    EXPECT_GT(mean, 1.25) << sweep;  // the bar is stretched
+    EXPECT_LT(largest / mean, 1.06) << sweep;
+    EXPECT_LT(face / onFace, 1.03 * mean) << sweep;
+  }
+}
+
 // The library refuses a modulus the scene reader would (NaN included).
 TEST(Compliance, TheWorldRefusesAModulusOutOfRange) {
   for (double bad : {0.5, -1.0, 2e12, std::nan("")}) {
@@ -214,8 +301,7 @@ TEST(Compliance, ThreadCountDoesNotChangeTheResult) {
       params.threads = threads;
       params.minClustersPerThread = 1;
       params.chebyshevRho = sweep == SweepType::Jacobi ? 0.99f : 0.0f;
-      params.beta = compliance.beta.data();
-      params.lambda = compliance.lambda.data();
+      useCompliance(params, compliance);
       if (sweep == SweepType::Jacobi) {
         JacobiScratch scratch;
         sweepJacobi(cs, p, pinned, params, scratch);
