@@ -34,7 +34,9 @@ double shapeOffsets(const ClusterSet& cs, uint32_t c, ClusterCompliance& out) {
     inverse(k) = spread > 0.0 ? 1.0 / spread : 0.0;
   }
   const Eigen::Matrix3d& e = eig.eigenvectors();
-  const Eigen::Matrix3d keep = Eigen::Matrix3d::Identity() - e * scale.asDiagonal() * e.transpose();
+  const Eigen::Matrix3d metric = e * scale.asDiagonal() * e.transpose();
+  for (int k = 0; k < 9; ++k) out.metric[c][std::size_t(k)] = float(metric(k % 3, k / 3));  // column-major
+  const Eigen::Matrix3d keep = Eigen::Matrix3d::Identity() - metric;
   const Eigen::Matrix3d invA = e * inverse.asDiagonal() * e.transpose();
   const std::array<float, 9>& m = cs.invAqq[c];  // the fit's, column-major
   Eigen::Matrix3d invAqq;
@@ -67,6 +69,7 @@ void prepareCompliance(const ClusterSet& cs, const std::vector<float>& mass, con
     out.shapeRest = cs.memberRestOffset;
     out.shapeMoment.assign(cs.memberCount(), Vec3f{});
     out.gain.assign(cs.memberCount(), 1.0f);
+    out.metric.assign(cs.size(), RotationMetric{1, 0, 0, 0, 1, 0, 0, 0, 1});
     out.step.assign(cs.memberCount(), -1.0f);
     // beta = alpha / (k dt^2) with k = 3 E V / tr(A), V = share / density.
     const double scale = in.alpha * in.density / (3.0 * in.youngs * in.dt * in.dt);

@@ -6,16 +6,19 @@
 // The energy of cluster c. With A_c = sum w_i q_i q_i^T (w_i the member's
 // weight in the fit: its vertex mass m_i for the Gauss-Seidel sweeps, m_i
 // over its cluster count for Jacobi), F = Apq A_c^-1 the fitted
-// deformation and R the rotation nearest F,
-//   U_c = k_c / 2 [ sum w_i |x_i - c - F q_i|^2 + tr(A_c) / 3 |F - R|^2 ],
+// deformation, M_c = tr(A_c) / 3 A_c^-1 (its eigenvalues held to at most
+// kMaxShapeScale) and R the rotation that minimises the second term,
+//   U_c = k_c / 2 [ sum w_i |x_i - c - F q_i|^2 + tr((F - R) A_c M_c (F - R)^T) ],
 //   k_c = 3 E V_c / tr(A_c):
 // the shape-matching penalty on what is not affine, plus, for the affine
-// part, E V_c / 2 |F - R|^2, the energy of the cluster's volume under a
-// uniform strain in a material of Young's modulus E with no Poisson effect,
-// the same in every direction whatever the cluster's shape. V_c is the
-// cluster's share of the volume: each member gives its vertex's volume
-// m_i / density divided by the number of clusters that hold it, so the
-// shares add up to the body's volume.
+// part, since A_c M_c = tr(A_c) / 3 I, E V_c / 2 |F - R|^2: the energy of
+// the cluster's volume under a uniform strain in a material of Young's
+// modulus E with no Poisson effect, the same in every direction whatever
+// the cluster's shape. Along a nearly flat direction (a spread under a
+// third of the mean) M_c is held and that direction weighs less (F is
+// measured poorly along it). V_c is the cluster's share of the volume: each
+// member gives its vertex's volume m_i / density divided by the number of
+// clusters that hold it, so the shares add up to the body's volume.
 //
 // Why not the thesis's goals R q + c alone (U = k / 2 sum w |x - R q - c|^2,
 // the first version of this model): under a small strain e their energy is
@@ -27,10 +30,9 @@
 //
 // The goals that give U_c the gradient k_c w_i (x_i - g_i):
 //   g_i = c + F q_i - (F - R) M_c q_i = c + R (q_i - d_i) + F d_i,
-// M_c = tr(A_c) / 3 A_c^-1, d_i = q_i - M_c q_i (sim/shape_match.hpp,
-// MemberGoals); an isotropic A_c gives d = 0, the thesis's goals. M_c's
-// eigenvalues are held to at most kMaxShapeScale: along a nearly flat
-// direction F is measured poorly, and that direction stays softer.
+// d_i = q_i - M_c q_i (sim/shape_match.hpp, MemberGoals), with R the
+// rotation of F A_c M_c = Apq M_c (rotationSource; F's own where M_c is not
+// held); an isotropic A_c gives d = 0 and the thesis's goals and rotation.
 //
 // In one step, each fit of cluster c moves its free members by
 //   dx_i = -(x_i - g_i + b_i L_i) / (h_i + b_i),  L_i += dx_i,
@@ -62,6 +64,7 @@ struct ClusterCompliance {
   std::vector<float> beta;      // per cluster: alpha / (k_c dt^2); empty: every cluster rigid
   std::vector<Vec3f> shapeRest;    // per member slot: q_i - d_i, d_i = q_i - M_c q_i
   std::vector<Vec3f> shapeMoment;  // per member slot: Aqq^-1 d_i (MemberGoals)
+  std::vector<RotationMetric> metric;  // per cluster: M_c (the fits' rotation is Apq M_c's)
   std::vector<float> gain;         // per member slot: 1 / h_i
   std::vector<float> step;         // per member slot: -1 / (h_i + beta_c), the Gauss-Seidel sweeps' dx per residual
   std::vector<Vec3f> lambda;    // per member slot: L_i, zeroed at every step's start
@@ -104,6 +107,7 @@ inline void useCompliance(SweepParams& params, ClusterCompliance& c) {
   params.lambda = c.lambda.data();
   params.shape = {c.shapeRest.data(), c.shapeMoment.data()};
   params.shapeGain = c.gain.data();
+  params.rotationMetric = c.metric.data();
   params.shapeStep = c.step.data();
 }
 

@@ -1,7 +1,8 @@
-// The per-cluster kernel shared by both sweeps (thesis eq. 4.4–4.8, 4.18):
+// The per-cluster kernel shared by the sweeps (thesis eq. 4.4–4.8, 4.18):
 // weighted centroid c, Apq = sum w (p - c) q^T, rotation R by warm-started
-// extraction, goals g = R q + c. Also the stretch analysis of §4.3 (in
-// analyzeClusters, on the sweeps' result):
+// extraction, goals g = R q + c (with a modulus, the compliant goals and
+// rotation of sim/compliance.hpp: MemberGoals, rotationSource). Also the
+// stretch analysis of §4.3 (in analyzeClusters, on the sweeps' result):
 // F = Apq Aqq^-1, S = sym(R^T F), largest eigenpair of S.
 #pragma once
 
@@ -74,22 +75,23 @@ inline void fitMoments(const ClusterSet& cs, uint32_t c, const Vec3f* p, Cluster
   fit.rotation = rot.toMatrix();
 }
 
-// The matrix whose rotation a fit takes: Apq (thesis eq. 4.7), or with
-// `deformation` F = Apq Aqq^-1, the rotation nearest the fitted deformation
-// (the compliant sweeps, sim/compliance.hpp).
-inline Mat3f rotationSource(const ClusterSet& cs, uint32_t c, const ClusterFit& fit, bool deformation) {
-  return deformation ? fit.apq * loadMat(cs.invAqq[c]) : fit.apq;
+// The matrix whose rotation a fit takes: Apq (thesis eq. 4.7), or, with the
+// compliant sweeps' per-cluster metric M (sim/compliance.hpp), Apq M, the
+// rotation that their energy's affine part calls for (that of F = Apq Aqq^-1
+// where M is not held).
+inline Mat3f rotationSource(uint32_t c, const ClusterFit& fit, const RotationMetric* metric) {
+  return metric ? fit.apq * loadMat(metric[c]) : fit.apq;
 }
 
 // Fits cluster c to the working positions p and updates its warm start;
 // with holdRotation (see holdsRotation below), a warm cluster keeps its
 // last rotation.
 inline ClusterFit fitCluster(ClusterSet& cs, uint32_t c, const Vec3f* p, int warmIterations, int coldIterations,
-                             bool holdRotation = false, bool deformation = false) {
+                             bool holdRotation = false, const RotationMetric* metric = nullptr) {
   ClusterFit fit;
   fitMoments(cs, c, p, fit);
   if (!cs.rotationWarm[c]) {
-    coldRotation(cs, c, fit, coldIterations, rotationSource(cs, c, fit, deformation));
+    coldRotation(cs, c, fit, coldIterations, rotationSource(c, fit, metric));
     return fit;
   }
   if (holdRotation) {
@@ -97,8 +99,8 @@ inline ClusterFit fitCluster(ClusterSet& cs, uint32_t c, const Vec3f* p, int war
     return fit;
   }
   Quatf rot = loadQuat(cs.rotation[c]);
-  if (deformation)
-    extractRotation(rotationSource(cs, c, fit, true), rot, warmIterations);
+  if (metric)
+    extractRotation(rotationSource(c, fit, metric), rot, warmIterations);
   else
     extractRotation(fit.apq, rot, warmIterations);
   cs.rotation[c] = storeQuat(rot);
@@ -124,10 +126,10 @@ inline bool holdsRotation(bool compliant, int iteration) {
 // the warm rotations extracted side by side (bit-identical to one by one).
 inline void fitClusterBatch(ClusterSet& cs, const uint32_t* ids, int count, const Vec3f* p, int warmIterations,
                             int coldIterations, ClusterFit* fits, bool holdRotation = false,
-                            bool deformation = false) {
+                            const RotationMetric* metric = nullptr) {
   if (holdRotation) {
     for (int i = 0; i < count; ++i)
-      fits[i] = fitCluster(cs, ids[i], p, warmIterations, coldIterations, true, deformation);
+      fits[i] = fitCluster(cs, ids[i], p, warmIterations, coldIterations, true, metric);
     return;
   }
   Mat3f apq[kRotationBatch];
@@ -138,10 +140,10 @@ inline void fitClusterBatch(ClusterSet& cs, const uint32_t* ids, int count, cons
     const uint32_t c = ids[i];
     fitMoments(cs, c, p, fits[i]);
     if (!cs.rotationWarm[c]) {
-      coldRotation(cs, c, fits[i], coldIterations, rotationSource(cs, c, fits[i], deformation));
+      coldRotation(cs, c, fits[i], coldIterations, rotationSource(c, fits[i], metric));
       continue;
     }
-    apq[n] = rotationSource(cs, c, fits[i], deformation);
+    apq[n] = rotationSource(c, fits[i], metric);
     rot[n] = loadQuat(cs.rotation[c]);
     lane[n++] = i;
   }
@@ -218,7 +220,7 @@ inline void writeGoalsCompliant(const ClusterSet& cs, uint32_t c, const ClusterF
 }
 
 // Gauss-Seidel's write-back of cluster c: rigid (the thesis's) or compliant
-// (fitted with `deformation`).
+// (fitted with the rotation metric).
 template <bool Compliant>
 inline void writeBack(const ClusterSet& cs, uint32_t c, const ClusterFit& fit, Vec3f* pos, const uint8_t* pin,
                       const SweepParams& params) {

@@ -16,7 +16,7 @@ void analyzeClusters(ClusterSet& cs, const std::vector<Vec3f>& p, const SweepPar
     const int count = validClustersOfBlock(cs, b, ids);
     ClusterFit fits[kRotationBatch];
     fitClusterBatch(cs, ids, count, p.data(), params.warmRotationIterations, params.coldRotationIterations, fits,
-                    false, params.beta != nullptr);
+                    false, params.beta ? params.rotationMetric : nullptr);
     for (int i = 0; i < count; ++i) analyzeStretch(cs, ids[i], fits[i]);
   };
   if (threads == 1) {

@@ -59,6 +59,7 @@ void updateColoring(ClusterColoring& k, const ClusterSet& cs, std::size_t vertex
 
 __attribute__((target_clones("avx2", "default"))) void sweepColoredGaussSeidel(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_t>& pinned,
                              const SweepParams& params, ClusterColoring& coloring) {
+  checkCompliance(params);
   updateColoring(coloring, cs, p.size());
   Vec3f* pos = p.data();
   const uint8_t* pin = pinned.data();
@@ -73,12 +74,13 @@ __attribute__((target_clones("avx2", "default"))) void sweepColoredGaussSeidel(C
   auto block = [&]<bool Compliant>(const std::vector<uint32_t>& group, std::size_t first, bool held) {
     const int count = int(std::min<std::size_t>(kRotationBatch, group.size() - first));
     ClusterFit fits[kRotationBatch];
-    fitClusterBatch(cs, group.data() + first, count, pos, warm, cold, fits, held, Compliant);
+    fitClusterBatch(cs, group.data() + first, count, pos, warm, cold, fits, held,
+                    Compliant ? params.rotationMetric : nullptr);
     for (int i = 0; i < count; ++i) writeBack<Compliant>(cs, group[first + std::size_t(i)], fits[i], pos, pin, params);
   };
   auto overflow = [&]<bool Compliant>(bool held) {
     for (uint32_t c : coloring.overflow)
-      writeBack<Compliant>(cs, c, fitCluster(cs, c, pos, warm, cold, held, Compliant), pos, pin, params);
+      writeBack<Compliant>(cs, c, fitCluster(cs, c, pos, warm, cold, held, Compliant ? params.rotationMetric : nullptr), pos, pin, params);
   };
   auto blockOf = [&](const std::vector<uint32_t>& group, std::size_t first, bool held) {
     if (params.beta)

@@ -25,7 +25,8 @@ template <bool Compliant>
       const uint32_t c = byVertex.empty() ? i : byVertex[i];
       if (c == kInvalidIndex || !cs.valid[c]) continue;
       const ClusterFit fit =
-          fitCluster(cs, c, pos, params.warmRotationIterations, params.coldRotationIterations, held, Compliant);
+          fitCluster(cs, c, pos, params.warmRotationIterations, params.coldRotationIterations, held,
+                     Compliant ? params.rotationMetric : nullptr);
       writeBack<Compliant>(cs, c, fit, pos, pin, params);
     }
   }
@@ -35,6 +36,7 @@ template <bool Compliant>
 
 __attribute__((target_clones("avx2", "default"))) void sweepGaussSeidel(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_t>& pinned,
                       const SweepParams& params) {
+  checkCompliance(params);
   if (params.beta)
     gaussSeidelIterations<true>(cs, p.data(), pinned.data(), params);
   else

@@ -1,6 +1,7 @@
 // Jacobi sweep (thesis §6.1, eq. 6.1): the parallel form, and the one a GPU
 // backend would run (the thesis's hybrid). Two phases per iteration: (1) every cluster fits the
-// same positions; (2) every vertex gathers the goals R q + c of the clusters
+// same positions; (2) every vertex gathers the goals R q + c (with a
+// modulus, the compliant goals of sim/compliance.hpp) of the clusters
 // it belongs to, in the order of their centre vertices, and takes their mean. Both phases
 // write only their own index, so any thread count gives the same bits.
 //
@@ -32,11 +33,19 @@ void fitBlock(ClusterSet& cs, int64_t block, const Vec3f* pos, const SweepParams
   const int count = validClustersOfBlock(cs, block, ids);
   ClusterFit fits[kRotationBatch];
   fitClusterBatch(cs, ids, count, pos, params.warmRotationIterations, params.coldRotationIterations, fits, held,
-                  params.beta != nullptr);
+                  params.beta ? params.rotationMetric : nullptr);
   for (int i = 0; i < count; ++i) {
     const uint32_t c = ids[i];
-    const MemberGoals goals(cs, fits[i], params.beta ? params.shape : ShapeOffsets{});
-    for (uint32_t s = cs.offsets[c]; s < cs.offsets[c + 1]; ++s) simd::store3(goal[s], goals(s));
+    if (params.beta) {
+      const MemberGoals goals(cs, fits[i], params.shape);
+      for (uint32_t s = cs.offsets[c]; s < cs.offsets[c + 1]; ++s) simd::store3(goal[s], goals(s));
+      continue;
+    }
+    const simd::Cols r{simd::load3(fits[i].rotation.c0), simd::load3(fits[i].rotation.c1),
+                       simd::load3(fits[i].rotation.c2)};
+    const simd::f4 t = simd::load3(fits[i].centroid);
+    const Vec3f* q = cs.memberRestOffset.data();
+    for (uint32_t s = cs.offsets[c]; s < cs.offsets[c + 1]; ++s) simd::store3(goal[s], simd::transform(r, q[s], t));
   }
 }
 
@@ -77,7 +86,7 @@ struct CompliantGather {
       const uint32_t s = *k;
       const float b = std::min(beta[slotCluster[s]] * count, kMaxBeta);
       const simd::f4 l = simd::load3(lamIn[s]);
-      const float h = gain ? gain[s] : 1.0f;
+      const float h = gain[s];
       const simd::f4 dx = ((x - simd::load3(goal[s])) + l * b) * (-h / (1.0f + h * b));
       const simd::f4 next = l + dx * share;
       if (omega == 1.0f) {
@@ -111,6 +120,7 @@ CompliantGather compliantGather(const ClusterSet& cs, const SweepParams& params,
 
 void sweepJacobi(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_t>& pinned,
                  const SweepParams& params, JacobiScratch& scratch) {
+  checkCompliance(params);
   const int64_t nc = int64_t(cs.size());
   const int64_t nv = int64_t(p.size());
   scratch.goal.resize(cs.memberCount());

@@ -4,10 +4,12 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <vector>
 
 #include "core/mat3.hpp"
+#include "csmfrac/error.hpp"
 #include "sim/clusters.hpp"
 
 namespace csmfrac {
@@ -18,6 +20,10 @@ namespace csmfrac {
 // per colour, so it needs more work per thread to pay).
 inline constexpr int kJacobiClustersPerThread = 1024;
 inline constexpr int kColoredClustersPerThread = 4096;
+
+// Per cluster, column-major: the matrix M whose product with Apq the
+// compliant fits take their rotation from (sim/compliance.hpp).
+using RotationMetric = std::array<float, 9>;
 
 // The compliant goals' per-slot data (sim/compliance.hpp, MemberGoals):
 // qr = q - d and e = Aqq^-1 d; null: the thesis's goals R q + c.
@@ -47,10 +53,21 @@ struct SweepParams {
   // members onto their goals (the thesis's rigid update).
   const float* beta = nullptr;
   Vec3f* lambda = nullptr;
-  ShapeOffsets shape;                // with beta (sim/compliance.hpp)
+  // With beta, all of these, set together by useCompliance
+  // (sim/compliance.hpp); the sweeps refuse beta without them.
+  ShapeOffsets shape;
+  const RotationMetric* rotationMetric = nullptr;
   const float* shapeGain = nullptr;  // per member slot, 1 / h (Jacobi)
   const float* shapeStep = nullptr;  // per member slot, -1 / (h + beta) (Gauss-Seidel)
 };
+
+// Throws Error(Usage) for a compliant SweepParams (beta set) that lacks the
+// rest of the compliance (useCompliance sets it all).
+inline void checkCompliance(const SweepParams& params) {
+  if (params.beta && !(params.lambda && params.shape.rest && params.shape.moment && params.shapeGain &&
+                       params.shapeStep && params.rotationMetric))
+    throw Error(ErrorKind::Usage, "SweepParams: beta without the rest of the compliance (set it with useCompliance)");
+}
 
 // Threads a parallel sweep starts for `work` clusters: params.threads, but
 // one per params.minClustersPerThread (or `defaultPerThread`) at most, and

@@ -173,9 +173,14 @@ void World::State::selectMulti(const StepContext& ctx) {
     const uint32_t c = clusters.clusterOfVertex[p.center];
     if (c == kInvalidIndex || clusters.cooldown[c] > 0) continue;
     // Measured again on the mesh as the earlier cuts left it. The fit is
-    // the cluster's newest, so it also becomes its warm start.
+    // the cluster's newest, so it also becomes its warm start. With a
+    // modulus its rotation is the compliant sweeps' (sim/compliance.hpp),
+    // for the clusters the step's compliance was prepared for; a cluster
+    // an earlier cut of this step rebuilt has none yet and takes Apq's.
+    const std::vector<RotationMetric>& metric = sim.compliance.metric;
+    const bool measured = sim.compliance.enabled() && c < metric.size() && c < sim.compliance.clusters;
     ClusterFit fit = fitCluster(clusters, c, sim.mesh.pos.data(), settings.solver.rotationIterations,
-                                settings.solver.coldRotationIterations);
+                                settings.solver.coldRotationIterations, false, measured ? metric.data() : nullptr);
     analyzeStretch(clusters, c, fit);
     if (!(clusters.lambdaMax[c] > float(fs.threshold))) continue;
     cracks.emplace_back(clusters.restCentroid[c], p.radius);

@@ -75,14 +75,14 @@ def test_cube_pull_breaks_with_stable_ids_events_and_a_listener():
     assert sum(p["rest_volume"] for p in pieces) == pytest.approx(1.0, rel=1e-6)
     assert [p["number"] for p in pieces] == [0, 1, 2]
     assert events[0]["frame"] == events[0]["step"] + 1  # the keys of summary.json's events
-    assert world.fracture_events(since=len(events)) == []
+    assert world.fracture_events(since=len(events)) == []  # the queue: read from where you left off
     clusters = world.clusters()
     k = clusters["center"].shape[0]
     assert k > 0 and clusters["centroid"].shape == (k, 3) and clusters["offsets"].shape == (k + 1,)
     assert clusters["offsets"][-1] == clusters["members"].shape[0] and (np.diff(clusters["offsets"]) >= 4).all()
     assert (clusters["lambda_max"] > 0.5).all() and (clusters["lambda_max"] < 2.0).all()  # gamma 1.5
     for i in (0, k - 1):  # a cluster holds its centre vertex
-        assert clusters["center"][i] in clusters["members"][clusters["offsets"][i]:clusters["offsets"][i + 1]]  # the queue: read from where you left off
+        assert clusters["center"][i] in clusters["members"][clusters["offsets"][i]:clusters["offsets"][i + 1]]
     assert world.piece_number(0) is None  # piece 0 broke
     assert world.piece_number(world.piece_ids[0]) == 0
 

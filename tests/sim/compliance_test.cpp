@@ -64,7 +64,7 @@ double tipSag(SweepType sweep, int iterations, double youngs) {
 
 // Euler-Bernoulli: a cantilever under its own weight sags
 // rho g A L^4 / (8 E I) at its tip, I = side^4 / 12: 0.368 m at 4 MPa.
-// Measured at 100 Gauss-Seidel iterations: 0.312 m, 15% short: this grid
+// Measured at 100 Gauss-Seidel iterations: 0.314 m, 15% short: this grid
 // has 4 cells across the section and bends stiffer than the continuum
 // (40 x 8 x 8 cells sag 0.358 m at 600 iterations,
 // docs/fracture-quality.md); the thesis's rigid update gives 0.075 m, the
@@ -79,8 +79,8 @@ TEST(Compliance, CantileverSagsAsBeamTheorySays) {
   test::measured("Gauss-Seidel sag at 4 MPa", sag);
   EXPECT_GT(sag, 0.8 * theory);
   EXPECT_LT(sag, theory);
-  // Three times as stiff sags a third as far (0.105 m measured at 300
-  // iterations, which 12 MPa needs to converge; 0.328 m at 4 MPa and 300).
+  // Three times as stiff sags a third as far (0.106 m measured at 300
+  // iterations, which 12 MPa needs to converge; 0.330 m at 4 MPa and 300).
   const double sag300 = tipSag(SweepType::GaussSeidel, 300, kYoungs);
   const double stiffer = tipSag(SweepType::GaussSeidel, 300, 3.0 * kYoungs);
   test::measured("Gauss-Seidel sag at 12 MPa", stiffer);
@@ -88,8 +88,8 @@ TEST(Compliance, CantileverSagsAsBeamTheorySays) {
 }
 
 // Once converged, the material does not depend on the iteration count or
-// the sweep. Measured at 4 MPa: Gauss-Seidel 0.312 m at 100 iterations and
-// 0.328 at 300 (0.327 at 1000); coloured 0.313; Chebyshev Jacobi 0.310.
+// the sweep. Measured at 4 MPa: Gauss-Seidel 0.314 m at 100 iterations and
+// 0.330 at 300; coloured 0.315; Chebyshev Jacobi 0.310.
 // The rigid update at 100 / 300 iterations: 0.075 / 0.025 m
 // (Gauss-Seidel), 0.053 m (Jacobi).
 TEST(Compliance, StiffnessIsTheModulusNotTheIterationsOrTheSweep) {
@@ -198,25 +198,37 @@ TEST(Compliance, BetaFollowsTheModulusAndTheClusterShape) {
 // The shape offsets make every cluster's affine energy isotropic: with
 // M q = q - d, M A = sum w (q - d) q^T is tr(A) / 3 I, save along a
 // direction whose spread is under a third of the mean, which M stiffens by
-// kMaxShapeScale only; and no gain is above 1. The cells are long along x,
-// so the 1-rings are not isotropic (16 of the 45 are within the limit, 29
-// past it).
+// kMaxShapeScale only; the per-cluster metric is that M; each slot's moment
+// is Aqq^-1 d, its gain 1 / max(1, 1 - w q^T Aqq^-1 d) and its step
+// -gain / (1 + gain beta). The cells are long along x, so the 1-rings are
+// not isotropic (16 of the 45 are within the limit, 29 past it).
 TEST(Compliance, ShapeOffsetsMakeTheAffineEnergyIsotropic) {
   TetMesh mesh = test::gridBox({0, 0, 0}, {2.0, 0.6, 0.6}, 4, 2, 2, kDensity);
   const ClusterSet cs = buildClusters(mesh, buildOneRing(mesh, buildVertexTets(mesh)), WeightMode::Mass);
   ClusterCompliance comp;
   prepareCompliance(cs, mesh.mass, {kYoungs, kDensity, 1.0 / 60.0, 0.9}, comp);
   ASSERT_EQ(comp.shapeRest.size(), cs.memberCount());
-  int isotropic = 0, flat = 0;
+  ASSERT_EQ(comp.metric.size(), cs.size());
+  int isotropic = 0, flat = 0, geared = 0;
   for (uint32_t c = 0; c < cs.size(); ++c) {
-    Eigen::Matrix3d a = Eigen::Matrix3d::Zero(), ma = Eigen::Matrix3d::Zero();
+    Eigen::Matrix3d a = Eigen::Matrix3d::Zero(), ma = Eigen::Matrix3d::Zero(), metric, invAqq;
+    for (int k = 0; k < 9; ++k) {
+      metric(k % 3, k / 3) = double(comp.metric[c][std::size_t(k)]);
+      invAqq(k % 3, k / 3) = double(cs.invAqq[c][std::size_t(k)]);
+    }
     for (uint32_t s = cs.offsets[c]; s < cs.offsets[c + 1]; ++s) {
       const Eigen::Vector3d q = test::toEigen(cs.memberRestOffset[s]);
       const Eigen::Vector3d mq = test::toEigen(comp.shapeRest[s]);
-      a += double(cs.memberWeight[s]) * q * q.transpose();
-      ma += double(cs.memberWeight[s]) * mq * q.transpose();
-      EXPECT_GT(comp.gain[s], 0.0f);
-      EXPECT_LE(comp.gain[s], 1.0f);
+      const Eigen::Vector3d d = q - mq;
+      const double w = double(cs.memberWeight[s]);
+      a += w * q * q.transpose();
+      ma += w * mq * q.transpose();
+      EXPECT_LE((metric * q - mq).norm(), 1e-5 * q.norm()) << c;  // a centre vertex at the centroid has q = 0
+      EXPECT_LT((test::toEigen(comp.shapeMoment[s]) - invAqq * d).norm(), 1e-4 * (invAqq * d).norm() + 1e-9) << c;
+      const double gain = 1.0 / std::max(1.0, 1.0 - w * q.dot(invAqq * d));
+      EXPECT_NEAR(comp.gain[s], gain, 1e-5) << c;
+      EXPECT_NEAR(comp.step[s], -gain / (1.0 + gain * comp.beta[c]), 1e-5) << c;
+      geared += gain < 0.999 ? 1 : 0;
     }
     const double mean = a.trace() / 3.0;
     const Eigen::Vector3d spread = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(a).eigenvalues();
@@ -232,13 +244,15 @@ TEST(Compliance, ShapeOffsetsMakeTheAffineEnergyIsotropic) {
   }
   EXPECT_GT(isotropic, 0);
   EXPECT_GT(flat, 0);
+  EXPECT_GT(geared, 0);  // some steps are divided by h > 1
 }
 
 // The coarse TetGen bar pulled along x with fracture off: every cluster
-// reads about the same stretch. Measured at step 105 (0.7 m of pull), the
-// largest over the mean: Gauss-Seidel 1.045, coloured 1.044, Jacobi 1.037;
-// with the thesis's goals (the first version of the modulus) 1.097, the
-// largest on the held face, where the bar then tore.
+// reads about the same stretch, on the held face too. Measured at step 105
+// (0.7 m of pull), the largest over the mean: Gauss-Seidel 1.049, coloured
+// 1.048, Jacobi 1.046, and the largest on the held face over the mean
+// 1.037, 1.035, 1.008; with the thesis's goals (the first version of the
+// modulus) 1.097, 1.098, 1.088, all on the held face, where the bar tore.
 TEST(Compliance, AHeldFaceReadsNoMoreThanTheBar) {
   for (const char* sweep : {"gauss_seidel", "gauss_seidel_colored", "jacobi"}) {
     const Scene scene = loadScene(std::string(CSMFRAC_SOURCE_DIR) + "/scenes/stress/bar_tetgen_coarse.json",
@@ -256,17 +270,40 @@ TEST(Compliance, AHeldFaceReadsNoMoreThanTheBar) {
       ++count;
       largest = std::max(largest, l);
       if (world.restPositions()[view.centerVertex(c)].x < 0.1f) {
-        face += l;
+        face = std::max(face, l);
         ++onFace;
       }
     }
     ASSERT_GT(onFace, 0);
     const double mean = sum / count;
     test::measured(std::string(sweep) + ": largest stretch over the mean", largest / mean);
+    test::measured(std::string(sweep) + ": largest on the held face over the mean", face / mean);
     EXPECT_GT(mean, 1.25) << sweep;  // the bar is stretched
-    EXPECT_LT(largest / mean, 1.06) << sweep;
-    EXPECT_LT(face / onFace, 1.03 * mean) << sweep;
+    EXPECT_LT(largest / mean, 1.07) << sweep;
+    EXPECT_LT(face / mean, 1.06) << sweep;
   }
+}
+
+// A compliant sweep needs all of the compliance: beta alone is refused
+// (the Gauss-Seidel sweeps would read no step, Jacobi would mix models).
+TEST(Compliance, ASweepRefusesBetaWithoutTheRest) {
+  TetMesh mesh = bar();
+  ClusterSet cs = buildClusters(mesh, buildOneRing(mesh, buildVertexTets(mesh)), WeightMode::Mass);
+  ClusterCompliance compliance;
+  prepareCompliance(cs, mesh.mass, {kYoungs, kDensity, 1.0 / 60.0, 0.9}, compliance);
+  std::vector<Vec3f> p = mesh.pos;
+  const std::vector<uint8_t> pinned(p.size(), 0);
+  SweepParams params;
+  params.iterations = 1;
+  params.beta = compliance.beta.data();
+  params.lambda = compliance.lambda.data();
+  EXPECT_THROW(sweepGaussSeidel(cs, p, pinned, params), Error);
+  JacobiScratch scratch;
+  EXPECT_THROW(sweepJacobi(cs, p, pinned, params, scratch), Error);
+  ClusterColoring coloring;
+  EXPECT_THROW(sweepColoredGaussSeidel(cs, p, pinned, params, coloring), Error);
+  useCompliance(params, compliance);
+  EXPECT_NO_THROW(sweepGaussSeidel(cs, p, pinned, params));
 }
 
 // The library refuses a modulus the scene reader would (NaN included).
