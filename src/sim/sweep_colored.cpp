@@ -82,6 +82,8 @@ __attribute__((target_clones("avx2", "default"))) void sweepColoredGaussSeidel(C
     for (uint32_t c : coloring.overflow)
       writeBack<Compliant>(cs, c, fitCluster(cs, c, pos, warm, cold, held, Compliant ? params.rotationMetric : nullptr), pos, pin, params);
   };
+  // Rigid or compliant per call, not one templated loop: the parallel
+  // region has to stay in this function, whose AVX2 clone it then shares.
   auto blockOf = [&](const std::vector<uint32_t>& group, std::size_t first, bool held) {
     if (params.beta)
       block.template operator()<true>(group, first, held);

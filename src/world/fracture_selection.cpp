@@ -178,7 +178,7 @@ void World::State::selectMulti(const StepContext& ctx) {
     // for the clusters the step's compliance was prepared for; a cluster
     // an earlier cut of this step rebuilt has none yet and takes Apq's.
     const std::vector<RotationMetric>& metric = sim.compliance.metric;
-    const bool measured = sim.compliance.enabled() && c < metric.size() && c < sim.compliance.clusters;
+    const bool measured = c < metric.size();  // empty without a modulus
     ClusterFit fit = fitCluster(clusters, c, sim.mesh.pos.data(), settings.solver.rotationIterations,
                                 settings.solver.coldRotationIterations, false, measured ? metric.data() : nullptr);
     analyzeStretch(clusters, c, fit);
