@@ -36,11 +36,21 @@ struct OutputSettings {
   VtuEncoding format = VtuEncoding::Binary;  // "binary" or "ascii": how the VTU frames hold their arrays
 };
 
+// Where the mesh is put in the world: turned about the origin of its own
+// coordinates, then moved. Everything else in a scene (selections, pivots,
+// colliders) is in world coordinates, after this placement.
+struct Placement {
+  Vec3d translate{};
+  AxisAngle rotate;
+  bool identity() const { return rotate.degrees == 0.0 && translate.x == 0.0 && translate.y == 0.0 && translate.z == 0.0; }
+};
+
 struct Scene {
   std::string path;  // file the scene came from ("" for text)
   std::string name;
   std::string description;
   MeshSource mesh;
+  Placement transform;
   WorldSettings world;
   int frames = 300;
   OutputSettings output;

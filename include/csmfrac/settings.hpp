@@ -106,11 +106,48 @@ struct FractureSettings {
   double recoil = 0.0;         // share of the strain a cut releases that becomes speed (1: the thesis, all of it)
 };
 
+// A rigid turn: `degrees` about the unit `axis` (right-handed).
+struct AxisAngle {
+  Vec3d axis{0.0, 0.0, 1.0};
+  double degrees = 0.0;
+};
+
+// A rigid obstacle the object cannot enter (docs/contact.md): a plane (its
+// free side is where the normal points), a box (axis-aligned corners, then
+// turned about its centre) or a sphere. It may move along translation
+// keyframes (offsets only), as a hammer, a press or a moving wall. A vertex
+// that ends a step inside is put back on its surface; its velocity
+// relative to the collider loses the part into it (a share `restitution`
+// of it comes back, above a small approach speed), and Coulomb friction
+// takes up to `friction` times that change off the sliding velocity.
+struct ColliderSpec {
+  enum class Shape { Plane, Box, Sphere };
+  std::string name;
+  Shape shape = Shape::Plane;
+  Vec3d point{};                   // Plane: a point on it
+  Vec3d normal{0.0, 1.0, 0.0};     // Plane: unit, towards the free side
+  Vec3d boxMin{}, boxMax{};        // Box: corners before the turn
+  AxisAngle rotate;                // Box: turn about the box's centre
+  Vec3d center{};                  // Sphere
+  double radius = 0.0;             // Sphere
+  double friction = 0.5;           // Coulomb coefficient, >= 0
+  double restitution = 0.0;        // [0, 1]
+  std::vector<Keyframe> keyframes;  // offsets over time (angles 0); empty: it stays put
+};
+
+// How the object moves at t = 0: a rigid motion about its centre of mass.
+struct InitialMotion {
+  Vec3d velocity{};         // m/s
+  Vec3d angularVelocity{};  // rad/s, about the centre of mass
+};
+
 struct WorldSettings {
   MaterialSettings material;
   SolverSettings solver;
   FractureSettings fracture;
   std::vector<HandleSpec> handles;
+  std::vector<ColliderSpec> colliders;
+  InitialMotion initial;
 };
 
 }  // namespace csmfrac

@@ -76,9 +76,9 @@ struct LiveSettings {
 // Where the time of a step went, in milliseconds. The stages run in this
 // order; the fracture stage's parts add up to its time.
 struct StepProfile {
-  static constexpr std::size_t kStageCount = 6;         // handles, sweeps, momentum, integrate, detect, fracture
+  static constexpr std::size_t kStageCount = 7;  // handles, sweeps, momentum, integrate, contact, detect, fracture
   static constexpr std::size_t kFracturePartCount = 5;  // select, cut, separate, rebuild, compact
-  static constexpr std::size_t kFractureStage = 5;
+  static constexpr std::size_t kFractureStage = 6;
   // Index of each part in fractureMs.
   enum FracturePart : std::size_t { kSelect, kCut, kSeparate, kRebuild, kCompact };
   std::array<double, kStageCount> stageMs{};
@@ -113,6 +113,13 @@ class ClusterView {
 // names a vertex id the mesh does not have: a way to check a handle before
 // building a world.
 std::vector<uint32_t> selectHandleVertices(const TetMesh& mesh, const HandleSpec& handle);
+
+// Throws Error(Usage) when `collider` is not a valid shape (a zero normal
+// or axis, a radius or box extent not above 0, a negative friction, a
+// restitution outside [0, 1]), or when a valid vertex of `mesh` starts
+// inside it by more than 1e-4 of the mesh's size (what a world built from
+// them would refuse): a way to check a collider before building a world.
+void checkCollider(const TetMesh& mesh, const ColliderSpec& collider);
 
 // A piece as a rigid body, where it is now (World::pieces).
 struct PieceInfo {

@@ -83,7 +83,8 @@ struct LoadBounds {
 LoadBounds loadBounds(const World& world, const LoadReach& reach) {
   const double t = world.time();
   const double extraSpeed = forceSpeed(world.settings(), world.handleVertices(), world.mesh(), t);
-  return {kSpeedFactor * (reach.handleSpeed + extraSpeed) + kLeverFactor * reach.gravity * t, extraSpeed * t};
+  return {kSpeedFactor * (reach.handleSpeed + extraSpeed + reach.motionSpeed) + kLeverFactor * reach.gravity * t,
+          (extraSpeed + reach.motionSpeed) * t};
 }
 
 // How far outside the box p is, less any part along gravity (falling).
@@ -126,6 +127,26 @@ double principalStretch(const TetMesh& mesh, uint32_t t) {
   return std::sqrt(std::max(0.0, eig.values.x));
 }
 
+// The fastest any vertex moves at t = 0 (settings.initial): the speed of
+// the centre of mass plus the spin times the farthest vertex from it.
+double initialSpeed(const TetMesh& mesh, const InitialMotion& motion) {
+  const double spin = norm(motion.angularVelocity);
+  double radius = 0.0;
+  if (spin > 0.0) {
+    Vec3d center{};
+    double mass = 0.0;
+    for (std::size_t v = 0; v < mesh.vertexCount(); ++v)
+      if (mesh.vertexValid[v]) {
+        center += mesh.restPos[v].cast<double>() * double(mesh.mass[v]);
+        mass += mesh.mass[v];
+      }
+    if (mass > 0.0) center = center / mass;
+    for (std::size_t v = 0; v < mesh.vertexCount(); ++v)
+      if (mesh.vertexValid[v]) radius = std::max(radius, norm(mesh.restPos[v].cast<double>() - center));
+  }
+  return norm(motion.velocity) + spin * radius;
+}
+
 }  // namespace
 
 LoadReach loadReach(const World& world) {
@@ -159,6 +180,17 @@ LoadReach loadReach(const World& world) {
       if (dt > 0.0) reach.handleSpeed = std::max(reach.handleSpeed, moved / dt);
     }
   }
+  // A moving collider carries what it pushes as far as it goes, and a
+  // body bouncing off it leaves at up to twice its speed.
+  double colliderSpeed = 0.0;
+  for (const ColliderSpec& c : settings.colliders)
+    for (std::size_t i = 0; i < c.keyframes.size(); ++i) {
+      offset = std::max(offset, norm(c.keyframes[i].offset));
+      if (i == 0) continue;
+      const double dt = c.keyframes[i].timeSeconds - c.keyframes[i - 1].timeSeconds;
+      if (dt > 0.0) colliderSpeed = std::max(colliderSpeed, norm(c.keyframes[i].offset - c.keyframes[i - 1].offset) / dt);
+    }
+  reach.motionSpeed = initialSpeed(mesh, settings.initial) + 2.0 * colliderSpeed;
   const Vec3d size = reach.boxMax - reach.boxMin;
   const double grow = offset + kReachMargin * std::max({size.x, size.y, size.z});
   for (int a = 0; a < 3; ++a) {

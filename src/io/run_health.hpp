@@ -16,6 +16,10 @@ namespace csmfrac {
 struct LoadReach {
   Vec3d boxMin{}, boxMax{};  // rest box grown by the largest handle offset and kReachMargin of the object's size
   double handleSpeed = 0.0;  // fastest a handle moves any vertex, m/s
+  // The initial motion's fastest vertex, plus twice the fastest collider
+  // (what bounces off a moving one can leave at): m/s, it carries vertices
+  // by this times t beyond the box.
+  double motionSpeed = 0.0;
   Vec3d gravityDir{};        // unit, or zero without gravity: moving that way is falling, not escaping
   double gravity = 0.0;      // |g|
 };

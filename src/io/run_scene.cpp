@@ -67,6 +67,8 @@ World makeSceneWorld(const Scene& scene, BuildReport* report, TriangleSurface* i
   for (std::size_t h = 0; h < settings.handles.size(); ++h)
     withSceneKey(scene, "handles." + std::to_string(h) + ".select",
                  [&] { (void)selectHandleVertices(mesh, settings.handles[h]); });
+  for (std::size_t c = 0; c < settings.colliders.size(); ++c)
+    withSceneKey(scene, "colliders." + std::to_string(c), [&] { checkCollider(mesh, settings.colliders[c]); });
   return withSceneKey(scene, sceneMeshKey(scene), [&] { return World(std::move(mesh), settings); });
 }
 

@@ -10,6 +10,7 @@
 #include "csmfrac/mesh_io.hpp"
 #include "csmfrac/scene.hpp"
 #include "io/scene_document.hpp"
+#include "io/scene_motion_json.hpp"
 #include "io/scene_node.hpp"
 #include "io/scene_overrides.hpp"
 #include "io/text_lines.hpp"
@@ -32,7 +33,6 @@ constexpr RealRange kYoungsRange{1.0, 1e12, false, false};  // Pa: 0 (rigid) or 
 constexpr RealRange kSnapRange{0.0, 0.45, false, false};    // snap, seat: [0, 0.45]
 constexpr RealRange kUnitRange{0.0, 1.0, false, false};     // priority_ratio, run_fraction, recoil: [0, 1]
 constexpr RealRange kMinPieceRange{0.0, 1000.0, false, false};  // min_piece: [0, 1000] median tet volumes
-constexpr RealRange kAngleRange{-36000.0, 36000.0, false, false};  // keyframe angle: a hundred turns either way, in degrees
 constexpr std::int64_t kIntMax = std::numeric_limits<int>::max();
 // A run keeps a few bytes of timing per frame; ten million frames (46 hours at 60 fps) stay under a gigabyte.
 constexpr std::int64_t kMaxFrames = 10'000'000;
@@ -252,25 +252,6 @@ Selection readSelection(const SceneNode& node) {
   return select;
 }
 
-std::vector<Keyframe> readKeyframes(const SceneNode& node) {
-  std::vector<Keyframe> keyframes;
-  for (const SceneNode& element : node.elements()) {
-    element.expectObject({"t", "offset", "angle"});
-    Keyframe key;
-    const SceneNode t = element.required("t");
-    key.timeSeconds = t.real(kNonNegative);
-    key.offset = element.required("offset").vec3();
-    if (auto angle = element.find("angle")) key.angleDegrees = angle->real(kAngleRange);
-    if (!keyframes.empty() && key.timeSeconds <= keyframes.back().timeSeconds) {
-      t.fail(t.json().dump() + " must be greater than the previous keyframe's t (" +
-             formatNumber(keyframes.back().timeSeconds) + ")");
-    }
-    keyframes.push_back(key);
-  }
-  if (keyframes.empty()) node.fail("must list at least one keyframe");
-  return keyframes;
-}
-
 HandleSpec readHandle(const SceneNode& node, std::size_t index) {
   node.expectObject({"name", "type", "select", "keyframes", "axis", "pivot", "force", "start", "end"});
   HandleSpec handle;
@@ -284,7 +265,7 @@ HandleSpec readHandle(const SceneNode& node, std::size_t index) {
   handle.select = readSelection(node.required("select", "\"box\", \"sphere\" or \"ids\""));
 
   if (handle.type == HandleSpec::Type::Scripted) {
-    handle.keyframes = readKeyframes(node.required("keyframes", "a scripted handle needs keyframes"));
+    handle.keyframes = readKeyframes(node.required("keyframes", "a scripted handle needs keyframes"), true);
     if (auto axis = node.find("axis")) {
       const Vec3d a = axis->vec3();
       if (!(norm(a) > 0.0)) axis->fail("must not be zero (it is the rotation axis)");
@@ -365,7 +346,8 @@ std::string defaultName(const std::string& sourceName) {
 Scene readScene(const Json& document, const std::string& sourceName, const std::string& baseDir) {
   const SceneNode root(document, "", sourceName);
   if (!document.is_object()) root.fail("expected a JSON object at the top level, got " + describeJsonValue(document));
-  root.expectObject({"name", "description", "frames", "mesh", "material", "solver", "fracture", "handles", "output"});
+  root.expectObject({"name", "description", "frames", "mesh", "transform", "initial", "material", "solver", "fracture",
+                     "handles", "colliders", "output"});
   Scene scene;
   scene.name = defaultName(sourceName);
   if (auto v = root.find("name")) scene.name = readName(*v);
@@ -376,6 +358,9 @@ Scene readScene(const Json& document, const std::string& sourceName, const std::
   if (auto v = root.find("solver")) scene.world.solver = readSolver(*v);
   if (auto v = root.find("fracture")) scene.world.fracture = readFracture(*v);
   if (auto v = root.find("handles")) scene.world.handles = readHandles(*v);
+  if (auto v = root.find("transform")) scene.transform = readPlacement(*v);
+  if (auto v = root.find("initial")) scene.world.initial = readInitialMotion(*v);
+  if (auto v = root.find("colliders")) scene.world.colliders = readColliders(*v);
   scene.output.dir = defaultOutputDir(scene.name);
   if (auto v = root.find("output")) scene.output = readOutput(*v, scene.name);
   return scene;

@@ -2,6 +2,7 @@
 // name their own file and line; for a scene file we add which scene asked,
 // because "data/cube494.node: cannot open" alone does not say who wanted it.
 
+#include "core/mat3.hpp"
 #include "csmfrac/error.hpp"
 #include "csmfrac/mesh_io.hpp"
 #include "csmfrac/scene.hpp"
@@ -33,10 +34,21 @@ RawTetMesh buildSource(const MeshSource& mesh, TriangleSurface* inputSurface) {
   throw Error(ErrorKind::Usage, "loadSceneMesh: unknown mesh source kind");
 }
 
+// The scene's placement applied to points: R x + t.
+void place(const Placement& placement, std::vector<Vec3d>& points) {
+  const AxisAngle& turn = placement.rotate;
+  const Mat3d r = Quatd::fromAxisAngle(turn.axis / norm(turn.axis), turn.degrees * kRadiansPerDegree).toMatrix();
+  for (Vec3d& x : points) x = r * x + placement.translate;
+}
+
 }  // namespace
 
 RawTetMesh loadSceneMesh(const Scene& scene, std::vector<uint32_t>* newIds, TriangleSurface* inputSurface) {
   RawTetMesh raw = withSceneKey(scene, sceneMeshKey(scene), [&] { return buildSource(scene.mesh, inputSurface); });
+  if (!scene.transform.identity()) {
+    place(scene.transform, raw.points);
+    if (inputSurface) place(scene.transform, inputSurface->points);
+  }
   std::vector<uint32_t> ids;
   if (scene.mesh.reorderMorton) {
     // Validated in the source's numbering first, so that an error names the

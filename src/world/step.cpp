@@ -16,6 +16,9 @@
 //              damping of the non-rigid part of v, x += dt v (eq. 4.17);
 //              in the step after a cut, the pieces it split take only
 //              fracture.recoil of the pull into v and the rest into x
+//   contact    vertices that ended the step inside a collider go back to
+//              its surface, their approach velocity removed (restitution
+//              and Coulomb friction: src/sim/colliders.hpp)
 //   detect     clusters past the threshold and not cooling down become
 //              candidates (reads only)
 //   fracture   cooldowns tick, then selected candidates cut the mesh
@@ -35,11 +38,11 @@ namespace csmfrac {
 
 namespace {
 
-constexpr std::array<const char*, StepProfile::kStageCount> kStageNames = {"handles",   "sweeps", "momentum",
-                                                                           "integrate", "detect", "fracture"};
+constexpr std::array<const char*, StepProfile::kStageCount> kStageNames = {
+    "handles", "sweeps", "momentum", "integrate", "contact", "detect", "fracture"};
 constexpr std::array<const char*, StepProfile::kFracturePartCount> kFracturePartNames = {"select", "cut", "separate",
                                                                                          "rebuild", "compact"};
-enum Stage : std::size_t { kHandles, kSweeps, kMomentum, kIntegrate, kDetect, kFracture };
+enum Stage : std::size_t { kHandles, kSweeps, kMomentum, kIntegrate, kContact, kDetect, kFracture };
 static_assert(kFracture == StepProfile::kFractureStage);
 
 }  // namespace
@@ -214,6 +217,10 @@ void World::step() {
   {
     ScopedTimer timer(profile.stageMs[kIntegrate]);
     s.stageIntegrate(ctx);
+  }
+  {
+    ScopedTimer timer(profile.stageMs[kContact]);
+    s.stageContact(ctx);
   }
   {
     ScopedTimer timer(profile.stageMs[kDetect]);

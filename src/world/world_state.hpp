@@ -17,6 +17,8 @@
 #include "fracture/topology_change.hpp"
 #include "mesh/adjacency.hpp"
 #include "sim/clusters.hpp"
+#include "sim/colliders.hpp"
+#include "sim/contact_impulses.hpp"
 #include "sim/compliance.hpp"
 #include "sim/deformation_damping.hpp"
 #include "sim/momentum_projection.hpp"
@@ -64,6 +66,17 @@ struct PieceLabels {
   std::vector<uint32_t> renameParts(uint32_t piece, uint32_t before, uint64_t step, double seconds);
 };
 
+// Scratch of the contact stage (src/world/contact_stage.cpp).
+struct ContactSolve {
+  std::vector<Vec3f> before, predicted, work;  // velocities and positions as the stage found them; the solve's p
+  std::vector<uint8_t> mask;                   // what the solve's sweeps leave: pinned, or of a piece not in contact
+  std::vector<uint32_t> members;               // free vertices of the pieces in contact
+  std::vector<uint8_t> pieceTouched, pieceMoved;  // per piece: in contact; pushed by a moving collider
+  std::vector<double> pieceRestitution;        // per piece: the bounce it gets (0 below kRestitutionSpeed)
+  std::vector<double> lifted, came, leaves;    // per piece: energies (see the stage)
+  ImpulseScratch impulses;
+};
+
 struct SimState {
   TetMesh mesh;
   Csr vertexTets;  // valid tets per vertex, kept current through cuts
@@ -85,6 +98,13 @@ struct SimState {
   // Vertices the cuts of this step touched: the free vertices of their
   // pieces relax in position in the next step (fracture.recoil).
   std::vector<uint32_t> releaseSeeds;
+  // Colliders (settings.colliders, prepared), where they are at the start
+  // and the end of this step, their velocities over it, and what the
+  // contact stage did.
+  std::vector<ColliderShape> colliders;
+  std::vector<Vec3d> colliderStart, colliderEnd, colliderVelocity;
+  ContactStats contact;
+  ContactSolve contactSolve;
 };
 
 struct FractureState {
@@ -133,6 +153,7 @@ struct World::State {
   void stageSweeps();
   void stageMomentum();
   void stageIntegrate(const StepContext& ctx);
+  void stageContact(const StepContext& ctx);
   void stageDetect();
   void stageFracture(const StepContext& ctx);  // src/world/fracture_selection.cpp
 
@@ -186,6 +207,10 @@ struct World::State {
   // Motion writes (src/world/world_pieces.cpp): `vertex` if it is valid and
   // free, else a Usage error naming `what`; and a piece's free vertices set
   // to (or, keep = 1, given) a rigid motion about its centre of mass.
+  // Colliders and the initial motion (src/world/world_colliders.cpp): the
+  // colliders checked and prepared, the free vertices set moving.
+  void setUpColliders();
+  void setInitialMotion();
   uint32_t freeVertex(uint32_t vertex, const char* what) const;
   void setPieceMotion(uint32_t piece, const Vec3d& linear, const Vec3d& angular, double keep, const char* what);
 };

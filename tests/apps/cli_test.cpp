@@ -150,7 +150,7 @@ TEST(AppsCli, RunWritesEveryFileAndTheyAgreeWithSummary) {
   EXPECT_NE(lastRow.find("," + std::to_string(int(s["fracture_events"])) + "," + std::to_string(int(s["pieces"])) + "\n"),
             std::string::npos)
       << lastRow;
-  EXPECT_EQ(csv.rfind("frame,time_s,frame_ms,handles_ms,sweeps_ms,momentum_ms,integrate_ms,detect_ms,fracture_ms,"
+  EXPECT_EQ(csv.rfind("frame,time_s,frame_ms,handles_ms,sweeps_ms,momentum_ms,integrate_ms,contact_ms,detect_ms,fracture_ms,"
                       "fracture_select_ms,fracture_cut_ms,fracture_separate_ms,fracture_rebuild_ms,"
                       "fracture_compact_ms,fracture_events,pieces\n",
                       0),
@@ -482,7 +482,7 @@ TEST(AppsCli, BenchRunsBothSweepsAndWritesItsReport) {
   std::vector<std::string> lines;
   for (std::string line; std::getline(table, line) && !line.empty() && line.rfind("ms/frame:", 0) != 0;)
     lines.push_back(line);
-  ASSERT_EQ(lines.size(), 3u + 4u * 12u) << r.out;  // header, units, rule; per run its row, 6 stages, 5 fracture parts
+  ASSERT_EQ(lines.size(), 3u + 4u * 13u) << r.out;  // header, units, rule; per run its row, 7 stages, 5 fracture parts
   EXPECT_EQ(lines[0].rfind("scene / stage", 0), 0u) << r.out;
   EXPECT_EQ(countMatches(lines[1], std::regex("ms/frame")), 4) << r.out;
   for (const std::string& line : lines) {

@@ -332,8 +332,8 @@ TEST(SceneErrors, TopLevel) {
   ASSERT_TRUE(unknown.thrown);
   EXPECT_EQ(unknown.kind, ErrorKind::Scene);
   EXPECT_EQ(unknown.message,
-            "t.json: unknown key \"materal\" (allowed here: name, description, frames, mesh, material, solver, "
-            "fracture, handles, output)");
+            "t.json: unknown key \"materal\" (allowed here: name, description, frames, mesh, transform, initial, "
+            "material, solver, fracture, handles, colliders, output)");
 
   expectSceneError(withMesh(R"("name": 5)"), "name", "expected a string, got 5");
   expectSceneError(withMesh(R"("name": "")"), "name", "must not be empty");
@@ -1064,6 +1064,14 @@ TEST(SceneDocs, KeyTableListsExactlyTheKeysTheReaderAccepts) {
       {"handles.0.select.box", "handles[i].select.box."},
       {"handles.1.select.sphere", "handles[i].select.sphere."},
       {"handles.1.keyframes.0", "handles[i].keyframes[k]."},
+      {"transform", "transform."},
+      {"transform.rotate", "transform.rotate."},
+      {"initial", "initial."},
+      {"colliders.0", "colliders[i]."},
+      {"colliders.1", "colliders[i]."},
+      {"colliders.2", "colliders[i]."},
+      {"colliders.1.rotate", "colliders[i].rotate."},
+      {"colliders.1.keyframes.0", "colliders[i].keyframes[k]."},
   };
   std::set<std::string> accepted;
   for (const Probe& probe : probes)
@@ -1080,6 +1088,8 @@ TEST(SceneDocs, CompleteExampleHoldsEveryKey) {
   const nlohmann::json example = nlohmann::json::parse(docsExample());
   nlohmann::json anyHandle = nlohmann::json::object();  // each handle type has keys of its own
   for (const nlohmann::json& handle : example["handles"]) anyHandle.update(handle);
+  nlohmann::json anyCollider = nlohmann::json::object();  // so has each collider type
+  for (const nlohmann::json& collider : example["colliders"]) anyCollider.update(collider);
   const std::vector<std::pair<std::string, const nlohmann::json*>> objects = {
       {"", &example},
       {"material", &example["material"]},
@@ -1088,6 +1098,9 @@ TEST(SceneDocs, CompleteExampleHoldsEveryKey) {
       {"output", &example["output"]},
       {"handles.1", &anyHandle},
       {"handles.1.keyframes.2", &example["handles"][1]["keyframes"][2]},
+      {"transform", &example["transform"]},
+      {"initial", &example["initial"]},
+      {"colliders.1", &anyCollider},
   };
   for (const auto& [path, object] : objects)
     for (const std::string& key : keysAllowedAt(docsExample(), path))

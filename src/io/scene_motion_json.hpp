@@ -1,0 +1,21 @@
+// Scene keys for where things are and how they move (docs/scenes.md):
+// "transform", "initial" and "colliders", and the keyframe lists handles
+// and colliders share.
+#pragma once
+
+#include <vector>
+
+#include "csmfrac/scene.hpp"
+#include "io/scene_node.hpp"
+
+namespace csmfrac::scene_io {
+
+// A keyframe list: "t" (increasing) and "offset", and "angle" where
+// `angles` (handles; colliders move by offsets only).
+std::vector<Keyframe> readKeyframes(const SceneNode& node, bool angles);
+
+Placement readPlacement(const SceneNode& node);        // "transform"
+InitialMotion readInitialMotion(const SceneNode& node);  // "initial"
+std::vector<ColliderSpec> readColliders(const SceneNode& node);  // "colliders"
+
+}  // namespace csmfrac::scene_io

@@ -1,0 +1,83 @@
+// Colliders (scene "colliders", docs/contact.md): rigid obstacles placed
+// in the world, and the contact stage that puts the vertices that ended a
+// step inside one back on its surface.
+//
+// Why after the integration, per vertex: a step moves every free vertex
+// by x += dt v after the sweeps, so a test made anywhere before that
+// could still leave a vertex inside. Projecting the final positions makes
+// "no vertex ends a step inside a collider" hold by construction, and the
+// next step's sweeps see the projected positions as where the material
+// is, so the correction spreads through the body as the shape matching
+// spreads a handle's. The velocity change at the contact is an impulse
+// along the normal that only removes approach (never pulls), with
+// Coulomb friction bounded by it, so contact cannot add energy beyond
+// what lifting a vertex by its penetration depth does (docs/contact.md
+// measures it).
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "core/mat3.hpp"
+#include "csmfrac/settings.hpp"
+#include "csmfrac/tet_mesh.hpp"
+
+namespace csmfrac {
+
+// Below this approach speed a contact keeps no bounce (Box2D's and Jolt's
+// restitution threshold): a vertex resting on a floor approaches it at
+// g dt every step, and bouncing that back would keep it jittering.
+inline constexpr double kRestitutionSpeed = 1.0;  // m/s
+
+// A ColliderSpec prepared for the per-vertex test.
+struct ColliderShape {
+  ColliderSpec::Shape shape = ColliderSpec::Shape::Plane;
+  Vec3d point{}, normal{0.0, 1.0, 0.0};  // plane (unit normal)
+  Vec3d center{};                        // box and sphere, before any offset
+  Vec3d half{};                          // box: half extents along its own axes
+  Mat3d turn = Mat3d::identity();        // box: its axes in the world (columns)
+  double radius = 0.0;                   // sphere
+  double friction = 0.0, restitution = 0.0;
+};
+ColliderShape prepareCollider(const ColliderSpec& spec);
+
+// How deep `x` is inside collider `c` moved by `offset` (strictly inside:
+// depth > 0), and the unit normal of the nearest surface point, pointing
+// out. False when x is not inside.
+bool colliderPenetration(const ColliderShape& c, const Vec3d& offset, const Vec3d& x, double& depth, Vec3d& normal);
+
+// Where each collider is at time t: its keyframes' offset.
+void colliderOffsets(const std::vector<ColliderSpec>& specs, double t, std::vector<Vec3d>& out);
+
+// One vertex a collider put back this step.
+struct VertexContact {
+  uint32_t vertex = 0;
+  uint32_t collider = 0;  // the last collider it was found inside
+  Vec3f normal{};         // that collider's outward normal where it was put back
+  // How fast it was moving into the collider where it crossed the surface
+  // (its approach at the end of the step, less what gravity added over the
+  // depth it went in), m/s.
+  float approach = 0.0f;
+};
+
+struct ContactStats {
+  std::vector<VertexContact> contacts;  // ascending vertex
+  double deepest = 0.0;                 // largest depth a vertex was found at, m
+};
+
+// The contact stage's first part. `offsets` are the colliders' at the end
+// of the step, `velocities` their velocities over it. Every valid vertex
+// not pinned that is inside a collider moves out along the normal (a
+// float rounding past the surface); its velocity is left as it is (the
+// stage makes the velocities from where the vertices end).
+void collideVertices(std::span<const ColliderShape> colliders, std::span<const Vec3d> offsets,
+                     std::span<const Vec3d> velocities, const Vec3d& gravity, const std::vector<uint8_t>& pinned,
+                     TetMesh& mesh, ContactStats& stats);
+
+// Positions only: every listed vertex inside a collider moves out along the
+// normal (the iterations of the contact solve).
+void pushOut(std::span<const ColliderShape> colliders, std::span<const Vec3d> offsets,
+             std::span<const uint32_t> vertices, std::vector<Vec3f>& p);
+
+}  // namespace csmfrac

@@ -1,0 +1,114 @@
+// The contact stage: after the integration, the vertices that ended the
+// step inside a collider go back to its surface, and the pieces they
+// belong to are solved again on where the step put them (docs/contact.md).
+//
+// Why a solve, and not the projection alone. The thesis's step fits the
+// clusters to where the vertices are at its start and moves them by their
+// velocities after; a cluster learns that its neighbour stopped one step
+// late. Projected alone, a cube landing at 4.4 m/s at 60 Hz stops its
+// bottom layer and runs the rest 7 cm into it before the sweeps react: it
+// squashes to 60% of its height and springs back like rubber, higher than
+// it fell with no bounce asked for (measured: docs/contact.md). So the
+// pieces in contact are shape-matched once more, Gauss-Seidel over their
+// clusters with the positions the step ended at (inertia already in them:
+// position-based dynamics' predicted positions) and the colliders pushing
+// out after every iteration, as many iterations as the material's sweeps:
+// the contact then reaches through the material as a handle's pull does,
+// in the same step. What the solve moved becomes velocity (v += dx / dt).
+//
+// The bounce is the piece's: a piece that hit faster than kRestitutionSpeed
+// gets `restitution` times the velocity change the contact made, again, so
+// a body bounces as a whole instead of its touching layer flying off it.
+// And no bounce adds energy: a piece that bounces off colliders that do
+// not move leaves with at most the kinetic energy it came with less the
+// potential energy the push-out gave it.
+#include <algorithm>
+#include <cmath>
+
+#include "sim/contact_impulses.hpp"
+#include "world/world_state.hpp"
+
+namespace csmfrac {
+
+void World::State::stageContact(const StepContext& ctx) {
+  if (sim.colliders.empty()) return;
+  TetMesh& mesh = sim.mesh;
+  ContactSolve& cs = sim.contactSolve;
+  colliderOffsets(settings.colliders, ctx.t, sim.colliderStart);
+  colliderOffsets(settings.colliders, ctx.tNext, sim.colliderEnd);
+  sim.colliderVelocity.resize(sim.colliders.size());
+  for (std::size_t i = 0; i < sim.colliders.size(); ++i)
+    sim.colliderVelocity[i] = (sim.colliderEnd[i] - sim.colliderStart[i]) / double(ctx.dt);
+  const Vec3d gravity = settings.solver.gravity;
+  cs.before = mesh.vel;
+  cs.predicted = mesh.pos;
+  const std::vector<uint8_t>& pinned = sim.vertices.pinned;
+  collideVertices(sim.colliders, sim.colliderEnd, sim.colliderVelocity, gravity, pinned, mesh, sim.contact);
+  if (sim.contact.contacts.empty()) return;
+
+  // The pieces in contact, and what they hit.
+  const std::vector<uint32_t>& piece = sim.pieces.vertexPiece;
+  cs.pieceTouched.assign(sim.pieces.count, 0);
+  cs.pieceMoved.assign(sim.pieces.count, 0);
+  cs.pieceRestitution.assign(sim.pieces.count, 0.0);
+  for (const VertexContact& c : sim.contact.contacts) {
+    const uint32_t p = piece[c.vertex];
+    if (p >= sim.pieces.count) continue;
+    cs.pieceTouched[p] = 1;
+    const Vec3d& vc = sim.colliderVelocity[c.collider];
+    if (vc.x != 0.0 || vc.y != 0.0 || vc.z != 0.0) cs.pieceMoved[p] = 1;
+    if (c.approach > kRestitutionSpeed)
+      cs.pieceRestitution[p] = std::max(cs.pieceRestitution[p], sim.colliders[c.collider].restitution);
+  }
+  cs.mask = pinned;
+  cs.members.clear();
+  for (uint32_t v = 0; v < mesh.vertexCount(); ++v) {
+    const bool free = mesh.vertexValid[v] && !pinned[v] && piece[v] < sim.pieces.count && cs.pieceTouched[piece[v]];
+    if (free)
+      cs.members.push_back(v);
+    else
+      cs.mask[v] = 1;
+  }
+
+  // The solve: the material's iterations with the colliders in them.
+  cs.work = mesh.pos;
+  SweepParams params;
+  params.iterations = 1;
+  params.analyze = false;
+  params.warmRotationIterations = settings.solver.rotationIterations;
+  params.coldRotationIterations = settings.solver.coldRotationIterations;
+  for (int k = 0; k < settings.material.iterations; ++k) {
+    sweepGaussSeidel(sim.clusters, cs.work, cs.mask, params);
+    pushOut(sim.colliders, sim.colliderEnd, cs.members, cs.work);
+  }
+  // The velocities from where the vertices end (the push-out included),
+  // then the contact impulses on them (restitution and friction).
+  const float invDt = 1.0f / ctx.dt;
+  for (uint32_t v : cs.members) {
+    mesh.vel[v] += (cs.work[v] - cs.predicted[v]) * invDt;
+    mesh.pos[v] = cs.work[v];
+  }
+  solveContactImpulses(mesh, piece, cs.pieceTouched, cs.members, sim.contact.contacts, sim.colliders,
+                       sim.colliderVelocity, cs.before, mesh.vel, cs.impulses);
+
+  // Per piece: the potential energy the push-out and the solve gave it, the
+  // kinetic energy it came with and the one it leaves with.
+  cs.lifted.assign(sim.pieces.count, 0.0);
+  cs.came.assign(sim.pieces.count, 0.0);
+  cs.leaves.assign(sim.pieces.count, 0.0);
+  for (uint32_t v : cs.members) {
+    const uint32_t p = piece[v];
+    const double m = mesh.mass[v];
+    cs.lifted[p] -= m * dot(gravity, (mesh.pos[v] - cs.predicted[v]).cast<double>());
+    cs.came[p] += 0.5 * m * dot(cs.before[v].cast<double>(), cs.before[v].cast<double>());
+    cs.leaves[p] += 0.5 * m * dot(mesh.vel[v].cast<double>(), mesh.vel[v].cast<double>());
+  }
+  for (uint32_t v : cs.members) {
+    const uint32_t p = piece[v];
+    const double allowed = std::max(0.0, cs.came[p] - cs.lifted[p]);
+    if (cs.pieceRestitution[p] == 0.0 || cs.pieceMoved[p] || cs.leaves[p] <= allowed) continue;
+    mesh.vel[v] *= float(std::sqrt(allowed / cs.leaves[p]));
+  }
+}
+
+}  // namespace csmfrac

@@ -1,0 +1,123 @@
+// A world's colliders and initial motion, set up when it is built
+// (settings.colliders, settings.initial; docs/contact.md).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "csmfrac/error.hpp"
+#include "world/world_state.hpp"
+
+namespace csmfrac {
+
+namespace {
+
+// A vertex may start this share of the mesh's size inside a collider (a
+// rounding of a mesh written to rest on it) before the start is refused.
+constexpr double kStartOverlapShare = 1e-4;
+
+std::string text(double value) {
+  char out[32];
+  std::snprintf(out, sizeof out, "%g", value);
+  return out;
+}
+
+std::string text(const Vec3d& v) { return "(" + text(v.x) + ", " + text(v.y) + ", " + text(v.z) + ")"; }
+
+bool finite(const Vec3d& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+[[noreturn]] void refuse(const ColliderSpec& c, const std::string& why) {
+  const std::string who = c.name.empty() ? "a collider" : "collider \"" + c.name + "\"";
+  throw Error(ErrorKind::Usage, who + ": " + why);
+}
+
+void checkShape(const ColliderSpec& c) {
+  switch (c.shape) {
+    case ColliderSpec::Shape::Plane:
+      if (!finite(c.point) || !finite(c.normal)) refuse(c, "point and normal must be finite");
+      if (!(norm(c.normal) > 0.0)) refuse(c, "the plane's normal must not be zero");
+      break;
+    case ColliderSpec::Shape::Box:
+      if (!finite(c.boxMin) || !finite(c.boxMax)) refuse(c, "min and max must be finite");
+      for (int a = 0; a < 3; ++a)
+        if (!(c.boxMin[a] < c.boxMax[a]))
+          refuse(c, "min " + text(c.boxMin) + " must be below max " + text(c.boxMax) + " in " + "xyz"[a]);
+      if (!finite(c.rotate.axis) || !(norm(c.rotate.axis) > 0.0) || !std::isfinite(c.rotate.degrees))
+        refuse(c, "the rotation needs a finite, non-zero axis and a finite angle");
+      break;
+    case ColliderSpec::Shape::Sphere:
+      if (!finite(c.center)) refuse(c, "the centre must be finite");
+      if (!(c.radius > 0.0) || !std::isfinite(c.radius)) refuse(c, "the radius " + text(c.radius) + " must be above 0");
+      break;
+  }
+  if (!(c.friction >= 0.0) || !std::isfinite(c.friction)) refuse(c, "friction " + text(c.friction) + " must be >= 0");
+  if (!(c.restitution >= 0.0 && c.restitution <= 1.0))
+    refuse(c, "restitution " + text(c.restitution) + " must be in [0, 1]");
+  for (const Keyframe& key : c.keyframes)
+    if (key.angleDegrees != 0.0) refuse(c, "colliders move along offsets only (a keyframe has an angle)");
+}
+
+double meshSize(const TetMesh& mesh) {
+  Vec3d lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+  for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
+    if (!mesh.vertexValid[v]) continue;
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], double(mesh.pos[v][a]));
+      hi[a] = std::max(hi[a], double(mesh.pos[v][a]));
+    }
+  }
+  return std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z, 0.0});
+}
+
+}  // namespace
+
+void checkCollider(const TetMesh& mesh, const ColliderSpec& collider) {
+  checkShape(collider);
+  const ColliderShape shape = prepareCollider(collider);
+  std::vector<Vec3d> offset;
+  colliderOffsets({collider}, 0.0, offset);
+  const double tolerance = kStartOverlapShare * meshSize(mesh);
+  for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
+    if (!mesh.vertexValid[v]) continue;
+    double depth = 0.0;
+    Vec3d n{};
+    const Vec3d x = mesh.pos[v].cast<double>();
+    if (colliderPenetration(shape, offset[0], x, depth, n) && depth > tolerance)
+      refuse(collider, "overlaps the object at t = 0: vertex " + std::to_string(v) + " at " + text(x) + " is " +
+                           text(depth) + " m inside (move the collider, or the object with \"transform\")");
+  }
+}
+
+void World::State::setUpColliders() {
+  sim.colliders.clear();
+  for (const ColliderSpec& spec : settings.colliders) {
+    checkCollider(sim.mesh, spec);
+    sim.colliders.push_back(prepareCollider(spec));
+  }
+}
+
+void World::State::setInitialMotion() {
+  const InitialMotion& motion = settings.initial;
+  if (!finite(motion.velocity) || !finite(motion.angularVelocity))
+    throw Error(ErrorKind::Usage, "initial: the velocity and angular velocity must be finite");
+  const bool spins = dot(motion.angularVelocity, motion.angularVelocity) > 0.0;
+  if (!spins && dot(motion.velocity, motion.velocity) == 0.0) return;
+  TetMesh& mesh = sim.mesh;
+  // About the centre of mass of the whole object, handles' vertices
+  // included (they are part of it); only free vertices are set moving.
+  Vec3d center{};
+  double mass = 0.0;
+  for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
+    if (!mesh.vertexValid[v]) continue;
+    center += mesh.pos[v].cast<double>() * double(mesh.mass[v]);
+    mass += mesh.mass[v];
+  }
+  center = center / mass;
+  for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
+    if (!mesh.vertexValid[v] || sim.vertices.pinned[v]) continue;
+    const Vec3d r = mesh.pos[v].cast<double>() - center;
+    mesh.vel[v] = (motion.velocity + cross(motion.angularVelocity, r)).cast<float>();
+  }
+}
+
+}  // namespace csmfrac
