@@ -137,8 +137,9 @@ class FrameDrawer {
   }
 
   // The camera, from the rest shape, before the first frame.
-  void setRest(std::span<const Vec3f> rest) {
+  void setRest(std::span<const Vec3f> rest, const std::vector<ColliderSpec>& colliders = {}) {
     m_view = render::defaultView(rest, 0.0f);
+    render::showColliders(m_view, colliders);
     m_restDistance = m_view.camera.distance;
     if (!m_args.camera.empty()) {
       m_view.camera.azimuth = m_camera.azimuth;
@@ -155,6 +156,7 @@ class FrameDrawer {
     if (m_camera.distance > 0.0f) m_view.camera.distance = m_camera.distance;
     else render::followPieces(m_view, m_restDistance, positions, surface);
     m_target.bind();
+    if (seconds >= 0.0) m_view.time = seconds;
     m_painter.paint(positions, surface, m_view, m_width, m_height);
     m_target.read(m_image.rgb);
     render::writePng((m_outDir / frameFile(frame, m_frames)).string(), m_image);
@@ -328,7 +330,7 @@ int renderMain(const RenderArgs& args) {
   options.writeFiles = false;
   options.onFrame = [&](int frame, int frames) { progress.update(frame, frames); };
   options.onWorld = [&](const World& world, int frame) {
-    if (frame == 0) drawer.setRest(world.restPositions());
+    if (frame == 0) drawer.setRest(world.restPositions(), world.settings().colliders);
     // The frame a run stops at (Ctrl-C) is drawn, as the last one is.
     if (!drawer.wanted(frame) && !interruptRequested()) return;
     drawer.draw(world.positions(), world.surface(), frame, world.time());

@@ -37,6 +37,11 @@ struct Keyframe {
   double angleDegrees = 0.0;  // rotation about the handle's axis through its pivot, applied before the offset
 };
 
+// The offset of a keyframe path at time t: linear between keyframes, held
+// constant before the first and after the last (zero for no keyframes).
+// Scripted handles and colliders move along such paths.
+Vec3d keyframeOffset(const std::vector<Keyframe>& keys, double timeSeconds);
+
 // Fixed: held at the rest position. Scripted: rest position turned by an
 // angle about `axis` through `pivot`, plus an offset (keyframes, linear
 // interpolation of both, held at the ends): twisting and bending as well

@@ -147,6 +147,32 @@ double initialSpeed(const TetMesh& mesh, const InitialMotion& motion) {
   return norm(motion.velocity) + spin * radius;
 }
 
+// A collider turns a fall into any direction (a cube landing on its edge
+// tumbles sideways): the speed a fall onto the lowest collider gives,
+// sqrt(2 g H), H from the top of the rest box down to it (to the rest
+// box's bottom less its height where no collider's lowest point is known
+// below it: a plane that is not horizontal).
+double redirectedFall(const WorldSettings& settings, const Vec3d& boxMin, const Vec3d& boxMax) {
+  if (settings.colliders.empty()) return 0.0;
+  const double g = norm(settings.solver.gravity);
+  if (!(g > 0.0)) return 0.0;
+  const Vec3d down = settings.solver.gravity / g;
+  double top = -1e300, lowest = 1e300;
+  for (const Vec3d& corner : {boxMin, boxMax}) top = std::max(top, -dot(corner, down));
+  const double size = norm(boxMax - boxMin);
+  for (const ColliderSpec& c : settings.colliders) {
+    switch (c.shape) {
+      case ColliderSpec::Shape::Plane:
+        lowest = std::min(lowest, dot(c.normal / norm(c.normal), -down) > 0.999 ? -dot(c.point, down) : -1e300);
+        break;
+      case ColliderSpec::Shape::Box: lowest = std::min(lowest, -dot((c.boxMin + c.boxMax) * 0.5, down) - norm(c.boxMax - c.boxMin)); break;
+      case ColliderSpec::Shape::Sphere: lowest = std::min(lowest, -dot(c.center, down) - c.radius); break;
+    }
+  }
+  const double height = lowest > -1e299 ? std::max(top - lowest, size) : top - (-dot(boxMin, down)) + 2.0 * size;
+  return std::sqrt(2.0 * g * height);
+}
+
 }  // namespace
 
 LoadReach loadReach(const World& world) {
@@ -190,7 +216,8 @@ LoadReach loadReach(const World& world) {
       const double dt = c.keyframes[i].timeSeconds - c.keyframes[i - 1].timeSeconds;
       if (dt > 0.0) colliderSpeed = std::max(colliderSpeed, norm(c.keyframes[i].offset - c.keyframes[i - 1].offset) / dt);
     }
-  reach.motionSpeed = initialSpeed(mesh, settings.initial) + 2.0 * colliderSpeed;
+  reach.motionSpeed = initialSpeed(mesh, settings.initial) + 2.0 * colliderSpeed +
+                      redirectedFall(settings, reach.boxMin, reach.boxMax);
   const Vec3d size = reach.boxMax - reach.boxMin;
   const double grow = offset + kReachMargin * std::max({size.x, size.y, size.z});
   for (int a = 0; a < 3; ++a) {

@@ -1,12 +1,25 @@
 #include "render/world_painter.hpp"
 
+#include "render/collider_mesh.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
 
 namespace csmfrac::render {
 
-WorldView defaultView(const World& world, float aimLow) { return defaultView(world.restPositions(), aimLow); }
+WorldView defaultView(const World& world, float aimLow) {
+  WorldView view = defaultView(world.restPositions(), aimLow);
+  showColliders(view, world.settings().colliders);
+  view.time = world.time();
+  return view;
+}
+
+void showColliders(WorldView& view, const std::vector<ColliderSpec>& colliders) {
+  view.colliders = colliders;
+  float y = 0.0f;
+  if (floorHeight(colliders, y)) view.frame.groundY = y;
+}
 
 WorldView defaultView(std::span<const Vec3f> rest, float aimLow) {
   WorldView view;
@@ -48,12 +61,15 @@ void followPieces(WorldView& view, float minDistance, std::span<const Vec3f> pos
 
 void WorldPainter::paint(const World& world, const WorldView& view, int width, int height,
                          const std::vector<Vec3f>& lines, Rgb lineColor) {
-  paint(world.positions(), world.surface(), view, width, height, lines, lineColor);
+  WorldView now = view;
+  now.time = world.time();
+  paint(world.positions(), world.surface(), now, width, height, lines, lineColor);
 }
 
 void WorldPainter::paint(std::span<const Vec3f> positions, const BoundarySurface& surface, const WorldView& view,
                          int width, int height, const std::vector<Vec3f>& lines, Rgb lineColor) {
   surfaceVertices(positions, surface, view.surface, m_scratch, m_vertices);
+  appendColliderTriangles(view.colliders, view.time, view.camera.target, view.frame.gridExtent, m_vertices);
   m_renderer.draw(m_vertices, view.camera, width, height, view.frame, lines, lineColor);
 }
 

@@ -15,9 +15,16 @@ struct WorldView {
   OrbitCamera camera;
   FrameStyle frame;
   SurfaceStyle surface;
+  std::vector<ColliderSpec> colliders;  // drawn where their keyframes have them at `time`
+  double time = 0.0;                    // seconds
 };
 
-// The camera framing the rest shape, and the ground grid some way under it.
+// Draws `colliders` with the view from now on: the ground grid moves onto
+// the floor plane, if there is one (see render/collider_mesh.hpp).
+void showColliders(WorldView& view, const std::vector<ColliderSpec>& colliders);
+
+// The camera framing the rest shape, and the ground grid some way under it
+// (on the floor, for a world with a floor plane; the world's colliders drawn).
 // `aimLow` (in rest extents) aims below the centre and steps back, to keep
 // falling pieces in a fixed camera's view (the renderer); the viewer,
 // whose user moves the camera, aims at the centre.

@@ -11,9 +11,7 @@ namespace csmfrac {
 // Vertices of `mesh` (valid ones, rest frame) selected by `sel`, ascending.
 std::vector<uint32_t> selectVertices(const TetMesh& mesh, const Selection& sel, const std::string& handleName);
 
-// Offset of a scripted handle at time t: linear between keyframes, held
-// constant before the first and after the last.
-Vec3d keyframeOffset(const std::vector<Keyframe>& keys, double timeSeconds);
+// keyframeOffset (a keyframe path's offset at a time) is public: csmfrac/settings.hpp.
 
 // Offset and angle (radians) of a scripted handle at time t, interpolated
 // as keyframeOffset does.

@@ -39,15 +39,32 @@ void World::State::stageContact(const StepContext& ctx) {
   sim.colliderVelocity.resize(sim.colliders.size());
   for (std::size_t i = 0; i < sim.colliders.size(); ++i)
     sim.colliderVelocity[i] = (sim.colliderEnd[i] - sim.colliderStart[i]) / double(ctx.dt);
-  const Vec3d gravity = settings.solver.gravity;
   cs.before = mesh.vel;
   cs.predicted = mesh.pos;
-  const std::vector<uint8_t>& pinned = sim.vertices.pinned;
-  collideVertices(sim.colliders, sim.colliderEnd, sim.colliderVelocity, gravity, pinned, mesh, sim.contact);
+  collideVertices(sim.colliders, sim.colliderEnd, sim.colliderVelocity, settings.solver.gravity, sim.vertices.pinned,
+                  mesh, sim.contact);
   if (sim.contact.contacts.empty()) return;
+  markContactPieces();
+  solveContactPositions();
+  // The velocities from where the vertices end (the push-out included),
+  // then the contact impulses on them (restitution and friction).
+  const float invDt = 1.0f / ctx.dt;
+  for (uint32_t v : cs.members) {
+    mesh.vel[v] += (cs.work[v] - cs.predicted[v]) * invDt;
+    mesh.pos[v] = cs.work[v];
+  }
+  solveContactImpulses(mesh, sim.pieces.vertexPiece, cs.pieceTouched, cs.members, sim.contact.contacts, sim.colliders,
+                       sim.colliderVelocity, cs.before, mesh.vel, cs.impulses);
+  capBounceEnergy();
+}
 
-  // The pieces in contact, and what they hit.
+// The pieces in contact, what they hit, and their free vertices (the rest
+// is masked for the solve).
+void World::State::markContactPieces() {
+  const TetMesh& mesh = sim.mesh;
+  ContactSolve& cs = sim.contactSolve;
   const std::vector<uint32_t>& piece = sim.pieces.vertexPiece;
+  const std::vector<uint8_t>& pinned = sim.vertices.pinned;
   cs.pieceTouched.assign(sim.pieces.count, 0);
   cs.pieceMoved.assign(sim.pieces.count, 0);
   cs.pieceRestitution.assign(sim.pieces.count, 0.0);
@@ -69,30 +86,40 @@ void World::State::stageContact(const StepContext& ctx) {
     else
       cs.mask[v] = 1;
   }
+}
 
-  // The solve: the material's iterations with the colliders in them.
-  cs.work = mesh.pos;
+// The solve: the material's iterations with the colliders in them, on
+// where the step put the vertices (into cs.work).
+void World::State::solveContactPositions() {
+  ContactSolve& cs = sim.contactSolve;
+  cs.work = sim.mesh.pos;
   SweepParams params;
   params.iterations = 1;
   params.analyze = false;
   params.warmRotationIterations = settings.solver.rotationIterations;
   params.coldRotationIterations = settings.solver.coldRotationIterations;
+  // With a modulus the solve is the material's (XPBD: its corrections start
+  // from zero here and add up over the iterations), so an impact strains a
+  // compliant piece by what its stiffness and its inertia say.
+  prepareCompliance(sim.clusters, sim.mesh.mass,
+                    {settings.material.youngsModulus, settings.material.density, settings.solver.dtSeconds,
+                     settings.material.alpha},
+                    sim.compliance);
+  useCompliance(params, sim.compliance);
   for (int k = 0; k < settings.material.iterations; ++k) {
     sweepGaussSeidel(sim.clusters, cs.work, cs.mask, params);
     pushOut(sim.colliders, sim.colliderEnd, cs.members, cs.work);
   }
-  // The velocities from where the vertices end (the push-out included),
-  // then the contact impulses on them (restitution and friction).
-  const float invDt = 1.0f / ctx.dt;
-  for (uint32_t v : cs.members) {
-    mesh.vel[v] += (cs.work[v] - cs.predicted[v]) * invDt;
-    mesh.pos[v] = cs.work[v];
-  }
-  solveContactImpulses(mesh, piece, cs.pieceTouched, cs.members, sim.contact.contacts, sim.colliders,
-                       sim.colliderVelocity, cs.before, mesh.vel, cs.impulses);
+}
 
-  // Per piece: the potential energy the push-out and the solve gave it, the
-  // kinetic energy it came with and the one it leaves with.
+// A bouncing piece leaves with at most the kinetic energy it came with less
+// the potential energy the push-out and the solve gave it (unless a moving
+// collider pushed it: that does work on it).
+void World::State::capBounceEnergy() {
+  TetMesh& mesh = sim.mesh;
+  ContactSolve& cs = sim.contactSolve;
+  const std::vector<uint32_t>& piece = sim.pieces.vertexPiece;
+  const Vec3d gravity = settings.solver.gravity;
   cs.lifted.assign(sim.pieces.count, 0.0);
   cs.came.assign(sim.pieces.count, 0.0);
   cs.leaves.assign(sim.pieces.count, 0.0);

@@ -153,7 +153,10 @@ struct World::State {
   void stageSweeps();
   void stageMomentum();
   void stageIntegrate(const StepContext& ctx);
-  void stageContact(const StepContext& ctx);
+  void stageContact(const StepContext& ctx);  // src/world/contact_stage.cpp
+  void markContactPieces();
+  void solveContactPositions();
+  void capBounceEnergy();
   void stageDetect();
   void stageFracture(const StepContext& ctx);  // src/world/fracture_selection.cpp
 

@@ -11,6 +11,8 @@
 #include <vector>
 
 #include "csmfrac/error.hpp"
+#include "csmfrac/run.hpp"
+#include "csmfrac/scene.hpp"
 #include "csmfrac/world.hpp"
 #include "test_meshes.hpp"
 
@@ -293,6 +295,25 @@ TEST(Contact, TheWorldRefusesABadOrOverlappingCollider) {
             std::string::npos)
       << overlap;
   EXPECT_EQ(refusal(floorPlane(), 0.0), "no error");  // resting on it is not overlapping
+}
+
+TEST(Contact, TheShippedDropSceneDoesWhatItsDescriptionSays) {
+  // scenes/cube_drop.json: lands on an edge, bounces, at rest by 3 s, whole.
+  const Scene scene = loadScene(std::string(CSMFRAC_SOURCE_DIR) + "/scenes/cube_drop.json");
+  World w = makeSceneWorld(scene);
+  double lowest = 1e300, landed = -1.0, bounce = 0.0;
+  while (w.time() < 3.0) {
+    w.stepFrame();
+    const double y = lowestY(w);
+    lowest = std::min(lowest, y);
+    if (landed < 0.0 && y < 1e-3) landed = w.time();
+    if (landed > 0.0) bounce = std::max(bounce, y);
+  }
+  EXPECT_GT(landed, 0.0);
+  EXPECT_GT(bounce, 0.02);  // measured 0.04 (the edge takes most of it into spin)
+  EXPECT_GE(lowest, -1e-6);
+  EXPECT_LT(topSpeed(w), 0.01);
+  EXPECT_EQ(w.pieceCount(), 1u);
 }
 
 }  // namespace
