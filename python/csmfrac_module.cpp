@@ -122,16 +122,19 @@ E enumNamed(const std::string& name, std::initializer_list<E> values, const char
 Vec3f toVec3f(const std::array<double, 3>& a) { return {float(a[0]), float(a[1]), float(a[2])}; }
 
 // The world settings a scene's JSON keys give ("material", "solver",
-// "fracture", "handles"), read and checked by the scene reader itself.
+// "fracture", "handles", "initial", "colliders", "contact"), read and
+// checked by the scene reader itself.
 WorldSettings settingsFromDict(const py::object& settings) {
   if (settings.is_none()) return WorldSettings{};
   if (!py::isinstance<py::dict>(settings)) throw Error(ErrorKind::Usage, "World.from_arrays: settings must be a dict");
   py::dict keys = py::dict(settings);
   for (const auto& [key, value] : keys) {
     const std::string k = py::str(key);
-    if (k != "material" && k != "solver" && k != "fracture" && k != "handles")
+    if (k != "material" && k != "solver" && k != "fracture" && k != "handles" && k != "initial" && k != "colliders" &&
+        k != "contact")
       throw Error(ErrorKind::Usage, "World.from_arrays: settings key \"" + k +
-                                        "\" is not one of material, solver, fracture, handles");
+                                        "\" is not one of material, solver, fracture, handles, initial, colliders, "
+                                        "contact");
   }
   keys = py::dict(keys);
   keys["mesh"] = py::dict(py::arg("generator") = "single_tet");
@@ -313,7 +316,8 @@ PYBIND11_MODULE(csmfrac, m) {
           py::arg("vertices"), py::arg("tets"),
                   py::arg("settings") = py::none(), py::arg("density") = py::none(),
                   "A world from an (n, 3) vertex array and an (m, 4) integer tet array; settings holds a scene's "
-                  "\"material\", \"solver\", \"fracture\" and \"handles\" keys (docs/scenes.md); density "
+                  "\"material\", \"solver\", \"fracture\", \"handles\", \"initial\", \"colliders\" and \"contact\" keys "
+                  "(docs/scenes.md); density "
                   "(kg/m^3) is material.density's default of 1000 unless given here or there.")
       .def("step", &stepWorld<&World::step>, "One time step.")
       .def("step_frame", &stepWorld<&World::stepFrame>,

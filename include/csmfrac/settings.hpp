@@ -146,7 +146,17 @@ struct InitialMotion {
   Vec3d angularVelocity{};  // rad/s, about the centre of mass
 };
 
+// Contact between pieces (docs/contact.md): a vertex of one piece that
+// ends a step deeper than `thickness` inside another is pushed back out in
+// the contact solve, both pieces giving way by mass.
+struct ContactSettings {
+  bool enabled = true;
+  double thickness = 0.0;  // m; 0: 1% of the object's largest rest extent
+  double friction = 0.5;   // Coulomb coefficient between pieces
+};
+
 struct WorldSettings {
+  ContactSettings contact;
   MaterialSettings material;
   SolverSettings solver;
   FractureSettings fracture;

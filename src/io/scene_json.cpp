@@ -347,7 +347,7 @@ Scene readScene(const Json& document, const std::string& sourceName, const std::
   const SceneNode root(document, "", sourceName);
   if (!document.is_object()) root.fail("expected a JSON object at the top level, got " + describeJsonValue(document));
   root.expectObject({"name", "description", "frames", "mesh", "transform", "initial", "material", "solver", "fracture",
-                     "handles", "colliders", "output"});
+                     "handles", "colliders", "contact", "output"});
   Scene scene;
   scene.name = defaultName(sourceName);
   if (auto v = root.find("name")) scene.name = readName(*v);
@@ -361,6 +361,7 @@ Scene readScene(const Json& document, const std::string& sourceName, const std::
   if (auto v = root.find("transform")) scene.transform = readPlacement(*v);
   if (auto v = root.find("initial")) scene.world.initial = readInitialMotion(*v);
   if (auto v = root.find("colliders")) scene.world.colliders = readColliders(*v);
+  if (auto v = root.find("contact")) scene.world.contact = readContact(*v);
   scene.output.dir = defaultOutputDir(scene.name);
   if (auto v = root.find("output")) scene.output = readOutput(*v, scene.name);
   return scene;

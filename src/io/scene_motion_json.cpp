@@ -7,6 +7,10 @@ namespace {
 
 constexpr RealRange kAngleRange{-36000.0, 36000.0, false, false};  // degrees: a hundred turns either way
 constexpr RealRange kUnitInterval{0.0, 1.0, false, false};
+// Positions are single precision: a metre-sized object a million metres
+// from the origin has centimetre roundings, and past that the mesh falls
+// apart. Placements and colliders stay within this of the origin.
+constexpr RealRange kWorldRange{-1e6, 1e6, false, false};
 
 Vec3d nonZero(const SceneNode& node, const char* what) {
   const Vec3d v = node.vec3();
@@ -26,8 +30,8 @@ AxisAngle readRotate(const SceneNode& node) {
 void readBox(const SceneNode& node, ColliderSpec& c) {
   const SceneNode min = node.required("min", "the box's smallest corner, [x, y, z]");
   const SceneNode max = node.required("max", "the box's largest corner, [x, y, z]");
-  c.boxMin = min.vec3();
-  c.boxMax = max.vec3();
+  c.boxMin = min.vec3(kWorldRange);
+  c.boxMax = max.vec3(kWorldRange);
   for (int axis = 0; axis < 3; ++axis)
     if (!(c.boxMin[axis] < c.boxMax[axis]))
       min.fail(min.json().dump() + " is not below max " + max.json().dump() + " in " + "xyz"[axis] +
@@ -60,14 +64,14 @@ ColliderSpec readCollider(const SceneNode& node, std::size_t index) {
   rejectOthers(node, c.shape, type.string());
   switch (c.shape) {
     case ColliderSpec::Shape::Plane:
-      if (auto point = node.find("point")) c.point = point->vec3();
+      if (auto point = node.find("point")) c.point = point->vec3(kWorldRange);
       if (auto normal = node.find("normal")) c.normal = nonZero(*normal, "the plane's normal");
       c.normal = c.normal / norm(c.normal);
       break;
     case ColliderSpec::Shape::Box: readBox(node, c); break;
     case ColliderSpec::Shape::Sphere:
-      c.center = node.required("center", "the sphere's centre, [x, y, z]").vec3();
-      c.radius = node.required("radius", "the sphere's radius in metres").real(kPositive);
+      c.center = node.required("center", "the sphere's centre, [x, y, z]").vec3(kWorldRange);
+      c.radius = node.required("radius", "the sphere's radius in metres").real({0.0, 1e6, true, false});
       break;
   }
   if (auto v = node.find("friction")) c.friction = v->real(kNonNegative);
@@ -104,9 +108,18 @@ std::vector<Keyframe> readKeyframes(const SceneNode& node, bool angles) {
 Placement readPlacement(const SceneNode& node) {
   node.expectObject({"translate", "rotate"});
   Placement placement;
-  if (auto v = node.find("translate")) placement.translate = v->vec3();
+  if (auto v = node.find("translate")) placement.translate = v->vec3(kWorldRange);
   if (auto v = node.find("rotate")) placement.rotate = readRotate(*v);
   return placement;
+}
+
+ContactSettings readContact(const SceneNode& node) {
+  node.expectObject({"enabled", "thickness", "friction"});
+  ContactSettings contact;
+  if (auto v = node.find("enabled")) contact.enabled = v->boolean();
+  if (auto v = node.find("thickness")) contact.thickness = v->realOrZero(kPositive);
+  if (auto v = node.find("friction")) contact.friction = v->real(kNonNegative);
+  return contact;
 }
 
 InitialMotion readInitialMotion(const SceneNode& node) {

@@ -1,5 +1,5 @@
 // Scene keys for where things are and how they move (docs/scenes.md):
-// "transform", "initial" and "colliders", and the keyframe lists handles
+// "transform", "initial", "colliders" and "contact", and the keyframe lists handles
 // and colliders share.
 #pragma once
 
@@ -17,5 +17,6 @@ std::vector<Keyframe> readKeyframes(const SceneNode& node, bool angles);
 Placement readPlacement(const SceneNode& node);        // "transform"
 InitialMotion readInitialMotion(const SceneNode& node);  // "initial"
 std::vector<ColliderSpec> readColliders(const SceneNode& node);  // "colliders"
+ContactSettings readContact(const SceneNode& node);              // "contact"
 
 }  // namespace csmfrac::scene_io

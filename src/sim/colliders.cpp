@@ -36,21 +36,40 @@ bool spherePenetration(const ColliderShape& c, const Vec3d& offset, const Vec3d&
   return true;
 }
 
-bool boxPenetration(const ColliderShape& c, const Vec3d& offset, const Vec3d& x, double& depth, Vec3d& normal) {
-  const Vec3d r = x - c.center - offset;
-  const Vec3d local{dot(r, c.turn.c0), dot(r, c.turn.c1), dot(r, c.turn.c2)};
+// Out through the face nearest x, or, when the vertex came from outside
+// (`from`, where it was, relative to the box then), through the face it
+// came in by: a vertex driven deep in (by a handle, by the solve's goals)
+// goes back the way it came instead of out of the far side.
+bool boxPenetration(const ColliderShape& c, const Vec3d& offset, const Vec3d& x, const Vec3d* from, double& depth,
+                    Vec3d& normal) {
+  auto local = [&](const Vec3d& at) {  // at relative to the box's offset
+    const Vec3d r = at - c.center;
+    return Vec3d{dot(r, c.turn.c0), dot(r, c.turn.c1), dot(r, c.turn.c2)};
+  };
+  const Vec3d here = local(x - offset);
+  auto largestGap = [&](const Vec3d& l, int& axis) {
+    double gap = -1e300;  // the largest of |l| - half: minus the distance to the nearest face
+    for (int a = 0; a < 3; ++a) {
+      const double g = std::abs(l[a]) - c.half[a];
+      if (g > gap) gap = g, axis = a;
+    }
+    return gap;
+  };
   int nearest = 0;
-  double gap = -1e300;  // the largest of |local| - half: minus the distance to the nearest face
-  for (int a = 0; a < 3; ++a) {
-    const double g = std::abs(local[a]) - c.half[a];
-    if (g > gap) {
-      gap = g;
-      nearest = a;
+  const double gap = largestGap(here, nearest);
+  if (!(gap < 0.0)) return false;
+  double side = here[nearest] < 0.0 ? -1.0 : 1.0;
+  depth = -gap;
+  if (from) {
+    int entry = 0;
+    const Vec3d there = local(*from);
+    if (largestGap(there, entry) > 0.0) {
+      side = there[entry] < 0.0 ? -1.0 : 1.0;
+      nearest = entry;
+      depth = c.half[entry] - side * here[entry];
     }
   }
-  if (!(gap < 0.0)) return false;
-  depth = -gap;
-  normal = c.turn.col(nearest) * (local[nearest] < 0.0 ? -1.0 : 1.0);
+  normal = c.turn.col(nearest) * side;
   return true;
 }
 
@@ -61,17 +80,30 @@ double skin(const Vec3d& x) {
 
 // Moves x out of every collider it is in (a few passes: out of one may be
 // into another); calls hit(collider, depth, normal) for each. True if moved.
+// `from`: where the vertex was at the start of the step, and the colliders
+// then (`then`), for a box's entry face.
 template <typename Hit>
-bool moveOut(std::span<const ColliderShape> colliders, std::span<const Vec3d> offsets, Vec3f& x, Hit&& hit) {
+bool moveOut(std::span<const ColliderShape> colliders, std::span<const Vec3d> offsets, std::span<const Vec3d> then,
+             const Vec3f& from, Vec3f& x, Hit&& hit) {
   bool touched = false;
   for (int pass = 0; pass < kContactPasses; ++pass) {
     bool moved = false;
     for (std::size_t i = 0; i < colliders.size(); ++i) {
       const Vec3d at = x.cast<double>();
+      const Vec3d before = from.cast<double>() - then[i];
       double depth = 0.0;
       Vec3d n{};
-      if (!colliderPenetration(colliders[i], offsets[i], at, depth, n)) continue;
-      x = (at + n * (depth + skin(at))).cast<float>();
+      if (!colliderPenetration(colliders[i], offsets[i], at, depth, n, &before)) continue;
+      // Out along the normal, and Coulomb friction on how far the vertex
+      // slid along the surface since the step began (relative to the
+      // collider): a slide under friction times the depth pushed out is
+      // undone, a longer one shortened by that much (position-based
+      // friction, as between pieces: src/sim/piece_contact.hpp).
+      Vec3d slide = (at - from.cast<double>()) - (offsets[i] - then[i]);
+      slide = slide - n * dot(slide, n);
+      const double length = norm(slide), reach = colliders[i].friction * depth;
+      const Vec3d stop = length <= reach ? slide : slide * (reach / std::max(length, 1e-300));
+      x = (at + n * (depth + skin(at)) - stop).cast<float>();
       hit(i, depth, n);
       moved = touched = true;
     }
@@ -107,11 +139,27 @@ ColliderShape prepareCollider(const ColliderSpec& spec) {
   return c;
 }
 
-bool colliderPenetration(const ColliderShape& c, const Vec3d& offset, const Vec3d& x, double& depth, Vec3d& normal) {
+bool colliderPenetration(const ColliderShape& c, const Vec3d& offset, const Vec3d& x, double& depth, Vec3d& normal,
+                         const Vec3d* from) {
   switch (c.shape) {
     case ColliderSpec::Shape::Plane: return planePenetration(c, offset, x, depth, normal);
-    case ColliderSpec::Shape::Box: return boxPenetration(c, offset, x, depth, normal);
+    case ColliderSpec::Shape::Box: return boxPenetration(c, offset, x, from, depth, normal);
     case ColliderSpec::Shape::Sphere: return spherePenetration(c, offset, x, depth, normal);
+  }
+  return false;
+}
+
+bool colliderNear(const ColliderShape& c, const Vec3d& offset, const Vec3d& x, double margin) {
+  switch (c.shape) {
+    case ColliderSpec::Shape::Plane: return dot(x - c.point - offset, c.normal) < margin;
+    case ColliderSpec::Shape::Sphere: return norm(x - c.center - offset) < c.radius + margin;
+    case ColliderSpec::Shape::Box: {
+      const Vec3d r = x - c.center - offset;
+      const Vec3d local{dot(r, c.turn.c0), dot(r, c.turn.c1), dot(r, c.turn.c2)};
+      for (int a = 0; a < 3; ++a)
+        if (std::abs(local[a]) - c.half[a] >= margin) return false;
+      return true;
+    }
   }
   return false;
 }
@@ -122,16 +170,15 @@ void colliderOffsets(const std::vector<ColliderSpec>& specs, double t, std::vect
 }
 
 void collideVertices(std::span<const ColliderShape> colliders, std::span<const Vec3d> offsets,
-                     std::span<const Vec3d> velocities, const Vec3d& gravity, const std::vector<uint8_t>& pinned,
-                     TetMesh& mesh, ContactStats& stats) {
+                     std::span<const Vec3d> then, std::span<const Vec3d> velocities, const Vec3d& gravity,
+                     const std::vector<uint8_t>& pinned, std::span<const Vec3f> start, TetMesh& mesh,
+                     ContactStats& stats) {
   stats.contacts.clear();
-  stats.deepest = 0.0;
   if (colliders.empty()) return;
   for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
     if (pinned[v] || !mesh.vertexValid[v]) continue;
     VertexContact contact{uint32_t(v), 0, {}, 0.0f};
-    const bool touched = moveOut(colliders, offsets, mesh.pos[v], [&](std::size_t i, double depth, const Vec3d& n) {
-      stats.deepest = std::max(stats.deepest, depth);
+    auto hit = [&](std::size_t i, double depth, const Vec3d& n) {
       const double approach = std::max(0.0, -dot(mesh.vel[v].cast<double>() - velocities[i], n));
       // Where it crossed the surface it was slower by what gravity added
       // over the depth: u^2 = v^2 - 2 g_n depth (g_n: gravity into it).
@@ -140,14 +187,14 @@ void collideVertices(std::span<const ColliderShape> colliders, std::span<const V
       contact.collider = uint32_t(i);
       contact.normal = n.cast<float>();
       contact.approach = std::max(contact.approach, float(crossing));
-    });
-    if (touched) stats.contacts.push_back(contact);
+    };
+    if (moveOut(colliders, offsets, then, start[v], mesh.pos[v], hit)) stats.contacts.push_back(contact);
   }
 }
 
-void pushOut(std::span<const ColliderShape> colliders, std::span<const Vec3d> offsets,
-             std::span<const uint32_t> vertices, std::vector<Vec3f>& p) {
-  for (uint32_t v : vertices) moveOut(colliders, offsets, p[v], [](std::size_t, double, const Vec3d&) {});
+void pushOut(std::span<const ColliderShape> colliders, std::span<const Vec3d> offsets, std::span<const Vec3d> then,
+             std::span<const uint32_t> vertices, std::span<const Vec3f> start, std::vector<Vec3f>& p) {
+  for (uint32_t v : vertices) moveOut(colliders, offsets, then, start[v], p[v], [](std::size_t, double, const Vec3d&) {});
 }
 
 }  // namespace csmfrac

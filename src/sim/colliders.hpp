@@ -43,9 +43,16 @@ struct ColliderShape {
 ColliderShape prepareCollider(const ColliderSpec& spec);
 
 // How deep `x` is inside collider `c` moved by `offset` (strictly inside:
-// depth > 0), and the unit normal of the nearest surface point, pointing
-// out. False when x is not inside.
-bool colliderPenetration(const ColliderShape& c, const Vec3d& offset, const Vec3d& x, double& depth, Vec3d& normal);
+// depth > 0), and the unit normal of the surface point it leaves by,
+// pointing out: the nearest, or for a box, when `from` (where the vertex
+// was, relative to the collider's offset then) is outside it, the face it
+// came in through. False when x is not inside.
+bool colliderPenetration(const ColliderShape& c, const Vec3d& offset, const Vec3d& x, double& depth, Vec3d& normal,
+                         const Vec3d* from = nullptr);
+
+// Whether x is within `margin` of collider c moved by `offset`, or inside
+// it (a bounding test: a box's is its box grown by the margin).
+bool colliderNear(const ColliderShape& c, const Vec3d& offset, const Vec3d& x, double margin);
 
 // Where each collider is at time t: its keyframes' offset.
 void colliderOffsets(const std::vector<ColliderSpec>& specs, double t, std::vector<Vec3d>& out);
@@ -63,21 +70,22 @@ struct VertexContact {
 
 struct ContactStats {
   std::vector<VertexContact> contacts;  // ascending vertex
-  double deepest = 0.0;                 // largest depth a vertex was found at, m
 };
 
 // The contact stage's first part. `offsets` are the colliders' at the end
-// of the step, `velocities` their velocities over it. Every valid vertex
-// not pinned that is inside a collider moves out along the normal (a
-// float rounding past the surface); its velocity is left as it is (the
-// stage makes the velocities from where the vertices end).
+// of the step, `then` at its start, `velocities` over it; `start` where
+// each vertex was at its start. Every valid vertex not pinned that is
+// inside a collider moves out (a float rounding past the surface); its
+// velocity is left as it is (the stage makes the velocities from where the
+// vertices end).
 void collideVertices(std::span<const ColliderShape> colliders, std::span<const Vec3d> offsets,
-                     std::span<const Vec3d> velocities, const Vec3d& gravity, const std::vector<uint8_t>& pinned,
-                     TetMesh& mesh, ContactStats& stats);
+                     std::span<const Vec3d> then, std::span<const Vec3d> velocities, const Vec3d& gravity,
+                     const std::vector<uint8_t>& pinned, std::span<const Vec3f> start, TetMesh& mesh,
+                     ContactStats& stats);
 
-// Positions only: every listed vertex inside a collider moves out along the
-// normal (the iterations of the contact solve).
-void pushOut(std::span<const ColliderShape> colliders, std::span<const Vec3d> offsets,
-             std::span<const uint32_t> vertices, std::vector<Vec3f>& p);
+// Positions only: every listed vertex inside a collider moves out (the
+// iterations of the contact solve).
+void pushOut(std::span<const ColliderShape> colliders, std::span<const Vec3d> offsets, std::span<const Vec3d> then,
+             std::span<const uint32_t> vertices, std::span<const Vec3f> start, std::vector<Vec3f>& p);
 
 }  // namespace csmfrac

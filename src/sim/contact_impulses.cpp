@@ -54,7 +54,7 @@ void applyImpulse(ImpulseScratch& s, uint32_t p, const Vec3d& r, const Vec3d& im
 void solveContactImpulses(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece,
                           const std::vector<uint8_t>& touched, std::span<const uint32_t> members,
                           std::span<const VertexContact> contacts, std::span<const ColliderShape> colliders,
-                          std::span<const Vec3d> colliderVelocity, std::span<const Vec3f> before,
+                          std::span<const Vec3d> colliderVelocity, std::span<const uint8_t> wasTouching,
                           std::vector<Vec3f>& vel, ImpulseScratch& s) {
   const std::size_t pieces = touched.size();
   s.mass.assign(pieces, 0.0);
@@ -62,28 +62,11 @@ void solveContactImpulses(const TetMesh& mesh, const std::vector<uint32_t>& vert
   s.angular.assign(pieces, Vec3d{});
   sumPieces(mesh, vertexPiece, members, s);
   s.normalImpulse.assign(contacts.size(), 0.0);
-  s.frictionImpulse.assign(contacts.size(), Vec3d{});
   s.target.resize(contacts.size());
-  s.pushed.resize(contacts.size());
   for (std::size_t k = 0; k < contacts.size(); ++k) {
     const VertexContact& c = contacts[k];
-    s.target[k] = c.approach > kRestitutionSpeed ? float(colliders[c.collider].restitution) * c.approach : 0.0f;
-  }
-  // The push-out and the solve have already pushed each piece (at rest: by
-  // all that gravity added this step, over the whole piece); friction has
-  // that impulse to work with too, shared among the piece's contacts by
-  // their masses.
-  s.push.assign(pieces, Vec3d{});
-  s.contactMass.assign(pieces, 0.0);
-  for (uint32_t v : members) s.push[vertexPiece[v]] += (vel[v] - before[v]).cast<double>() * double(mesh.mass[v]);
-  for (const VertexContact& c : contacts)
-    if (vertexPiece[c.vertex] < pieces) s.contactMass[vertexPiece[c.vertex]] += mesh.mass[c.vertex];
-  for (std::size_t k = 0; k < contacts.size(); ++k) {
-    const VertexContact& c = contacts[k];
-    const uint32_t p = vertexPiece[c.vertex];
-    s.pushed[k] = p < pieces && s.contactMass[p] > 0.0
-                      ? std::max(0.0, dot(s.push[p], c.normal.cast<double>())) * mesh.mass[c.vertex] / s.contactMass[p]
-                      : 0.0;
+    const bool impact = c.approach > kRestitutionSpeed && !(wasTouching.size() > c.vertex && wasTouching[c.vertex]);
+    s.target[k] = impact ? float(colliders[c.collider].restitution) * c.approach : 0.0f;
   }
   for (int pass = 0; pass < kImpulseIterations; ++pass) {
     for (std::size_t k = 0; k < contacts.size(); ++k) {
@@ -98,18 +81,6 @@ void solveContactImpulses(const TetMesh& mesh, const std::vector<uint32_t>& vert
       const double total = std::max(0.0, s.normalImpulse[k] + (s.target[k] - dot(relative(), n)) * effectiveMass(s, p, r, n));
       applyImpulse(s, p, r, n * (total - s.normalImpulse[k]));
       s.normalImpulse[k] = total;
-      // Friction: stop the slide, within the cone of the normal impulse.
-      const Vec3d rel = relative();
-      Vec3d slide = rel - n * dot(rel, n);
-      const double speed = norm(slide);
-      if (!(speed > 0.0)) continue;
-      const Vec3d t = slide / speed;
-      Vec3d friction = s.frictionImpulse[k] - t * (speed * effectiveMass(s, p, r, t));
-      const double limit = colliders[c.collider].friction * (total + s.pushed[k]);
-      const double size = norm(friction);
-      if (size > limit) friction = friction * (limit / size);
-      applyImpulse(s, p, r, friction - s.frictionImpulse[k]);
-      s.frictionImpulse[k] = friction;
     }
   }
   for (uint32_t v : members) {

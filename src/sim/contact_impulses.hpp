@@ -31,25 +31,21 @@ struct ImpulseScratch {
   std::vector<Vec3d> center, linear, angular;  // per piece: centre of mass; velocity changes
   std::vector<Mat3d> inertia, inverse;
   std::vector<double> normalImpulse;   // per contact: the total so far (>= 0)
-  std::vector<Vec3d> frictionImpulse;  // per contact: the total so far, |.| <= friction * normal
   std::vector<float> target;           // per contact: the normal speed it leaves with
-  std::vector<double> pushed;          // per contact: its share of the normal impulse the positions gave
-  std::vector<Vec3d> push;             // per piece: the impulse the positions gave it
-  std::vector<double> contactMass;     // per piece: the mass of its contacts
 };
 
 // For the pieces flagged in `touched` (per piece), with `members` their
 // free vertices and `contacts` the vertices the colliders put back this
 // step: each contact ends leaving its collider at restitution times its
-// approach (when that approach is above kRestitutionSpeed; else at no
-// speed), or faster, with Coulomb friction bounding the sliding impulse
-// by the normal impulse, the positions' (the velocity along the normal
-// since `before`, the velocities the stage began with) included.
-// Adds each piece's rigid velocity change to its members' velocities.
+// approach (when that approach is above kRestitutionSpeed and the vertex
+// was touching no collider the step before: an impact, not a squeeze that
+// pushes it in every step; else at no speed), or faster. Friction is in
+// the positions already (src/sim/colliders.cpp). Adds each piece's rigid
+// velocity change to its members' velocities.
 void solveContactImpulses(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece,
                           const std::vector<uint8_t>& touched, std::span<const uint32_t> members,
                           std::span<const VertexContact> contacts, std::span<const ColliderShape> colliders,
-                          std::span<const Vec3d> colliderVelocity, std::span<const Vec3f> before,
+                          std::span<const Vec3d> colliderVelocity, std::span<const uint8_t> wasTouching,
                           std::vector<Vec3f>& vel, ImpulseScratch& scratch);
 
 }  // namespace csmfrac

@@ -27,4 +27,18 @@ void analyzeClusters(ClusterSet& cs, const std::vector<Vec3f>& p, const SweepPar
   for (int64_t b = 0; b < blocks; ++b) block(b);
 }
 
+void analyzeClusterList(ClusterSet& cs, const std::vector<Vec3f>& p, const SweepParams& params,
+                        std::span<const uint32_t> clusters) {
+  uint32_t ids[kRotationBatch] = {};
+  ClusterFit fits[kRotationBatch];
+  for (std::size_t at = 0; at < clusters.size();) {
+    int count = 0;
+    for (; at < clusters.size() && count < kRotationBatch; ++at)
+      if (cs.valid[clusters[at]]) ids[count++] = clusters[at];
+    fitClusterBatch(cs, ids, count, p.data(), params.warmRotationIterations, params.coldRotationIterations, fits,
+                    false, params.beta ? params.rotationMetric : nullptr);
+    for (int i = 0; i < count; ++i) analyzeStretch(cs, ids[i], fits[i]);
+  }
+}
+
 }  // namespace csmfrac

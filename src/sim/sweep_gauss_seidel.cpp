@@ -44,4 +44,22 @@ __attribute__((target_clones("avx2", "default"))) void sweepGaussSeidel(ClusterS
   if (params.analyze) analyzeClusters(cs, p, params);
 }
 
+void sweepGaussSeidelClusters(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_t>& pinned,
+                              const SweepParams& params, std::span<const uint32_t> clusters) {
+  checkCompliance(params);
+  for (int it = 0; it < params.iterations; ++it) {
+    const bool held = holdsRotation(params.beta != nullptr, it);
+    for (uint32_t c : clusters) {
+      if (!cs.valid[c]) continue;
+      const ClusterFit fit = fitCluster(cs, c, p.data(), params.warmRotationIterations, params.coldRotationIterations,
+                                        held, params.beta ? params.rotationMetric : nullptr);
+      if (params.beta)
+        writeBack<true>(cs, c, fit, p.data(), pinned.data(), params);
+      else
+        writeBack<false>(cs, c, fit, p.data(), pinned.data(), params);
+    }
+  }
+  if (params.analyze) analyzeClusterList(cs, p, params, clusters);
+}
+
 }  // namespace csmfrac

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "core/mat3.hpp"
@@ -92,11 +93,21 @@ inline constexpr int kChebyshevDelay = 10;
 // step. Every sweep calls it last.
 void analyzeClusters(ClusterSet& cs, const std::vector<Vec3f>& p, const SweepParams& params);
 
+// The same for the listed clusters only (in the list's order).
+void analyzeClusterList(ClusterSet& cs, const std::vector<Vec3f>& p, const SweepParams& params,
+                        std::span<const uint32_t> clusters);
+
 // Gauss-Seidel style (thesis CPU, §4.2): clusters in index order, each reads
 // the latest working positions and writes its goals back. `pinned[v]` != 0
 // keeps vertex v where it is (fixed and scripted handles).
 void sweepGaussSeidel(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_t>& pinned,
                       const SweepParams& params);
+
+// Gauss-Seidel over the listed clusters only, in the list's order (the
+// contact solve: the clusters of the pieces in contact); analysis, when
+// asked for, of those clusters only.
+void sweepGaussSeidelClusters(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_t>& pinned,
+                              const SweepParams& params, std::span<const uint32_t> clusters);
 
 // Jacobi (thesis §6.1, eq. 6.1): every cluster reads the same positions;
 // every vertex then gathers its clusters' goals in slot order and averages

@@ -16,22 +16,27 @@
 // the contact then reaches through the material as a handle's pull does,
 // in the same step. What the solve moved becomes velocity (v += dx / dt).
 //
-// The bounce is the piece's: a piece that hit faster than kRestitutionSpeed
-// gets `restitution` times the velocity change the contact made, again, so
-// a body bounces as a whole instead of its touching layer flying off it.
-// And no bounce adds energy: a piece that bounces off colliders that do
-// not move leaves with at most the kinetic energy it came with less the
-// potential energy the push-out gave it.
+// The velocity left is then the piece's: sequential impulses per piece,
+// the piece as a rigid body (src/sim/contact_impulses.hpp), give each
+// contact restitution times its approach above kRestitutionSpeed and
+// Coulomb friction, so a body bounces and slides as a whole. A bouncing
+// piece leaves with at most the kinetic energy it came with less the
+// potential energy the push-out gave it. Contact between pieces
+// (src/sim/piece_contact.hpp) is a constraint in the same iterations. The
+// solve sweeps only the clusters of the pieces in contact, and their
+// stretch is analysed on its result, so an impact can break them.
 #include <algorithm>
 #include <cmath>
 
 #include "sim/contact_impulses.hpp"
+#include "sim/sweeps.hpp"
 #include "world/world_state.hpp"
 
 namespace csmfrac {
 
 void World::State::stageContact(const StepContext& ctx) {
-  if (sim.colliders.empty()) return;
+  const bool betweenPieces = settings.contact.enabled && sim.pieces.count >= 2;
+  if (sim.colliders.empty() && !betweenPieces) return;
   TetMesh& mesh = sim.mesh;
   ContactSolve& cs = sim.contactSolve;
   colliderOffsets(settings.colliders, ctx.t, sim.colliderStart);
@@ -41,21 +46,37 @@ void World::State::stageContact(const StepContext& ctx) {
     sim.colliderVelocity[i] = (sim.colliderEnd[i] - sim.colliderStart[i]) / double(ctx.dt);
   cs.before = mesh.vel;
   cs.predicted = mesh.pos;
-  collideVertices(sim.colliders, sim.colliderEnd, sim.colliderVelocity, settings.solver.gravity, sim.vertices.pinned,
-                  mesh, sim.contact);
-  if (sim.contact.contacts.empty()) return;
+  cs.start.resize(mesh.vertexCount());  // where the step began: x = x' - dt v
+  for (std::size_t v = 0; v < mesh.vertexCount(); ++v) cs.start[v] = cs.predicted[v] - cs.before[v] * ctx.dt;
+  collideVertices(sim.colliders, sim.colliderEnd, sim.colliderStart, sim.colliderVelocity, settings.solver.gravity,
+                  sim.vertices.pinned, cs.start, mesh, sim.contact);
+  cs.pieces.pairs.clear();
+  if (betweenPieces)
+    findPiecePairs(mesh, sim.pieces.vertexPiece, sim.pieces.count, currentSurface(), sim.vertices.pinned, cs.cell,
+                   cs.tolerance, cs.pieces);
+  if (sim.contact.contacts.empty() && cs.pieces.pairs.empty()) {
+    std::fill(cs.touching.begin(), cs.touching.end(), 0);
+    return;
+  }
   markContactPieces();
   solveContactPositions();
-  // The velocities from where the vertices end (the push-out included),
-  // then the contact impulses on them (restitution and friction).
+  // The velocities from where the vertices end (the push-out and friction
+  // included), then the contact impulses on them (the bounce).
   const float invDt = 1.0f / ctx.dt;
   for (uint32_t v : cs.members) {
     mesh.vel[v] += (cs.work[v] - cs.predicted[v]) * invDt;
     mesh.pos[v] = cs.work[v];
   }
+  // Which vertices touched a collider the step before (reset when the
+  // topology changed: a compaction renumbers them).
+  if (cs.touchingVersion != topologyVersion) cs.touching.assign(mesh.vertexCount(), 0);
+  cs.touching.resize(mesh.vertexCount(), 0);
   solveContactImpulses(mesh, sim.pieces.vertexPiece, cs.pieceTouched, cs.members, sim.contact.contacts, sim.colliders,
-                       sim.colliderVelocity, cs.before, mesh.vel, cs.impulses);
+                       sim.colliderVelocity, cs.touching, mesh.vel, cs.impulses);
   capBounceEnergy();
+  std::fill(cs.touching.begin(), cs.touching.end(), 0);
+  for (const VertexContact& c : sim.contact.contacts) cs.touching[c.vertex] = 1;
+  cs.touchingVersion = topologyVersion;
 }
 
 // The pieces in contact, what they hit, and their free vertices (the rest
@@ -77,6 +98,10 @@ void World::State::markContactPieces() {
     if (c.approach > kRestitutionSpeed)
       cs.pieceRestitution[p] = std::max(cs.pieceRestitution[p], sim.colliders[c.collider].restitution);
   }
+  for (const PiecePair& pair : cs.pieces.pairs) {
+    cs.pieceTouched[piece[pair.vertex]] = 1;
+    cs.pieceTouched[piece[pair.triangle[0]]] = 1;
+  }
   cs.mask = pinned;
   cs.members.clear();
   for (uint32_t v = 0; v < mesh.vertexCount(); ++v) {
@@ -86,6 +111,14 @@ void World::State::markContactPieces() {
     else
       cs.mask[v] = 1;
   }
+  // Their clusters, in the Gauss-Seidel sweep's order (by centre vertex).
+  const ClusterSet& clusters = sim.clusters;
+  cs.clusters.clear();
+  for (uint32_t c : clusters.clusterOfVertex)
+    if (c != kInvalidIndex && clusters.valid[c]) {
+      const uint32_t p = piece[clusters.centerVertex[c]];
+      if (p < sim.pieces.count && cs.pieceTouched[p]) cs.clusters.push_back(c);
+    }
 }
 
 // The solve: the material's iterations with the colliders in them, on
@@ -96,6 +129,7 @@ void World::State::solveContactPositions() {
   SweepParams params;
   params.iterations = 1;
   params.analyze = false;
+  params.threads = settings.solver.threads;
   params.warmRotationIterations = settings.solver.rotationIterations;
   params.coldRotationIterations = settings.solver.coldRotationIterations;
   // With a modulus the solve is the material's (XPBD: its corrections start
@@ -106,10 +140,24 @@ void World::State::solveContactPositions() {
                      settings.material.alpha},
                     sim.compliance);
   useCompliance(params, sim.compliance);
+  // Only vertices near a collider can end an iteration inside one: within
+  // a hash cell (two edges) of one where the step put them.
+  cs.near.clear();
+  for (uint32_t v : cs.members)
+    for (std::size_t i = 0; i < sim.colliders.size(); ++i)
+      if (colliderNear(sim.colliders[i], sim.colliderEnd[i], cs.work[v].cast<double>(), cs.cell)) {
+        cs.near.push_back(v);
+        break;
+      }
+  const float friction = float(settings.contact.friction);
   for (int k = 0; k < settings.material.iterations; ++k) {
-    sweepGaussSeidel(sim.clusters, cs.work, cs.mask, params);
-    pushOut(sim.colliders, sim.colliderEnd, cs.members, cs.work);
+    sweepGaussSeidelClusters(sim.clusters, cs.work, cs.mask, params, cs.clusters);
+    projectPiecePairs(cs.pieces.pairs, cs.tolerance, friction, sim.mesh.mass, cs.mask, cs.start, cs.work);
+    pushOut(sim.colliders, sim.colliderEnd, sim.colliderStart, cs.near, cs.start, cs.work);
   }
+  // The stretch the contact left is what fracture reads for these pieces
+  // (an impact breaks them); the others keep the sweeps' analysis.
+  analyzeClusterList(sim.clusters, cs.work, params, cs.clusters);
 }
 
 // A bouncing piece leaves with at most the kinetic energy it came with less

@@ -222,16 +222,16 @@ std::vector<uint32_t> PieceLabels::renameParts(uint32_t piece, uint32_t before, 
   return ids;
 }
 
-const BoundarySurface& World::surface() const {
-  State& s = *m_state;
-  if (!s.surfaceCurrent) {
-    s.surface = extractBoundary(s.sim.mesh);
-    const PieceLabels& pieces = s.sim.pieces;
-    for (std::size_t i = 0; i < s.surface.triangles.size(); ++i)
-      s.surface.piece[i] = pieces.id[pieces.vertexPiece[s.surface.triangles[i][0]]];
-    s.surfaceCurrent = true;
+const BoundarySurface& World::surface() const { return m_state->currentSurface(); }
+
+const BoundarySurface& World::State::currentSurface() {
+  if (!surfaceCurrent) {
+    surface = extractBoundary(sim.mesh);
+    for (std::size_t i = 0; i < surface.triangles.size(); ++i)
+      surface.piece[i] = sim.pieces.id[sim.pieces.vertexPiece[surface.triangles[i][0]]];
+    surfaceCurrent = true;
   }
-  return s.surface;
+  return surface;
 }
 
 std::span<const uint32_t> World::vertexPieces() const { return m_state->sim.pieces.vertexPiece; }

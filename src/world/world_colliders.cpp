@@ -15,6 +15,8 @@ namespace {
 // A vertex may start this share of the mesh's size inside a collider (a
 // rounding of a mesh written to rest on it) before the start is refused.
 constexpr double kStartOverlapShare = 1e-4;
+// contact.thickness 0 means this share of the mesh's largest extent.
+constexpr double kAutoThickness = 0.01;
 
 std::string text(double value) {
   char out[32];
@@ -94,6 +96,19 @@ void World::State::setUpColliders() {
     checkCollider(sim.mesh, spec);
     sim.colliders.push_back(prepareCollider(spec));
   }
+  const double thickness = settings.contact.thickness;
+  if (!(thickness >= 0.0) || !std::isfinite(thickness))
+    throw Error(ErrorKind::Usage, "contact.thickness: " + text(thickness) + " must be 0 (automatic) or above");
+  const TetMesh& mesh = sim.mesh;
+  std::vector<float> edges;
+  for (std::size_t t = 0; t < mesh.tetCount(); ++t)
+    if (mesh.tetValid[t])
+      for (int a = 1; a < 4; ++a) edges.push_back(norm(mesh.restPos[mesh.tets[t][0]] - mesh.restPos[mesh.tets[t][a]]));
+  if (!edges.empty()) {
+    std::nth_element(edges.begin(), edges.begin() + long(edges.size() / 2), edges.end());
+    sim.contactSolve.cell = std::max(2.0f * edges[edges.size() / 2], 1e-6f);
+  }
+  sim.contactSolve.tolerance = float(0.25 * (thickness > 0.0 ? thickness : kAutoThickness * meshSize(mesh)));
 }
 
 void World::State::setInitialMotion() {

@@ -22,6 +22,7 @@
 #include "sim/compliance.hpp"
 #include "sim/deformation_damping.hpp"
 #include "sim/momentum_projection.hpp"
+#include "sim/piece_contact.hpp"
 #include "sim/release_relaxation.hpp"
 #include "sim/sweeps.hpp"
 #include "sim/vertex_data.hpp"
@@ -69,12 +70,20 @@ struct PieceLabels {
 // Scratch of the contact stage (src/world/contact_stage.cpp).
 struct ContactSolve {
   std::vector<Vec3f> before, predicted, work;  // velocities and positions as the stage found them; the solve's p
+  std::vector<Vec3f> start;                    // where the step began (friction; a box's exit face)
   std::vector<uint8_t> mask;                   // what the solve's sweeps leave: pinned, or of a piece not in contact
   std::vector<uint32_t> members;               // free vertices of the pieces in contact
+  std::vector<uint32_t> clusters;              // their clusters, in the Gauss-Seidel order
+  std::vector<uint32_t> near;                  // members near a collider (the solve's push-out)
+  std::vector<uint8_t> touching;               // per vertex: a collider put it back the step before
+  uint64_t touchingVersion = 0;                // the topology `touching` was made on
   std::vector<uint8_t> pieceTouched, pieceMoved;  // per piece: in contact; pushed by a moving collider
   std::vector<double> pieceRestitution;        // per piece: the bounce it gets (0 below kRestitutionSpeed)
   std::vector<double> lifted, came, leaves;    // per piece: energies (see the stage)
   ImpulseScratch impulses;
+  PieceContactScratch pieces;  // contact between pieces
+  float cell = 1.0f;           // its hash cell: twice the median rest edge of the loaded mesh
+  float tolerance = 0.0f;      // depth inside another piece that is let be (a quarter of contact.thickness)
 };
 
 struct SimState {
@@ -211,8 +220,10 @@ struct World::State {
   // free, else a Usage error naming `what`; and a piece's free vertices set
   // to (or, keep = 1, given) a rigid motion about its centre of mass.
   // Colliders and the initial motion (src/world/world_colliders.cpp): the
-  // colliders checked and prepared, the free vertices set moving.
+  // colliders checked and prepared, the contact's sizes, the free vertices
+  // set moving.
   void setUpColliders();
+  const BoundarySurface& currentSurface();  // World::surface, brought up to date
   void setInitialMotion();
   uint32_t freeVertex(uint32_t vertex, const char* what) const;
   void setPieceMotion(uint32_t piece, const Vec3d& linear, const Vec3d& angular, double keep, const char* what);

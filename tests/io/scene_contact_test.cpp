@@ -58,7 +58,7 @@ TEST(SceneContact, BadCollidersNameTheirKey) {
   EXPECT_EQ(errorOf(R"("colliders": [{"type": "plane", "normal": [0, 0, 0]}])"),
             at + "normal: must not be zero (it is the plane's normal)");
   EXPECT_EQ(errorOf(R"("colliders": [{"type": "sphere", "center": [0, 0, 0], "radius": -1}])"),
-            at + "radius: -1 is out of range (0, inf)");
+            at + "radius: -1 is out of range (0, 1e+06]");
   EXPECT_EQ(errorOf(R"("colliders": [{"type": "box", "min": [0, 2, 0], "max": [1, 1, 1]}])"),
             at + "min: [0,2,0] is not below max [1,1,1] in y (the box needs a size in every direction)");
   EXPECT_EQ(errorOf(R"("colliders": [{"type": "cone"}])"),
@@ -73,6 +73,10 @@ TEST(SceneContact, BadCollidersNameTheirKey) {
             kSource + ": colliders.1.name: \"collider0\" is already the name of colliders.0");
   EXPECT_EQ(errorOf(R"("initial": {"spin": [0, 0, 0]})"),
             kSource + ": unknown key \"initial.spin\" (allowed here: velocity, angular_velocity)");
+  EXPECT_EQ(errorOf(R"("transform": {"translate": [1e7, 0, 0]})"),
+            kSource + ": transform.translate.0: 10000000.0 is out of range [-1e+06, 1e+06]");
+  EXPECT_EQ(errorOf(R"("colliders": [{"type": "box", "min": [-1e38, -1, -1], "max": [1, 0, 1]}])"),
+            at + "min.0: -1e+38 is out of range [-1e+06, 1e+06]");
   EXPECT_EQ(errorOf(R"("transform": {"rotate": {"axis": [0, 0, 0], "degrees": 5}})"),
             kSource + ": transform.rotate.axis: must not be zero (it is the rotation axis)");
 }

@@ -17,6 +17,7 @@
 
 #include "csmfrac/error.hpp"
 #include "csmfrac/mesh_io.hpp"
+#include "csmfrac/run.hpp"
 #include "csmfrac/scene.hpp"
 
 namespace csmfrac {
@@ -333,7 +334,7 @@ TEST(SceneErrors, TopLevel) {
   EXPECT_EQ(unknown.kind, ErrorKind::Scene);
   EXPECT_EQ(unknown.message,
             "t.json: unknown key \"materal\" (allowed here: name, description, frames, mesh, transform, initial, "
-            "material, solver, fracture, handles, colliders, output)");
+            "material, solver, fracture, handles, colliders, contact, output)");
 
   expectSceneError(withMesh(R"("name": 5)"), "name", "expected a string, got 5");
   expectSceneError(withMesh(R"("name": "")"), "name", "must not be empty");
@@ -1032,6 +1033,11 @@ TEST(SceneDocs, CompleteExampleParses) {
   const std::string example = docsExample();
   ASSERT_FALSE(example.empty());
   const Scene scene = parseScene(example, "docs/scenes.md", "");
+  // And it runs: its handles select vertices of the placed mesh, its
+  // colliders keep clear of it.
+  World world = makeSceneWorld(scene);
+  EXPECT_EQ(world.handleVertices().size(), 3u);
+  for (const auto& selected : world.handleVertices()) EXPECT_FALSE(selected.empty());
   EXPECT_EQ(scene.name, "example");
   EXPECT_EQ(scene.mesh.kind, MeshSource::Kind::GridBox);
   ASSERT_EQ(scene.world.handles.size(), 3u);
@@ -1067,6 +1073,7 @@ TEST(SceneDocs, KeyTableListsExactlyTheKeysTheReaderAccepts) {
       {"transform", "transform."},
       {"transform.rotate", "transform.rotate."},
       {"initial", "initial."},
+      {"contact", "contact."},
       {"colliders.0", "colliders[i]."},
       {"colliders.1", "colliders[i]."},
       {"colliders.2", "colliders[i]."},
@@ -1100,6 +1107,7 @@ TEST(SceneDocs, CompleteExampleHoldsEveryKey) {
       {"handles.1.keyframes.2", &example["handles"][1]["keyframes"][2]},
       {"transform", &example["transform"]},
       {"initial", &example["initial"]},
+      {"contact", &example["contact"]},
       {"colliders.1", &anyCollider},
   };
   for (const auto& [path, object] : objects)

@@ -1,0 +1,255 @@
+// Contact between pieces (see the header).
+#include "sim/piece_contact.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace csmfrac {
+
+namespace {
+
+// A box that covers more cells than this per axis is clipped to them (a tet
+// stretched into a strand): what it misses is far from its corners.
+constexpr int kMaxCellsPerAxis = 6;
+
+int cellOf(float x, float cell) { return int(std::floor(x / cell)); }
+
+// Builds `h` over `n` items whose boxes `box(i, lo, hi)` gives.
+template <typename Box>
+void buildHash(CellHash& h, std::size_t n, float cell, Box&& box) {
+  h.cell = cell;
+  uint32_t size = 1024;
+  while (size < 2 * n) size *= 2;
+  h.mask = size - 1;
+  h.count.assign(size + 1, 0);
+  auto visit = [&](std::size_t i, auto&& f) {
+    Vec3f lo, hi;
+    if (!box(i, lo, hi)) return;
+    int a[3], b[3];
+    for (int k = 0; k < 3; ++k) {
+      a[k] = cellOf(lo[k], cell);
+      b[k] = std::min(cellOf(hi[k], cell), a[k] + kMaxCellsPerAxis - 1);
+    }
+    for (int x = a[0]; x <= b[0]; ++x)
+      for (int y = a[1]; y <= b[1]; ++y)
+        for (int z = a[2]; z <= b[2]; ++z) f(h.slot(x, y, z));
+  };
+  for (std::size_t i = 0; i < n; ++i) visit(i, [&](uint32_t s) { ++h.count[s + 1]; });
+  h.start.resize(size + 1);
+  h.start[0] = 0;
+  for (uint32_t s = 0; s < size; ++s) h.start[s + 1] = h.start[s] + h.count[s + 1];
+  h.items.resize(h.start[size]);
+  std::fill(h.count.begin(), h.count.end(), 0);
+  for (std::size_t i = 0; i < n; ++i) visit(i, [&](uint32_t s) { h.items[h.start[s] + h.count[s]++] = uint32_t(i); });
+}
+
+template <std::size_t N>
+bool boundsOf(const TetMesh& mesh, const std::array<uint32_t, N>& corners, Vec3f& lo, Vec3f& hi) {
+  lo = hi = mesh.pos[corners[0]];
+  for (uint32_t v : corners)
+    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], mesh.pos[v][k]), hi[k] = std::max(hi[k], mesh.pos[v][k]);
+  return true;
+}
+
+// How deep p is inside tet k: the smallest barycentric coordinate times
+// the tet's size (negative outside).
+double insideTet(const TetMesh& mesh, const Tet& k, const Vec3d& p) {
+  const Vec3d a = mesh.pos[k[0]].cast<double>(), b = mesh.pos[k[1]].cast<double>();
+  const Vec3d c = mesh.pos[k[2]].cast<double>(), d = mesh.pos[k[3]].cast<double>();
+  const double volume = signedTetVolume(a, b, c, d);
+  if (!(volume > 0.0)) return -1.0;  // inverted or flat: no inside to speak of
+  const double w[4] = {signedTetVolume(p, b, c, d), signedTetVolume(a, p, c, d), signedTetVolume(a, b, p, d),
+                       signedTetVolume(a, b, c, p)};
+  const double least = std::min({w[0], w[1], w[2], w[3]}) / volume;
+  return least * std::cbrt(volume);
+}
+
+// The point of triangle abc nearest p, as barycentric weights (Ericson,
+// Real-Time Collision Detection, 5.1.5, in our words: the region of the
+// triangle's Voronoi diagram p falls in).
+std::array<double, 3> nearestOnTriangle(const Vec3d& p, const Vec3d& a, const Vec3d& b, const Vec3d& c) {
+  const Vec3d ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = dot(ab, ap), d2 = dot(ac, ap);
+  if (d1 <= 0.0 && d2 <= 0.0) return {1, 0, 0};
+  const Vec3d bp = p - b;
+  const double d3 = dot(ab, bp), d4 = dot(ac, bp);
+  if (d3 >= 0.0 && d4 <= d3) return {0, 1, 0};
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) {
+    const double t = d1 / (d1 - d3);
+    return {1 - t, t, 0};
+  }
+  const Vec3d cp = p - c;
+  const double d5 = dot(ab, cp), d6 = dot(ac, cp);
+  if (d6 >= 0.0 && d5 <= d6) return {0, 0, 1};
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) {
+    const double t = d2 / (d2 - d6);
+    return {1 - t, 0, t};
+  }
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0) {
+    const double t = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+    return {0, 1 - t, t};
+  }
+  const double denom = 1.0 / (va + vb + vc);
+  return {va * denom, vb * denom, vc * denom};
+}
+
+// The nearest surface triangle of piece `other` to p, searched in the cells
+// within two of p's; false when there is none.
+bool nearestTriangle(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, const BoundarySurface& surface,
+                     const CellHash& hash, uint32_t other, const Vec3d& p, PiecePair& pair) {
+  double best = 1e300;
+  const int cx = cellOf(float(p.x), hash.cell), cy = cellOf(float(p.y), hash.cell), cz = cellOf(float(p.z), hash.cell);
+  for (int x = cx - 2; x <= cx + 2; ++x)
+    for (int y = cy - 2; y <= cy + 2; ++y)
+      for (int z = cz - 2; z <= cz + 2; ++z) {
+        const uint32_t s = hash.slot(x, y, z);
+        for (uint32_t i = hash.start[s]; i < hash.start[s + 1]; ++i) {
+          const Tri& t = surface.triangles[hash.items[i]];
+          if (vertexPiece[t[0]] != other) continue;
+          const Vec3d a = mesh.pos[t[0]].cast<double>(), b = mesh.pos[t[1]].cast<double>();
+          const Vec3d c = mesh.pos[t[2]].cast<double>();
+          const std::array<double, 3> w = nearestOnTriangle(p, a, b, c);
+          const Vec3d q = a * w[0] + b * w[1] + c * w[2];
+          const double d = dot(p - q, p - q);
+          const Vec3d n = cross(b - a, c - a);
+          if (d >= best || !(norm(n) > 0.0)) continue;
+          best = d;
+          pair.triangle = t;
+          pair.weight = {float(w[0]), float(w[1]), float(w[2])};
+          pair.normal = (n / norm(n)).cast<float>();
+        }
+      }
+  return best < 1e300;
+}
+
+}  // namespace
+
+uint32_t CellHash::slot(int x, int y, int z) const {
+  const uint32_t h = (uint32_t(x) * 73856093u) ^ (uint32_t(y) * 19349663u) ^ (uint32_t(z) * 83492791u);
+  return h & mask;
+}
+
+std::span<const uint32_t> CellHash::at(const Vec3f& p) const {
+  const uint32_t s = slot(cellOf(p.x, cell), cellOf(p.y, cell), cellOf(p.z, cell));
+  return {items.data() + start[s], items.data() + start[s + 1]};
+}
+
+// Per piece, the union of where its box overlaps the other pieces' boxes
+// (empty: lo > hi): only there can it touch one (the broadphase of pieces).
+void overlapBoxes(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, uint32_t pieces,
+                  PieceContactScratch& s) {
+  const float inf = 1e30f;
+  s.lo.assign(pieces, Vec3f{inf, inf, inf});
+  s.hi.assign(pieces, Vec3f{-inf, -inf, -inf});
+  for (uint32_t v = 0; v < mesh.vertexCount(); ++v) {
+    const uint32_t p = vertexPiece[v];
+    if (!mesh.vertexValid[v] || p >= pieces) continue;
+    for (int k = 0; k < 3; ++k) s.lo[p][k] = std::min(s.lo[p][k], mesh.pos[v][k]), s.hi[p][k] = std::max(s.hi[p][k], mesh.pos[v][k]);
+  }
+  s.overlapLo.assign(pieces, Vec3f{inf, inf, inf});
+  s.overlapHi.assign(pieces, Vec3f{-inf, -inf, -inf});
+  for (uint32_t a = 0; a < pieces; ++a)
+    for (uint32_t b = a + 1; b < pieces; ++b) {
+      Vec3f lo, hi;
+      bool meet = true;
+      for (int k = 0; k < 3; ++k) {
+        lo[k] = std::max(s.lo[a][k], s.lo[b][k]);
+        hi[k] = std::min(s.hi[a][k], s.hi[b][k]);
+        meet = meet && lo[k] <= hi[k];
+      }
+      if (!meet) continue;
+      for (uint32_t p : {a, b})
+        for (int k = 0; k < 3; ++k)
+          s.overlapLo[p][k] = std::min(s.overlapLo[p][k], lo[k]), s.overlapHi[p][k] = std::max(s.overlapHi[p][k], hi[k]);
+    }
+}
+
+bool inOverlap(const PieceContactScratch& s, uint32_t p, const Vec3f& lo, const Vec3f& hi) {
+  for (int k = 0; k < 3; ++k)
+    if (hi[k] < s.overlapLo[p][k] || lo[k] > s.overlapHi[p][k]) return false;
+  return true;
+}
+
+void findPiecePairs(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, uint32_t pieces,
+                    const BoundarySurface& surface, const std::vector<uint8_t>& pinned, float cell, float tolerance,
+                    PieceContactScratch& s) {
+  s.pairs.clear();
+  overlapBoxes(mesh, vertexPiece, pieces, s);
+  bool any = false;
+  for (uint32_t p = 0; p < pieces; ++p) any = any || s.overlapLo[p].x <= s.overlapHi[p].x;
+  if (!any) return;
+  buildHash(s.tets, mesh.tetCount(), cell, [&](std::size_t t, Vec3f& lo, Vec3f& hi) {
+    return mesh.tetValid[t] && boundsOf(mesh, mesh.tets[t], lo, hi) && vertexPiece[mesh.tets[t][0]] < pieces &&
+           inOverlap(s, vertexPiece[mesh.tets[t][0]], lo, hi);
+  });
+  buildHash(s.triangles, surface.triangles.size(), cell, [&](std::size_t i, Vec3f& lo, Vec3f& hi) {
+    const uint32_t p = vertexPiece[surface.triangles[i][0]];
+    return boundsOf(mesh, surface.triangles[i], lo, hi) && p < pieces && inOverlap(s, p, lo, hi);
+  });
+  s.onSurface.assign(mesh.vertexCount(), 0);
+  for (const Tri& t : surface.triangles)
+    for (uint32_t v : t) s.onSurface[v] = 1;
+  for (uint32_t v = 0; v < mesh.vertexCount(); ++v) {
+    if (!s.onSurface[v] || pinned[v] || !mesh.vertexValid[v] || vertexPiece[v] >= pieces) continue;
+    if (!inOverlap(s, vertexPiece[v], mesh.pos[v], mesh.pos[v])) continue;
+    const Vec3d p = mesh.pos[v].cast<double>();
+    uint32_t other = kInvalidIndex;
+    double depth = 0.0;
+    for (uint32_t t : s.tets.at(mesh.pos[v])) {
+      const Tet& k = mesh.tets[t];
+      if (!mesh.tetValid[t] || vertexPiece[k[0]] == vertexPiece[v]) continue;
+      const double inside = insideTet(mesh, k, p);
+      if (inside > depth) {
+        depth = inside;
+        other = vertexPiece[k[0]];
+      }
+    }
+    if (other == kInvalidIndex) continue;
+    // How deep is measured to the other piece's surface (inside one of its
+    // tets, a vertex can be near an inner face and far from the surface).
+    PiecePair pair;
+    pair.vertex = v;
+    if (!nearestTriangle(mesh, vertexPiece, surface, s.triangles, other, p, pair)) continue;
+    const Vec3d n = pair.normal.cast<double>();
+    Vec3d q{};
+    for (int i = 0; i < 3; ++i) q += mesh.pos[pair.triangle[i]].cast<double>() * double(pair.weight[i]);
+    pair.depth = float(-dot(p - q, n));
+    if (pair.depth > tolerance) s.pairs.push_back(pair);
+  }
+}
+
+void projectPiecePairs(std::span<const PiecePair> pairs, float allowed, float friction, const std::vector<float>& mass,
+                       const std::vector<uint8_t>& fixed, const std::vector<Vec3f>& start, std::vector<Vec3f>& p) {
+  for (const PiecePair& c : pairs) {
+    Vec3f q{}, moved{};  // the triangle's point, and how far it has moved this step
+    for (int i = 0; i < 3; ++i) {
+      q += p[c.triangle[i]] * c.weight[i];
+      moved += (p[c.triangle[i]] - start[c.triangle[i]]) * c.weight[i];
+    }
+    const float gap = dot(p[c.vertex] - q, c.normal) + allowed;
+    if (!(gap < 0.0f)) continue;
+    const float wv = fixed[c.vertex] ? 0.0f : 1.0f / mass[c.vertex];
+    float wt = 0.0f, w[3];
+    for (int i = 0; i < 3; ++i) {
+      w[i] = fixed[c.triangle[i]] ? 0.0f : c.weight[i] / mass[c.triangle[i]];
+      wt += c.weight[i] * w[i];
+    }
+    if (!(wv + wt > 0.0f)) continue;
+    // Out along the normal, and friction on the slide of the step: held
+    // while it is under friction times the depth, else shortened by that
+    // (position-based friction, Macklin et al. 2014, in our words).
+    Vec3f slide = (p[c.vertex] - start[c.vertex]) - moved;
+    slide = slide - c.normal * dot(slide, c.normal);
+    const float length = norm(slide), reach = friction * -gap;
+    const Vec3f stop = length <= reach ? slide : slide * (reach / std::max(length, 1e-30f));
+    const Vec3f change = c.normal * (-gap) - stop;
+    const float s = 1.0f / (wv + wt);
+    p[c.vertex] += change * (wv * s);
+    for (int i = 0; i < 3; ++i) p[c.triangle[i]] -= change * (w[i] * s);
+  }
+}
+
+}  // namespace csmfrac
