@@ -45,12 +45,24 @@ struct Placement {
   bool identity() const { return rotate.degrees == 0.0 && translate.x == 0.0 && translate.y == 0.0 && translate.z == 0.0; }
 };
 
+// One object of a scene of several ("objects"): its own mesh, placement
+// and initial motion; its handles are in WorldSettings::handles, their
+// selections limited to its vertices when the meshes are loaded.
+struct SceneObject {
+  std::string name;
+  MeshSource mesh;
+  Placement transform;
+  InitialMotion initial;
+  std::vector<std::size_t> handles;  // indices into WorldSettings::handles
+};
+
 struct Scene {
   std::string path;  // file the scene came from ("" for text)
   std::string name;
   std::string description;
-  MeshSource mesh;
+  MeshSource mesh;  // the single-object form (with objects: the first object's)
   Placement transform;
+  std::vector<SceneObject> objects;  // empty: one object, `mesh` and `transform`
   WorldSettings world;
   int frames = 300;
   OutputSettings output;
@@ -69,11 +81,17 @@ Scene parseScene(const std::string& jsonText, const std::string& sourceName,
 // source (empty when nothing was renumbered); `inputSurface`, when given,
 // gets the surface file the mesh was tetrahedralized from (left as it was
 // for any other source).
+// With objects, their meshes are placed and put one after the other (no
+// input surface is given back), and `objectStarts`, when given, gets the
+// first vertex of each (and the vertex count last).
 RawTetMesh loadSceneMesh(const Scene& scene, std::vector<uint32_t>* newIds = nullptr,
-                         TriangleSurface* inputSurface = nullptr);
+                         TriangleSurface* inputSurface = nullptr, std::vector<uint32_t>* objectStarts = nullptr);
 
 // The scene's world settings for its loaded mesh: handles that select
-// vertex ids (the source's numbering) get the ids of the renumbered mesh.
-WorldSettings sceneWorldSettings(const Scene& scene, const std::vector<uint32_t>& newIds);
+// vertex ids (the source's numbering) get the ids of the renumbered mesh;
+// with objects (`objectStarts` from loadSceneMesh), each object's handles
+// select only its vertices and its initial motion moves only them.
+WorldSettings sceneWorldSettings(const Scene& scene, const std::vector<uint32_t>& newIds,
+                                 const std::vector<uint32_t>& objectStarts = {});
 
 }  // namespace csmfrac

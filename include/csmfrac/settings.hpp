@@ -27,6 +27,10 @@ struct Selection {
   Vec3d center{};             // Sphere
   double radius = 0.0;        // Sphere: inclusive
   std::vector<uint32_t> ids;  // Ids
+  // Only vertices in [firstVertex, endVertex) (one object of several; ids
+  // count from firstVertex).
+  uint32_t firstVertex = 0;
+  uint32_t endVertex = UINT32_MAX;
 };
 
 inline constexpr double kRadiansPerDegree = 3.14159265358979323846 / 180.0;
@@ -155,6 +159,14 @@ struct ContactSettings {
   double friction = 0.5;   // Coulomb coefficient between pieces
 };
 
+// The initial motion of the vertices [firstVertex, endVertex): one object
+// of several, about its own centre of mass.
+struct ObjectMotion {
+  uint32_t firstVertex = 0;
+  uint32_t endVertex = 0;
+  InitialMotion motion;
+};
+
 struct WorldSettings {
   ContactSettings contact;
   MaterialSettings material;
@@ -162,7 +174,8 @@ struct WorldSettings {
   FractureSettings fracture;
   std::vector<HandleSpec> handles;
   std::vector<ColliderSpec> colliders;
-  InitialMotion initial;
+  InitialMotion initial;                    // of the whole mesh (the single-object form)
+  std::vector<ObjectMotion> objectMotions;  // per object, after `initial`
 };
 
 }  // namespace csmfrac

@@ -216,7 +216,10 @@ LoadReach loadReach(const World& world) {
       const double dt = c.keyframes[i].timeSeconds - c.keyframes[i - 1].timeSeconds;
       if (dt > 0.0) colliderSpeed = std::max(colliderSpeed, norm(c.keyframes[i].offset - c.keyframes[i - 1].offset) / dt);
     }
-  reach.motionSpeed = initialSpeed(mesh, settings.initial) + 2.0 * colliderSpeed +
+  double startSpeed = initialSpeed(mesh, settings.initial);
+  for (const ObjectMotion& object : settings.objectMotions)
+    startSpeed = std::max(startSpeed, initialSpeed(mesh, object.motion));  // the whole mesh's radius: a bound
+  reach.motionSpeed = startSpeed + 2.0 * colliderSpeed +
                       redirectedFall(settings, reach.boxMin, reach.boxMax);
   const Vec3d size = reach.boxMax - reach.boxMin;
   const double grow = offset + kReachMargin * std::max({size.x, size.y, size.z});

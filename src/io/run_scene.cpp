@@ -57,19 +57,25 @@ World makeSceneWorld(const Scene& scene, BuildReport* report, TriangleSurface* i
   std::vector<uint32_t> newIds;
   TriangleSurface local;
   TriangleSurface& surface = inputSurface ? *inputSurface : local;
-  RawTetMesh raw = loadSceneMesh(scene, &newIds, &surface);
-  TetMesh mesh = withSceneKey(scene, sceneMeshKey(scene),
-                              [&] { return buildTetMesh(raw, scene.world.material.density, report); });
-  WorldSettings settings = sceneWorldSettings(scene, newIds);
+  std::vector<uint32_t> objectStarts;
+  RawTetMesh raw = loadSceneMesh(scene, &newIds, &surface, &objectStarts);
+  const char* meshKey = scene.objects.empty() ? sceneMeshKey(scene) : "objects";
+  TetMesh mesh =
+      withSceneKey(scene, meshKey, [&] { return buildTetMesh(raw, scene.world.material.density, report); });
+  WorldSettings settings = sceneWorldSettings(scene, newIds, objectStarts);
   if (!surface.texcoords.empty()) settings.fracture.seatOuterSurface = false;  // UVs are looked up on the sides
   // Each selection checked here, so its error names its handle's key (the
   // world makes the same selections again: one pass over the vertices each).
+  std::vector<std::string> handleKeys(settings.handles.size());
+  for (std::size_t h = 0; h < handleKeys.size(); ++h) handleKeys[h] = "handles." + std::to_string(h);
+  for (std::size_t i = 0; i < scene.objects.size(); ++i)
+    for (std::size_t j = 0; j < scene.objects[i].handles.size(); ++j)
+      handleKeys[scene.objects[i].handles[j]] = "objects." + std::to_string(i) + ".handles." + std::to_string(j);
   for (std::size_t h = 0; h < settings.handles.size(); ++h)
-    withSceneKey(scene, "handles." + std::to_string(h) + ".select",
-                 [&] { (void)selectHandleVertices(mesh, settings.handles[h]); });
+    withSceneKey(scene, handleKeys[h] + ".select", [&] { (void)selectHandleVertices(mesh, settings.handles[h]); });
   for (std::size_t c = 0; c < settings.colliders.size(); ++c)
     withSceneKey(scene, "colliders." + std::to_string(c), [&] { checkCollider(mesh, settings.colliders[c]); });
-  return withSceneKey(scene, sceneMeshKey(scene), [&] { return World(std::move(mesh), settings); });
+  return withSceneKey(scene, meshKey, [&] { return World(std::move(mesh), settings); });
 }
 
 namespace {

@@ -217,98 +217,6 @@ FractureSettings readFracture(const SceneNode& node) {
   return fracture;
 }
 
-// ---- handles -------------------------------------------------------------------
-
-Selection readSelection(const SceneNode& node) {
-  node.expectObject({"box", "sphere", "ids"});
-  if (node.json().size() != 1) {
-    node.fail("needs exactly one of \"box\", \"sphere\" or \"ids\", got " + std::to_string(node.json().size()));
-  }
-  Selection select;
-  if (auto box = node.find("box")) {
-    box->expectObject({"min", "max"});
-    select.kind = Selection::Kind::Box;
-    const SceneNode min = box->required("min");
-    const SceneNode max = box->required("max");
-    select.boxMin = min.vec3();
-    select.boxMax = max.vec3();
-    for (int axis = 0; axis < 3; ++axis) {
-      if (select.boxMin[axis] > select.boxMax[axis]) {
-        min.fail(min.json().dump() + " exceeds max " + max.json().dump() + " in " + "xyz"[axis] +
-                 " (min must be <= max in every component)");
-      }
-    }
-  } else if (auto sphere = node.find("sphere")) {
-    sphere->expectObject({"center", "radius"});
-    select.kind = Selection::Kind::Sphere;
-    select.center = sphere->required("center").vec3();
-    select.radius = sphere->required("radius").real(kPositive);
-  } else {
-    const SceneNode ids = node.required("ids");
-    select.kind = Selection::Kind::Ids;
-    for (const SceneNode& id : ids.elements()) select.ids.push_back(id.index());
-    if (select.ids.empty()) ids.fail("must list at least one vertex id");
-  }
-  return select;
-}
-
-HandleSpec readHandle(const SceneNode& node, std::size_t index) {
-  node.expectObject({"name", "type", "select", "keyframes", "axis", "pivot", "force", "start", "end"});
-  HandleSpec handle;
-  handle.name = "handle" + std::to_string(index);
-  if (auto name = node.find("name")) handle.name = name->nonEmptyString();
-  const SceneNode type = node.required("type", "\"fixed\", \"scripted\" or \"force\"");
-  handle.type = type.choice<HandleSpec::Type>({{"fixed", HandleSpec::Type::Fixed},
-                                               {"scripted", HandleSpec::Type::Scripted},
-                                               {"force", HandleSpec::Type::Force}});
-  const std::string thisOne = " (this one is \"" + type.string() + "\")";
-  handle.select = readSelection(node.required("select", "\"box\", \"sphere\" or \"ids\""));
-
-  if (handle.type == HandleSpec::Type::Scripted) {
-    handle.keyframes = readKeyframes(node.required("keyframes", "a scripted handle needs keyframes"), true);
-    if (auto axis = node.find("axis")) {
-      const Vec3d a = axis->vec3();
-      if (!(norm(a) > 0.0)) axis->fail("must not be zero (it is the rotation axis)");
-      handle.axis = a / norm(a);
-    }
-    if (auto pivot = node.find("pivot")) handle.pivot = pivot->vec3();
-  } else {
-    for (const char* key : {"keyframes", "axis", "pivot"})
-      node.rejectKey(key, "only allowed for \"scripted\" handles" + thisOne);
-  }
-  if (handle.type == HandleSpec::Type::Force) {
-    handle.force = node.required("force", "the total force in newtons, [x, y, z]").vec3();
-    if (auto start = node.find("start")) handle.startSeconds = start->real(kNonNegative);
-    if (auto end = node.find("end")) {
-      handle.endSeconds = end->real();
-      if (handle.endSeconds <= handle.startSeconds) {
-        end->fail(end->json().dump() + " must be greater than start (" + formatNumber(handle.startSeconds) + ")");
-      }
-    }
-  } else {
-    for (const char* key : {"force", "start", "end"}) {
-      node.rejectKey(key, "only allowed for \"force\" handles" + thisOne);
-    }
-  }
-  return handle;
-}
-
-std::vector<HandleSpec> readHandles(const SceneNode& node) {
-  std::vector<HandleSpec> handles;
-  const std::vector<SceneNode> elements = node.elements();
-  for (std::size_t i = 0; i < elements.size(); ++i) {
-    HandleSpec handle = readHandle(elements[i], i);
-    for (std::size_t j = 0; j < handles.size(); ++j) {
-      if (handles[j].name == handle.name) {
-        elements[i].failAt("name", "\"" + handle.name + "\" is already the name of " +
-                                       node.childPath(std::to_string(j)));
-      }
-    }
-    handles.push_back(std::move(handle));
-  }
-  return handles;
-}
-
 // ---- scene -------------------------------------------------------------------
 
 std::string defaultOutputDir(const std::string& sceneName) { return "out/" + sceneName; }
@@ -343,23 +251,62 @@ std::string defaultName(const std::string& sourceName) {
   return stem.empty() ? "scene" : stem;
 }
 
+// "objects": each with its own mesh, placement, initial motion and
+// handles (appended to the world's, names unique over all of them).
+void readObjects(const SceneNode& node, const std::string& baseDir, Scene& scene) {
+  const std::vector<SceneNode> elements = node.elements();
+  if (elements.empty()) node.fail("must list at least one object");
+  for (std::size_t i = 0; i < elements.size(); ++i) {
+    const SceneNode& e = elements[i];
+    e.expectObject({"name", "mesh", "transform", "initial", "handles"});
+    SceneObject object;
+    object.name = "object" + std::to_string(i);
+    if (auto v = e.find("name")) object.name = v->nonEmptyString();
+    for (std::size_t j = 0; j < scene.objects.size(); ++j)
+      if (scene.objects[j].name == object.name)
+        e.failAt("name", "\"" + object.name + "\" is already the name of " + node.childPath(std::to_string(j)));
+    object.mesh = readMesh(e.required("mesh", "give \"file\" or \"generator\""), baseDir);
+    if (object.mesh.reorderMorton) e.failAt("mesh", "\"reorder\" is not available for objects (only a single mesh)");
+    if (auto v = e.find("transform")) object.transform = readPlacement(*v);
+    if (auto v = e.find("initial")) object.initial = readInitialMotion(*v);
+    if (auto v = e.find("handles"))
+      for (HandleSpec& h : readHandles(*v)) {
+        for (const HandleSpec& other : scene.world.handles)
+          if (other.name == h.name)
+            v->fail("handle name \"" + h.name + "\" is used by another object (names are unique in a scene)");
+        object.handles.push_back(scene.world.handles.size());
+        scene.world.handles.push_back(std::move(h));
+      }
+    scene.objects.push_back(std::move(object));
+  }
+  scene.mesh = scene.objects.front().mesh;
+}
+
 Scene readScene(const Json& document, const std::string& sourceName, const std::string& baseDir) {
   const SceneNode root(document, "", sourceName);
   if (!document.is_object()) root.fail("expected a JSON object at the top level, got " + describeJsonValue(document));
-  root.expectObject({"name", "description", "frames", "mesh", "transform", "initial", "material", "solver", "fracture",
-                     "handles", "colliders", "contact", "output"});
+  root.expectObject({"name", "description", "frames", "mesh", "objects", "transform", "initial", "material", "solver",
+                     "fracture", "handles", "colliders", "contact", "output"});
   Scene scene;
   scene.name = defaultName(sourceName);
   if (auto v = root.find("name")) scene.name = readName(*v);
   if (auto v = root.find("description")) scene.description = v->string();
   if (auto v = root.find("frames")) scene.frames = int(v->integer(1, kMaxFrames));
-  scene.mesh = readMesh(root.required("mesh", "give \"file\" or \"generator\""), baseDir);
+  if (auto objects = root.find("objects")) {
+    for (const char* key : {"mesh", "transform", "initial", "handles"})
+      root.rejectKey(key, "goes in each object of \"objects\" (give either \"mesh\" or \"objects\")");
+    readObjects(*objects, baseDir, scene);
+  } else {
+    scene.mesh = readMesh(root.required("mesh", "give \"file\" or \"generator\" (or \"objects\")"), baseDir);
+  }
   if (auto v = root.find("material")) scene.world.material = readMaterial(*v);
   if (auto v = root.find("solver")) scene.world.solver = readSolver(*v);
   if (auto v = root.find("fracture")) scene.world.fracture = readFracture(*v);
-  if (auto v = root.find("handles")) scene.world.handles = readHandles(*v);
-  if (auto v = root.find("transform")) scene.transform = readPlacement(*v);
-  if (auto v = root.find("initial")) scene.world.initial = readInitialMotion(*v);
+  if (!root.has("objects")) {
+    if (auto v = root.find("handles")) scene.world.handles = readHandles(*v);
+    if (auto v = root.find("transform")) scene.transform = readPlacement(*v);
+    if (auto v = root.find("initial")) scene.world.initial = readInitialMotion(*v);
+  }
   if (auto v = root.find("colliders")) scene.world.colliders = readColliders(*v);
   if (auto v = root.find("contact")) scene.world.contact = readContact(*v);
   scene.output.dir = defaultOutputDir(scene.name);

@@ -41,9 +41,41 @@ void place(const Placement& placement, std::vector<Vec3d>& points) {
   for (Vec3d& x : points) x = r * x + placement.translate;
 }
 
+// Objects: each mesh built and placed, then all put one after the other.
+RawTetMesh loadObjects(const Scene& scene, std::vector<uint32_t>* objectStarts) {
+  RawTetMesh all;
+  all.source = scene.path.empty() ? "objects" : scene.path;
+  std::vector<uint32_t> starts;
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const SceneObject& object = scene.objects[i];
+    const std::string key = "objects." + std::to_string(i) + "." + (object.mesh.kind == MeshSource::Kind::File ? "mesh.file" : "mesh");
+    RawTetMesh raw = withSceneKey(scene, key, [&] {
+      RawTetMesh r = buildSource(object.mesh, nullptr);
+      (void)buildTetMesh(r, scene.world.material.density);  // its own errors name its own vertices and tets
+      return r;
+    });
+    place(object.transform, raw.points);
+    const uint32_t first = uint32_t(all.points.size());
+    starts.push_back(first);
+    all.points.insert(all.points.end(), raw.points.begin(), raw.points.end());
+    for (Tet t : raw.tets) {
+      for (uint32_t& v : t) v += first;
+      all.tets.push_back(t);
+    }
+    all.tetLine.insert(all.tetLine.end(), raw.tetLine.begin(), raw.tetLine.end());
+  }
+  starts.push_back(uint32_t(all.points.size()));
+  if (objectStarts) *objectStarts = std::move(starts);
+  return all;
+}
+
 }  // namespace
 
-RawTetMesh loadSceneMesh(const Scene& scene, std::vector<uint32_t>* newIds, TriangleSurface* inputSurface) {
+RawTetMesh loadSceneMesh(const Scene& scene, std::vector<uint32_t>* newIds, TriangleSurface* inputSurface,
+                         std::vector<uint32_t>* objectStarts) {
+  if (newIds) newIds->clear();
+  if (!scene.objects.empty()) return loadObjects(scene, objectStarts);
+  if (objectStarts) objectStarts->clear();
   RawTetMesh raw = withSceneKey(scene, sceneMeshKey(scene), [&] { return buildSource(scene.mesh, inputSurface); });
   if (!scene.transform.identity()) {
     place(scene.transform, raw.points);
@@ -60,8 +92,19 @@ RawTetMesh loadSceneMesh(const Scene& scene, std::vector<uint32_t>* newIds, Tria
   return raw;
 }
 
-WorldSettings sceneWorldSettings(const Scene& scene, const std::vector<uint32_t>& newIds) {
+WorldSettings sceneWorldSettings(const Scene& scene, const std::vector<uint32_t>& newIds,
+                                 const std::vector<uint32_t>& objectStarts) {
   WorldSettings settings = scene.world;
+  if (objectStarts.size() == scene.objects.size() + 1 && !scene.objects.empty()) {
+    for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+      const SceneObject& object = scene.objects[i];
+      for (std::size_t h : object.handles) {
+        settings.handles[h].select.firstVertex = objectStarts[i];
+        settings.handles[h].select.endVertex = objectStarts[i + 1];
+      }
+      settings.objectMotions.push_back({objectStarts[i], objectStarts[i + 1], object.initial});
+    }
+  }
   if (newIds.empty()) return settings;
   for (std::size_t h = 0; h < settings.handles.size(); ++h) {
     Selection& select = settings.handles[h].select;
@@ -73,5 +116,4 @@ WorldSettings sceneWorldSettings(const Scene& scene, const std::vector<uint32_t>
   }
   return settings;
 }
-
 }  // namespace csmfrac

@@ -80,6 +80,82 @@ ColliderSpec readCollider(const SceneNode& node, std::size_t index) {
   return c;
 }
 
+// ---- handles -------------------------------------------------------------------
+
+Selection readSelection(const SceneNode& node) {
+  node.expectObject({"box", "sphere", "ids"});
+  if (node.json().size() != 1) {
+    node.fail("needs exactly one of \"box\", \"sphere\" or \"ids\", got " + std::to_string(node.json().size()));
+  }
+  Selection select;
+  if (auto box = node.find("box")) {
+    box->expectObject({"min", "max"});
+    select.kind = Selection::Kind::Box;
+    const SceneNode min = box->required("min");
+    const SceneNode max = box->required("max");
+    select.boxMin = min.vec3();
+    select.boxMax = max.vec3();
+    for (int axis = 0; axis < 3; ++axis) {
+      if (select.boxMin[axis] > select.boxMax[axis]) {
+        min.fail(min.json().dump() + " exceeds max " + max.json().dump() + " in " + "xyz"[axis] +
+                 " (min must be <= max in every component)");
+      }
+    }
+  } else if (auto sphere = node.find("sphere")) {
+    sphere->expectObject({"center", "radius"});
+    select.kind = Selection::Kind::Sphere;
+    select.center = sphere->required("center").vec3();
+    select.radius = sphere->required("radius").real(kPositive);
+  } else {
+    const SceneNode ids = node.required("ids");
+    select.kind = Selection::Kind::Ids;
+    for (const SceneNode& id : ids.elements()) select.ids.push_back(id.index());
+    if (select.ids.empty()) ids.fail("must list at least one vertex id");
+  }
+  return select;
+}
+
+HandleSpec readHandle(const SceneNode& node, std::size_t index) {
+  node.expectObject({"name", "type", "select", "keyframes", "axis", "pivot", "force", "start", "end"});
+  HandleSpec handle;
+  handle.name = "handle" + std::to_string(index);
+  if (auto name = node.find("name")) handle.name = name->nonEmptyString();
+  const SceneNode type = node.required("type", "\"fixed\", \"scripted\" or \"force\"");
+  handle.type = type.choice<HandleSpec::Type>({{"fixed", HandleSpec::Type::Fixed},
+                                               {"scripted", HandleSpec::Type::Scripted},
+                                               {"force", HandleSpec::Type::Force}});
+  const std::string thisOne = " (this one is \"" + type.string() + "\")";
+  handle.select = readSelection(node.required("select", "\"box\", \"sphere\" or \"ids\""));
+
+  if (handle.type == HandleSpec::Type::Scripted) {
+    handle.keyframes = readKeyframes(node.required("keyframes", "a scripted handle needs keyframes"), true);
+    if (auto axis = node.find("axis")) {
+      const Vec3d a = axis->vec3();
+      if (!(norm(a) > 0.0)) axis->fail("must not be zero (it is the rotation axis)");
+      handle.axis = a / norm(a);
+    }
+    if (auto pivot = node.find("pivot")) handle.pivot = pivot->vec3();
+  } else {
+    for (const char* key : {"keyframes", "axis", "pivot"})
+      node.rejectKey(key, "only allowed for \"scripted\" handles" + thisOne);
+  }
+  if (handle.type == HandleSpec::Type::Force) {
+    handle.force = node.required("force", "the total force in newtons, [x, y, z]").vec3();
+    if (auto start = node.find("start")) handle.startSeconds = start->real(kNonNegative);
+    if (auto end = node.find("end")) {
+      handle.endSeconds = end->real();
+      if (handle.endSeconds <= handle.startSeconds) {
+        end->fail(end->json().dump() + " must be greater than start (" + formatNumber(handle.startSeconds) + ")");
+      }
+    }
+  } else {
+    for (const char* key : {"force", "start", "end"}) {
+      node.rejectKey(key, "only allowed for \"force\" handles" + thisOne);
+    }
+  }
+  return handle;
+}
+
 }  // namespace
 
 std::vector<Keyframe> readKeyframes(const SceneNode& node, bool angles) {
@@ -142,5 +218,22 @@ std::vector<ColliderSpec> readColliders(const SceneNode& node) {
   }
   return colliders;
 }
+
+std::vector<HandleSpec> readHandles(const SceneNode& node) {
+  std::vector<HandleSpec> handles;
+  const std::vector<SceneNode> elements = node.elements();
+  for (std::size_t i = 0; i < elements.size(); ++i) {
+    HandleSpec handle = readHandle(elements[i], i);
+    for (std::size_t j = 0; j < handles.size(); ++j) {
+      if (handles[j].name == handle.name) {
+        elements[i].failAt("name", "\"" + handle.name + "\" is already the name of " +
+                                       node.childPath(std::to_string(j)));
+      }
+    }
+    handles.push_back(std::move(handle));
+  }
+  return handles;
+}
+
 
 }  // namespace csmfrac::scene_io

@@ -18,5 +18,6 @@ Placement readPlacement(const SceneNode& node);        // "transform"
 InitialMotion readInitialMotion(const SceneNode& node);  // "initial"
 std::vector<ColliderSpec> readColliders(const SceneNode& node);  // "colliders"
 ContactSettings readContact(const SceneNode& node);              // "contact"
+std::vector<HandleSpec> readHandles(const SceneNode& node);      // "handles" (names unique)
 
 }  // namespace csmfrac::scene_io

@@ -9,10 +9,10 @@ namespace csmfrac {
 
 std::vector<uint32_t> selectVertices(const TetMesh& mesh, const Selection& sel, const std::string& handleName) {
   std::vector<uint32_t> out;
-  const std::size_t n = mesh.vertexCount();
+  const std::size_t n = std::min<std::size_t>(mesh.vertexCount(), sel.endVertex);
   switch (sel.kind) {
     case Selection::Kind::Box:
-      for (std::size_t v = 0; v < n; ++v) {
+      for (std::size_t v = sel.firstVertex; v < n; ++v) {
         if (!mesh.vertexValid[v]) continue;
         // Compared in float, as positions are stored: a bound written at a
         // vertex layer (0.1) includes that layer (0.1f > 0.1), as documented.
@@ -23,17 +23,19 @@ std::vector<uint32_t> selectVertices(const TetMesh& mesh, const Selection& sel, 
       }
       break;
     case Selection::Kind::Sphere:
-      for (std::size_t v = 0; v < n; ++v) {
+      for (std::size_t v = sel.firstVertex; v < n; ++v) {
         if (!mesh.vertexValid[v]) continue;
         if (norm(mesh.restPos[v].cast<double>() - sel.center) <= sel.radius) out.push_back(uint32_t(v));
       }
       break;
     case Selection::Kind::Ids:
+      // Ids count from the selection's first vertex (an object's own numbering).
       for (uint32_t id : sel.ids) {
-        if (id >= n || !mesh.vertexValid[id])
+        const std::size_t count = n > sel.firstVertex ? n - sel.firstVertex : 0;
+        if (id >= count || !mesh.vertexValid[sel.firstVertex + id])
           throw Error(ErrorKind::Scene, "handle \"" + handleName + "\": vertex id " + std::to_string(id) +
-                                            " does not exist (mesh has " + std::to_string(n) + " vertices)");
-        out.push_back(id);
+                                            " does not exist (mesh has " + std::to_string(count) + " vertices)");
+        out.push_back(sel.firstVertex + id);
       }
       std::sort(out.begin(), out.end());
       out.erase(std::unique(out.begin(), out.end()), out.end());

@@ -112,23 +112,33 @@ void World::State::setUpColliders() {
 }
 
 void World::State::setInitialMotion() {
-  const InitialMotion& motion = settings.initial;
+  setInitialMotion(settings.initial, 0, uint32_t(sim.mesh.vertexCount()));
+  for (const ObjectMotion& object : settings.objectMotions) {
+    if (object.firstVertex > object.endVertex || object.endVertex > sim.mesh.vertexCount())
+      throw Error(ErrorKind::Usage, "objectMotions: vertices [" + std::to_string(object.firstVertex) + ", " +
+                                        std::to_string(object.endVertex) + ") are not in the mesh");
+    setInitialMotion(object.motion, object.firstVertex, object.endVertex);
+  }
+}
+
+void World::State::setInitialMotion(const InitialMotion& motion, uint32_t first, uint32_t end) {
   if (!finite(motion.velocity) || !finite(motion.angularVelocity))
     throw Error(ErrorKind::Usage, "initial: the velocity and angular velocity must be finite");
   const bool spins = dot(motion.angularVelocity, motion.angularVelocity) > 0.0;
   if (!spins && dot(motion.velocity, motion.velocity) == 0.0) return;
   TetMesh& mesh = sim.mesh;
-  // About the centre of mass of the whole object, handles' vertices
-  // included (they are part of it); only free vertices are set moving.
+  // About the centre of mass of the object, handles' vertices included
+  // (they are part of it); only free vertices are set moving.
   Vec3d center{};
   double mass = 0.0;
-  for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
+  for (uint32_t v = first; v < end; ++v) {
     if (!mesh.vertexValid[v]) continue;
     center += mesh.pos[v].cast<double>() * double(mesh.mass[v]);
     mass += mesh.mass[v];
   }
+  if (!(mass > 0.0)) return;
   center = center / mass;
-  for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
+  for (uint32_t v = first; v < end; ++v) {
     if (!mesh.vertexValid[v] || sim.vertices.pinned[v]) continue;
     const Vec3d r = mesh.pos[v].cast<double>() - center;
     mesh.vel[v] = (motion.velocity + cross(motion.angularVelocity, r)).cast<float>();

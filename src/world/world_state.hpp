@@ -225,6 +225,7 @@ struct World::State {
   void setUpColliders();
   const BoundarySurface& currentSurface();  // World::surface, brought up to date
   void setInitialMotion();
+  void setInitialMotion(const InitialMotion& motion, uint32_t firstVertex, uint32_t endVertex);
   uint32_t freeVertex(uint32_t vertex, const char* what) const;
   void setPieceMotion(uint32_t piece, const Vec3d& linear, const Vec3d& angular, double keep, const char* what);
 };

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "csmfrac/error.hpp"
+#include "csmfrac/mesh_io.hpp"
 #include "csmfrac/scene.hpp"
 
 namespace csmfrac {
@@ -99,6 +100,49 @@ TEST(SceneContact, TheTransformTurnsThenMovesTheMesh) {
     worst = std::max(worst, norm(raw.points[i] - want));
   }
   EXPECT_LT(worst, 1e-12);
+}
+
+TEST(SceneContact, ObjectsAreReadAndEachHandleSelectsItsOwnObject) {
+  const std::string two = R"({"objects": [
+      {"name": "a", "mesh": {"generator": "grid_box", "cells": [1, 1, 1]},
+       "handles": [{"name": "held", "type": "fixed", "select": {"ids": [0]}}]},
+      {"mesh": {"generator": "grid_box", "cells": [1, 1, 1]}, "transform": {"translate": [0, 0, 0]},
+       "initial": {"velocity": [0, 0, -2]},
+       "handles": [{"name": "box", "type": "fixed", "select": {"box": {"min": [-1, -1, -1], "max": [2, 2, 2]}}}]}]})";
+  const Scene s = parseScene(two, kSource, "");
+  ASSERT_EQ(s.objects.size(), 2u);
+  EXPECT_EQ(s.objects[1].name, "object1");
+  EXPECT_EQ(s.world.handles.size(), 2u);
+  std::vector<uint32_t> starts;
+  const RawTetMesh raw = loadSceneMesh(s, nullptr, nullptr, &starts);
+  ASSERT_EQ(starts, (std::vector<uint32_t>{0, 8, 16}));
+  const WorldSettings w = sceneWorldSettings(s, {}, starts);
+  // The second object sits exactly on the first: its box holds both
+  // objects' vertices, but selects only its own; ids count its own.
+  EXPECT_EQ(w.handles[0].select.firstVertex, 0u);
+  EXPECT_EQ(w.handles[0].select.endVertex, 8u);
+  EXPECT_EQ(w.handles[1].select.firstVertex, 8u);
+  ASSERT_EQ(w.objectMotions.size(), 2u);
+  EXPECT_EQ(w.objectMotions[1].motion.velocity.z, -2.0);
+  EXPECT_EQ(raw.points.size(), 16u);
+
+  EXPECT_EQ(errorOf(R"("objects": [{"mesh": {"generator": "single_tet"}}])"),
+            kSource + ": mesh: goes in each object of \"objects\" (give either \"mesh\" or \"objects\")");
+  auto objectsError = [](const std::string& objects) {
+    try {
+      parseScene(R"({"objects": )" + objects + "}", kSource, "");
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(objectsError("[]"), kSource + ": objects: must list at least one object");
+  EXPECT_EQ(objectsError(R"([{"name": "x"}])"), kSource + ": objects.0.mesh: missing required key (give \"file\" or \"generator\")");
+  EXPECT_EQ(objectsError(R"([{"mesh": {"generator": "single_tet", "reorder": "morton"}}])"),
+            kSource + ": objects.0.mesh: \"reorder\" is not available for objects (only a single mesh)");
+  EXPECT_EQ(objectsError(R"([{"mesh": {"generator": "single_tet"}, "handles": [{"name": "h", "type": "fixed", "select": {"ids": [0]}}]},
+                             {"mesh": {"generator": "single_tet"}, "handles": [{"name": "h", "type": "fixed", "select": {"ids": [0]}}]}])"),
+            kSource + ": objects.1.handles: handle name \"h\" is used by another object (names are unique in a scene)");
 }
 
 }  // namespace

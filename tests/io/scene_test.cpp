@@ -333,7 +333,7 @@ TEST(SceneErrors, TopLevel) {
   ASSERT_TRUE(unknown.thrown);
   EXPECT_EQ(unknown.kind, ErrorKind::Scene);
   EXPECT_EQ(unknown.message,
-            "t.json: unknown key \"materal\" (allowed here: name, description, frames, mesh, transform, initial, "
+            "t.json: unknown key \"materal\" (allowed here: name, description, frames, mesh, objects, transform, initial, "
             "material, solver, fracture, handles, colliders, contact, output)");
 
   expectSceneError(withMesh(R"("name": 5)"), "name", "expected a string, got 5");
@@ -1111,8 +1111,10 @@ TEST(SceneDocs, CompleteExampleHoldsEveryKey) {
       {"colliders.1", &anyCollider},
   };
   for (const auto& [path, object] : objects)
-    for (const std::string& key : keysAllowedAt(docsExample(), path))
+    for (const std::string& key : keysAllowedAt(docsExample(), path)) {
+      if (path.empty() && key == "objects") continue;  // the alternative to "mesh" (tested in scene_contact_test.cpp)
       EXPECT_TRUE(object->contains(key)) << (path.empty() ? "" : path + ".") << key << " is not in the example";
+    }
 }
 
 }  // namespace
