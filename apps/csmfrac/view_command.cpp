@@ -131,6 +131,7 @@ class Viewer {
       if (key == GLFW_KEY_R) self->reset();
       if (key == GLFW_KEY_W) self->m_view.frame.wireframe = !self->m_view.frame.wireframe;
       if (key == GLFW_KEY_H) self->m_showPanel = !self->m_showPanel;
+      if (key == GLFW_KEY_T) self->throwBall(w);
       if (key == GLFW_KEY_ESCAPE) glfwSetWindowShouldClose(w, GLFW_TRUE);
     });
     IMGUI_CHECKVERSION();
@@ -214,6 +215,27 @@ class Viewer {
   }
 
  private:
+  // T: a ball from the eye through the mouse, a collider moving at twice
+  // the framing distance per second for five seconds (it hits, pushes and
+  // breaks what is in its way; docs/viewer.md).
+  void throwBall(GLFWwindow* window) {
+    int w = 0, h = 0;
+    double x = 0.0, y = 0.0;
+    glfwGetWindowSize(window, &w, &h);
+    glfwGetCursorPos(window, &x, &y);
+    const render::Ray ray = render::pixelRay(m_view.camera, x, y, std::max(w, 1), std::max(h, 1));
+    ColliderSpec ball;
+    ball.name = "thrown" + std::to_string(m_world->settings().colliders.size());
+    ball.shape = ColliderSpec::Shape::Sphere;
+    ball.radius = 0.05 * m_startDistance;
+    ball.center = ray.origin.cast<double>();
+    ball.restitution = 0.3;
+    const double t = m_world->time(), speed = 2.0 * m_startDistance, seconds = 5.0;
+    ball.keyframes = {{t, {}, 0.0}, {t + seconds, ray.direction.cast<double>() * (speed * seconds), 0.0}};
+    m_world->addCollider(ball);
+    render::showColliders(m_view, m_world->settings().colliders);
+  }
+
   void reset() {
     endGrab();
     m_grabMain = kInvalidIndex;  // the report names no vertex of a world that is gone

@@ -246,6 +246,12 @@ class World {
   // the grab with the mesh.
   void grab(std::span<const uint32_t> vertices, std::span<const Vec3f> targets);
   void releaseGrab();
+
+  // Adds a collider from the next step on (the viewer's thrown ball): its
+  // keyframes' times are the world's. Throws csmfrac::Error (Usage) for a
+  // shape checkCollider refuses; it is not checked against the object
+  // (a ball thrown into it pushes it out of the way).
+  void addCollider(const ColliderSpec& collider);
   std::span<const uint32_t> grabbedVertices() const;
 
   // Every piece as a rigid body: mass, centre of mass, linear and angular

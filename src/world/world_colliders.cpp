@@ -90,6 +90,13 @@ void checkCollider(const TetMesh& mesh, const ColliderSpec& collider) {
   }
 }
 
+void World::addCollider(const ColliderSpec& collider) {
+  checkShape(collider);
+  State& s = *m_state;
+  s.settings.colliders.push_back(collider);
+  s.sim.colliders.push_back(prepareCollider(collider));
+}
+
 void World::State::setUpColliders() {
   sim.colliders.clear();
   for (const ColliderSpec& spec : settings.colliders) {

@@ -297,6 +297,27 @@ TEST(Contact, TheWorldRefusesABadOrOverlappingCollider) {
   EXPECT_EQ(refusal(floorPlane(), 0.0), "no error");  // resting on it is not overlapping
 }
 
+TEST(Contact, ABallAddedWhileItRunsKnocksTheCubeAway) {
+  // World::addCollider, as the viewer's T throws: a ball from the side at
+  // 3 m/s, added after a second on the floor.
+  World w(cubeAt(0.0), withColliders({floorPlane()}));
+  for (int i = 0; i < 60; ++i) w.step();
+  ColliderSpec ball;
+  ball.name = "thrown";
+  ball.shape = ColliderSpec::Shape::Sphere;
+  ball.center = {-1.0, 0.25, 0.0};
+  ball.radius = 0.2;
+  ball.keyframes = {{w.time(), {}, 0.0}, {w.time() + 2.0, {6.0, 0.0, 0.0}, 0.0}};
+  w.addCollider(ball);
+  for (int i = 0; i < 60; ++i) w.step();
+  double lowestX = 1e300;
+  for (std::size_t v = 0; v < w.mesh().vertexCount(); ++v) lowestX = std::min(lowestX, double(w.positions()[v].x));
+  EXPECT_GT(lowestX, 0.0);  // pushed from -0.25 past where it stood
+  ColliderSpec flat = ball;
+  flat.radius = 0.0;
+  EXPECT_THROW(w.addCollider(flat), Error);
+}
+
 TEST(Contact, TheShippedDropSceneDoesWhatItsDescriptionSays) {
   // scenes/cube_drop.json: lands on an edge, bounces, at rest by 3 s, whole.
   const Scene scene = loadScene(std::string(CSMFRAC_SOURCE_DIR) + "/scenes/cube_drop.json");
