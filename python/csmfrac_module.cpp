@@ -136,7 +136,7 @@ WorldSettings settingsFromDict(const py::object& settings) {
                                         "\" is not one of material, solver, fracture, handles, initial, colliders, "
                                         "contact");
   }
-  keys = py::dict(keys);
+  keys = keys.attr("copy")();  // the caller's dict stays as it was
   keys["mesh"] = py::dict(py::arg("generator") = "single_tet");
   const std::string text = py::str(py::module_::import("json").attr("dumps")(keys));
   return parseScene(text, "settings", ".").world;

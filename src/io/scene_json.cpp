@@ -270,7 +270,7 @@ void readObjects(const SceneNode& node, const std::string& baseDir, Scene& scene
     if (auto v = e.find("transform")) object.transform = readPlacement(*v);
     if (auto v = e.find("initial")) object.initial = readInitialMotion(*v);
     if (auto v = e.find("handles"))
-      for (HandleSpec& h : readHandles(*v)) {
+      for (HandleSpec& h : readHandles(*v, object.name + ".")) {
         for (const HandleSpec& other : scene.world.handles)
           if (other.name == h.name)
             v->fail("handle name \"" + h.name + "\" is used by another object (names are unique in a scene)");

@@ -219,11 +219,12 @@ std::vector<ColliderSpec> readColliders(const SceneNode& node) {
   return colliders;
 }
 
-std::vector<HandleSpec> readHandles(const SceneNode& node) {
+std::vector<HandleSpec> readHandles(const SceneNode& node, const std::string& defaultPrefix) {
   std::vector<HandleSpec> handles;
   const std::vector<SceneNode> elements = node.elements();
   for (std::size_t i = 0; i < elements.size(); ++i) {
     HandleSpec handle = readHandle(elements[i], i);
+    if (!elements[i].has("name")) handle.name = defaultPrefix + handle.name;
     for (std::size_t j = 0; j < handles.size(); ++j) {
       if (handles[j].name == handle.name) {
         elements[i].failAt("name", "\"" + handle.name + "\" is already the name of " +

@@ -18,6 +18,7 @@ Placement readPlacement(const SceneNode& node);        // "transform"
 InitialMotion readInitialMotion(const SceneNode& node);  // "initial"
 std::vector<ColliderSpec> readColliders(const SceneNode& node);  // "colliders"
 ContactSettings readContact(const SceneNode& node);              // "contact"
-std::vector<HandleSpec> readHandles(const SceneNode& node);      // "handles" (names unique)
+// "handles" (names unique); an unnamed handle is `defaultPrefix` + "handle<i>".
+std::vector<HandleSpec> readHandles(const SceneNode& node, const std::string& defaultPrefix = "");
 
 }  // namespace csmfrac::scene_io

@@ -8,11 +8,17 @@ namespace csmfrac {
 
 namespace {
 
-// A box that covers more cells than this per axis is clipped to them (a tet
-// stretched into a strand): what it misses is far from its corners.
-constexpr int kMaxCellsPerAxis = 6;
+// An item whose box covers more cells than this along an axis (a coarse
+// tet among fine ones, a tet stretched into a strand) is not hashed but
+// kept in CellHash::large, which every query also looks at.
+constexpr int kMaxCellsPerAxis = 4;
 
-int cellOf(float x, float cell) { return int(std::floor(x / cell)); }
+// The cell of x, held to +-2^30 (a vertex flung to 1e30 m, or a NaN, must
+// not overflow an int or loop over the whole line).
+int cellOf(float x, float cell) {
+  const double c = std::floor(double(x) / double(cell));
+  return c >= -1073741824.0 && c <= 1073741824.0 ? int(c) : (c > 0.0 ? 1073741824 : -1073741824);
+}
 
 // Builds `h` over `n` items whose boxes `box(i, lo, hi)` gives.
 template <typename Box>
@@ -22,13 +28,15 @@ void buildHash(CellHash& h, std::size_t n, float cell, Box&& box) {
   while (size < 2 * n) size *= 2;
   h.mask = size - 1;
   h.count.assign(size + 1, 0);
+  h.large.clear();
   auto visit = [&](std::size_t i, auto&& f) {
     Vec3f lo, hi;
     if (!box(i, lo, hi)) return;
     int a[3], b[3];
     for (int k = 0; k < 3; ++k) {
       a[k] = cellOf(lo[k], cell);
-      b[k] = std::min(cellOf(hi[k], cell), a[k] + kMaxCellsPerAxis - 1);
+      b[k] = cellOf(hi[k], cell);
+      if (int64_t(b[k]) - a[k] >= kMaxCellsPerAxis) return;  // large: kept apart below
     }
     for (int x = a[0]; x <= b[0]; ++x)
       for (int y = a[1]; y <= b[1]; ++y)
@@ -41,6 +49,15 @@ void buildHash(CellHash& h, std::size_t n, float cell, Box&& box) {
   h.items.resize(h.start[size]);
   std::fill(h.count.begin(), h.count.end(), 0);
   for (std::size_t i = 0; i < n; ++i) visit(i, [&](uint32_t s) { h.items[h.start[s] + h.count[s]++] = uint32_t(i); });
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec3f lo, hi;
+    if (!box(i, lo, hi)) continue;
+    for (int k = 0; k < 3; ++k)
+      if (int64_t(cellOf(hi[k], cell)) - cellOf(lo[k], cell) >= kMaxCellsPerAxis) {
+        h.large.push_back(uint32_t(i));
+        break;
+      }
+  }
 }
 
 template <std::size_t N>
@@ -97,31 +114,33 @@ std::array<double, 3> nearestOnTriangle(const Vec3d& p, const Vec3d& a, const Ve
 }
 
 // The nearest surface triangle of piece `other` to p, searched in the cells
-// within two of p's; false when there is none.
+// within two of p's and among the large triangles; false when there is none.
 bool nearestTriangle(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, const BoundarySurface& surface,
                      const CellHash& hash, uint32_t other, const Vec3d& p, PiecePair& pair) {
   double best = 1e300;
+  auto consider = [&](uint32_t item) {
+    const Tri& t = surface.triangles[item];
+    if (vertexPiece[t[0]] != other) return;
+    const Vec3d a = mesh.pos[t[0]].cast<double>(), b = mesh.pos[t[1]].cast<double>();
+    const Vec3d c = mesh.pos[t[2]].cast<double>();
+    const std::array<double, 3> w = nearestOnTriangle(p, a, b, c);
+    const Vec3d q = a * w[0] + b * w[1] + c * w[2];
+    const double d = dot(p - q, p - q);
+    const Vec3d n = cross(b - a, c - a);
+    if (d >= best || !(norm(n) > 0.0)) return;
+    best = d;
+    pair.triangle = t;
+    pair.weight = {float(w[0]), float(w[1]), float(w[2])};
+    pair.normal = (n / norm(n)).cast<float>();
+  };
   const int cx = cellOf(float(p.x), hash.cell), cy = cellOf(float(p.y), hash.cell), cz = cellOf(float(p.z), hash.cell);
   for (int x = cx - 2; x <= cx + 2; ++x)
     for (int y = cy - 2; y <= cy + 2; ++y)
       for (int z = cz - 2; z <= cz + 2; ++z) {
         const uint32_t s = hash.slot(x, y, z);
-        for (uint32_t i = hash.start[s]; i < hash.start[s + 1]; ++i) {
-          const Tri& t = surface.triangles[hash.items[i]];
-          if (vertexPiece[t[0]] != other) continue;
-          const Vec3d a = mesh.pos[t[0]].cast<double>(), b = mesh.pos[t[1]].cast<double>();
-          const Vec3d c = mesh.pos[t[2]].cast<double>();
-          const std::array<double, 3> w = nearestOnTriangle(p, a, b, c);
-          const Vec3d q = a * w[0] + b * w[1] + c * w[2];
-          const double d = dot(p - q, p - q);
-          const Vec3d n = cross(b - a, c - a);
-          if (d >= best || !(norm(n) > 0.0)) continue;
-          best = d;
-          pair.triangle = t;
-          pair.weight = {float(w[0]), float(w[1]), float(w[2])};
-          pair.normal = (n / norm(n)).cast<float>();
-        }
+        for (uint32_t i = hash.start[s]; i < hash.start[s + 1]; ++i) consider(hash.items[i]);
       }
+  for (uint32_t item : hash.large) consider(item);
   return best < 1e300;
 }
 
@@ -151,8 +170,15 @@ void overlapBoxes(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece,
   }
   s.overlapLo.assign(pieces, Vec3f{inf, inf, inf});
   s.overlapHi.assign(pieces, Vec3f{-inf, -inf, -inf});
-  for (uint32_t a = 0; a < pieces; ++a)
-    for (uint32_t b = a + 1; b < pieces; ++b) {
+  // Sort and sweep along x: only pieces whose x ranges overlap are compared.
+  s.order.resize(pieces);
+  for (uint32_t p = 0; p < pieces; ++p) s.order[p] = p;
+  std::sort(s.order.begin(), s.order.end(), [&](uint32_t a, uint32_t b) {
+    return s.lo[a].x != s.lo[b].x ? s.lo[a].x < s.lo[b].x : a < b;
+  });
+  for (uint32_t i = 0; i < pieces; ++i)
+    for (uint32_t j = i + 1; j < pieces && s.lo[s.order[j]].x <= s.hi[s.order[i]].x; ++j) {
+      const uint32_t a = s.order[i], b = s.order[j];
       Vec3f lo, hi;
       bool meet = true;
       for (int k = 0; k < 3; ++k) {
@@ -174,8 +200,7 @@ bool inOverlap(const PieceContactScratch& s, uint32_t p, const Vec3f& lo, const 
 }
 
 void findPiecePairs(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, uint32_t pieces,
-                    const BoundarySurface& surface, const std::vector<uint8_t>& pinned, float cell, float tolerance,
-                    PieceContactScratch& s) {
+                    const BoundarySurface& surface, float cell, float tolerance, PieceContactScratch& s) {
   s.pairs.clear();
   overlapBoxes(mesh, vertexPiece, pieces, s);
   bool any = false;
@@ -193,20 +218,22 @@ void findPiecePairs(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiec
   for (const Tri& t : surface.triangles)
     for (uint32_t v : t) s.onSurface[v] = 1;
   for (uint32_t v = 0; v < mesh.vertexCount(); ++v) {
-    if (!s.onSurface[v] || pinned[v] || !mesh.vertexValid[v] || vertexPiece[v] >= pieces) continue;
+    if (!s.onSurface[v] || !mesh.vertexValid[v] || vertexPiece[v] >= pieces) continue;
     if (!inOverlap(s, vertexPiece[v], mesh.pos[v], mesh.pos[v])) continue;
     const Vec3d p = mesh.pos[v].cast<double>();
     uint32_t other = kInvalidIndex;
     double depth = 0.0;
-    for (uint32_t t : s.tets.at(mesh.pos[v])) {
+    auto consider = [&](uint32_t t) {
       const Tet& k = mesh.tets[t];
-      if (!mesh.tetValid[t] || vertexPiece[k[0]] == vertexPiece[v]) continue;
+      if (!mesh.tetValid[t] || vertexPiece[k[0]] == vertexPiece[v]) return;
       const double inside = insideTet(mesh, k, p);
       if (inside > depth) {
         depth = inside;
         other = vertexPiece[k[0]];
       }
-    }
+    };
+    for (uint32_t t : s.tets.at(mesh.pos[v])) consider(t);
+    for (uint32_t t : s.tets.large) consider(t);
     if (other == kInvalidIndex) continue;
     // How deep is measured to the other piece's surface (inside one of its
     // tets, a vertex can be near an inner face and far from the surface).

@@ -28,6 +28,7 @@ struct CellHash {
   std::vector<uint32_t> start;    // per table slot: where its items begin in `items`
   std::vector<uint32_t> items;
   std::vector<uint32_t> count;    // scratch of the build
+  std::vector<uint32_t> large;    // items too big to hash (boxes over 4 cells along an axis): every query looks at them
   uint32_t slot(int x, int y, int z) const;
   // The items in the cell holding p (a superset of those whose boxes hold it).
   std::span<const uint32_t> at(const Vec3f& p) const;
@@ -44,19 +45,21 @@ struct PiecePair {
 
 struct PieceContactScratch {
   std::vector<Vec3f> lo, hi, overlapLo, overlapHi;  // per piece: its box; where it overlaps the others'
+  std::vector<uint32_t> order;                      // pieces by their boxes' low x (the sweep)
   CellHash tets, triangles;
   std::vector<uint8_t> onSurface;
   std::vector<PiecePair> pairs;
 };
 
-// The pairs of this step: every valid surface vertex of `surface` (not
-// pinned) inside a valid tet of another piece by more than `tolerance`,
+// The pairs of this step: every valid surface vertex of `surface` (pinned
+// ones too: a held piece pushes what it enters) inside a valid tet of
+// another piece by more than `tolerance`,
 // paired with that piece's nearest surface triangle within two hash cells.
 // `cell` is the hash's cell size (a few edge lengths).
-// Pieces whose boxes do not overlap are not looked at further.
+// Pieces whose boxes do not overlap (sort and sweep on x) are not looked
+// at further.
 void findPiecePairs(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, uint32_t pieces,
-                    const BoundarySurface& surface, const std::vector<uint8_t>& pinned, float cell, float tolerance,
-                    PieceContactScratch& s);
+                    const BoundarySurface& surface, float cell, float tolerance, PieceContactScratch& s);
 
 // One pass over the pairs on positions p: each vertex more than `allowed`
 // behind its triangle's plane (through the pair's nearest point, as p has

@@ -52,8 +52,7 @@ void World::State::stageContact(const StepContext& ctx) {
                   sim.vertices.pinned, cs.start, mesh, sim.contact);
   cs.pieces.pairs.clear();
   if (betweenPieces)
-    findPiecePairs(mesh, sim.pieces.vertexPiece, sim.pieces.count, currentSurface(), sim.vertices.pinned, cs.cell,
-                   cs.tolerance, cs.pieces);
+    findPiecePairs(mesh, sim.pieces.vertexPiece, sim.pieces.count, currentSurface(), cs.cell, cs.tolerance, cs.pieces);
   if (sim.contact.contacts.empty() && cs.pieces.pairs.empty()) {
     std::fill(cs.touching.begin(), cs.touching.end(), 0);
     return;
@@ -132,14 +131,13 @@ void World::State::solveContactPositions() {
   params.threads = settings.solver.threads;
   params.warmRotationIterations = settings.solver.rotationIterations;
   params.coldRotationIterations = settings.solver.coldRotationIterations;
-  // With a modulus the solve is the material's (XPBD: its corrections start
-  // from zero here and add up over the iterations), so an impact strains a
-  // compliant piece by what its stiffness and its inertia say.
-  prepareCompliance(sim.clusters, sim.mesh.mass,
-                    {settings.material.youngsModulus, settings.material.density, settings.solver.dtSeconds,
-                     settings.material.alpha},
-                    sim.compliance);
-  useCompliance(params, sim.compliance);
+  // With a modulus the solve is the material's: it goes on from the
+  // sweeps' XPBD corrections (their lambda), so an impact strains a
+  // compliant piece by what its stiffness and its inertia say. Not under
+  // Jacobi: its clusters are weighted for Jacobi's gather, which this
+  // Gauss-Seidel solve's compliant steps are not made for, so Jacobi's
+  // contact solve is the rigid one (docs/contact.md).
+  if (settings.solver.sweep != SweepType::Jacobi) useCompliance(params, sim.compliance);
   // Only vertices near a collider can end an iteration inside one: within
   // a hash cell (two edges) of one where the step put them.
   cs.near.clear();

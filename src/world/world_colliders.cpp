@@ -2,6 +2,7 @@
 // (settings.colliders, settings.initial; docs/contact.md).
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <string>
 
@@ -59,9 +60,9 @@ void checkShape(const ColliderSpec& c) {
     if (key.angleDegrees != 0.0) refuse(c, "colliders move along offsets only (a keyframe has an angle)");
 }
 
-double meshSize(const TetMesh& mesh) {
+double meshSize(const TetMesh& mesh, std::size_t first = 0, std::size_t end = SIZE_MAX) {
   Vec3d lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
-  for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
+  for (std::size_t v = first; v < std::min(end, mesh.vertexCount()); ++v) {
     if (!mesh.vertexValid[v]) continue;
     for (int a = 0; a < 3; ++a) {
       lo[a] = std::min(lo[a], double(mesh.pos[v][a]));
@@ -115,7 +116,15 @@ void World::State::setUpColliders() {
     std::nth_element(edges.begin(), edges.begin() + long(edges.size() / 2), edges.end());
     sim.contactSolve.cell = std::max(2.0f * edges[edges.size() / 2], 1e-6f);
   }
-  sim.contactSolve.tolerance = float(0.25 * (thickness > 0.0 ? thickness : kAutoThickness * meshSize(mesh)));
+  // The object's size: with several objects, the smallest one's (how far
+  // apart they are is no size of anything).
+  double size = meshSize(mesh);
+  if (!settings.objectMotions.empty()) {
+    size = 1e300;
+    for (const ObjectMotion& object : settings.objectMotions)
+      size = std::min(size, meshSize(mesh, object.firstVertex, object.endVertex));
+  }
+  sim.contactSolve.tolerance = float(0.25 * (thickness > 0.0 ? thickness : kAutoThickness * size));
 }
 
 void World::State::setInitialMotion() {

@@ -73,16 +73,18 @@ TEST(ContactSolve, AnImpactBreaksWhatItHits) {
 
 TEST(ContactSolve, ASoftCubeGivesUnderItsWeightOnAFloor) {
   // 0.5 m of 2e4 Pa at 1000 kg/m^3: rho g h / E = 0.25 mean strain under
-  // its own weight. On a floor it settles as on a held face (0.41 m).
+  // its own weight. Held by its bottom face it settles at 0.398 m; on a
+  // floor (the contact solve going on from the sweeps' corrections) 0.44.
   for (const double youngs : {2e4, 0.0}) {
     WorldSettings s;
     s.material.youngsModulus = youngs;
     s.colliders = {floorPlane()};
     World w(test::gridBox({-0.25, 0.0, -0.25}, {0.5, 0.5, 0.5}, 5, 5, 5), s);
     for (int i = 0; i < 180; ++i) w.step();
+    test::measured(youngs > 0.0 ? "soft_cube_top" : "rigid_cube_top", highest(w));
     if (youngs > 0.0) {
-      EXPECT_LT(highest(w), 0.47) << "it did not give";
-      EXPECT_GT(highest(w), 0.3);
+      EXPECT_LT(highest(w), 0.45) << "it did not give";
+      EXPECT_GT(highest(w), 0.38);
     } else {
       EXPECT_NEAR(highest(w), 0.5, 0.002);  // the rigid limit: as it was
     }
@@ -123,12 +125,8 @@ TEST(ContactSolve, ACubeSlidingDownARampIsHealthy) {
   EXPECT_LT(lowest, 0.0);  // it went down the ramp
 }
 
-TEST(ContactSolve, APieceRestsOnAnotherInsteadOfFallingThrough) {
-  // A 0.4 m cube dropped 0.3 m onto a 0.5 m cube standing on the floor:
-  // two pieces of one mesh. With contact it rests on top, about the
-  // tolerance (a quarter of the thickness) deep; without, it falls through.
-  RawTetMesh both = makeGridBox({-0.25, 0.0, -0.25}, {0.5, 0.5, 0.5}, 4, 4, 4);
-  const RawTetMesh top = makeGridBox({-0.2, 0.8, -0.2}, {0.4, 0.4, 0.4}, 4, 4, 4);
+// Two meshes as two pieces of one: `top`'s vertices from the returned index on.
+uint32_t append(RawTetMesh& both, const RawTetMesh& top) {
   const uint32_t first = uint32_t(both.points.size());
   for (const Vec3d& p : top.points) both.points.push_back(p);
   for (Tet t : top.tets) {
@@ -136,6 +134,56 @@ TEST(ContactSolve, APieceRestsOnAnotherInsteadOfFallingThrough) {
     both.tets.push_back(t);
   }
   both.tetLine.assign(both.tets.size(), 0);
+  return first;
+}
+
+double lowestFrom(const World& w, uint32_t first) {
+  double y = 1e300;
+  for (uint32_t v = first; v < w.mesh().vertexCount(); ++v) y = std::min(y, double(w.positions()[v].y));
+  return y;
+}
+
+TEST(ContactSolve, AFineCubeRestsOnACoarseSlab) {
+  // One cell of 2 x 0.5 x 2 m under a 0.3 m cube of 6^3 cells: the slab's
+  // tets are forty of the cube's edges long, too big for the hash's cells
+  // (they are kept apart and looked at by every query). The cube rests on
+  // the slab, wherever it lands on it.
+  for (const double x : {0.0, -0.8}) {
+    RawTetMesh both = makeGridBox({-1.0, 0.0, -1.0}, {2.0, 0.5, 2.0}, 1, 1, 1);
+    const uint32_t first = append(both, makeGridBox({x - 0.15, 0.7, -0.15}, {0.3, 0.3, 0.3}, 6, 6, 6));
+    WorldSettings s;
+    s.colliders = {floorPlane()};
+    s.contact.thickness = 0.02;
+    World w(buildTetMesh(both, 1000.0), s);
+    for (int i = 0; i < 90; ++i) w.step();
+    EXPECT_GT(lowestFrom(w, first), 0.49) << "at x = " << x;
+  }
+}
+
+TEST(ContactSolve, AHeldPiecePushesWhatItEnters) {
+  // A held 0.2 m post (a handle holds all of it) and a free 1 m block of
+  // one cell dropped onto it: no vertex of the block is over the post, so
+  // only the post's vertices, which are pinned, can find the block. The
+  // block must stop on the post, not swallow it.
+  RawTetMesh both = makeGridBox({-0.1, 0.0, -0.1}, {0.2, 0.2, 0.2}, 2, 2, 2);
+  const uint32_t first = append(both, makeGridBox({-0.5, 0.5, -0.5}, {1.0, 0.3, 1.0}, 1, 1, 1));
+  WorldSettings s;
+  s.contact.thickness = 0.02;
+  s.handles = {test::fixedHandle("post", test::boxSelection({-1, -1, -1}, {1, 0.25, 1}))};
+  World w(buildTetMesh(both, 1000.0), s);
+  for (int i = 0; i < 45; ++i) w.step();
+  double mean = 0.0;
+  for (uint32_t v = first; v < w.mesh().vertexCount(); ++v) mean += w.positions()[v].y;
+  mean /= double(w.mesh().vertexCount() - first);
+  EXPECT_GT(mean, 0.25);  // resting on the post's top (0.2): its middle at 0.35, not through it
+}
+
+TEST(ContactSolve, APieceRestsOnAnotherInsteadOfFallingThrough) {
+  // A 0.4 m cube dropped 0.3 m onto a 0.5 m cube standing on the floor:
+  // two pieces of one mesh. With contact it rests on top, about the
+  // tolerance (a quarter of the thickness) deep; without, it falls through.
+  RawTetMesh both = makeGridBox({-0.25, 0.0, -0.25}, {0.5, 0.5, 0.5}, 4, 4, 4);
+  const uint32_t first = append(both, makeGridBox({-0.2, 0.8, -0.2}, {0.4, 0.4, 0.4}, 4, 4, 4));
   for (const bool enabled : {true, false}) {
     WorldSettings s;
     s.colliders = {floorPlane()};
@@ -162,26 +210,58 @@ TEST(ContactSolve, APieceRestsOnAnotherInsteadOfFallingThrough) {
   }
 }
 
-// How deep p is inside the valid tets of pieces other than `own`, checked
-// against every tet (no hash: independent of src/sim/piece_contact.cpp):
-// the largest distance from p to the nearest face plane of a tet holding it.
+// Whether p is inside tet t (all four barycentric volumes positive).
+bool insideTet(const TetMesh& m, std::size_t t, const Vec3d& p) {
+  Vec3d x[4];
+  for (int i = 0; i < 4; ++i) x[i] = m.pos[m.tets[t][i]].cast<double>();
+  const double v = signedTetVolume(x[0], x[1], x[2], x[3]);
+  if (!(v > 0.0)) return false;
+  return signedTetVolume(p, x[1], x[2], x[3]) > 0.0 && signedTetVolume(x[0], p, x[2], x[3]) > 0.0 &&
+         signedTetVolume(x[0], x[1], p, x[3]) > 0.0 && signedTetVolume(x[0], x[1], x[2], p) > 0.0;
+}
+
+// The distance from p to triangle abc (by sampling its plane's nearest
+// point and clamping to the edges: the nearest of the plane point when it
+// is inside, or of the three edges).
+double distanceToTriangle(const Vec3d& p, const Vec3d& a, const Vec3d& b, const Vec3d& c) {
+  auto segment = [&](const Vec3d& u, const Vec3d& w) {
+    const Vec3d d = w - u;
+    const double t = std::clamp(dot(p - u, d) / std::max(dot(d, d), 1e-300), 0.0, 1.0);
+    return norm(p - (u + d * t));
+  };
+  const Vec3d n = cross(b - a, c - a);
+  const double area = norm(n);
+  double best = std::min({segment(a, b), segment(b, c), segment(c, a)});
+  if (area > 0.0) {
+    const Vec3d q = p - n * (dot(p - a, n) / (area * area));
+    const bool inside = dot(cross(b - a, q - a), n) >= 0.0 && dot(cross(c - b, q - b), n) >= 0.0 &&
+                        dot(cross(a - c, q - c), n) >= 0.0;
+    if (inside) best = std::min(best, norm(p - q));
+  }
+  return best;
+}
+
+// How deep p is inside another piece than `own`: if a tet of piece q holds
+// it, its distance to q's surface (every boundary triangle of q). Checked
+// against every tet and triangle (no hash: independent of the solver's
+// src/sim/piece_contact.cpp).
 double deepestInOthers(const World& w, const Vec3d& p, uint32_t own) {
   const TetMesh& m = w.mesh();
+  const std::span<const uint32_t> piece = w.vertexPieces();
   double deepest = 0.0;
+  std::vector<uint32_t> done;
   for (std::size_t t = 0; t < m.tetCount(); ++t) {
-    if (!m.tetValid[t] || w.vertexPieces()[m.tets[t][0]] == own) continue;
-    Vec3d x[4];
-    for (int i = 0; i < 4; ++i) x[i] = m.pos[m.tets[t][i]].cast<double>();
-    double inside = 1e300;
-    for (int f = 0; f < 4 && inside > 0.0; ++f) {  // face f: the three corners but f
-      const Vec3d a = x[(f + 1) % 4], b = x[(f + 2) % 4], c = x[(f + 3) % 4];
-      Vec3d n = cross(b - a, c - a);
-      if (!(norm(n) > 0.0)) { inside = -1.0; break; }
-      n = n / norm(n);
-      if (dot(x[f] - a, n) < 0.0) n = n * -1.0;  // towards the fourth corner: inwards
-      inside = std::min(inside, dot(p - a, n));
-    }
-    deepest = std::max(deepest, inside);
+    const uint32_t q = piece[m.tets[t][0]];
+    if (!m.tetValid[t] || q == own || std::find(done.begin(), done.end(), q) != done.end()) continue;
+    if (!insideTet(m, t, p)) continue;
+    done.push_back(q);
+    const BoundarySurface& surface = w.surface();
+    double nearest = 1e300;
+    for (const Tri& tri : surface.triangles)
+      if (piece[tri[0]] == q)
+        nearest = std::min(nearest, distanceToTriangle(p, m.pos[tri[0]].cast<double>(), m.pos[tri[1]].cast<double>(),
+                                                       m.pos[tri[2]].cast<double>()));
+    deepest = std::max(deepest, nearest);
   }
   return deepest;
 }
@@ -190,15 +270,12 @@ TEST(ContactSolve, TheWallSceneKnocksDownWithoutPiecesInsideEachOther) {
   const Scene scene = loadScene(std::string(CSMFRAC_SOURCE_DIR) + "/scenes/wall_knockdown.json");
   World w = makeSceneWorld(scene);
   ASSERT_EQ(w.pieceCount(), 10u);
-  // contact.thickness 0: 1% of the scene's largest extent.
-  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
-  for (const Vec3f& x : w.restPositions())
-    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], double(x[k])), hi[k] = std::max(hi[k], double(x[k]));
-  const double thickness = 0.01 * std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+  const double thickness = scene.world.contact.thickness;
+  ASSERT_GT(thickness, 0.0);
   double deepest = 0.0;
   for (int frame = 1; frame <= scene.frames; ++frame) {
     w.stepFrame();
-    if (frame % 20 != 0) continue;
+    if (frame % 10 != 0) continue;
     for (uint32_t v = 0; v < w.mesh().vertexCount(); ++v)
       deepest = std::max(deepest, deepestInOthers(w, w.positions()[v].cast<double>(), w.vertexPieces()[v]));
   }
