@@ -14,6 +14,7 @@
 #include "csmfrac/scene.hpp"
 #include "csmfrac/world.hpp"
 #include "io/run_health.hpp"
+#include "sim/contact_support.hpp"
 #include "test_meshes.hpp"
 #include "test_scenes.hpp"
 
@@ -27,26 +28,6 @@ ColliderSpec box(const char* name, const Vec3d& lo, const Vec3d& hi) {
   c.boxMin = lo;
   c.boxMax = hi;
   return c;
-}
-
-ColliderSpec floorPlane() {
-  ColliderSpec c;
-  c.name = "floor";
-  return c;
-}
-
-double highest(const World& w) {
-  double y = -1e300;
-  for (std::size_t v = 0; v < w.mesh().vertexCount(); ++v)
-    if (w.mesh().vertexValid[v]) y = std::max(y, double(w.positions()[v].y));
-  return y;
-}
-
-double lowestInWorld(const World& w) {
-  double y = 1e300;
-  for (std::size_t v = 0; v < w.mesh().vertexCount(); ++v)
-    if (w.mesh().vertexValid[v]) y = std::min(y, double(w.positions()[v].y));
-  return y;
 }
 
 TEST(ContactSolve, AnImpactBreaksWhatItHits) {
@@ -78,15 +59,15 @@ TEST(ContactSolve, ASoftCubeGivesUnderItsWeightOnAFloor) {
   for (const double youngs : {2e4, 0.0}) {
     WorldSettings s;
     s.material.youngsModulus = youngs;
-    s.colliders = {floorPlane()};
+    s.colliders = {test::floorPlane()};
     World w(test::gridBox({-0.25, 0.0, -0.25}, {0.5, 0.5, 0.5}, 5, 5, 5), s);
     for (int i = 0; i < 180; ++i) w.step();
-    test::measured(youngs > 0.0 ? "soft_cube_top" : "rigid_cube_top", highest(w));
+    test::measured(youngs > 0.0 ? "soft_cube_top" : "rigid_cube_top", test::highestY(w));
     if (youngs > 0.0) {
-      EXPECT_LT(highest(w), 0.45) << "it did not give";
-      EXPECT_GT(highest(w), 0.38);
+      EXPECT_LT(test::highestY(w), 0.45) << "it did not give";
+      EXPECT_GT(test::highestY(w), 0.38);
     } else {
-      EXPECT_NEAR(highest(w), 0.5, 0.002);  // the rigid limit: as it was
+      EXPECT_NEAR(test::highestY(w), 0.5, 0.002);  // the rigid limit: as it was
     }
   }
 }
@@ -102,7 +83,7 @@ TEST(ContactSolve, FrictionHoldsACubeSqueezedBetweenTwoJaws) {
   s.colliders = {left, right};
   World w(test::gridBox({-0.25, 0.5, -0.25}, {0.5, 0.5, 0.5}, 5, 5, 5), s);
   for (int i = 0; i < 90; ++i) w.step();  // 1.5 s: free fall would take it 11 m down
-  EXPECT_GT(highest(w), 0.9);             // it slipped by less than 10 cm (measured: see docs/contact.md)
+  EXPECT_GT(test::highestY(w), 0.9);             // it slipped by less than 10 cm (measured: see docs/contact.md)
 }
 
 TEST(ContactSolve, ACubeSlidingDownARampIsHealthy) {
@@ -110,7 +91,7 @@ TEST(ContactSolve, ACubeSlidingDownARampIsHealthy) {
   ColliderSpec ramp = box("ramp", {-3.0, -0.5, -1.0}, {3.0, 0.0, 1.0});
   ramp.rotate = {{0, 0, 1}, -30.0};
   ramp.friction = 0.1;
-  s.colliders = {floorPlane(), ramp};
+  s.colliders = {test::floorPlane(), ramp};
   s.colliders[0].point = {0, -2.0, 0};
   World w(test::gridBox({-0.6, 0.55, -0.2}, {0.4, 0.4, 0.4}, 4, 4, 4), s);
   HealthWatch watch(w);
@@ -152,7 +133,7 @@ TEST(ContactSolve, AFineCubeRestsOnACoarseSlab) {
     RawTetMesh both = makeGridBox({-1.0, 0.0, -1.0}, {2.0, 0.5, 2.0}, 1, 1, 1);
     const uint32_t first = append(both, makeGridBox({x - 0.15, 0.7, -0.15}, {0.3, 0.3, 0.3}, 6, 6, 6));
     WorldSettings s;
-    s.colliders = {floorPlane()};
+    s.colliders = {test::floorPlane()};
     s.contact.thickness = 0.02;
     World w(buildTetMesh(both, 1000.0), s);
     for (int i = 0; i < 90; ++i) w.step();
@@ -186,7 +167,7 @@ TEST(ContactSolve, APieceRestsOnAnotherInsteadOfFallingThrough) {
   const uint32_t first = append(both, makeGridBox({-0.2, 0.8, -0.2}, {0.4, 0.4, 0.4}, 4, 4, 4));
   for (const bool enabled : {true, false}) {
     WorldSettings s;
-    s.colliders = {floorPlane()};
+    s.colliders = {test::floorPlane()};
     s.contact.enabled = enabled;
     s.contact.thickness = 0.02;
     World w(buildTetMesh(both, 1000.0), s);
@@ -284,8 +265,8 @@ TEST(ContactSolve, TheWallSceneKnocksDownWithoutPiecesInsideEachOther) {
   EXPECT_EQ(w.pieceCount(), 10u);
   EXPECT_EQ(w.fractureEvents(), 0u);
   // The top course came down: no brick is as high as it started.
-  EXPECT_LT(highest(w), 0.5);
-  EXPECT_LT(lowestInWorld(w), 1e-3);
+  EXPECT_LT(test::highestY(w), 0.5);
+  EXPECT_LT(test::lowestY(w), 1e-3);
 }
 
 }  // namespace

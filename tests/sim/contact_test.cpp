@@ -14,10 +14,14 @@
 #include "csmfrac/run.hpp"
 #include "csmfrac/scene.hpp"
 #include "csmfrac/world.hpp"
+#include "sim/contact_support.hpp"
 #include "test_meshes.hpp"
 
 namespace csmfrac {
 namespace {
+
+using test::floorPlane;
+using test::lowestY;
 
 constexpr double kDensity = 1000.0;
 constexpr double kSide = 0.5;
@@ -27,26 +31,10 @@ TetMesh cubeAt(double y, double x = -0.25) {
   return test::gridBox({x, y, -0.25}, {kSide, kSide, kSide}, 5, 5, 5, kDensity);
 }
 
-ColliderSpec floorPlane(double restitution = 0.0, double friction = 0.5) {
-  ColliderSpec c;
-  c.name = "floor";
-  c.shape = ColliderSpec::Shape::Plane;
-  c.restitution = restitution;
-  c.friction = friction;
-  return c;
-}
-
 WorldSettings withColliders(std::vector<ColliderSpec> colliders) {
   WorldSettings s;
   s.colliders = std::move(colliders);
   return s;
-}
-
-double lowestY(const World& w) {
-  double y = 1e300;
-  for (std::size_t v = 0; v < w.mesh().vertexCount(); ++v)
-    if (w.mesh().vertexValid[v]) y = std::min(y, double(w.positions()[v].y));
-  return y;
 }
 
 double topSpeed(const World& w) {
