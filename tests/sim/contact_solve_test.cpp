@@ -269,5 +269,23 @@ TEST(ContactSolve, TheWallSceneKnocksDownWithoutPiecesInsideEachOther) {
   EXPECT_LT(test::lowestY(w), 1e-3);
 }
 
+TEST(ContactSolve, ContactRunsAreBitIdenticalForAnyThreadCount) {
+  // wall_knockdown with its fracture on, 90 frames, with each sweep: the
+  // same state on one thread and on three, and again on one.
+  for (const char* sweep : {"gauss_seidel", "jacobi", "gauss_seidel_colored"}) {
+    std::vector<uint64_t> hashes;
+    for (const int threads : {1, 3, 1}) {
+      const Scene scene =
+          loadScene(std::string(CSMFRAC_SOURCE_DIR) + "/scenes/wall_knockdown.json",
+                    {"fracture.enabled=true", std::string("solver.sweep=") + sweep, "solver.threads=" + std::to_string(threads)});
+      World w = makeSceneWorld(scene);
+      for (int frame = 0; frame < 90; ++frame) w.stepFrame();
+      hashes.push_back(w.stateHash());
+    }
+    EXPECT_EQ(hashes[0], hashes[1]) << sweep << ": threads change the result";
+    EXPECT_EQ(hashes[0], hashes[2]) << sweep << ": a rerun changes the result";
+  }
+}
+
 }  // namespace
 }  // namespace csmfrac
