@@ -90,6 +90,7 @@ World::World(TetMesh mesh, WorldSettings settings) : m_state(std::make_unique<St
   s.setInitialMotion();
   sim.work = sim.mesh.pos;
   sim.pieces.label(sim.mesh);
+  s.checkObjectsApart();
 }
 
 World::~World() = default;

@@ -127,6 +127,28 @@ void World::State::setUpColliders() {
   sim.contactSolve.tolerance = float(0.25 * (thickness > 0.0 ? thickness : kAutoThickness * size));
 }
 
+void World::State::checkObjectsApart() {
+  const std::vector<ObjectMotion>& objects = settings.objectMotions;
+  if (objects.size() < 2 || sim.pieces.count < 2) return;
+  const float tolerance = float(kStartOverlapShare * meshSize(sim.mesh));
+  PieceContactScratch scratch;
+  findPiecePairs(sim.mesh, sim.pieces.vertexPiece, sim.pieces.count, currentSurface(), sim.contactSolve.cell, tolerance,
+                 scratch);
+  auto objectOf = [&](uint32_t v) {
+    for (std::size_t i = 0; i < objects.size(); ++i)
+      if (v >= objects[i].firstVertex && v < objects[i].endVertex) return i;
+    return objects.size();
+  };
+  for (const PiecePair& pair : scratch.pairs) {
+    const std::size_t a = objectOf(pair.vertex), b = objectOf(pair.triangle[0]);
+    if (a == b || a == objects.size() || b == objects.size()) continue;  // pieces of one object
+    throw Error(ErrorKind::Usage, "object " + std::to_string(a) + "'s vertex " +
+                                      std::to_string(pair.vertex - objects[a].firstVertex) + " starts " +
+                                      text(pair.depth) + " m inside object " + std::to_string(b) +
+                                      " (move them apart with their \"transform\")");
+  }
+}
+
 void World::State::setInitialMotion() {
   setInitialMotion(settings.initial, 0, uint32_t(sim.mesh.vertexCount()));
   for (const ObjectMotion& object : settings.objectMotions) {

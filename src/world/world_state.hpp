@@ -224,6 +224,9 @@ struct World::State {
   // set moving.
   void setUpColliders();
   const BoundarySurface& currentSurface();  // World::surface, brought up to date
+  // Several objects (settings.objectMotions): throws Error(Usage) naming
+  // the first vertex of one that starts inside another.
+  void checkObjectsApart();
   void setInitialMotion();
   void setInitialMotion(const InitialMotion& motion, uint32_t firstVertex, uint32_t endVertex);
   uint32_t freeVertex(uint32_t vertex, const char* what) const;
