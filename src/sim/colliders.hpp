@@ -64,7 +64,8 @@ struct VertexContact {
   Vec3f normal{};         // that collider's outward normal where it was put back
   // How fast it was moving into the collider where it crossed the surface
   // (its approach at the end of the step, less what gravity added over the
-  // depth it went in), m/s.
+  // depth it went in), m/s; 0 for a vertex that was already touching one
+  // the step before (no impact: src/world/contact_stage.cpp).
   float approach = 0.0f;
 };
 

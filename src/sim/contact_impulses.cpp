@@ -54,8 +54,7 @@ void applyImpulse(ImpulseScratch& s, uint32_t p, const Vec3d& r, const Vec3d& im
 void solveContactImpulses(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece,
                           const std::vector<uint8_t>& touched, std::span<const uint32_t> members,
                           std::span<const VertexContact> contacts, std::span<const ColliderShape> colliders,
-                          std::span<const Vec3d> colliderVelocity, std::span<const uint8_t> wasTouching,
-                          std::vector<Vec3f>& vel, ImpulseScratch& s) {
+                          std::span<const Vec3d> colliderVelocity, std::vector<Vec3f>& vel, ImpulseScratch& s) {
   const std::size_t pieces = touched.size();
   s.mass.assign(pieces, 0.0);
   s.linear.assign(pieces, Vec3d{});
@@ -65,8 +64,7 @@ void solveContactImpulses(const TetMesh& mesh, const std::vector<uint32_t>& vert
   s.target.resize(contacts.size());
   for (std::size_t k = 0; k < contacts.size(); ++k) {
     const VertexContact& c = contacts[k];
-    const bool impact = c.approach > kRestitutionSpeed && !(wasTouching.size() > c.vertex && wasTouching[c.vertex]);
-    s.target[k] = impact ? float(colliders[c.collider].restitution) * c.approach : 0.0f;
+    s.target[k] = c.approach > kRestitutionSpeed ? float(colliders[c.collider].restitution) * c.approach : 0.0f;
   }
   for (int pass = 0; pass < kImpulseIterations; ++pass) {
     for (std::size_t k = 0; k < contacts.size(); ++k) {

@@ -37,15 +37,14 @@ struct ImpulseScratch {
 // For the pieces flagged in `touched` (per piece), with `members` their
 // free vertices and `contacts` the vertices the colliders put back this
 // step: each contact ends leaving its collider at restitution times its
-// approach (when that approach is above kRestitutionSpeed and the vertex
-// was touching no collider the step before: an impact, not a squeeze that
-// pushes it in every step; else at no speed), or faster. Friction is in
+// approach (when that approach is above kRestitutionSpeed: the stage zeroes
+// the approach of a vertex that was touching the step before; else at no
+// speed), or faster. Friction is in
 // the positions already (src/sim/colliders.cpp). Adds each piece's rigid
 // velocity change to its members' velocities.
 void solveContactImpulses(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece,
                           const std::vector<uint8_t>& touched, std::span<const uint32_t> members,
                           std::span<const VertexContact> contacts, std::span<const ColliderShape> colliders,
-                          std::span<const Vec3d> colliderVelocity, std::span<const uint8_t> wasTouching,
-                          std::vector<Vec3f>& vel, ImpulseScratch& scratch);
+                          std::span<const Vec3d> colliderVelocity, std::vector<Vec3f>& vel, ImpulseScratch& scratch);
 
 }  // namespace csmfrac

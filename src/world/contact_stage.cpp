@@ -57,6 +57,14 @@ void World::State::stageContact(const StepContext& ctx) {
     std::fill(cs.touching.begin(), cs.touching.end(), 0);
     return;
   }
+  // A bounce needs an impact: a vertex a collider put back the step before
+  // too (a squeeze that pushes it in every step) has no approach to bounce
+  // off. The flags are reset when the topology changed (a compaction
+  // renumbers the vertices).
+  if (cs.touchingVersion != topologyVersion) cs.touching.assign(mesh.vertexCount(), 0);
+  cs.touching.resize(mesh.vertexCount(), 0);
+  for (VertexContact& c : sim.contact.contacts)
+    if (cs.touching[c.vertex]) c.approach = 0.0f;
   markContactPieces();
   solveContactPositions();
   // The velocities from where the vertices end (the push-out and friction
@@ -66,12 +74,8 @@ void World::State::stageContact(const StepContext& ctx) {
     mesh.vel[v] += (cs.work[v] - cs.predicted[v]) * invDt;
     mesh.pos[v] = cs.work[v];
   }
-  // Which vertices touched a collider the step before (reset when the
-  // topology changed: a compaction renumbers them).
-  if (cs.touchingVersion != topologyVersion) cs.touching.assign(mesh.vertexCount(), 0);
-  cs.touching.resize(mesh.vertexCount(), 0);
   solveContactImpulses(mesh, sim.pieces.vertexPiece, cs.pieceTouched, cs.members, sim.contact.contacts, sim.colliders,
-                       sim.colliderVelocity, cs.touching, mesh.vel, cs.impulses);
+                       sim.colliderVelocity, mesh.vel, cs.impulses);
   capBounceEnergy();
   std::fill(cs.touching.begin(), cs.touching.end(), 0);
   for (const VertexContact& c : sim.contact.contacts) cs.touching[c.vertex] = 1;
