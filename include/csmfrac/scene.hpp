@@ -36,13 +36,16 @@ struct OutputSettings {
   VtuEncoding format = VtuEncoding::Binary;  // "binary" or "ascii": how the VTU frames hold their arrays
 };
 
-// Where the mesh is put in the world: turned about the origin of its own
-// coordinates, then moved. Everything else in a scene (selections, pivots,
+// Where the mesh is put in the world: scaled and turned about the origin of
+// its own coordinates, then moved. Everything else in a scene (selections, pivots,
 // colliders) is in world coordinates, after this placement.
 struct Placement {
   Vec3d translate{};
   AxisAngle rotate;
-  bool identity() const { return rotate.degrees == 0.0 && translate.x == 0.0 && translate.y == 0.0 && translate.z == 0.0; }
+  double scale = 1.0;  // uniform, > 0
+  bool identity() const {
+    return scale == 1.0 && rotate.degrees == 0.0 && translate.x == 0.0 && translate.y == 0.0 && translate.z == 0.0;
+  }
 };
 
 // One object of a scene of several ("objects"): its own mesh, placement

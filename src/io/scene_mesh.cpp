@@ -34,11 +34,11 @@ RawTetMesh buildSource(const MeshSource& mesh, TriangleSurface* inputSurface) {
   throw Error(ErrorKind::Usage, "loadSceneMesh: unknown mesh source kind");
 }
 
-// The scene's placement applied to points: R x + t.
+// The scene's placement applied to points: R s x + t.
 void place(const Placement& placement, std::vector<Vec3d>& points) {
   const AxisAngle& turn = placement.rotate;
   const Mat3d r = Quatd::fromAxisAngle(turn.axis / norm(turn.axis), turn.degrees * kRadiansPerDegree).toMatrix();
-  for (Vec3d& x : points) x = r * x + placement.translate;
+  for (Vec3d& x : points) x = r * (x * placement.scale) + placement.translate;
 }
 
 // Objects: each mesh built and placed, then all put one after the other.

@@ -182,8 +182,9 @@ std::vector<Keyframe> readKeyframes(const SceneNode& node, bool angles) {
 }
 
 Placement readPlacement(const SceneNode& node) {
-  node.expectObject({"translate", "rotate"});
+  node.expectObject({"translate", "rotate", "scale"});
   Placement placement;
+  if (auto v = node.find("scale")) placement.scale = v->real({1e-6, 1e6, false, false});
   if (auto v = node.find("translate")) placement.translate = v->vec3(kWorldRange);
   if (auto v = node.find("rotate")) placement.rotate = readRotate(*v);
   return placement;

@@ -78,12 +78,13 @@ TEST(SceneContact, BadCollidersNameTheirKey) {
             kSource + ": transform.translate.0: 10000000.0 is out of range [-1e+06, 1e+06]");
   EXPECT_EQ(errorOf(R"("colliders": [{"type": "box", "min": [-1e38, -1, -1], "max": [1, 0, 1]}])"),
             at + "min.0: -1e+38 is out of range [-1e+06, 1e+06]");
+  EXPECT_EQ(errorOf(R"("transform": {"scale": 0})"), kSource + ": transform.scale: 0 is out of range [1e-06, 1e+06]");
   EXPECT_EQ(errorOf(R"("transform": {"rotate": {"axis": [0, 0, 0], "degrees": 5}})"),
             kSource + ": transform.rotate.axis: must not be zero (it is the rotation axis)");
 }
 
-TEST(SceneContact, TheTransformTurnsThenMovesTheMesh) {
-  const Scene s = parseScene(sceneWith(R"("transform": {"translate": [10, 0, 0], "rotate": {"axis": [0, 0, 1], "degrees": 90}},
+TEST(SceneContact, TheTransformScalesTurnsThenMovesTheMesh) {
+  const Scene s = parseScene(sceneWith(R"("transform": {"translate": [10, 0, 0], "rotate": {"axis": [0, 0, 1], "degrees": 90}, "scale": 2},
       "initial": {"velocity": [1, 2, 3], "angular_velocity": [0, 0, 4]})"),
                              kSource, "");
   EXPECT_EQ(s.world.initial.velocity.z, 3.0);
@@ -96,7 +97,7 @@ TEST(SceneContact, TheTransformTurnsThenMovesTheMesh) {
   double worst = 0.0;
   for (std::size_t i = 0; i < raw.points.size(); ++i) {
     const Vec3d& p = before.points[i];
-    const Vec3d want{10.0 - p.y, p.x, p.z};  // a quarter turn about z: (x, y) -> (-y, x)
+    const Vec3d want{10.0 - 2.0 * p.y, 2.0 * p.x, 2.0 * p.z};  // doubled, then a quarter turn about z: (x, y) -> (-y, x)
     worst = std::max(worst, norm(raw.points[i] - want));
   }
   EXPECT_LT(worst, 1e-12);
