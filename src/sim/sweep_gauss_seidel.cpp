@@ -32,6 +32,21 @@ template <bool Compliant>
   }
 }
 
+// The same over a list of clusters, in the list's order.
+template <bool Compliant>
+[[gnu::always_inline]] inline void listIterations(ClusterSet& cs, Vec3f* pos, const uint8_t* pin, const SweepParams& params,
+                                                  std::span<const uint32_t> clusters) {
+  for (int it = 0; it < params.iterations; ++it) {
+    const bool held = holdsRotation(Compliant, it);
+    for (uint32_t c : clusters) {
+      if (!cs.valid[c]) continue;
+      const ClusterFit fit = fitCluster(cs, c, pos, params.warmRotationIterations, params.coldRotationIterations, held,
+                                        Compliant ? params.rotationMetric : nullptr);
+      writeBack<Compliant>(cs, c, fit, pos, pin, params);
+    }
+  }
+}
+
 }  // namespace
 
 __attribute__((target_clones("avx2", "default"))) void sweepGaussSeidel(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_t>& pinned,
@@ -44,21 +59,14 @@ __attribute__((target_clones("avx2", "default"))) void sweepGaussSeidel(ClusterS
   if (params.analyze) analyzeClusters(cs, p, params);
 }
 
-void sweepGaussSeidelClusters(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_t>& pinned,
-                              const SweepParams& params, std::span<const uint32_t> clusters) {
+__attribute__((target_clones("avx2", "default"))) void sweepGaussSeidelClusters(
+    ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_t>& pinned, const SweepParams& params,
+    std::span<const uint32_t> clusters) {
   checkCompliance(params);
-  for (int it = 0; it < params.iterations; ++it) {
-    const bool held = holdsRotation(params.beta != nullptr, it);
-    for (uint32_t c : clusters) {
-      if (!cs.valid[c]) continue;
-      const ClusterFit fit = fitCluster(cs, c, p.data(), params.warmRotationIterations, params.coldRotationIterations,
-                                        held, params.beta ? params.rotationMetric : nullptr);
-      if (params.beta)
-        writeBack<true>(cs, c, fit, p.data(), pinned.data(), params);
-      else
-        writeBack<false>(cs, c, fit, p.data(), pinned.data(), params);
-    }
-  }
+  if (params.beta)
+    listIterations<true>(cs, p.data(), pinned.data(), params, clusters);
+  else
+    listIterations<false>(cs, p.data(), pinned.data(), params, clusters);
   if (params.analyze) analyzeClusterList(cs, p, params, clusters);
 }
 
