@@ -39,6 +39,7 @@
 #include <unordered_set>
 
 #include "core/sym_eigen3.hpp"
+#include "sim/colliders.hpp"
 #include "sim/shape_match.hpp"
 #include "world/world_state.hpp"
 
@@ -73,10 +74,31 @@ void World::State::stageFracture(const StepContext& ctx) {
   for (uint32_t c = 0; c < clusters.size(); ++c)
     if (clusters.valid[c] && clusters.cooldown[c] > 0) --clusters.cooldown[c];
   if (!settings.fracture.enabled) return;
+  const std::size_t eventsBefore = fracture.log.size();
   if (settings.fracture.mode == FractureMode::Thesis)
     selectThesis(ctx);
   else if (!fracture.candidates.empty())
     selectMulti(ctx);
+  if (fracture.log.size() > eventsBefore) pushOutAfterCuts(ctx);
+}
+
+// A cut puts its new vertices on the edges it crosses and snaps some old
+// ones onto its plane, after the contact stage; a straight edge of a piece
+// bent around a collider's corner runs inside it (measured: a vertex 4.6
+// cm inside a post a slab folded over). Every free vertex goes back out as
+// the contact stage put them (from where it would have been at the step's
+// start), so no vertex ends a step inside a collider.
+void World::State::pushOutAfterCuts(const StepContext& ctx) {
+  TetMesh& mesh = sim.mesh;
+  if (sim.colliders.empty()) return;
+  ContactSolve& cs = sim.contactSolve;
+  cs.start.resize(mesh.vertexCount());
+  cs.near.clear();
+  for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
+    cs.start[v] = mesh.pos[v] - mesh.vel[v] * ctx.dt;
+    if (mesh.vertexValid[v] && !sim.vertices.pinned[v]) cs.near.push_back(uint32_t(v));
+  }
+  pushOut(sim.colliders, sim.colliderEnd, sim.colliderStart, cs.near, cs.start, mesh.pos);
 }
 
 void World::State::selectThesis(const StepContext& ctx) {

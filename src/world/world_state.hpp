@@ -168,6 +168,7 @@ struct World::State {
   void capBounceEnergy();
   void stageDetect();
   void stageFracture(const StepContext& ctx);  // src/world/fracture_selection.cpp
+  void pushOutAfterCuts(const StepContext& ctx);  // src/world/fracture_selection.cpp
 
   // Selection (src/world/fracture_selection.cpp).
   void selectThesis(const StepContext& ctx);
