@@ -191,62 +191,6 @@ TEST(ContactSolve, APieceRestsOnAnotherInsteadOfFallingThrough) {
   }
 }
 
-// Whether p is inside tet t (all four barycentric volumes positive).
-bool insideTet(const TetMesh& m, std::size_t t, const Vec3d& p) {
-  Vec3d x[4];
-  for (int i = 0; i < 4; ++i) x[i] = m.pos[m.tets[t][i]].cast<double>();
-  const double v = signedTetVolume(x[0], x[1], x[2], x[3]);
-  if (!(v > 0.0)) return false;
-  return signedTetVolume(p, x[1], x[2], x[3]) > 0.0 && signedTetVolume(x[0], p, x[2], x[3]) > 0.0 &&
-         signedTetVolume(x[0], x[1], p, x[3]) > 0.0 && signedTetVolume(x[0], x[1], x[2], p) > 0.0;
-}
-
-// The distance from p to triangle abc (by sampling its plane's nearest
-// point and clamping to the edges: the nearest of the plane point when it
-// is inside, or of the three edges).
-double distanceToTriangle(const Vec3d& p, const Vec3d& a, const Vec3d& b, const Vec3d& c) {
-  auto segment = [&](const Vec3d& u, const Vec3d& w) {
-    const Vec3d d = w - u;
-    const double t = std::clamp(dot(p - u, d) / std::max(dot(d, d), 1e-300), 0.0, 1.0);
-    return norm(p - (u + d * t));
-  };
-  const Vec3d n = cross(b - a, c - a);
-  const double area = norm(n);
-  double best = std::min({segment(a, b), segment(b, c), segment(c, a)});
-  if (area > 0.0) {
-    const Vec3d q = p - n * (dot(p - a, n) / (area * area));
-    const bool inside = dot(cross(b - a, q - a), n) >= 0.0 && dot(cross(c - b, q - b), n) >= 0.0 &&
-                        dot(cross(a - c, q - c), n) >= 0.0;
-    if (inside) best = std::min(best, norm(p - q));
-  }
-  return best;
-}
-
-// How deep p is inside another piece than `own`: if a tet of piece q holds
-// it, its distance to q's surface (every boundary triangle of q). Checked
-// against every tet and triangle (no hash: independent of the solver's
-// src/sim/piece_contact.cpp).
-double deepestInOthers(const World& w, const Vec3d& p, uint32_t own) {
-  const TetMesh& m = w.mesh();
-  const std::span<const uint32_t> piece = w.vertexPieces();
-  double deepest = 0.0;
-  std::vector<uint32_t> done;
-  for (std::size_t t = 0; t < m.tetCount(); ++t) {
-    const uint32_t q = piece[m.tets[t][0]];
-    if (!m.tetValid[t] || q == own || std::find(done.begin(), done.end(), q) != done.end()) continue;
-    if (!insideTet(m, t, p)) continue;
-    done.push_back(q);
-    const BoundarySurface& surface = w.surface();
-    double nearest = 1e300;
-    for (const Tri& tri : surface.triangles)
-      if (piece[tri[0]] == q)
-        nearest = std::min(nearest, distanceToTriangle(p, m.pos[tri[0]].cast<double>(), m.pos[tri[1]].cast<double>(),
-                                                       m.pos[tri[2]].cast<double>()));
-    deepest = std::max(deepest, nearest);
-  }
-  return deepest;
-}
-
 TEST(ContactSolve, TheWallSceneKnocksDownWithoutPiecesInsideEachOther) {
   const Scene scene = loadScene(std::string(CSMFRAC_SOURCE_DIR) + "/scenes/wall_knockdown.json");
   World w = makeSceneWorld(scene);
@@ -258,7 +202,7 @@ TEST(ContactSolve, TheWallSceneKnocksDownWithoutPiecesInsideEachOther) {
     w.stepFrame();
     if (frame % 10 != 0) continue;
     for (uint32_t v = 0; v < w.mesh().vertexCount(); ++v)
-      deepest = std::max(deepest, deepestInOthers(w, w.positions()[v].cast<double>(), w.vertexPieces()[v]));
+      deepest = std::max(deepest, test::deepestInOthers(w, w.positions()[v].cast<double>(), w.vertexPieces()[v]));
   }
   test::measured("wall_knockdown_deepest_inside_another_piece", deepest);
   EXPECT_LE(deepest, thickness);
