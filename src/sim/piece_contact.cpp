@@ -71,6 +71,12 @@ bool boundsOf(const TetMesh& mesh, const std::array<uint32_t, N>& corners, Vec3f
 // How deep p is inside tet k: the smallest barycentric coordinate times
 // the tet's size (negative outside).
 double insideTet(const TetMesh& mesh, const Tet& k, const Vec3d& p) {
+  for (int axis = 0; axis < 3; ++axis) {  // outside its box: outside it (most of a cell's tets)
+    const float x = float(p[axis]);
+    const float lo = std::min({mesh.pos[k[0]][axis], mesh.pos[k[1]][axis], mesh.pos[k[2]][axis], mesh.pos[k[3]][axis]});
+    const float hi = std::max({mesh.pos[k[0]][axis], mesh.pos[k[1]][axis], mesh.pos[k[2]][axis], mesh.pos[k[3]][axis]});
+    if (x < lo || x > hi) return -1.0;
+  }
   const Vec3d a = mesh.pos[k[0]].cast<double>(), b = mesh.pos[k[1]].cast<double>();
   const Vec3d c = mesh.pos[k[2]].cast<double>(), d = mesh.pos[k[3]].cast<double>();
   const double volume = signedTetVolume(a, b, c, d);
@@ -78,7 +84,7 @@ double insideTet(const TetMesh& mesh, const Tet& k, const Vec3d& p) {
   const double w[4] = {signedTetVolume(p, b, c, d), signedTetVolume(a, p, c, d), signedTetVolume(a, b, p, d),
                        signedTetVolume(a, b, c, p)};
   const double least = std::min({w[0], w[1], w[2], w[3]}) / volume;
-  return least * std::cbrt(volume);
+  return least > 0.0 ? least * std::cbrt(volume) : least;  // (the size only matters inside)
 }
 
 // The point of triangle abc nearest p, as barycentric weights (Ericson,
@@ -144,6 +150,62 @@ bool nearestTriangle(const TetMesh& mesh, const std::vector<uint32_t>& vertexPie
   return best < 1e300;
 }
 
+// Where vertex v's path this step, relative to the other pieces (its start
+// moved by each triangle's own step), first enters another piece through
+// one of its surface triangles: from in front of the triangle's plane to
+// more than `tolerance` behind it, through the triangle. The triangles
+// searched are those hashed in the cells the path's box covers, and the
+// large ones. False when it enters none, or the path covers more than
+// kMaxPathCells cells along an axis (not searched).
+constexpr int kMaxPathCells = 16;
+
+bool entryTriangle(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, const BoundarySurface& surface,
+                   const CellHash& hash, std::span<const Vec3f> start, uint32_t v, double tolerance, PiecePair& pair) {
+  const Vec3d e = mesh.pos[v].cast<double>();
+  const uint32_t own = vertexPiece[v];
+  double bestT = 2.0;
+  auto consider = [&](uint32_t item) {
+    const Tri& t = surface.triangles[item];
+    if (vertexPiece[t[0]] == own) return;
+    const Vec3d a = mesh.pos[t[0]].cast<double>(), b = mesh.pos[t[1]].cast<double>(), c = mesh.pos[t[2]].cast<double>();
+    Vec3d moved{};
+    for (uint32_t k : t) moved += (mesh.pos[k] - start[k]).cast<double>();
+    const Vec3d s0 = start[v].cast<double>() + moved / 3.0;
+    const Vec3d ab = b - a, ac = c - a, cr = cross(ab, ac);
+    const double area = norm(cr);
+    if (!(area > 0.0)) return;
+    const Vec3d n = cr / area;
+    const double from = dot(s0 - a, n), to = dot(e - a, n);  // signed distances: + in front
+    if (!(from >= 0.0) || !(to < -tolerance)) return;
+    const double t0 = from / (from - to);  // where along the path it meets the plane
+    if (t0 >= bestT) return;
+    const Vec3d q = s0 + (e - s0) * t0, aq = q - a;
+    const double d00 = dot(ab, ab), d01 = dot(ab, ac), d11 = dot(ac, ac), d20 = dot(aq, ab), d21 = dot(aq, ac);
+    const double den = d00 * d11 - d01 * d01;
+    if (!(den > 0.0)) return;
+    const double wb = (d11 * d20 - d01 * d21) / den, wc = (d00 * d21 - d01 * d20) / den;
+    if (wb < 0.0 || wc < 0.0 || wb + wc > 1.0) return;
+    bestT = t0;
+    pair.triangle = t;
+    pair.weight = {float(1.0 - wb - wc), float(wb), float(wc)};
+    pair.normal = n.cast<float>();
+  };
+  int a[3], b[3];
+  for (int k = 0; k < 3; ++k) {
+    a[k] = cellOf(std::min(start[v][k], mesh.pos[v][k]), hash.cell) - 1;
+    b[k] = cellOf(std::max(start[v][k], mesh.pos[v][k]), hash.cell) + 1;
+    if (int64_t(b[k]) - a[k] > kMaxPathCells) return false;
+  }
+  for (int x = a[0]; x <= b[0]; ++x)
+    for (int y = a[1]; y <= b[1]; ++y)
+      for (int z = a[2]; z <= b[2]; ++z) {
+        const uint32_t sl = hash.slot(x, y, z);
+        for (uint32_t i = hash.start[sl]; i < hash.start[sl + 1]; ++i) consider(hash.items[i]);
+      }
+  for (uint32_t item : hash.large) consider(item);
+  return bestT <= 1.0;
+}
+
 }  // namespace
 
 uint32_t CellHash::slot(int x, int y, int z) const {
@@ -158,8 +220,10 @@ std::span<const uint32_t> CellHash::at(const Vec3f& p) const {
 
 // Per piece, the union of where its box overlaps the other pieces' boxes
 // (empty: lo > hi): only there can it touch one (the broadphase of pieces).
+// With `start`, the boxes hold where the vertices began the step too (swept
+// boxes: a piece that went through another in one step still meets it).
 void overlapBoxes(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, uint32_t pieces,
-                  PieceContactScratch& s) {
+                  std::span<const Vec3f> start, PieceContactScratch& s) {
   const float inf = 1e30f;
   s.lo.assign(pieces, Vec3f{inf, inf, inf});
   s.hi.assign(pieces, Vec3f{-inf, -inf, -inf});
@@ -167,6 +231,8 @@ void overlapBoxes(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece,
     const uint32_t p = vertexPiece[v];
     if (!mesh.vertexValid[v] || p >= pieces) continue;
     for (int k = 0; k < 3; ++k) s.lo[p][k] = std::min(s.lo[p][k], mesh.pos[v][k]), s.hi[p][k] = std::max(s.hi[p][k], mesh.pos[v][k]);
+    if (start.empty()) continue;
+    for (int k = 0; k < 3; ++k) s.lo[p][k] = std::min(s.lo[p][k], start[v][k]), s.hi[p][k] = std::max(s.hi[p][k], start[v][k]);
   }
   s.overlapLo.assign(pieces, Vec3f{inf, inf, inf});
   s.overlapHi.assign(pieces, Vec3f{-inf, -inf, -inf});
@@ -200,9 +266,10 @@ bool inOverlap(const PieceContactScratch& s, uint32_t p, const Vec3f& lo, const 
 }
 
 void findPiecePairs(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, uint32_t pieces,
-                    const BoundarySurface& surface, float cell, float tolerance, PieceContactScratch& s) {
+                    const BoundarySurface& surface, float cell, float tolerance, PieceContactScratch& s,
+                    std::span<const Vec3f> start) {
   s.pairs.clear();
-  overlapBoxes(mesh, vertexPiece, pieces, s);
+  overlapBoxes(mesh, vertexPiece, pieces, start, s);
   bool any = false;
   for (uint32_t p = 0; p < pieces; ++p) any = any || s.overlapLo[p].x <= s.overlapHi[p].x;
   if (!any) return;
@@ -219,27 +286,38 @@ void findPiecePairs(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiec
     for (uint32_t v : t) s.onSurface[v] = 1;
   for (uint32_t v = 0; v < mesh.vertexCount(); ++v) {
     if (!s.onSurface[v] || !mesh.vertexValid[v] || vertexPiece[v] >= pieces) continue;
-    if (!inOverlap(s, vertexPiece[v], mesh.pos[v], mesh.pos[v])) continue;
+    Vec3f lo = mesh.pos[v], hi = mesh.pos[v];
+    const bool path = !start.empty() && norm(mesh.pos[v] - start[v]) > tolerance;
+    if (path)
+      for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], start[v][k]), hi[k] = std::max(hi[k], start[v][k]);
+    if (!inOverlap(s, vertexPiece[v], lo, hi)) continue;
     const Vec3d p = mesh.pos[v].cast<double>();
-    uint32_t other = kInvalidIndex;
-    double depth = 0.0;
-    auto consider = [&](uint32_t t) {
-      const Tet& k = mesh.tets[t];
-      if (!mesh.tetValid[t] || vertexPiece[k[0]] == vertexPiece[v]) return;
-      const double inside = insideTet(mesh, k, p);
-      if (inside > depth) {
-        depth = inside;
-        other = vertexPiece[k[0]];
-      }
-    };
-    for (uint32_t t : s.tets.at(mesh.pos[v])) consider(t);
-    for (uint32_t t : s.tets.large) consider(t);
-    if (other == kInvalidIndex) continue;
-    // How deep is measured to the other piece's surface (inside one of its
-    // tets, a vertex can be near an inner face and far from the surface).
     PiecePair pair;
     pair.vertex = v;
-    if (!nearestTriangle(mesh, vertexPiece, surface, s.triangles, other, p, pair)) continue;
+    // A vertex that moved more than the tolerance is put back through the
+    // face it entered by (a fast ball through a thin plate ends past its
+    // far face, or nearer to it than to the one it came through).
+    bool found = path && entryTriangle(mesh, vertexPiece, surface, s.triangles, start, v, tolerance, pair);
+    if (!found) {
+      uint32_t other = kInvalidIndex;
+      double depth = 0.0;
+      auto consider = [&](uint32_t t) {
+        const Tet& k = mesh.tets[t];
+        if (!mesh.tetValid[t] || vertexPiece[k[0]] == vertexPiece[v]) return;
+        const double inside = insideTet(mesh, k, p);
+        if (inside > depth) {
+          depth = inside;
+          other = vertexPiece[k[0]];
+        }
+      };
+      for (uint32_t t : s.tets.at(mesh.pos[v])) consider(t);
+      for (uint32_t t : s.tets.large) consider(t);
+      if (other == kInvalidIndex) continue;
+      // How deep is measured to the other piece's surface (inside one of its
+      // tets, a vertex can be near an inner face and far from the surface).
+      found = nearestTriangle(mesh, vertexPiece, surface, s.triangles, other, p, pair);
+    }
+    if (!found) continue;
     const Vec3d n = pair.normal.cast<double>();
     Vec3d q{};
     for (int i = 0; i < 3; ++i) q += mesh.pos[pair.triangle[i]].cast<double>() * double(pair.weight[i]);
@@ -276,6 +354,34 @@ void projectPiecePairs(std::span<const PiecePair> pairs, float allowed, float fr
     const float s = 1.0f / (wv + wt);
     p[c.vertex] += change * (wv * s);
     for (int i = 0; i < 3; ++i) p[c.triangle[i]] -= change * (w[i] * s);
+  }
+}
+
+}  // namespace csmfrac
+
+namespace csmfrac {
+
+void stopPairApproach(std::span<const PiecePair> pairs, float allowed, const std::vector<float>& mass,
+                      const std::vector<uint8_t>& fixed, const std::vector<Vec3f>& p, std::vector<Vec3f>& vel) {
+  for (const PiecePair& c : pairs) {
+    Vec3f q{}, vt{};
+    for (int i = 0; i < 3; ++i) {
+      q += p[c.triangle[i]] * c.weight[i];
+      vt += vel[c.triangle[i]] * c.weight[i];
+    }
+    if (dot(p[c.vertex] - q, c.normal) > allowed) continue;  // apart again
+    const float vn = dot(vel[c.vertex] - vt, c.normal);
+    if (!(vn < 0.0f)) continue;
+    const float wv = fixed[c.vertex] ? 0.0f : 1.0f / mass[c.vertex];
+    float wt = 0.0f, w[3];
+    for (int i = 0; i < 3; ++i) {
+      w[i] = fixed[c.triangle[i]] ? 0.0f : c.weight[i] / mass[c.triangle[i]];
+      wt += c.weight[i] * w[i];
+    }
+    if (!(wv + wt > 0.0f)) continue;
+    const float impulse = -vn / (wv + wt);
+    vel[c.vertex] += c.normal * (impulse * wv);
+    for (int i = 0; i < 3; ++i) vel[c.triangle[i]] -= c.normal * (impulse * w[i]);
   }
 }
 

@@ -55,11 +55,17 @@ struct PieceContactScratch {
 // ones too: a held piece pushes what it enters) inside a valid tet of
 // another piece by more than `tolerance`,
 // paired with that piece's nearest surface triangle within two hash cells.
-// `cell` is the hash's cell size (a few edge lengths).
-// Pieces whose boxes do not overlap (sort and sweep on x) are not looked
-// at further.
+// With `start` (where every vertex began the step), a vertex that moved
+// more than `tolerance` and whose path entered another piece through one
+// of its surface triangles is paired with that triangle instead, inside
+// that piece or past it (continuous detection: a ball does not go through
+// a plate thinner than its step), when it ended more than `tolerance`
+// behind it. `cell` is the hash's cell size (a few edge lengths).
+// Pieces whose boxes (swept, with `start`) do not overlap (sort and sweep
+// on x) are not looked at further.
 void findPiecePairs(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, uint32_t pieces,
-                    const BoundarySurface& surface, float cell, float tolerance, PieceContactScratch& s);
+                    const BoundarySurface& surface, float cell, float tolerance, PieceContactScratch& s,
+                    std::span<const Vec3f> start = {});
 
 // One pass over the pairs on positions p: each vertex more than `allowed`
 // behind its triangle's plane (through the pair's nearest point, as p has
@@ -72,5 +78,15 @@ void findPiecePairs(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiec
 // a longer one shortened by that much.
 void projectPiecePairs(std::span<const PiecePair> pairs, float allowed, float friction, const std::vector<float>& mass,
                        const std::vector<uint8_t>& fixed, const std::vector<Vec3f>& start, std::vector<Vec3f>& p);
+
+// After the solve, on its positions p: each pair whose vertex is still
+// within `allowed` of its triangle's plane (or behind it) and approaching
+// it has that approach removed, split by inverse mass as the positions are
+// (an inelastic contact: the velocity the positions give keeps the part of
+// a step's approach made before the surface was reached, and a fast piece
+// then runs on into the other one the next step). Takes energy out, never
+// puts it in.
+void stopPairApproach(std::span<const PiecePair> pairs, float allowed, const std::vector<float>& mass,
+                      const std::vector<uint8_t>& fixed, const std::vector<Vec3f>& p, std::vector<Vec3f>& vel);
 
 }  // namespace csmfrac

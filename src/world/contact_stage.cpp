@@ -52,7 +52,8 @@ void World::State::stageContact(const StepContext& ctx) {
                   sim.vertices.pinned, cs.start, mesh, sim.contact);
   cs.pieces.pairs.clear();
   if (betweenPieces)
-    findPiecePairs(mesh, sim.pieces.vertexPiece, sim.pieces.count, currentSurface(), cs.cell, cs.tolerance, cs.pieces);
+    findPiecePairs(mesh, sim.pieces.vertexPiece, sim.pieces.count, currentSurface(), cs.cell, cs.tolerance, cs.pieces,
+                   cs.start);
   if (sim.contact.contacts.empty() && cs.pieces.pairs.empty()) {
     std::fill(cs.touching.begin(), cs.touching.end(), 0);
     return;
@@ -74,6 +75,19 @@ void World::State::stageContact(const StepContext& ctx) {
     mesh.vel[v] += (cs.work[v] - cs.predicted[v]) * invDt;
     mesh.pos[v] = cs.work[v];
   }
+  // What the solve moved into another piece (a piece pushed out of one
+  // into a third): found again where the solve put the vertices and pushed
+  // out once, with no sweep after.
+  if (betweenPieces) {
+    findPiecePairs(mesh, sim.pieces.vertexPiece, sim.pieces.count, currentSurface(), cs.cell, cs.tolerance, cs.pieces);
+    cs.work = mesh.pos;
+    projectPiecePairs(cs.pieces.pairs, cs.tolerance, float(settings.contact.friction), mesh.mass, cs.mask, cs.start, cs.work);
+    for (uint32_t v : cs.members) {
+      mesh.vel[v] += (cs.work[v] - mesh.pos[v]) * invDt;
+      mesh.pos[v] = cs.work[v];
+    }
+  }
+  stopPairApproach(cs.pieces.pairs, cs.tolerance, mesh.mass, cs.mask, mesh.pos, mesh.vel);
   solveContactImpulses(mesh, sim.pieces.vertexPiece, cs.pieceTouched, cs.members, sim.contact.contacts, sim.colliders,
                        sim.colliderVelocity, mesh.vel, cs.impulses);
   capBounceEnergy();

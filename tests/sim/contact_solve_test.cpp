@@ -159,6 +159,38 @@ TEST(ContactSolve, AHeldPiecePushesWhatItEnters) {
   EXPECT_GT(mean, 0.25);  // resting on the post's top (0.2): its middle at 0.35, not through it
 }
 
+TEST(ContactSolve, AFastBlockDoesNotGoThroughAThinPlate) {
+  // A 0.1 m block thrown down at 15 m/s (25 cm a step) at a 4 cm plate held
+  // at two edges: its path enters the plate through the top face, so it is
+  // put back there, not past the bottom face it ends nearer to, or below
+  // the plate where no tet holds it (before: it went through).
+  RawTetMesh both = makeGridBox({-0.5, 0.5, -0.5}, {1.0, 0.04, 1.0}, 10, 1, 10);
+  const uint32_t first = append(both, makeGridBox({-0.05, 0.6, -0.05}, {0.1, 0.1, 0.1}, 2, 2, 2));
+  WorldSettings s;
+  s.contact.thickness = 0.01;
+  s.handles = {test::fixedHandle("left", test::boxSelection({-1, 0, -1}, {-0.45, 1, 1})),
+               test::fixedHandle("right", test::boxSelection({0.45, 0, -1}, {1, 1, 1}))};
+  s.objectMotions = {{0, first, {}}, {first, uint32_t(both.points.size()), {{0.0, -15.0, 0.0}, {}}}};
+  World w(buildTetMesh(both, 1000.0), s);
+  // How far the block's lowest vertex is above the plate's top under it
+  // (the plate gives under the hit), at its worst over the run.
+  double worst = 1e300;
+  for (int i = 0; i < 30; ++i) {
+    w.step();
+    double block = 1e300, plate = -1e300;
+    for (uint32_t v = 0; v < w.mesh().vertexCount(); ++v) {
+      const Vec3f& x = w.positions()[v];
+      if (v >= first)
+        block = std::min(block, double(x.y));
+      else if (std::abs(w.restPositions()[v].x) < 0.1f && std::abs(w.restPositions()[v].z) < 0.1f)
+        plate = std::max(plate, double(x.y));
+    }
+    worst = std::min(worst, block - plate);
+  }
+  test::measured("fast_block_above_plate", worst);
+  EXPECT_GT(worst, -0.01);  // never more than the thickness into it
+}
+
 TEST(ContactSolve, APieceRestsOnAnotherInsteadOfFallingThrough) {
   // A 0.4 m cube dropped 0.3 m onto a 0.5 m cube standing on the floor:
   // two pieces of one mesh. With contact it rests on top, about the
