@@ -56,6 +56,7 @@ struct SceneObject {
   MeshSource mesh;
   Placement transform;
   InitialMotion initial;
+  ObjectMaterial material;           // its own density, modulus and fracture, where given
   std::vector<std::size_t> handles;  // indices into WorldSettings::handles
 };
 

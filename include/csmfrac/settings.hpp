@@ -159,12 +159,24 @@ struct ContactSettings {
   double friction = 0.5;   // Coulomb coefficient between pieces
 };
 
-// The initial motion of the vertices [firstVertex, endVertex): one object
-// of several, about its own centre of mass.
+// What one object of several may have of its own instead of the world's
+// material and fracture settings (scene "objects[i].material" and
+// "objects[i].fracture"). A negative value means the world's.
+struct ObjectMaterial {
+  double density = -1.0;        // kg/m^3
+  double youngsModulus = -1.0;  // Pa; 0: the thesis's rigid update (the stiff limit among compliant objects)
+  bool breakable = true;        // false: its clusters never break
+  double threshold = -1.0;      // gamma, > 1
+  bool overrides() const { return density >= 0.0 || youngsModulus >= 0.0 || !breakable || threshold >= 0.0; }
+};
+
+// The vertices [firstVertex, endVertex) of one object of several: its
+// initial motion (about its own centre of mass) and its material.
 struct ObjectMotion {
   uint32_t firstVertex = 0;
   uint32_t endVertex = 0;
   InitialMotion motion;
+  ObjectMaterial material;
 };
 
 struct WorldSettings {

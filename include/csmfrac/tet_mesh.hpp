@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -94,6 +95,8 @@ double signedTetVolume(const Vec3f& a, const Vec3f& b, const Vec3f& c, const Vec
 // Recomputes every tet's rest volume and every vertex's mass:
 // each valid tet gives density * volume / 4 to each of its vertices.
 void computeRestVolumesAndMasses(TetMesh& mesh, double density);
+// The same with a density per tet (`tetDensity[t]`; empty: `density` for all).
+void computeRestVolumesAndMasses(TetMesh& mesh, std::span<const double> tetDensity, double density);
 
 double totalRestVolume(const TetMesh& mesh);  // sum over valid tets
 double totalMass(const TetMesh& mesh);        // sum over valid vertices

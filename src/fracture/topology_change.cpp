@@ -152,11 +152,12 @@ void separateCut(TetMesh& mesh, Csr& vertexTets, TopologyChange& change) {
   change.changedVertices = changedVertices(mesh, vertexTets, change);
 }
 
-void updateMassesAt(TetMesh& mesh, const Csr& vertexTets, std::span<const uint32_t> vertices, double density) {
+void updateMassesAt(TetMesh& mesh, const Csr& vertexTets, std::span<const uint32_t> vertices, double density,
+                    std::span<const double> tetDensity) {
   for (uint32_t v : vertices) {
     double m = 0.0;
     for (const uint32_t* t = vertexTets.begin(v); t != vertexTets.end(v); ++t)
-      m += density * mesh.tetRestVolume[*t] * 0.25;
+      m += (tetDensity.empty() ? density : tetDensity[*t]) * mesh.tetRestVolume[*t] * 0.25;
     mesh.mass[v] = float(m);
     mesh.vertexValid[v] = m > 0.0 ? 1 : 0;
   }

@@ -63,7 +63,9 @@ void separateCut(TetMesh& mesh, Csr& vertexTets, TopologyChange& change);
 // Rest masses of exactly `vertices` from their tets (each gives density *
 // volume / 4), summed in computeRestVolumesAndMasses' order (ascending
 // tets): the same bits as recomputing every mass. A vertex left with no
-// mass is no longer valid.
-void updateMassesAt(TetMesh& mesh, const Csr& vertexTets, std::span<const uint32_t> vertices, double density);
+// mass is no longer valid. `tetDensity`, when given, is each tet's density
+// instead of `density`.
+void updateMassesAt(TetMesh& mesh, const Csr& vertexTets, std::span<const uint32_t> vertices, double density,
+                    std::span<const double> tetDensity = {});
 
 }  // namespace csmfrac

@@ -258,7 +258,7 @@ void readObjects(const SceneNode& node, const std::string& baseDir, Scene& scene
   if (elements.empty()) node.fail("must list at least one object");
   for (std::size_t i = 0; i < elements.size(); ++i) {
     const SceneNode& e = elements[i];
-    e.expectObject({"name", "mesh", "transform", "initial", "handles"});
+    e.expectObject({"name", "mesh", "transform", "initial", "material", "fracture", "handles"});
     SceneObject object;
     object.name = "object" + std::to_string(i);
     if (auto v = e.find("name")) object.name = v->nonEmptyString();
@@ -269,6 +269,16 @@ void readObjects(const SceneNode& node, const std::string& baseDir, Scene& scene
     if (object.mesh.reorderMorton) e.failAt("mesh", "\"reorder\" is not available for objects (only a single mesh)");
     if (auto v = e.find("transform")) object.transform = readPlacement(*v);
     if (auto v = e.find("initial")) object.initial = readInitialMotion(*v);
+    if (auto v = e.find("material")) {
+      v->expectObject({"density", "youngs_modulus"});
+      if (auto d = v->find("density")) object.material.density = d->real(kDensityRange);
+      if (auto y = v->find("youngs_modulus")) object.material.youngsModulus = y->realOrZero(kYoungsRange);
+    }
+    if (auto v = e.find("fracture")) {
+      v->expectObject({"enabled", "threshold"});
+      if (auto b = v->find("enabled")) object.material.breakable = b->boolean();
+      if (auto t = v->find("threshold")) object.material.threshold = t->real(kThresholdRange);
+    }
     if (auto v = e.find("handles"))
       for (HandleSpec& h : readHandles(*v, object.name + ".")) {
         for (const HandleSpec& other : scene.world.handles)

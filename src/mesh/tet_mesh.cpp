@@ -171,7 +171,7 @@ TetMesh buildTetMesh(const RawTetMesh& raw, double density, BuildReport* report)
   return mesh;
 }
 
-void computeRestVolumesAndMasses(TetMesh& mesh, double density) {
+void computeRestVolumesAndMasses(TetMesh& mesh, std::span<const double> tetDensity, double density) {
   const std::size_t nv = mesh.vertexCount();
   std::vector<double> mass(nv, 0.0);
   mesh.tetRestVolume.resize(mesh.tets.size());
@@ -180,7 +180,8 @@ void computeRestVolumesAndMasses(TetMesh& mesh, double density) {
     double vol = signedTetVolume(mesh.restPos[tet[0]], mesh.restPos[tet[1]], mesh.restPos[tet[2]], mesh.restPos[tet[3]]);
     mesh.tetRestVolume[t] = vol;
     if (!mesh.tetValid[t]) continue;
-    for (uint32_t v : tet) mass[v] += density * vol * 0.25;
+    const double rho = tetDensity.empty() ? density : tetDensity[t];
+    for (uint32_t v : tet) mass[v] += rho * vol * 0.25;
   }
   mesh.mass.resize(nv);
   mesh.vertexValid.resize(nv);
@@ -189,6 +190,8 @@ void computeRestVolumesAndMasses(TetMesh& mesh, double density) {
     mesh.vertexValid[v] = mass[v] > 0.0 ? 1 : 0;
   }
 }
+
+void computeRestVolumesAndMasses(TetMesh& mesh, double density) { computeRestVolumesAndMasses(mesh, {}, density); }
 
 double totalRestVolume(const TetMesh& mesh) {
   double sum = 0.0;

@@ -52,6 +52,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "core/mat3.hpp"
@@ -90,6 +91,10 @@ struct ComplianceInputs {
   double density = 0.0;  // kg/m^3
   double dt = 0.0;       // s
   double alpha = 1.0;    // material.alpha
+  // Per cluster, when objects have their own materials (else empty): its
+  // modulus (0: beta 0, the stiff limit) and density. `youngs` is then the
+  // largest, and compliance is on when it is above 0.
+  std::span<const double> clusterYoungs, clusterDensity;
 };
 
 // beta and the shape offsets of every valid cluster of `cs` from the vertex

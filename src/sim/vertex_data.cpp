@@ -34,8 +34,16 @@ void VertexData::init(const TetMesh& mesh, const std::vector<HandleSpec>& handle
   updateHandleMasses(mesh);
 }
 
+void VertexData::setObjects(std::span<const ObjectMotion> objects, std::size_t vertexCount) {
+  object.assign(vertexCount, 0);
+  for (std::size_t i = 0; i < objects.size(); ++i)
+    for (uint32_t v = objects[i].firstVertex; v < objects[i].endVertex && v < vertexCount; ++v) object[v] = uint16_t(i);
+}
+
 void VertexData::append(std::span<const VertexParents> parents) {
   const std::size_t first = vertexCount(), nv = first + parents.size();
+  object.resize(nv, 0);
+  for (std::size_t v = first; v < nv; ++v) object[v] = object[parents[v - first][0]];
   pinned.resize(nv, 0);
   kinematicHandle.resize(nv, -1);
   externalAccel.resize(nv, Vec3f{});
@@ -64,6 +72,7 @@ void VertexData::remap(std::span<const uint32_t> oldToNew, std::size_t newCount)
     array.resize(newCount);
   };
   keep(pinned);
+  keep(object);
   keep(kinematicHandle);
   keep(externalAccel);
   for (std::vector<uint32_t>& list : handleVertices) {

@@ -27,11 +27,15 @@ struct VertexData {
   std::vector<uint32_t> grabVertices;    // World::grab: held at grabTargets
   std::vector<Vec3f> grabTargets;
   std::vector<HandlePose> handlePose;    // scratch: this step's pose of every handle
+  std::vector<uint16_t> object;          // which object of settings.objectMotions it belongs to (0 with none)
 
   // Selects every handle's vertices (throws naming a handle that selects
   // none) and pins those of fixed and scripted handles; a later kinematic
   // handle overrides an earlier one on shared vertices.
   void init(const TetMesh& mesh, const std::vector<HandleSpec>& handles);
+  // Every vertex's object, from the objects' vertex ranges (all 0 without
+  // objects). A vertex a cut adds belongs to its first parent's object.
+  void setObjects(std::span<const ObjectMotion> objects, std::size_t vertexCount);
   // New vertices appended to the mesh, in order, from vertexCount() on. A
   // new vertex joins a kinematic handle, and a handle's list, that holds
   // both its parents; it is not grabbed.

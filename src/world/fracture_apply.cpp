@@ -183,7 +183,8 @@ World::State::CutReport World::State::applyFracture(const StepContext& ctx, uint
     }
     sim.vertices.append(change.parents);
     releaseCopiesOffGrips(sim, settings.handles, change);
-    updateMassesAt(sim.mesh, sim.vertexTets, change.changedVertices, settings.material.density);
+    tetDensities(sim.tetDensity);
+    updateMassesAt(sim.mesh, sim.vertexTets, change.changedVertices, settings.material.density, sim.tetDensity);
     sim.vertices.updateHandleMasses(sim.mesh);
   }
   // Every vertex of the region and every new vertex: their clusters cool

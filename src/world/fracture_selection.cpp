@@ -132,11 +132,11 @@ void World::State::selectThesis(const StepContext& ctx) {
   if (!priority.empty() && !fracture.crackPlanes.empty()) {
     const ClusterSet& clusters = sim.clusters;
     const Vec3d& normal = fracture.crackPlanes.back().normal;
-    const float front = fs.run ? float(fs.threshold) : runThreshold();
-    const float across = std::max(front, float(fs.priorityRatio) * strongest);
     for (uint32_t v : priority) {
       const uint32_t k = v < clusters.clusterOfVertex.size() ? clusters.clusterOfVertex[v] : kInvalidIndex;
       if (k == kInvalidIndex || clusters.cooldown[k] > 0) continue;
+      const float front = fs.run ? float(clusterThreshold(k)) : runThreshold(k);
+      const float across = std::max(front, float(fs.priorityRatio) * strongest);
       const float stretch = normalStretch(clusters, k, normal);
       if (stretch >= across) order.push_back({k, stretch, true, Vec3f{}});
     }
@@ -204,7 +204,7 @@ void World::State::selectMulti(const StepContext& ctx) {
     ClusterFit fit = fitCluster(clusters, c, sim.mesh.pos.data(), settings.solver.rotationIterations,
                                 settings.solver.coldRotationIterations, false, measured ? metric.data() : nullptr);
     analyzeStretch(clusters, c, fit);
-    if (!(clusters.lambdaMax[c] > float(fs.threshold))) continue;
+    if (!(clusters.lambdaMax[c] > float(clusterThreshold(c)))) continue;
     cracks.emplace_back(clusters.restCentroid[c], p.radius);
     const CutReport report =
         applyFracture(ctx, c, clusters.lambdaMax[c], crackPlaneFor(c, crackNormal(c)), FaceFallback::Follow);
@@ -230,7 +230,7 @@ CutPlane World::State::crackPlaneFor(uint32_t c, const Vec3f& restNormal) const 
   const ClusterSet& clusters = sim.clusters;
   const Vec3d point = clusters.restCentroid[c].cast<double>();
   const Vec3d normal = normalized(restNormal.cast<double>());
-  const float across = runThreshold();
+  const float across = runThreshold(c);
   const CutPlane* best = nullptr;
   const double radius = clusterRadius(clusters, c);
   double bestDistance = radius;
@@ -253,8 +253,8 @@ CutPlane World::State::crackPlaneFor(uint32_t c, const Vec3f& restNormal) const 
   return best ? *best : CutPlane{point, normal};
 }
 
-float World::State::runThreshold() const {
-  return float(1.0 + settings.fracture.runFraction * (settings.fracture.threshold - 1.0));
+float World::State::runThreshold(uint32_t c) const {
+  return float(1.0 + settings.fracture.runFraction * (clusterThreshold(c) - 1.0));
 }
 
 Vec3f World::State::crackNormal(uint32_t c) const {
@@ -288,7 +288,7 @@ std::vector<uint32_t> World::State::crackRun(uint32_t c, const CutPlane& plane) 
   if (!settings.fracture.run) return run;
   const ClusterSet& clusters = sim.clusters;
   const std::vector<uint32_t>& clusterOf = clusters.clusterOfVertex;
-  const float threshold = runThreshold();
+  const float threshold = runThreshold(c);  // its neighbours are of its object
   std::unordered_set<uint32_t> seen{c};
   for (std::size_t i = 0; i < run.size(); ++i) {
     const uint32_t k = run[i];

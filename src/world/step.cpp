@@ -103,10 +103,7 @@ void World::State::applyLoadsToSolve() {
 
 void World::State::stageSweeps() {
   sim.work = sim.mesh.pos;
-  prepareCompliance(sim.clusters, sim.mesh.mass,
-                    {settings.material.youngsModulus, settings.material.density, settings.solver.dtSeconds,
-                     settings.material.alpha},
-                    sim.compliance);
+  prepareCompliance(sim.clusters, sim.mesh.mass, complianceInputs(), sim.compliance);
   applyLoadsToSolve();
   SweepParams params;
   params.iterations = settings.material.iterations;
@@ -180,10 +177,11 @@ void World::State::stageDetect() {
   // Room for every cluster, so the list never grows inside a step (it only
   // reallocates here, and only after a cut added clusters).
   if (candidates.capacity() < clusters.size()) candidates.reserve(clusters.size() + clusters.size() / 2);
+  const bool own = objectMaterials();
   const float threshold = float(settings.fracture.threshold);
   for (uint32_t c = 0; c < clusters.size(); ++c) {
     if (!clusters.valid[c] || clusters.cooldown[c] > 0) continue;
-    if (clusters.lambdaMax[c] > threshold)
+    if (clusters.lambdaMax[c] > (own ? float(clusterThreshold(c)) : threshold))
       candidates.push_back({c, clusters.lambdaMax[c], crackNormal(c), clusters.restCentroid[c], clusters.centroid[c]});
   }
   std::sort(candidates.begin(), candidates.end(), [](const FractureCandidate& a, const FractureCandidate& b) {

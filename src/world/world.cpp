@@ -29,12 +29,6 @@ T median(std::vector<T> values) {
   return values[values.size() / 2];
 }
 
-std::string formatGeneral(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%g", value);
-  return text;
-}
-
 void checkMasses(const TetMesh& mesh, double density) {
   if (mesh.validTetCount() == 0) throw Error(ErrorKind::Mesh, mesh.source + ": mesh has no valid tetrahedra");
   for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
@@ -77,7 +71,10 @@ World::World(TetMesh mesh, WorldSettings settings) : m_state(std::make_unique<St
   if (!(youngs == 0.0 || (youngs >= 1.0 && youngs <= 1e12)))  // NaN too; the scene reader says so first
     throw Error(ErrorKind::Usage, "material.youngs_modulus: " + formatGeneral(youngs) + " is not 0 or in [1, 1e12] Pa");
   sim.mesh = std::move(mesh);
-  computeRestVolumesAndMasses(sim.mesh, s.settings.material.density);
+  s.checkObjectMaterials();
+  sim.vertices.setObjects(s.settings.objectMotions, sim.mesh.vertexCount());
+  s.tetDensities(sim.tetDensity);
+  computeRestVolumesAndMasses(sim.mesh, sim.tetDensity, s.settings.material.density);
   checkMasses(sim.mesh, s.settings.material.density);
   sim.vertexTets = buildVertexTets(sim.mesh);
   sim.deadTets = sim.mesh.tetCount() - sim.mesh.validTetCount();

@@ -10,6 +10,8 @@
 
 #include <array>
 #include <chrono>
+#include <cstdio>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -87,6 +89,8 @@ struct ContactSolve {
 };
 
 struct SimState {
+  std::vector<double> clusterYoungs, clusterDensity;  // per cluster, with objects' own materials (ComplianceInputs)
+  std::vector<double> tetDensity;                     // per tet, with objects' own densities (else empty)
   TetMesh mesh;
   Csr vertexTets;  // valid tets per vertex, kept current through cuts
   ClusterSet clusters;
@@ -144,6 +148,13 @@ class ScopedTimer {
   std::chrono::steady_clock::time_point m_start;
 };
 
+// A number as printf's %g writes it (in the World's error messages).
+inline std::string formatGeneral(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", value);
+  return text;
+}
+
 struct World::State {
   WorldSettings settings;
   SimState sim;
@@ -175,7 +186,7 @@ struct World::State {
   void selectMulti(const StepContext& ctx);
   CutPlane crackPlaneFor(uint32_t c, const Vec3f& restNormal) const;
   Vec3f crackNormal(uint32_t c) const;
-  float runThreshold() const;  // 1 + run_fraction (threshold - 1)
+  float runThreshold(uint32_t c) const;  // 1 + run_fraction (cluster c's threshold - 1)
   std::vector<uint32_t> crackRun(uint32_t c, const CutPlane& plane) const;
 
   // One cut and everything it changes (src/world/fracture_apply.cpp).
@@ -232,6 +243,14 @@ struct World::State {
   void setInitialMotion(const InitialMotion& motion, uint32_t firstVertex, uint32_t endVertex);
   uint32_t freeVertex(uint32_t vertex, const char* what) const;
   void setPieceMotion(uint32_t piece, const Vec3d& linear, const Vec3d& angular, double keep, const char* what);
+
+  // Objects' own materials (src/world/object_materials.cpp; ObjectMaterial).
+  bool objectMaterials() const;              // any object has one
+  void checkObjectMaterials() const;         // throws Error(Usage) naming a value out of range
+  const ObjectMaterial* objectOf(uint32_t vertex) const;  // null without objects
+  void tetDensities(std::vector<double>& out) const;     // per tet; empty when all share material.density
+  double clusterThreshold(uint32_t c) const;  // gamma of cluster c's object (inf: it does not break)
+  ComplianceInputs complianceInputs();       // the world's, with each cluster's modulus and density
 };
 
 }  // namespace csmfrac

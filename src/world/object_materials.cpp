@@ -1,0 +1,87 @@
+// Objects' own materials (scene "objects[i].material" and
+// "objects[i].fracture"): every vertex knows its object (VertexData::object,
+// which a cut's new vertices inherit from their first parent), a tet reads
+// its object's density through its first vertex, and a cluster its
+// modulus, density and threshold through its centre vertex. An object
+// that gives none of them has the world's.
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "csmfrac/error.hpp"
+
+#include "world/world_state.hpp"
+
+namespace csmfrac {
+
+void World::State::checkObjectMaterials() const {
+  const std::vector<ObjectMotion>& objects = settings.objectMotions;
+  if (objects.size() > 65536) throw Error(ErrorKind::Usage, "objects: at most 65536 objects (" + std::to_string(objects.size()) + " given)");
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    const ObjectMaterial& m = objects[i].material;
+    const std::string key = "objects." + std::to_string(i) + ".";
+    if (!(m.density < 0.0 || (m.density > 0.0 && std::isfinite(m.density))))
+      throw Error(ErrorKind::Usage, key + "material.density: " + formatGeneral(m.density) + " must be positive and finite");
+    if (!(m.youngsModulus < 0.0 || m.youngsModulus == 0.0 || (m.youngsModulus >= 1.0 && m.youngsModulus <= 1e12)))
+      throw Error(ErrorKind::Usage,
+                  key + "material.youngs_modulus: " + formatGeneral(m.youngsModulus) + " is not 0 or in [1, 1e12] Pa");
+    if (!(m.threshold < 0.0 || (m.threshold > 1.0 && std::isfinite(m.threshold))))
+      throw Error(ErrorKind::Usage, key + "fracture.threshold: " + formatGeneral(m.threshold) + " is not above 1");
+  }
+}
+
+bool World::State::objectMaterials() const {
+  for (const ObjectMotion& object : settings.objectMotions)
+    if (object.material.overrides()) return true;
+  return false;
+}
+
+const ObjectMaterial* World::State::objectOf(uint32_t vertex) const {
+  const std::vector<ObjectMotion>& objects = settings.objectMotions;
+  if (objects.empty() || vertex >= sim.vertices.object.size()) return nullptr;
+  return &objects[sim.vertices.object[vertex]].material;
+}
+
+void World::State::tetDensities(std::vector<double>& out) const {
+  out.clear();
+  bool own = false;
+  for (const ObjectMotion& object : settings.objectMotions) own = own || object.material.density >= 0.0;
+  if (!own) return;
+  const TetMesh& mesh = sim.mesh;
+  out.resize(mesh.tetCount());
+  for (std::size_t t = 0; t < mesh.tetCount(); ++t) {
+    const ObjectMaterial* m = objectOf(mesh.tets[t][0]);
+    out[t] = m && m->density >= 0.0 ? m->density : settings.material.density;
+  }
+}
+
+double World::State::clusterThreshold(uint32_t c) const {
+  const ObjectMaterial* m = objectOf(sim.clusters.centerVertex[c]);
+  if (m && !m->breakable) return std::numeric_limits<double>::infinity();
+  return m && m->threshold >= 0.0 ? m->threshold : settings.fracture.threshold;
+}
+
+ComplianceInputs World::State::complianceInputs() {
+  ComplianceInputs in{settings.material.youngsModulus, settings.material.density, settings.solver.dtSeconds,
+                      settings.material.alpha};
+  bool own = false;
+  for (const ObjectMotion& object : settings.objectMotions)
+    own = own || object.material.density >= 0.0 || object.material.youngsModulus >= 0.0;
+  if (!own) return in;
+  const ClusterSet& clusters = sim.clusters;
+  sim.clusterYoungs.resize(clusters.size());
+  sim.clusterDensity.resize(clusters.size());
+  double largest = 0.0;
+  for (uint32_t c = 0; c < clusters.size(); ++c) {
+    const ObjectMaterial* m = objectOf(clusters.centerVertex[c]);
+    sim.clusterYoungs[c] = m && m->youngsModulus >= 0.0 ? m->youngsModulus : settings.material.youngsModulus;
+    sim.clusterDensity[c] = m && m->density >= 0.0 ? m->density : settings.material.density;
+    if (clusters.valid[c]) largest = std::max(largest, sim.clusterYoungs[c]);
+  }
+  in.youngs = largest;
+  in.clusterYoungs = sim.clusterYoungs;
+  in.clusterDensity = sim.clusterDensity;
+  return in;
+}
+
+}  // namespace csmfrac
