@@ -47,6 +47,7 @@ struct ViewArgs {
   int frames = 0;
   std::string screenshot;
   std::string drag;
+  std::string throwAt;  // --throw FRAME:X,Y
   std::string report;
   int threads = 0;
   std::vector<std::string> sets;
@@ -86,12 +87,28 @@ DragScript parseDrag(const std::string& text) {
   return d;
 }
 
+// --throw: at frame `frame`, T pressed with the mouse at (x, y).
+struct ThrowScript {
+  int frame = -1;
+  double x = 0, y = 0;
+};
+
+ThrowScript parseThrow(const std::string& text) {
+  ThrowScript t;
+  char rest = 0;
+  if (std::sscanf(text.c_str(), "%d:%lf,%lf%c", &t.frame, &t.x, &t.y, &rest) != 3 || t.frame < 0 ||
+      !std::isfinite(t.x + t.y))
+    throw Error(ErrorKind::Usage, "--throw: \"" + text + "\" is not FRAME:X,Y (window pixels, e.g. 10:640,400)");
+  return t;
+}
+
 nlohmann::json vec(const Vec3f& v) { return {v.x, v.y, v.z}; }
 
 class Viewer {
  public:
   Viewer(const ViewArgs& args, int width, int height) : m_args(args) {
     if (!args.drag.empty()) m_script = parseDrag(args.drag);
+    if (!args.throwAt.empty()) m_throwScript = parseThrow(args.throwAt);
     // The scene first: a bad scene fails before a window opens.
     std::vector<std::string> overrides = args.sets;
     if (args.threads > 0) overrides.push_back("solver.threads=" + std::to_string(args.threads));
@@ -131,7 +148,7 @@ class Viewer {
       if (key == GLFW_KEY_R) self->reset();
       if (key == GLFW_KEY_W) self->m_view.frame.wireframe = !self->m_view.frame.wireframe;
       if (key == GLFW_KEY_H) self->m_showPanel = !self->m_showPanel;
-      if (key == GLFW_KEY_T) self->throwBall(w);
+      if (key == GLFW_KEY_T) self->throwBall(w);  // through the mouse
       if (key == GLFW_KEY_ESCAPE) glfwSetWindowShouldClose(w, GLFW_TRUE);
     });
     IMGUI_CHECKVERSION();
@@ -175,6 +192,7 @@ class Viewer {
       glfwGetFramebufferSize(m_window, &fbw, &fbh);
       if (m_script.frame >= 0) scriptedMouse(w, h);
       else mouse(w, h);
+      if (m_throwScript.frame == m_frame) throwBallAt(m_throwScript.x, m_throwScript.y, w, h);
       advance();
 
       glBindFramebuffer(GL_FRAMEBUFFER, 0);
@@ -223,6 +241,11 @@ class Viewer {
     double x = 0.0, y = 0.0;
     glfwGetWindowSize(window, &w, &h);
     glfwGetCursorPos(window, &x, &y);
+    throwBallAt(x, y, w, h);
+  }
+
+  void throwBallAt(double x, double y, int w, int h) {
+    ++m_thrown;
     const render::Ray ray = render::pixelRay(m_view.camera, x, y, std::max(w, 1), std::max(h, 1));
     ColliderSpec ball;
     ball.name = "thrown" + std::to_string(m_world->settings().colliders.size());
@@ -520,6 +543,16 @@ class Viewer {
     j["steps"] = m_world->stepCount();
     j["fracture_events"] = m_world->fractureEvents();
     j["pieces"] = m_world->pieceCount();
+    j["thrown"] = m_thrown;
+    Vec3d centre{};  // of mass, of the valid vertices
+    double mass = 0.0;
+    for (std::size_t v = 0; v < m_world->mesh().vertexCount(); ++v)
+      if (m_world->mesh().vertexValid[v]) {
+        centre += m_world->positions()[v].cast<double>() * double(m_world->mesh().mass[v]);
+        mass += m_world->mesh().mass[v];
+      }
+    if (mass > 0.0) centre = centre / mass;
+    j["center_of_mass"] = {centre.x, centre.y, centre.z};
     j["window"] = {w, h};
     j["camera"] = {{"azimuth", m_view.camera.azimuth},
                    {"elevation", m_view.camera.elevation},
@@ -557,6 +590,8 @@ class Viewer {
   float m_timeScale = 1.0f;
   double m_stepDebt = 0.0, m_fps = 0.0;
   int m_frame = 0;
+  int m_thrown = 0;  // balls thrown (T, --throw)
+  ThrowScript m_throwScript;
   Mode m_mode = Mode::None;
   double m_lastX = 0, m_lastY = 0;
   bool m_grabbing = false;
@@ -575,6 +610,7 @@ int viewMain(const ViewArgs& args) {
   int width = 0, height = 0;
   parseSizeOption(args.size, 64, "1280x800", width, height);
   if (!args.drag.empty()) (void)parseDrag(args.drag);  // refused before anything opens
+  if (!args.throwAt.empty()) (void)parseThrow(args.throwAt);
   checkShow(args.show);
   // Where the files go must exist before the window opens and the run starts.
   for (const auto& [option, path] : {std::pair<const char*, std::string>{"--screenshot", args.screenshot},
@@ -603,6 +639,8 @@ void addViewCommand(CLI::App& app, Action& action) {
   cmd->add_option("--screenshot", args->screenshot, "After the last frame (--frames), write the window to this PNG");
   cmd->add_option("--drag", args->drag,
                   "FRAME:X,Y->X,Y: replay a left-button drag in window pixels (moved over 20 frames, then held)");
+  cmd->add_option("--throw", args->throwAt,
+                  "FRAME:X,Y: at that frame, throw a ball through window pixel (X, Y), as T does with the mouse there");
   cmd->add_option("--report", args->report, "On exit, write a JSON report (counts, the grabbed vertex's motion)");
   cmd->add_option("--threads", args->threads, "Worker threads (overrides solver.threads)")->check(CLI::Range(1, 256));
   cmd->add_option("--set", args->sets, "Override a scene value: key.path=value (repeatable)");

@@ -710,6 +710,40 @@ TEST(AppsCli, ViewerUnderXvfbDragsAVertexWritesAScreenshotAndExits) {
   EXPECT_NEAR(o["camera"]["elevation"].get<double>(), 22.0 + 0.3 * 50, 1e-4);
 }
 
+TEST(AppsCli, ViewerThrowsABallThatKnocksTheCubeAway) {
+  // A 0.5 m cube at rest on a floor; --throw presses T with the mouse at
+  // the window's centre (the cube) at frame 5: the ball flies from the eye
+  // and pushes the cube away. Without the throw it stays put.
+  if (!haveXvfb()) GTEST_SKIP() << "xvfb-run is not installed (Debian: xvfb, xauth)";
+  const fs::path dir = freshDir("view_throw");
+  writeText(dir / "cube.json", R"({"frames": 100,
+  "mesh": {"generator": "grid_box", "origin": [-0.25, 0, -0.25], "size": [0.5, 0.5, 0.5], "cells": [4, 4, 4]},
+  "colliders": [{"type": "plane"}], "fracture": {"enabled": false}})");
+  auto centreAfter = [&](const std::string& extra, int& thrown) {
+    const std::string report = (dir / "report.json").string();
+    CommandResult r = runCli("view " + (dir / "cube.json").string() + " --size 640x480 --frames 90 " + extra +
+                                 " --report " + report,
+                             dir, "xvfb-run -a -s '-screen 0 800x600x24' ");
+    if (r.exitCode == 1 && r.err.find("window") != std::string::npos) return std::vector<double>{};
+    EXPECT_EQ(r.exitCode, 0) << r.err;
+    std::ifstream in(report);
+    const nlohmann::json j = nlohmann::json::parse(in);
+    thrown = j["thrown"].get<int>();
+    return j["center_of_mass"].get<std::vector<double>>();
+  };
+  int thrown = -1;
+  const std::vector<double> still = centreAfter("", thrown);
+  if (still.empty()) GTEST_SKIP() << "no OpenGL 3.3 window under Xvfb";
+  EXPECT_EQ(thrown, 0);
+  const std::vector<double> hit = centreAfter("--throw '5:320,240'", thrown);
+  ASSERT_EQ(hit.size(), 3u);
+  EXPECT_EQ(thrown, 1);
+  EXPECT_NEAR(std::hypot(still[0], still[2]), 0.0, 0.01);  // at rest where it was
+  EXPECT_GT(std::hypot(hit[0] - still[0], hit[2] - still[2]), 0.1);  // knocked along the floor
+  EXPECT_EQ(runCli("view " + (dir / "cube.json").string() + " --throw 5:x", dir).err,
+            "csmfrac: error: --throw: \"5:x\" is not FRAME:X,Y (window pixels, e.g. 10:640,400)\n");
+}
+
 TEST(AppsCli, ViewerRefusesBadOptionsAndSaysWhenThereIsNoDisplay) {
   const fs::path dir = freshDir("view_bad");
   writeText(dir / "bar.json", kHeldBarScene);
