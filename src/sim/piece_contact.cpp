@@ -206,6 +206,19 @@ bool entryTriangle(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece
   return bestT <= 1.0;
 }
 
+// How a pair's correction is shared, by inverse mass (a fixed vertex takes
+// none): the vertex's share is returned, each corner's in w[i] (times its
+// weight), their weighted sum in wt.
+float pairWeights(const PiecePair& c, const std::vector<float>& mass, const std::vector<uint8_t>& fixed, float w[3],
+                  float& wt) {
+  wt = 0.0f;
+  for (int i = 0; i < 3; ++i) {
+    w[i] = fixed[c.triangle[i]] ? 0.0f : c.weight[i] / mass[c.triangle[i]];
+    wt += c.weight[i] * w[i];
+  }
+  return fixed[c.vertex] ? 0.0f : 1.0f / mass[c.vertex];
+}
+
 }  // namespace
 
 uint32_t CellHash::slot(int x, int y, int z) const {
@@ -336,12 +349,8 @@ void projectPiecePairs(std::span<const PiecePair> pairs, float allowed, float fr
     }
     const float gap = dot(p[c.vertex] - q, c.normal) + allowed;
     if (!(gap < 0.0f)) continue;
-    const float wv = fixed[c.vertex] ? 0.0f : 1.0f / mass[c.vertex];
-    float wt = 0.0f, w[3];
-    for (int i = 0; i < 3; ++i) {
-      w[i] = fixed[c.triangle[i]] ? 0.0f : c.weight[i] / mass[c.triangle[i]];
-      wt += c.weight[i] * w[i];
-    }
+    float w[3], wt = 0.0f;
+    const float wv = pairWeights(c, mass, fixed, w, wt);
     if (!(wv + wt > 0.0f)) continue;
     // Out along the normal, and friction on the slide of the step: held
     // while it is under friction times the depth, else shortened by that
@@ -357,10 +366,6 @@ void projectPiecePairs(std::span<const PiecePair> pairs, float allowed, float fr
   }
 }
 
-}  // namespace csmfrac
-
-namespace csmfrac {
-
 void stopPairApproach(std::span<const PiecePair> pairs, float allowed, const std::vector<float>& mass,
                       const std::vector<uint8_t>& fixed, const std::vector<Vec3f>& p, std::vector<Vec3f>& vel) {
   for (const PiecePair& c : pairs) {
@@ -372,12 +377,8 @@ void stopPairApproach(std::span<const PiecePair> pairs, float allowed, const std
     if (dot(p[c.vertex] - q, c.normal) > allowed) continue;  // apart again
     const float vn = dot(vel[c.vertex] - vt, c.normal);
     if (!(vn < 0.0f)) continue;
-    const float wv = fixed[c.vertex] ? 0.0f : 1.0f / mass[c.vertex];
-    float wt = 0.0f, w[3];
-    for (int i = 0; i < 3; ++i) {
-      w[i] = fixed[c.triangle[i]] ? 0.0f : c.weight[i] / mass[c.triangle[i]];
-      wt += c.weight[i] * w[i];
-    }
+    float w[3], wt = 0.0f;
+    const float wv = pairWeights(c, mass, fixed, w, wt);
     if (!(wv + wt > 0.0f)) continue;
     const float impulse = -vn / (wv + wt);
     vel[c.vertex] += c.normal * (impulse * wv);
