@@ -7,6 +7,7 @@
 #include "csmfrac/mesh_io.hpp"
 #include "csmfrac/scene.hpp"
 #include "io/scene_errors.hpp"
+#include "io/scene_node.hpp"
 #include "io/surface_readers.hpp"
 
 namespace csmfrac {
@@ -34,11 +35,18 @@ RawTetMesh buildSource(const MeshSource& mesh, TriangleSurface* inputSurface) {
   throw Error(ErrorKind::Usage, "loadSceneMesh: unknown mesh source kind");
 }
 
-// The scene's placement applied to points: R s x + t.
+// The scene's placement applied to points: R s x + t. A placed point past
+// the world's 1e6 m (a large scale) is refused.
 void place(const Placement& placement, std::vector<Vec3d>& points) {
   const AxisAngle& turn = placement.rotate;
   const Mat3d r = Quatd::fromAxisAngle(turn.axis / norm(turn.axis), turn.degrees * kRadiansPerDegree).toMatrix();
-  for (Vec3d& x : points) x = r * (x * placement.scale) + placement.translate;
+  for (Vec3d& x : points) {
+    x = r * (x * placement.scale) + placement.translate;
+    if (!(std::max({std::abs(x.x), std::abs(x.y), std::abs(x.z)}) <= 1e6))
+      throw Error(ErrorKind::Usage, "the placed mesh reaches past 1e6 m from the origin (a vertex at (" +
+                                        scene_io::formatNumber(x.x) + ", " + scene_io::formatNumber(x.y) + ", " + scene_io::formatNumber(x.z) +
+                                        ")); positions are single precision");
+  }
 }
 
 // Objects: each mesh built and placed, then all put one after the other.
@@ -54,7 +62,7 @@ RawTetMesh loadObjects(const Scene& scene, std::vector<uint32_t>* objectStarts) 
       (void)buildTetMesh(r, scene.world.material.density);  // its own errors name its own vertices and tets
       return r;
     });
-    place(object.transform, raw.points);
+    withSceneKey(scene, "objects." + std::to_string(i) + ".transform", [&] { place(object.transform, raw.points); });
     const uint32_t first = uint32_t(all.points.size());
     starts.push_back(first);
     all.points.insert(all.points.end(), raw.points.begin(), raw.points.end());
@@ -78,7 +86,7 @@ RawTetMesh loadSceneMesh(const Scene& scene, std::vector<uint32_t>* newIds, Tria
   if (objectStarts) objectStarts->clear();
   RawTetMesh raw = withSceneKey(scene, sceneMeshKey(scene), [&] { return buildSource(scene.mesh, inputSurface); });
   if (!scene.transform.identity()) {
-    place(scene.transform, raw.points);
+    withSceneKey(scene, "transform", [&] { place(scene.transform, raw.points); });
     if (inputSurface) place(scene.transform, inputSurface->points);
   }
   std::vector<uint32_t> ids;

@@ -154,13 +154,16 @@ bool nearestTriangle(const TetMesh& mesh, const std::vector<uint32_t>& vertexPie
 // moved by each triangle's own step), first enters another piece through
 // one of its surface triangles: from in front of the triangle's plane to
 // more than `tolerance` behind it, through the triangle. The triangles
-// searched are those hashed in the cells the path's box covers, and the
-// large ones. False when it enters none, or the path covers more than
-// kMaxPathCells cells along an axis (not searched).
+// searched are those hashed (where they ended) in the cells the vertex's
+// own path covers grown by `reach` (the most another piece moved: a
+// triangle that came to meet it), and the large ones. False when it
+// enters none, or the box covers more than kMaxPathCells cells along an
+// axis (not searched).
 constexpr int kMaxPathCells = 16;
 
 bool entryTriangle(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, const BoundarySurface& surface,
-                   const CellHash& hash, std::span<const Vec3f> start, uint32_t v, double tolerance, PiecePair& pair) {
+                   const CellHash& hash, std::span<const Vec3f> start, uint32_t v, double tolerance, float reach,
+                   PiecePair& pair) {
   const Vec3d e = mesh.pos[v].cast<double>();
   const uint32_t own = vertexPiece[v];
   double bestT = 2.0;
@@ -192,8 +195,8 @@ bool entryTriangle(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece
   };
   int a[3], b[3];
   for (int k = 0; k < 3; ++k) {
-    a[k] = cellOf(std::min(start[v][k], mesh.pos[v][k]), hash.cell) - 1;
-    b[k] = cellOf(std::max(start[v][k], mesh.pos[v][k]), hash.cell) + 1;
+    a[k] = cellOf(std::min(start[v][k], mesh.pos[v][k]) - reach, hash.cell) - 1;
+    b[k] = cellOf(std::max(start[v][k], mesh.pos[v][k]) + reach, hash.cell) + 1;
     if (int64_t(b[k]) - a[k] > kMaxPathCells) return false;
   }
   for (int x = a[0]; x <= b[0]; ++x)
@@ -204,19 +207,6 @@ bool entryTriangle(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece
       }
   for (uint32_t item : hash.large) consider(item);
   return bestT <= 1.0;
-}
-
-// How a pair's correction is shared, by inverse mass (a fixed vertex takes
-// none): the vertex's share is returned, each corner's in w[i] (times its
-// weight), their weighted sum in wt.
-float pairWeights(const PiecePair& c, const std::vector<float>& mass, const std::vector<uint8_t>& fixed, float w[3],
-                  float& wt) {
-  wt = 0.0f;
-  for (int i = 0; i < 3; ++i) {
-    w[i] = fixed[c.triangle[i]] ? 0.0f : c.weight[i] / mass[c.triangle[i]];
-    wt += c.weight[i] * w[i];
-  }
-  return fixed[c.vertex] ? 0.0f : 1.0f / mass[c.vertex];
 }
 
 }  // namespace
@@ -240,12 +230,27 @@ void overlapBoxes(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece,
   const float inf = 1e30f;
   s.lo.assign(pieces, Vec3f{inf, inf, inf});
   s.hi.assign(pieces, Vec3f{-inf, -inf, -inf});
+  s.moved.assign(pieces, 0.0f);
   for (uint32_t v = 0; v < mesh.vertexCount(); ++v) {
     const uint32_t p = vertexPiece[v];
     if (!mesh.vertexValid[v] || p >= pieces) continue;
     for (int k = 0; k < 3; ++k) s.lo[p][k] = std::min(s.lo[p][k], mesh.pos[v][k]), s.hi[p][k] = std::max(s.hi[p][k], mesh.pos[v][k]);
     if (start.empty()) continue;
     for (int k = 0; k < 3; ++k) s.lo[p][k] = std::min(s.lo[p][k], start[v][k]), s.hi[p][k] = std::max(s.hi[p][k], start[v][k]);
+    s.moved[p] = std::max(s.moved[p], norm(mesh.pos[v] - start[v]));
+  }
+  // The two pieces that moved most (what another piece may have moved
+  // towards a vertex, at most: the most any other piece moved).
+  s.mostMoved = kInvalidIndex;
+  s.mostMove = s.nextMove = 0.0f;
+  for (uint32_t p = 0; p < pieces && !start.empty(); ++p) {
+    if (s.moved[p] > s.mostMove) {
+      s.nextMove = s.mostMove;
+      s.mostMove = s.moved[p];
+      s.mostMoved = p;
+    } else {
+      s.nextMove = std::max(s.nextMove, s.moved[p]);
+    }
   }
   s.overlapLo.assign(pieces, Vec3f{inf, inf, inf});
   s.overlapHi.assign(pieces, Vec3f{-inf, -inf, -inf});
@@ -290,9 +295,16 @@ void findPiecePairs(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiec
     return mesh.tetValid[t] && boundsOf(mesh, mesh.tets[t], lo, hi) && vertexPiece[mesh.tets[t][0]] < pieces &&
            inOverlap(s, vertexPiece[mesh.tets[t][0]], lo, hi);
   });
+  // Triangles by their swept boxes (where they began the step too, with
+  // `start`): a face that came to meet a vertex is where that vertex's
+  // path, relative to it, is looked for.
   buildHash(s.triangles, surface.triangles.size(), cell, [&](std::size_t i, Vec3f& lo, Vec3f& hi) {
     const uint32_t p = vertexPiece[surface.triangles[i][0]];
-    return boundsOf(mesh, surface.triangles[i], lo, hi) && p < pieces && inOverlap(s, p, lo, hi);
+    boundsOf(mesh, surface.triangles[i], lo, hi);
+    if (!start.empty())
+      for (uint32_t v : surface.triangles[i])
+        for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], start[v][k]), hi[k] = std::max(hi[k], start[v][k]);
+    return p < pieces && inOverlap(s, p, lo, hi);
   });
   s.onSurface.assign(mesh.vertexCount(), 0);
   for (const Tri& t : surface.triangles)
@@ -300,7 +312,10 @@ void findPiecePairs(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiec
   for (uint32_t v = 0; v < mesh.vertexCount(); ++v) {
     if (!s.onSurface[v] || !mesh.vertexValid[v] || vertexPiece[v] >= pieces) continue;
     Vec3f lo = mesh.pos[v], hi = mesh.pos[v];
-    const bool path = !start.empty() && norm(mesh.pos[v] - start[v]) > tolerance;
+    // The path relative to the others is followed when it can be longer
+    // than the tolerance: this vertex moved, or another piece did.
+    const float reach = start.empty() ? 0.0f : vertexPiece[v] == s.mostMoved ? s.nextMove : s.mostMove;
+    const bool path = !start.empty() && norm(mesh.pos[v] - start[v]) + reach > tolerance;
     if (path)
       for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], start[v][k]), hi[k] = std::max(hi[k], start[v][k]);
     if (!inOverlap(s, vertexPiece[v], lo, hi)) continue;
@@ -310,7 +325,7 @@ void findPiecePairs(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiec
     // A vertex that moved more than the tolerance is put back through the
     // face it entered by (a fast ball through a thin plate ends past its
     // far face, or nearer to it than to the one it came through).
-    bool found = path && entryTriangle(mesh, vertexPiece, surface, s.triangles, start, v, tolerance, pair);
+    bool found = path && entryTriangle(mesh, vertexPiece, surface, s.triangles, start, v, tolerance, reach, pair);
     if (!found) {
       uint32_t other = kInvalidIndex;
       double depth = 0.0;
@@ -336,53 +351,6 @@ void findPiecePairs(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiec
     for (int i = 0; i < 3; ++i) q += mesh.pos[pair.triangle[i]].cast<double>() * double(pair.weight[i]);
     pair.depth = float(-dot(p - q, n));
     if (pair.depth > tolerance) s.pairs.push_back(pair);
-  }
-}
-
-void projectPiecePairs(std::span<const PiecePair> pairs, float allowed, float friction, const std::vector<float>& mass,
-                       const std::vector<uint8_t>& fixed, const std::vector<Vec3f>& start, std::vector<Vec3f>& p) {
-  for (const PiecePair& c : pairs) {
-    Vec3f q{}, moved{};  // the triangle's point, and how far it has moved this step
-    for (int i = 0; i < 3; ++i) {
-      q += p[c.triangle[i]] * c.weight[i];
-      moved += (p[c.triangle[i]] - start[c.triangle[i]]) * c.weight[i];
-    }
-    const float gap = dot(p[c.vertex] - q, c.normal) + allowed;
-    if (!(gap < 0.0f)) continue;
-    float w[3], wt = 0.0f;
-    const float wv = pairWeights(c, mass, fixed, w, wt);
-    if (!(wv + wt > 0.0f)) continue;
-    // Out along the normal, and friction on the slide of the step: held
-    // while it is under friction times the depth, else shortened by that
-    // (position-based friction, Macklin et al. 2014, in our words).
-    Vec3f slide = (p[c.vertex] - start[c.vertex]) - moved;
-    slide = slide - c.normal * dot(slide, c.normal);
-    const float length = norm(slide), reach = friction * -gap;
-    const Vec3f stop = length <= reach ? slide : slide * (reach / std::max(length, 1e-30f));
-    const Vec3f change = c.normal * (-gap) - stop;
-    const float s = 1.0f / (wv + wt);
-    p[c.vertex] += change * (wv * s);
-    for (int i = 0; i < 3; ++i) p[c.triangle[i]] -= change * (w[i] * s);
-  }
-}
-
-void stopPairApproach(std::span<const PiecePair> pairs, float allowed, const std::vector<float>& mass,
-                      const std::vector<uint8_t>& fixed, const std::vector<Vec3f>& p, std::vector<Vec3f>& vel) {
-  for (const PiecePair& c : pairs) {
-    Vec3f q{}, vt{};
-    for (int i = 0; i < 3; ++i) {
-      q += p[c.triangle[i]] * c.weight[i];
-      vt += vel[c.triangle[i]] * c.weight[i];
-    }
-    if (dot(p[c.vertex] - q, c.normal) > allowed) continue;  // apart again
-    const float vn = dot(vel[c.vertex] - vt, c.normal);
-    if (!(vn < 0.0f)) continue;
-    float w[3], wt = 0.0f;
-    const float wv = pairWeights(c, mass, fixed, w, wt);
-    if (!(wv + wt > 0.0f)) continue;
-    const float impulse = -vn / (wv + wt);
-    vel[c.vertex] += c.normal * (impulse * wv);
-    for (int i = 0; i < 3; ++i) vel[c.triangle[i]] -= c.normal * (impulse * w[i]);
   }
 }
 

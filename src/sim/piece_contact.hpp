@@ -45,6 +45,9 @@ struct PiecePair {
 
 struct PieceContactScratch {
   std::vector<Vec3f> lo, hi, overlapLo, overlapHi;  // per piece: its box; where it overlaps the others'
+  std::vector<float> moved;                         // per piece: the most a vertex of it moved this step
+  uint32_t mostMoved = 0;                           // the piece that moved most; how far, and the next most
+  float mostMove = 0.0f, nextMove = 0.0f;
   std::vector<uint32_t> order;                      // pieces by their boxes' low x (the sweep)
   CellHash tets, triangles;
   std::vector<uint8_t> onSurface;
@@ -67,6 +70,7 @@ void findPiecePairs(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiec
                     const BoundarySurface& surface, float cell, float tolerance, PieceContactScratch& s,
                     std::span<const Vec3f> start = {});
 
+// (These two: src/sim/piece_pairs.cpp.)
 // One pass over the pairs on positions p: each vertex more than `allowed`
 // behind its triangle's plane (through the pair's nearest point, as p has
 // it now) moves out to that depth and the triangle's corners back, by

@@ -82,11 +82,16 @@ void World::State::stageContact(const StepContext& ctx) {
     findPiecePairs(mesh, sim.pieces.vertexPiece, sim.pieces.count, currentSurface(), cs.cell, cs.tolerance, cs.pieces);
     cs.work = mesh.pos;
     projectPiecePairs(cs.pieces.pairs, cs.tolerance, float(settings.contact.friction), mesh.mass, cs.mask, cs.start, cs.work);
+    pushOut(sim.colliders, sim.colliderEnd, sim.colliderStart, cs.near, cs.start, cs.work);
     for (uint32_t v : cs.members) {
       mesh.vel[v] += (cs.work[v] - mesh.pos[v]) * invDt;
       mesh.pos[v] = cs.work[v];
     }
   }
+  // The pairs found after the solve (those its last projection left
+  // deeper than the tolerance, and the new ones) lose their approach. Not
+  // the solve's own pairs, which it left at the tolerance: with them too,
+  // wall_knockdown's deepest vertex went from 7.0 to 11 mm (docs/contact.md).
   stopPairApproach(cs.pieces.pairs, cs.tolerance, mesh.mass, cs.mask, mesh.pos, mesh.vel);
   solveContactImpulses(mesh, sim.pieces.vertexPiece, cs.pieceTouched, cs.members, sim.contact.contacts, sim.colliders,
                        sim.colliderVelocity, mesh.vel, cs.impulses);

@@ -36,6 +36,7 @@
 // grow flat instead of turning with every cut.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <unordered_set>
 
 #include "core/sym_eigen3.hpp"
@@ -254,7 +255,9 @@ CutPlane World::State::crackPlaneFor(uint32_t c, const Vec3f& restNormal) const 
 }
 
 float World::State::runThreshold(uint32_t c) const {
-  return float(1.0 + settings.fracture.runFraction * (clusterThreshold(c) - 1.0));
+  const double threshold = clusterThreshold(c);
+  if (std::isinf(threshold)) return std::numeric_limits<float>::infinity();  // an object that does not break
+  return float(1.0 + settings.fracture.runFraction * (threshold - 1.0));
 }
 
 Vec3f World::State::crackNormal(uint32_t c) const {

@@ -101,6 +101,14 @@ TEST(SceneContact, TheTransformScalesTurnsThenMovesTheMesh) {
     worst = std::max(worst, norm(raw.points[i] - want));
   }
   EXPECT_LT(worst, 1e-12);
+  // A scale that puts the mesh past the world's 1e6 m is refused.
+  const Scene far = parseScene(sceneWith(R"("transform": {"scale": 1e6, "translate": [5e5, 0, 0]})"), kSource, "");
+  try {
+    (void)loadSceneMesh(far);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("the placed mesh reaches past 1e6 m from the origin"), std::string::npos) << e.what();
+  }
 }
 
 TEST(SceneContact, ObjectsAreReadAndEachHandleSelectsItsOwnObject) {

@@ -191,6 +191,40 @@ TEST(ContactSolve, AFastBlockDoesNotGoThroughAThinPlate) {
   EXPECT_GT(worst, -0.01);  // never more than the thickness into it
 }
 
+TEST(ContactSolve, TwoFastBlocksMeetingHeadOnDoNotPassThrough) {
+  // A 0.1 m cube and a 0.1 x 0.3 x 0.3 m block 0.1 m apart, flying at each
+  // other at 15 m/s each (25 cm a step each): each vertex is followed along
+  // its path relative to the other piece, which came to meet it (the
+  // review found them passing through, each path alone being short of the
+  // other's face). Without gravity, after 20 steps the cube is still on
+  // its side of the block.
+  RawTetMesh both = makeGridBox({-0.15, -0.05, -0.05}, {0.1, 0.1, 0.1}, 2, 2, 2);
+  const uint32_t first = append(both, makeGridBox({0.05, -0.15, -0.15}, {0.1, 0.3, 0.3}, 2, 3, 3));
+  WorldSettings s;
+  s.solver.gravity = {0, 0, 0};
+  s.contact.thickness = 0.01;
+  s.fracture.enabled = false;
+  s.objectMotions = {{0, first, {{15.0, 0.0, 0.0}, {}}}, {first, uint32_t(both.points.size()), {{-15.0, 0.0, 0.0}, {}}}};
+  World w(buildTetMesh(both, 1000.0), s);
+  for (int i = 0; i < 20; ++i) w.step();
+  double cubeFront = -1e300, blockBack = 1e300, cube = 0.0, block = 0.0;
+  for (uint32_t v = 0; v < w.mesh().vertexCount(); ++v) {
+    const double x = w.positions()[v].x;
+    if (v < first) {
+      cubeFront = std::max(cubeFront, x);
+      cube += x / double(first);
+    } else {
+      blockBack = std::min(blockBack, x);
+      block += x / double(w.mesh().vertexCount() - first);
+    }
+  }
+  test::measured("head_on_overlap", cubeFront - blockBack);
+  // (1.8 cm: a 30 m/s closing speed crushes coarse blocks a little; before
+  // the fix they were 9.9 m apart on the wrong sides.)
+  EXPECT_LT(cube, block - 0.05);
+  EXPECT_LT(cubeFront - blockBack, 0.03);
+}
+
 TEST(ContactSolve, APieceRestsOnAnotherInsteadOfFallingThrough) {
   // A 0.4 m cube dropped 0.3 m onto a 0.5 m cube standing on the floor:
   // two pieces of one mesh. With contact it rests on top, about the

@@ -76,13 +76,14 @@ ImpactOutcome runImpactScene(const std::string& name) {
       out.stillFrom = -1;
     else if (out.stillFrom < 0)
       out.stillFrom = frame;
-    if (frame % scene.output.every != 0) continue;
+    // Colliders after every frame (cheap); other pieces every other output
+    // frame (every tet of every other piece is looked at).
+    const bool pieces = frame % (2 * scene.output.every) == 0;
     for (uint32_t v = 0; v < w.mesh().vertexCount(); ++v) {
       if (!w.mesh().vertexValid[v]) continue;
       const Vec3d p = w.positions()[v].cast<double>();
       for (const ColliderSpec& c : scene.world.colliders) out.deepestCollider = std::max(out.deepestCollider, depthInCollider(c, p));
-      if (frame % (2 * scene.output.every) == 0)  // every other output frame: every tet is looked at
-        out.deepestPiece = std::max(out.deepestPiece, test::deepestInOthers(w, p, w.vertexPieces()[v]));
+      if (pieces) out.deepestPiece = std::max(out.deepestPiece, test::deepestInOthers(w, p, w.vertexPieces()[v]));
     }
   }
   out.pieces = uint32_t(w.pieceCount());

@@ -50,7 +50,10 @@ TEST(ObjectMaterials, EachObjectWeighsItsOwnDensityThroughItsCuts) {
   EXPECT_NEAR(massOf(w, false), 1000.0 * 0.04, 1e-3);
   EXPECT_NEAR(massOf(w, true), 3000.0 * 0.04, 1e-3);
   for (int f = 0; f < 60; ++f) w.stepFrame();
-  EXPECT_GE(w.fractureEvents(), 2u);  // both broke
+  uint32_t brokeA = 0, brokeB = 0;
+  for (const FractureEvent& e : w.fractureLog()) (e.restPoint.z > 0.6 ? brokeB : brokeA) += 1;
+  EXPECT_GE(brokeA, 1u);  // both broke
+  EXPECT_GE(brokeB, 1u);
   EXPECT_NEAR(massOf(w, false), 1000.0 * 0.04, 1e-3);
   EXPECT_NEAR(massOf(w, true), 3000.0 * 0.04, 1e-3);
 }
