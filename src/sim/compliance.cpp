@@ -55,7 +55,8 @@ double shapeOffsets(const ClusterSet& cs, uint32_t c, ClusterCompliance& out) {
 }  // namespace
 
 void prepareCompliance(const ClusterSet& cs, const std::vector<float>& mass, const ComplianceInputs& in,
-                       ClusterCompliance& out) {
+                       ClusterCompliance& out, std::span<const double> clusterYoungs,
+                       std::span<const double> clusterDensity) {
   if (in.youngs <= 0.0) {
     out = ClusterCompliance{};
     return;
@@ -73,12 +74,12 @@ void prepareCompliance(const ClusterSet& cs, const std::vector<float>& mass, con
     out.step.assign(cs.memberCount(), -1.0f);
     // beta = alpha / (k dt^2) with k = 3 E V / tr(A), V = share / density.
     const double uniform = in.alpha * in.density / (3.0 * in.youngs * in.dt * in.dt);
-    const bool perCluster = in.clusterYoungs.size() == cs.size() && in.clusterDensity.size() == cs.size();
+    const bool perCluster = clusterYoungs.size() == cs.size() && clusterDensity.size() == cs.size();
     for (uint32_t c = 0; c < cs.size(); ++c) {
       if (!cs.valid[c]) continue;
-      const double youngs = perCluster ? in.clusterYoungs[c] : in.youngs;
+      const double youngs = perCluster ? clusterYoungs[c] : in.youngs;
       const double scale =
-          !perCluster ? uniform : youngs > 0.0 ? in.alpha * in.clusterDensity[c] / (3.0 * youngs * in.dt * in.dt) : 0.0;
+          !perCluster ? uniform : youngs > 0.0 ? in.alpha * clusterDensity[c] / (3.0 * youngs * in.dt * in.dt) : 0.0;
       double share = 0.0;
       for (uint32_t s = cs.offsets[c]; s < cs.offsets[c + 1]; ++s) {
         const uint32_t v = cs.memberVertex[s];

@@ -91,18 +91,19 @@ struct ComplianceInputs {
   double density = 0.0;  // kg/m^3
   double dt = 0.0;       // s
   double alpha = 1.0;    // material.alpha
-  // Per cluster, when objects have their own materials (else empty): its
-  // modulus (0: beta 0, the stiff limit) and density. `youngs` is then the
-  // largest, and compliance is on when it is above 0.
-  std::span<const double> clusterYoungs, clusterDensity;
 };
 
 // beta and the shape offsets of every valid cluster of `cs` from the vertex
 // masses `mass`; recomputed only when the clusters, the masses or the inputs changed.
 // youngs = 0 empties it. Also zeroes lambda (sized to the member slots)
 // for the step about to run.
+// `clusterYoungs` and `clusterDensity`, when objects have their own
+// materials (else empty): each cluster's modulus (0: beta 0, the stiff
+// limit) and density; `in.youngs` is then the largest, and compliance is on
+// when it is above 0.
 void prepareCompliance(const ClusterSet& cs, const std::vector<float>& mass, const ComplianceInputs& in,
-                       ClusterCompliance& out);
+                       ClusterCompliance& out, std::span<const double> clusterYoungs = {},
+                       std::span<const double> clusterDensity = {});
 
 // Points the sweeps at `c` (prepared for this step): beta, L and the shape
 // offsets. A compliance that is not enabled leaves them null.

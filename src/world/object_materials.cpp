@@ -30,6 +30,20 @@ void World::State::checkObjectMaterials() const {
   }
 }
 
+// The density named is the one the vertex's mass came from (its object's,
+// where it has its own).
+void World::State::checkMasses() const {
+  const TetMesh& mesh = sim.mesh;
+  if (mesh.validTetCount() == 0) throw Error(ErrorKind::Mesh, mesh.source + ": mesh has no valid tetrahedra");
+  for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
+    if (!mesh.vertexValid[v] || std::isnormal(mesh.mass[v])) continue;
+    const ObjectMaterial* own = objectOf(uint32_t(v));
+    const double density = own && own->density >= 0.0 ? own->density : settings.material.density;
+    throw Error(ErrorKind::Mesh, mesh.source + ": density " + std::to_string(density) +
+                                     " gives vertex masses outside single-precision range");
+  }
+}
+
 bool World::State::objectMaterials() const {
   for (const ObjectMotion& object : settings.objectMotions)
     if (object.material.overrides()) return true;
@@ -62,11 +76,16 @@ double World::State::clusterThreshold(uint32_t c) const {
 }
 
 ComplianceInputs World::State::complianceInputs() {
-  ComplianceInputs in{settings.material.youngsModulus, settings.material.density, settings.solver.dtSeconds,
-                      settings.material.alpha};
+  ComplianceInputs in;
+  in.youngs = settings.material.youngsModulus;
+  in.density = settings.material.density;
+  in.dt = settings.solver.dtSeconds;
+  in.alpha = settings.material.alpha;
   bool own = false;
   for (const ObjectMotion& object : settings.objectMotions)
     own = own || object.material.density >= 0.0 || object.material.youngsModulus >= 0.0;
+  sim.clusterYoungs.clear();
+  sim.clusterDensity.clear();
   if (!own) return in;
   const ClusterSet& clusters = sim.clusters;
   sim.clusterYoungs.resize(clusters.size());
@@ -79,8 +98,6 @@ ComplianceInputs World::State::complianceInputs() {
     if (clusters.valid[c]) largest = std::max(largest, sim.clusterYoungs[c]);
   }
   in.youngs = largest;
-  in.clusterYoungs = sim.clusterYoungs;
-  in.clusterDensity = sim.clusterDensity;
   return in;
 }
 

@@ -103,7 +103,8 @@ void World::State::applyLoadsToSolve() {
 
 void World::State::stageSweeps() {
   sim.work = sim.mesh.pos;
-  prepareCompliance(sim.clusters, sim.mesh.mass, complianceInputs(), sim.compliance);
+  const ComplianceInputs in = complianceInputs();
+  prepareCompliance(sim.clusters, sim.mesh.mass, in, sim.compliance, sim.clusterYoungs, sim.clusterDensity);
   applyLoadsToSolve();
   SweepParams params;
   params.iterations = settings.material.iterations;

@@ -29,15 +29,6 @@ T median(std::vector<T> values) {
   return values[values.size() / 2];
 }
 
-void checkMasses(const TetMesh& mesh, double density) {
-  if (mesh.validTetCount() == 0) throw Error(ErrorKind::Mesh, mesh.source + ": mesh has no valid tetrahedra");
-  for (std::size_t v = 0; v < mesh.vertexCount(); ++v) {
-    if (mesh.vertexValid[v] && !std::isnormal(mesh.mass[v]))
-      throw Error(ErrorKind::Mesh, mesh.source + ": density " + std::to_string(density) +
-                                        " gives vertex masses outside single-precision range");
-  }
-}
-
 // The piece-size limits of FractureState, from the mesh as loaded.
 void setBreakLimits(FractureState& fs, const SimState& sim, double minPiece) {
   std::vector<float> radii;
@@ -75,7 +66,7 @@ World::World(TetMesh mesh, WorldSettings settings) : m_state(std::make_unique<St
   sim.vertices.setObjects(s.settings.objectMotions, sim.mesh.vertexCount());
   s.tetDensities(sim.tetDensity);
   computeRestVolumesAndMasses(sim.mesh, sim.tetDensity, s.settings.material.density);
-  checkMasses(sim.mesh, s.settings.material.density);
+  s.checkMasses();
   sim.vertexTets = buildVertexTets(sim.mesh);
   sim.deadTets = sim.mesh.tetCount() - sim.mesh.validTetCount();
   sim.clusters = buildClusters(sim.mesh, buildOneRing(sim.mesh, sim.vertexTets), weightModeFor(s.settings.solver.sweep));

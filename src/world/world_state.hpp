@@ -247,10 +247,13 @@ struct World::State {
   // Objects' own materials (src/world/object_materials.cpp; ObjectMaterial).
   bool objectMaterials() const;              // any object has one
   void checkObjectMaterials() const;         // throws Error(Usage) naming a value out of range
+  void checkMasses() const;                  // throws Error(Mesh): no valid tet, or a mass out of float range
   const ObjectMaterial* objectOf(uint32_t vertex) const;  // null without objects
   void tetDensities(std::vector<double>& out) const;     // per tet; empty when all share material.density
   double clusterThreshold(uint32_t c) const;  // gamma of cluster c's object (inf: it does not break)
-  ComplianceInputs complianceInputs();       // the world's, with each cluster's modulus and density
+  // The world's; with objects' own moduli or densities, each cluster's in
+  // sim.clusterYoungs and sim.clusterDensity (else those are emptied).
+  ComplianceInputs complianceInputs();
 };
 
 }  // namespace csmfrac
