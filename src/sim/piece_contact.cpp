@@ -154,10 +154,12 @@ bool nearestTriangle(const TetMesh& mesh, const std::vector<uint32_t>& vertexPie
 // moved by each triangle's own step), first enters another piece through
 // one of its surface triangles: from in front of the triangle's plane to
 // more than `tolerance` behind it, through the triangle. The triangles
-// searched are those hashed (where they ended) in the cells the vertex's
-// own path covers grown by `reach` (the most another piece moved: a
-// triangle that came to meet it), and the large ones. False when it
-// enters none, or the box covers more than kMaxPathCells cells along an
+// searched are those hashed (by their swept boxes) in the cells the
+// vertex's own path covers grown by `reach` (the most a piece whose box
+// meets its piece's moved: a triangle that came to meet it), and the large
+// ones. No cell more is needed: where the path meets a triangle's plane
+// lies on the triangle as it ended, and within that grown box. False when
+// it enters none, or the box covers more than kMaxPathCells cells along an
 // axis (not searched).
 constexpr int kMaxPathCells = 16;
 
@@ -171,15 +173,17 @@ bool entryTriangle(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece
     const Tri& t = surface.triangles[item];
     if (vertexPiece[t[0]] == own) return;
     const Vec3d a = mesh.pos[t[0]].cast<double>(), b = mesh.pos[t[1]].cast<double>(), c = mesh.pos[t[2]].cast<double>();
-    Vec3d moved{};
-    for (uint32_t k : t) moved += (mesh.pos[k] - start[k]).cast<double>();
-    const Vec3d s0 = start[v].cast<double>() + moved / 3.0;
     const Vec3d ab = b - a, ac = c - a, cr = cross(ab, ac);
     const double area = norm(cr);
     if (!(area > 0.0)) return;
     const Vec3d n = cr / area;
-    const double from = dot(s0 - a, n), to = dot(e - a, n);  // signed distances: + in front
-    if (!(from >= 0.0) || !(to < -tolerance)) return;
+    const double to = dot(e - a, n);  // signed distances: + in front
+    if (!(to < -tolerance)) return;   // (most triangles: tested before the path's start is made)
+    Vec3d moved{};
+    for (uint32_t k : t) moved += (mesh.pos[k] - start[k]).cast<double>();
+    const Vec3d s0 = start[v].cast<double>() + moved / 3.0;
+    const double from = dot(s0 - a, n);
+    if (!(from >= 0.0)) return;
     const double t0 = from / (from - to);  // where along the path it meets the plane
     if (t0 >= bestT) return;
     const Vec3d q = s0 + (e - s0) * t0, aq = q - a;
@@ -195,8 +199,8 @@ bool entryTriangle(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece
   };
   int a[3], b[3];
   for (int k = 0; k < 3; ++k) {
-    a[k] = cellOf(std::min(start[v][k], mesh.pos[v][k]) - reach, hash.cell) - 1;
-    b[k] = cellOf(std::max(start[v][k], mesh.pos[v][k]) + reach, hash.cell) + 1;
+    a[k] = cellOf(std::min(start[v][k], mesh.pos[v][k]) - reach, hash.cell);
+    b[k] = cellOf(std::max(start[v][k], mesh.pos[v][k]) + reach, hash.cell);
     if (int64_t(b[k]) - a[k] > kMaxPathCells) return false;
   }
   for (int x = a[0]; x <= b[0]; ++x)
@@ -239,21 +243,11 @@ void overlapBoxes(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece,
     for (int k = 0; k < 3; ++k) s.lo[p][k] = std::min(s.lo[p][k], start[v][k]), s.hi[p][k] = std::max(s.hi[p][k], start[v][k]);
     s.moved[p] = std::max(s.moved[p], norm(mesh.pos[v] - start[v]));
   }
-  // The two pieces that moved most (what another piece may have moved
-  // towards a vertex, at most: the most any other piece moved).
-  s.mostMoved = kInvalidIndex;
-  s.mostMove = s.nextMove = 0.0f;
-  for (uint32_t p = 0; p < pieces && !start.empty(); ++p) {
-    if (s.moved[p] > s.mostMove) {
-      s.nextMove = s.mostMove;
-      s.mostMove = s.moved[p];
-      s.mostMoved = p;
-    } else {
-      s.nextMove = std::max(s.nextMove, s.moved[p]);
-    }
-  }
   s.overlapLo.assign(pieces, Vec3f{inf, inf, inf});
   s.overlapHi.assign(pieces, Vec3f{-inf, -inf, -inf});
+  // What another piece may have moved towards a vertex of p, at most: the
+  // most a piece whose (swept) box meets p's moved.
+  s.reach.assign(pieces, 0.0f);
   // Sort and sweep along x: only pieces whose x ranges overlap are compared.
   s.order.resize(pieces);
   for (uint32_t p = 0; p < pieces; ++p) s.order[p] = p;
@@ -271,6 +265,7 @@ void overlapBoxes(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece,
         meet = meet && lo[k] <= hi[k];
       }
       if (!meet) continue;
+      if (!start.empty()) s.reach[a] = std::max(s.reach[a], s.moved[b]), s.reach[b] = std::max(s.reach[b], s.moved[a]);
       for (uint32_t p : {a, b})
         for (int k = 0; k < 3; ++k)
           s.overlapLo[p][k] = std::min(s.overlapLo[p][k], lo[k]), s.overlapHi[p][k] = std::max(s.overlapHi[p][k], hi[k]);
@@ -314,7 +309,7 @@ void findPiecePairs(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiec
     Vec3f lo = mesh.pos[v], hi = mesh.pos[v];
     // The path relative to the others is followed when it can be longer
     // than the tolerance: this vertex moved, or another piece did.
-    const float reach = start.empty() ? 0.0f : vertexPiece[v] == s.mostMoved ? s.nextMove : s.mostMove;
+    const float reach = start.empty() ? 0.0f : s.reach[vertexPiece[v]];
     const bool path = !start.empty() && norm(mesh.pos[v] - start[v]) + reach > tolerance;
     if (path)
       for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], start[v][k]), hi[k] = std::max(hi[k], start[v][k]);
