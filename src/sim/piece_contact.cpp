@@ -155,12 +155,11 @@ bool nearestTriangle(const TetMesh& mesh, const std::vector<uint32_t>& vertexPie
 // one of its surface triangles: from in front of the triangle's plane to
 // more than `tolerance` behind it, through the triangle. The triangles
 // searched are those hashed (by their swept boxes) in the cells the
-// vertex's own path covers grown by `reach` (the most a piece whose box
-// meets its piece's moved: a triangle that came to meet it), and the large
-// ones. No cell more is needed: where the path meets a triangle's plane
-// lies on the triangle as it ended, and within that grown box. False when
-// it enters none, or the box covers more than kMaxPathCells cells along an
-// axis (not searched).
+// vertex's own path covers grown by `reach` (the most another piece moved:
+// a triangle that came to meet it), and the large ones. No cell more is
+// needed: where the path meets a triangle's plane lies on the triangle as
+// it ended, and within that grown box. False when it enters none, or the
+// box covers more than kMaxPathCells cells along an axis (not searched).
 constexpr int kMaxPathCells = 16;
 
 bool entryTriangle(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, const BoundarySurface& surface,
@@ -243,11 +242,21 @@ void overlapBoxes(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece,
     for (int k = 0; k < 3; ++k) s.lo[p][k] = std::min(s.lo[p][k], start[v][k]), s.hi[p][k] = std::max(s.hi[p][k], start[v][k]);
     s.moved[p] = std::max(s.moved[p], norm(mesh.pos[v] - start[v]));
   }
+  // The two pieces that moved most (what another piece may have moved
+  // towards a vertex, at most: the most any other piece moved).
+  s.mostMoved = kInvalidIndex;
+  s.mostMove = s.nextMove = 0.0f;
+  for (uint32_t p = 0; p < pieces && !start.empty(); ++p) {
+    if (s.moved[p] > s.mostMove) {
+      s.nextMove = s.mostMove;
+      s.mostMove = s.moved[p];
+      s.mostMoved = p;
+    } else {
+      s.nextMove = std::max(s.nextMove, s.moved[p]);
+    }
+  }
   s.overlapLo.assign(pieces, Vec3f{inf, inf, inf});
   s.overlapHi.assign(pieces, Vec3f{-inf, -inf, -inf});
-  // What another piece may have moved towards a vertex of p, at most: the
-  // most a piece whose (swept) box meets p's moved.
-  s.reach.assign(pieces, 0.0f);
   // Sort and sweep along x: only pieces whose x ranges overlap are compared.
   s.order.resize(pieces);
   for (uint32_t p = 0; p < pieces; ++p) s.order[p] = p;
@@ -265,7 +274,6 @@ void overlapBoxes(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece,
         meet = meet && lo[k] <= hi[k];
       }
       if (!meet) continue;
-      if (!start.empty()) s.reach[a] = std::max(s.reach[a], s.moved[b]), s.reach[b] = std::max(s.reach[b], s.moved[a]);
       for (uint32_t p : {a, b})
         for (int k = 0; k < 3; ++k)
           s.overlapLo[p][k] = std::min(s.overlapLo[p][k], lo[k]), s.overlapHi[p][k] = std::max(s.overlapHi[p][k], hi[k]);
@@ -309,7 +317,7 @@ void findPiecePairs(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiec
     Vec3f lo = mesh.pos[v], hi = mesh.pos[v];
     // The path relative to the others is followed when it can be longer
     // than the tolerance: this vertex moved, or another piece did.
-    const float reach = start.empty() ? 0.0f : s.reach[vertexPiece[v]];
+    const float reach = start.empty() ? 0.0f : vertexPiece[v] == s.mostMoved ? s.nextMove : s.mostMove;
     const bool path = !start.empty() && norm(mesh.pos[v] - start[v]) + reach > tolerance;
     if (path)
       for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], start[v][k]), hi[k] = std::max(hi[k], start[v][k]);

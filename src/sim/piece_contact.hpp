@@ -46,7 +46,8 @@ struct PiecePair {
 struct PieceContactScratch {
   std::vector<Vec3f> lo, hi, overlapLo, overlapHi;  // per piece: its box; where it overlaps the others'
   std::vector<float> moved;                         // per piece: the most a vertex of it moved this step
-  std::vector<float> reach;                         // per piece: the most a piece whose box meets its box moved
+  uint32_t mostMoved = 0;                           // the piece that moved most; how far, and the next most
+  float mostMove = 0.0f, nextMove = 0.0f;
   std::vector<uint32_t> order;                      // pieces by their boxes' low x (the sweep)
   CellHash tets, triangles;
   std::vector<uint8_t> onSurface;
