@@ -1,5 +1,5 @@
 // The shipped scenes where an impact breaks something (scenes/knife_edge.json,
-// scenes/slab_drop.json), run as shipped: their outcome, every piece closed
+// scenes/slab_drop.json, scenes/plate_hit.json), run as shipped: their outcome, every piece closed
 // and outward, nothing deeper than the contact thickness inside a collider
 // or another piece at any output frame (checked here against the shapes and
 // every tet, independently of the solver), and at rest by the end.
@@ -47,7 +47,12 @@ struct ImpactOutcome {
   double highestBottom = 0.0;    // m: the highest of the pieces' lowest vertices
   double volumeRatio = 0.0;      // current volume over rest volume, at the end
   std::string unstable;          // the health watch's warning, if any
+  uint32_t bigPieces = 0;        // pieces of over 0.003 m3 rest volume
+  double ballVolume = 0.0;       // m3: the rest volume of the piece nearest a 0.2 m ball's
+  double ballTop = 0.0;          // m: that piece's highest vertex
 };
+
+constexpr double kBallVolume = 4.0 / 3.0 * 3.14159265358979323846 * 0.001;  // a 0.2 m ball
 
 double topSpeed(const World& w) {
   double s = 0.0;
@@ -61,14 +66,20 @@ ImpactOutcome runImpactScene(const std::string& name) {
   World w = makeSceneWorld(scene);
   HealthWatch watch(w);
   ImpactOutcome out;
-  // The thickness the world uses: the scene's, or 1% of the largest extent.
-  Vec3d lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
-  for (const Vec3f& x : w.mesh().restPos) {
-    lo = {std::min(lo.x, double(x.x)), std::min(lo.y, double(x.y)), std::min(lo.z, double(x.z))};
-    hi = {std::max(hi.x, double(x.x)), std::max(hi.y, double(x.y)), std::max(hi.z, double(x.z))};
-  }
-  out.thickness = scene.world.contact.thickness > 0.0 ? scene.world.contact.thickness
-                                                      : 0.01 * std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
+  // The thickness the world uses: the scene's, or 1% of the largest extent
+  // (of the smallest object's, with several).
+  auto extent = [&](std::size_t first, std::size_t end) {
+    Vec3d lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+    for (std::size_t v = first; v < end; ++v) {
+      const Vec3f& x = w.mesh().restPos[v];
+      lo = {std::min(lo.x, double(x.x)), std::min(lo.y, double(x.y)), std::min(lo.z, double(x.z))};
+      hi = {std::max(hi.x, double(x.x)), std::max(hi.y, double(x.y)), std::max(hi.z, double(x.z))};
+    }
+    return std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
+  };
+  double size = extent(0, w.mesh().vertexCount());
+  for (const ObjectMotion& o : scene.world.objectMotions) size = std::min(size, extent(o.firstVertex, o.endVertex));
+  out.thickness = scene.world.contact.thickness > 0.0 ? scene.world.contact.thickness : 0.01 * size;
   for (int frame = 1; frame <= scene.frames; ++frame) {
     w.stepFrame();
     watch.check(w, frame);
@@ -117,6 +128,21 @@ ImpactOutcome runImpactScene(const std::string& name) {
       rest += m.tetRestVolume[t];
     }
   out.volumeRatio = volume / rest;
+  std::map<uint32_t, double> pieceVolume, pieceTop;
+  for (std::size_t t = 0; t < m.tetCount(); ++t)
+    if (m.tetValid[t]) pieceVolume[w.vertexPieces()[m.tets[t][0]]] += m.tetRestVolume[t];
+  for (uint32_t v = 0; v < m.vertexCount(); ++v)
+    if (m.vertexValid[v]) {
+      auto [it, added] = pieceTop.try_emplace(w.vertexPieces()[v], -1e300);
+      it->second = std::max(it->second, double(w.positions()[v].y));
+    }
+  for (const auto& [p, vol] : pieceVolume) {
+    out.bigPieces += vol > 0.003;
+    if (std::abs(vol - kBallVolume) < std::abs(out.ballVolume - kBallVolume)) {
+      out.ballVolume = vol;
+      out.ballTop = pieceTop[p];
+    }
+  }
   out.unstable = watch.warning();
   test::measured(name + "_pieces", out.pieces);
   test::measured(name + "_deepest_in_collider", out.deepestCollider);
@@ -126,6 +152,8 @@ ImpactOutcome runImpactScene(const std::string& name) {
   test::measured(name + "_final_top_speed", out.finalTopSpeed);
   test::measured(name + "_pieces_on_the_floor", out.onTheFloor);
   test::measured(name + "_highest_piece_bottom", out.highestBottom);
+  test::measured(name + "_big_pieces", out.bigPieces);
+  test::measured(name + "_ball_like_piece_top", out.ballTop);
   return out;
 }
 
@@ -143,6 +171,22 @@ TEST(ImpactScenes, TheBarDroppedAcrossTheKnifeEdgeBreaksInTwo) {
   expectSound(o);
   EXPECT_GT(o.stillFrom, 0) << "still moving at the end";  // still, every vertex under 1 cm/s
   EXPECT_LE(o.stillFrom, 150);
+}
+
+TEST(ImpactScenes, TheBoardHitByTheBallBreaksUnderItAndTheBallGoesThrough) {
+  const ImpactOutcome o = runImpactScene("plate_hit");
+  // Two halves, the ball and a few chunks from under it (7 as shipped);
+  // more than a dozen would be a shattering, not a break.
+  EXPECT_GE(o.pieces, 4u);
+  EXPECT_LE(o.pieces, 12u);
+  expectSound(o);
+  // Big pieces: the halves (0.013 and 0.012 m3 of the board's 0.03 as
+  // shipped) and the whole ball (0.0042 m3, unbreakable).
+  EXPECT_GE(o.bigPieces, 3u);
+  EXPECT_NEAR(o.ballVolume, kBallVolume, 0.0002);  // the sphere's tets hold a little less
+  // The ball went through the board: it ends below where the board was.
+  EXPECT_LT(o.ballTop, 1.0);
+  EXPECT_LT(o.finalTopSpeed, 0.1);
 }
 
 TEST(ImpactScenes, TheSlabDroppedOnThePostBreaksAndItsPiecesLand) {
