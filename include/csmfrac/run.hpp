@@ -51,6 +51,7 @@ struct RunSummary {
   std::vector<PieceInfo> finalPieces;     // the pieces at the end, as rigid bodies
   uint64_t fractureEvents = 0;
   uint64_t compactions = 0;
+  uint64_t contactIterations = 0;  // World::contactIterations()
   double restVolumeInitial = 0.0, restVolumeFinal = 0.0;
   double massInitial = 0.0, massFinal = 0.0;
   double maxSpeed = 0.0;  // largest vertex speed in the last frame

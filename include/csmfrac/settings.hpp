@@ -157,6 +157,10 @@ struct ContactSettings {
   bool enabled = true;
   double thickness = 0.0;  // m; 0: 1% of the object's largest rest extent
   double friction = 0.5;   // Coulomb coefficient between pieces
+  // The contact solve ends at an iteration that moved no vertex by more
+  // than this share of the tolerance (a quarter of the thickness); 0 runs
+  // all material.iterations (docs/contact.md).
+  double settle = 0.02;
 };
 
 // What one object of several may have of its own instead of the world's

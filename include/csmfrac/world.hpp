@@ -216,6 +216,10 @@ class World {
   // Compactions of dead tets and vertices so far (vertex ids change then;
   // FractureEvent::centerVertex keeps the id it had at the time of its cut).
   uint64_t compactions() const;
+  // Iterations the contact solve has run so far, over every step (at most
+  // material.iterations a step with contact; fewer once it settles,
+  // contact.settle).
+  uint64_t contactIterations() const;
 
   // Stages of a step, in order, and the parts of the fracture stage.
   static std::span<const char* const> stageNames();

@@ -232,6 +232,7 @@ void summarizeWorld(const World& world, RunSummary& summary) {
   summary.fractureEvents = world.fractureEvents();
   summary.events = world.fractureLog();
   summary.compactions = world.compactions();
+  summary.contactIterations = world.contactIterations();
   summary.substeps = world.settings().solver.substeps;
   summary.stateHash = world.stateHash();
   summary.restVolumeFinal = totalRestVolume(mesh);

@@ -103,6 +103,7 @@ std::string summaryJsonText(const RunSummary& s) {
   j["fracture_events"] = s.fractureEvents;
   j["events"] = eventsArray(s.events, s.substeps);
   j["compactions"] = s.compactions;
+  j["contact_iterations"] = s.contactIterations;
   j["rest_volume_initial"] = s.restVolumeInitial;
   j["rest_volume_final"] = s.restVolumeFinal;
   j["mass_initial"] = s.massInitial;

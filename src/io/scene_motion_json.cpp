@@ -191,11 +191,12 @@ Placement readPlacement(const SceneNode& node) {
 }
 
 ContactSettings readContact(const SceneNode& node) {
-  node.expectObject({"enabled", "thickness", "friction"});
+  node.expectObject({"enabled", "thickness", "friction", "settle"});
   ContactSettings contact;
   if (auto v = node.find("enabled")) contact.enabled = v->boolean();
   if (auto v = node.find("thickness")) contact.thickness = v->realOrZero(kPositive);
   if (auto v = node.find("friction")) contact.friction = v->real(kNonNegative);
+  if (auto v = node.find("settle")) contact.settle = v->real(kUnitInterval);
   return contact;
 }
 

@@ -34,12 +34,6 @@
 
 namespace csmfrac {
 
-namespace {
-// The contact solve is settled when an iteration moves no vertex by more
-// than this share of the tolerance (a quarter of contact.thickness).
-constexpr float kSettledShare = 0.02f;
-}  // namespace
-
 void World::State::stageContact(const StepContext& ctx) {
   const bool betweenPieces = settings.contact.enabled && sim.pieces.count >= 2;
   if (sim.colliders.empty() && !betweenPieces) return;
@@ -177,12 +171,13 @@ void World::State::solveContactPositions() {
         break;
       }
   // The solve stops once settled: when an iteration moved no vertex by
-  // more than kSettledShare of the tolerance (12.5 um at the default 1 cm
-  // thickness). A resting pile settles in a few iterations (wall_knockdown:
-  // 4 of 100 at the median moved less than a tenth of the tolerance); an
-  // impact runs them all. Measured in docs/performance.md.
+  // more than contact.settle of the tolerance (2%: 50 um at the default
+  // 1 cm thickness). A resting pile settles in a few iterations
+  // (wall_knockdown: 4 of 100 at the median moved less than a tenth of the
+  // tolerance); an impact runs them all. It leaves a resting piece a little
+  // speed (docs/contact.md); 0 runs them all. Measured in docs/performance.md.
   const float friction = float(settings.contact.friction);
-  const float settled = kSettledShare * cs.tolerance;
+  const float settled = float(settings.contact.settle) * cs.tolerance;
   cs.previous.resize(cs.members.size());
   for (int k = 0; k < settings.material.iterations; ++k) {
     for (std::size_t i = 0; i < cs.members.size(); ++i) cs.previous[i] = cs.work[cs.members[i]];
@@ -193,7 +188,7 @@ void World::State::solveContactPositions() {
     float moved = 0.0f;
     for (std::size_t i = 0; i < cs.members.size(); ++i)
       moved = std::max(moved, squaredNorm(cs.work[cs.members[i]] - cs.previous[i]));
-    if (moved < settled * settled) break;
+    if (moved < settled * settled) break;  // (never with settle 0)
   }
   // The stretch the contact left is what fracture reads for these pieces
   // (an impact breaks them); the others keep the sweeps' analysis.

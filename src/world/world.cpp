@@ -98,6 +98,7 @@ const std::vector<FractureCandidate>& World::candidates() const { return m_state
 uint64_t World::fractureEvents() const { return m_state->fracture.log.size(); }
 const std::vector<FractureEvent>& World::fractureLog() const { return m_state->fracture.log; }
 uint64_t World::compactions() const { return m_state->fracture.compactions; }
+uint64_t World::contactIterations() const { return m_state->sim.contactSolve.iterations; }
 uint64_t World::topologyVersion() const { return m_state->topologyVersion; }
 
 void World::detachArrays(ArrayStorage& keep) {

@@ -141,6 +141,27 @@ TEST(Contact, ACubeDroppedOnTheFloorBouncesAndComesToRest) {
   EXPECT_GE(lowestY(w), -1e-6);
 }
 
+// The contact solve settles: a cube resting on the floor needs few of its
+// iterations (contact.settle), and with settle 0 it runs every one.
+TEST(Contact, TheContactSolveOfARestingCubeSettlesInAFewIterations) {
+  auto run = [](double settle) {
+    WorldSettings s = withColliders({floorPlane(0.5)});
+    s.contact.settle = settle;
+    World w(cubeAt(0.0), s);
+    for (int i = 0; i < 120; ++i) w.step();
+    const uint64_t before = w.contactIterations();
+    for (int i = 0; i < 60; ++i) w.step();  // resting on the floor
+    return std::pair(w.contactIterations() - before, topSpeed(w));
+  };
+  const auto [settled, settledSpeed] = run(0.02);
+  const auto [all, allSpeed] = run(0.0);
+  test::measured("resting_cube_contact_iterations_settled", double(settled));
+  EXPECT_EQ(all, 60u * uint64_t(MaterialSettings{}.iterations));
+  EXPECT_LT(settled, all / 2);  // 1740 of 6000 (29 a step)
+  EXPECT_LT(settledSpeed, 0.01);
+  EXPECT_LT(allSpeed, 0.01);
+}
+
 TEST(Contact, NoVertexEndsAStepInsideAnyShape) {
   ColliderSpec wedge;
   wedge.name = "wedge";
