@@ -159,7 +159,7 @@ struct ContactSettings {
   double friction = 0.5;   // Coulomb coefficient between pieces
   // The contact solve ends at an iteration that moved no vertex by more
   // than this share of the tolerance (a quarter of the thickness); 0 runs
-  // all material.iterations (docs/contact.md).
+  // all material.iterations; at most 0.1 (docs/contact.md).
   double settle = 0.02;
 };
 

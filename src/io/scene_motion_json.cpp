@@ -7,6 +7,7 @@ namespace {
 
 constexpr RealRange kAngleRange{-36000.0, 36000.0, false, false};  // degrees: a hundred turns either way
 constexpr RealRange kUnitInterval{0.0, 1.0, false, false};
+constexpr RealRange kSettleRange{0.0, 0.1, false, false};  // contact.settle (docs/scenes.md)
 // Positions are single precision: a metre-sized object a million metres
 // from the origin has centimetre roundings, and past that the mesh falls
 // apart. Placements and colliders stay within this of the origin.
@@ -196,7 +197,7 @@ ContactSettings readContact(const SceneNode& node) {
   if (auto v = node.find("enabled")) contact.enabled = v->boolean();
   if (auto v = node.find("thickness")) contact.thickness = v->realOrZero(kPositive);
   if (auto v = node.find("friction")) contact.friction = v->real(kNonNegative);
-  if (auto v = node.find("settle")) contact.settle = v->real(kUnitInterval);
+  if (auto v = node.find("settle")) contact.settle = v->real(kSettleRange);
   return contact;
 }
 

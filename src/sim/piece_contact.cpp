@@ -158,8 +158,13 @@ bool nearestTriangle(const TetMesh& mesh, const std::vector<uint32_t>& vertexPie
 // vertex's own path covers grown by `reach` (the most another piece moved:
 // a triangle that came to meet it), and the large ones. No cell more is
 // needed: where the path meets a triangle's plane lies on the triangle as
-// it ended, and within that grown box. False when it enters none, or the
-// box covers more than kMaxPathCells cells along an axis (not searched).
+// it ended, and within that grown box, so the candidates are the same in
+// exact arithmetic (where two triangles are met at the same point, a
+// shared edge or coplanar faces, the first visited wins, and the visit
+// order is not that of a search with a cell more; the shipped scenes came
+// out bit-identical). False when it enters none, or the box covers more
+// than kMaxPathCells - 2 cells along an axis (not searched: the limit of
+// the search with a cell more on each side).
 constexpr int kMaxPathCells = 16;
 
 bool entryTriangle(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, const BoundarySurface& surface,
@@ -200,7 +205,7 @@ bool entryTriangle(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece
   for (int k = 0; k < 3; ++k) {
     a[k] = cellOf(std::min(start[v][k], mesh.pos[v][k]) - reach, hash.cell);
     b[k] = cellOf(std::max(start[v][k], mesh.pos[v][k]) + reach, hash.cell);
-    if (int64_t(b[k]) - a[k] > kMaxPathCells) return false;
+    if (int64_t(b[k]) - a[k] > kMaxPathCells - 2) return false;  // (the limit as when a cell more was searched)
   }
   for (int x = a[0]; x <= b[0]; ++x)
     for (int y = a[1]; y <= b[1]; ++y)

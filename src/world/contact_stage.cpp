@@ -12,9 +12,9 @@
 // pieces in contact are shape-matched once more, Gauss-Seidel over their
 // clusters with the positions the step ended at (inertia already in them:
 // position-based dynamics' predicted positions) and the colliders pushing
-// out after every iteration, as many iterations as the material's sweeps:
-// the contact then reaches through the material as a handle's pull does,
-// in the same step. What the solve moved becomes velocity (v += dx / dt).
+// out after every iteration, up to as many iterations as the material's
+// sweeps (fewer once it settles, contact.settle): the contact then reaches
+// through the material as a handle's pull does, in the same step. What the solve moved becomes velocity (v += dx / dt).
 //
 // The velocity left is then the piece's: sequential impulses per piece,
 // the piece as a rigid body (src/sim/contact_impulses.hpp), give each
@@ -172,10 +172,10 @@ void World::State::solveContactPositions() {
       }
   // The solve stops once settled: when an iteration moved no vertex by
   // more than contact.settle of the tolerance (2%: 50 um at the default
-  // 1 cm thickness). A resting pile settles in a few iterations
-  // (wall_knockdown: 4 of 100 at the median moved less than a tenth of the
-  // tolerance); an impact runs them all. It leaves a resting piece a little
-  // speed (docs/contact.md); 0 runs them all. Measured in docs/performance.md.
+  // 1 cm thickness). A resting pile settles in a part of them
+  // (wall_knockdown: 28 of 100 a step on average, a resting cube 29); an
+  // impact runs them all. 0 runs them all. What it costs in stillness is
+  // in docs/contact.md, its speed in docs/performance.md.
   const float friction = float(settings.contact.friction);
   const float settled = float(settings.contact.settle) * cs.tolerance;
   cs.previous.resize(cs.members.size());

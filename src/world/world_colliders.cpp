@@ -107,8 +107,8 @@ void World::State::setUpColliders() {
   const double thickness = settings.contact.thickness;
   if (!(thickness >= 0.0) || !std::isfinite(thickness))
     throw Error(ErrorKind::Usage, "contact.thickness: " + text(thickness) + " must be 0 (automatic) or above");
-  if (!(settings.contact.settle >= 0.0 && settings.contact.settle <= 1.0))
-    throw Error(ErrorKind::Usage, "contact.settle: " + text(settings.contact.settle) + " must be in [0, 1]");
+  if (!(settings.contact.settle >= 0.0 && settings.contact.settle <= 0.1))
+    throw Error(ErrorKind::Usage, "contact.settle: " + text(settings.contact.settle) + " must be in [0, 0.1]");
   const TetMesh& mesh = sim.mesh;
   std::vector<float> edges;
   for (std::size_t t = 0; t < mesh.tetCount(); ++t)

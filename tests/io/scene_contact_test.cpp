@@ -79,7 +79,7 @@ TEST(SceneContact, BadCollidersNameTheirKey) {
   EXPECT_EQ(errorOf(R"("colliders": [{"type": "box", "min": [-1e38, -1, -1], "max": [1, 0, 1]}])"),
             at + "min.0: -1e+38 is out of range [-1e+06, 1e+06]");
   EXPECT_EQ(errorOf(R"("transform": {"scale": 0})"), kSource + ": transform.scale: 0 is out of range [1e-06, 1e+06]");
-  EXPECT_EQ(errorOf(R"("contact": {"settle": 2})"), kSource + ": contact.settle: 2 is out of range [0, 1]");
+  EXPECT_EQ(errorOf(R"("contact": {"settle": 0.5})"), kSource + ": contact.settle: 0.5 is out of range [0, 0.1]");
   EXPECT_EQ(errorOf(R"("transform": {"rotate": {"axis": [0, 0, 0], "degrees": 5}})"),
             kSource + ": transform.rotate.axis: must not be zero (it is the rotation axis)");
 }

@@ -1,6 +1,7 @@
 // A World refuses settings it cannot simulate, with an error naming why.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <string>
 
 #include "csmfrac/error.hpp"
@@ -28,6 +29,16 @@ TEST(WorldErrors, DensityOutsideFloatRangeIsRefused) {
   settings.material.density = 1e300;
   message = worldError(test::gridBox({0, 0, 0}, {1, 1, 1}, 1, 1, 1), settings);
   EXPECT_NE(message.find("gives vertex masses outside single-precision range"), std::string::npos) << message;
+}
+
+TEST(WorldErrors, AContactSettleOutOfRangeNamesTheKey) {
+  WorldSettings settings = test::freeSettings(SweepType::GaussSeidel, 5, 0.9);
+  for (double settle : {2.0, -0.1, std::numeric_limits<double>::quiet_NaN()}) {
+    settings.contact.settle = settle;
+    const std::string message = worldError(test::gridBox({0, 0, 0}, {1, 1, 1}, 1, 1, 1), settings);
+    EXPECT_EQ(message.rfind("contact.settle: ", 0), 0u) << message;
+    EXPECT_NE(message.find(" must be in [0, 0.1]"), std::string::npos) << message;
+  }
 }
 
 TEST(WorldErrors, HandleSelectingNothingNamesTheHandle) {
