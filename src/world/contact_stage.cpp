@@ -14,7 +14,8 @@
 // position-based dynamics' predicted positions) and the colliders pushing
 // out after every iteration, up to as many iterations as the material's
 // sweeps (fewer once it settles, contact.settle): the contact then reaches
-// through the material as a handle's pull does, in the same step. What the solve moved becomes velocity (v += dx / dt).
+// through the material as a handle's pull does, in the same step. What the
+// solve moved becomes velocity (v += dx / dt).
 //
 // The velocity left is then the piece's: sequential impulses per piece,
 // the piece as a rigid body (src/sim/contact_impulses.hpp), give each
@@ -178,17 +179,20 @@ void World::State::solveContactPositions() {
   // in docs/contact.md, its speed in docs/performance.md.
   const float friction = float(settings.contact.friction);
   const float settled = float(settings.contact.settle) * cs.tolerance;
+  const bool settles = settled > 0.0f;  // (settle 0: every iteration, nothing to compare)
   cs.previous.resize(cs.members.size());
   for (int k = 0; k < settings.material.iterations; ++k) {
-    for (std::size_t i = 0; i < cs.members.size(); ++i) cs.previous[i] = cs.work[cs.members[i]];
+    if (settles)
+      for (std::size_t i = 0; i < cs.members.size(); ++i) cs.previous[i] = cs.work[cs.members[i]];
     sweepGaussSeidelClusters(sim.clusters, cs.work, cs.mask, params, cs.clusters);
     projectPiecePairs(cs.pieces.pairs, cs.tolerance, friction, sim.mesh.mass, cs.mask, cs.start, cs.work);
     pushOut(sim.colliders, sim.colliderEnd, sim.colliderStart, cs.near, cs.start, cs.work);
     ++cs.iterations;
+    if (!settles) continue;
     float moved = 0.0f;
     for (std::size_t i = 0; i < cs.members.size(); ++i)
       moved = std::max(moved, squaredNorm(cs.work[cs.members[i]] - cs.previous[i]));
-    if (moved < settled * settled) break;  // (never with settle 0)
+    if (moved < settled * settled) break;
   }
   // The stretch the contact left is what fracture reads for these pieces
   // (an impact breaks them); the others keep the sweeps' analysis.

@@ -19,11 +19,7 @@ constexpr double kStartOverlapShare = 1e-4;
 // contact.thickness 0 means this share of the mesh's largest extent.
 constexpr double kAutoThickness = 0.01;
 
-std::string text(double value) {
-  char out[32];
-  std::snprintf(out, sizeof out, "%g", value);
-  return out;
-}
+std::string text(double value) { return formatGeneral(value); }
 
 std::string text(const Vec3d& v) { return "(" + text(v.x) + ", " + text(v.y) + ", " + text(v.z) + ")"; }
 
