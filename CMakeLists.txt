@@ -70,6 +70,47 @@ endif()
 file(GLOB_RECURSE CSMFRAC_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 list(FILTER CSMFRAC_SOURCES EXCLUDE REGEX "/src/render/")  # the rendering library, below
+list(FILTER CSMFRAC_SOURCES EXCLUDE REGEX "/src/gpu/")  # the GPU backend, below
+
+# The GPU backend (solver.backend "vulkan", docs/gpu.md): Vulkan compute,
+# its shaders compiled by glslc at build time and embedded in the library.
+# AUTO builds it where the Vulkan headers and loader and glslc are found
+# (scripts/install-deps.sh installs them); ON requires them; OFF leaves it
+# out (the backend then says it was not built).
+set(CSMFRAC_VULKAN AUTO CACHE STRING "Build the Vulkan GPU backend: AUTO, ON or OFF")
+set_property(CACHE CSMFRAC_VULKAN PROPERTY STRINGS AUTO ON OFF)
+set(CSMFRAC_HAS_VULKAN OFF)
+if(NOT CSMFRAC_VULKAN STREQUAL "OFF")
+  find_package(Vulkan COMPONENTS glslc)
+  if(Vulkan_FOUND AND Vulkan_glslc_FOUND)
+    set(CSMFRAC_HAS_VULKAN ON)
+  elseif(CSMFRAC_VULKAN STREQUAL "ON")
+    message(FATAL_ERROR "CSMFRAC_VULKAN=ON needs the Vulkan headers and loader (libvulkan-dev) and glslc "
+      "(glslc): run scripts/install-deps.sh, or configure with -DCSMFRAC_VULKAN=OFF")
+  else()
+    message(STATUS "csmfrac: the Vulkan GPU backend is not built (no Vulkan headers or glslc found)")
+  endif()
+endif()
+if(CSMFRAC_HAS_VULKAN)
+  set(CSMFRAC_SHADER_DIR ${CMAKE_CURRENT_SOURCE_DIR}/src/gpu/shaders)
+  file(GLOB CSMFRAC_SHADER_INCLUDES CONFIGURE_DEPENDS ${CSMFRAC_SHADER_DIR}/*.glsl)
+  set(CSMFRAC_SPIRV_INCLUDES)
+  foreach(shader fit gather)
+    set(out ${CMAKE_CURRENT_BINARY_DIR}/shaders/${shader}.spv.inc)
+    add_custom_command(OUTPUT ${out}
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/shaders
+      COMMAND Vulkan::glslc --target-env=vulkan1.1 -O -I ${CSMFRAC_SHADER_DIR} -mfmt=c
+              ${CSMFRAC_SHADER_DIR}/${shader}.comp -o ${out}
+      DEPENDS ${CSMFRAC_SHADER_DIR}/${shader}.comp ${CSMFRAC_SHADER_INCLUDES}
+      COMMENT "glslc ${shader}.comp" VERBATIM)
+    list(APPEND CSMFRAC_SPIRV_INCLUDES ${out})
+  endforeach()
+  add_custom_target(csmfrac_shaders DEPENDS ${CSMFRAC_SPIRV_INCLUDES})
+  file(GLOB CSMFRAC_GPU_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/gpu/vulkan_*.cpp)
+else()
+  set(CSMFRAC_GPU_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/gpu/gpu_not_built.cpp)
+endif()
+list(APPEND CSMFRAC_SOURCES ${CSMFRAC_GPU_SOURCES})
 # The eight-lane rotation extraction: square roots without errno (so they
 # become one vector instruction; the values are the same), no contraction
 # into FMA (it would round differently from the scalar code), and no
@@ -98,6 +139,11 @@ function(csmfrac_library_settings target)
     PUBLIC OpenMP::OpenMP_CXX ${TETGEN_LIBRARY} ZLIB::ZLIB
     PRIVATE $<BUILD_INTERFACE:csmfrac_warnings> $<BUILD_INTERFACE:Eigen3::Eigen>
             $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+  if(CSMFRAC_HAS_VULKAN)
+    add_dependencies(${target} csmfrac_shaders)
+    target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/shaders)
+    target_link_libraries(${target} PUBLIC Vulkan::Vulkan)
+  endif()
 endfunction()
 add_library(csmfrac_lib STATIC ${CSMFRAC_SOURCES})
 set_target_properties(csmfrac_lib PROPERTIES OUTPUT_NAME csmfrac EXPORT_NAME csmfrac)
@@ -299,6 +345,10 @@ if(CSMFRAC_INSTALL)
   set(CSMFRAC_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/csmfrac)
   install(EXPORT csmfracTargets NAMESPACE csmfrac:: FILE csmfracTargets.cmake DESTINATION ${CSMFRAC_CMAKE_DIR})
   include(CMakePackageConfigHelpers)
+  set(CSMFRAC_FIND_GPU "")
+  if(CSMFRAC_HAS_VULKAN)
+    set(CSMFRAC_FIND_GPU "find_dependency(Vulkan)")
+  endif()
   configure_package_config_file(cmake/csmfracConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/csmfracConfig.cmake
     INSTALL_DESTINATION ${CSMFRAC_CMAKE_DIR})
   write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/csmfracConfigVersion.cmake
@@ -308,6 +358,11 @@ if(CSMFRAC_INSTALL)
   # pkg-config: a static library, so Libs carries what linking it needs
   # (TetGen, zlib, OpenMP through -fopenmp) and Cflags the C++ standard its headers use.
   get_filename_component(CSMFRAC_TETGEN_DIR ${TETGEN_LIBRARY} DIRECTORY)
+  # With the GPU backend, the Vulkan loader too.
+  set(CSMFRAC_PC_GPU_LIBS "")
+  if(CSMFRAC_HAS_VULKAN)
+    set(CSMFRAC_PC_GPU_LIBS " -lvulkan")
+  endif()
   # Relocatable: the prefix is found from where the .pc file is (${pcfiledir}).
   file(RELATIVE_PATH CSMFRAC_PC_TO_PREFIX /p/${CMAKE_INSTALL_LIBDIR}/pkgconfig /p)
   string(REGEX REPLACE "/$" "" CSMFRAC_PC_TO_PREFIX "${CSMFRAC_PC_TO_PREFIX}")

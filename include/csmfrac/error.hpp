@@ -16,6 +16,7 @@ enum class ErrorKind {
   Simulation,  // the simulation itself failed (diverged)
   Graphics,    // no OpenGL context or window could be made (rendering, viewer)
   Interrupted,  // stopped by interruptRequested() (SIGINT or SIGTERM in the CLI)
+  Gpu,          // the GPU backend: no Vulkan, no such device, device lost, out of GPU memory
 };
 
 // `text` as one clean line for a terminal: newline, carriage return and tab

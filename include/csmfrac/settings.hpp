@@ -14,9 +14,14 @@
 namespace csmfrac {
 
 enum class SweepType { GaussSeidel, Jacobi, ColoredGaussSeidel };
+// Where the sweeps run (docs/gpu.md): the CPU; a Vulkan GPU (the Jacobi
+// sweep of the rigid model; fracture stays on the CPU); or the GPU where
+// it can, else the CPU with a warning.
+enum class Backend { Cpu, Vulkan, Auto };
 enum class FractureMode { Thesis, Multi };
 
 const char* toString(SweepType s);
+const char* toString(Backend b);
 const char* toString(FractureMode m);
 
 // A set of vertices chosen in the rest frame.
@@ -83,6 +88,8 @@ struct MaterialSettings {
 
 struct SolverSettings {
   SweepType sweep = SweepType::GaussSeidel;
+  Backend backend = Backend::Cpu;
+  int gpu = 0;                    // the Vulkan device (csmfrac gpu list) of the vulkan and auto backends
   double dtSeconds = 1.0 / 60.0;
   Vec3d gravity{0.0, -9.81, 0.0};
   int threads = 1;                // Jacobi and coloured Gauss-Seidel; plain Gauss-Seidel is sequential

@@ -137,6 +137,21 @@ struct PieceInfo {
   bool held = false;           // has a vertex a handle or a grab holds
 };
 
+// Where the sweeps run (solver.backend, docs/gpu.md) and, on a GPU, what
+// crossed between host and device since the world was made.
+struct BackendReport {
+  std::string backend = "cpu";  // "cpu" or "vulkan"
+  std::string device;           // the GPU (vulkan)
+  std::string fallback;         // solver.backend "auto" that runs on the CPU: why
+  uint64_t steps = 0;           // steps the GPU swept
+  uint64_t uploadBytes = 0, downloadBytes = 0;
+  uint64_t clusterBytes = 0;      // uploads of cluster data (after cuts), part of uploadBytes
+  uint64_t clusterUploads = 0;    // steps that uploaded cluster data
+  uint64_t fullClusterBytes = 0;  // what re-uploading all cluster data at those steps would have cost
+  uint64_t dispatches = 0, submits = 0;
+  uint64_t growths = 0;  // GPU buffers regrown past their preallocation
+};
+
 class World {
  public:
   // Takes the mesh (masses are recomputed from `settings.material.density`).
@@ -220,6 +235,7 @@ class World {
   // material.iterations a step with contact; fewer once it settles,
   // contact.settle).
   uint64_t contactIterations() const;
+  BackendReport backendReport() const;
 
   // Stages of a step, in order, and the parts of the fracture stage.
   static std::span<const char* const> stageNames();

@@ -15,6 +15,15 @@ const char* toString(SweepType s) {
   return "unknown";
 }
 
+const char* toString(Backend b) {
+  switch (b) {
+    case Backend::Cpu: return "cpu";
+    case Backend::Vulkan: return "vulkan";
+    case Backend::Auto: return "auto";
+  }
+  return "unknown";
+}
+
 const char* toString(FractureMode m) {
   switch (m) {
     case FractureMode::Thesis: return "thesis";

@@ -168,16 +168,16 @@ MaterialSettings readMaterial(const SceneNode& node) {
   return material;
 }
 
-// Only "cpu" runs today: the value is checked, not stored (nothing to choose).
-void checkBackend(const SceneNode& node) {
-  const std::string backend = node.string();
-  if (backend == "cpu") return;
-  if (backend == "cuda") node.fail("the CUDA backend is not built yet; use \"cpu\"");
-  node.fail("\"" + backend + "\" is not a known backend (only \"cpu\" is available)");
+Backend readBackend(const SceneNode& node) {
+  if (node.json().is_string() && node.string() == "cuda")
+    node.fail("there is no CUDA backend; the GPU backend is \"vulkan\" (docs/gpu.md)");
+  return node.choice<Backend>({{toString(Backend::Cpu), Backend::Cpu},
+                               {toString(Backend::Vulkan), Backend::Vulkan},
+                               {toString(Backend::Auto), Backend::Auto}});
 }
 
 SolverSettings readSolver(const SceneNode& node) {
-  node.expectObject({"sweep", "backend", "dt", "gravity", "threads", "substeps", "rotation_iterations",
+  node.expectObject({"sweep", "backend", "gpu", "dt", "gravity", "threads", "substeps", "rotation_iterations",
                      "cold_rotation_iterations", "damping", "chebyshev_rho"});
   SolverSettings solver;
   if (auto v = node.find("sweep")) {
@@ -185,7 +185,8 @@ SolverSettings readSolver(const SceneNode& node) {
                                          {toString(SweepType::Jacobi), SweepType::Jacobi},
                                          {toString(SweepType::ColoredGaussSeidel), SweepType::ColoredGaussSeidel}});
   }
-  if (auto v = node.find("backend")) checkBackend(*v);
+  if (auto v = node.find("backend")) solver.backend = readBackend(*v);
+  if (auto v = node.find("gpu")) solver.gpu = v->integer(0, 63);
   if (auto v = node.find("dt")) solver.dtSeconds = v->real(kTimeStepRange);
   if (auto v = node.find("gravity")) solver.gravity = v->vec3();
   if (auto v = node.find("threads")) solver.threads = v->integer(1, 256);
@@ -292,6 +293,22 @@ void readObjects(const SceneNode& node, const std::string& baseDir, Scene& scene
   scene.mesh = scene.objects.front().mesh;
 }
 
+// solver.backend "vulkan" runs what the GPU backend has: the Jacobi sweep
+// of the rigid model ("auto" falls back to the CPU for the rest).
+void checkGpuBackend(const SceneNode& root, const Scene& scene) {
+  if (scene.world.solver.backend != Backend::Vulkan) return;
+  const SceneNode solver = root.required("solver");
+  if (scene.world.solver.sweep != SweepType::Jacobi)
+    solver.failAt("backend", std::string("\"vulkan\" runs the \"jacobi\" sweep only so far; set solver.sweep to "
+                                         "\"jacobi\" (or use \"auto\", which runs \"") +
+                                 toString(scene.world.solver.sweep) + "\" on the CPU)");
+  bool compliant = scene.world.material.youngsModulus > 0.0;
+  for (const SceneObject& o : scene.objects) compliant = compliant || o.material.youngsModulus > 0.0;
+  if (compliant)
+    solver.failAt("backend", "\"vulkan\" runs the rigid model only so far; a material.youngs_modulus (the compliant "
+                             "model) runs on the CPU (\"cpu\" or \"auto\")");
+}
+
 Scene readScene(const Json& document, const std::string& sourceName, const std::string& baseDir) {
   const SceneNode root(document, "", sourceName);
   if (!document.is_object()) root.fail("expected a JSON object at the top level, got " + describeJsonValue(document));
@@ -319,6 +336,7 @@ Scene readScene(const Json& document, const std::string& sourceName, const std::
   }
   if (auto v = root.find("colliders")) scene.world.colliders = readColliders(*v);
   if (auto v = root.find("contact")) scene.world.contact = readContact(*v);
+  checkGpuBackend(root, scene);
   scene.output.dir = defaultOutputDir(scene.name);
   if (auto v = root.find("output")) scene.output = readOutput(*v, scene.name);
   return scene;

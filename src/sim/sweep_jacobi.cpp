@@ -51,18 +51,6 @@ void fitBlock(ClusterSet& cs, int64_t block, const Vec3f* pos, const SweepParams
   }
 }
 
-// omega of every iteration (1: a plain Jacobi step). The iterate before is
-// defined from iteration 1 on, so the acceleration may start there at the
-// earliest.
-void chebyshevOmegas(float rho, int iterations, std::vector<float>& omega) {
-  static_assert(kChebyshevDelay >= 1);
-  omega.assign(std::size_t(std::max(0, iterations)), 1.0f);
-  if (rho <= 0.0f) return;
-  for (int it = kChebyshevDelay; it < iterations; ++it)
-    omega[std::size_t(it)] = it == kChebyshevDelay ? 2.0f / (2.0f - rho * rho)
-                                                   : 4.0f / (4.0f - rho * rho * omega[std::size_t(it - 1)]);
-}
-
 // With compliance (sim/compliance.hpp), the corrections L ride in a ring
 // beside the positions and take the same Chebyshev step, so x - x_start
 // stays the sum of the vertex's L over its clusters and the fixed point is
@@ -123,6 +111,15 @@ CompliantGather compliantGather(const ClusterSet& cs, const SweepParams& params,
 }
 
 }  // namespace
+
+void chebyshevOmegas(float rho, int iterations, std::vector<float>& omega) {
+  static_assert(kChebyshevDelay >= 1);
+  omega.assign(std::size_t(std::max(0, iterations)), 1.0f);
+  if (rho <= 0.0f) return;
+  for (int it = kChebyshevDelay; it < iterations; ++it)
+    omega[std::size_t(it)] = it == kChebyshevDelay ? 2.0f / (2.0f - rho * rho)
+                                                   : 4.0f / (4.0f - rho * rho * omega[std::size_t(it - 1)]);
+}
 
 void sweepJacobi(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_t>& pinned,
                  const SweepParams& params, JacobiScratch& scratch) {

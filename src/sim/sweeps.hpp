@@ -130,6 +130,12 @@ void sweepGaussSeidelClusters(ClusterSet& cs, std::vector<Vec3f>& p, const std::
 // `scratch` holds every member slot's goal between the phases. With
 // params.chebyshevRho > 0 each vertex moves past its mean goal, from the
 // iterate before (see sweep_jacobi.cpp).
+// omega of every iteration of an accelerated Jacobi sweep (1: a plain
+// step): the Chebyshev recurrence on rho from iteration kChebyshevDelay on.
+// The iterate before is defined from iteration 1 on, so the acceleration
+// may start there at the earliest. The GPU sweep uses the same weights.
+void chebyshevOmegas(float rho, int iterations, std::vector<float>& omega);
+
 struct JacobiScratch {
   std::vector<Vec3f> goal;  // per member slot: R q + c of its cluster
   std::vector<Vec3f> next;

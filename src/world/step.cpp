@@ -117,7 +117,14 @@ void World::State::stageSweeps() {
   const std::vector<uint8_t>& pinned = sim.vertices.pinned;
   switch (settings.solver.sweep) {
     case SweepType::GaussSeidel: sweepGaussSeidel(sim.clusters, sim.work, pinned, params); break;
-    case SweepType::Jacobi: sweepJacobi(sim.clusters, sim.work, pinned, params, sim.jacobi); break;
+    case SweepType::Jacobi:
+      // On the GPU where the backend opened one (the rigid model only: a
+      // modulus switched on live runs on the CPU).
+      if (sim.gpu && !params.beta)
+        sim.gpu->sweep(sim.clusters, sim.work, pinned, params);
+      else
+        sweepJacobi(sim.clusters, sim.work, pinned, params, sim.jacobi);
+      break;
     case SweepType::ColoredGaussSeidel:
       sweepColoredGaussSeidel(sim.clusters, sim.work, pinned, params, sim.coloring);
       break;

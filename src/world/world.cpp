@@ -74,6 +74,7 @@ World::World(TetMesh mesh, WorldSettings settings) : m_state(std::make_unique<St
   if (sim.clusters.validCount() == 0)
     throw Error(ErrorKind::Mesh, sim.mesh.source + ": no cluster could be built (every 1-ring is flat or too small)");
   sim.vertices.init(sim.mesh, s.settings.handles);
+  s.setUpBackend();
   s.setUpColliders();
   s.setInitialMotion();
   sim.work = sim.mesh.pos;

@@ -11,12 +11,14 @@
 #include <array>
 #include <chrono>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "csmfrac/world.hpp"
 #include "fracture/topology_change.hpp"
+#include "gpu/gpu.hpp"
 #include "mesh/adjacency.hpp"
 #include "sim/clusters.hpp"
 #include "sim/colliders.hpp"
@@ -120,6 +122,11 @@ struct SimState {
   std::vector<Vec3d> colliderStart, colliderEnd, colliderVelocity;
   ContactStats contact;
   ContactSolve contactSolve;
+  // solver.backend "vulkan" (or "auto" where a GPU opened): the Jacobi
+  // sweep on the GPU (src/gpu/); null on the CPU. `gpuFallback`: why an
+  // "auto" backend runs on the CPU.
+  std::unique_ptr<gpu::JacobiSweeper> gpu;
+  std::string gpuFallback;
 };
 
 struct FractureState {
@@ -168,6 +175,9 @@ struct World::State {
   BoundarySurface surface;  // cached for World::surface()
   bool surfaceCurrent = false;
   uint64_t topologyVersion = 0;  // World::topologyVersion()
+
+  // The GPU sweeper of solver.backend (src/world/world_backend.cpp).
+  void setUpBackend();
 
   // Stages of a step (src/world/step.cpp), in order.
   void stageHandles(const StepContext& ctx);

@@ -1,0 +1,24 @@
+// The GPU backend's entry points in a build without Vulkan
+// (-DCSMFRAC_VULKAN=OFF, or AUTO where Vulkan or glslc was not found).
+#include "csmfrac/error.hpp"
+#include "gpu/gpu.hpp"
+
+namespace csmfrac::gpu {
+
+namespace {
+
+[[noreturn]] void notBuilt() {
+  throw Error(ErrorKind::Gpu,
+              "GPU backend: this build of csmfrac has no Vulkan backend (install libvulkan-dev, "
+              "mesa-vulkan-drivers and glslc, e.g. with scripts/install-deps.sh, and rebuild with "
+              "-DCSMFRAC_VULKAN=ON)");
+}
+
+}  // namespace
+
+bool built() { return false; }
+std::vector<DeviceInfo> listDevices() { notBuilt(); }
+std::unique_ptr<JacobiSweeper> makeJacobiSweeper(int) { notBuilt(); }
+void setInitialCapacityForTests(std::size_t) {}
+
+}  // namespace csmfrac::gpu

@@ -1,0 +1,71 @@
+#version 450
+// Phase 1 of a Jacobi iteration (src/sim/sweep_jacobi.cpp, fitBlock): every
+// valid cluster fits the positions of ring slot posIn (centroid, Apq,
+// warm-started rotation) and writes its members' goals R q + c, one triple
+// per member slot. With pc.analyze set, it fits the sweeps' result instead
+// and writes the stretch analysis (shape_match.hpp, analyzeStretch).
+#extension GL_GOOGLE_include_directive : require
+layout(local_size_x = 64) in;
+#include "shape_match.glsl"
+
+void main() {
+  uint c = gl_GlobalInvocationID.x;
+  if (c >= pc.clusterCount || byteOf(validBytes[c >> 2], c) == 0u) return;
+  uint begin = offsets[c], end = offsets[c + 1u];
+  // fitMoments: sum w (p - r) q^T about the first member r.
+  vec3 r = loadPos(pc.posIn + memberVertex[begin]);
+  vec3 sum = vec3(0.0);
+  mat3 apq = mat3(0.0);
+  for (uint s = begin; s < end; ++s) {
+    vec3 d = (loadPos(pc.posIn + memberVertex[s]) - r) * memberWeight[s];
+    vec3 q = loadRest(s);
+    sum += d;
+    apq[0] += d * q.x;
+    apq[1] += d * q.y;
+    apq[2] += d * q.z;
+  }
+  vec3 center = r + sum * invTotalWeight[c];
+  vec4 rot;
+  bool warm = byteOf(warmBytes[c >> 2], c) != 0u;
+  if (warm) {
+    rot = vec4(rotations[4u * c + 1u], rotations[4u * c + 2u], rotations[4u * c + 3u], rotations[4u * c]);
+    rot = extractRotation(apq, rot, pc.warmIterations);
+  } else {
+    rot = extractRotation(apq, quatFromMatrix(apq), pc.coldIterations);
+    atomicOr(warmBytes[c >> 2], 1u << (8u * (c & 3u)));
+  }
+  rotations[4u * c] = rot.w;
+  rotations[4u * c + 1u] = rot.x;
+  rotations[4u * c + 2u] = rot.y;
+  rotations[4u * c + 3u] = rot.z;
+  mat3 rm = quatMatrix(rot);
+  if (pc.analyze == 0u) {
+    for (uint s = begin; s < end; ++s) {
+      vec3 g = rm * loadRest(s) + center;
+      goals[3u * s] = g.x;
+      goals[3u * s + 1u] = g.y;
+      goals[3u * s + 2u] = g.z;
+    }
+    return;
+  }
+  mat3 inv;
+  for (int j = 0; j < 3; ++j)
+    inv[j] = vec3(invAqq[9u * c + 3u * j], invAqq[9u * c + 3u * j + 1u], invAqq[9u * c + 3u * j + 2u]);
+  mat3 rtf = transpose(rm) * (apq * inv);
+  vec3 normal;
+  vec3 values = symmetricEigen(rtf, normal);
+  uint at = 13u * c;
+  analysis[at] = values.x;
+  analysis[at + 1u] = normal.x;
+  analysis[at + 2u] = normal.y;
+  analysis[at + 3u] = normal.z;
+  analysis[at + 4u] = rtf[0][0];
+  analysis[at + 5u] = rtf[1][1];
+  analysis[at + 6u] = rtf[2][2];
+  analysis[at + 7u] = 0.5 * (rtf[1][0] + rtf[0][1]);
+  analysis[at + 8u] = 0.5 * (rtf[2][0] + rtf[0][2]);
+  analysis[at + 9u] = 0.5 * (rtf[2][1] + rtf[1][2]);
+  analysis[at + 10u] = center.x;
+  analysis[at + 11u] = center.y;
+  analysis[at + 12u] = center.z;
+}

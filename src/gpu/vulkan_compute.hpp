@@ -1,0 +1,79 @@
+// The GPU side of the Jacobi sweep: its storage buffers (one per binding of
+// shaders/shape_match.glsl), the host-visible staging and readback buffers,
+// and the two compute pipelines (fit.comp, gather.comp) with their one
+// descriptor set.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "gpu/vulkan_device.hpp"
+
+namespace csmfrac::gpu {
+
+enum Binding : uint32_t {
+  kPositions, kPinned, kOffsets, kMemberVertex, kMemberWeight, kMemberRest, kInvTotalWeight, kInvAqq,
+  kRotations, kValid, kWarm, kGoals, kRows, kSlotItems, kAnalysis, kBindingCount
+};
+
+// The shaders' push constants (shape_match.glsl, Push), field for field.
+struct PushConstants {
+  uint32_t clusterCount = 0, vertexCount = 0, posIn = 0, posOut = 0, posOld = 0;
+  float omega = 1.0f;
+  uint32_t analyze = 0;
+  int32_t warmIterations = 0, coldIterations = 0;
+};
+
+struct DeviceBuffer {
+  VkBuffer buffer = VK_NULL_HANDLE;
+  VkDeviceMemory memory = VK_NULL_HANDLE;
+  VkDeviceSize capacity = 0;
+  void* mapped = nullptr;  // host-visible buffers only
+};
+
+class ComputeResources {
+ public:
+  explicit ComputeResources(VulkanDevice& device);
+  ~ComputeResources();
+  ComputeResources(const ComputeResources&) = delete;
+  ComputeResources& operator=(const ComputeResources&) = delete;
+
+  // Makes binding b hold at least `bytes`; true when it was reallocated
+  // (its contents are then gone). Made with room for half as much again,
+  // grown geometrically (1.5x), from at least `minimumBytes`.
+  bool reserve(Binding b, VkDeviceSize bytes);
+  void* staging(VkDeviceSize bytes);   // mapped, at least `bytes`
+  void* readback(VkDeviceSize bytes);  // mapped, at least `bytes`
+  VkBuffer buffer(Binding b) const { return m_storage[b].buffer; }
+  VkBuffer stagingBuffer() const { return m_staging.buffer; }
+  VkBuffer readbackBuffer() const { return m_readback.buffer; }
+  VkDeviceSize minimumBytes = 4096;
+  bool headroom = true;  // false: made exactly as large as asked (tests of growth)
+  uint64_t growths = 0;
+
+  // Binds pipeline `analyzeOrGather` (0 fit, 1 gather) with the set and
+  // the push constants, and dispatches one invocation per item.
+  void dispatch(VkCommandBuffer cb, int pipeline, const PushConstants& push, uint32_t items);
+
+ private:
+  void allocate(DeviceBuffer& buffer, VkDeviceSize bytes, bool host);
+  void release(DeviceBuffer& buffer);
+  void writeDescriptors();
+  VulkanDevice& m_device;
+  std::array<DeviceBuffer, kBindingCount> m_storage{};
+  DeviceBuffer m_staging, m_readback;
+  bool m_descriptorsStale = true;
+  VkDescriptorSetLayout m_setLayout = VK_NULL_HANDLE;
+  VkPipelineLayout m_layout = VK_NULL_HANDLE;
+  VkDescriptorPool m_pool = VK_NULL_HANDLE;
+  VkDescriptorSet m_set = VK_NULL_HANDLE;
+  std::array<VkShaderModule, 2> m_modules{};
+  std::array<VkPipeline, 2> m_pipelines{};
+};
+
+// Makes writes of one stage visible to reads of the next.
+void barrier(VkCommandBuffer cb, VkPipelineStageFlags from, VkAccessFlags fromAccess, VkPipelineStageFlags to,
+             VkAccessFlags toAccess);
+
+}  // namespace csmfrac::gpu

@@ -1,0 +1,266 @@
+// The GPU Jacobi sweep (gpu.hpp): one step is one submit of one command
+// buffer: the step's uploads in one staging copy, then every iteration's
+// fit and gather dispatches with a barrier after each, the stretch
+// analysis, and the readback of the result (positions, rotations, the
+// analysis).
+//
+// What is uploaded. The cluster arrays are append-only between rebuilds
+// (a cut invalidates clusters and appends their replacements;
+// rebuildClustersAt), so after a cut only their new tails travel, plus the
+// blocks of the valid flags and gather rows that changed. A new cluster set
+// (buildId: a full rebuild or compaction) or a buffer that had to grow is
+// uploaded whole. Positions and pins go up every step (the CPU integrates);
+// rotations and warm flags only where the CPU changed them (the contact
+// solve's Gauss-Seidel, a cut's copied state).
+#include <algorithm>
+#include <cstring>
+
+#include "csmfrac/error.hpp"
+#include "gpu/upload_plan.hpp"
+#include "gpu/vulkan_compute.hpp"
+
+namespace csmfrac::gpu {
+
+bool built() { return true; }
+
+namespace {
+
+std::size_t g_initialCapacity = 0;  // setInitialCapacityForTests
+
+// The cluster set's shape: when it changes, the cluster arrays are synced.
+struct TopologyKey {
+  uint64_t build = 0;
+  std::size_t clusters = 0, members = 0, invalid = 0, vertices = 0, replacedRows = 0;
+  bool operator==(const TopologyKey&) const = default;
+};
+
+TopologyKey topologyOf(const ClusterSet& cs, std::size_t vertices) {
+  return {cs.buildId, cs.size(), cs.memberCount(), cs.invalidCount, vertices, cs.vertexSlots.replacedRows.size()};
+}
+
+bool isClusterData(uint32_t b) {
+  return (b >= kOffsets && b <= kInvAqq) || b == kValid || b == kRows || b == kSlotItems;
+}
+
+class VulkanJacobiSweeper final : public JacobiSweeper {
+ public:
+  explicit VulkanJacobiSweeper(int index) : m_device(index), m_compute(m_device) {
+    if (g_initialCapacity == 0) return;
+    m_compute.minimumBytes = g_initialCapacity;
+    m_compute.headroom = false;
+  }
+  void sweep(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_t>& pinned,
+             const SweepParams& params) override;
+  const Traffic& traffic() const override { return m_traffic; }
+  const DeviceInfo& device() const override { return m_device.info(); }
+
+ private:
+  void forget(uint32_t b) {
+    m_uploaded[b] = 0;
+    m_shadow[b].clear();
+    if (isClusterData(b)) m_clusterDataLost = true;
+  }
+  void layOutRows(const ClusterSet& cs, std::size_t nv);
+  void reserveAll(const ClusterSet& cs, std::size_t nv);
+  void planUploads(const ClusterSet& cs, const std::vector<Vec3f>& p, const std::vector<uint8_t>& pinned, bool topo);
+  void appendTail(uint32_t b, const void* data, uint64_t bytes);
+  void record(const ClusterSet& cs, std::size_t nv, const SweepParams& params, int resultSlot);
+  void readBack(ClusterSet& cs, std::vector<Vec3f>& p, bool analyze, int resultSlot);
+
+  VulkanDevice m_device;
+  ComputeResources m_compute;
+  Traffic m_traffic;
+  UploadPlan m_plan;
+  TopologyKey m_key{};
+  std::array<uint64_t, kBindingCount> m_uploaded{};              // append-only bindings: bytes the GPU holds
+  std::array<std::vector<uint8_t>, kBindingCount> m_shadow{};    // compared bindings: what the GPU holds
+  std::vector<uint32_t> m_rows, m_items;  // cs.vertexSlots laid out for the GPU: (first, end) per vertex, items
+  std::vector<float> m_omega;
+  bool m_clusterDataLost = false;  // a cluster binding was regrown: sync them all this step
+};
+
+// Rows that were never replaced point into the built items; a replaced row
+// keeps its place while its content is the same, else it is appended.
+void VulkanJacobiSweeper::layOutRows(const ClusterSet& cs, std::size_t nv) {
+  const Csr& csr = cs.vertexSlots;
+  if (m_rows.empty()) m_items = csr.items;
+  m_rows.resize(2 * nv, 0);
+  const std::size_t built = csr.offsets.size() - 1;
+  for (std::size_t v = 0; v < nv; ++v) {
+    const bool replaced = v < csr.replaced.size() && csr.replaced[v];
+    if (!replaced) {
+      m_rows[2 * v] = v < built ? csr.offsets[v] : 0;
+      m_rows[2 * v + 1] = v < built ? csr.offsets[v + 1] : 0;
+      continue;
+    }
+    const std::vector<uint32_t>& row = csr.replacedRows[csr.replaced[v] - 1];
+    const uint32_t first = m_rows[2 * v], end = m_rows[2 * v + 1];
+    if (end - first == row.size() && end <= m_items.size() &&
+        std::equal(row.begin(), row.end(), m_items.begin() + first))
+      continue;
+    m_rows[2 * v] = uint32_t(m_items.size());
+    m_items.insert(m_items.end(), row.begin(), row.end());
+    m_rows[2 * v + 1] = uint32_t(m_items.size());
+  }
+}
+
+void VulkanJacobiSweeper::reserveAll(const ClusterSet& cs, std::size_t nv) {
+  const uint64_t nc = cs.size(), nm = cs.memberCount();
+  const std::array<uint64_t, kBindingCount> need = {
+      3 * nv * sizeof(Vec3f), nv, (nc + 1) * 4, nm * 4, nm * 4, nm * sizeof(Vec3f), nc * 4, nc * 36,
+      nc * sizeof(RestQuat), nc, nc, nm * sizeof(Vec3f), 2 * nv * 4, m_items.size() * 4, nc * 13 * 4};
+  for (uint32_t b = 0; b < kBindingCount; ++b)
+    if (m_compute.reserve(Binding(b), std::max<uint64_t>(need[b], 16))) forget(b);
+  m_traffic.growths = m_compute.growths;
+}
+
+void VulkanJacobiSweeper::appendTail(uint32_t b, const void* data, uint64_t bytes) {
+  if (m_uploaded[b] > bytes) m_uploaded[b] = 0;
+  m_plan.add(b, m_uploaded[b], static_cast<const uint8_t*>(data) + m_uploaded[b], bytes - m_uploaded[b]);
+  m_uploaded[b] = bytes;
+}
+
+void VulkanJacobiSweeper::planUploads(const ClusterSet& cs, const std::vector<Vec3f>& p,
+                                      const std::vector<uint8_t>& pinned, bool topo) {
+  m_plan.clear();
+  const uint64_t nc = cs.size(), nm = cs.memberCount();
+  if (topo || m_clusterDataLost) {
+    appendTail(kOffsets, cs.offsets.data(), (nc + 1) * 4);
+    appendTail(kMemberVertex, cs.memberVertex.data(), nm * 4);
+    appendTail(kMemberWeight, cs.memberWeight.data(), nm * 4);
+    appendTail(kMemberRest, cs.memberRestOffset.data(), nm * sizeof(Vec3f));
+    appendTail(kInvTotalWeight, cs.invTotalWeight.data(), nc * 4);
+    appendTail(kInvAqq, cs.invAqq.data(), nc * 36);
+    appendTail(kSlotItems, m_items.data(), m_items.size() * 4);
+    addChanged(m_plan, kRows, m_rows.data(), m_rows.size() * 4, m_shadow[kRows]);
+  }
+  m_clusterDataLost = false;
+  addChanged(m_plan, kValid, cs.valid.data(), nc, m_shadow[kValid]);
+  addChanged(m_plan, kWarm, cs.rotationWarm.data(), nc, m_shadow[kWarm]);
+  addChanged(m_plan, kRotations, cs.rotation.data(), nc * sizeof(RestQuat), m_shadow[kRotations]);
+  addChanged(m_plan, kPinned, pinned.data(), p.size(), m_shadow[kPinned]);
+  m_plan.add(kPositions, 0, p.data(), p.size() * sizeof(Vec3f));
+}
+
+
+void VulkanJacobiSweeper::record(const ClusterSet& cs, std::size_t nv, const SweepParams& params, int resultSlot) {
+  VkCommandBuffer cb = m_device.begin();
+  if (m_plan.total() > 0) {
+    std::memcpy(m_compute.staging(m_plan.total()), m_plan.bytes.data(), m_plan.total());
+    for (uint32_t b = 0; b < kBindingCount; ++b) {
+      std::vector<VkBufferCopy> copies;
+      for (const UploadRegion& r : m_plan.regions)
+        if (r.binding == b) copies.push_back({r.srcOffset, r.dstOffset, r.size});
+      if (!copies.empty())
+        vkCmdCopyBuffer(cb, m_compute.stagingBuffer(), m_compute.buffer(Binding(b)), uint32_t(copies.size()),
+                        copies.data());
+    }
+  }
+  const VkAccessFlags rw = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT;
+  const VkPipelineStageFlags compute = VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT;
+  barrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, compute, rw);
+  const int ring = params.chebyshevRho > 0.0f ? 3 : 2;
+  PushConstants push;
+  push.clusterCount = uint32_t(cs.size());
+  push.vertexCount = uint32_t(nv);
+  push.warmIterations = params.warmRotationIterations;
+  push.coldIterations = params.coldRotationIterations;
+  for (int it = 0; it < params.iterations; ++it) {
+    push.posIn = uint32_t((it % ring) * nv);
+    push.posOut = uint32_t(((it + 1) % ring) * nv);
+    push.posOld = uint32_t(((it + 2) % 3) * nv);
+    push.omega = m_omega[std::size_t(it)];
+    m_compute.dispatch(cb, 0, push, push.clusterCount);
+    barrier(cb, compute, VK_ACCESS_SHADER_WRITE_BIT, compute, rw);
+    m_compute.dispatch(cb, 1, push, push.vertexCount);
+    barrier(cb, compute, VK_ACCESS_SHADER_WRITE_BIT, compute, rw);
+  }
+  m_traffic.dispatches += 2 * uint64_t(std::max(0, params.iterations));
+  if (params.analyze) {
+    push.posIn = uint32_t(resultSlot * nv);
+    push.analyze = 1;
+    m_compute.dispatch(cb, 0, push, push.clusterCount);
+    ++m_traffic.dispatches;
+  }
+  barrier(cb, compute, VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_READ_BIT);
+  const uint64_t posBytes = nv * sizeof(Vec3f), rotBytes = cs.size() * sizeof(RestQuat);
+  const uint64_t analysisBytes = params.analyze ? cs.size() * 13 * 4 : 0;
+  m_compute.readback(std::max<uint64_t>(16, posBytes + rotBytes + analysisBytes));
+  const VkBufferCopy pos{resultSlot * posBytes, 0, posBytes};
+  const VkBufferCopy rot{0, posBytes, rotBytes};
+  const VkBufferCopy ana{0, posBytes + rotBytes, analysisBytes};
+  if (posBytes) vkCmdCopyBuffer(cb, m_compute.buffer(kPositions), m_compute.readbackBuffer(), 1, &pos);
+  if (rotBytes) vkCmdCopyBuffer(cb, m_compute.buffer(kRotations), m_compute.readbackBuffer(), 1, &rot);
+  if (analysisBytes) vkCmdCopyBuffer(cb, m_compute.buffer(kAnalysis), m_compute.readbackBuffer(), 1, &ana);
+  barrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_HOST_BIT,
+          VK_ACCESS_HOST_READ_BIT);
+  m_device.submitAndWait();
+  ++m_traffic.submits;
+  m_traffic.downloadBytes += posBytes + rotBytes + analysisBytes;
+}
+
+void VulkanJacobiSweeper::readBack(ClusterSet& cs, std::vector<Vec3f>& p, bool analyze, int resultSlot) {
+  (void)resultSlot;
+  const uint8_t* data = static_cast<const uint8_t*>(m_compute.readback(0));
+  const std::size_t nc = cs.size();
+  std::memcpy(p.data(), data, p.size() * sizeof(Vec3f));
+  data += p.size() * sizeof(Vec3f);
+  std::memcpy(cs.rotation.data(), data, nc * sizeof(RestQuat));
+  std::memcpy(m_shadow[kRotations].data(), data, nc * sizeof(RestQuat));
+  data += nc * sizeof(RestQuat);
+  // Every valid cluster was fitted, so every one is warm now (fit.comp set
+  // the GPU's flags alike).
+  for (std::size_t c = 0; c < nc; ++c)
+    if (cs.valid[c]) cs.rotationWarm[c] = m_shadow[kWarm][c] = 1;
+  if (!analyze) return;
+  const float* a = reinterpret_cast<const float*>(data);
+  for (std::size_t c = 0; c < nc; ++c, a += 13) {
+    if (!cs.valid[c]) continue;
+    cs.lambdaMax[c] = a[0];
+    cs.crackNormalRest[c] = {a[1], a[2], a[3]};
+    cs.stretch[c] = {a[4], a[5], a[6], a[7], a[8], a[9]};
+    cs.centroid[c] = {a[10], a[11], a[12]};
+  }
+}
+
+void VulkanJacobiSweeper::sweep(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_t>& pinned,
+                                const SweepParams& params) {
+  if (params.beta)
+    throw Error(ErrorKind::Usage, "GPU backend: the compliant model (material.youngs_modulus) runs on the CPU only");
+  const std::size_t nv = p.size();
+  const TopologyKey key = topologyOf(cs, nv);
+  const bool topo = !(key == m_key);
+  if (key.build != m_key.build) {
+    m_rows.clear();
+    m_items.clear();
+    for (uint32_t b = 0; b < kBindingCount; ++b) forget(b);
+  }
+  m_key = key;
+  if (topo) layOutRows(cs, nv);
+  reserveAll(cs, nv);
+  planUploads(cs, p, pinned, topo);
+  uint64_t clusterBytes = 0, fullBytes = 0;
+  for (const UploadRegion& r : m_plan.regions)
+    if (isClusterData(r.binding)) clusterBytes += r.size;
+  if (clusterBytes > 0) {
+    fullBytes = (cs.size() + 1) * 4 + cs.memberCount() * (8 + sizeof(Vec3f)) + cs.size() * (4 + 36 + 1) +
+                m_rows.size() * 4 + m_items.size() * 4;
+    ++m_traffic.clusterUploads;
+  }
+  m_traffic.clusterBytes += clusterBytes;
+  m_traffic.fullClusterBytes += fullBytes;
+  m_traffic.uploadBytes += m_plan.total();
+  ++m_traffic.steps;
+  chebyshevOmegas(params.chebyshevRho, params.iterations, m_omega);
+  const int ring = params.chebyshevRho > 0.0f ? 3 : 2;
+  const int resultSlot = std::max(0, params.iterations) % ring;
+  record(cs, nv, params, resultSlot);
+  readBack(cs, p, params.analyze, resultSlot);
+}
+
+}  // namespace
+
+std::unique_ptr<JacobiSweeper> makeJacobiSweeper(int index) { return std::make_unique<VulkanJacobiSweeper>(index); }
+void setInitialCapacityForTests(std::size_t bytes) { g_initialCapacity = bytes; }
+
+}  // namespace csmfrac::gpu

@@ -1,0 +1,147 @@
+// The GPU Jacobi sweep (src/gpu/) against the CPU's sweepJacobi, on
+// Mesa's lavapipe in CI: the same problem, the same parameters, results
+// within float rounding; two GPU runs bit-identical; and uploads that
+// follow what changed.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <random>
+#include <vector>
+
+#include "gpu/gpu.hpp"
+#include "mesh/adjacency.hpp"
+#include "sim/clusters.hpp"
+#include "sim/sweeps.hpp"
+#include "test_meshes.hpp"
+
+namespace csmfrac {
+namespace {
+
+struct Problem {
+  TetMesh mesh;
+  std::vector<Vec3f> p;  // a twisted, stretched and shaken bar
+  std::vector<uint8_t> pinned;
+};
+
+Problem makeProblem() {
+  Problem pr{test::gridBox({0, 0, 0}, {2.0, 1.0, 1.0}, 8, 4, 4), {}, {}};
+  std::mt19937 rng(77);
+  std::normal_distribution<float> noise(0.0f, 0.02f);
+  for (const Vec3f& x : pr.mesh.restPos) {
+    const float a = 0.3f * x.x;
+    pr.p.push_back(Vec3f{1.2f * x.x, std::cos(a) * x.y - std::sin(a) * x.z, std::sin(a) * x.y + std::cos(a) * x.z} +
+                   Vec3f{noise(rng), noise(rng), noise(rng)});
+    pr.pinned.push_back(x.x < 0.01f ? 1 : 0);
+  }
+  return pr;
+}
+
+double largestDifference(const std::vector<Vec3f>& a, const std::vector<Vec3f>& b) {
+  double most = 0.0;
+  for (std::size_t v = 0; v < a.size(); ++v) most = std::max(most, double(norm(a[v] - b[v])));
+  return most;
+}
+
+std::unique_ptr<gpu::JacobiSweeper> sweeperOrSkip() {
+  if (!gpu::built()) return nullptr;
+  return gpu::makeJacobiSweeper(0);
+}
+
+#define SKIP_WITHOUT_GPU(s) \
+  if (!(s)) GTEST_SKIP() << "this build has no Vulkan backend"
+
+TEST(GpuSweep, JacobiMatchesTheCpuWithinFloatRounding) {
+  auto gpu = sweeperOrSkip();
+  SKIP_WITHOUT_GPU(gpu);
+  const Problem pr = makeProblem();
+  for (float rho : {0.0f, 0.999f}) {
+    for (int iterations : {1, 4, 13, 40}) {
+      SweepParams params;
+      params.iterations = iterations;
+      params.chebyshevRho = rho;
+      ClusterSet onCpu = test::clustersOf(pr.mesh, WeightMode::MassOverClusterCount), onGpu = onCpu;
+      std::vector<Vec3f> pc = pr.p, pg = pr.p;
+      JacobiScratch scratch;
+      sweepJacobi(onCpu, pc, pr.pinned, params, scratch);
+      gpu->sweep(onGpu, pg, pr.pinned, params);
+      SCOPED_TRACE("rho " + std::to_string(rho) + ", " + std::to_string(iterations) + " iterations");
+      if (std::getenv("CSMFRAC_TEST_VERBOSE")) std::printf("rho %g it %d: %.3g\n", rho, iterations, largestDifference(pc, pg));
+      EXPECT_LT(largestDifference(pc, pg), 1e-5);  // on a 2 m bar moved by up to 0.4 m
+      EXPECT_GT(largestDifference(pr.p, pg), 0.02);
+      double lambda = 0.0, normal = 0.0;
+      for (std::size_t c = 0; c < onCpu.size(); ++c) {
+        lambda = std::max(lambda, double(std::abs(onCpu.lambdaMax[c] - onGpu.lambdaMax[c])));
+        normal = std::max(normal, 1.0 - std::abs(double(dot(onCpu.crackNormalRest[c], onGpu.crackNormalRest[c]))));
+        EXPECT_LT(norm(onCpu.centroid[c] - onGpu.centroid[c]), 2e-5);
+      }
+      EXPECT_LT(lambda, 2e-5);
+      EXPECT_LT(normal, 1e-3);
+    }
+  }
+}
+
+TEST(GpuSweep, TwoRunsAreBitIdentical) {
+  auto a = sweeperOrSkip();
+  SKIP_WITHOUT_GPU(a);
+  auto b = gpu::makeJacobiSweeper(0);
+  const Problem pr = makeProblem();
+  SweepParams params;
+  params.iterations = 30;
+  params.chebyshevRho = 0.999f;
+  ClusterSet ca = test::clustersOf(pr.mesh, WeightMode::MassOverClusterCount), cb = ca;
+  std::vector<Vec3f> pa = pr.p, pb = pr.p;
+  for (int step = 0; step < 3; ++step) {
+    a->sweep(ca, pa, pr.pinned, params);
+    b->sweep(cb, pb, pr.pinned, params);
+  }
+  EXPECT_EQ(std::memcmp(pa.data(), pb.data(), pa.size() * sizeof(Vec3f)), 0);
+  EXPECT_EQ(std::memcmp(ca.lambdaMax.data(), cb.lambdaMax.data(), ca.size() * sizeof(float)), 0);
+}
+
+// A local change of the cluster set (what a cut does to it: a few clusters
+// invalidated and rebuilt at the end, their members' gather rows redone)
+// uploads the appended tails and the changed blocks of the flags and rows,
+// not the set.
+TEST(GpuSweep, ALocalRebuildUploadsItsTailsAndChangedBlocksOnly) {
+  auto gpu = sweeperOrSkip();
+  SKIP_WITHOUT_GPU(gpu);
+  const Problem pr = makeProblem();
+  const Csr vertexTets = buildVertexTets(pr.mesh);
+  ClusterSet cs = test::clustersOf(pr.mesh, WeightMode::MassOverClusterCount);
+  std::vector<Vec3f> p = pr.p;
+  SweepParams params;
+  params.iterations = 4;
+  gpu->sweep(cs, p, pr.pinned, params);
+  const gpu::Traffic first = gpu->traffic();
+  EXPECT_EQ(first.clusterBytes, first.fullClusterBytes);  // the first step uploads the whole set
+  gpu->sweep(cs, p, pr.pinned, params);
+  EXPECT_EQ(gpu->traffic().clusterBytes, first.clusterBytes);  // nothing changed, nothing uploaded
+  EXPECT_EQ(gpu->traffic().uploadBytes - first.uploadBytes, p.size() * sizeof(Vec3f));  // the positions only
+  const std::size_t clusters = cs.size(), members = cs.memberCount();
+  rebuildClustersAt(cs, pr.mesh, vertexTets, {40, 41, 42}, WeightMode::MassOverClusterCount);
+  const uint64_t appended = (cs.size() - clusters) * (4 + 4 + 36) + (cs.memberCount() - members) * (4 + 4 + 12);
+  ASSERT_GT(appended, 0u);
+  const gpu::Traffic before = gpu->traffic();
+  gpu->sweep(cs, p, pr.pinned, params);
+  const uint64_t bytes = gpu->traffic().clusterBytes - before.clusterBytes;
+  const uint64_t full = gpu->traffic().fullClusterBytes - before.fullClusterBytes;
+  // The tails, the redone gather rows' items (a row of 10 to 30 slots for
+  // each of the ~60 vertices whose clusters changed) and a few 256-byte
+  // blocks of the flags and row ranges.
+  EXPECT_GE(bytes, appended);
+  EXPECT_LE(bytes, appended + 16384);
+  EXPECT_LT(bytes * 5, full);
+  // And the result is the one a fresh sweeper, uploading everything, gets.
+  auto fresh = gpu::makeJacobiSweeper(0);
+  ClusterSet again = cs;
+  std::vector<Vec3f> p2 = p, p3 = p;
+  gpu->sweep(cs, p2, pr.pinned, params);
+  fresh->sweep(again, p3, pr.pinned, params);
+  EXPECT_EQ(std::memcmp(p2.data(), p3.data(), p2.size() * sizeof(Vec3f)), 0);
+}
+
+}  // namespace
+}  // namespace csmfrac
