@@ -305,7 +305,7 @@ PYBIND11_MODULE(csmfrac, m) {
             PyWorld world(makeSceneWorld(scene, nullptr, &input));
             world.texcoords.emplace(world.restPositions(), input);
             // What `csmfrac run` warns of before the first step, as Python warnings.
-            for (const std::string& warning : fastImpactWarnings(scene, world))
+            for (const std::string& warning : firstStepWarnings(scene, world))
               py::module_::import("warnings").attr("warn")(scene.path + ": " + warning);
             return world;
           },

@@ -13,6 +13,10 @@ packages=(
   # GLFW and Dear ImGui; xvfb and xauth run the viewer's tests without a display
   libgl-dev libopengl-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libstb-dev
   libglfw3-dev libimgui-dev xvfb xauth
+  # the GPU backend (src/gpu/, docs/gpu.md): the Vulkan headers and loader,
+  # glslc for the compute shaders, and Mesa's lavapipe, a Vulkan driver on
+  # the CPU, so that its tests run on machines without a GPU
+  libvulkan-dev glslc mesa-vulkan-drivers
   # the code-shape check in the test suite (scripts/check-code-shape.py) and
   # the stress suite (scripts/stress.py)
   python3

@@ -4,6 +4,7 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -26,7 +27,17 @@ void parseSizeOption(const std::string& text, int minSide, const char* example, 
 // command or option is close to what was typed, else "".
 std::string didYouMean(const CLI::App& app, int argc, char** argv);
 
+// --backend and --gpu (gpu_command.cpp): shorthands for --set
+// solver.backend=... and solver.gpu=... on run, render and view.
+struct BackendOptions {
+  std::string backend;  // empty: the scene's
+  int gpu = -1;         // -1: the scene's
+};
+void addBackendOptions(CLI::App& cmd, BackendOptions& options);
+void appendBackendOverrides(const BackendOptions& options, std::vector<std::string>& overrides);
+
 void addRunCommand(CLI::App& app, Action& action);
+void addGpuCommand(CLI::App& app, Action& action);
 void addMeshCommands(CLI::App& app, Action& action);
 void addBenchCommand(CLI::App& app, Action& action);
 void addExportCommand(CLI::App& app, Action& action);

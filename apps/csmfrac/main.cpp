@@ -67,6 +67,7 @@ int main(int argc, char** argv) {
   csmfrac::cli::addMeshCommands(app, action);
   csmfrac::cli::addBenchCommand(app, action);
   csmfrac::cli::addExportCommand(app, action);
+  csmfrac::cli::addGpuCommand(app, action);
 #ifdef CSMFRAC_WITH_RENDER
   csmfrac::cli::addRenderCommand(app, action);
 #endif

@@ -41,6 +41,7 @@ struct RenderArgs {
   std::string camera;
   int frames = 0;
   int threads = 0;
+  BackendOptions backend;
   std::vector<std::string> sets;
   bool pieces = false;
   bool wireframe = false;
@@ -307,14 +308,15 @@ int renderMain(const RenderArgs& args) {
   if (args.from.empty() == args.scene.empty())
     throw Error(ErrorKind::Usage, "render: give a scene to simulate or --from RUN_DIR to draw, not both or neither");
   if (!args.from.empty()) {
-    if (!args.sets.empty() || args.frames > 0 || args.threads > 0)
+    if (!args.sets.empty() || args.frames > 0 || args.threads > 0 || !args.backend.backend.empty() || args.backend.gpu >= 0)
       throw Error(ErrorKind::Usage,
-                  "render --from draws a run as it was written: --set, --frames and --threads do not apply");
+                  "render --from draws a run as it was written: --set, --frames, --threads, --backend and --gpu do not apply");
     return renderRun(args, width, height);
   }
   std::vector<std::string> overrides = args.sets;
   if (args.frames > 0) overrides.push_back("frames=" + std::to_string(args.frames));
   if (args.threads > 0) overrides.push_back("solver.threads=" + std::to_string(args.threads));
+  appendBackendOverrides(args.backend, overrides);
   Scene scene = loadScene(args.scene, overrides);
   const fs::path outDir = args.out.empty() ? fs::path(scene.output.dir) / "render" : fs::path(args.out);
   std::vector<int> available(std::size_t(scene.frames) + 1);
@@ -372,6 +374,7 @@ void addRenderCommand(CLI::App& app, Action& action) {
                   "AZ,EL[,DIST]: degrees about the vertical, degrees above the horizon, distance (default: framed)");
   cmd->add_option("--frames", args->frames, "Number of frames (overrides the scene)")->check(CLI::Range(1, 10000000));
   cmd->add_option("--threads", args->threads, "Worker threads (overrides solver.threads)")->check(CLI::Range(1, 256));
+  addBackendOptions(*cmd, args->backend);
   cmd->add_option("--set", args->sets, "Override a scene value: key.path=value (repeatable)");
   cmd->add_flag("--pieces", args->pieces, "Each piece in its own colour");
   cmd->add_flag("--wireframe", args->wireframe, "Triangle edges over the faces");

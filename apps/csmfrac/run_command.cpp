@@ -17,6 +17,7 @@ struct RunArgs {
   std::string out;
   int frames = 0;
   int threads = 0;
+  BackendOptions backend;
   std::vector<std::string> sets;
   bool quiet = false;
   bool strict = false;
@@ -28,6 +29,7 @@ int runMain(const RunArgs& args) {
   // by the same rules as the scene file.
   if (args.frames > 0) overrides.push_back("frames=" + std::to_string(args.frames));
   if (args.threads > 0) overrides.push_back("solver.threads=" + std::to_string(args.threads));
+  appendBackendOverrides(args.backend, overrides);
   Scene scene = loadScene(args.scene, overrides);
 
   ProgressBar progress(!args.quiet);
@@ -71,6 +73,7 @@ void addRunCommand(CLI::App& app, Action& action) {
   run->add_option("--out,-o", args->out, "Output directory (default: the scene's output.dir)");
   run->add_option("--frames", args->frames, "Number of frames (overrides the scene)")->check(CLI::Range(1, 10000000));
   run->add_option("--threads", args->threads, "Worker threads (overrides solver.threads)")->check(CLI::Range(1, 256));
+  addBackendOptions(*run, args->backend);
   run->add_option("--set", args->sets, "Override a scene value: key.path=value (repeatable)");
   run->add_flag("--quiet,-q", args->quiet, "No progress bar and no summary");
   run->add_flag("--strict", args->strict,

@@ -50,6 +50,7 @@ struct ViewArgs {
   std::string throwAt;  // --throw FRAME:X,Y
   std::string report;
   int threads = 0;
+  BackendOptions backend;
   std::vector<std::string> sets;
   std::vector<std::string> show;  // display toggles to start with
   bool paused = false;
@@ -112,9 +113,11 @@ class Viewer {
     // The scene first: a bad scene fails before a window opens.
     std::vector<std::string> overrides = args.sets;
     if (args.threads > 0) overrides.push_back("solver.threads=" + std::to_string(args.threads));
+    appendBackendOverrides(args.backend, overrides);
+  appendBackendOverrides(args.backend, overrides);
     m_scene = loadScene(args.scene, overrides);
     m_world = std::make_unique<World>(makeSceneWorld(m_scene));
-    for (const std::string& warning : fastImpactWarnings(m_scene, *m_world))
+    for (const std::string& warning : firstStepWarnings(m_scene, *m_world))
       std::fprintf(stderr, "csmfrac: warning: %s\n", oneLine(m_scene.path + ": " + warning).c_str());
 
     glfwSetErrorCallback([](int, const char* message) { g_glfwError = message ? message : ""; });
@@ -645,6 +648,7 @@ void addViewCommand(CLI::App& app, Action& action) {
                   "FRAME:X,Y: at that frame, throw a ball through window pixel (X, Y), as T does with the mouse there");
   cmd->add_option("--report", args->report, "On exit, write a JSON report (counts, the grabbed vertex's motion)");
   cmd->add_option("--threads", args->threads, "Worker threads (overrides solver.threads)")->check(CLI::Range(1, 256));
+  addBackendOptions(*cmd, args->backend);
   cmd->add_option("--set", args->sets, "Override a scene value: key.path=value (repeatable)");
   cmd->add_option("--show", args->show, "Display toggles to start with, comma-separated: " + showNames())->delimiter(',');
   cmd->add_flag("--paused", args->paused, "Start paused (space or the panel plays)");

@@ -63,6 +63,7 @@ struct RunSummary {
   RunHealth health;
   std::vector<FractureEvent> events;
   int substeps = 1;
+  BackendReport backend;  // where the sweeps ran, and the GPU's traffic
   int framesWritten = 0;
   double outputSeconds = 0.0;  // time spent writing files (not in msPerFrame)
 };
@@ -94,6 +95,11 @@ World makeSceneWorld(const Scene& scene, BuildReport* report = nullptr, Triangle
 // the step that would not; empty when none can (docs/contact.md, "Fast
 // impacts"). runScene reports them through RunOptions::onWarning.
 std::vector<std::string> fastImpactWarnings(const Scene& scene, const World& world);
+
+// Everything to warn of before the first step: an "auto" backend that runs
+// on the CPU, and why (World::backendReport), then fastImpactWarnings. What
+// run, render, view and Python's World.from_scene print.
+std::vector<std::string> firstStepWarnings(const Scene& scene, const World& world);
 
 // Builds the mesh and world first, so bad input fails before anything is
 // written, and checks that the output folder can be made and written; an

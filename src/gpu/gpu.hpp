@@ -15,24 +15,14 @@
 #include <vector>
 
 #include "core/mat3.hpp"
+#include "csmfrac/gpu.hpp"
 #include "sim/clusters.hpp"
 #include "sim/sweeps.hpp"
 
 namespace csmfrac::gpu {
 
-// Whether this build has the Vulkan backend.
-bool built();
-
-struct DeviceInfo {
-  std::string name;
-  std::string type;    // "discrete", "integrated", "virtual", "cpu" or "other"
-  std::string driver;  // the driver's name and version, as it reports them
-  uint32_t apiMajor = 0, apiMinor = 0;
-};
-// The Vulkan devices with a compute queue, in the order `--gpu N` counts
-// them. Throws Error(Gpu) when Vulkan itself cannot start (no loader, no
-// driver) or the build has no backend; an empty list means none computes.
-std::vector<DeviceInfo> listDevices();
+// The devices and whether the backend is built: include/csmfrac/gpu.hpp.
+using DeviceInfo = GpuDevice;
 
 // What crossed the bus, counted since the sweeper was made.
 struct Traffic {
@@ -60,7 +50,7 @@ class JacobiSweeper {
   virtual const DeviceInfo& device() const = 0;
 };
 
-// A sweeper on device `index` of listDevices(). Throws Error(Gpu) naming
+// A sweeper on device `index` of listGpuDevices(). Throws Error(Gpu) naming
 // the device count when there is no such device, or why Vulkan failed.
 std::unique_ptr<JacobiSweeper> makeJacobiSweeper(int index);
 

@@ -3,7 +3,7 @@
 #include "csmfrac/error.hpp"
 #include "gpu/gpu.hpp"
 
-namespace csmfrac::gpu {
+namespace csmfrac {
 
 namespace {
 
@@ -16,9 +16,12 @@ namespace {
 
 }  // namespace
 
-bool built() { return false; }
-std::vector<DeviceInfo> listDevices() { notBuilt(); }
+bool gpuBackendBuilt() { return false; }
+std::vector<GpuDevice> listGpuDevices() { notBuilt(); }
+
+namespace gpu {
 std::unique_ptr<JacobiSweeper> makeJacobiSweeper(int) { notBuilt(); }
 void setInitialCapacityForTests(std::size_t) {}
+}  // namespace gpu
 
-}  // namespace csmfrac::gpu
+}  // namespace csmfrac

@@ -91,7 +91,7 @@ DeviceInfo describe(VkPhysicalDevice physical) {
   return d;
 }
 
-std::vector<DeviceInfo> listDevices() {
+std::vector<GpuDevice> listGpuDevices() {
   VulkanInstance vk;
   std::vector<DeviceInfo> out;
   for (VkPhysicalDevice d : vk.computeDevices()) out.push_back(describe(d));
@@ -173,3 +173,14 @@ void VulkanDevice::submitAndWait() {
 }
 
 }  // namespace csmfrac::gpu
+
+namespace csmfrac {
+
+std::vector<GpuDevice> listGpuDevices() {
+  gpu::VulkanInstance vk;
+  std::vector<GpuDevice> out;
+  for (VkPhysicalDevice d : vk.computeDevices()) out.push_back(gpu::describe(d));
+  return out;
+}
+
+}  // namespace csmfrac

@@ -23,7 +23,7 @@ struct VulkanInstance {
   ~VulkanInstance();
   VulkanInstance(const VulkanInstance&) = delete;
   VulkanInstance& operator=(const VulkanInstance&) = delete;
-  // Physical devices with a compute queue, in listDevices()'s order.
+  // Physical devices with a compute queue, in listGpuDevices()'s order.
   std::vector<VkPhysicalDevice> computeDevices() const;
 };
 

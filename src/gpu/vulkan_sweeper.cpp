@@ -21,8 +21,6 @@
 
 namespace csmfrac::gpu {
 
-bool built() { return true; }
-
 namespace {
 
 std::size_t g_initialCapacity = 0;  // setInitialCapacityForTests
@@ -264,3 +262,7 @@ std::unique_ptr<JacobiSweeper> makeJacobiSweeper(int index) { return std::make_u
 void setInitialCapacityForTests(std::size_t bytes) { g_initialCapacity = bytes; }
 
 }  // namespace csmfrac::gpu
+
+namespace csmfrac {
+bool gpuBackendBuilt() { return true; }
+}  // namespace csmfrac

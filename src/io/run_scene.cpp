@@ -236,6 +236,7 @@ void summarizeWorld(const World& world, RunSummary& summary) {
   summary.contactIterations = world.contactIterations();
   summary.substeps = world.settings().solver.substeps;
   summary.stateHash = world.stateHash();
+  summary.backend = world.backendReport();
   summary.restVolumeFinal = totalRestVolume(mesh);
   summary.massFinal = totalMass(mesh);
   for (std::size_t v = 0; v < mesh.vertexCount(); ++v)
@@ -269,7 +270,7 @@ RunSummary runScene(const Scene& scene, const RunOptions& options) {
   summary.massInitial = totalMass(world.mesh());
 
   if (options.onWarning)
-    for (const std::string& warning : fastImpactWarnings(scene, world)) options.onWarning(warning);
+    for (const std::string& warning : firstStepWarnings(scene, world)) options.onWarning(warning);
   RunTimings timings;
   HealthWatch health(world);
   if (options.onWorld) {

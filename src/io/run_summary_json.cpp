@@ -82,6 +82,28 @@ nlohmann::json eventsArray(std::span<const FractureEvent> events, int substeps) 
   return out;
 }
 
+// Where the sweeps ran; on a GPU, what crossed the bus (totals and per
+// step) and how many dispatches and submits a step took (docs/gpu.md).
+nlohmann::json backendJson(const BackendReport& b) {
+  nlohmann::json j = {{"name", b.backend}};
+  if (!b.fallback.empty()) j["fallback"] = b.fallback;
+  if (b.backend == "cpu") return j;
+  const double steps = double(std::max<uint64_t>(1, b.steps));
+  j["device"] = b.device;
+  j["steps"] = b.steps;
+  j["upload_bytes"] = b.uploadBytes;
+  j["download_bytes"] = b.downloadBytes;
+  j["upload_bytes_per_step"] = double(b.uploadBytes) / steps;
+  j["download_bytes_per_step"] = double(b.downloadBytes) / steps;
+  j["cluster_upload_steps"] = b.clusterUploads;
+  j["cluster_upload_bytes"] = b.clusterBytes;
+  j["cluster_full_upload_bytes"] = b.fullClusterBytes;
+  j["dispatches_per_step"] = double(b.dispatches) / steps;
+  j["submits_per_step"] = double(b.submits) / steps;
+  j["buffer_growths"] = b.growths;
+  return j;
+}
+
 }  // namespace
 
 std::string summaryJsonText(const RunSummary& s) {
@@ -130,6 +152,7 @@ std::string summaryJsonText(const RunSummary& s) {
                  {"escaped_vertices", h.escapedVertices},
                  {"unstable_frame", h.unstableFrame},
                  {"unstable", h.unstable}};
+  j["backend"] = backendJson(s.backend);
   j["frames_written"] = s.framesWritten;
   j["output_seconds"] = s.outputSeconds;
   return j.dump(2) + "\n";

@@ -241,4 +241,12 @@ std::vector<std::string> fastImpactWarnings(const Scene& scene, const World& wor
   return warnings;
 }
 
+std::vector<std::string> firstStepWarnings(const Scene& scene, const World& world) {
+  std::vector<std::string> warnings;
+  const std::string fallback = world.backendReport().fallback;
+  if (!fallback.empty()) warnings.push_back(fallback);
+  for (std::string& w : fastImpactWarnings(scene, world)) warnings.push_back(std::move(w));
+  return warnings;
+}
+
 }  // namespace csmfrac

@@ -15,6 +15,7 @@
 
 #include "csmfrac/error.hpp"
 #include "csmfrac/export.hpp"
+#include "csmfrac/gpu.hpp"
 #include "io/io_test_support.hpp"
 #include "render/headless_context.hpp"
 #include "render/image.hpp"
@@ -183,6 +184,44 @@ TEST(AppsCli, RunWarnsOfAStepLongerThanWhatAnImpactHitsIsThick) {
   EXPECT_EQ(r.err.find("can reach"), std::string::npos) << r.err;
 }
 
+// The GPU backend from the command line: the device list, --backend
+// vulkan writing the backend's traffic into summary.json, and "auto"
+// warning once where it runs on the CPU.
+TEST(AppsCli, GpuListAndTheBackendOptions) {
+  fs::path dir = freshDir("gpu");
+  writeText(dir / "bar.json", kBarScene);
+  const std::string bar = (dir / "bar.json").string();
+  CommandResult r = runCli("gpu list", dir);
+  if (!csmfrac::gpuBackendBuilt()) {
+    EXPECT_EQ(r.exitCode, 1);
+    EXPECT_NE(r.err.find("has no Vulkan backend"), std::string::npos) << r.err;
+    return;
+  }
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("0: ", 0), 0u) << r.out;
+  r = runCli("run " + bar + " --out " + (dir / "out").string() + " -q --frames 3 --backend vulkan --gpu 0" +
+                 " --set solver.sweep=jacobi",
+             dir);
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  const nlohmann::json summary = nlohmann::json::parse(slurp(dir / "out" / "summary.json"));
+  EXPECT_EQ(summary["backend"]["name"], "vulkan");
+  EXPECT_EQ(summary["backend"]["steps"], 3);
+  EXPECT_EQ(summary["backend"]["submits_per_step"], 1.0);
+  EXPECT_GT(summary["backend"]["upload_bytes"].get<double>(), 0.0);
+  r = runCli("run " + bar + " --out " + (dir / "out").string() + " -q --frames 1 --backend auto", dir);
+  EXPECT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_EQ(countMatches(r.err, std::regex("csmfrac: warning: [^\\n]*bar.json: solver.backend \"auto\" runs on the "
+                                           "CPU: the GPU runs the \"jacobi\" sweep only so far, not \"gauss_seidel\"")),
+            1)
+      << r.err;
+  r = runCli("run " + bar + " --out " + (dir / "out").string() + " -q --frames 1 --backend vulkan", dir);
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.err.find("solver.backend: \"vulkan\" runs the \"jacobi\" sweep only so far"), std::string::npos)
+      << r.err;
+  r = runCli("run " + bar + " -q --backend metal", dir);
+  EXPECT_EQ(r.exitCode, 2);
+}
+
 TEST(AppsCli, OverridesAndShorthandsApply) {
   fs::path dir = freshDir("overrides");
   writeText(dir / "bar.json", kBarScene);
@@ -245,8 +284,8 @@ TEST(AppsCli, MistypedCommandsAndOptionsGetADidYouMean) {
   fs::path dir = freshDir("did_you_mean");
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"runn scene.json", "unknown command 'runn': did you mean 'run'?"},
-      {"", "a command is required (run, mesh, bench, export, render, view)"},
-      {"foo", "unknown command 'foo' (the commands are run, mesh, bench, export, render, view)"},
+      {"", "a command is required (run, mesh, bench, export, gpu, render, view)"},
+      {"foo", "unknown command 'foo' (the commands are run, mesh, bench, export, gpu, render, view)"},
       {"mesh inf x.node", "unknown command 'mesh inf': did you mean 'mesh info'?"},
       {"mesh", "'mesh' needs a command (info, tetrahedralize)"},
       {"run scene.json --output x", "unknown option '--output': did you mean '--out'?"},
@@ -601,7 +640,7 @@ TEST(AppsCli, RenderFromARunDrawsItsWrittenFrames) {
   EXPECT_EQ(r.exitCode, 2);
   r = runCli("render --from " + run + " --set frames=3", dir);
   EXPECT_EQ(r.exitCode, 2);
-  EXPECT_NE(r.err.find("--set, --frames and --threads do not apply"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--set, --frames, --threads, --backend and --gpu do not apply"), std::string::npos) << r.err;
   r = runCli("render --from " + (dir / "nothing").string(), dir);
   EXPECT_EQ(r.exitCode, 1);
   EXPECT_NE(r.err.find("nothing: not a run folder"), std::string::npos) << r.err;

@@ -1,5 +1,6 @@
 // The layers of docs/architecture.md, checked on the sources:
 //   core <- mesh <- sim, fracture <- world <- io <- render <- apps
+//                   sim <- gpu <- world
 // A folder of src/ may include only its own headers and those of the
 // layers below it; the public headers (include/csmfrac) belong to the
 // layer that implements them. So sim never sees fracture or world, the
@@ -25,7 +26,9 @@ const std::map<std::string, std::set<std::string>> kAllowed = {
     {"mesh", {"core", "mesh"}},
     {"sim", {"core", "mesh", "sim"}},
     {"fracture", {"core", "mesh", "fracture"}},
-    {"world", {"core", "mesh", "sim", "fracture", "world"}},
+    // The GPU backend runs the sim layer's sweeps; the world picks it.
+    {"gpu", {"core", "mesh", "sim", "gpu"}},
+    {"world", {"core", "mesh", "sim", "fracture", "gpu", "world"}},
     // Above world, only its public face: io and render never see the
     // simulation's or the fracture kernels' internals.
     {"io", {"core", "mesh", "world", "io"}},
@@ -39,7 +42,7 @@ const std::map<std::string, std::string> kPublicLayer = {
     {"csmfrac/settings.hpp", "core"}, {"csmfrac/tet_mesh.hpp", "mesh"}, {"csmfrac/generators.hpp", "mesh"},
     {"csmfrac/mesh_io.hpp", "io"},
     {"csmfrac/world.hpp", "world"},   {"csmfrac/scene.hpp", "io"},      {"csmfrac/run.hpp", "io"},
-    {"csmfrac/export.hpp", "io"},     {"csmfrac/csmfrac.hpp", "io"},
+    {"csmfrac/export.hpp", "io"},     {"csmfrac/csmfrac.hpp", "io"},    {"csmfrac/gpu.hpp", "gpu"},
 };
 
 // The layer of an included path, or "" when it is not one of ours.

@@ -46,7 +46,7 @@ double largestDifference(const std::vector<Vec3f>& a, const std::vector<Vec3f>& 
 }
 
 std::unique_ptr<gpu::JacobiSweeper> sweeperOrSkip() {
-  if (!gpu::built()) return nullptr;
+  if (!gpuBackendBuilt()) return nullptr;
   return gpu::makeJacobiSweeper(0);
 }
 
@@ -131,6 +131,9 @@ TEST(GpuSweep, ALocalRebuildUploadsItsTailsAndChangedBlocksOnly) {
   // The tails, the redone gather rows' items (a row of 10 to 30 slots for
   // each of the ~60 vertices whose clusters changed) and a few 256-byte
   // blocks of the flags and row ranges.
+  if (std::getenv("CSMFRAC_TEST_VERBOSE"))
+    std::printf("local rebuild: %llu bytes (tails %llu) of %llu\n", (unsigned long long)bytes,
+                (unsigned long long)appended, (unsigned long long)full);
   EXPECT_GE(bytes, appended);
   EXPECT_LE(bytes, appended + 16384);
   EXPECT_LT(bytes * 5, full);

@@ -31,7 +31,7 @@ double largestDifference(std::span<const Vec3f> a, std::span<const Vec3f> b) {
 }
 
 #define SKIP_WITHOUT_VULKAN() \
-  if (!gpu::built()) GTEST_SKIP() << "this build has no Vulkan backend"
+  if (!gpuBackendBuilt()) GTEST_SKIP() << "this build has no Vulkan backend"
 
 TEST(GpuWorld, CubePullAgreesWithTheCpuOver100FramesAndItsFirstCut) {
   SKIP_WITHOUT_VULKAN();
@@ -95,7 +95,7 @@ TEST(GpuWorld, BackendErrorsNameTheKey) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("there is no CUDA backend"), std::string::npos) << e.what();
   }
-  if (!gpu::built()) return;
+  if (!gpuBackendBuilt()) return;
   try {
     cubePull("vulkan", {"solver.gpu=9"});
     FAIL() << "no error";

@@ -473,9 +473,14 @@ TEST(SceneErrors, WrongTypesNamePathAndType) {
                    "\"gs\" is not one of \"gauss_seidel\", \"jacobi\" or \"gauss_seidel_colored\"");
   expectSceneError(withMesh(R"("solver": {"sweep": 0})"), "solver.sweep", "expected a string, got 0");
   expectSceneError(withMesh(R"("solver": {"backend": "cuda"})"), "solver.backend",
-                   "the CUDA backend is not built yet");
+                   "there is no CUDA backend; the GPU backend is \"vulkan\"");
   expectSceneError(withMesh(R"("solver": {"backend": "gpu"})"), "solver.backend",
-                   "\"gpu\" is not a known backend");
+                   "\"gpu\" is not one of \"cpu\", \"vulkan\" or \"auto\"");
+  expectSceneError(withMesh(R"("solver": {"backend": "vulkan"})"), "solver.backend",
+                   "\"vulkan\" runs the \"jacobi\" sweep only so far");
+  expectSceneError(withMesh(R"("solver": {"backend": "vulkan", "sweep": "jacobi"}, "material": {"youngs_modulus": 1e6})"),
+                   "solver.backend", "\"vulkan\" runs the rigid model only so far");
+  expectSceneError(withMesh(R"("solver": {"gpu": -1})"), "solver.gpu", "out of range");
   expectSceneError(withMesh(R"("solver": {"thread": 4})"), "unknown key \"solver.thread\"", "threads");
   expectSceneError(withMesh(R"("fracture": {"enabled": 1})"), "fracture.enabled", "expected true or false, got 1");
   expectSceneError(withMesh(R"("fracture": {"run": "yes"})"), "fracture.run", "expected true or false, got \"yes\"");
