@@ -155,23 +155,17 @@ bool ComputeResources::reserve(Binding b, VkDeviceSize bytes) {
   return true;
 }
 
-void* ComputeResources::staging(VkDeviceSize bytes) {
-  if (!m_staging.buffer || m_staging.capacity < bytes) {
-    const VkDeviceSize size = grown(m_staging.capacity, bytes, minimumBytes, true);
-    release(m_staging);
-    allocate(m_staging, size, true);
+void* ComputeResources::hostBuffer(DeviceBuffer& buffer, VkDeviceSize bytes) {
+  if (!buffer.buffer || buffer.capacity < bytes) {
+    const VkDeviceSize size = grown(buffer.capacity, bytes, minimumBytes, true);
+    release(buffer);
+    allocate(buffer, size, true);
   }
-  return m_staging.mapped;
+  return buffer.mapped;
 }
 
-void* ComputeResources::readback(VkDeviceSize bytes) {
-  if (!m_readback.buffer || m_readback.capacity < bytes) {
-    const VkDeviceSize size = grown(m_readback.capacity, bytes, minimumBytes, true);
-    release(m_readback);
-    allocate(m_readback, size, true);
-  }
-  return m_readback.mapped;
-}
+void* ComputeResources::staging(VkDeviceSize bytes) { return hostBuffer(m_staging, bytes); }
+void* ComputeResources::readback(VkDeviceSize bytes) { return hostBuffer(m_readback, bytes); }
 
 void ComputeResources::writeDescriptors() {
   std::array<VkDescriptorBufferInfo, kBindingCount> infos{};

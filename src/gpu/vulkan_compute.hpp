@@ -59,6 +59,7 @@ class ComputeResources {
  private:
   void allocate(DeviceBuffer& buffer, VkDeviceSize bytes, bool host);
   void release(DeviceBuffer& buffer);
+  void* hostBuffer(DeviceBuffer& buffer, VkDeviceSize bytes);  // host-visible, mapped, at least `bytes`
   void writeDescriptors();
   VulkanDevice& m_device;
   std::array<DeviceBuffer, kBindingCount> m_storage{};

@@ -12,29 +12,14 @@
 
 #include "sim/shape_match.hpp"
 #include "sim/sweeps.hpp"
+#include "sim/sweep_problem.hpp"
 #include "test_meshes.hpp"
 
 namespace csmfrac {
 namespace {
 
-struct Problem {
-  TetMesh mesh;
-  std::vector<Vec3f> p;  // a twisted, stretched and shaken box
-  std::vector<uint8_t> pinned;
-};
-
-Problem makeProblem() {
-  Problem pr{test::gridBox({0, 0, 0}, {2.0, 1.0, 1.0}, 8, 4, 4), {}, {}};
-  std::mt19937 rng(77);
-  std::normal_distribution<float> noise(0.0f, 0.02f);
-  for (const Vec3f& x : pr.mesh.restPos) {
-    const float a = 0.3f * x.x;  // twist about x, growing along the bar
-    pr.p.push_back(Vec3f{1.2f * x.x, std::cos(a) * x.y - std::sin(a) * x.z, std::sin(a) * x.y + std::cos(a) * x.z} +
-                   Vec3f{noise(rng), noise(rng), noise(rng)});
-    pr.pinned.push_back(x.x < 0.01f ? 1 : 0);
-  }
-  return pr;
-}
+using Problem = test::SweepProblem;
+Problem makeProblem() { return test::makeSweepProblem(); }
 
 SweepParams paramsFor(int threads) {
   SweepParams params;
