@@ -114,7 +114,6 @@ class Viewer {
     std::vector<std::string> overrides = args.sets;
     if (args.threads > 0) overrides.push_back("solver.threads=" + std::to_string(args.threads));
     appendBackendOverrides(args.backend, overrides);
-  appendBackendOverrides(args.backend, overrides);
     m_scene = loadScene(args.scene, overrides);
     m_world = std::make_unique<World>(makeSceneWorld(m_scene));
     for (const std::string& warning : firstStepWarnings(m_scene, *m_world))

@@ -1,6 +1,7 @@
 #include "gpu/vulkan_compute.hpp"
 
 #include <algorithm>
+#include <utility>
 
 #include "csmfrac/error.hpp"
 
@@ -38,7 +39,16 @@ void barrier(VkCommandBuffer cb, VkPipelineStageFlags from, VkAccessFlags fromAc
 }
 
 ComputeResources::ComputeResources(VulkanDevice& device) : m_device(device) {
-  VkDevice d = device.device();
+  try {
+    build();
+  } catch (...) {
+    destroy();
+    throw;
+  }
+}
+
+void ComputeResources::build() {
+  VkDevice d = m_device.device();
   std::array<VkDescriptorSetLayoutBinding, kBindingCount> bindings{};
   for (uint32_t i = 0; i < kBindingCount; ++i)
     bindings[i] = {i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};
@@ -83,19 +93,21 @@ ComputeResources::ComputeResources(VulkanDevice& device) : m_device(device) {
   }
 }
 
-ComputeResources::~ComputeResources() {
+ComputeResources::~ComputeResources() { destroy(); }
+
+void ComputeResources::destroy() {
   VkDevice d = m_device.device();
   vkDeviceWaitIdle(d);
   for (DeviceBuffer& b : m_storage) release(b);
   release(m_staging);
   release(m_readback);
-  for (VkPipeline p : m_pipelines)
-    if (p) vkDestroyPipeline(d, p, nullptr);
-  for (VkShaderModule m : m_modules)
-    if (m) vkDestroyShaderModule(d, m, nullptr);
-  if (m_pool) vkDestroyDescriptorPool(d, m_pool, nullptr);
-  if (m_layout) vkDestroyPipelineLayout(d, m_layout, nullptr);
-  if (m_setLayout) vkDestroyDescriptorSetLayout(d, m_setLayout, nullptr);
+  for (VkPipeline& p : m_pipelines)
+    if (p) vkDestroyPipeline(d, std::exchange(p, VK_NULL_HANDLE), nullptr);
+  for (VkShaderModule& m : m_modules)
+    if (m) vkDestroyShaderModule(d, std::exchange(m, VK_NULL_HANDLE), nullptr);
+  if (m_pool) vkDestroyDescriptorPool(d, std::exchange(m_pool, VK_NULL_HANDLE), nullptr);
+  if (m_layout) vkDestroyPipelineLayout(d, std::exchange(m_layout, VK_NULL_HANDLE), nullptr);
+  if (m_setLayout) vkDestroyDescriptorSetLayout(d, std::exchange(m_setLayout, VK_NULL_HANDLE), nullptr);
 }
 
 void ComputeResources::allocate(DeviceBuffer& b, VkDeviceSize bytes, bool host) {
@@ -147,6 +159,10 @@ VkDeviceSize grown(VkDeviceSize capacity, VkDeviceSize bytes, VkDeviceSize minim
 bool ComputeResources::reserve(Binding b, VkDeviceSize bytes) {
   DeviceBuffer& buffer = m_storage[b];
   if (buffer.buffer && buffer.capacity >= bytes) return false;
+  if (bytes > m_device.limits().maxStorageBufferRange)
+    throw Error(ErrorKind::Gpu, "GPU backend: the mesh needs a buffer of " + std::to_string(bytes) +
+                                    " bytes, more than this GPU's maxStorageBufferRange (" +
+                                    std::to_string(m_device.limits().maxStorageBufferRange) + ")");
   if (buffer.buffer) ++growths;
   const VkDeviceSize size = grown(buffer.capacity, bytes, minimumBytes, headroom);
   release(buffer);
@@ -190,7 +206,12 @@ void ComputeResources::dispatch(VkCommandBuffer cb, int pipeline, const PushCons
   vkCmdBindDescriptorSets(cb, VK_PIPELINE_BIND_POINT_COMPUTE, m_layout, 0, 1, &m_set, 0, nullptr);
   vkCmdPushConstants(cb, m_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(PushConstants), &push);
   constexpr uint32_t kGroup = 64;  // local_size_x of both shaders
-  vkCmdDispatch(cb, (items + kGroup - 1) / kGroup, 1, 1);
+  const uint32_t groups = (items + kGroup - 1) / kGroup;
+  if (groups > m_device.limits().maxComputeWorkGroupCount[0])
+    throw Error(ErrorKind::Gpu, "GPU backend: " + std::to_string(items) + " clusters or vertices need " +
+                                    std::to_string(groups) + " work groups, more than this GPU dispatches (" +
+                                    std::to_string(m_device.limits().maxComputeWorkGroupCount[0]) + ")");
+  vkCmdDispatch(cb, groups, 1, 1);
 }
 
 }  // namespace csmfrac::gpu

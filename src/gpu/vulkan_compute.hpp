@@ -57,6 +57,8 @@ class ComputeResources {
   void dispatch(VkCommandBuffer cb, int pipeline, const PushConstants& push, uint32_t items);
 
  private:
+  void build();
+  void destroy();
   void allocate(DeviceBuffer& buffer, VkDeviceSize bytes, bool host);
   void release(DeviceBuffer& buffer);
   void* hostBuffer(DeviceBuffer& buffer, VkDeviceSize bytes);  // host-visible, mapped, at least `bytes`

@@ -70,7 +70,9 @@ std::vector<VkPhysicalDevice> VulkanInstance::computeDevices() const {
   uint32_t count = 0;
   check(vkEnumeratePhysicalDevices(instance, &count, nullptr), "listing devices");
   std::vector<VkPhysicalDevice> all(count);
-  check(vkEnumeratePhysicalDevices(instance, &count, all.data()), "listing devices");
+  const VkResult listed = vkEnumeratePhysicalDevices(instance, &count, all.data());
+  if (listed != VK_INCOMPLETE) check(listed, "listing devices");
+  all.resize(count);
   std::vector<VkPhysicalDevice> out;
   for (VkPhysicalDevice d : all)
     if (computeFamily(d) != std::numeric_limits<uint32_t>::max()) out.push_back(d);
@@ -91,14 +93,16 @@ DeviceInfo describe(VkPhysicalDevice physical) {
   return d;
 }
 
-std::vector<GpuDevice> listGpuDevices() {
-  VulkanInstance vk;
-  std::vector<DeviceInfo> out;
-  for (VkPhysicalDevice d : vk.computeDevices()) out.push_back(describe(d));
-  return out;
+VulkanDevice::VulkanDevice(int index) {
+  try {
+    open(index);
+  } catch (...) {
+    destroy();
+    throw;
+  }
 }
 
-VulkanDevice::VulkanDevice(int index) {
+void VulkanDevice::open(int index) {
   const std::vector<VkPhysicalDevice> devices = m_instance.computeDevices();
   if (devices.empty()) throw Error(ErrorKind::Gpu, "GPU backend: Vulkan found no device that computes");
   if (index < 0 || std::size_t(index) >= devices.size())
@@ -106,6 +110,12 @@ VulkanDevice::VulkanDevice(int index) {
                                     std::to_string(devices.size()) + ", numbered from 0; see csmfrac gpu list)");
   m_physical = devices[std::size_t(index)];
   m_info = describe(m_physical);
+  if (m_info.apiMajor == 1 && m_info.apiMinor < 1)
+    throw Error(ErrorKind::Gpu, "GPU backend: GPU " + std::to_string(index) + " (" + m_info.name +
+                                    ") has Vulkan 1.0; the shaders need 1.1");
+  VkPhysicalDeviceProperties props;
+  vkGetPhysicalDeviceProperties(m_physical, &props);
+  m_limits = props.limits;
   vkGetPhysicalDeviceMemoryProperties(m_physical, &m_memory);
   const uint32_t family = computeFamily(m_physical);
   const float priority = 1.0f;
@@ -136,12 +146,15 @@ VulkanDevice::VulkanDevice(int index) {
   check(vkCreateFence(m_device, &fence, nullptr, &m_fence), "vkCreateFence");
 }
 
-VulkanDevice::~VulkanDevice() {
+VulkanDevice::~VulkanDevice() { destroy(); }
+
+void VulkanDevice::destroy() {
   if (!m_device) return;
   vkDeviceWaitIdle(m_device);
   if (m_fence) vkDestroyFence(m_device, m_fence, nullptr);
   if (m_pool) vkDestroyCommandPool(m_device, m_pool, nullptr);
   vkDestroyDevice(m_device, nullptr);
+  m_device = VK_NULL_HANDLE;
 }
 
 uint32_t VulkanDevice::memoryType(uint32_t typeBits, VkMemoryPropertyFlags wanted,

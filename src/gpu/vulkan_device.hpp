@@ -38,6 +38,7 @@ class VulkanDevice {
 
   VkDevice device() const { return m_device; }
   const DeviceInfo& info() const { return m_info; }
+  const VkPhysicalDeviceLimits& limits() const { return m_limits; }
   // A memory type with all of `wanted`, else one with `fallback`.
   uint32_t memoryType(uint32_t typeBits, VkMemoryPropertyFlags wanted, VkMemoryPropertyFlags fallback) const;
   // Starts recording the one command buffer (waits for the last submit first).
@@ -46,7 +47,10 @@ class VulkanDevice {
   void submitAndWait();
 
  private:
+  void open(int index);
+  void destroy();
   VulkanInstance m_instance;
+  VkPhysicalDeviceLimits m_limits{};
   VkPhysicalDevice m_physical = VK_NULL_HANDLE;
   VkPhysicalDeviceMemoryProperties m_memory{};
   DeviceInfo m_info;

@@ -63,7 +63,7 @@ class VulkanJacobiSweeper final : public JacobiSweeper {
   void planUploads(const ClusterSet& cs, const std::vector<Vec3f>& p, const std::vector<uint8_t>& pinned, bool topo);
   void appendTail(uint32_t b, const void* data, uint64_t bytes);
   void record(const ClusterSet& cs, std::size_t nv, const SweepParams& params, int resultSlot);
-  void readBack(ClusterSet& cs, std::vector<Vec3f>& p, bool analyze, int resultSlot);
+  void readBack(ClusterSet& cs, std::vector<Vec3f>& p, bool fitted, bool analyze);
 
   VulkanDevice m_device;
   ComputeResources m_compute;
@@ -197,8 +197,7 @@ void VulkanJacobiSweeper::record(const ClusterSet& cs, std::size_t nv, const Swe
   m_traffic.downloadBytes += posBytes + rotBytes + analysisBytes;
 }
 
-void VulkanJacobiSweeper::readBack(ClusterSet& cs, std::vector<Vec3f>& p, bool analyze, int resultSlot) {
-  (void)resultSlot;
+void VulkanJacobiSweeper::readBack(ClusterSet& cs, std::vector<Vec3f>& p, bool fitted, bool analyze) {
   const uint8_t* data = static_cast<const uint8_t*>(m_compute.readback(0));
   const std::size_t nc = cs.size();
   std::memcpy(p.data(), data, p.size() * sizeof(Vec3f));
@@ -208,8 +207,9 @@ void VulkanJacobiSweeper::readBack(ClusterSet& cs, std::vector<Vec3f>& p, bool a
   data += nc * sizeof(RestQuat);
   // Every valid cluster was fitted, so every one is warm now (fit.comp set
   // the GPU's flags alike).
-  for (std::size_t c = 0; c < nc; ++c)
-    if (cs.valid[c]) cs.rotationWarm[c] = m_shadow[kWarm][c] = 1;
+  if (fitted)
+    for (std::size_t c = 0; c < nc; ++c)
+      if (cs.valid[c]) cs.rotationWarm[c] = m_shadow[kWarm][c] = 1;
   if (!analyze) return;
   const float* a = reinterpret_cast<const float*>(data);
   for (std::size_t c = 0; c < nc; ++c, a += 13) {
@@ -252,8 +252,17 @@ void VulkanJacobiSweeper::sweep(ClusterSet& cs, std::vector<Vec3f>& p, const std
   chebyshevOmegas(params.chebyshevRho, params.iterations, m_omega);
   const int ring = params.chebyshevRho > 0.0f ? 3 : 2;
   const int resultSlot = std::max(0, params.iterations) % ring;
-  record(cs, nv, params, resultSlot);
-  readBack(cs, p, params.analyze, resultSlot);
+  try {
+    record(cs, nv, params, resultSlot);
+  } catch (...) {
+    // What the GPU holds is unknown now: a later step uploads it all again.
+    for (uint32_t b = 0; b < kBindingCount; ++b) forget(b);
+    m_key = TopologyKey{};
+    m_rows.clear();
+    m_items.clear();
+    throw;
+  }
+  readBack(cs, p, params.analyze || params.iterations > 0, params.analyze);
 }
 
 }  // namespace

@@ -26,7 +26,8 @@ void main() {
   }
   vec3 center = r + sum * invTotalWeight[c];
   vec4 rot;
-  bool warm = byteOf(warmBytes[c >> 2], c) != 0u;
+  // An atomic read: neighbours set their bytes of the same word.
+  bool warm = byteOf(atomicOr(warmBytes[c >> 2], 0u), c) != 0u;
   if (warm) {
     rot = vec4(rotations[4u * c + 1u], rotations[4u * c + 2u], rotations[4u * c + 3u], rotations[4u * c]);
     rot = extractRotation(apq, rot, pc.warmIterations);
