@@ -1,7 +1,8 @@
 // `csmfrac bench [SCENE...]`: runs the thesis experiments with both sweeps,
 // writes nothing but the optional JSON report, and prints ms/frame per stage
 // and the runs beside the thesis's own figures (DESIGN.md §6); the tables
-// themselves are in bench_table.hpp.
+// themselves are in bench_table.hpp. With --backend vulkan the scenes run
+// on the GPU, and the GPU's micro-benchmarks follow (bench_gpu.cpp).
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -11,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "bench_gpu.hpp"
 #include "bench_table.hpp"
 #include "commands.hpp"
 #include "csmfrac/error.hpp"
@@ -28,7 +30,22 @@ struct BenchArgs {
   int threads = 0;  // threads of the parallel sweeps; 0: every hardware thread
   int frames = 0;
   std::vector<std::string> sets;
+  std::string backend = "cpu";  // "vulkan": the scenes on the GPU, and the GPU micro-benchmarks
+  int gpu = 0;
+  bool microOnly = false;
+  GpuMicroArgs micro;
 };
+
+// The sweeps to run: the ones asked for, or the defaults of the backend.
+std::vector<std::string> sweepsOf(const BenchArgs& args, bool sweepsGiven) {
+  if (args.backend != "vulkan") return args.sweeps;
+  if (!sweepsGiven) return {"jacobi", "gauss_seidel_colored"};
+  for (const std::string& sweep : args.sweeps)
+    if (sweep == "gauss_seidel")
+      throw Error(ErrorKind::Usage, "--sweeps: \"gauss_seidel\" (the sequential sweep) runs on the CPU only; with "
+                                    "--backend vulkan run \"jacobi\" or \"gauss_seidel_colored\"");
+  return args.sweeps;
+}
 
 // The thesis's figures (ms/frame) for the scenes that reproduce its
 // experiments; the GPU hybrid is its headline, the CPU-only run beside it.
@@ -112,10 +129,14 @@ void printTables(const std::vector<BenchRun>& runs) {
   for (const std::string& line : sources) std::printf("%s\n", line.c_str());
 }
 
-int benchMain(const BenchArgs& args) {
-  const std::vector<std::string> scenes = args.scenes.empty() ? defaultScenes() : args.scenes;
+int benchMain(const BenchArgs& args, bool sweepsGiven) {
+  const std::vector<std::string> scenes =
+      args.microOnly ? std::vector<std::string>{} : args.scenes.empty() ? defaultScenes() : args.scenes;
   const int parallelThreads = args.threads > 0 ? args.threads : int(std::max(1u, std::thread::hardware_concurrency()));
-  for (const std::string& sweep : args.sweeps)
+  if (args.microOnly && args.backend != "vulkan")
+    throw Error(ErrorKind::Usage, "--micro-only: the micro-benchmarks are the GPU's; add --backend vulkan");
+  const std::vector<std::string> sweeps = sweepsOf(args, sweepsGiven);
+  for (const std::string& sweep : sweeps)
     if (sweep != "gauss_seidel" && sweep != "jacobi" && sweep != "gauss_seidel_colored")
       throw Error(ErrorKind::Usage, "--sweeps: \"" + sweep +
                                         "\" is not one of \"gauss_seidel\", \"jacobi\" or \"gauss_seidel_colored\"");
@@ -128,9 +149,11 @@ int benchMain(const BenchArgs& args) {
   };
   std::vector<Job> jobs;
   for (const std::string& path : scenes) {
-    for (const std::string& sweep : args.sweeps) {
+    for (const std::string& sweep : sweeps) {
       const int threads = sweep == "gauss_seidel" ? 1 : parallelThreads;
       std::vector<std::string> overrides = args.sets;
+      overrides.push_back("solver.backend=" + args.backend);
+      if (args.backend == "vulkan") overrides.push_back("solver.gpu=" + std::to_string(args.gpu));
       overrides.push_back("solver.sweep=" + sweep);
       overrides.push_back("solver.threads=" + std::to_string(threads));
       if (args.frames > 0) overrides.push_back("frames=" + std::to_string(args.frames));
@@ -161,6 +184,12 @@ int benchMain(const BenchArgs& args) {
     report.push_back(reportEntryOf(job.scene.name, job.sweep, job.threads, s, t));
   }
   printTables(runs);
+  if (args.backend == "vulkan") {
+    GpuMicroArgs micro = args.micro;
+    micro.device = args.gpu;
+    micro.cpuThreads = parallelThreads;
+    runGpuMicroBenchmarks(micro, report);
+  }
   if (!args.json.empty()) {
     writeFileAtomic(args.json, report.dump(2) + "\n");
     std::printf("csmfrac bench: report written to %s\n", oneLine(args.json).c_str());
@@ -182,7 +211,24 @@ void addBenchCommand(CLI::App& app, Action& action) {
       ->check(CLI::Range(1, 256));
   bench->add_option("--frames", args->frames, "Frames per run (overrides the scenes)")->check(CLI::Range(1, 10000000));
   bench->add_option("--set", args->sets, "Override a scene value in every run: key.path=value (repeatable)");
-  bench->callback([args, &action] { action = [args] { return benchMain(*args); }; });
+  bench->add_option("--backend", args->backend,
+                    "Where the sweeps run: cpu, or vulkan (the scenes with jacobi and gauss_seidel_colored on the GPU, "
+                    "then the GPU micro-benchmarks)")
+      ->check(CLI::IsMember({"cpu", "vulkan"}));
+  bench->add_option("--gpu", args->gpu, "The GPU of --backend vulkan (see csmfrac gpu list; default 0)")
+      ->check(CLI::Range(0, 63));
+  bench->add_flag("--micro-only", args->microOnly, "With --backend vulkan: the micro-benchmarks only, no scenes");
+  bench->add_option("--grids", args->micro.gridTets,
+                    "With --backend vulkan: the grids' sizes in tets (default 10000,100000,1000000)")
+      ->delimiter(',')
+      ->check(CLI::Range(6L, 3000000L));
+  bench->add_option("--repeats", args->micro.repeats, "With --backend vulkan: timed steps per micro-benchmark (default 5)")
+      ->check(CLI::Range(1, 1000));
+  CLI::Option* sweeps = bench->get_option("--sweeps");
+  bench->callback([args, sweeps, &action] {
+    const bool given = sweeps->count() > 0;
+    action = [args, given] { return benchMain(*args, given); };
+  });
 }
 
 }  // namespace csmfrac::cli

@@ -142,7 +142,9 @@ struct PieceInfo {
 struct BackendReport {
   std::string backend = "cpu";  // "cpu" or "vulkan"
   std::string device;           // the GPU (vulkan)
-  std::string fallback;         // solver.backend "auto" that runs on the CPU: why
+  // Why the sweeps run on the CPU: "auto" found no GPU or settings it runs,
+  // or a GPU world's live settings are ones the GPU does not run.
+  std::string fallback;
   uint64_t steps = 0;           // steps the GPU swept
   uint64_t uploadBytes = 0, downloadBytes = 0;
   uint64_t clusterBytes = 0;      // uploads of cluster data (after cuts), part of uploadBytes

@@ -1,6 +1,6 @@
 // The GPU backend (solver.backend "vulkan", docs/gpu.md): the thesis's
-// hybrid of chapter 6 on Vulkan compute. The Jacobi sweep's iterations and
-// the stretch analysis run on the GPU; handles, integration, contact and
+// hybrid of chapter 6 on Vulkan compute. The iterations of the Jacobi and
+// the coloured Gauss-Seidel sweeps and the stretch analysis run on the GPU; handles, integration, contact and
 // fracture stay on the CPU. Buffers are sized ahead and grow
 // geometrically; clusters die by their valid flag, and after a cut only
 // what it appended or changed is uploaded.
@@ -37,22 +37,36 @@ struct Traffic {
   uint64_t growths = 0;         // buffer reallocations past the preallocation
 };
 
-// The Jacobi sweep of src/sim/sweep_jacobi.cpp (rigid goals, plain or
-// Chebyshev-accelerated) on one GPU: the same arguments, the same result
-// within float rounding (the GPU's sqrt, sin, cos and acos, and its
-// contractions, round differently), and bit-identical from run to run.
-class JacobiSweeper {
+// The sweeps of src/sim/sweep_jacobi.cpp (rigid goals, plain or
+// Chebyshev-accelerated) and src/sim/sweep_colored.cpp (rigid goals) on one
+// GPU: the same arguments, the same result within float rounding (the GPU's
+// sqrt, sin, cos and acos, and its contractions, round differently), and
+// bit-identical from run to run.
+class Sweeper {
  public:
-  virtual ~JacobiSweeper() = default;
-  virtual void sweep(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_t>& pinned,
-                     const SweepParams& params) = 0;
+  virtual ~Sweeper() = default;
+  virtual void sweepJacobi(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_t>& pinned,
+                           const SweepParams& params) = 0;
+  // `coloring` must be up to date with cs (updateColoring): one dispatch
+  // per colour and iteration, the clusters of no colour in one more.
+  virtual void sweepColored(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_t>& pinned,
+                            const SweepParams& params, const ClusterColoring& coloring) = 0;
   virtual const Traffic& traffic() const = 0;
   virtual const DeviceInfo& device() const = 0;
 };
 
 // A sweeper on device `index` of listGpuDevices(). Throws Error(Gpu) naming
 // the device count when there is no such device, or why Vulkan failed.
-std::unique_ptr<JacobiSweeper> makeJacobiSweeper(int index);
+std::unique_ptr<Sweeper> makeSweeper(int index);
+
+// Test hook for the error paths (tests/gpu/, docs/gpu.md): makes the
+// `at`-th Vulkan submit from now on (DeviceLost) or the `at`-th device
+// memory allocation (OutOfMemory) fail as a driver reports it, before the
+// call is made; one fault, then none. The environment variable
+// CSMFRAC_GPU_FAULT=device_lost[@N] or out_of_memory[@N], read when the
+// first sweeper is made, does the same for the command-line tool.
+enum class Fault { None, DeviceLost, OutOfMemory };
+void injectFaultForTests(Fault fault, uint64_t at = 1);
 
 // Test hook: sweepers made from now on make their buffers at least `bytes`
 // and without headroom, so that they regrow whenever the set grows (0: the

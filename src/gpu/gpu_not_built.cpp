@@ -18,10 +18,12 @@ namespace {
 
 bool gpuBackendBuilt() { return false; }
 std::vector<GpuDevice> listGpuDevices() { notBuilt(); }
+GpuBench benchGpuSweeps(const TetMesh&, const GpuBenchOptions&) { notBuilt(); }
 
 namespace gpu {
-std::unique_ptr<JacobiSweeper> makeJacobiSweeper(int) { notBuilt(); }
+std::unique_ptr<Sweeper> makeSweeper(int) { notBuilt(); }
 void setInitialCapacityForTests(std::size_t) {}
+void injectFaultForTests(Fault, uint64_t) {}
 }  // namespace gpu
 
 }  // namespace csmfrac

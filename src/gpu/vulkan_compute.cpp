@@ -16,6 +16,9 @@ const uint32_t kFitSpirv[] =
 const uint32_t kGatherSpirv[] =
 #include "gather.spv.inc"
     ;
+const uint32_t kColoredSpirv[] =
+#include "colored.spv.inc"
+    ;
 
 VkShaderModule makeModule(VkDevice device, const uint32_t* code, std::size_t bytes) {
   VkShaderModuleCreateInfo info{};
@@ -78,9 +81,10 @@ void ComputeResources::build() {
   alloc.descriptorSetCount = 1;
   alloc.pSetLayouts = &m_setLayout;
   check(vkAllocateDescriptorSets(d, &alloc, &m_set), "vkAllocateDescriptorSets");
-  m_modules[0] = makeModule(d, kFitSpirv, sizeof(kFitSpirv));
-  m_modules[1] = makeModule(d, kGatherSpirv, sizeof(kGatherSpirv));
-  for (int i = 0; i < 2; ++i) {
+  m_modules[kFitPipeline] = makeModule(d, kFitSpirv, sizeof(kFitSpirv));
+  m_modules[kGatherPipeline] = makeModule(d, kGatherSpirv, sizeof(kGatherSpirv));
+  m_modules[kColoredPipeline] = makeModule(d, kColoredSpirv, sizeof(kColoredSpirv));
+  for (int i = 0; i < kPipelineCount; ++i) {
     VkComputePipelineCreateInfo info{};
     info.sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO;
     info.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
@@ -129,8 +133,9 @@ void ComputeResources::allocate(DeviceBuffer& b, VkDeviceSize bytes, bool host) 
   alloc.memoryTypeIndex = host ? m_device.memoryType(req.memoryTypeBits, hostFlags | VK_MEMORY_PROPERTY_HOST_CACHED_BIT,
                                                      hostFlags)
                                : m_device.memoryType(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, 0);
-  check(vkAllocateMemory(d, &alloc, nullptr, &b.memory),
-        ("allocating " + std::to_string(bytes) + " bytes of GPU memory (vkAllocateMemory)").c_str());
+  const std::string what = "allocating " + std::to_string(bytes) + " bytes of GPU memory (vkAllocateMemory)";
+  if (!host && faultDue(Fault::OutOfMemory)) check(VK_ERROR_OUT_OF_DEVICE_MEMORY, what.c_str());
+  check(vkAllocateMemory(d, &alloc, nullptr, &b.memory), what.c_str());
   check(vkBindBufferMemory(d, b.buffer, b.memory, 0), "vkBindBufferMemory");
   if (host) check(vkMapMemory(d, b.memory, 0, VK_WHOLE_SIZE, 0, &b.mapped), "vkMapMemory");
   b.capacity = bytes;
@@ -200,12 +205,12 @@ void ComputeResources::writeDescriptors() {
   m_descriptorsStale = false;
 }
 
-void ComputeResources::dispatch(VkCommandBuffer cb, int pipeline, const PushConstants& push, uint32_t items) {
+void ComputeResources::dispatch(VkCommandBuffer cb, Pipeline pipeline, const PushConstants& push, uint32_t items) {
   if (m_descriptorsStale) writeDescriptors();
   vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_COMPUTE, m_pipelines[std::size_t(pipeline)]);
   vkCmdBindDescriptorSets(cb, VK_PIPELINE_BIND_POINT_COMPUTE, m_layout, 0, 1, &m_set, 0, nullptr);
   vkCmdPushConstants(cb, m_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(PushConstants), &push);
-  constexpr uint32_t kGroup = 64;  // local_size_x of both shaders
+  constexpr uint32_t kGroup = 64;  // local_size_x of every shader
   const uint32_t groups = (items + kGroup - 1) / kGroup;
   if (groups > m_device.limits().maxComputeWorkGroupCount[0])
     throw Error(ErrorKind::Gpu, "GPU backend: " + std::to_string(items) + " clusters or vertices need " +

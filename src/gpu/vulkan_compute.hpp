@@ -1,7 +1,7 @@
 // The GPU side of the Jacobi sweep: its storage buffers (one per binding of
 // shaders/shape_match.glsl), the host-visible staging and readback buffers,
-// and the two compute pipelines (fit.comp, gather.comp) with their one
-// descriptor set.
+// and the compute pipelines (fit.comp, gather.comp, colored.comp) with their
+// one descriptor set.
 #pragma once
 
 #include <array>
@@ -14,7 +14,7 @@ namespace csmfrac::gpu {
 
 enum Binding : uint32_t {
   kPositions, kPinned, kOffsets, kMemberVertex, kMemberWeight, kMemberRest, kInvTotalWeight, kInvAqq,
-  kRotations, kValid, kWarm, kGoals, kRows, kSlotItems, kAnalysis, kBindingCount
+  kRotations, kValid, kWarm, kGoals, kRows, kSlotItems, kAnalysis, kGroupClusters, kBindingCount
 };
 
 // The shaders' push constants (shape_match.glsl, Push), field for field.
@@ -23,7 +23,11 @@ struct PushConstants {
   float omega = 1.0f;
   uint32_t analyze = 0;
   int32_t warmIterations = 0, coldIterations = 0;
+  uint32_t groupFirst = 0, groupCount = 0, serial = 0;
 };
+
+// The compute pipelines, in ComputeResources' order.
+enum Pipeline : int { kFitPipeline, kGatherPipeline, kColoredPipeline, kPipelineCount };
 
 struct DeviceBuffer {
   VkBuffer buffer = VK_NULL_HANDLE;
@@ -52,9 +56,9 @@ class ComputeResources {
   bool headroom = true;  // false: made exactly as large as asked (tests of growth)
   uint64_t growths = 0;
 
-  // Binds pipeline `analyzeOrGather` (0 fit, 1 gather) with the set and
-  // the push constants, and dispatches one invocation per item.
-  void dispatch(VkCommandBuffer cb, int pipeline, const PushConstants& push, uint32_t items);
+  // Binds `pipeline` with the set and the push constants, and dispatches
+  // one invocation per item.
+  void dispatch(VkCommandBuffer cb, Pipeline pipeline, const PushConstants& push, uint32_t items);
 
  private:
   void build();
@@ -71,8 +75,8 @@ class ComputeResources {
   VkPipelineLayout m_layout = VK_NULL_HANDLE;
   VkDescriptorPool m_pool = VK_NULL_HANDLE;
   VkDescriptorSet m_set = VK_NULL_HANDLE;
-  std::array<VkShaderModule, 2> m_modules{};
-  std::array<VkPipeline, 2> m_pipelines{};
+  std::array<VkShaderModule, kPipelineCount> m_modules{};
+  std::array<VkPipeline, kPipelineCount> m_pipelines{};
 };
 
 // Makes writes of one stage visible to reads of the next.

@@ -1,6 +1,9 @@
 #include "gpu/vulkan_device.hpp"
 
+#include <algorithm>
+#include <cstdlib>
 #include <limits>
+#include <mutex>
 
 #include "csmfrac/error.hpp"
 
@@ -94,6 +97,7 @@ DeviceInfo describe(VkPhysicalDevice physical) {
 }
 
 VulkanDevice::VulkanDevice(int index) {
+  readFaultPlan();
   try {
     open(index);
   } catch (...) {
@@ -176,6 +180,7 @@ VkCommandBuffer VulkanDevice::begin() {
 
 void VulkanDevice::submitAndWait() {
   check(vkEndCommandBuffer(m_commands), "recording the step (vkEndCommandBuffer)");
+  if (faultDue(Fault::DeviceLost)) check(VK_ERROR_DEVICE_LOST, "submitting the step (vkQueueSubmit)");
   VkSubmitInfo submit{};
   submit.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO;
   submit.commandBufferCount = 1;
@@ -183,6 +188,61 @@ void VulkanDevice::submitAndWait() {
   check(vkQueueSubmit(m_queue, 1, &submit, m_fence), "submitting the step (vkQueueSubmit)");
   check(vkWaitForFences(m_device, 1, &m_fence, VK_TRUE, UINT64_MAX), "waiting for the step (vkWaitForFences)");
   check(vkResetFences(m_device, 1, &m_fence), "vkResetFences");
+}
+
+namespace {
+
+struct FaultPlan {
+  std::mutex lock;
+  bool environmentRead = false;
+  Fault kind = Fault::None;
+  uint64_t at = 0, seen = 0;
+};
+FaultPlan g_fault;
+
+// CSMFRAC_GPU_FAULT=device_lost[@N] | out_of_memory[@N].
+void readFaultEnvironment() {
+  g_fault.environmentRead = true;
+  const char* text = std::getenv("CSMFRAC_GPU_FAULT");
+  if (!text || !*text) return;
+  const std::string value = text;
+  const std::size_t atSign = value.find('@');
+  const std::string kind = value.substr(0, atSign);
+  uint64_t at = 1;
+  if (atSign != std::string::npos) {
+    const std::string n = value.substr(atSign + 1);
+    if (n.empty() || n.size() > 9 || n.find_first_not_of("0123456789") != std::string::npos || std::stoull(n) == 0)
+      throw Error(ErrorKind::Usage, "CSMFRAC_GPU_FAULT: \"" + value + "\": the count after @ must be a whole number from 1");
+    at = std::stoull(n);
+  }
+  if (kind != "device_lost" && kind != "out_of_memory")
+    throw Error(ErrorKind::Usage, "CSMFRAC_GPU_FAULT: \"" + value +
+                                      "\" is not device_lost[@N] or out_of_memory[@N] (a test hook; unset it)");
+  g_fault.kind = kind == "device_lost" ? Fault::DeviceLost : Fault::OutOfMemory;
+  g_fault.at = at;
+  g_fault.seen = 0;
+}
+
+}  // namespace
+
+void injectFaultForTests(Fault fault, uint64_t at) {
+  std::lock_guard<std::mutex> hold(g_fault.lock);
+  g_fault.environmentRead = true;  // the test's plan replaces the environment's
+  g_fault.kind = fault;
+  g_fault.at = std::max<uint64_t>(1, at);
+  g_fault.seen = 0;
+}
+
+void readFaultPlan() {
+  std::lock_guard<std::mutex> hold(g_fault.lock);
+  if (!g_fault.environmentRead) readFaultEnvironment();
+}
+
+bool faultDue(Fault kind) {
+  std::lock_guard<std::mutex> hold(g_fault.lock);
+  if (g_fault.kind != kind || ++g_fault.seen < g_fault.at) return false;
+  g_fault.kind = Fault::None;
+  return true;
 }
 
 }  // namespace csmfrac::gpu

@@ -17,6 +17,12 @@ namespace csmfrac::gpu {
 void check(VkResult result, const char* what);
 std::string resultName(VkResult result);
 
+// Whether the fault injected for tests (gpu.hpp, injectFaultForTests) is
+// due at this call of its kind; readFaultPlan reads CSMFRAC_GPU_FAULT once
+// (a VulkanDevice does, when it is made).
+bool faultDue(Fault kind);
+void readFaultPlan();
+
 struct VulkanInstance {
   VkInstance instance = VK_NULL_HANDLE;
   VulkanInstance();  // throws Error(Gpu) when no Vulkan driver starts

@@ -293,17 +293,21 @@ void readObjects(const SceneNode& node, const std::string& baseDir, Scene& scene
   scene.mesh = scene.objects.front().mesh;
 }
 
-// solver.backend "vulkan" runs what the GPU backend has: the Jacobi sweep
-// of the rigid model ("auto" falls back to the CPU for the rest).
+// solver.backend "vulkan" runs what the GPU backend has: the Jacobi and
+// coloured sweeps of the rigid model ("auto" falls back to the CPU for the
+// rest).
 void checkGpuBackend(const SceneNode& root, const Scene& scene) {
   if (scene.world.solver.backend != Backend::Vulkan) return;
   const SceneNode solver = root.required("solver");
-  if (scene.world.solver.sweep != SweepType::Jacobi)
-    solver.failAt("backend", std::string("\"vulkan\" runs the \"jacobi\" sweep only so far; set solver.sweep to "
-                                         "\"jacobi\" (or use \"auto\", which runs \"") +
-                                 toString(scene.world.solver.sweep) + "\" on the CPU)");
-  bool compliant = scene.world.material.youngsModulus > 0.0;
-  for (const SceneObject& o : scene.objects) compliant = compliant || o.material.youngsModulus > 0.0;
+  if (scene.world.solver.sweep == SweepType::GaussSeidel)
+    solver.failAt("backend", "\"vulkan\" runs the \"jacobi\" and \"gauss_seidel_colored\" sweeps, not the sequential "
+                             "\"gauss_seidel\"; set solver.sweep to one of them (or use \"auto\", which runs "
+                             "\"gauss_seidel\" on the CPU)");
+  // An object's own modulus, or the scene's where an object sets none.
+  const double global = scene.world.material.youngsModulus;
+  bool compliant = scene.objects.empty() && global > 0.0;
+  for (const SceneObject& o : scene.objects)
+    compliant = compliant || (o.material.youngsModulus >= 0.0 ? o.material.youngsModulus : global) > 0.0;
   if (compliant)
     solver.failAt("backend", "\"vulkan\" runs the rigid model only so far; a material.youngs_modulus (the compliant "
                              "model) runs on the CPU (\"cpu\" or \"auto\")");

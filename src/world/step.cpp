@@ -4,7 +4,8 @@
 //              set this step's external accelerations (a force acts over
 //              the step that starts inside its window)
 //   sweeps     shape matching over all clusters (Gauss-Seidel, Jacobi or
-//              coloured Gauss-Seidel), rigid or, with a Young's modulus,
+//              coloured Gauss-Seidel; the last two on the GPU with
+//              solver.backend "vulkan"), rigid or, with a Young's modulus,
 //              compliant (then force loads start in the solve); each
 //              cluster's stretch analysis is stored by one more fit of
 //              every cluster to the sweeps' result
@@ -115,18 +116,25 @@ void World::State::stageSweeps() {
   params.chebyshevRho = float(std::clamp(settings.solver.chebyshevRho, 0.0, 0.99999));
   useCompliance(params, sim.compliance);
   const std::vector<uint8_t>& pinned = sim.vertices.pinned;
+  // On the GPU where the backend opened one: the Jacobi and coloured sweeps
+  // of the rigid model (a modulus or the sequential sweep switched on live
+  // runs on the CPU; onGpu() says which ran).
+  const bool gpu = sweepsOnGpu();
   switch (settings.solver.sweep) {
     case SweepType::GaussSeidel: sweepGaussSeidel(sim.clusters, sim.work, pinned, params); break;
     case SweepType::Jacobi:
-      // On the GPU where the backend opened one (the rigid model only: a
-      // modulus switched on live runs on the CPU).
-      if (sim.gpu && !params.beta)
-        sim.gpu->sweep(sim.clusters, sim.work, pinned, params);
+      if (gpu)
+        sim.gpu->sweepJacobi(sim.clusters, sim.work, pinned, params);
       else
         sweepJacobi(sim.clusters, sim.work, pinned, params, sim.jacobi);
       break;
     case SweepType::ColoredGaussSeidel:
-      sweepColoredGaussSeidel(sim.clusters, sim.work, pinned, params, sim.coloring);
+      if (gpu) {
+        updateColoring(sim.coloring, sim.clusters, sim.work.size());
+        sim.gpu->sweepColored(sim.clusters, sim.work, pinned, params, sim.coloring);
+      } else {
+        sweepColoredGaussSeidel(sim.clusters, sim.work, pinned, params, sim.coloring);
+      }
       break;
   }
 }

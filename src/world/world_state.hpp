@@ -122,11 +122,13 @@ struct SimState {
   std::vector<Vec3d> colliderStart, colliderEnd, colliderVelocity;
   ContactStats contact;
   ContactSolve contactSolve;
-  // solver.backend "vulkan" (or "auto" where a GPU opened): the Jacobi
-  // sweep on the GPU (src/gpu/); null on the CPU. `gpuFallback`: why an
-  // "auto" backend runs on the CPU.
-  std::unique_ptr<gpu::JacobiSweeper> gpu;
+  // solver.backend "vulkan" (or "auto" where a GPU opened): the Jacobi and
+  // coloured sweeps on the GPU (src/gpu/); null on the CPU. `gpuFallback`:
+  // why an "auto" backend runs on the CPU. `gpuOpenTried`: the GPU was
+  // opened, or tried (an "auto" world tries once).
+  std::unique_ptr<gpu::Sweeper> gpu;
   std::string gpuFallback;
+  bool gpuOpenTried = false;
 };
 
 struct FractureState {
@@ -176,8 +178,12 @@ struct World::State {
   bool surfaceCurrent = false;
   uint64_t topologyVersion = 0;  // World::topologyVersion()
 
-  // The GPU sweeper of solver.backend (src/world/world_backend.cpp).
+  // The GPU sweeper of solver.backend (src/world/world_backend.cpp):
+  // opened at the start where the settings allow, and whether this step's
+  // sweeps run on it (which may open it, for "auto").
   void setUpBackend();
+  void openGpu();
+  bool sweepsOnGpu();
 
   // Stages of a step (src/world/step.cpp), in order.
   void stageHandles(const StepContext& ctx);

@@ -211,15 +211,77 @@ TEST(AppsCli, GpuListAndTheBackendOptions) {
   r = runCli("run " + bar + " --out " + (dir / "out").string() + " -q --frames 1 --backend auto", dir);
   EXPECT_EQ(r.exitCode, 0) << r.err;
   EXPECT_EQ(countMatches(r.err, std::regex("csmfrac: warning: [^\\n]*bar.json: solver.backend \"auto\" runs on the "
-                                           "CPU: the GPU runs the \"jacobi\" sweep only so far, not \"gauss_seidel\"")),
+                                           "CPU: the GPU runs the \"jacobi\" and \"gauss_seidel_colored\" sweeps, not the "
+                                           "sequential \"gauss_seidel\"")),
             1)
       << r.err;
   r = runCli("run " + bar + " --out " + (dir / "out").string() + " -q --frames 1 --backend vulkan", dir);
   EXPECT_EQ(r.exitCode, 1);
-  EXPECT_NE(r.err.find("solver.backend: \"vulkan\" runs the \"jacobi\" sweep only so far"), std::string::npos)
+  EXPECT_NE(r.err.find("solver.backend: \"vulkan\" runs the \"jacobi\" and \"gauss_seidel_colored\" sweeps"),
+            std::string::npos)
       << r.err;
   r = runCli("run " + bar + " -q --backend metal", dir);
   EXPECT_EQ(r.exitCode, 2);
+}
+
+// A GPU lost in the middle of a run (CSMFRAC_GPU_FAULT, the test hook):
+// one line naming it, exit 1, and the frames already written intact.
+TEST(AppsCli, AGpuLostMidRunEndsItWithOneLine) {
+  if (!csmfrac::gpuBackendBuilt()) GTEST_SKIP() << "this build has no Vulkan backend";
+  fs::path dir = freshDir("gpu_lost");
+  writeText(dir / "bar.json", kBarScene);
+  const std::string args = "run " + (dir / "bar.json").string() + " --out " + (dir / "out").string() +
+                           " -q --frames 6 --backend vulkan --set solver.sweep=jacobi --set output.every=1";
+  CommandResult r = runCli(args, dir, "CSMFRAC_GPU_FAULT=device_lost@4 ");
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_EQ(r.err, "csmfrac: error: " + (dir / "bar.json").string() +
+                       ": solver: GPU backend: submitting the step (vkQueueSubmit): the GPU was lost "
+                       "(VK_ERROR_DEVICE_LOST: a driver reset or a hang)\n");
+  EXPECT_TRUE(fs::exists(dir / "out" / "frames" / "surface_00003.obj"));
+  EXPECT_FALSE(fs::exists(dir / "out" / "frames" / "surface_00004.obj"));
+  r = runCli(args, dir, "CSMFRAC_GPU_FAULT=out_of_memory ");
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.err.find("of GPU memory (vkAllocateMemory): out of GPU memory (VK_ERROR_OUT_OF_DEVICE_MEMORY)"),
+            std::string::npos)
+      << r.err;
+  r = runCli(args, dir, "CSMFRAC_GPU_FAULT=melt ");
+  EXPECT_EQ(r.exitCode, 1);
+  EXPECT_NE(r.err.find("CSMFRAC_GPU_FAULT: \"melt\" is not device_lost[@N] or out_of_memory[@N]"), std::string::npos)
+      << r.err;
+}
+
+// `bench --backend vulkan`: the scenes on the GPU and the micro-benchmarks,
+// in the table and the JSON report.
+TEST(AppsCli, BenchOnTheGpuRunsTheMicroBenchmarks) {
+  if (!csmfrac::gpuBackendBuilt()) GTEST_SKIP() << "this build has no Vulkan backend";
+  fs::path dir = freshDir("bench_gpu");
+  const std::string json = (dir / "bench.json").string();
+  CommandResult r = runCli("bench --backend vulkan --micro-only --grids 600 --repeats 1 --json " + json, dir,
+                           "cd " + std::string(CSMFRAC_SOURCE_DIR) + " && ");
+  ASSERT_EQ(r.exitCode, 0) << r.err;
+  EXPECT_NE(r.out.find("GPU micro-benchmarks on "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Convergence on cube494"), std::string::npos) << r.out;
+  const nlohmann::json report = nlohmann::json::parse(slurp(json));
+  ASSERT_EQ(report.size(), 2u);
+  EXPECT_EQ(report[0]["mesh"], "cube494");
+  EXPECT_EQ(report[0]["tets"], 1944);
+  EXPECT_EQ(report[0]["iterations"], 100);
+  EXPECT_EQ(report[0]["convergence"].size(), 7u);
+  // Coloured Gauss-Seidel converges faster per iteration than plain Jacobi.
+  EXPECT_LT(report[0]["convergence"][3]["gauss_seidel_colored"].get<double>(),
+            report[0]["convergence"][3]["jacobi"].get<double>());
+  EXPECT_EQ(report[1]["mesh"], "grid 5^3");
+  EXPECT_EQ(report[1]["tets"], 750);
+  EXPECT_EQ(report[1]["upload_bytes_per_step"], 216 * 12);  // the positions
+  EXPECT_GT(report[1]["cut_upload_bytes"].get<double>(), 0.0);
+  EXPECT_LT(report[1]["cut_upload_bytes"].get<double>(), report[1]["full_upload_bytes"].get<double>());
+  r = runCli("bench --backend vulkan --sweeps gauss_seidel scenes/cube_pull.json", dir,
+             "cd " + std::string(CSMFRAC_SOURCE_DIR) + " && ");
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.err.find("\"gauss_seidel\" (the sequential sweep) runs on the CPU only"), std::string::npos) << r.err;
+  r = runCli("bench --micro-only", dir, "cd " + std::string(CSMFRAC_SOURCE_DIR) + " && ");
+  EXPECT_EQ(r.exitCode, 2);
+  EXPECT_NE(r.err.find("add --backend vulkan"), std::string::npos) << r.err;
 }
 
 TEST(AppsCli, OverridesAndShorthandsApply) {

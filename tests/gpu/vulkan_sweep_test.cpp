@@ -1,7 +1,7 @@
-// The GPU Jacobi sweep (src/gpu/) against the CPU's sweepJacobi, on
-// Mesa's lavapipe in CI: the same problem, the same parameters, results
-// within float rounding; two GPU runs bit-identical; and uploads that
-// follow what changed.
+// The GPU sweeps (src/gpu/) against the CPU's sweepJacobi and
+// sweepColoredGaussSeidel, on Mesa's lavapipe in CI: the same problem, the
+// same parameters, results within float rounding; two GPU runs
+// bit-identical; and uploads that follow what changed.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -17,6 +17,7 @@
 #include "sim/sweeps.hpp"
 #include "sim/sweep_problem.hpp"
 #include "test_meshes.hpp"
+#include "gpu/test_gpu.hpp"
 
 namespace csmfrac {
 namespace {
@@ -30,9 +31,9 @@ double largestDifference(const std::vector<Vec3f>& a, const std::vector<Vec3f>& 
   return most;
 }
 
-std::unique_ptr<gpu::JacobiSweeper> sweeperOrSkip() {
+std::unique_ptr<gpu::Sweeper> sweeperOrSkip() {
   if (!gpuBackendBuilt()) return nullptr;
-  return gpu::makeJacobiSweeper(0);
+  return gpu::makeSweeper(test::testGpu());
 }
 
 #define SKIP_WITHOUT_GPU(s) \
@@ -51,7 +52,7 @@ TEST(GpuSweep, JacobiMatchesTheCpuWithinFloatRounding) {
       std::vector<Vec3f> pc = pr.p, pg = pr.p;
       JacobiScratch scratch;
       sweepJacobi(onCpu, pc, pr.pinned, params, scratch);
-      gpu->sweep(onGpu, pg, pr.pinned, params);
+      gpu->sweepJacobi(onGpu, pg, pr.pinned, params);
       SCOPED_TRACE("rho " + std::to_string(rho) + ", " + std::to_string(iterations) + " iterations");
       if (std::getenv("CSMFRAC_TEST_VERBOSE")) std::printf("rho %g it %d: %.3g\n", rho, iterations, largestDifference(pc, pg));
       EXPECT_LT(largestDifference(pc, pg), 1e-5);  // on a 2 m bar moved by up to 0.4 m
@@ -68,10 +69,54 @@ TEST(GpuSweep, JacobiMatchesTheCpuWithinFloatRounding) {
   }
 }
 
+// The coloured sweep: one dispatch per colour and iteration, and the
+// clusters that found no colour one after another in one more. Here the
+// last colour is moved to the overflow by hand, so that path runs too.
+TEST(GpuSweep, ColoredMatchesTheCpuWithinFloatRounding) {
+  auto gpu = sweeperOrSkip();
+  SKIP_WITHOUT_GPU(gpu);
+  const Problem pr = makeProblem();
+  for (bool overflow : {false, true}) {
+    for (int iterations : {1, 4, 13, 40}) {
+      SweepParams params;
+      params.iterations = iterations;
+      ClusterSet onCpu = test::clustersOf(pr.mesh, WeightMode::MassOverClusterCount), onGpu = onCpu;
+      ClusterColoring coloring;
+      updateColoring(coloring, onCpu, pr.p.size());
+      std::size_t colors = 0;
+      for (const std::vector<uint32_t>& g : coloring.groups) colors += g.empty() ? 0 : 1;
+      ASSERT_GE(colors, 4u);
+      if (overflow) {
+        std::vector<uint32_t>& last = coloring.groups[colors - 1];
+        coloring.overflow = last;
+        last.clear();
+        --colors;
+      }
+      ClusterColoring forGpu = coloring;
+      std::vector<Vec3f> pc = pr.p, pg = pr.p;
+      sweepColoredGaussSeidel(onCpu, pc, pr.pinned, params, coloring);
+      const uint64_t before = gpu->traffic().dispatches;
+      gpu->sweepColored(onGpu, pg, pr.pinned, params, forGpu);
+      SCOPED_TRACE(std::string(overflow ? "with" : "without") + " overflow, " + std::to_string(iterations) +
+                   " iterations");
+      if (std::getenv("CSMFRAC_TEST_VERBOSE"))
+        std::printf("coloured it %d overflow %d: %.3g (%zu colours)\n", iterations, int(overflow),
+                    largestDifference(pc, pg), colors);
+      EXPECT_EQ(gpu->traffic().dispatches - before, uint64_t(iterations) * (colors + (overflow ? 1 : 0)) + 1);
+      EXPECT_LT(largestDifference(pc, pg), 1e-5);
+      EXPECT_GT(largestDifference(pr.p, pg), 0.02);
+      double lambda = 0.0;
+      for (std::size_t c = 0; c < onCpu.size(); ++c)
+        lambda = std::max(lambda, double(std::abs(onCpu.lambdaMax[c] - onGpu.lambdaMax[c])));
+      EXPECT_LT(lambda, 2e-5);
+    }
+  }
+}
+
 TEST(GpuSweep, TwoRunsAreBitIdentical) {
   auto a = sweeperOrSkip();
   SKIP_WITHOUT_GPU(a);
-  auto b = gpu::makeJacobiSweeper(0);
+  auto b = gpu::makeSweeper(test::testGpu());
   const Problem pr = makeProblem();
   SweepParams params;
   params.iterations = 30;
@@ -79,8 +124,8 @@ TEST(GpuSweep, TwoRunsAreBitIdentical) {
   ClusterSet ca = test::clustersOf(pr.mesh, WeightMode::MassOverClusterCount), cb = ca;
   std::vector<Vec3f> pa = pr.p, pb = pr.p;
   for (int step = 0; step < 3; ++step) {
-    a->sweep(ca, pa, pr.pinned, params);
-    b->sweep(cb, pb, pr.pinned, params);
+    a->sweepJacobi(ca, pa, pr.pinned, params);
+    b->sweepJacobi(cb, pb, pr.pinned, params);
   }
   EXPECT_EQ(std::memcmp(pa.data(), pb.data(), pa.size() * sizeof(Vec3f)), 0);
   EXPECT_EQ(std::memcmp(ca.lambdaMax.data(), cb.lambdaMax.data(), ca.size() * sizeof(float)), 0);
@@ -99,10 +144,10 @@ TEST(GpuSweep, ALocalRebuildUploadsItsTailsAndChangedBlocksOnly) {
   std::vector<Vec3f> p = pr.p;
   SweepParams params;
   params.iterations = 4;
-  gpu->sweep(cs, p, pr.pinned, params);
+  gpu->sweepJacobi(cs, p, pr.pinned, params);
   const gpu::Traffic first = gpu->traffic();
   EXPECT_EQ(first.clusterBytes, first.fullClusterBytes);  // the first step uploads the whole set
-  gpu->sweep(cs, p, pr.pinned, params);
+  gpu->sweepJacobi(cs, p, pr.pinned, params);
   EXPECT_EQ(gpu->traffic().clusterBytes, first.clusterBytes);  // nothing changed, nothing uploaded
   EXPECT_EQ(gpu->traffic().uploadBytes - first.uploadBytes, p.size() * sizeof(Vec3f));  // the positions only
   const std::size_t clusters = cs.size(), members = cs.memberCount();
@@ -110,7 +155,7 @@ TEST(GpuSweep, ALocalRebuildUploadsItsTailsAndChangedBlocksOnly) {
   const uint64_t appended = (cs.size() - clusters) * (4 + 4 + 36) + (cs.memberCount() - members) * (4 + 4 + 12);
   ASSERT_GT(appended, 0u);
   const gpu::Traffic before = gpu->traffic();
-  gpu->sweep(cs, p, pr.pinned, params);
+  gpu->sweepJacobi(cs, p, pr.pinned, params);
   const uint64_t bytes = gpu->traffic().clusterBytes - before.clusterBytes;
   const uint64_t full = gpu->traffic().fullClusterBytes - before.fullClusterBytes;
   // The tails, the redone gather rows' items (a row of 10 to 30 slots for
@@ -123,11 +168,11 @@ TEST(GpuSweep, ALocalRebuildUploadsItsTailsAndChangedBlocksOnly) {
   EXPECT_LE(bytes, appended + 16384);
   EXPECT_LT(bytes * 5, full);
   // And the result is the one a fresh sweeper, uploading everything, gets.
-  auto fresh = gpu::makeJacobiSweeper(0);
+  auto fresh = gpu::makeSweeper(test::testGpu());
   ClusterSet again = cs;
   std::vector<Vec3f> p2 = p, p3 = p;
-  gpu->sweep(cs, p2, pr.pinned, params);
-  fresh->sweep(again, p3, pr.pinned, params);
+  gpu->sweepJacobi(cs, p2, pr.pinned, params);
+  fresh->sweepJacobi(again, p3, pr.pinned, params);
   EXPECT_EQ(std::memcmp(p2.data(), p3.data(), p2.size() * sizeof(Vec3f)), 0);
 }
 

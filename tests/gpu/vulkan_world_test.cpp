@@ -1,10 +1,12 @@
 // The GPU backend in a whole world (solver.backend "vulkan"), on lavapipe
-// in CI: cube_pull with the Jacobi sweep on the GPU against the CPU over
-// 100 frames and its first cut; buffers grown from almost nothing give the
+// in CI: cube_pull with the Jacobi and the coloured sweeps on the GPU
+// against the CPU over 100 frames and its first cut; live switches of the
+// sweep; buffers grown from almost nothing give the
 // same bits; and the backend's errors. (What a local cut uploads is tested
 // on the sweeper, vulkan_sweep_test.cpp.)
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
@@ -14,12 +16,14 @@
 #include "csmfrac/world.hpp"
 #include "gpu/gpu.hpp"
 #include "test_scenes.hpp"
+#include "gpu/test_gpu.hpp"
 
 namespace csmfrac {
 namespace {
 
-World cubePull(const char* backend, std::vector<std::string> more = {}) {
-  std::vector<std::string> sets = {"solver.sweep=jacobi", std::string("solver.backend=") + backend};
+World cubePull(const char* backend, std::vector<std::string> more = {}, const char* sweep = "jacobi") {
+  std::vector<std::string> sets = {std::string("solver.sweep=") + sweep, std::string("solver.backend=") + backend,
+                                   "solver.gpu=" + std::to_string(test::testGpu())};
   sets.insert(sets.end(), more.begin(), more.end());
   return makeSceneWorld(loadScene(test::shippedScenePath("cube_pull"), sets));
 }
@@ -33,9 +37,11 @@ double largestDifference(std::span<const Vec3f> a, std::span<const Vec3f> b) {
 #define SKIP_WITHOUT_VULKAN() \
   if (!gpuBackendBuilt()) GTEST_SKIP() << "this build has no Vulkan backend"
 
-TEST(GpuWorld, CubePullAgreesWithTheCpuOver100FramesAndItsFirstCut) {
-  SKIP_WITHOUT_VULKAN();
-  World cpu = cubePull("cpu"), gpu = cubePull("vulkan");
+// The CPU and the GPU run the same sweep over 100 frames of cube_pull: the
+// same cuts (step, centre, crack faces), the same pieces, positions within
+// 1e-4 m; `dispatchesPerStep` checks the recording.
+void expectCubePullAgrees(const char* sweep, uint64_t dispatchesPerStep) {
+  World cpu = cubePull("cpu", {}, sweep), gpu = cubePull("vulkan", {}, sweep);
   EXPECT_EQ(gpu.backendReport().backend, "vulkan");
   double worst = 0.0;
   for (int frame = 1; frame <= 100; ++frame) {
@@ -44,7 +50,9 @@ TEST(GpuWorld, CubePullAgreesWithTheCpuOver100FramesAndItsFirstCut) {
     ASSERT_EQ(cpu.mesh().vertexCount(), gpu.mesh().vertexCount()) << "frame " << frame;
     worst = std::max(worst, largestDifference(cpu.positions(), gpu.positions()));
   }
-  if (std::getenv("CSMFRAC_TEST_VERBOSE")) std::printf("worst position difference %.3g m\n", worst);
+  if (std::getenv("CSMFRAC_TEST_VERBOSE"))
+    std::printf("%s: worst position difference %.3g m, %zu cuts, %zu pieces, %llu dispatches\n", sweep, worst,
+                gpu.fractureLog().size(), gpu.pieceCount(), (unsigned long long)gpu.backendReport().dispatches);
   EXPECT_LT(worst, 1e-4);  // on a 1 m cube pulled 0.75 m/s
   ASSERT_EQ(cpu.fractureLog().size(), gpu.fractureLog().size());
   ASSERT_GE(cpu.fractureLog().size(), 1u);
@@ -58,7 +66,60 @@ TEST(GpuWorld, CubePullAgreesWithTheCpuOver100FramesAndItsFirstCut) {
   const BackendReport r = gpu.backendReport();
   EXPECT_EQ(r.steps, 100u);
   EXPECT_EQ(r.submits, 100u);  // one per step
-  EXPECT_EQ(r.dispatches, 100u * (2u * 100u + 1u));  // fit and gather per iteration, and the analysis
+  if (dispatchesPerStep) EXPECT_EQ(r.dispatches, 100u * dispatchesPerStep);
+}
+
+TEST(GpuWorld, CubePullAgreesWithTheCpuOver100FramesAndItsFirstCut) {
+  SKIP_WITHOUT_VULKAN();
+  expectCubePullAgrees("jacobi", 2u * 100u + 1u);  // fit and gather per iteration, and the analysis
+}
+
+// The colour count changes with the cuts, so the dispatches are bounded:
+// at least one colour per iteration, at most the 64 colours and the
+// overflow, and the analysis.
+TEST(GpuWorld, CubePullColoredAgreesWithTheCpuOver100FramesAndItsFirstCut) {
+  SKIP_WITHOUT_VULKAN();
+  expectCubePullAgrees("gauss_seidel_colored", 0);
+  World gpu = cubePull("vulkan", {}, "gauss_seidel_colored");
+  gpu.stepFrame();
+  const uint64_t d = gpu.backendReport().dispatches;
+  EXPECT_GE(d, 100u * 8u + 1u);
+  EXPECT_LE(d, 100u * 65u + 1u);
+  EXPECT_EQ((d - 1) % 100u, 0u);  // the same colours in every iteration of a step
+}
+
+// Settings changed live: a sweep the GPU does not run goes to the CPU (and
+// the report says so) and back; an "auto" world that started on the CPU
+// opens the GPU when switched to a sweep it runs.
+TEST(GpuWorld, LiveSweepSwitchesMoveTheSweepsAndTheReport) {
+  SKIP_WITHOUT_VULKAN();
+  World w = cubePull("vulkan");
+  w.stepFrame();
+  LiveSettings live = w.liveSettings();
+  live.sweep = SweepType::GaussSeidel;
+  w.setLiveSettings(live);
+  w.stepFrame();
+  EXPECT_EQ(w.backendReport().backend, "cpu");
+  EXPECT_EQ(w.backendReport().steps, 1u);
+  EXPECT_NE(w.backendReport().fallback.find("the sweeps run on the CPU while the settings say so"), std::string::npos)
+      << w.backendReport().fallback;
+  live.sweep = SweepType::ColoredGaussSeidel;
+  w.setLiveSettings(live);
+  w.stepFrame();
+  EXPECT_EQ(w.backendReport().backend, "vulkan");
+  EXPECT_EQ(w.backendReport().steps, 2u);
+
+  World a = cubePull("auto", {}, "gauss_seidel");
+  a.stepFrame();
+  EXPECT_EQ(a.backendReport().backend, "cpu");
+  EXPECT_NE(a.backendReport().fallback.find("not the sequential \"gauss_seidel\""), std::string::npos);
+  live = a.liveSettings();
+  live.sweep = SweepType::Jacobi;
+  a.setLiveSettings(live);
+  a.stepFrame();
+  EXPECT_EQ(a.backendReport().backend, "vulkan");
+  EXPECT_EQ(a.backendReport().steps, 1u);
+  EXPECT_EQ(a.backendReport().fallback, "");
 }
 
 TEST(GpuWorld, TwoRunsAndRegrownBuffersGiveTheSameBits) {
@@ -80,12 +141,54 @@ TEST(GpuWorld, TwoRunsAndRegrownBuffersGiveTheSameBits) {
   EXPECT_GT(c.backendReport().growths, a.backendReport().growths);
 }
 
+// A lost device or GPU memory running out (injected: the call fails as the
+// driver would report it) ends the step with one Error(Gpu) that says so;
+// the sweeper forgets what the GPU held, so the next step uploads it all
+// again and runs.
+TEST(GpuWorld, DeviceLostAndOutOfMemoryGiveOneClearError) {
+  SKIP_WITHOUT_VULKAN();
+  World w = cubePull("vulkan");
+  w.stepFrame();
+  const uint64_t uploadsBefore = w.backendReport().clusterUploads;
+  gpu::injectFaultForTests(gpu::Fault::DeviceLost);
+  try {
+    w.stepFrame();
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Gpu);
+    EXPECT_STREQ(e.what(),
+                 "GPU backend: submitting the step (vkQueueSubmit): the GPU was lost (VK_ERROR_DEVICE_LOST: a "
+                 "driver reset or a hang)");
+  }
+  w.stepFrame();
+  EXPECT_EQ(w.backendReport().clusterUploads, uploadsBefore + 1);  // everything again
+  EXPECT_TRUE(std::isfinite(w.positions()[0].x));
+
+  gpu::injectFaultForTests(gpu::Fault::OutOfMemory);
+  World fresh = cubePull("vulkan");
+  try {
+    fresh.stepFrame();  // the first step makes the buffers
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Gpu);
+    EXPECT_NE(std::string(e.what()).find("GPU backend: allocating "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(" bytes of GPU memory (vkAllocateMemory): out of GPU memory "
+                                         "(VK_ERROR_OUT_OF_DEVICE_MEMORY)"),
+              std::string::npos)
+        << e.what();
+  }
+  fresh.stepFrame();
+  EXPECT_EQ(fresh.backendReport().steps, 1u);  // the step that failed is not counted
+  gpu::injectFaultForTests(gpu::Fault::None);
+}
+
 TEST(GpuWorld, BackendErrorsNameTheKey) {
   try {
     loadScene(test::shippedScenePath("cube_pull"), {"solver.backend=vulkan"});
     FAIL() << "no error";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("solver.backend: \"vulkan\" runs the \"jacobi\" sweep only so far"),
+    EXPECT_NE(std::string(e.what()).find("solver.backend: \"vulkan\" runs the \"jacobi\" and "
+                                         "\"gauss_seidel_colored\" sweeps, not the sequential \"gauss_seidel\""),
               std::string::npos)
         << e.what();
   }

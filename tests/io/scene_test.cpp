@@ -477,7 +477,8 @@ TEST(SceneErrors, WrongTypesNamePathAndType) {
   expectSceneError(withMesh(R"("solver": {"backend": "gpu"})"), "solver.backend",
                    "\"gpu\" is not one of \"cpu\", \"vulkan\" or \"auto\"");
   expectSceneError(withMesh(R"("solver": {"backend": "vulkan"})"), "solver.backend",
-                   "\"vulkan\" runs the \"jacobi\" sweep only so far");
+                   "\"vulkan\" runs the \"jacobi\" and \"gauss_seidel_colored\" sweeps, not the sequential "
+                   "\"gauss_seidel\"");
   expectSceneError(withMesh(R"("solver": {"backend": "vulkan", "sweep": "jacobi"}, "material": {"youngs_modulus": 1e6})"),
                    "solver.backend", "\"vulkan\" runs the rigid model only so far");
   expectSceneError(withMesh(R"("solver": {"gpu": -1})"), "solver.gpu", "out of range");

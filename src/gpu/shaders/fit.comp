@@ -7,38 +7,16 @@
 #extension GL_GOOGLE_include_directive : require
 layout(local_size_x = 64) in;
 #include "shape_match.glsl"
+#include "fit_cluster.glsl"
 
 void main() {
   uint c = gl_GlobalInvocationID.x;
   if (c >= pc.clusterCount || byteOf(validBytes[c >> 2], c) == 0u) return;
+  ClusterFit fit = fitCluster(c, pc.posIn);
   uint begin = offsets[c], end = offsets[c + 1u];
-  // fitMoments: sum w (p - r) q^T about the first member r.
-  vec3 r = loadPos(pc.posIn + memberVertex[begin]);
-  vec3 sum = vec3(0.0);
-  mat3 apq = mat3(0.0);
-  for (uint s = begin; s < end; ++s) {
-    vec3 d = (loadPos(pc.posIn + memberVertex[s]) - r) * memberWeight[s];
-    vec3 q = loadRest(s);
-    sum += d;
-    apq[0] += d * q.x;
-    apq[1] += d * q.y;
-    apq[2] += d * q.z;
-  }
-  vec3 center = r + sum * invTotalWeight[c];
-  vec4 rot;
-  // An atomic read: neighbours set their bytes of the same word.
-  bool warm = byteOf(atomicOr(warmBytes[c >> 2], 0u), c) != 0u;
-  if (warm) {
-    rot = vec4(rotations[4u * c + 1u], rotations[4u * c + 2u], rotations[4u * c + 3u], rotations[4u * c]);
-    rot = extractRotation(apq, rot, pc.warmIterations);
-  } else {
-    rot = extractRotation(apq, quatFromMatrix(apq), pc.coldIterations);
-    atomicOr(warmBytes[c >> 2], 1u << (8u * (c & 3u)));
-  }
-  rotations[4u * c] = rot.w;
-  rotations[4u * c + 1u] = rot.x;
-  rotations[4u * c + 2u] = rot.y;
-  rotations[4u * c + 3u] = rot.z;
+  vec3 center = fit.center;
+  mat3 apq = fit.apq;
+  vec4 rot = fit.rot;
   mat3 rm = quatMatrix(rot);
   if (pc.analyze == 0u) {
     for (uint s = begin; s < end; ++s) {

@@ -1,6 +1,6 @@
 // The per-cluster kernel of the CPU sweeps (src/sim/shape_match.hpp and
 // src/core/rotation_extraction.hpp, sym_eigen3.hpp) in GLSL, operation for
-// operation, so that the GPU's Jacobi sweep reaches the CPU's result within
+// operation, so that the GPU's sweeps reach the CPU's result within
 // float rounding. Quaternions are vec4(x, y, z, w); the buffers store them
 // as the CPU does, (w, x, y, z).
 
@@ -23,6 +23,8 @@ layout(std430, binding = 12) readonly buffer Rows { uint rows[]; };  // per vert
 layout(std430, binding = 13) readonly buffer SlotItems { uint slotItems[]; };
 // Per cluster: lambdaMax, crack normal (3), stretch (6), centroid (3).
 layout(std430, binding = 14) buffer Analysis { float analysis[]; };
+// The coloured sweep's clusters, colour after colour, then the overflow.
+layout(std430, binding = 15) readonly buffer GroupClusters { uint groupClusters[]; };
 
 layout(push_constant) uniform Push {
   uint clusterCount;
@@ -34,6 +36,9 @@ layout(push_constant) uniform Push {
   uint analyze;  // fit.comp: 0 writes goals, 1 the stretch analysis
   int warmIterations;
   int coldIterations;
+  uint groupFirst;  // colored.comp: the colour's clusters in groupClusters
+  uint groupCount;
+  uint serial;      // colored.comp: 1 runs them one after another
 } pc;
 
 uint byteOf(uint word, uint index) { return (word >> (8u * (index & 3u))) & 0xffu; }
