@@ -435,6 +435,26 @@ PYBIND11_MODULE(csmfrac, m) {
       .def("set_live_settings", &World::setLiveSettings, py::arg("settings"))
       .def("state_hash", [](const World& w) { return stateHashText(w.stateHash()); })
       .def(
+          "backend_report",
+          [](const World& w) {
+            const BackendReport r = w.backendReport();
+            py::dict d;
+            d["backend"] = r.backend;
+            d["device"] = r.device;
+            d["fallback"] = r.fallback;
+            d["steps"] = r.steps;
+            d["upload_bytes"] = r.uploadBytes;
+            d["download_bytes"] = r.downloadBytes;
+            d["cluster_bytes"] = r.clusterBytes;
+            d["cluster_uploads"] = r.clusterUploads;
+            d["full_cluster_bytes"] = r.fullClusterBytes;
+            d["dispatches"] = r.dispatches;
+            d["submits"] = r.submits;
+            d["growths"] = r.growths;
+            return d;
+          },
+          "Where the sweeps run (solver.backend) and what crossed to and from the GPU: a dict (docs/gpu.md).")
+      .def(
           "write_obj",
           [](const PyWorld& w, const std::string& path, bool uv) {
             const std::vector<TexCoord> uvs = uv ? texcoordsOf(w) : std::vector<TexCoord>{};

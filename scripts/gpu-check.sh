@@ -11,8 +11,10 @@
 # Environment: CSMFRAC_GPU_CHECK_DEVICE=N picks the device (default: the
 # first one that is not a CPU); CSMFRAC_GPU_CHECK_BUILD=DIR the build folder
 # (default: build-gpu-check); JOBS=N the build's parallel jobs.
-# Exits 0 when everything ran and passed, 1 when a test or the bench
-# failed (the report says which), 2 when it could not build or find Vulkan.
+# Exits 0 when the tests and the bench ran and passed, 1 when one failed or
+# the tests could not be built (the report says which), 2 when it could not
+# build the tool or find Vulkan. The logs go beside the report
+# (REPORT-logs/).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
@@ -20,8 +22,8 @@ report=${1:-gpu-check.json}
 case "$report" in /*) ;; *) report="$root/$report" ;; esac
 build=${CSMFRAC_GPU_CHECK_BUILD:-build-gpu-check}
 jobs=${JOBS:-$(nproc 2>/dev/null || echo 4)}
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+work="${report%.json}-logs"
+rm -rf "$work" && mkdir -p "$work" || { echo "gpu-check: cannot make $work" >&2; exit 2; }
 start=$(date +%s)
 say() { echo "gpu-check: $*" >&2; }
 json_string() {  # $1 as a JSON string (control characters but tabs and newlines dropped)
@@ -52,9 +54,9 @@ if ! cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCSMFRAC_VULKAN
   -DCSMFRAC_BUILD_EXAMPLES=OFF -DCSMFRAC_BUILD_BENCH=OFF >"$work/configure.log" 2>&1; then
   # The test suite needs the renderer and the viewer too: without their
   # packages, the tool alone still runs the benchmarks.
-  say "the full configure failed; trying the tool alone (no tests)"
+  say "the full configure failed; trying the tool alone (no tests) in $build-tool"
   tests_built=false
-  rm -rf "$build"
+  build="$build-tool"
   cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCSMFRAC_VULKAN=ON -DCSMFRAC_BUILD_PYTHON=OFF \
     -DCSMFRAC_BUILD_EXAMPLES=OFF -DCSMFRAC_BUILD_BENCH=OFF -DCSMFRAC_BUILD_TESTS=OFF -DCSMFRAC_BUILD_VIEWER=OFF \
     -DCSMFRAC_BUILD_RENDER=OFF >>"$work/configure.log" 2>&1 || fail_early "cmake could not configure" "$work/configure.log"
@@ -70,6 +72,10 @@ cli="$build/csmfrac"
 "$cli" gpu list >"$work/devices.txt" 2>&1 || fail_early "csmfrac gpu list found no Vulkan device" "$work/devices.txt"
 cat "$work/devices.txt" >&2
 device=${CSMFRAC_GPU_CHECK_DEVICE:-}
+if [ -n "$device" ] && ! [[ "$device" =~ ^[0-9]+$ ]]; then
+  echo "CSMFRAC_GPU_CHECK_DEVICE=$device" >"$work/device.log"
+  fail_early "CSMFRAC_GPU_CHECK_DEVICE must be a device number of csmfrac gpu list" "$work/device.log"
+fi
 if [ -z "$device" ]; then
   device=$(grep -v ' (cpu, ' "$work/devices.txt" | sed -n 's/^\([0-9][0-9]*\): .*/\1/p' | head -n 1)
   hardware=true
@@ -87,16 +93,19 @@ ok=true
 tests_json=null
 if $tests_built; then
   say "GPU tests on device $device"
-  # The tests' own device is CSMFRAC_TEST_GPU (tests/gpu/).
+  # The tests' own device is CSMFRAC_TEST_GPU (tests/gpu/); the command
+  # line's GPU tests check the plumbing on device 0.
   if CSMFRAC_TEST_GPU=$device OMP_WAIT_POLICY=passive timeout 300 "$build/csmfrac_tests" \
     --gtest_filter='Gpu*:AppsCli.Gpu*:AppsCli.AGpu*:AppsCli.BenchOnTheGpu*' \
     --gtest_output="json:$work/tests.json" >"$work/tests.log" 2>&1; then
     say "GPU tests passed"
   else
     ok=false
-    say "GPU tests FAILED (see tests.failures in the report)"
+    say "GPU tests FAILED (see the report's tests, and $work/tests.log)"
   fi
   [ -s "$work/tests.json" ] && tests_json=$(cat "$work/tests.json")
+else
+  ok=false
 fi
 
 say "csmfrac bench --backend vulkan --gpu $device"
@@ -117,6 +126,8 @@ commit=$(git rev-parse HEAD 2>/dev/null || echo unknown)
   printf '"cores": %s,\n"devices": %s,\n"device": %s,\n"hardware_gpu": "%s",\n' "$(nproc 2>/dev/null || echo 0)" \
     "$(json_string "$(cat "$work/devices.txt")")" "$device" "$hardware"
   printf '"build_seconds": %s,\n"seconds": %s,\n"tests_built": %s,\n' "$build_seconds" "$seconds" "$tests_built"
+  printf '"tests_log_tail": %s,\n"bench_errors_tail": %s,\n' "$(json_string "$(tail -n 20 "$work/tests.log" 2>/dev/null)")" \
+    "$(json_string "$(tail -n 20 "$work/bench.err" 2>/dev/null)")"
   printf '"tests": %s,\n"bench": %s,\n"bench_table": %s\n}\n' "$tests_json" "$bench_json" \
     "$(json_string "$(cat "$work/bench.txt" 2>/dev/null)")"
 } >"$report"

@@ -32,6 +32,7 @@ struct BenchArgs {
   std::vector<std::string> sets;
   std::string backend = "cpu";  // "vulkan": the scenes on the GPU, and the GPU micro-benchmarks
   int gpu = 0;
+  bool backendGiven = false, gpuGiven = false;
   bool microOnly = false;
   GpuMicroArgs micro;
 };
@@ -100,9 +101,9 @@ BenchRun benchRunOf(const std::string& scene, const std::string& sweep, int thre
 nlohmann::json reportEntryOf(const std::string& scene, const std::string& sweep, int threads, const RunSummary& s,
                              const ThesisFigures* t) {
   const nlohmann::json summary = nlohmann::json::parse(summaryJsonText(s));
-  nlohmann::json entry = {{"scene", scene}, {"sweep", sweep}, {"threads", threads}};
+  nlohmann::json entry = {{"benchmark", "scene"}, {"scene", scene}, {"sweep", sweep}, {"threads", threads}};
   for (const char* key : {"frames", "fracture_events", "pieces", "vertices", "tets", "ms_per_frame_before_first_fracture",
-                          "ms_per_frame", "stages_ms_per_frame", "fracture_parts_ms_per_frame", "state_hash"})
+                          "ms_per_frame", "stages_ms_per_frame", "fracture_parts_ms_per_frame", "state_hash", "backend"})
     entry[key] = summary.at(key);
   if (t) {
     entry["thesis"] = {{"source", t->source}, {"mean", t->mean}, {"max", t->max}, {"unit", "ms/frame"}};
@@ -152,8 +153,9 @@ int benchMain(const BenchArgs& args, bool sweepsGiven) {
     for (const std::string& sweep : sweeps) {
       const int threads = sweep == "gauss_seidel" ? 1 : parallelThreads;
       std::vector<std::string> overrides = args.sets;
-      overrides.push_back("solver.backend=" + args.backend);
-      if (args.backend == "vulkan") overrides.push_back("solver.gpu=" + std::to_string(args.gpu));
+      // Only where given: else the scenes' own (or --set's) backend.
+      if (args.backendGiven) overrides.push_back("solver.backend=" + args.backend);
+      if (args.gpuGiven) overrides.push_back("solver.gpu=" + std::to_string(args.gpu));
       overrides.push_back("solver.sweep=" + sweep);
       overrides.push_back("solver.threads=" + std::to_string(threads));
       if (args.frames > 0) overrides.push_back("frames=" + std::to_string(args.frames));
@@ -162,6 +164,7 @@ int benchMain(const BenchArgs& args, bool sweepsGiven) {
   }
 
   if (!args.json.empty()) requireWritableFile(args.json);  // before the benchmarks, not after
+  if (args.backend == "vulkan") requireMicroMeshes();
   nlohmann::json report = nlohmann::json::array();
   // The table's widths come from every cell, so it is printed once the runs
   // are done (progress goes to stderr meanwhile).
@@ -188,7 +191,12 @@ int benchMain(const BenchArgs& args, bool sweepsGiven) {
     GpuMicroArgs micro = args.micro;
     micro.device = args.gpu;
     micro.cpuThreads = parallelThreads;
-    runGpuMicroBenchmarks(micro, report);
+    try {
+      runGpuMicroBenchmarks(micro, report);
+    } catch (const Error&) {
+      if (!args.json.empty()) writeFileAtomic(args.json, report.dump(2) + "\n");  // the runs that finished
+      throw;
+    }
   }
   if (!args.json.empty()) {
     writeFileAtomic(args.json, report.dump(2) + "\n");
@@ -225,8 +233,10 @@ void addBenchCommand(CLI::App& app, Action& action) {
   bench->add_option("--repeats", args->micro.repeats, "With --backend vulkan: timed steps per micro-benchmark (default 5)")
       ->check(CLI::Range(1, 1000));
   CLI::Option* sweeps = bench->get_option("--sweeps");
-  bench->callback([args, sweeps, &action] {
+  bench->callback([args, sweeps, bench, &action] {
     const bool given = sweeps->count() > 0;
+    args->backendGiven = bench->get_option("--backend")->count() > 0;
+    args->gpuGiven = bench->get_option("--gpu")->count() > 0;
     action = [args, given] { return benchMain(*args, given); };
   });
 }

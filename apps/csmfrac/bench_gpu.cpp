@@ -87,11 +87,18 @@ void printMicro(const std::vector<std::pair<std::string, GpuBench>>& rows, int c
 
 }  // namespace
 
+constexpr const char* kCube = "data/cube494.node";
+
+void requireMicroMeshes() {
+  if (!std::filesystem::exists(kCube))
+    throw Error(ErrorKind::Usage, std::string(kCube) + ": not found; run `csmfrac bench --backend vulkan` from the "
+                                                       "repository root");
+}
+
 void runGpuMicroBenchmarks(const GpuMicroArgs& args, nlohmann::json& report) {
+  requireMicroMeshes();
   std::vector<MicroMesh> meshes;
-  const std::string cube = "data/cube494.node";
-  if (!std::filesystem::exists(cube))
-    throw Error(ErrorKind::Usage, cube + ": not found; run `csmfrac bench --backend vulkan` from the repository root");
+  const std::string cube = kCube;
   meshes.push_back({"cube494", buildTetMesh(readMeshFile(cube), 1000.0), 100});
   for (long tets : args.gridTets) meshes.push_back(gridOf(tets));
   std::vector<std::pair<std::string, GpuBench>> rows;

@@ -14,6 +14,9 @@ struct GpuMicroArgs {
   std::vector<long> gridTets{10000, 100000, 1000000};
 };
 
+// Throws Error(Usage) unless their meshes are there (run from the repository root).
+void requireMicroMeshes();
+
 // Runs them, prints their tables, and appends one entry per mesh to `report`.
 void runGpuMicroBenchmarks(const GpuMicroArgs& args, nlohmann::json& report);
 

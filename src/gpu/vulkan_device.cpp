@@ -200,11 +200,14 @@ struct FaultPlan {
 };
 FaultPlan g_fault;
 
-// CSMFRAC_GPU_FAULT=device_lost[@N] | out_of_memory[@N].
+// CSMFRAC_GPU_FAULT=device_lost[@N] | out_of_memory[@N]. A bad value is an
+// Error(Gpu) at every sweeper made, as a device that cannot open is.
 void readFaultEnvironment() {
-  g_fault.environmentRead = true;
   const char* text = std::getenv("CSMFRAC_GPU_FAULT");
-  if (!text || !*text) return;
+  if (!text || !*text) {
+    g_fault.environmentRead = true;
+    return;
+  }
   const std::string value = text;
   const std::size_t atSign = value.find('@');
   const std::string kind = value.substr(0, atSign);
@@ -212,12 +215,13 @@ void readFaultEnvironment() {
   if (atSign != std::string::npos) {
     const std::string n = value.substr(atSign + 1);
     if (n.empty() || n.size() > 9 || n.find_first_not_of("0123456789") != std::string::npos || std::stoull(n) == 0)
-      throw Error(ErrorKind::Usage, "CSMFRAC_GPU_FAULT: \"" + value + "\": the count after @ must be a whole number from 1");
+      throw Error(ErrorKind::Gpu, "CSMFRAC_GPU_FAULT: \"" + value + "\": the count after @ must be a whole number from 1");
     at = std::stoull(n);
   }
   if (kind != "device_lost" && kind != "out_of_memory")
-    throw Error(ErrorKind::Usage, "CSMFRAC_GPU_FAULT: \"" + value +
+    throw Error(ErrorKind::Gpu, "CSMFRAC_GPU_FAULT: \"" + value +
                                       "\" is not device_lost[@N] or out_of_memory[@N] (a test hook; unset it)");
+  g_fault.environmentRead = true;
   g_fault.kind = kind == "device_lost" ? Fault::DeviceLost : Fault::OutOfMemory;
   g_fault.at = at;
   g_fault.seen = 0;

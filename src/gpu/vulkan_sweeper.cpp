@@ -110,6 +110,7 @@ class VulkanSweeper final : public Sweeper {
   std::vector<uint32_t> m_rows, m_items;  // cs.vertexSlots laid out for the GPU: (first, end) per vertex, items
   std::vector<float> m_omega;
   ColorLayout m_colors;
+  uint64_t m_recorded = 0;  // dispatches recorded this step (counted once it ran)
   bool m_clusterDataLost = false;  // a cluster binding was regrown: sync them all this step
 };
 
@@ -183,7 +184,7 @@ void VulkanSweeper::planUploads(const ClusterSet& cs, const std::vector<Vec3f>& 
 
 void VulkanSweeper::dispatch(VkCommandBuffer cb, Pipeline pipeline, const PushConstants& push, uint32_t items) {
   m_compute.dispatch(cb, pipeline, push, items);
-  ++m_traffic.dispatches;
+  ++m_recorded;
 }
 
 void VulkanSweeper::recordUploads(VkCommandBuffer cb) {
@@ -245,6 +246,7 @@ void VulkanSweeper::recordColored(VkCommandBuffer cb, const SweepParams& params,
 void VulkanSweeper::record(const ClusterSet& cs, std::size_t nv, const SweepParams& params, bool colored,
                            int resultSlot) {
   VkCommandBuffer cb = m_device.begin();
+  m_recorded = 0;
   recordUploads(cb);
   barrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, kCompute, kReadWrite);
   PushConstants push;
@@ -275,6 +277,7 @@ void VulkanSweeper::record(const ClusterSet& cs, std::size_t nv, const SweepPara
           VK_ACCESS_HOST_READ_BIT);
   m_device.submitAndWait();
   ++m_traffic.submits;
+  m_traffic.dispatches += m_recorded;
   m_traffic.downloadBytes += posBytes + rotBytes + analysisBytes;
 }
 
@@ -325,32 +328,33 @@ void VulkanSweeper::sweep(ClusterSet& cs, std::vector<Vec3f>& p, const std::vect
     throw Error(ErrorKind::Usage, "GPU backend: the compliant model (material.youngs_modulus) runs on the CPU only");
   const std::size_t nv = p.size();
   const TopologyKey key = topologyOf(cs, nv);
-  const bool topo = !(key == m_key);
-  if (key.build != m_key.build) {
-    m_rows.clear();
-    m_items.clear();
-    for (uint32_t b = 0; b < kBindingCount; ++b) forget(b);
-  }
-  m_key = key;
-  if (topo) layOutRows(cs, nv);
-  if (coloring) layOutColors(*coloring, m_colors);
-  reserveAll(cs, nv);
-  planUploads(cs, p, pinned, topo, coloring != nullptr);
-  countTraffic(cs, coloring != nullptr);
-  chebyshevOmegas(params.chebyshevRho, params.iterations, m_omega);
   const int ring = params.chebyshevRho > 0.0f ? 3 : 2;
   // The coloured sweep works in place, in slot 0.
   const int resultSlot = coloring ? 0 : std::max(0, params.iterations) % ring;
   try {
+    const bool topo = !(key == m_key);
+    if (key.build != m_key.build) {
+      m_rows.clear();
+      m_items.clear();
+      for (uint32_t b = 0; b < kBindingCount; ++b) forget(b);
+    }
+    m_key = key;
+    if (topo) layOutRows(cs, nv);
+    if (coloring) layOutColors(*coloring, m_colors);
+    reserveAll(cs, nv);
+    planUploads(cs, p, pinned, topo, coloring != nullptr);
+    chebyshevOmegas(params.chebyshevRho, params.iterations, m_omega);
     record(cs, nv, params, coloring != nullptr, resultSlot);
   } catch (...) {
-    // What the GPU holds is unknown now: a later step uploads it all again.
+    // What the GPU holds is unknown now (a buffer may have failed to grow
+    // or the submit may have failed): the next step uploads it all again.
     for (uint32_t b = 0; b < kBindingCount; ++b) forget(b);
     m_key = TopologyKey{};
     m_rows.clear();
     m_items.clear();
     throw;
   }
+  countTraffic(cs, coloring != nullptr);
   readBack(cs, p, params.analyze || params.iterations > 0, params.analyze);
 }
 

@@ -87,7 +87,7 @@ nlohmann::json eventsArray(std::span<const FractureEvent> events, int substeps) 
 nlohmann::json backendJson(const BackendReport& b) {
   nlohmann::json j = {{"name", b.backend}};
   if (!b.fallback.empty()) j["fallback"] = b.fallback;
-  if (b.backend == "cpu") return j;
+  if (b.device.empty()) return j;  // no GPU was opened
   const double steps = double(std::max<uint64_t>(1, b.steps));
   j["device"] = b.device;
   j["steps"] = b.steps;

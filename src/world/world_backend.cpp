@@ -7,24 +7,22 @@ namespace csmfrac {
 
 namespace {
 
-// Whether some cluster is compliant: an object's own modulus, or the
-// scene's where no object sets one (or for vertices outside every object).
-bool anyModulus(const WorldSettings& settings, std::size_t vertexCount) {
+// Whether some cluster is compliant: with objects, an object's own modulus
+// or the scene's where it sets none (a vertex a cut adds belongs to its
+// parent's object); without, the scene's.
+bool anyModulus(const WorldSettings& settings) {
   const double global = settings.material.youngsModulus;
-  std::size_t covered = 0;
-  for (const ObjectMotion& o : settings.objectMotions) {
-    const double own = o.material.youngsModulus >= 0.0 ? o.material.youngsModulus : global;
-    if (own > 0.0) return true;
-    covered += o.endVertex - o.firstVertex;
-  }
-  return global > 0.0 && covered < vertexCount;
+  if (settings.objectMotions.empty()) return global > 0.0;
+  for (const ObjectMotion& o : settings.objectMotions)
+    if ((o.material.youngsModulus >= 0.0 ? o.material.youngsModulus : global) > 0.0) return true;
+  return false;
 }
 
 // Why the GPU cannot run these settings ("" where it can).
-std::string gpuCannotRun(const WorldSettings& settings, std::size_t vertexCount) {
+std::string gpuCannotRun(const WorldSettings& settings) {
   if (settings.solver.sweep == SweepType::GaussSeidel)
     return "the GPU runs the \"jacobi\" and \"gauss_seidel_colored\" sweeps, not the sequential \"gauss_seidel\"";
-  if (anyModulus(settings, vertexCount))
+  if (anyModulus(settings))
     return "the GPU runs the rigid model only so far (no material.youngs_modulus)";
   return "";
 }
@@ -49,7 +47,7 @@ void World::State::openGpu() {
 void World::State::setUpBackend() {
   const SolverSettings& solver = settings.solver;
   if (solver.backend == Backend::Cpu) return;
-  const std::string cannot = gpuCannotRun(settings, sim.mesh.vertexCount());
+  const std::string cannot = gpuCannotRun(settings);
   if (!cannot.empty()) {
     if (solver.backend == Backend::Vulkan) throw Error(ErrorKind::Usage, "solver.backend \"vulkan\": " + cannot);
     // "auto" opens the GPU later if the settings change to what it runs.
@@ -64,11 +62,17 @@ void World::State::setUpBackend() {
 // set, and an "auto" world that started on the CPU opens the GPU (once)
 // when they change to what it runs.
 bool World::State::sweepsOnGpu() {
-  if (settings.solver.backend == Backend::Cpu || settings.solver.sweep == SweepType::GaussSeidel ||
-      sim.compliance.enabled())
-    return false;
-  if (!sim.gpu && !sim.gpuOpenTried && gpuCannotRun(settings, sim.mesh.vertexCount()).empty()) openGpu();
-  return sim.gpu != nullptr;
+  sim.sweptOnGpu = false;
+  if (settings.solver.backend == Backend::Cpu) return false;
+  if (!sim.gpu && !sim.gpuOpenTried) {
+    const std::string cannot = gpuCannotRun(settings);
+    if (cannot.empty())
+      openGpu();
+    else
+      sim.gpuFallback = "solver.backend \"auto\" runs on the CPU: " + cannot;  // the reason of now
+  }
+  sim.sweptOnGpu = sim.gpu && settings.solver.sweep != SweepType::GaussSeidel && !sim.compliance.enabled();
+  return sim.sweptOnGpu;
 }
 
 BackendReport World::backendReport() const {
@@ -76,11 +80,13 @@ BackendReport World::backendReport() const {
   BackendReport r;
   r.fallback = sim.gpuFallback;
   if (!sim.gpu) return r;
-  const std::string cannot = gpuCannotRun(m_state->settings, sim.mesh.vertexCount());
-  if (cannot.empty()) {
+  // Where the last step's sweeps ran; the figures are the GPU's since the
+  // world was made.
+  if (sim.sweptOnGpu || m_state->steps == 0) {
     r.backend = "vulkan";
   } else {
-    r.fallback = "the sweeps run on the CPU while the settings say so: " + cannot;
+    const std::string why = gpuCannotRun(m_state->settings);
+    r.fallback = "the last step swept on the CPU" + (why.empty() ? std::string() : ": " + why);
   }
   r.device = sim.gpu->device().name;
   const gpu::Traffic& t = sim.gpu->traffic();

@@ -129,6 +129,7 @@ struct SimState {
   std::unique_ptr<gpu::Sweeper> gpu;
   std::string gpuFallback;
   bool gpuOpenTried = false;
+  bool sweptOnGpu = false;  // the last step's sweeps ran on the GPU
 };
 
 struct FractureState {

@@ -11,6 +11,7 @@
 #include <random>
 #include <vector>
 
+#include "csmfrac/error.hpp"
 #include "gpu/gpu.hpp"
 #include "mesh/adjacency.hpp"
 #include "sim/clusters.hpp"
@@ -173,6 +174,81 @@ TEST(GpuSweep, ALocalRebuildUploadsItsTailsAndChangedBlocksOnly) {
   std::vector<Vec3f> p2 = p, p3 = p;
   gpu->sweepJacobi(cs, p2, pr.pinned, params);
   fresh->sweepJacobi(again, p3, pr.pinned, params);
+  EXPECT_EQ(std::memcmp(p2.data(), p3.data(), p2.size() * sizeof(Vec3f)), 0);
+}
+
+// Disarms an injected fault however the test ends.
+struct FaultGuard {
+  ~FaultGuard() { gpu::injectFaultForTests(gpu::Fault::None); }
+};
+
+// A buffer that fails to grow after a local rebuild (made without
+// headroom, so that the rebuild's tails need a new one) fails that step;
+// the next step uploads everything again and gets a fresh sweeper's bits.
+TEST(GpuSweep, AFailedGrowthIsFollowedByAFullUpload) {
+  if (!gpuBackendBuilt()) GTEST_SKIP() << "this build has no Vulkan backend";
+  FaultGuard guard;
+  gpu::setInitialCapacityForTests(16);
+  auto gpu = gpu::makeSweeper(test::testGpu());
+  gpu::setInitialCapacityForTests(0);
+  const Problem pr = makeProblem();
+  const Csr vertexTets = buildVertexTets(pr.mesh);
+  ClusterSet cs = test::clustersOf(pr.mesh, WeightMode::MassOverClusterCount);
+  std::vector<Vec3f> p = pr.p;
+  SweepParams params;
+  params.iterations = 4;
+  gpu->sweepJacobi(cs, p, pr.pinned, params);
+  rebuildClustersAt(cs, pr.mesh, vertexTets, {40, 41, 42}, WeightMode::MassOverClusterCount);
+  const uint64_t steps = gpu->traffic().steps;
+  gpu::injectFaultForTests(gpu::Fault::OutOfMemory);
+  ClusterSet failed = cs;
+  std::vector<Vec3f> pf = p;
+  try {
+    gpu->sweepJacobi(failed, pf, pr.pinned, params);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Gpu);
+    EXPECT_NE(std::string(e.what()).find("out of GPU memory"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(gpu->traffic().steps, steps);  // the failed step is not counted
+  auto fresh = gpu::makeSweeper(test::testGpu());
+  ClusterSet again = cs;
+  std::vector<Vec3f> p2 = p, p3 = p;
+  gpu->sweepJacobi(cs, p2, pr.pinned, params);
+  fresh->sweepJacobi(again, p3, pr.pinned, params);
+  EXPECT_EQ(std::memcmp(p2.data(), p3.data(), p2.size() * sizeof(Vec3f)), 0);
+  EXPECT_GT(largestDifference(p, p2), 0.0);
+}
+
+// After a local rebuild the colouring changes at the rebuilt clusters only
+// (updateColoring), and the coloured sweep uploads their tails and the
+// changed blocks of the colour lists, with a fresh sweeper's result.
+TEST(GpuSweep, TheColoredSweepAfterALocalRebuildUploadsLittleAndMatchesAFreshOne) {
+  auto gpu = sweeperOrSkip();
+  SKIP_WITHOUT_GPU(gpu);
+  const Problem pr = makeProblem();
+  const Csr vertexTets = buildVertexTets(pr.mesh);
+  ClusterSet cs = test::clustersOf(pr.mesh, WeightMode::Mass);
+  ClusterColoring coloring;
+  updateColoring(coloring, cs, pr.p.size());
+  std::vector<Vec3f> p = pr.p;
+  SweepParams params;
+  params.iterations = 4;
+  gpu->sweepColored(cs, p, pr.pinned, params, coloring);
+  rebuildClustersAt(cs, pr.mesh, vertexTets, {40, 41, 42}, WeightMode::Mass);
+  updateColoring(coloring, cs, pr.p.size());
+  const gpu::Traffic before = gpu->traffic();
+  ClusterSet again = cs;
+  std::vector<Vec3f> p2 = p, p3 = p;
+  gpu->sweepColored(cs, p2, pr.pinned, params, coloring);
+  const uint64_t bytes = gpu->traffic().clusterBytes - before.clusterBytes;
+  const uint64_t full = gpu->traffic().fullClusterBytes - before.fullClusterBytes;
+  if (std::getenv("CSMFRAC_TEST_VERBOSE"))
+    std::printf("coloured local rebuild: %llu of %llu bytes\n", (unsigned long long)bytes, (unsigned long long)full);
+  EXPECT_GT(bytes, 0u);
+  EXPECT_LT(bytes * 3, full);
+  auto fresh = gpu::makeSweeper(test::testGpu());
+  fresh->sweepColored(again, p3, pr.pinned, params, coloring);
   EXPECT_EQ(std::memcmp(p2.data(), p3.data(), p2.size() * sizeof(Vec3f)), 0);
 }
 

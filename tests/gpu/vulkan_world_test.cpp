@@ -101,7 +101,8 @@ TEST(GpuWorld, LiveSweepSwitchesMoveTheSweepsAndTheReport) {
   w.stepFrame();
   EXPECT_EQ(w.backendReport().backend, "cpu");
   EXPECT_EQ(w.backendReport().steps, 1u);
-  EXPECT_NE(w.backendReport().fallback.find("the sweeps run on the CPU while the settings say so"), std::string::npos)
+  EXPECT_NE(w.backendReport().fallback.find("the last step swept on the CPU: the GPU runs the \"jacobi\""),
+            std::string::npos)
       << w.backendReport().fallback;
   live.sweep = SweepType::ColoredGaussSeidel;
   w.setLiveSettings(live);
@@ -147,6 +148,9 @@ TEST(GpuWorld, TwoRunsAndRegrownBuffersGiveTheSameBits) {
 // again and runs.
 TEST(GpuWorld, DeviceLostAndOutOfMemoryGiveOneClearError) {
   SKIP_WITHOUT_VULKAN();
+  struct Disarm {
+    ~Disarm() { gpu::injectFaultForTests(gpu::Fault::None); }
+  } disarm;
   World w = cubePull("vulkan");
   w.stepFrame();
   const uint64_t uploadsBefore = w.backendReport().clusterUploads;
@@ -162,7 +166,8 @@ TEST(GpuWorld, DeviceLostAndOutOfMemoryGiveOneClearError) {
   }
   w.stepFrame();
   EXPECT_EQ(w.backendReport().clusterUploads, uploadsBefore + 1);  // everything again
-  EXPECT_TRUE(std::isfinite(w.positions()[0].x));
+  EXPECT_EQ(w.backendReport().steps, 2u);                          // the failed step is not counted
+  for (const Vec3f& x : w.positions()) ASSERT_TRUE(std::isfinite(x.x) && std::isfinite(x.y) && std::isfinite(x.z));
 
   gpu::injectFaultForTests(gpu::Fault::OutOfMemory);
   World fresh = cubePull("vulkan");
@@ -179,7 +184,6 @@ TEST(GpuWorld, DeviceLostAndOutOfMemoryGiveOneClearError) {
   }
   fresh.stepFrame();
   EXPECT_EQ(fresh.backendReport().steps, 1u);  // the step that failed is not counted
-  gpu::injectFaultForTests(gpu::Fault::None);
 }
 
 TEST(GpuWorld, BackendErrorsNameTheKey) {

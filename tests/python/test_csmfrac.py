@@ -258,3 +258,16 @@ def test_the_example_tears_a_cube_and_saves_a_picture(tmp_path):
     assert result.returncode == 0, result.stderr
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert "3 pieces" in result.stdout
+
+
+def test_backend_report_says_where_the_sweeps_ran():
+    world = csmfrac.World.from_scene(csmfrac.load_scene(CUBE_PULL, ["frames=2"]))
+    world.step_frame()
+    report = world.backend_report()
+    assert report["backend"] == "cpu" and report["steps"] == 0 and report["fallback"] == ""
+    overrides = ["frames=2", "solver.sweep=jacobi", "solver.backend=auto", "solver.gpu=9"]
+    world = csmfrac.World.from_scene(csmfrac.load_scene(CUBE_PULL, overrides))
+    world.step_frame()
+    report = world.backend_report()
+    assert report["backend"] == "cpu"
+    assert "runs on the CPU" in report["fallback"]
