@@ -52,6 +52,11 @@ ComputeResources::ComputeResources(VulkanDevice& device) : m_device(device) {
 
 void ComputeResources::build() {
   VkDevice d = m_device.device();
+  const VkPhysicalDeviceLimits& limits = m_device.limits();
+  const uint32_t allowed = std::min(limits.maxPerStageDescriptorStorageBuffers, limits.maxDescriptorSetStorageBuffers);
+  if (allowed < kBindingCount)
+    throw Error(ErrorKind::Gpu, "GPU backend: the shaders bind " + std::to_string(kBindingCount) +
+                                    " storage buffers, and this GPU allows " + std::to_string(allowed));
   std::array<VkDescriptorSetLayoutBinding, kBindingCount> bindings{};
   for (uint32_t i = 0; i < kBindingCount; ++i)
     bindings[i] = {i, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, VK_SHADER_STAGE_COMPUTE_BIT, nullptr};

@@ -14,7 +14,8 @@ namespace csmfrac::gpu {
 
 enum Binding : uint32_t {
   kPositions, kPinned, kOffsets, kMemberVertex, kMemberWeight, kMemberRest, kInvTotalWeight, kInvAqq,
-  kRotations, kValid, kWarm, kGoals, kRows, kSlotItems, kAnalysis, kGroupClusters, kBindingCount
+  kRotations, kValid, kWarm, kGoals, kRows, kSlotItems, kAnalysis, kGroupClusters,
+  kBeta, kShapeRest, kShapeMoment, kMetric, kGain, kSlotStep, kMemberCluster, kLambda, kBindingCount
 };
 
 // The shaders' push constants (shape_match.glsl, Push), field for field.
@@ -24,7 +25,12 @@ struct PushConstants {
   uint32_t analyze = 0;
   int32_t warmIterations = 0, coldIterations = 0;
   uint32_t groupFirst = 0, groupCount = 0, serial = 0;
+  uint32_t compliant = 0, held = 0;
+  float relaxation = 1.0f;
+  uint32_t lamIn = 0, lamOut = 0, lamOld = 0;
+  uint32_t slotCount = 0;
 };
+static_assert(sizeof(PushConstants) <= 128, "Vulkan guarantees 128 bytes of push constants");
 
 // The compute pipelines, in ComputeResources' order.
 enum Pipeline : int { kFitPipeline, kGatherPipeline, kColoredPipeline, kPipelineCount };

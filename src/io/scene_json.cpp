@@ -294,8 +294,8 @@ void readObjects(const SceneNode& node, const std::string& baseDir, Scene& scene
 }
 
 // solver.backend "vulkan" runs what the GPU backend has: the Jacobi and
-// coloured sweeps of the rigid model ("auto" falls back to the CPU for the
-// rest).
+// coloured sweeps, rigid or compliant ("auto" falls back to the CPU for the
+// sequential sweep).
 void checkGpuBackend(const SceneNode& root, const Scene& scene) {
   if (scene.world.solver.backend != Backend::Vulkan) return;
   const SceneNode solver = root.required("solver");
@@ -303,14 +303,6 @@ void checkGpuBackend(const SceneNode& root, const Scene& scene) {
     solver.failAt("backend", "\"vulkan\" runs the \"jacobi\" and \"gauss_seidel_colored\" sweeps, not the sequential "
                              "\"gauss_seidel\"; set solver.sweep to one of them (or use \"auto\", which runs "
                              "\"gauss_seidel\" on the CPU)");
-  // An object's own modulus, or the scene's where an object sets none.
-  const double global = scene.world.material.youngsModulus;
-  bool compliant = scene.objects.empty() && global > 0.0;
-  for (const SceneObject& o : scene.objects)
-    compliant = compliant || (o.material.youngsModulus >= 0.0 ? o.material.youngsModulus : global) > 0.0;
-  if (compliant)
-    solver.failAt("backend", "\"vulkan\" runs the rigid model only so far; a material.youngs_modulus (the compliant "
-                             "model) runs on the CPU (\"cpu\" or \"auto\")");
 }
 
 Scene readScene(const Json& document, const std::string& sourceName, const std::string& baseDir) {

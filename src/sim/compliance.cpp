@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <array>
+#include <atomic>
 
 namespace csmfrac {
 
@@ -90,6 +91,8 @@ void prepareCompliance(const ClusterSet& cs, const std::vector<float>& mass, con
       for (uint32_t s = cs.offsets[c]; s < cs.offsets[c + 1]; ++s)
         out.step[s] = -out.gain[s] / (1.0f + out.gain[s] * out.beta[c]);
     }
+    static std::atomic<uint64_t> versions{0};
+    out.version = ++versions;
     out.buildId = cs.buildId;
     out.clusters = cs.size();
     out.invalid = cs.invalidCount;

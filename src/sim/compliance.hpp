@@ -71,6 +71,9 @@ struct ClusterCompliance {
   std::vector<Vec3f> lambda;    // per member slot: L_i, zeroed at every step's start
   std::vector<uint32_t> count;  // per vertex: valid clusters holding it (scratch)
   // What beta was computed for: rebuilt when clusters or masses change.
+  // `version` changes at every rebuild (unique in a process), so that a GPU
+  // sweeper uploads the arrays only then.
+  uint64_t version = 0;
   uint64_t buildId = 0;
   std::size_t clusters = 0, invalid = 0, vertices = 0;
   double youngs = 0.0, density = 0.0, dt = 0.0, alpha = 0.0;
@@ -115,6 +118,7 @@ inline void useCompliance(SweepParams& params, ClusterCompliance& c) {
   params.shapeGain = c.gain.data();
   params.rotationMetric = c.metric.data();
   params.shapeStep = c.step.data();
+  params.complianceVersion = c.version;
 }
 
 }  // namespace csmfrac

@@ -60,6 +60,9 @@ struct SweepParams {
   const RotationMetric* rotationMetric = nullptr;
   const float* shapeGain = nullptr;  // per member slot, 1 / h (Jacobi)
   const float* shapeStep = nullptr;  // per member slot, -1 / (h + beta) (Gauss-Seidel)
+  // Changes whenever the arrays above are recomputed (ClusterCompliance::
+  // version): the GPU sweeper uploads them only then.
+  uint64_t complianceVersion = 0;
 };
 
 // Throws Error(Usage) for a compliant SweepParams (beta set) that lacks the

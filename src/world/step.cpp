@@ -116,9 +116,9 @@ void World::State::stageSweeps() {
   params.chebyshevRho = float(std::clamp(settings.solver.chebyshevRho, 0.0, 0.99999));
   useCompliance(params, sim.compliance);
   const std::vector<uint8_t>& pinned = sim.vertices.pinned;
-  // On the GPU where the backend opened one: the Jacobi and coloured sweeps
-  // of the rigid model (a modulus or the sequential sweep switched on live
-  // runs on the CPU; onGpu() says which ran).
+  // On the GPU where the backend opened one: the Jacobi and coloured
+  // sweeps, rigid or compliant (the sequential sweep, switched on live,
+  // runs on the CPU; backendReport() says where the last step's ran).
   const bool gpu = sweepsOnGpu();
   switch (settings.solver.sweep) {
     case SweepType::GaussSeidel: sweepGaussSeidel(sim.clusters, sim.work, pinned, params); break;

@@ -7,23 +7,10 @@ namespace csmfrac {
 
 namespace {
 
-// Whether some cluster is compliant: with objects, an object's own modulus
-// or the scene's where it sets none (a vertex a cut adds belongs to its
-// parent's object); without, the scene's.
-bool anyModulus(const WorldSettings& settings) {
-  const double global = settings.material.youngsModulus;
-  if (settings.objectMotions.empty()) return global > 0.0;
-  for (const ObjectMotion& o : settings.objectMotions)
-    if ((o.material.youngsModulus >= 0.0 ? o.material.youngsModulus : global) > 0.0) return true;
-  return false;
-}
-
 // Why the GPU cannot run these settings ("" where it can).
 std::string gpuCannotRun(const WorldSettings& settings) {
   if (settings.solver.sweep == SweepType::GaussSeidel)
     return "the GPU runs the \"jacobi\" and \"gauss_seidel_colored\" sweeps, not the sequential \"gauss_seidel\"";
-  if (anyModulus(settings))
-    return "the GPU runs the rigid model only so far (no material.youngs_modulus)";
   return "";
 }
 
@@ -57,9 +44,9 @@ void World::State::setUpBackend() {
   openGpu();
 }
 
-// Settings can change live (the viewer's panel, set_live_settings): a
-// sweep or model the GPU does not run goes to the CPU for as long as it is
-// set, and an "auto" world that started on the CPU opens the GPU (once)
+// Settings can change live (the viewer's panel, set_live_settings): the
+// sequential sweep, which the GPU does not run, goes to the CPU for as long
+// as it is set, and an "auto" world that started on the CPU opens the GPU (once)
 // when they change to what it runs.
 bool World::State::sweepsOnGpu() {
   sim.sweptOnGpu = false;
@@ -71,7 +58,7 @@ bool World::State::sweepsOnGpu() {
     else
       sim.gpuFallback = "solver.backend \"auto\" runs on the CPU: " + cannot;  // the reason of now
   }
-  sim.sweptOnGpu = sim.gpu && settings.solver.sweep != SweepType::GaussSeidel && !sim.compliance.enabled();
+  sim.sweptOnGpu = sim.gpu && settings.solver.sweep != SweepType::GaussSeidel;
   return sim.sweptOnGpu;
 }
 

@@ -15,6 +15,7 @@
 #include "gpu/gpu.hpp"
 #include "mesh/adjacency.hpp"
 #include "sim/clusters.hpp"
+#include "sim/compliance.hpp"
 #include "sim/sweeps.hpp"
 #include "sim/sweep_problem.hpp"
 #include "test_meshes.hpp"
@@ -111,6 +112,83 @@ TEST(GpuSweep, ColoredMatchesTheCpuWithinFloatRounding) {
         lambda = std::max(lambda, double(std::abs(onCpu.lambdaMax[c] - onGpu.lambdaMax[c])));
       EXPECT_LT(lambda, 2e-5);
     }
+  }
+}
+
+// The compliant model (material.youngs_modulus, sim/compliance.hpp): the
+// metric's rotation, the held rotations, the shape offsets and the
+// corrections L, on both sweeps, plain and accelerated.
+TEST(GpuSweep, CompliantSweepsMatchTheCpuWithinFloatRounding) {
+  auto gpu = sweeperOrSkip();
+  SKIP_WITHOUT_GPU(gpu);
+  const Problem pr = makeProblem();
+  ComplianceInputs in;
+  in.youngs = 2e5;  // soft: the sweeps stop well short of the rigid goals
+  in.density = 1000.0;
+  in.dt = 1.0 / 60.0;
+  in.alpha = 0.9;
+  for (bool colored : {false, true}) {
+    for (float rho : colored ? std::vector<float>{0.0f} : std::vector<float>{0.0f, 0.999f}) {
+      for (int iterations : {1, 4, 13, 40}) {
+        const WeightMode mode = colored ? WeightMode::Mass : WeightMode::MassOverClusterCount;
+        ClusterSet onCpu = test::clustersOf(pr.mesh, mode), onGpu = onCpu;
+        ClusterCompliance cpuC, gpuC;
+        prepareCompliance(onCpu, pr.mesh.mass, in, cpuC);
+        prepareCompliance(onGpu, pr.mesh.mass, in, gpuC);
+        SweepParams cpuParams, gpuParams;
+        cpuParams.iterations = gpuParams.iterations = iterations;
+        cpuParams.chebyshevRho = gpuParams.chebyshevRho = rho;
+        useCompliance(cpuParams, cpuC);
+        useCompliance(gpuParams, gpuC);
+        std::vector<Vec3f> pc = pr.p, pg = pr.p;
+        ClusterColoring coloring;
+        if (colored) {
+          updateColoring(coloring, onCpu, pr.p.size());
+          ClusterColoring forGpu = coloring;
+          sweepColoredGaussSeidel(onCpu, pc, pr.pinned, cpuParams, coloring);
+          gpu->sweepColored(onGpu, pg, pr.pinned, gpuParams, forGpu);
+        } else {
+          JacobiScratch scratch;
+          sweepJacobi(onCpu, pc, pr.pinned, cpuParams, scratch);
+          gpu->sweepJacobi(onGpu, pg, pr.pinned, gpuParams);
+        }
+        SCOPED_TRACE(std::string(colored ? "coloured" : "jacobi") + ", rho " + std::to_string(rho) + ", " +
+                     std::to_string(iterations) + " iterations");
+        if (std::getenv("CSMFRAC_TEST_VERBOSE"))
+          std::printf("compliant %s rho %g it %d: %.3g (moved %.3g)\n", colored ? "coloured" : "jacobi", rho,
+                      iterations, largestDifference(pc, pg), largestDifference(pr.p, pg));
+        EXPECT_LT(largestDifference(pc, pg), 1e-5);
+        EXPECT_GT(largestDifference(pr.p, pg), 0.01);
+        double lambda = 0.0;
+        for (std::size_t c = 0; c < onCpu.size(); ++c)
+          lambda = std::max(lambda, double(std::abs(onCpu.lambdaMax[c] - onGpu.lambdaMax[c])));
+        EXPECT_LT(lambda, 2e-5);
+      }
+    }
+  }
+}
+
+// The same sweep's compliance arrays go up once, not every step: a second
+// step uploads the positions only.
+TEST(GpuSweep, CompliantArraysAreUploadedOnlyWhenRecomputed) {
+  auto gpu = sweeperOrSkip();
+  SKIP_WITHOUT_GPU(gpu);
+  const Problem pr = makeProblem();
+  ComplianceInputs in;
+  in.youngs = 2e5;
+  in.density = 1000.0;
+  in.dt = 1.0 / 60.0;
+  ClusterSet cs = test::clustersOf(pr.mesh, WeightMode::MassOverClusterCount);
+  ClusterCompliance c;
+  std::vector<Vec3f> p = pr.p;
+  for (int step = 0; step < 2; ++step) {
+    prepareCompliance(cs, pr.mesh.mass, in, c);
+    SweepParams params;
+    params.iterations = 4;
+    useCompliance(params, c);
+    const gpu::Traffic before = gpu->traffic();
+    gpu->sweepJacobi(cs, p, pr.pinned, params);
+    if (step == 1) EXPECT_EQ(gpu->traffic().uploadBytes - before.uploadBytes, p.size() * sizeof(Vec3f));
   }
 }
 

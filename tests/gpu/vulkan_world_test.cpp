@@ -37,14 +37,15 @@ double largestDifference(std::span<const Vec3f> a, std::span<const Vec3f> b) {
 #define SKIP_WITHOUT_VULKAN() \
   if (!gpuBackendBuilt()) GTEST_SKIP() << "this build has no Vulkan backend"
 
-// The CPU and the GPU run the same sweep over 100 frames of cube_pull: the
+// The CPU and the GPU run the same sweep over 100 frames (or `frames`) of cube_pull: the
 // same cuts (step, centre, crack faces), the same pieces, positions within
 // 1e-4 m; `dispatchesPerStep` checks the recording.
-void expectCubePullAgrees(const char* sweep, uint64_t dispatchesPerStep) {
-  World cpu = cubePull("cpu", {}, sweep), gpu = cubePull("vulkan", {}, sweep);
+void expectCubePullAgrees(const char* sweep, uint64_t dispatchesPerStep, std::vector<std::string> more = {},
+                          int frames = 100) {
+  World cpu = cubePull("cpu", more, sweep), gpu = cubePull("vulkan", more, sweep);
   EXPECT_EQ(gpu.backendReport().backend, "vulkan");
   double worst = 0.0;
-  for (int frame = 1; frame <= 100; ++frame) {
+  for (int frame = 1; frame <= frames; ++frame) {
     cpu.stepFrame();
     gpu.stepFrame();
     ASSERT_EQ(cpu.mesh().vertexCount(), gpu.mesh().vertexCount()) << "frame " << frame;
@@ -64,9 +65,9 @@ void expectCubePullAgrees(const char* sweep, uint64_t dispatchesPerStep) {
   EXPECT_EQ(cpu.pieceCount(), gpu.pieceCount());
   EXPECT_EQ(cpu.mesh().tetCount(), gpu.mesh().tetCount());
   const BackendReport r = gpu.backendReport();
-  EXPECT_EQ(r.steps, 100u);
-  EXPECT_EQ(r.submits, 100u);  // one per step
-  if (dispatchesPerStep) EXPECT_EQ(r.dispatches, 100u * dispatchesPerStep);
+  EXPECT_EQ(r.steps, uint64_t(frames));
+  EXPECT_EQ(r.submits, uint64_t(frames));  // one per step
+  if (dispatchesPerStep) EXPECT_EQ(r.dispatches, uint64_t(frames) * dispatchesPerStep);
 }
 
 TEST(GpuWorld, CubePullAgreesWithTheCpuOver100FramesAndItsFirstCut) {
@@ -86,6 +87,15 @@ TEST(GpuWorld, CubePullColoredAgreesWithTheCpuOver100FramesAndItsFirstCut) {
   EXPECT_GE(d, 100u * 8u + 1u);
   EXPECT_LE(d, 100u * 65u + 1u);
   EXPECT_EQ((d - 1) % 100u, 0u);  // the same colours in every iteration of a step
+}
+
+// The compliant model (a 4 MPa material, as the stress suite's compliant
+// runs use) on the GPU, with both sweeps (the coloured one over the 40
+// frames that hold the first cut: it is slow on lavapipe).
+TEST(GpuWorld, CompliantCubePullAgreesWithTheCpu) {
+  SKIP_WITHOUT_VULKAN();
+  expectCubePullAgrees("jacobi", 2u * 100u + 1u, {"material.youngs_modulus=4e6"});
+  expectCubePullAgrees("gauss_seidel_colored", 0, {"material.youngs_modulus=4e6"}, 40);
 }
 
 // Settings changed live: a sweep the GPU does not run goes to the CPU (and

@@ -479,8 +479,8 @@ TEST(SceneErrors, WrongTypesNamePathAndType) {
   expectSceneError(withMesh(R"("solver": {"backend": "vulkan"})"), "solver.backend",
                    "\"vulkan\" runs the \"jacobi\" and \"gauss_seidel_colored\" sweeps, not the sequential "
                    "\"gauss_seidel\"");
-  expectSceneError(withMesh(R"("solver": {"backend": "vulkan", "sweep": "jacobi"}, "material": {"youngs_modulus": 1e6})"),
-                   "solver.backend", "\"vulkan\" runs the rigid model only so far");
+  // The compliant model runs on the GPU as well.
+  EXPECT_NO_THROW(parseScene(withMesh(R"("solver": {"backend": "vulkan", "sweep": "jacobi"}, "material": {"youngs_modulus": 1e6})"), "t.json", "."));
   expectSceneError(withMesh(R"("solver": {"gpu": -1})"), "solver.gpu", "out of range");
   expectSceneError(withMesh(R"("solver": {"thread": 4})"), "unknown key \"solver.thread\"", "threads");
   expectSceneError(withMesh(R"("fracture": {"enabled": 1})"), "fracture.enabled", "expected true or false, got 1");

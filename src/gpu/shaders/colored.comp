@@ -11,13 +11,24 @@ layout(local_size_x = 64) in;
 #include "shape_match.glsl"
 #include "fit_cluster.glsl"
 
+// Compliant (writeGoalsCompliant): each free member moves
+// dx = (x - g + beta L) * step towards its goal, and L += dx.
 void matchAndMove(uint c) {
   if (byteOf(validBytes[c >> 2], c) == 0u) return;
-  ClusterFit fit = fitCluster(c, pc.posIn);
+  ClusterFit fit = fitCluster(c, pc.posIn, pc.held != 0u);
   mat3 rm = quatMatrix(fit.rot);
   for (uint s = offsets[c]; s < offsets[c + 1u]; ++s) {
     uint v = memberVertex[s];
-    if (byteOf(pinnedBytes[v >> 2], v) == 0u) storePos(pc.posIn + v, rm * loadRest(s) + fit.center);
+    if (byteOf(pinnedBytes[v >> 2], v) != 0u) continue;
+    vec3 g = memberGoal(fit, rm, s);
+    if (pc.compliant == 0u) {
+      storePos(pc.posIn + v, g);
+      continue;
+    }
+    vec3 x = loadPos(pc.posIn + v), l = loadLambda(s);
+    vec3 dx = ((x - g) + l * beta[c]) * slotStep[s];
+    storePos(pc.posIn + v, x + dx);
+    storeLambda(s, l + dx);
   }
 }
 

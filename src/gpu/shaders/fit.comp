@@ -2,8 +2,9 @@
 // Phase 1 of a Jacobi iteration (src/sim/sweep_jacobi.cpp, fitBlock): every
 // valid cluster fits the positions of ring slot posIn (centroid, Apq,
 // warm-started rotation) and writes its members' goals R q + c, one triple
-// per member slot. With pc.analyze set, it fits the sweeps' result instead
-// and writes the stretch analysis (shape_match.hpp, analyzeStretch).
+// per member slot (compliant: MemberGoals). With pc.analyze set, it fits
+// the sweeps' result instead and writes the stretch analysis
+// (shape_match.hpp, analyzeStretch).
 #extension GL_GOOGLE_include_directive : require
 layout(local_size_x = 64) in;
 #include "shape_match.glsl"
@@ -12,7 +13,7 @@ layout(local_size_x = 64) in;
 void main() {
   uint c = gl_GlobalInvocationID.x;
   if (c >= pc.clusterCount || byteOf(validBytes[c >> 2], c) == 0u) return;
-  ClusterFit fit = fitCluster(c, pc.posIn);
+  ClusterFit fit = fitCluster(c, pc.posIn, pc.analyze == 0u && pc.held != 0u);
   uint begin = offsets[c], end = offsets[c + 1u];
   vec3 center = fit.center;
   mat3 apq = fit.apq;
@@ -20,7 +21,7 @@ void main() {
   mat3 rm = quatMatrix(rot);
   if (pc.analyze == 0u) {
     for (uint s = begin; s < end; ++s) {
-      vec3 g = rm * loadRest(s) + center;
+      vec3 g = memberGoal(fit, rm, s);
       goals[3u * s] = g.x;
       goals[3u * s + 1u] = g.y;
       goals[3u * s + 2u] = g.z;

@@ -25,6 +25,20 @@ layout(std430, binding = 13) readonly buffer SlotItems { uint slotItems[]; };
 layout(std430, binding = 14) buffer Analysis { float analysis[]; };
 // The coloured sweep's clusters, colour after colour, then the overflow.
 layout(std430, binding = 15) readonly buffer GroupClusters { uint groupClusters[]; };
+// The compliant model (src/sim/compliance.hpp), with pc.compliant set:
+// beta and the rotation metric M per cluster; per member slot the offset
+// rest shape qr = q - d, the moment e = Aqq^-1 d, the gain 1 / h, the
+// Gauss-Seidel step -1 / (h + beta) and the slot's cluster; and the
+// corrections L, three rings of a triple per slot (Jacobi; the coloured
+// sweep uses the first).
+layout(std430, binding = 16) readonly buffer Beta { float beta[]; };
+layout(std430, binding = 17) readonly buffer ShapeRest { float shapeRest[]; };
+layout(std430, binding = 18) readonly buffer ShapeMoment { float shapeMoment[]; };
+layout(std430, binding = 19) readonly buffer Metric { float metric[]; };  // nine per cluster, column-major
+layout(std430, binding = 20) readonly buffer Gain { float gain[]; };
+layout(std430, binding = 21) readonly buffer SlotStep { float slotStep[]; };
+layout(std430, binding = 22) readonly buffer MemberCluster { uint memberCluster[]; };
+layout(std430, binding = 23) buffer Lambda { float lambdas[]; };
 
 layout(push_constant) uniform Push {
   uint clusterCount;
@@ -39,6 +53,13 @@ layout(push_constant) uniform Push {
   uint groupFirst;  // colored.comp: the colour's clusters in groupClusters
   uint groupCount;
   uint serial;      // colored.comp: 1 runs them one after another
+  uint compliant;   // 1: the compliant model's fits, goals and steps
+  uint held;        // 1: warm clusters keep their rotation (holdsRotation)
+  float relaxation; // the share of each compliant Jacobi correction taken
+  uint lamIn;       // first slot of the L ring read (Jacobi), written, and the one before
+  uint lamOut;
+  uint lamOld;
+  uint slotCount;   // member slots (a ring of L)
 } pc;
 
 uint byteOf(uint word, uint index) { return (word >> (8u * (index & 3u))) & 0xffu; }
@@ -54,6 +75,12 @@ void storePos(uint vertexIndex, vec3 x) {
   positions[at + 2u] = x.z;
 }
 vec3 loadRest(uint slot) { return vec3(memberRest[3u * slot], memberRest[3u * slot + 1u], memberRest[3u * slot + 2u]); }
+vec3 loadLambda(uint at) { return vec3(lambdas[3u * at], lambdas[3u * at + 1u], lambdas[3u * at + 2u]); }
+void storeLambda(uint at, vec3 l) {
+  lambdas[3u * at] = l.x;
+  lambdas[3u * at + 1u] = l.y;
+  lambdas[3u * at + 2u] = l.z;
+}
 
 // --- Quaternions (core/mat3.hpp) ---
 vec4 quatMul(vec4 a, vec4 b) {

@@ -1,0 +1,98 @@
+// The GPU sweeper (gpu.hpp, Sweeper) on Vulkan: its state and its parts,
+// implemented in vulkan_sweeper.cpp (what is uploaded, the readback) and
+// vulkan_sweeper_record.cpp (the command buffer of a step).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "gpu/gpu.hpp"
+#include "gpu/upload_plan.hpp"
+#include "gpu/vulkan_compute.hpp"
+
+namespace csmfrac::gpu {
+
+// The cluster set's shape: when it changes, the cluster arrays are synced.
+struct TopologyKey {
+  uint64_t build = 0;
+  std::size_t clusters = 0, members = 0, invalid = 0, vertices = 0, replacedRows = 0;
+  bool operator==(const TopologyKey&) const = default;
+};
+
+inline TopologyKey topologyOf(const ClusterSet& cs, std::size_t vertices) {
+  return {cs.buildId, cs.size(), cs.memberCount(), cs.invalidCount, vertices, cs.vertexSlots.replacedRows.size()};
+}
+
+// Data the CPU's clusters hold (uploaded after cuts), as opposed to each
+// step's positions, pins and rotations and the GPU's own scratch.
+inline bool isClusterData(uint32_t b) {
+  return (b >= kOffsets && b <= kInvAqq) || b == kValid || b == kRows || b == kSlotItems || b == kGroupClusters ||
+         (b >= kBeta && b <= kMemberCluster);
+}
+inline bool isComplianceData(uint32_t b) { return b >= kBeta && b <= kMemberCluster; }
+
+// A coloured sweep's clusters for the GPU: every colour's list, then the
+// overflow, in one array, and where each colour starts and ends in it.
+struct ColorLayout {
+  std::vector<uint32_t> clusters;
+  std::vector<std::pair<uint32_t, uint32_t>> groups;  // (first, count), non-empty colours only
+  uint32_t overflowFirst = 0, overflowCount = 0;
+};
+
+void layOutColors(const ClusterColoring& k, ColorLayout& out);
+
+class VulkanSweeper final : public Sweeper {
+ public:
+  explicit VulkanSweeper(int index);
+  void sweepJacobi(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_t>& pinned,
+                   const SweepParams& params) override {
+    sweep(cs, p, pinned, params, nullptr);
+  }
+  void sweepColored(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_t>& pinned,
+                    const SweepParams& params, const ClusterColoring& coloring) override {
+    sweep(cs, p, pinned, params, &coloring);
+  }
+  const Traffic& traffic() const override { return m_traffic; }
+  const DeviceInfo& device() const override { return m_device.info(); }
+
+ private:
+  void forget(uint32_t b) {
+    m_uploaded[b] = 0;
+    m_shadow[b].clear();
+    if (isClusterData(b)) m_clusterDataLost = true;
+    if (isComplianceData(b)) m_complianceVersion = 0;
+  }
+  void layOutRows(const ClusterSet& cs, std::size_t nv);
+  void reserveAll(const ClusterSet& cs, std::size_t nv, bool compliant);
+  void planUploads(const ClusterSet& cs, const std::vector<Vec3f>& p, const std::vector<uint8_t>& pinned, bool topo,
+                   bool colored, const SweepParams& params);
+  void planCompliance(const ClusterSet& cs, const SweepParams& params);
+  void appendTail(uint32_t b, const void* data, uint64_t bytes);
+  void sweep(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_t>& pinned, const SweepParams& params,
+             const ClusterColoring* coloring);
+  void countTraffic(const ClusterSet& cs, bool colored, bool compliant);
+  void record(const ClusterSet& cs, std::size_t nv, const SweepParams& params, bool colored, int resultSlot);
+  void recordUploads(VkCommandBuffer cb);
+  void recordJacobi(VkCommandBuffer cb, const SweepParams& params, PushConstants& push);
+  void recordColored(VkCommandBuffer cb, const SweepParams& params, PushConstants& push);
+  void dispatch(VkCommandBuffer cb, Pipeline pipeline, const PushConstants& push, uint32_t items);
+  void readBack(ClusterSet& cs, std::vector<Vec3f>& p, bool fitted, bool analyze);
+
+  VulkanDevice m_device;
+  ComputeResources m_compute;
+  Traffic m_traffic;
+  UploadPlan m_plan;
+  TopologyKey m_key{};
+  std::array<uint64_t, kBindingCount> m_uploaded{};              // append-only bindings: bytes the GPU holds
+  std::array<std::vector<uint8_t>, kBindingCount> m_shadow{};    // compared bindings: what the GPU holds
+  std::vector<uint32_t> m_rows, m_items;  // cs.vertexSlots laid out for the GPU: (first, end) per vertex, items
+  std::vector<float> m_omega;
+  ColorLayout m_colors;
+  uint64_t m_recorded = 0;  // dispatches recorded this step (counted once it ran)
+  bool m_clusterDataLost = false;  // a cluster binding was regrown: sync them all this step
+  uint64_t m_complianceVersion = 0;  // SweepParams::complianceVersion of what the GPU holds (0: none)
+};
+
+}  // namespace csmfrac::gpu
