@@ -73,4 +73,9 @@ void injectFaultForTests(Fault fault, uint64_t at = 1);
 // default, 4 KiB and half as much again as asked).
 void setInitialCapacityForTests(std::size_t bytes);
 
+// Test hook: sweepers made from now on dispatch at most `groups` work
+// groups in x (0: the device's limit), so that a small mesh takes the path
+// of a dispatch past the device's limit (rows in y).
+void setDispatchLimitForTests(uint32_t groups);
+
 }  // namespace csmfrac::gpu

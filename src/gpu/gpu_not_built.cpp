@@ -23,6 +23,7 @@ GpuBench benchGpuSweeps(const TetMesh&, const GpuBenchOptions&) { notBuilt(); }
 namespace gpu {
 std::unique_ptr<Sweeper> makeSweeper(int) { notBuilt(); }
 void setInitialCapacityForTests(std::size_t) {}
+void setDispatchLimitForTests(uint32_t) {}
 void injectFaultForTests(Fault, uint64_t) {}
 }  // namespace gpu
 

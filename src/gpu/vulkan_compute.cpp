@@ -216,12 +216,18 @@ void ComputeResources::dispatch(VkCommandBuffer cb, Pipeline pipeline, const Pus
   vkCmdBindDescriptorSets(cb, VK_PIPELINE_BIND_POINT_COMPUTE, m_layout, 0, 1, &m_set, 0, nullptr);
   vkCmdPushConstants(cb, m_layout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(PushConstants), &push);
   constexpr uint32_t kGroup = 64;  // local_size_x of every shader
-  const uint32_t groups = (items + kGroup - 1) / kGroup;
-  if (groups > m_device.limits().maxComputeWorkGroupCount[0])
+  const uint64_t groups = (uint64_t(items) + kGroup - 1) / kGroup;
+  // Past the device's count in x (at least 65,535 groups, 4.2M items), the
+  // groups go on in y; the shaders' invocationIndex() reads them so, and
+  // the extra invocations of the last row find no item.
+  const uint64_t deviceX = m_device.limits().maxComputeWorkGroupCount[0];
+  const uint64_t maxX = groupLimit > 0 ? std::min<uint64_t>(groupLimit, deviceX) : deviceX;
+  const uint64_t x = std::min(groups, maxX);
+  const uint64_t y = x == 0 ? 1 : (groups + x - 1) / x;
+  if (y > m_device.limits().maxComputeWorkGroupCount[1])
     throw Error(ErrorKind::Gpu, "GPU backend: " + std::to_string(items) + " clusters or vertices need " +
-                                    std::to_string(groups) + " work groups, more than this GPU dispatches (" +
-                                    std::to_string(m_device.limits().maxComputeWorkGroupCount[0]) + ")");
-  vkCmdDispatch(cb, groups, 1, 1);
+                                    std::to_string(groups) + " work groups, more than this GPU dispatches");
+  vkCmdDispatch(cb, uint32_t(x), uint32_t(y), 1);
 }
 
 }  // namespace csmfrac::gpu

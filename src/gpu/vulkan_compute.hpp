@@ -60,10 +60,12 @@ class ComputeResources {
   VkBuffer readbackBuffer() const { return m_readback.buffer; }
   VkDeviceSize minimumBytes = 4096;
   bool headroom = true;  // false: made exactly as large as asked (tests of growth)
+  uint32_t groupLimit = 0;  // > 0: at most this many work groups in x (tests of split dispatches)
   uint64_t growths = 0;
 
   // Binds `pipeline` with the set and the push constants, and dispatches
-  // one invocation per item.
+  // one invocation per item: in rows of the device's largest x count (or
+  // groupLimit), as many rows in y as it takes.
   void dispatch(VkCommandBuffer cb, Pipeline pipeline, const PushConstants& push, uint32_t items);
 
  private:

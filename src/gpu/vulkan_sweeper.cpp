@@ -22,6 +22,7 @@ namespace csmfrac::gpu {
 
 namespace {
 std::size_t g_initialCapacity = 0;  // setInitialCapacityForTests
+uint32_t g_groupLimit = 0;          // setDispatchLimitForTests
 }  // namespace
 
 void layOutColors(const ClusterColoring& k, ColorLayout& out) {
@@ -39,6 +40,7 @@ void layOutColors(const ClusterColoring& k, ColorLayout& out) {
 
 
 VulkanSweeper::VulkanSweeper(int index) : m_device(index), m_compute(m_device) {
+  m_compute.groupLimit = g_groupLimit;
   if (g_initialCapacity == 0) return;
   m_compute.minimumBytes = g_initialCapacity;
   m_compute.headroom = false;
@@ -133,7 +135,8 @@ void VulkanSweeper::planCompliance(const ClusterSet& cs, const SweepParams& para
 }
 
 
-void VulkanSweeper::readBack(ClusterSet& cs, std::vector<Vec3f>& p, bool fitted, bool analyze) {
+void VulkanSweeper::readBack(ClusterSet& cs, std::vector<Vec3f>& p, const SweepParams& params, bool colored) {
+  const bool fitted = params.analyze || params.iterations > 0, analyze = params.analyze;
   const uint8_t* data = static_cast<const uint8_t*>(m_compute.readback(0));
   const std::size_t nc = cs.size();
   std::memcpy(p.data(), data, p.size() * sizeof(Vec3f));
@@ -146,15 +149,18 @@ void VulkanSweeper::readBack(ClusterSet& cs, std::vector<Vec3f>& p, bool fitted,
   if (fitted)
     for (std::size_t c = 0; c < nc; ++c)
       if (cs.valid[c]) cs.rotationWarm[c] = m_shadow[kWarm][c] = 1;
-  if (!analyze) return;
-  const float* a = reinterpret_cast<const float*>(data);
-  for (std::size_t c = 0; c < nc; ++c, a += 13) {
-    if (!cs.valid[c]) continue;
-    cs.lambdaMax[c] = a[0];
-    cs.crackNormalRest[c] = {a[1], a[2], a[3]};
-    cs.stretch[c] = {a[4], a[5], a[6], a[7], a[8], a[9]};
-    cs.centroid[c] = {a[10], a[11], a[12]};
+  if (analyze) {
+    const float* a = reinterpret_cast<const float*>(data);
+    for (std::size_t c = 0; c < nc; ++c, a += 13) {
+      if (!cs.valid[c]) continue;
+      cs.lambdaMax[c] = a[0];
+      cs.crackNormalRest[c] = {a[1], a[2], a[3]};
+      cs.stretch[c] = {a[4], a[5], a[6], a[7], a[8], a[9]};
+      cs.centroid[c] = {a[10], a[11], a[12]};
+    }
+    data += nc * 13 * 4;
   }
+  if (params.beta && colored) std::memcpy(params.lambda, data, cs.memberCount() * sizeof(Vec3f));
 }
 
 // The bytes of this step's plan, and of its cluster data against a full
@@ -208,11 +214,12 @@ void VulkanSweeper::sweep(ClusterSet& cs, std::vector<Vec3f>& p, const std::vect
     throw;
   }
   countTraffic(cs, coloring != nullptr, compliant);
-  readBack(cs, p, params.analyze || params.iterations > 0, params.analyze);
+  readBack(cs, p, params, coloring != nullptr);
 }
 
 std::unique_ptr<Sweeper> makeSweeper(int index) { return std::make_unique<VulkanSweeper>(index); }
 void setInitialCapacityForTests(std::size_t bytes) { g_initialCapacity = bytes; }
+void setDispatchLimitForTests(uint32_t groups) { g_groupLimit = groups; }
 
 }  // namespace csmfrac::gpu
 

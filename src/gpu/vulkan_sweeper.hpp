@@ -78,7 +78,7 @@ class VulkanSweeper final : public Sweeper {
   void recordJacobi(VkCommandBuffer cb, const SweepParams& params, PushConstants& push);
   void recordColored(VkCommandBuffer cb, const SweepParams& params, PushConstants& push);
   void dispatch(VkCommandBuffer cb, Pipeline pipeline, const PushConstants& push, uint32_t items);
-  void readBack(ClusterSet& cs, std::vector<Vec3f>& p, bool fitted, bool analyze);
+  void readBack(ClusterSet& cs, std::vector<Vec3f>& p, const SweepParams& params, bool colored);
 
   VulkanDevice m_device;
   ComputeResources m_compute;

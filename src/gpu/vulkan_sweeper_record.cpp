@@ -119,19 +119,24 @@ void VulkanSweeper::record(const ClusterSet& cs, std::size_t nv, const SweepPara
   barrier(cb, kCompute, VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_READ_BIT);
   const uint64_t posBytes = nv * sizeof(Vec3f), rotBytes = cs.size() * sizeof(RestQuat);
   const uint64_t analysisBytes = params.analyze ? cs.size() * 13 * 4 : 0;
-  m_compute.readback(std::max<uint64_t>(16, posBytes + rotBytes + analysisBytes));
+  // The coloured sweep's corrections L go on into the contact solve's
+  // Gauss-Seidel (contact_stage.cpp), so they come back too.
+  const uint64_t lambdaBytes = compliant && colored ? cs.memberCount() * sizeof(Vec3f) : 0;
+  m_compute.readback(std::max<uint64_t>(16, posBytes + rotBytes + analysisBytes + lambdaBytes));
   const VkBufferCopy pos{resultSlot * posBytes, 0, posBytes};
   const VkBufferCopy rot{0, posBytes, rotBytes};
   const VkBufferCopy ana{0, posBytes + rotBytes, analysisBytes};
+  const VkBufferCopy lam{0, posBytes + rotBytes + analysisBytes, lambdaBytes};
   if (posBytes) vkCmdCopyBuffer(cb, m_compute.buffer(kPositions), m_compute.readbackBuffer(), 1, &pos);
   if (rotBytes) vkCmdCopyBuffer(cb, m_compute.buffer(kRotations), m_compute.readbackBuffer(), 1, &rot);
   if (analysisBytes) vkCmdCopyBuffer(cb, m_compute.buffer(kAnalysis), m_compute.readbackBuffer(), 1, &ana);
+  if (lambdaBytes) vkCmdCopyBuffer(cb, m_compute.buffer(kLambda), m_compute.readbackBuffer(), 1, &lam);
   barrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_HOST_BIT,
           VK_ACCESS_HOST_READ_BIT);
   m_device.submitAndWait();
   ++m_traffic.submits;
   m_traffic.dispatches += m_recorded;
-  m_traffic.downloadBytes += posBytes + rotBytes + analysisBytes;
+  m_traffic.downloadBytes += posBytes + rotBytes + analysisBytes + lambdaBytes;
 }
 
 }  // namespace csmfrac::gpu

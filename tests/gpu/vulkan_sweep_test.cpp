@@ -144,9 +144,22 @@ TEST(GpuSweep, CompliantSweepsMatchTheCpuWithinFloatRounding) {
         ClusterColoring coloring;
         if (colored) {
           updateColoring(coloring, onCpu, pr.p.size());
+          if (iterations == 13) {  // and the clusters of no colour, one after another
+            std::vector<uint32_t>& last = coloring.groups[1];
+            coloring.overflow = last;
+            last.clear();
+          }
           ClusterColoring forGpu = coloring;
           sweepColoredGaussSeidel(onCpu, pc, pr.pinned, cpuParams, coloring);
           gpu->sweepColored(onGpu, pg, pr.pinned, gpuParams, forGpu);
+          // Its corrections L come back: the contact solve goes on from them.
+          double dl = 0.0, most = 0.0;
+          for (std::size_t k = 0; k < cpuC.lambda.size(); ++k) {
+            dl = std::max(dl, double(norm(cpuC.lambda[k] - gpuC.lambda[k])));
+            most = std::max(most, double(norm(cpuC.lambda[k])));
+          }
+          EXPECT_LT(dl, 1e-5);
+          EXPECT_GT(most, 1e-3);
         } else {
           JacobiScratch scratch;
           sweepJacobi(onCpu, pc, pr.pinned, cpuParams, scratch);
@@ -181,14 +194,54 @@ TEST(GpuSweep, CompliantArraysAreUploadedOnlyWhenRecomputed) {
   ClusterSet cs = test::clustersOf(pr.mesh, WeightMode::MassOverClusterCount);
   ClusterCompliance c;
   std::vector<Vec3f> p = pr.p;
-  for (int step = 0; step < 2; ++step) {
+  const uint64_t positions = p.size() * sizeof(Vec3f);
+  for (int step = 0; step < 3; ++step) {
     prepareCompliance(cs, pr.mesh.mass, in, c);
+    // A change the version does not announce is not looked for (step 1);
+    // with no version (0) the arrays are compared and the block goes up.
+    if (step >= 1) c.beta[0] *= 1.5f;
     SweepParams params;
     params.iterations = 4;
     useCompliance(params, c);
+    if (step == 2) params.complianceVersion = 0;
     const gpu::Traffic before = gpu->traffic();
     gpu->sweepJacobi(cs, p, pr.pinned, params);
-    if (step == 1) EXPECT_EQ(gpu->traffic().uploadBytes - before.uploadBytes, p.size() * sizeof(Vec3f));
+    const uint64_t up = gpu->traffic().uploadBytes - before.uploadBytes;
+    if (step == 1) EXPECT_EQ(up, positions);
+    if (step == 2) EXPECT_EQ(up, positions + 256);  // beta's first block
+  }
+}
+
+// A dispatch wider than the device allows goes on in rows in y: here the
+// limit is 2 groups (128 items) a row, so the bar's 225 vertices and
+// clusters take 2 rows; the bits are those of one row.
+TEST(GpuSweep, DispatchesSplitIntoRowsGiveTheSameBits) {
+  auto wide = sweeperOrSkip();
+  SKIP_WITHOUT_GPU(wide);
+  gpu::setDispatchLimitForTests(2);
+  auto rows = gpu::makeSweeper(test::testGpu());
+  gpu::setDispatchLimitForTests(0);
+  const Problem pr = makeProblem();
+  ASSERT_GT(pr.p.size(), 128u);
+  for (bool colored : {false, true}) {
+    const WeightMode mode = colored ? WeightMode::Mass : WeightMode::MassOverClusterCount;
+    ClusterSet a = test::clustersOf(pr.mesh, mode), b = a;
+    std::vector<Vec3f> pa = pr.p, pb = pr.p;
+    SweepParams params;
+    params.iterations = 12;
+    params.chebyshevRho = colored ? 0.0f : 0.999f;
+    ClusterColoring coloring;
+    updateColoring(coloring, a, pr.p.size());
+    if (colored) {
+      wide->sweepColored(a, pa, pr.pinned, params, coloring);
+      rows->sweepColored(b, pb, pr.pinned, params, coloring);
+    } else {
+      wide->sweepJacobi(a, pa, pr.pinned, params);
+      rows->sweepJacobi(b, pb, pr.pinned, params);
+    }
+    EXPECT_EQ(std::memcmp(pa.data(), pb.data(), pa.size() * sizeof(Vec3f)), 0) << (colored ? "coloured" : "jacobi");
+    EXPECT_EQ(std::memcmp(a.lambdaMax.data(), b.lambdaMax.data(), a.size() * sizeof(float)), 0);
+    EXPECT_GT(largestDifference(pr.p, pb), 0.02);
   }
 }
 

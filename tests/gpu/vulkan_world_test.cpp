@@ -98,6 +98,30 @@ TEST(GpuWorld, CompliantCubePullAgreesWithTheCpu) {
   expectCubePullAgrees("gauss_seidel_colored", 0, {"material.youngs_modulus=4e6"}, 40);
 }
 
+// A compliant coloured drop onto the floor: the contact solve's
+// Gauss-Seidel goes on from the sweep's corrections L, which the GPU sends
+// back for it.
+TEST(GpuWorld, CompliantColoredDropOntoTheFloorAgreesWithTheCpu) {
+  SKIP_WITHOUT_VULKAN();
+  auto drop = [](const char* backend) {
+    return makeSceneWorld(loadScene(test::shippedScenePath("cube_drop"),
+                                    {"solver.sweep=gauss_seidel_colored", std::string("solver.backend=") + backend,
+                                     "solver.gpu=" + std::to_string(test::testGpu()), "material.youngs_modulus=1e6"}));
+  };
+  World cpu = drop("cpu"), gpu = drop("vulkan");
+  double worst = 0.0, lowest = 1e9;
+  for (int frame = 0; frame < 45; ++frame) {
+    cpu.stepFrame();
+    gpu.stepFrame();
+    worst = std::max(worst, largestDifference(cpu.positions(), gpu.positions()));
+    for (const Vec3f& x : cpu.positions()) lowest = std::min(lowest, double(x.y));
+  }
+  if (std::getenv("CSMFRAC_TEST_VERBOSE")) std::printf("drop: worst %.3g m, lowest %.3g m\n", worst, lowest);
+  EXPECT_LT(lowest, 0.005);  // it reached the floor
+  EXPECT_LT(worst, 1e-4);
+  EXPECT_EQ(gpu.backendReport().backend, "vulkan");
+}
+
 // Settings changed live: a sweep the GPU does not run goes to the CPU (and
 // the report says so) and back; an "auto" world that started on the CPU
 // opens the GPU when switched to a sweep it runs.

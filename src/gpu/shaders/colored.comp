@@ -33,7 +33,7 @@ void matchAndMove(uint c) {
 }
 
 void main() {
-  uint i = gl_GlobalInvocationID.x;
+  uint i = invocationIndex();
   if (pc.serial != 0u) {
     if (i == 0u)
       for (uint k = 0u; k < pc.groupCount; ++k) matchAndMove(groupClusters[pc.groupFirst + k]);

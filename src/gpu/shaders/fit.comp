@@ -11,7 +11,7 @@ layout(local_size_x = 64) in;
 #include "fit_cluster.glsl"
 
 void main() {
-  uint c = gl_GlobalInvocationID.x;
+  uint c = invocationIndex();
   if (c >= pc.clusterCount || byteOf(validBytes[c >> 2], c) == 0u) return;
   ClusterFit fit = fitCluster(c, pc.posIn, pc.analyze == 0u && pc.held != 0u);
   uint begin = offsets[c], end = offsets[c + 1u];

@@ -43,7 +43,7 @@ vec3 compliantStep(vec3 x, uint first, uint end) {
 }
 
 void main() {
-  uint v = gl_GlobalInvocationID.x;
+  uint v = invocationIndex();
   if (v >= pc.vertexCount) return;
   uint first = rows[2u * v], end = rows[2u * v + 1u];
   vec3 x = loadPos(pc.posIn + v);

@@ -62,6 +62,10 @@ layout(push_constant) uniform Push {
   uint slotCount;   // member slots (a ring of L)
 } pc;
 
+// The invocation's item: dispatches wider than the device's work-group
+// count in x go on in y (ComputeResources::dispatch), 64 items a group.
+uint invocationIndex() { return gl_GlobalInvocationID.x + gl_GlobalInvocationID.y * gl_NumWorkGroups.x * 64u; }
+
 uint byteOf(uint word, uint index) { return (word >> (8u * (index & 3u))) & 0xffu; }
 
 vec3 loadPos(uint vertexIndex) {
