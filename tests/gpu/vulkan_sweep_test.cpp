@@ -33,6 +33,22 @@ double largestDifference(const std::vector<Vec3f>& a, const std::vector<Vec3f>& 
   return most;
 }
 
+double largestLambdaMaxDifference(const ClusterSet& a, const ClusterSet& b) {
+  double most = 0.0;
+  for (std::size_t c = 0; c < a.size(); ++c) most = std::max(most, double(std::abs(a.lambdaMax[c] - b.lambdaMax[c])));
+  return most;
+}
+
+// A soft material: the compliant sweeps stop well short of the rigid goals.
+ComplianceInputs softMaterial() {
+  ComplianceInputs in;
+  in.youngs = 2e5;
+  in.density = 1000.0;
+  in.dt = 1.0 / 60.0;
+  in.alpha = 0.9;
+  return in;
+}
+
 std::unique_ptr<gpu::Sweeper> sweeperOrSkip() {
   if (!gpuBackendBuilt()) return nullptr;
   return gpu::makeSweeper(test::testGpu());
@@ -107,10 +123,7 @@ TEST(GpuSweep, ColoredMatchesTheCpuWithinFloatRounding) {
       EXPECT_EQ(gpu->traffic().dispatches - before, uint64_t(iterations) * (colors + (overflow ? 1 : 0)) + 1);
       EXPECT_LT(largestDifference(pc, pg), 1e-5);
       EXPECT_GT(largestDifference(pr.p, pg), 0.02);
-      double lambda = 0.0;
-      for (std::size_t c = 0; c < onCpu.size(); ++c)
-        lambda = std::max(lambda, double(std::abs(onCpu.lambdaMax[c] - onGpu.lambdaMax[c])));
-      EXPECT_LT(lambda, 2e-5);
+      EXPECT_LT(largestLambdaMaxDifference(onCpu, onGpu), 2e-5);
     }
   }
 }
@@ -122,11 +135,7 @@ TEST(GpuSweep, CompliantSweepsMatchTheCpuWithinFloatRounding) {
   auto gpu = sweeperOrSkip();
   SKIP_WITHOUT_GPU(gpu);
   const Problem pr = makeProblem();
-  ComplianceInputs in;
-  in.youngs = 2e5;  // soft: the sweeps stop well short of the rigid goals
-  in.density = 1000.0;
-  in.dt = 1.0 / 60.0;
-  in.alpha = 0.9;
+  const ComplianceInputs in = softMaterial();
   for (bool colored : {false, true}) {
     for (float rho : colored ? std::vector<float>{0.0f} : std::vector<float>{0.0f, 0.999f}) {
       for (int iterations : {1, 4, 13, 40}) {
@@ -172,10 +181,7 @@ TEST(GpuSweep, CompliantSweepsMatchTheCpuWithinFloatRounding) {
                       iterations, largestDifference(pc, pg), largestDifference(pr.p, pg));
         EXPECT_LT(largestDifference(pc, pg), 1e-5);
         EXPECT_GT(largestDifference(pr.p, pg), 0.01);
-        double lambda = 0.0;
-        for (std::size_t c = 0; c < onCpu.size(); ++c)
-          lambda = std::max(lambda, double(std::abs(onCpu.lambdaMax[c] - onGpu.lambdaMax[c])));
-        EXPECT_LT(lambda, 2e-5);
+        EXPECT_LT(largestLambdaMaxDifference(onCpu, onGpu), 2e-5);
       }
     }
   }
@@ -187,10 +193,7 @@ TEST(GpuSweep, CompliantArraysAreUploadedOnlyWhenRecomputed) {
   auto gpu = sweeperOrSkip();
   SKIP_WITHOUT_GPU(gpu);
   const Problem pr = makeProblem();
-  ComplianceInputs in;
-  in.youngs = 2e5;
-  in.density = 1000.0;
-  in.dt = 1.0 / 60.0;
+  const ComplianceInputs in = softMaterial();
   ClusterSet cs = test::clustersOf(pr.mesh, WeightMode::MassOverClusterCount);
   ClusterCompliance c;
   std::vector<Vec3f> p = pr.p;
