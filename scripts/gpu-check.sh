@@ -93,8 +93,7 @@ ok=true
 tests_json=null
 if $tests_built; then
   say "GPU tests on device $device"
-  # The tests' own device is CSMFRAC_TEST_GPU (tests/gpu/); the command
-  # line's GPU tests check the plumbing on device 0.
+  # The tests' device is CSMFRAC_TEST_GPU (tests/gpu/test_gpu.hpp).
   if CSMFRAC_TEST_GPU=$device OMP_WAIT_POLICY=passive timeout 300 "$build/csmfrac_tests" \
     --gtest_filter='Gpu*:AppsCli.Gpu*:AppsCli.AGpu*:AppsCli.BenchOnTheGpu*' \
     --gtest_output="json:$work/tests.json" >"$work/tests.log" 2>&1; then

@@ -16,6 +16,7 @@
 #include "csmfrac/error.hpp"
 #include "csmfrac/export.hpp"
 #include "csmfrac/gpu.hpp"
+#include "gpu/test_gpu.hpp"
 #include "io/io_test_support.hpp"
 #include "render/headless_context.hpp"
 #include "render/image.hpp"
@@ -199,7 +200,8 @@ TEST(AppsCli, GpuListAndTheBackendOptions) {
   }
   EXPECT_EQ(r.exitCode, 0) << r.err;
   EXPECT_EQ(r.out.rfind("0: ", 0), 0u) << r.out;
-  r = runCli("run " + bar + " --out " + (dir / "out").string() + " -q --frames 3 --backend vulkan --gpu 0" +
+  r = runCli("run " + bar + " --out " + (dir / "out").string() + " -q --frames 3 --backend vulkan --gpu " +
+                 std::to_string(csmfrac::test::testGpu()) +
                  " --set solver.sweep=jacobi",
              dir);
   EXPECT_EQ(r.exitCode, 0) << r.err;
@@ -231,7 +233,8 @@ TEST(AppsCli, AGpuLostMidRunEndsItWithOneLine) {
   fs::path dir = freshDir("gpu_lost");
   writeText(dir / "bar.json", kBarScene);
   const std::string args = "run " + (dir / "bar.json").string() + " --out " + (dir / "out").string() +
-                           " -q --frames 6 --backend vulkan --set solver.sweep=jacobi --set output.every=1";
+                           " -q --frames 6 --backend vulkan --set solver.sweep=jacobi --set output.every=1 --gpu " +
+                           std::to_string(csmfrac::test::testGpu());
   CommandResult r = runCli(args, dir, "CSMFRAC_GPU_FAULT=device_lost@4 ");
   EXPECT_EQ(r.exitCode, 1);
   EXPECT_EQ(r.err, "csmfrac: error: " + (dir / "bar.json").string() +
@@ -256,7 +259,9 @@ TEST(AppsCli, BenchOnTheGpuRunsTheMicroBenchmarks) {
   if (!csmfrac::gpuBackendBuilt()) GTEST_SKIP() << "this build has no Vulkan backend";
   fs::path dir = freshDir("bench_gpu");
   const std::string json = (dir / "bench.json").string();
-  CommandResult r = runCli("bench --backend vulkan --micro-only --grids 600 --repeats 1 --json " + json, dir,
+  CommandResult r = runCli("bench --backend vulkan --micro-only --grids 600 --repeats 1 --gpu " +
+                               std::to_string(csmfrac::test::testGpu()) + " --json " + json,
+                           dir,
                            "cd " + std::string(CSMFRAC_SOURCE_DIR) + " && ");
   ASSERT_EQ(r.exitCode, 0) << r.err;
   EXPECT_NE(r.out.find("GPU micro-benchmarks on "), std::string::npos) << r.out;

@@ -122,6 +122,30 @@ TEST(GpuWorld, CompliantColoredDropOntoTheFloorAgreesWithTheCpu) {
   EXPECT_EQ(gpu.backendReport().backend, "vulkan");
 }
 
+// Objects with moduli of their own (plate_hit: a steel ball at the stiff
+// limit, modulus 0, on a 1 MPa board resting on two supports): the GPU
+// takes each cluster's beta, 0 for the ball's. Five frames of four steps.
+TEST(GpuWorld, ObjectsWithTheirOwnModuliAgreeWithTheCpu) {
+  SKIP_WITHOUT_VULKAN();
+  auto plate = [](const char* backend) {
+    return makeSceneWorld(loadScene(test::shippedScenePath("plate_hit"),
+                                    {"solver.sweep=jacobi", std::string("solver.backend=") + backend,
+                                     "solver.gpu=" + std::to_string(test::testGpu())}));
+  };
+  World cpu = plate("cpu"), gpu = plate("vulkan");
+  double worst = 0.0;
+  for (int frame = 0; frame < 5; ++frame) {
+    cpu.stepFrame();
+    gpu.stepFrame();
+    ASSERT_EQ(cpu.mesh().vertexCount(), gpu.mesh().vertexCount());
+    worst = std::max(worst, largestDifference(cpu.positions(), gpu.positions()));
+  }
+  if (std::getenv("CSMFRAC_TEST_VERBOSE")) std::printf("plate: worst %.3g m\n", worst);
+  EXPECT_LT(worst, 1e-4);
+  EXPECT_EQ(gpu.backendReport().backend, "vulkan");
+  EXPECT_EQ(gpu.backendReport().steps, 20u);
+}
+
 // Settings changed live: a sweep the GPU does not run goes to the CPU (and
 // the report says so) and back; an "auto" world that started on the CPU
 // opens the GPU when switched to a sweep it runs.
