@@ -216,13 +216,28 @@ void World::step() {
   ctx.step = s.steps;
   StepProfile& profile = s.profile;
   profile = StepProfile{};
-  {
-    ScopedTimer timer(profile.stageMs[kHandles]);
-    s.stageHandles(ctx);
+  // The GPU can fail in the sweeps (a lost device, no memory): the handles
+  // have moved their vertices by then, so a failed step puts the positions
+  // and velocities back and leaves the world as it was (the rest of what
+  // the two stages set is made afresh each step).
+  const bool gpu = s.sim.gpu != nullptr;
+  if (gpu) {
+    s.sim.stepStartPos = s.sim.mesh.pos;
+    s.sim.stepStartVel = s.sim.mesh.vel;
   }
-  {
+  try {
+    {
+      ScopedTimer timer(profile.stageMs[kHandles]);
+      s.stageHandles(ctx);
+    }
     ScopedTimer timer(profile.stageMs[kSweeps]);
     s.stageSweeps();
+  } catch (const Error& e) {
+    if (gpu && e.kind() == ErrorKind::Gpu) {
+      s.sim.mesh.pos = s.sim.stepStartPos;
+      s.sim.mesh.vel = s.sim.stepStartVel;
+    }
+    throw;
   }
   {
     ScopedTimer timer(profile.stageMs[kMomentum]);

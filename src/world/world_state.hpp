@@ -127,6 +127,10 @@ struct SimState {
   // why an "auto" backend runs on the CPU. `gpuOpenTried`: the GPU was
   // opened, or tried (an "auto" world tries once).
   std::unique_ptr<gpu::Sweeper> gpu;
+  // With a GPU, the positions and velocities at the start of the step: a
+  // GPU error in the sweeps puts them back, so that a failed step leaves
+  // the world as it was (World::step).
+  std::vector<Vec3f> stepStartPos, stepStartVel;
   std::string gpuFallback;
   bool gpuOpenTried = false;
   bool sweptOnGpu = false;  // the last step's sweeps ran on the GPU

@@ -222,10 +222,16 @@ TEST(GpuWorld, DeviceLostAndOutOfMemoryGiveOneClearError) {
                  "GPU backend: submitting the step (vkQueueSubmit): the GPU was lost (VK_ERROR_DEVICE_LOST: a "
                  "driver reset or a hang)");
   }
+  // The failed step left the world as it was: going on gives an
+  // uninterrupted run's bits.
+  World uninterrupted = cubePull("vulkan");
+  uninterrupted.stepFrame();
+  EXPECT_EQ(w.stateHash(), uninterrupted.stateHash());
   w.stepFrame();
+  uninterrupted.stepFrame();
   EXPECT_EQ(w.backendReport().clusterUploads, uploadsBefore + 1);  // everything again
   EXPECT_EQ(w.backendReport().steps, 2u);                          // the failed step is not counted
-  for (const Vec3f& x : w.positions()) ASSERT_TRUE(std::isfinite(x.x) && std::isfinite(x.y) && std::isfinite(x.z));
+  EXPECT_EQ(w.stateHash(), uninterrupted.stateHash());
 
   gpu::injectFaultForTests(gpu::Fault::OutOfMemory);
   World fresh = cubePull("vulkan");
