@@ -61,11 +61,16 @@ if ! cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCSMFRAC_VULKAN
     -DCSMFRAC_BUILD_EXAMPLES=OFF -DCSMFRAC_BUILD_BENCH=OFF -DCSMFRAC_BUILD_TESTS=OFF -DCSMFRAC_BUILD_VIEWER=OFF \
     -DCSMFRAC_BUILD_RENDER=OFF >>"$work/configure.log" 2>&1 || fail_early "cmake could not configure" "$work/configure.log"
 fi
-targets=(csmfrac_cli)
-$tests_built && targets+=(csmfrac_tests)
-say "building ${targets[*]} with $jobs jobs"
-cmake --build "$build" -j "$jobs" --target "${targets[@]}" >"$work/build.log" 2>&1 ||
-  fail_early "the build failed" "$work/build.log"
+say "building the tool with $jobs jobs"
+cmake --build "$build" -j "$jobs" --target csmfrac_cli >"$work/build.log" 2>&1 ||
+  fail_early "the tool's build failed" "$work/build.log"
+if $tests_built; then
+  say "building the tests"
+  if ! cmake --build "$build" -j "$jobs" --target csmfrac_tests >>"$work/build.log" 2>&1; then
+    say "the tests' build failed (see $work/build.log); going on with the bench"
+    tests_built=false
+  fi
+fi
 build_seconds=$(($(date +%s) - start))
 cli="$build/csmfrac"
 

@@ -186,7 +186,14 @@ void VulkanDevice::submitAndWait() {
   submit.commandBufferCount = 1;
   submit.pCommandBuffers = &m_commands;
   check(vkQueueSubmit(m_queue, 1, &submit, m_fence), "submitting the step (vkQueueSubmit)");
-  check(vkWaitForFences(m_device, 1, &m_fence, VK_TRUE, UINT64_MAX), "waiting for the step (vkWaitForFences)");
+  const VkResult waited = vkWaitForFences(m_device, 1, &m_fence, VK_TRUE, UINT64_MAX);
+  if (waited != VK_SUCCESS) {
+    // Leave the queue idle and the fence unsignalled, so that a later step
+    // (if the device still works) starts clean.
+    vkDeviceWaitIdle(m_device);
+    vkResetFences(m_device, 1, &m_fence);
+    check(waited, "waiting for the step (vkWaitForFences)");
+  }
   check(vkResetFences(m_device, 1, &m_fence), "vkResetFences");
 }
 

@@ -119,7 +119,7 @@ void World::State::stageSweeps() {
   // On the GPU where the backend opened one: the Jacobi and coloured
   // sweeps, rigid or compliant (the sequential sweep, switched on live,
   // runs on the CPU; backendReport() says where the last step's ran).
-  const bool gpu = sweepsOnGpu();
+  const bool gpu = sim.sweptOnGpu;  // World::step decided it (sweepsOnGpu)
   switch (settings.solver.sweep) {
     case SweepType::GaussSeidel: sweepGaussSeidel(sim.clusters, sim.work, pinned, params); break;
     case SweepType::Jacobi:
@@ -220,7 +220,9 @@ void World::step() {
   // have moved their vertices by then, so a failed step puts the positions
   // and velocities back and leaves the world as it was (the rest of what
   // the two stages set is made afresh each step).
-  const bool gpu = s.sim.gpu != nullptr;
+  // (Decided once, before the handles: an "auto" world may open its GPU
+  // here, and the sweeps run where this says.)
+  const bool gpu = s.sweepsOnGpu();
   if (gpu) {
     s.sim.stepStartPos = s.sim.mesh.pos;
     s.sim.stepStartVel = s.sim.mesh.vel;

@@ -185,7 +185,8 @@ struct World::State {
 
   // The GPU sweeper of solver.backend (src/world/world_backend.cpp):
   // opened at the start where the settings allow, and whether this step's
-  // sweeps run on it (which may open it, for "auto").
+  // sweeps run on it (which may open it, for "auto"; World::step asks once
+  // a step, before the handles, and sets sim.sweptOnGpu).
   void setUpBackend();
   void openGpu();
   bool sweepsOnGpu();

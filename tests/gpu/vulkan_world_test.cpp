@@ -235,6 +235,7 @@ TEST(GpuWorld, DeviceLostAndOutOfMemoryGiveOneClearError) {
 
   gpu::injectFaultForTests(gpu::Fault::OutOfMemory);
   World fresh = cubePull("vulkan");
+  const uint64_t before = fresh.stateHash();
   try {
     fresh.stepFrame();  // the first step makes the buffers
     FAIL() << "no error";
@@ -246,8 +247,30 @@ TEST(GpuWorld, DeviceLostAndOutOfMemoryGiveOneClearError) {
               std::string::npos)
         << e.what();
   }
+  EXPECT_EQ(fresh.stateHash(), before);  // as it was
   fresh.stepFrame();
   EXPECT_EQ(fresh.backendReport().steps, 1u);  // the step that failed is not counted
+}
+
+// An "auto" world switched live to a sweep the GPU runs opens the GPU in
+// that step; if that first GPU step fails, the world is as it was too.
+TEST(GpuWorld, AFailedFirstStepOfALateOpenedGpuLeavesTheWorldAsItWas) {
+  SKIP_WITHOUT_VULKAN();
+  struct Disarm {
+    ~Disarm() { gpu::injectFaultForTests(gpu::Fault::None); }
+  } disarm;
+  World w = cubePull("auto", {}, "gauss_seidel");
+  w.stepFrame();
+  LiveSettings live = w.liveSettings();
+  live.sweep = SweepType::Jacobi;
+  w.setLiveSettings(live);
+  const uint64_t before = w.stateHash();
+  gpu::injectFaultForTests(gpu::Fault::OutOfMemory);
+  EXPECT_THROW(w.stepFrame(), Error);
+  EXPECT_EQ(w.stateHash(), before);
+  w.stepFrame();
+  EXPECT_EQ(w.backendReport().backend, "vulkan");
+  EXPECT_EQ(w.backendReport().steps, 1u);
 }
 
 TEST(GpuWorld, BackendErrorsNameTheKey) {
@@ -272,7 +295,9 @@ TEST(GpuWorld, BackendErrorsNameTheKey) {
     FAIL() << "no error";
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::Gpu);
-    EXPECT_NE(std::string(e.what()).find("there is no GPU 9 (Vulkan lists 1, numbered from 0"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("there is no GPU 9 (Vulkan lists " + std::to_string(listGpuDevices().size()) +
+                                         ", numbered from 0"),
+              std::string::npos)
         << e.what();
   }
   World fallback = cubePull("auto", {"solver.gpu=9"});
