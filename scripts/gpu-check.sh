@@ -112,9 +112,14 @@ else
   ok=false
 fi
 
-say "csmfrac bench --backend vulkan --gpu $device"
+bench_args=(bench --backend vulkan --gpu "$device" --json "$work/bench.json")
+if [ "$hardware" = false ]; then
+  # A CPU running the shaders takes minutes a scene: fewer frames, no 1M grid.
+  bench_args+=(--frames 60 --grids 10000,100000)
+fi
+say "csmfrac ${bench_args[*]}"
 bench_json=null
-if timeout 300 "$cli" bench --backend vulkan --gpu "$device" --json "$work/bench.json" >"$work/bench.txt" 2>"$work/bench.err"; then
+if timeout 600 "$cli" "${bench_args[@]}" >"$work/bench.txt" 2>"$work/bench.err"; then
   cat "$work/bench.txt" >&2
 else
   ok=false
