@@ -216,12 +216,11 @@ void World::step() {
   ctx.step = s.steps;
   StepProfile& profile = s.profile;
   profile = StepProfile{};
-  // The GPU can fail in the sweeps (a lost device, no memory): the handles
-  // have moved their vertices by then, so a failed step puts the positions
-  // and velocities back and leaves the world as it was (the rest of what
-  // the two stages set is made afresh each step).
-  // (Decided once, before the handles: an "auto" world may open its GPU
-  // here, and the sweeps run where this says.)
+  // Where the sweeps run is decided once, before the handles (an "auto"
+  // world may open its GPU here). The GPU can fail in the sweeps (a lost
+  // device, no memory) after the handles moved their vertices, so a failed
+  // step puts the positions and velocities back and leaves the world as it
+  // was (the rest of what the two stages set is made afresh each step).
   const bool gpu = s.sweepsOnGpu();
   if (gpu) {
     s.sim.stepStartPos = s.sim.mesh.pos;

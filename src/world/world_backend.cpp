@@ -7,11 +7,12 @@ namespace csmfrac {
 
 namespace {
 
-// Why the GPU cannot run these settings ("" where it can).
+// Whether the GPU runs these settings' sweep (all but the sequential one),
+// and why not where it does not.
+bool gpuRunsSweep(const WorldSettings& settings) { return settings.solver.sweep != SweepType::GaussSeidel; }
 std::string gpuCannotRun(const WorldSettings& settings) {
-  if (settings.solver.sweep == SweepType::GaussSeidel)
-    return "the GPU runs the \"jacobi\" and \"gauss_seidel_colored\" sweeps, not the sequential \"gauss_seidel\"";
-  return "";
+  if (gpuRunsSweep(settings)) return "";
+  return "the GPU runs the \"jacobi\" and \"gauss_seidel_colored\" sweeps, not the sequential \"gauss_seidel\"";
 }
 
 }  // namespace
@@ -48,17 +49,12 @@ void World::State::setUpBackend() {
 // sequential sweep, which the GPU does not run, goes to the CPU for as long
 // as it is set, and an "auto" world that started on the CPU opens the GPU (once)
 // when they change to what it runs.
+// (An "auto" world not opened yet started on the sequential sweep, the only
+// reason setUpBackend waits; its fallback already says so.)
 bool World::State::sweepsOnGpu() {
-  sim.sweptOnGpu = false;
-  if (settings.solver.backend == Backend::Cpu) return false;
-  if (!sim.gpu && !sim.gpuOpenTried) {
-    const std::string cannot = gpuCannotRun(settings);
-    if (cannot.empty())
-      openGpu();
-    else
-      sim.gpuFallback = "solver.backend \"auto\" runs on the CPU: " + cannot;  // the reason of now
-  }
-  sim.sweptOnGpu = sim.gpu && settings.solver.sweep != SweepType::GaussSeidel;
+  const bool runs = settings.solver.backend != Backend::Cpu && gpuRunsSweep(settings);
+  if (runs && !sim.gpu && !sim.gpuOpenTried) openGpu();
+  sim.sweptOnGpu = runs && sim.gpu;
   return sim.sweptOnGpu;
 }
 
