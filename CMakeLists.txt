@@ -95,7 +95,7 @@ if(CSMFRAC_HAS_VULKAN)
   set(CSMFRAC_SHADER_DIR ${CMAKE_CURRENT_SOURCE_DIR}/src/gpu/shaders)
   file(GLOB CSMFRAC_SHADER_INCLUDES CONFIGURE_DEPENDS ${CSMFRAC_SHADER_DIR}/*.glsl)
   set(CSMFRAC_SPIRV_INCLUDES)
-  foreach(shader fit gather colored)
+  foreach(shader fit gather colored motion)
     set(out ${CMAKE_CURRENT_BINARY_DIR}/shaders/${shader}.spv.inc)
     add_custom_command(OUTPUT ${out}
       COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/shaders

@@ -447,6 +447,7 @@ PYBIND11_MODULE(csmfrac, m) {
             d["download_bytes"] = r.downloadBytes;
             d["cluster_bytes"] = r.clusterBytes;
             d["cluster_uploads"] = r.clusterUploads;
+            d["integrated_steps"] = r.integratedSteps;
             d["full_cluster_bytes"] = r.fullClusterBytes;
             d["dispatches"] = r.dispatches;
             d["submits"] = r.submits;

@@ -56,7 +56,12 @@ nlohmann::json jsonOf(const std::string& name, const GpuBench& b) {
                       {"cut_clusters", b.cutClusters},
                       {"cut_upload_bytes", b.cutUploadBytes},
                       {"full_upload_bytes", b.fullUploadBytes},
-                      {"cut_upload_ms", b.cutUploadMs}};
+                      {"cut_upload_ms", b.cutUploadMs},
+                      {"gpu_step_ms", b.gpuStepMs},
+                      {"gpu_sweep_cpu_integration_ms", b.gpuSweepCpuIntegrationMs},
+                      {"cpu_integration_ms", b.cpuIntegrationMs},
+                      {"step_upload_bytes", b.stepUploadBytes},
+                      {"step_download_bytes", b.stepDownloadBytes}};
   if (!conv.empty()) j["convergence"] = conv;
   return j;
 }
@@ -75,6 +80,13 @@ void printMicro(const std::vector<std::pair<std::string, GpuBench>>& rows, int c
   std::printf("cpu jac: the CPU's Jacobi sweep on %d thread%s; xfer: a step with no iteration (positions up, result "
               "back); cut: the upload after one cluster's members are rebuilt, against the whole set\n",
               cpuThreads, cpuThreads == 1 ? "" : "s");
+  std::printf("\nA whole step (sweeps, momentum, integration, damping; ms, median)\n");
+  std::printf("%-12s %10s %10s %10s %10s %10s\n", "mesh", "all gpu", "gpu + cpu", "cpu part", "up B/st", "down B/st");
+  for (const auto& [name, b] : rows)
+    std::printf("%-12s %10.2f %10.2f %10.2f %10llu %10llu\n", name.c_str(), b.gpuStepMs, b.gpuSweepCpuIntegrationMs,
+                b.cpuIntegrationMs, (unsigned long long)b.stepUploadBytes, (unsigned long long)b.stepDownloadBytes);
+  std::printf("all gpu: the integration after the sweeps in the same submit, positions and velocities kept there; "
+              "gpu + cpu: the sweeps on the GPU, the rest on the CPU (cpu part)\n");
   for (const auto& [name, b] : rows) {
     if (b.convergence.empty()) continue;
     std::printf("\nConvergence on %s: RMS distance of the members from their goals (m) after k iterations\n",

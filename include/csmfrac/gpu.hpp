@@ -65,6 +65,14 @@ struct GpuBench {
   std::size_t cutClusters = 0;
   uint64_t cutUploadBytes = 0, fullUploadBytes = 0;
   double cutUploadMs = 0.0;
+  // A whole step's work after the handles: the GPU's Jacobi sweeps with the
+  // momentum projection, integration and internal damping after them in
+  // the same submit (positions and velocities kept on the GPU), against
+  // the GPU's sweeps with those three on the CPU (cpuIntegrationMs of it
+  // the CPU's part, on cpuThreads); ms (median), and the bytes each way
+  // of a step of the first kind once running.
+  double gpuStepMs = 0.0, gpuSweepCpuIntegrationMs = 0.0, cpuIntegrationMs = 0.0;
+  uint64_t stepUploadBytes = 0, stepDownloadBytes = 0;
   std::vector<GpuBenchConvergence> convergence;
 };
 

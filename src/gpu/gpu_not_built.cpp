@@ -24,6 +24,7 @@ namespace gpu {
 std::unique_ptr<Sweeper> makeSweeper(int) { notBuilt(); }
 void setInitialCapacityForTests(std::size_t) {}
 void setDispatchLimitForTests(uint32_t) {}
+void setMomentumChunkForTests(uint32_t) {}
 void injectFaultForTests(Fault, uint64_t) {}
 }  // namespace gpu
 

@@ -1,8 +1,9 @@
 // The GPU backend's micro-benchmarks (csmfrac/gpu.hpp, benchGpuSweeps): one
 // mesh, its clusters built as a world builds them, swept on the GPU with
 // each sweep, beside the CPU's Jacobi sweep; a transfer-only step; the
-// upload after a local rebuild of the clusters; and, on request, each
-// sweep's residual after 1 to 100 iterations.
+// upload after a local rebuild of the clusters; a whole step with the
+// integration on the GPU against one with it on the CPU; and, on request,
+// each sweep's residual after 1 to 100 iterations.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -12,6 +13,8 @@
 #include "csmfrac/gpu.hpp"
 #include "gpu/gpu.hpp"
 #include "mesh/adjacency.hpp"
+#include "sim/deformation_damping.hpp"
+#include "sim/momentum_projection.hpp"
 #include "sim/shape_match.hpp"
 
 namespace csmfrac {
@@ -90,6 +93,68 @@ std::vector<uint32_t> membersOfACentralCluster(const ClusterSet& cs, const TetMe
   std::sort(centers.begin(), centers.end());
   centers.erase(std::unique(centers.begin(), centers.end()), centers.end());
   return centers;
+}
+
+// Steps from the stretched start, going on from each other (so that the GPU
+// keeps its state, as in a run): one piece, the default damping, no
+// gravity, at 60 Hz.
+void benchIntegration(const TetMesh& mesh, const Problem& pr, const ClusterSet& set, const SweepParams& params,
+                      int repeats, gpu::Sweeper& sweeper, GpuBench& out) {
+  const float dt = 1.0f / 60.0f, share = dampingShare(10.0, dt);
+  TetMesh state = mesh;
+  state.pos = pr.p;
+  state.vel.assign(mesh.vertexCount(), Vec3f{});
+  const std::vector<Vec3f> noLoads(mesh.vertexCount(), Vec3f{});
+  const std::vector<uint32_t> piece(mesh.vertexCount(), 0);
+  gpu::Integration in;
+  in.pos = &state.pos;
+  in.vel = &state.vel;
+  in.mass = &state.mass;
+  in.accel = &noLoads;
+  in.valid = &state.vertexValid;
+  in.vertexPiece = &piece;
+  in.pieceCount = 1;
+  in.pieceVersion = 1;
+  in.dt = dt;
+  in.alphaOverDt = 1.0f / dt;
+  in.damping = share;
+  ClusterSet onGpu = set;
+  std::vector<Vec3f> p;
+  auto gpuStep = [&] {
+    p = state.pos;
+    sweeper.sweepJacobi(onGpu, p, pr.pinned, params, &in);
+  };
+  gpuStep();  // the first upload
+  const gpu::Traffic before = sweeper.traffic();
+  out.gpuStepMs = medianMs(repeats, gpuStep);
+  const gpu::Traffic after = sweeper.traffic();
+  const uint64_t steps = std::max<uint64_t>(1, after.steps - before.steps);
+  out.stepUploadBytes = (after.uploadBytes - before.uploadBytes) / steps;
+  out.stepDownloadBytes = (after.downloadBytes - before.downloadBytes) / steps;
+  // The same steps with the sweeps on the GPU and the rest on the CPU.
+  MomentumScratch momentum;
+  DampingScratch damping;
+  const std::vector<Vec3f> none;
+  double cpuMs = 0.0;
+  auto cpuStep = [&] {
+    p = state.pos;
+    sweeper.sweepJacobi(onGpu, p, pr.pinned, params);
+    const auto start = std::chrono::steady_clock::now();
+    projectMomentum(state, piece, 1, pr.pinned, none, p, momentum);
+    for (std::size_t v = 0; v < p.size(); ++v)
+      if (!pr.pinned[v]) state.vel[v] += (p[v] - state.pos[v]) * in.alphaOverDt;
+    dampDeformation(onGpu, state.pos, state.mass, pr.pinned, dt, share, params.threads, state.vel, damping);
+    for (std::size_t v = 0; v < p.size(); ++v)
+      if (!pr.pinned[v]) state.pos[v] += state.vel[v] * dt;
+    cpuMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  };
+  std::vector<double> parts;
+  out.gpuSweepCpuIntegrationMs = medianMs(repeats, [&] {
+    cpuStep();
+    parts.push_back(cpuMs);
+  });
+  std::sort(parts.begin(), parts.end());
+  out.cpuIntegrationMs = parts[parts.size() / 2];
 }
 
 void benchConvergence(const TetMesh& mesh, const Csr& ring, const Problem& pr, gpu::Sweeper& sweeper,
@@ -180,6 +245,7 @@ GpuBench benchGpuSweeps(const TetMesh& mesh, const GpuBenchOptions& o) {
   sweeper->sweepColored(coloredSet, p, pr.pinned, params, coloring);
   out.gpuColoredMs =
       medianMs(o.repeats, [&] { fresh(), sweeper->sweepColored(coloredSet, p, pr.pinned, params, coloring); });
+  benchIntegration(mesh, pr, jacobiSet, params, o.repeats, *sweeper, out);
   if (o.convergence) benchConvergence(mesh, ring, pr, *sweeper, out);
   return out;
 }

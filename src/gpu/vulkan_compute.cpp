@@ -19,6 +19,9 @@ const uint32_t kGatherSpirv[] =
 const uint32_t kColoredSpirv[] =
 #include "colored.spv.inc"
     ;
+const uint32_t kMotionSpirv[] =
+#include "motion.spv.inc"
+    ;
 
 VkShaderModule makeModule(VkDevice device, const uint32_t* code, std::size_t bytes) {
   VkShaderModuleCreateInfo info{};
@@ -89,6 +92,7 @@ void ComputeResources::build() {
   m_modules[kFitPipeline] = makeModule(d, kFitSpirv, sizeof(kFitSpirv));
   m_modules[kGatherPipeline] = makeModule(d, kGatherSpirv, sizeof(kGatherSpirv));
   m_modules[kColoredPipeline] = makeModule(d, kColoredSpirv, sizeof(kColoredSpirv));
+  m_modules[kMotionPipeline] = makeModule(d, kMotionSpirv, sizeof(kMotionSpirv));
   for (int i = 0; i < kPipelineCount; ++i) {
     VkComputePipelineCreateInfo info{};
     info.sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO;

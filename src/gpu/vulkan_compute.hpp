@@ -1,6 +1,6 @@
 // The GPU side of the Jacobi sweep: its storage buffers (one per binding of
 // shaders/shape_match.glsl), the host-visible staging and readback buffers,
-// and the compute pipelines (fit.comp, gather.comp, colored.comp) with their
+// and the compute pipelines (fit.comp, gather.comp, colored.comp, motion.comp) with their
 // one descriptor set.
 #pragma once
 
@@ -15,7 +15,8 @@ namespace csmfrac::gpu {
 enum Binding : uint32_t {
   kPositions, kPinned, kOffsets, kMemberVertex, kMemberWeight, kMemberRest, kInvTotalWeight, kInvAqq,
   kRotations, kValid, kWarm, kGoals, kRows, kSlotItems, kAnalysis, kGroupClusters,
-  kBeta, kShapeRest, kShapeMoment, kMetric, kGain, kSlotStep, kMemberCluster, kLambda, kBindingCount
+  kBeta, kShapeRest, kShapeMoment, kMetric, kGain, kSlotStep, kMemberCluster, kLambda,
+  kVelocity, kMass, kAccel, kStart, kPieceList, kPieceMotion, kClusterVelocity, kBindingCount
 };
 
 // The shaders' push constants (shape_match.glsl, Push), field for field.
@@ -29,11 +30,14 @@ struct PushConstants {
   float relaxation = 1.0f;
   uint32_t lamIn = 0, lamOut = 0, lamOld = 0;
   uint32_t slotCount = 0;
+  uint32_t phase = 0, pieceCount = 0;
+  float gravityX = 0.0f, gravityY = 0.0f, gravityZ = 0.0f;
+  float dt = 0.0f, alphaOverDt = 0.0f, keep = 1.0f, share = 0.0f;
 };
 static_assert(sizeof(PushConstants) <= 128, "Vulkan guarantees 128 bytes of push constants");
 
 // The compute pipelines, in ComputeResources' order.
-enum Pipeline : int { kFitPipeline, kGatherPipeline, kColoredPipeline, kPipelineCount };
+enum Pipeline : int { kFitPipeline, kGatherPipeline, kColoredPipeline, kMotionPipeline, kPipelineCount };
 
 struct DeviceBuffer {
   VkBuffer buffer = VK_NULL_HANDLE;

@@ -7,9 +7,13 @@
 // rebuildClustersAt), so after a cut only their new tails travel, plus the
 // blocks of the valid flags and gather rows that changed. A new cluster set
 // (buildId: a full rebuild or compaction) or a buffer that had to grow is
-// uploaded whole. Positions and pins go up every step (the CPU integrates);
-// rotations and warm flags only where the CPU changed them (the contact
-// solve's Gauss-Seidel, a cut's copied state). The compliant model's arrays
+// uploaded whole. Positions go up in the blocks that differ from what the
+// GPU holds: after a step the GPU integrated (Integration), the blocks the
+// handles, the contact stage or a cut changed; after one the CPU
+// integrated, all of them. Velocities, masses, loads and the pieces' lists
+// (integrating) and pins, rotations and warm flags go up where the CPU
+// changed them (rotations: the contact solve's Gauss-Seidel, a cut's
+// copied state). The compliant model's arrays
 // (beta, shape offsets, metric, gains) go up in the blocks that changed,
 // only when the CPU recomputed them (SweepParams::complianceVersion).
 #include <algorithm>
@@ -23,6 +27,7 @@ namespace csmfrac::gpu {
 namespace {
 std::size_t g_initialCapacity = 0;  // setInitialCapacityForTests
 uint32_t g_groupLimit = 0;          // setDispatchLimitForTests
+uint32_t g_momentumChunk = 0;       // setMomentumChunkForTests
 }  // namespace
 
 void layOutColors(const ClusterColoring& k, ColorLayout& out) {
@@ -41,6 +46,7 @@ void layOutColors(const ClusterColoring& k, ColorLayout& out) {
 
 VulkanSweeper::VulkanSweeper(int index) : m_device(index), m_compute(m_device) {
   m_compute.groupLimit = g_groupLimit;
+  if (g_momentumChunk > 0) m_chunk = g_momentumChunk;
   if (g_initialCapacity == 0) return;
   m_compute.minimumBytes = g_initialCapacity;
   m_compute.headroom = false;
@@ -71,15 +77,57 @@ void VulkanSweeper::layOutRows(const ClusterSet& cs, std::size_t nv) {
   }
 }
 
-void VulkanSweeper::reserveAll(const ClusterSet& cs, std::size_t nv, bool compliant) {
+// The pieces' vertex lists for the momentum projection (shape_match.glsl,
+// PieceList), made again when the labels may have changed. True then.
+bool VulkanSweeper::layOutPieces(const Integration& in) {
+  const std::size_t nv = in.vertexPiece->size();
+  const uint32_t pieces = in.pieceCount;
+  if (in.pieceVersion != 0 && in.pieceVersion == m_pieceVersion && m_pieceVertices == nv &&
+      m_pieceList.size() > pieces && m_pieceCount == pieces)
+    return false;
+  m_pieceList.assign(pieces + 1, 0);
+  for (uint32_t p : *in.vertexPiece)
+    if (p < pieces) ++m_pieceList[p + 1];
+  for (uint32_t p = 0; p < pieces; ++p) m_pieceList[p + 1] += m_pieceList[p];
+  const uint32_t items = m_pieceList[pieces];
+  m_pieceList.resize(pieces + 1 + items + nv);
+  std::vector<uint32_t> next(m_pieceList.begin(), m_pieceList.begin() + pieces);
+  for (uint32_t v = 0; v < nv; ++v) {
+    const uint32_t p = (*in.vertexPiece)[v];
+    m_pieceList[pieces + 1 + items + v] = p < pieces ? p : kInvalidIndex;
+    if (p < pieces) m_pieceList[pieces + 1 + next[p]++] = v;
+  }
+  // Each piece's list in chunks of at most kMomentumChunk vertices, a work
+  // group each: their ranges per piece, then (piece, first, end).
+  std::vector<uint32_t> chunks;
+  m_pieceList.push_back(0);
+  for (uint32_t p = 0; p < pieces; ++p) {
+    for (uint32_t first = m_pieceList[p]; first < m_pieceList[p + 1]; first += m_chunk)
+      chunks.insert(chunks.end(), {p, first, std::min(first + m_chunk, m_pieceList[p + 1])});
+    m_pieceList.push_back(uint32_t(chunks.size() / 3));
+  }
+  m_chunkCount = uint32_t(chunks.size() / 3);
+  m_pieceList.insert(m_pieceList.end(), chunks.begin(), chunks.end());
+  m_pieceVersion = in.pieceVersion;
+  m_pieceVertices = nv;
+  m_pieceCount = pieces;
+  return true;
+}
+
+void VulkanSweeper::reserveAll(const ClusterSet& cs, std::size_t nv, bool compliant, const Integration* then) {
   const uint64_t nc = cs.size(), nm = cs.memberCount();
   const uint64_t cc = compliant ? nc : 0, cm = compliant ? nm : 0;  // the compliant model's clusters and slots
+  const uint64_t iv = then ? nv : 0, ic = then ? nc : 0, ip = then ? then->pieceCount : 0;  // integrating
   const std::array<uint64_t, kBindingCount> need = {
       3 * nv * sizeof(Vec3f), nv, (nc + 1) * 4, nm * 4, nm * 4, nm * sizeof(Vec3f), nc * 4, nc * 36,
       nc * sizeof(RestQuat), nc, nc, nm * sizeof(Vec3f), 2 * nv * 4, m_items.size() * 4, nc * 13 * 4,
       m_colors.clusters.size() * 4,
       // beta, shape rest, shape moment, metric, gain, step, slot cluster, three rings of L
-      cc * 4, cm * sizeof(Vec3f), cm * sizeof(Vec3f), cc * 36, cm * 4, cm * 4, cm * 4, 3 * cm * sizeof(Vec3f)};
+      cc * 4, cm * sizeof(Vec3f), cm * sizeof(Vec3f), cc * 36, cm * 4, cm * 4, (then ? nm : cm) * 4,
+      3 * cm * sizeof(Vec3f),
+      // velocities, masses, loads, starts, the pieces' lists, their motion, the clusters' velocity fields
+      iv * sizeof(Vec3f), iv * 4, iv * sizeof(Vec3f), iv * 16, (then ? m_pieceList.size() : 0) * 4,
+      (3 * ip + (then ? 5 * uint64_t(m_chunkCount) : 0)) * 16, ic * 48};
   for (uint32_t b = 0; b < kBindingCount; ++b)
     if (m_compute.reserve(Binding(b), std::max<uint64_t>(need[b], 16))) forget(b);
   m_traffic.growths = m_compute.growths;
@@ -93,7 +141,7 @@ void VulkanSweeper::appendTail(uint32_t b, const void* data, uint64_t bytes) {
 
 void VulkanSweeper::planUploads(const ClusterSet& cs, const std::vector<Vec3f>& p,
                                 const std::vector<uint8_t>& pinned, bool topo, bool colored,
-                                const SweepParams& params) {
+                                const SweepParams& params, const Integration* then) {
   m_plan.clear();
   const uint64_t nc = cs.size(), nm = cs.memberCount();
   if (topo || m_clusterDataLost) {
@@ -113,9 +161,29 @@ void VulkanSweeper::planUploads(const ClusterSet& cs, const std::vector<Vec3f>& 
   addChanged(m_plan, kValid, cs.valid.data(), nc, m_shadow[kValid]);
   addChanged(m_plan, kWarm, cs.rotationWarm.data(), nc, m_shadow[kWarm]);
   addChanged(m_plan, kRotations, cs.rotation.data(), nc * sizeof(RestQuat), m_shadow[kRotations]);
-  addChanged(m_plan, kPinned, pinned.data(), p.size(), m_shadow[kPinned]);
-  m_plan.add(kPositions, 0, p.data(), p.size() * sizeof(Vec3f));
+  addChanged(m_plan, kPositions, p.data(), p.size() * sizeof(Vec3f), m_shadow[kPositions]);
+  if (then)
+    planIntegration(cs, pinned, *then);
+  else
+    addChanged(m_plan, kPinned, pinned.data(), p.size(), m_shadow[kPinned]);
   if (params.beta) planCompliance(cs, params);
+}
+
+// Integrating: the flags (pinned, not valid) in the pins' place, the slots'
+// clusters (the damping's gather), and the per-vertex arrays and the
+// pieces' lists where they changed.
+void VulkanSweeper::planIntegration(const ClusterSet& cs, const std::vector<uint8_t>& pinned,
+                                    const Integration& in) {
+  const std::size_t nv = in.pos->size();
+  m_flags.resize(nv);
+  for (std::size_t v = 0; v < nv; ++v) m_flags[v] = uint8_t((pinned[v] ? 1 : 0) | ((*in.valid)[v] ? 0 : 2));
+  addChanged(m_plan, kPinned, m_flags.data(), nv, m_shadow[kPinned]);
+  appendTail(kMemberCluster, cs.memberCluster.data(), cs.memberCount() * 4);
+  addChanged(m_plan, kVelocity, in.vel->data(), nv * sizeof(Vec3f), m_shadow[kVelocity]);
+  addChanged(m_plan, kMass, in.mass->data(), nv * 4, m_shadow[kMass]);
+  addChanged(m_plan, kAccel, in.accel->data(), nv * sizeof(Vec3f), m_shadow[kAccel]);
+  if (m_piecesChanged || m_shadow[kPieceList].empty())
+    addChanged(m_plan, kPieceList, m_pieceList.data(), m_pieceList.size() * 4, m_shadow[kPieceList]);
 }
 
 // The compliant model's arrays: the slots' clusters as a tail, the rest in
@@ -135,12 +203,25 @@ void VulkanSweeper::planCompliance(const ClusterSet& cs, const SweepParams& para
 }
 
 
-void VulkanSweeper::readBack(ClusterSet& cs, std::vector<Vec3f>& p, const SweepParams& params, bool colored) {
+void VulkanSweeper::readBack(ClusterSet& cs, std::vector<Vec3f>& p, const SweepParams& params, bool colored,
+                             const Integration* then) {
   const bool fitted = params.analyze || params.iterations > 0, analyze = params.analyze;
   const uint8_t* data = static_cast<const uint8_t*>(m_compute.readback(0));
-  const std::size_t nc = cs.size();
-  std::memcpy(p.data(), data, p.size() * sizeof(Vec3f));
-  data += p.size() * sizeof(Vec3f);
+  const std::size_t nc = cs.size(), posBytes = p.size() * sizeof(Vec3f);
+  if (then) {
+    // The step's end, which the GPU keeps: its shadows say so, and only
+    // what the CPU changes before the next step goes up again.
+    std::memcpy(then->pos->data(), data, posBytes);
+    std::memcpy(m_shadow[kPositions].data(), data, posBytes);
+    data += posBytes;
+    std::memcpy(then->vel->data(), data, posBytes);
+    std::memcpy(m_shadow[kVelocity].data(), data, posBytes);
+  } else {
+    // The sweeps overwrote ring slot 0: the next step uploads it whole.
+    std::memcpy(p.data(), data, posBytes);
+    m_shadow[kPositions].clear();
+  }
+  data += posBytes;
   std::memcpy(cs.rotation.data(), data, nc * sizeof(RestQuat));
   std::memcpy(m_shadow[kRotations].data(), data, nc * sizeof(RestQuat));
   data += nc * sizeof(RestQuat);
@@ -182,7 +263,7 @@ void VulkanSweeper::countTraffic(const ClusterSet& cs, bool colored, bool compli
 }
 
 void VulkanSweeper::sweep(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_t>& pinned,
-                          const SweepParams& params, const ClusterColoring* coloring) {
+                          const SweepParams& params, const ClusterColoring* coloring, const Integration* then) {
   checkCompliance(params);
   const bool compliant = params.beta != nullptr;
   const std::size_t nv = p.size();
@@ -200,10 +281,11 @@ void VulkanSweeper::sweep(ClusterSet& cs, std::vector<Vec3f>& p, const std::vect
     m_key = key;
     if (topo) layOutRows(cs, nv);
     if (coloring) layOutColors(*coloring, m_colors);
-    reserveAll(cs, nv, compliant);
-    planUploads(cs, p, pinned, topo, coloring != nullptr, params);
+    m_piecesChanged = then && layOutPieces(*then);
+    reserveAll(cs, nv, compliant, then);
+    planUploads(cs, p, pinned, topo, coloring != nullptr, params, then);
     chebyshevOmegas(params.chebyshevRho, params.iterations, m_omega);
-    record(cs, nv, params, coloring != nullptr, resultSlot);
+    record(cs, nv, params, coloring != nullptr, resultSlot, then);
   } catch (...) {
     // What the GPU holds is unknown now (a buffer may have failed to grow
     // or the submit may have failed): the next step uploads it all again.
@@ -211,15 +293,18 @@ void VulkanSweeper::sweep(ClusterSet& cs, std::vector<Vec3f>& p, const std::vect
     m_key = TopologyKey{};
     m_rows.clear();
     m_items.clear();
+    m_pieceVersion = 0;
     throw;
   }
   countTraffic(cs, coloring != nullptr, compliant);
-  readBack(cs, p, params, coloring != nullptr);
+  if (then) ++m_traffic.integratedSteps;
+  readBack(cs, p, params, coloring != nullptr, then);
 }
 
 std::unique_ptr<Sweeper> makeSweeper(int index) { return std::make_unique<VulkanSweeper>(index); }
 void setInitialCapacityForTests(std::size_t bytes) { g_initialCapacity = bytes; }
 void setDispatchLimitForTests(uint32_t groups) { g_groupLimit = groups; }
+void setMomentumChunkForTests(uint32_t vertices) { g_momentumChunk = vertices; }
 
 }  // namespace csmfrac::gpu
 

@@ -14,6 +14,11 @@
 
 namespace csmfrac::gpu {
 
+// The momentum projection's chunks: a work group sums at most this many of
+// a piece's vertices (motion.comp), so that a big piece is summed by many
+// (setMomentumChunkForTests changes it).
+inline constexpr uint32_t kMomentumChunk = 1024;
+
 // The cluster set's shape: when it changes, the cluster arrays are synced.
 struct TopologyKey {
   uint64_t build = 0;
@@ -47,12 +52,13 @@ class VulkanSweeper final : public Sweeper {
  public:
   explicit VulkanSweeper(int index);
   void sweepJacobi(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_t>& pinned,
-                   const SweepParams& params) override {
-    sweep(cs, p, pinned, params, nullptr);
+                   const SweepParams& params, const Integration* then = nullptr) override {
+    sweep(cs, p, pinned, params, nullptr, then);
   }
   void sweepColored(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_t>& pinned,
-                    const SweepParams& params, const ClusterColoring& coloring) override {
-    sweep(cs, p, pinned, params, &coloring);
+                    const SweepParams& params, const ClusterColoring& coloring,
+                    const Integration* then = nullptr) override {
+    sweep(cs, p, pinned, params, &coloring, then);
   }
   const Traffic& traffic() const override { return m_traffic; }
   const DeviceInfo& device() const override { return m_device.info(); }
@@ -65,20 +71,25 @@ class VulkanSweeper final : public Sweeper {
     if (isComplianceData(b)) m_complianceVersion = 0;
   }
   void layOutRows(const ClusterSet& cs, std::size_t nv);
-  void reserveAll(const ClusterSet& cs, std::size_t nv, bool compliant);
+  bool layOutPieces(const Integration& in);
+  void reserveAll(const ClusterSet& cs, std::size_t nv, bool compliant, const Integration* then);
   void planUploads(const ClusterSet& cs, const std::vector<Vec3f>& p, const std::vector<uint8_t>& pinned, bool topo,
-                   bool colored, const SweepParams& params);
+                   bool colored, const SweepParams& params, const Integration* then);
+  void planIntegration(const ClusterSet& cs, const std::vector<uint8_t>& pinned, const Integration& in);
   void planCompliance(const ClusterSet& cs, const SweepParams& params);
   void appendTail(uint32_t b, const void* data, uint64_t bytes);
   void sweep(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_t>& pinned, const SweepParams& params,
-             const ClusterColoring* coloring);
+             const ClusterColoring* coloring, const Integration* then);
   void countTraffic(const ClusterSet& cs, bool colored, bool compliant);
-  void record(const ClusterSet& cs, std::size_t nv, const SweepParams& params, bool colored, int resultSlot);
+  void record(const ClusterSet& cs, std::size_t nv, const SweepParams& params, bool colored, int resultSlot,
+              const Integration* then);
+  void recordIntegration(VkCommandBuffer cb, const Integration& in, PushConstants& push, int resultSlot);
   void recordUploads(VkCommandBuffer cb);
   void recordJacobi(VkCommandBuffer cb, const SweepParams& params, PushConstants& push);
   void recordColored(VkCommandBuffer cb, const SweepParams& params, PushConstants& push);
   void dispatch(VkCommandBuffer cb, Pipeline pipeline, const PushConstants& push, uint32_t items);
-  void readBack(ClusterSet& cs, std::vector<Vec3f>& p, const SweepParams& params, bool colored);
+  void readBack(ClusterSet& cs, std::vector<Vec3f>& p, const SweepParams& params, bool colored,
+                const Integration* then);
 
   VulkanDevice m_device;
   ComputeResources m_compute;
@@ -89,6 +100,13 @@ class VulkanSweeper final : public Sweeper {
   std::array<std::vector<uint8_t>, kBindingCount> m_shadow{};    // compared bindings: what the GPU holds
   std::vector<uint32_t> m_rows, m_items;  // cs.vertexSlots laid out for the GPU: (first, end) per vertex, items
   std::vector<float> m_omega;
+  std::vector<uint8_t> m_flags;       // per vertex: 1 pinned, 2 not valid (the pinned binding, integrating)
+  std::vector<uint32_t> m_pieceList;  // the pieces' vertex lists (shape_match.glsl, PieceList)
+  uint64_t m_pieceVersion = 0;        // Integration::pieceVersion of m_pieceList (0: none)
+  bool m_piecesChanged = false;       // m_pieceList was made again this step
+  std::size_t m_pieceVertices = 0;    // the vertex count and pieces it was made for
+  uint32_t m_pieceCount = 0, m_chunkCount = 0;
+  uint32_t m_chunk = kMomentumChunk;
   ColorLayout m_colors;
   uint64_t m_recorded = 0;  // dispatches recorded this step (counted once it ran)
   bool m_clusterDataLost = false;  // a cluster binding was regrown: sync them all this step

@@ -1,7 +1,8 @@
 // The command buffer of one GPU sweep step (vulkan_sweeper.hpp): the
 // uploads in one staging copy, each iteration's dispatches with a barrier
 // after each (Jacobi: fit, gather; coloured Gauss-Seidel: one per colour),
-// the stretch analysis, and the copies back. One submit.
+// the stretch analysis, the integration when asked (motion.comp: momentum,
+// velocities, damping, positions), and the copies back. One submit.
 #include <algorithm>
 #include <cstring>
 
@@ -89,8 +90,34 @@ void VulkanSweeper::recordColored(VkCommandBuffer cb, const SweepParams& params,
   push.held = 0;
 }
 
+// After the sweeps and the analysis: the pieces' momentum, the velocities,
+// the damping's fits (when it damps) and the new positions, into slot 0.
+void VulkanSweeper::recordIntegration(VkCommandBuffer cb, const Integration& in, PushConstants& push,
+                                      int resultSlot) {
+  push.posIn = uint32_t(resultSlot) * push.vertexCount;
+  push.analyze = 0;
+  computeBarrier(cb);
+  push.phase = 2;  // the momentum's partial sums, a work group per chunk
+  dispatch(cb, kMotionPipeline, push, m_chunkCount * 64);
+  computeBarrier(cb);
+  push.phase = 3;  // and per piece
+  dispatch(cb, kMotionPipeline, push, in.pieceCount);
+  computeBarrier(cb);
+  push.phase = 4;
+  dispatch(cb, kMotionPipeline, push, push.vertexCount);
+  computeBarrier(cb);
+  if (push.share > 0.0f) {
+    push.phase = 5;
+    dispatch(cb, kMotionPipeline, push, push.clusterCount);
+    computeBarrier(cb);
+  }
+  push.phase = 6;
+  dispatch(cb, kMotionPipeline, push, push.vertexCount);
+  push.phase = 0;
+}
+
 void VulkanSweeper::record(const ClusterSet& cs, std::size_t nv, const SweepParams& params, bool colored,
-                           int resultSlot) {
+                           int resultSlot, const Integration* then) {
   VkCommandBuffer cb = m_device.begin();
   m_recorded = 0;
   recordUploads(cb);
@@ -107,6 +134,21 @@ void VulkanSweeper::record(const ClusterSet& cs, std::size_t nv, const SweepPara
   push.coldIterations = params.coldRotationIterations;
   push.slotCount = uint32_t(cs.memberCount());
   push.compliant = compliant ? 1 : 0;
+  if (then) {
+    push.pieceCount = then->pieceCount;
+    push.gravityX = then->gravity.x;
+    push.gravityY = then->gravity.y;
+    push.gravityZ = then->gravity.z;
+    push.dt = then->dt;
+    push.alphaOverDt = then->alphaOverDt;
+    push.keep = then->keep;
+    push.share = then->damping;
+    // Where each vertex starts, before the sweeps overwrite ring slot 0.
+    push.phase = 1;
+    dispatch(cb, kMotionPipeline, push, push.vertexCount);
+    push.phase = 0;
+    computeBarrier(cb);
+  }
   if (colored)
     recordColored(cb, params, push);
   else
@@ -116,18 +158,25 @@ void VulkanSweeper::record(const ClusterSet& cs, std::size_t nv, const SweepPara
     push.analyze = 1;
     dispatch(cb, kFitPipeline, push, push.clusterCount);
   }
+  if (then) recordIntegration(cb, *then, push, resultSlot);
   barrier(cb, kCompute, VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_READ_BIT);
-  const uint64_t posBytes = nv * sizeof(Vec3f), rotBytes = cs.size() * sizeof(RestQuat);
+  // Integrating: the new positions (slot 0) and velocities; else the
+  // sweeps' result.
+  const uint64_t posBytes = nv * sizeof(Vec3f), velBytes = then ? posBytes : 0;
+  const uint64_t rotBytes = cs.size() * sizeof(RestQuat);
   const uint64_t analysisBytes = params.analyze ? cs.size() * 13 * 4 : 0;
   // The coloured sweep's corrections L go on into the contact solve's
   // Gauss-Seidel (contact_stage.cpp), so they come back too.
   const uint64_t lambdaBytes = compliant && colored ? cs.memberCount() * sizeof(Vec3f) : 0;
-  m_compute.readback(std::max<uint64_t>(16, posBytes + rotBytes + analysisBytes + lambdaBytes));
-  const VkBufferCopy pos{resultSlot * posBytes, 0, posBytes};
-  const VkBufferCopy rot{0, posBytes, rotBytes};
-  const VkBufferCopy ana{0, posBytes + rotBytes, analysisBytes};
-  const VkBufferCopy lam{0, posBytes + rotBytes + analysisBytes, lambdaBytes};
+  const uint64_t vectors = posBytes + velBytes;
+  m_compute.readback(std::max<uint64_t>(16, vectors + rotBytes + analysisBytes + lambdaBytes));
+  const VkBufferCopy pos{then ? 0 : resultSlot * posBytes, 0, posBytes};
+  const VkBufferCopy vel{0, posBytes, velBytes};
+  const VkBufferCopy rot{0, vectors, rotBytes};
+  const VkBufferCopy ana{0, vectors + rotBytes, analysisBytes};
+  const VkBufferCopy lam{0, vectors + rotBytes + analysisBytes, lambdaBytes};
   if (posBytes) vkCmdCopyBuffer(cb, m_compute.buffer(kPositions), m_compute.readbackBuffer(), 1, &pos);
+  if (velBytes) vkCmdCopyBuffer(cb, m_compute.buffer(kVelocity), m_compute.readbackBuffer(), 1, &vel);
   if (rotBytes) vkCmdCopyBuffer(cb, m_compute.buffer(kRotations), m_compute.readbackBuffer(), 1, &rot);
   if (analysisBytes) vkCmdCopyBuffer(cb, m_compute.buffer(kAnalysis), m_compute.readbackBuffer(), 1, &ana);
   if (lambdaBytes) vkCmdCopyBuffer(cb, m_compute.buffer(kLambda), m_compute.readbackBuffer(), 1, &lam);
@@ -136,7 +185,7 @@ void VulkanSweeper::record(const ClusterSet& cs, std::size_t nv, const SweepPara
   m_device.submitAndWait();
   ++m_traffic.submits;
   m_traffic.dispatches += m_recorded;
-  m_traffic.downloadBytes += posBytes + rotBytes + analysisBytes + lambdaBytes;
+  m_traffic.downloadBytes += vectors + rotBytes + analysisBytes + lambdaBytes;
 }
 
 }  // namespace csmfrac::gpu

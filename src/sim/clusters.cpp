@@ -260,15 +260,21 @@ void rebuildClustersAt(ClusterSet& cs, const TetMesh& mesh, const Csr& vertexTet
     rebuildCountWeightedAt(cs, mesh, vertexTets, centers);
     return;
   }
-  // Mass weights: buildClusters' two passes give the same numbers as this one.
-  cs.vertexSlots = Csr{};
-  std::vector<uint32_t> members;
+  // Mass weights: buildClusters' two passes give the same numbers as this
+  // one. The slot rows of the vertices the old and new clusters hold are
+  // made again (the GPU's damping gathers by them; no sweep reads them).
+  std::vector<uint32_t> members, rows;
   RestShape shape;
   for (uint32_t v : centers) {
+    const uint32_t old = cs.clusterOfVertex[v];
+    if (old != kInvalidIndex && cs.valid[old])
+      rows.insert(rows.end(), cs.memberVertex.begin() + cs.offsets[old], cs.memberVertex.begin() + cs.offsets[old + 1]);
     invalidateClusterOf(cs, v);
-    if (keepsCluster(mesh, vertexTets, v, members, shape))
-      cs.clusterOfVertex[v] = appendCluster(cs, mesh, v, members, massOf(mesh), shape);
+    if (!keepsCluster(mesh, vertexTets, v, members, shape)) continue;
+    cs.clusterOfVertex[v] = appendCluster(cs, mesh, v, members, massOf(mesh), shape);
+    rows.insert(rows.end(), members.begin(), members.end());
   }
+  redoSlotRows(cs, mesh, vertexTets, std::move(rows));
 }
 
 ClusterSet rebuildKeepingState(const ClusterSet& old, const TetMesh& mesh, const Csr& vertexTets, WeightMode mode,

@@ -51,9 +51,8 @@ struct ClusterSet {
   std::vector<Vec3f> centroid;         // current centroid c
 
   // vertex -> member slots of valid clusters that hold it, in the order of
-  // their clusters' centre vertices (the fixed order of the Jacobi gather).
-  // Kept by rebuildClustersAt for MassOverClusterCount sets; left empty
-  // there for mass-weighted ones (the Gauss-Seidel sweep does not read it).
+  // their clusters' centre vertices (the fixed order of the Jacobi gather,
+  // and of the GPU's damping after either sweep). Kept by rebuildClustersAt.
   Csr vertexSlots;
   // vertex -> how many valid clusters hold it (the Jacobi weights' divisor).
   std::vector<uint32_t> clusterCount;

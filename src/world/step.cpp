@@ -5,7 +5,10 @@
 //              the step that starts inside its window)
 //   sweeps     shape matching over all clusters (Gauss-Seidel, Jacobi or
 //              coloured Gauss-Seidel; the last two on the GPU with
-//              solver.backend "vulkan"), rigid or, with a Young's modulus,
+//              solver.backend "vulkan", and after the Jacobi sweeps there
+//              the momentum and integrate stages too, in the same
+//              submit, except in a step that relaxes a cut or starts
+//              force loads in the solve), rigid or, with a Young's modulus,
 //              compliant (then force loads start in the solve); each
 //              cluster's stretch analysis is stored by one more fit of
 //              every cluster to the sweeps' result
@@ -102,7 +105,27 @@ void World::State::applyLoadsToSolve() {
   }
 }
 
-void World::State::stageSweeps() {
+// The momentum and integrate stages' inputs, for the GPU to run them after
+// its Jacobi sweeps (gpu::Integration): the same as the CPU's below.
+gpu::Integration World::State::gpuIntegration(const StepContext& ctx) {
+  gpu::Integration in;
+  in.pos = &sim.mesh.pos;
+  in.vel = &sim.mesh.vel;
+  in.mass = &sim.mesh.mass;
+  in.accel = &sim.vertices.externalAccel;
+  in.valid = &sim.mesh.vertexValid;
+  in.vertexPiece = &sim.pieces.vertexPiece;
+  in.pieceCount = sim.pieces.count;
+  in.pieceVersion = topologyVersion + 1;  // the labels change only with the topology
+  in.gravity = settings.solver.gravity.cast<float>();
+  in.dt = ctx.dt;
+  in.alphaOverDt = ctx.alphaOverDt;
+  in.keep = float(std::max(0.0, 1.0 - settings.solver.damping * settings.solver.dtSeconds));
+  in.damping = ctx.damping;
+  return in;
+}
+
+void World::State::stageSweeps(const StepContext& ctx) {
   sim.work = sim.mesh.pos;
   const ComplianceInputs in = complianceInputs();
   prepareCompliance(sim.clusters, sim.mesh.mass, in, sim.compliance, sim.clusterYoungs, sim.clusterDensity);
@@ -120,18 +143,24 @@ void World::State::stageSweeps() {
   // sweeps, rigid or compliant (the sequential sweep, switched on live,
   // runs on the CPU; backendReport() says where the last step's ran).
   const bool gpu = sim.sweptOnGpu;  // World::step decided it (sweepsOnGpu)
+  // The GPU integrates after its sweeps, but not a step that relaxes a
+  // cut's release or has loads in the solve (their CPU code reads the
+  // sweeps' result).
+  sim.integratedOnGpu = gpu && sim.releaseSeeds.empty() && sim.loadShift.empty();
+  const gpu::Integration then = sim.integratedOnGpu ? gpuIntegration(ctx) : gpu::Integration{};
+  const gpu::Integration* integrate = sim.integratedOnGpu ? &then : nullptr;
   switch (settings.solver.sweep) {
     case SweepType::GaussSeidel: sweepGaussSeidel(sim.clusters, sim.work, pinned, params); break;
     case SweepType::Jacobi:
       if (gpu)
-        sim.gpu->sweepJacobi(sim.clusters, sim.work, pinned, params);
+        sim.gpu->sweepJacobi(sim.clusters, sim.work, pinned, params, integrate);
       else
         sweepJacobi(sim.clusters, sim.work, pinned, params, sim.jacobi);
       break;
     case SweepType::ColoredGaussSeidel:
       if (gpu) {
         updateColoring(sim.coloring, sim.clusters, sim.work.size());
-        sim.gpu->sweepColored(sim.clusters, sim.work, pinned, params, sim.coloring);
+        sim.gpu->sweepColored(sim.clusters, sim.work, pinned, params, sim.coloring, integrate);
       } else {
         sweepColoredGaussSeidel(sim.clusters, sim.work, pinned, params, sim.coloring);
       }
@@ -140,12 +169,29 @@ void World::State::stageSweeps() {
 }
 
 void World::State::stageMomentum() {
+  if (sim.integratedOnGpu) return;  // done after the GPU's sweeps
   projectMomentum(sim.mesh, sim.pieces.vertexPiece, sim.pieces.count, sim.vertices.pinned, sim.loadShift, sim.work,
                   sim.momentum);
 }
 
+namespace {
+
+// A vertex with a non-finite position ends the run (the step's integration
+// made it, on the CPU or the GPU).
+[[noreturn]] void diverged(uint64_t step, std::size_t v) {
+  throw Error(ErrorKind::Simulation, "simulation diverged at step " + std::to_string(step) + ": vertex " +
+                                         std::to_string(v) + " has a non-finite position (try a smaller dt)");
+}
+
+}  // namespace
+
 void World::State::stageIntegrate(const StepContext& ctx) {
   TetMesh& mesh = sim.mesh;
+  if (sim.integratedOnGpu) {  // the GPU's result, read back: checked as the CPU's loop below checks its own
+    for (std::size_t v = 0; v < mesh.vertexCount(); ++v)
+      if (!sim.vertices.pinned[v] && mesh.vertexValid[v] && !isFinite(mesh.pos[v])) diverged(ctx.step, v);
+    return;
+  }
   const Vec3f gravity = settings.solver.gravity.cast<float>();
   const float keep = float(std::max(0.0, 1.0 - settings.solver.damping * settings.solver.dtSeconds));
   const float dt = ctx.dt;
@@ -176,9 +222,7 @@ void World::State::stageIntegrate(const StepContext& ctx) {
     mesh.vel[v] *= keep;
     mesh.pos[v] += mesh.vel[v] * dt;
     if (release) mesh.pos[v] += shift[v];
-    if (!isFinite(mesh.pos[v]))
-      throw Error(ErrorKind::Simulation, "simulation diverged at step " + std::to_string(ctx.step) + ": vertex " +
-                                        std::to_string(v) + " has a non-finite position (try a smaller dt)");
+    if (!isFinite(mesh.pos[v])) diverged(ctx.step, v);
   }
   if (release) {
     restoreAngularMomentum(mesh, sim.pieces.vertexPiece, mesh.vel, sim.release);
@@ -232,7 +276,7 @@ void World::step() {
       s.stageHandles(ctx);
     }
     ScopedTimer timer(profile.stageMs[kSweeps]);
-    s.stageSweeps();
+    s.stageSweeps(ctx);
   } catch (const Error& e) {
     if (gpu && e.kind() == ErrorKind::Gpu) {
       s.sim.mesh.pos = s.sim.stepStartPos;

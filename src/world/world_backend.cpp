@@ -78,6 +78,7 @@ BackendReport World::backendReport() const {
   r.downloadBytes = t.downloadBytes;
   r.clusterBytes = t.clusterBytes;
   r.clusterUploads = t.clusterUploads;
+  r.integratedSteps = t.integratedSteps;
   r.fullClusterBytes = t.fullClusterBytes;
   r.dispatches = t.dispatches;
   r.submits = t.submits;

@@ -134,6 +134,7 @@ struct SimState {
   std::string gpuFallback;
   bool gpuOpenTried = false;
   bool sweptOnGpu = false;  // the last step's sweeps ran on the GPU
+  bool integratedOnGpu = false;  // and its momentum and integrate stages with them
 };
 
 struct FractureState {
@@ -194,7 +195,8 @@ struct World::State {
   // Stages of a step (src/world/step.cpp), in order.
   void stageHandles(const StepContext& ctx);
   void applyLoadsToSolve();
-  void stageSweeps();
+  void stageSweeps(const StepContext& ctx);
+  gpu::Integration gpuIntegration(const StepContext& ctx);
   void stageMomentum();
   void stageIntegrate(const StepContext& ctx);
   void stageContact(const StepContext& ctx);  // src/world/contact_stage.cpp

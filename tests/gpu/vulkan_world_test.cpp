@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <set>
 
 #include "csmfrac/error.hpp"
 #include "csmfrac/run.hpp"
@@ -67,7 +68,14 @@ void expectCubePullAgrees(const char* sweep, uint64_t dispatchesPerStep, std::ve
   const BackendReport r = gpu.backendReport();
   EXPECT_EQ(r.steps, uint64_t(frames));
   EXPECT_EQ(r.submits, uint64_t(frames));  // one per step
-  if (dispatchesPerStep) EXPECT_EQ(r.dispatches, uint64_t(frames) * dispatchesPerStep);
+  // The GPU integrates after its sweeps too (six more dispatches: the
+  // starts, the momentum's chunks and pieces, the velocities, the
+  // damping's fits, the positions), in all steps but those after a cut.
+  std::set<uint64_t> released;  // the steps after cuts
+  for (const FractureEvent& e : gpu.fractureLog())
+    if (e.step + 1 < uint64_t(frames)) released.insert(e.step + 1);
+  EXPECT_EQ(r.integratedSteps, uint64_t(frames) - released.size());
+  if (dispatchesPerStep) EXPECT_EQ(r.dispatches, uint64_t(frames) * dispatchesPerStep + 6u * r.integratedSteps);
 }
 
 TEST(GpuWorld, CubePullAgreesWithTheCpuOver100FramesAndItsFirstCut) {
@@ -77,16 +85,17 @@ TEST(GpuWorld, CubePullAgreesWithTheCpuOver100FramesAndItsFirstCut) {
 
 // The colour count changes with the cuts, so the dispatches are bounded:
 // at least one colour per iteration, at most the 64 colours and the
-// overflow, and the analysis.
+// overflow, the analysis and the integration's six.
 TEST(GpuWorld, CubePullColoredAgreesWithTheCpuOver100FramesAndItsFirstCut) {
   SKIP_WITHOUT_VULKAN();
   expectCubePullAgrees("gauss_seidel_colored", 0);
   World gpu = cubePull("vulkan", {}, "gauss_seidel_colored");
   gpu.stepFrame();
   const uint64_t d = gpu.backendReport().dispatches;
-  EXPECT_GE(d, 100u * 8u + 1u);
-  EXPECT_LE(d, 100u * 65u + 1u);
-  EXPECT_EQ((d - 1) % 100u, 0u);  // the same colours in every iteration of a step
+  EXPECT_EQ(gpu.backendReport().integratedSteps, 1u);
+  EXPECT_GE(d, 100u * 8u + 7u);
+  EXPECT_LE(d, 100u * 65u + 7u);
+  EXPECT_EQ((d - 7) % 100u, 0u);  // the same colours in every iteration of a step, the analysis and the integration
 }
 
 // The compliant model (a 4 MPa material, as the stress suite's compliant

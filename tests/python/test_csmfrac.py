@@ -265,9 +265,19 @@ def test_backend_report_says_where_the_sweeps_ran():
     world.step_frame()
     report = world.backend_report()
     assert report["backend"] == "cpu" and report["steps"] == 0 and report["fallback"] == ""
+    assert report["integrated_steps"] == 0
     overrides = ["frames=2", "solver.sweep=jacobi", "solver.backend=auto", "solver.gpu=9"]
     world = csmfrac.World.from_scene(csmfrac.load_scene(CUBE_PULL, overrides))
     world.step_frame()
     report = world.backend_report()
     assert report["backend"] == "cpu"
     assert "runs on the CPU" in report["fallback"]
+    # Where a GPU opens (lavapipe in CI), it integrates the steps it swept.
+    overrides = ["frames=2", "solver.sweep=jacobi", "solver.backend=auto", "solver.gpu=0"]
+    world = csmfrac.World.from_scene(csmfrac.load_scene(CUBE_PULL, overrides))
+    world.step_frame()
+    report = world.backend_report()
+    if report["backend"] == "vulkan":
+        assert report["steps"] == 1 and report["integrated_steps"] == 1
+    else:
+        assert report["integrated_steps"] == 0 and report["fallback"] != ""

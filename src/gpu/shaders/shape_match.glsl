@@ -39,6 +39,22 @@ layout(std430, binding = 20) readonly buffer Gain { float gain[]; };
 layout(std430, binding = 21) readonly buffer SlotStep { float slotStep[]; };
 layout(std430, binding = 22) readonly buffer MemberCluster { uint memberCluster[]; };
 layout(std430, binding = 23) buffer Lambda { float lambdas[]; };
+// The rest of the step after the sweeps (motion.comp), with pc.phase set:
+// the velocities, masses and loads acting after the solve (a triple per
+// vertex); where each vertex starts the step for the damping's fits, with
+// its fit weight (vec4); the pieces' vertex lists, as offsets (pieceCount
+// + 1), the vertices piece after piece, every vertex's piece, each piece's
+// range of chunks (pieceCount + 1) and the chunks (piece, first, end in
+// the vertices); each piece's momentum correction (centre, apply flag;
+// shift; spin), then each chunk's partial sums (five vec4); and each
+// cluster's rigid velocity field (centre; linear; angular).
+layout(std430, binding = 24) buffer Velocity { float velocities[]; };
+layout(std430, binding = 25) readonly buffer Mass { float masses[]; };
+layout(std430, binding = 26) readonly buffer Accel { float accels[]; };
+layout(std430, binding = 27) buffer Start { vec4 starts[]; };
+layout(std430, binding = 28) readonly buffer PieceList { uint pieceList[]; };
+layout(std430, binding = 29) buffer PieceMotion { vec4 pieceMotion[]; };
+layout(std430, binding = 30) buffer ClusterVelocity { vec4 clusterVelocity[]; };  // three per cluster
 
 layout(push_constant) uniform Push {
   uint clusterCount;
@@ -60,6 +76,13 @@ layout(push_constant) uniform Push {
   uint lamOut;
   uint lamOld;
   uint slotCount;   // member slots (a ring of L)
+  uint phase;       // motion.comp: which part of the step after the sweeps
+  uint pieceCount;
+  float gravityX, gravityY, gravityZ;
+  float dt;
+  float alphaOverDt;
+  float keep;       // 1 - solver.damping dt
+  float share;      // the internal damping's share of non-rigid velocity removed
 } pc;
 
 // The invocation's item: dispatches wider than the device's work-group

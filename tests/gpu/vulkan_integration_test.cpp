@@ -1,0 +1,167 @@
+// The integration on the GPU (gpu::Integration, docs/gpu.md): after its
+// Jacobi sweeps the GPU projects each piece's momentum, integrates, damps
+// and moves the vertices, keeps positions and velocities between steps and
+// uploads only what the CPU changed. Each scene runs on both backends and
+// is compared: positions and velocities, step by step.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+
+#include "csmfrac/run.hpp"
+#include "csmfrac/scene.hpp"
+#include "csmfrac/world.hpp"
+#include "gpu/gpu.hpp"
+#include "gpu/test_gpu.hpp"
+#include "test_scenes.hpp"
+
+namespace csmfrac {
+namespace {
+
+#define SKIP_WITHOUT_VULKAN() \
+  if (!gpuBackendBuilt()) GTEST_SKIP() << "this build has no Vulkan backend"
+
+// Jacobi unless `more` says otherwise (a later --set wins).
+World sceneOn(const std::string& path, const char* backend, std::vector<std::string> more = {}) {
+  std::vector<std::string> sets = {"solver.sweep=jacobi", std::string("solver.backend=") + backend,
+                                   "solver.gpu=" + std::to_string(test::testGpu())};
+  sets.insert(sets.end(), more.begin(), more.end());
+  return makeSceneWorld(loadScene(path, sets));
+}
+
+double largestDifference(std::span<const Vec3f> a, std::span<const Vec3f> b) {
+  double most = 0.0;
+  for (std::size_t v = 0; v < a.size(); ++v) most = std::max(most, double(norm(a[v] - b[v])));
+  return most;
+}
+
+struct Agreement {
+  double position = 0.0, velocity = 0.0;
+  double flight = 0.0;  // the worst position difference before anything touched a collider
+  uint64_t integrated = 0, steps = 0;
+};
+
+Agreement runBoth(const std::string& path, int frames, std::vector<std::string> more = {}) {
+  World cpu = sceneOn(path, "cpu", more), gpu = sceneOn(path, "vulkan", more);
+  Agreement a;
+  bool landed = false;  // on the floor (y = 0) of the contact scenes
+  for (int frame = 0; frame < frames; ++frame) {
+    cpu.stepFrame();
+    gpu.stepFrame();
+    EXPECT_EQ(cpu.mesh().vertexCount(), gpu.mesh().vertexCount()) << path << " frame " << frame;
+    if (cpu.mesh().vertexCount() != gpu.mesh().vertexCount()) return a;
+    a.position = std::max(a.position, largestDifference(cpu.positions(), gpu.positions()));
+    float lowest = 1e9f;
+    for (const Vec3f& x : cpu.positions()) lowest = std::min(lowest, x.y);
+    if (lowest > 0.02f && !landed) a.flight = a.position;
+    landed = landed || !(lowest > 0.02f);
+    a.velocity = std::max(a.velocity, largestDifference(cpu.velocities(), gpu.velocities()));
+  }
+  EXPECT_EQ(cpu.pieceCount(), gpu.pieceCount()) << path;
+  EXPECT_EQ(cpu.fractureLog().size(), gpu.fractureLog().size()) << path;
+  a.integrated = gpu.backendReport().integratedSteps;
+  a.steps = gpu.backendReport().steps;
+  if (std::getenv("CSMFRAC_TEST_VERBOSE"))
+      std::printf("%s: worst position %.3g m (in flight %.3g m), velocity %.3g m/s, %llu of %llu steps integrated on the GPU\n",
+                path.c_str(), a.position, a.flight, a.velocity, (unsigned long long)a.integrated,
+                (unsigned long long)a.steps);
+  return a;
+}
+
+// A turned, spinning cube dropped on the floor: free fall and spin (the
+// momentum projection of a free piece), the landing (the contact stage
+// moves vertices on the CPU, which go up again), internal damping.
+TEST(GpuIntegration, ADroppedSpinningCubeAgreesWithTheCpu) {
+  SKIP_WITHOUT_VULKAN();
+  const Agreement a = runBoth(test::shippedScenePath("cube_drop"), 60);
+  EXPECT_EQ(a.integrated, a.steps);  // nothing breaks: every step
+  // In flight the two agree as the sweeps do (about 5e-6 m, on lavapipe);
+  // the landing's contact amplifies that: CPU against GPU sweeps with the
+  // CPU's integration differs by 3.0e-4 m over these 60 frames, with the
+  // GPU's by 3.2e-4 m.
+  EXPECT_LT(a.flight, 2e-5);
+  EXPECT_LT(a.position, 1e-3);
+  EXPECT_LT(a.velocity, 2e-2);
+}
+
+// The same after the coloured sweep, whose Gauss-Seidel order leaves a net
+// torque for the momentum projection to take out.
+TEST(GpuIntegration, TheColoredSweepsDroppedCubeAgreesWithTheCpu) {
+  SKIP_WITHOUT_VULKAN();
+  const Agreement a = runBoth(test::shippedScenePath("cube_drop"), 60, {"solver.sweep=gauss_seidel_colored"});
+  EXPECT_EQ(a.integrated, a.steps);
+  EXPECT_LT(a.flight, 2e-5);
+  EXPECT_LT(a.position, 1e-3);
+}
+
+// Several objects, pieces hitting pieces: one momentum projection per
+// piece, each from its own vertex list.
+TEST(GpuIntegration, AKnockedWallOfSeveralObjectsAgreesWithTheCpu) {
+  SKIP_WITHOUT_VULKAN();
+  const Agreement a = runBoth(test::shippedScenePath("wall_knockdown"), 30);
+  EXPECT_EQ(a.integrated, a.steps);
+  // Ten pieces on a floor, hit by a ball: contact on every step amplifies
+  // the float differences (with the CPU's integration 1.4e-4 m, with the
+  // GPU's 1.0e-3 m over these 30 frames; both start at 2e-7 to 9e-7 m).
+  EXPECT_LT(a.position, 3e-3);
+}
+
+// A force load acting after the solve (the rigid model): its accelerations
+// go up when they change.
+TEST(GpuIntegration, AForceLoadAgreesWithTheCpu) {
+  SKIP_WITHOUT_VULKAN();
+  const Agreement a = runBoth(std::string(CSMFRAC_SOURCE_DIR) + "/scenes/stress/cantilever_force.json", 40,
+                              {"fracture.enabled=false"});
+  EXPECT_EQ(a.integrated, a.steps);
+  EXPECT_LT(a.position, 1e-4);
+}
+
+// A piece summed in chunks by several work groups (here 7 vertices each,
+// 71 chunks for the cube's 495) gives its momentum projection within float
+// rounding of one summed by one group: the same fall and spin, as the CPU's.
+TEST(GpuIntegration, APieceSummedInChunksMovesAsOneSummedWhole) {
+  SKIP_WITHOUT_VULKAN();
+  // Compliant (1 MPa): its goals do not keep a free piece's momentum
+  // exactly, so the projection has work to do.
+  const std::vector<std::string> more = {"material.youngs_modulus=1e6"};
+  World whole = sceneOn(test::shippedScenePath("cube_drop"), "vulkan", more);
+  gpu::setMomentumChunkForTests(7);
+  World chunked = sceneOn(test::shippedScenePath("cube_drop"), "vulkan", more);
+  gpu::setMomentumChunkForTests(0);
+  World cpu = sceneOn(test::shippedScenePath("cube_drop"), "cpu", more);
+  double apart = 0.0, fromCpu = 0.0;
+  for (int frame = 0; frame < 12; ++frame) {  // in flight
+    whole.stepFrame();
+    chunked.stepFrame();
+    cpu.stepFrame();
+    apart = std::max(apart, largestDifference(whole.positions(), chunked.positions()));
+    fromCpu = std::max(fromCpu, largestDifference(cpu.positions(), chunked.positions()));
+  }
+  if (std::getenv("CSMFRAC_TEST_VERBOSE")) std::printf("chunked: %.3g m from whole, %.3g m from the CPU\n", apart, fromCpu);
+  EXPECT_LT(apart, 1e-5);  // measured 3.1e-6 (the sums' order; the CPU's sweeps differ as much)
+  EXPECT_LT(fromCpu, 2e-5);
+  EXPECT_NE(whole.stateHash(), 0u);
+}
+
+// In free fall the CPU changes nothing the GPU holds: after the first
+// step, a step uploads no byte. What comes back is the step's end, the
+// rotations and the analysis.
+TEST(GpuIntegration, AFreeFallUploadsNothingAfterTheFirstStep) {
+  SKIP_WITHOUT_VULKAN();
+  World w = sceneOn(test::shippedScenePath("cube_drop"), "vulkan");
+  w.step();
+  const BackendReport first = w.backendReport();
+  for (int i = 0; i < 5; ++i) w.step();
+  const BackendReport later = w.backendReport();
+  float lowest = 1e9f;
+  for (const Vec3f& x : w.positions()) lowest = std::min(lowest, x.y);
+  ASSERT_GT(lowest, 0.05f) << "it is still falling";
+  EXPECT_EQ(later.integratedSteps, 6u);
+  EXPECT_EQ(later.uploadBytes, first.uploadBytes);
+  const uint64_t nv = w.mesh().vertexCount(), nc = w.clusters().size();
+  EXPECT_EQ(later.downloadBytes - first.downloadBytes, 5u * (2u * nv * 12u + nc * (16u + 13u * 4u)));
+}
+
+}  // namespace
+}  // namespace csmfrac
