@@ -146,7 +146,7 @@ struct BackendReport {
   // or a GPU world's live settings are ones the GPU does not run.
   std::string fallback;
   uint64_t steps = 0;           // steps the GPU swept
-  uint64_t integratedSteps = 0;  // of those, steps it integrated too (Jacobi; not after a cut)
+  uint64_t integratedSteps = 0;  // of those, steps it integrated too (docs/gpu.md: all but after a separating cut or with compliant force loads)
   uint64_t uploadBytes = 0, downloadBytes = 0;
   uint64_t clusterBytes = 0;      // uploads of cluster data (after cuts), part of uploadBytes
   uint64_t clusterUploads = 0;    // steps that uploaded cluster data

@@ -16,7 +16,7 @@ enum Binding : uint32_t {
   kPositions, kPinned, kOffsets, kMemberVertex, kMemberWeight, kMemberRest, kInvTotalWeight, kInvAqq,
   kRotations, kValid, kWarm, kGoals, kRows, kSlotItems, kAnalysis, kGroupClusters,
   kBeta, kShapeRest, kShapeMoment, kMetric, kGain, kSlotStep, kMemberCluster, kLambda,
-  kVelocity, kMass, kAccel, kStart, kPieceList, kPieceMotion, kClusterVelocity, kBindingCount
+  kVelocity, kMass, kAccel, kMotion, kPieceList, kBindingCount
 };
 
 // The shaders' push constants (shape_match.glsl, Push), field for field.

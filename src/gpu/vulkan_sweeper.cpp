@@ -125,9 +125,9 @@ void VulkanSweeper::reserveAll(const ClusterSet& cs, std::size_t nv, bool compli
       // beta, shape rest, shape moment, metric, gain, step, slot cluster, three rings of L
       cc * 4, cm * sizeof(Vec3f), cm * sizeof(Vec3f), cc * 36, cm * 4, cm * 4, (then ? nm : cm) * 4,
       3 * cm * sizeof(Vec3f),
-      // velocities, masses, loads, starts, the pieces' lists, their motion, the clusters' velocity fields
-      iv * sizeof(Vec3f), iv * 4, iv * sizeof(Vec3f), iv * 16, (then ? m_pieceList.size() : 0) * 4,
-      (3 * ip + (then ? 5 * uint64_t(m_chunkCount) : 0)) * 16, ic * 48};
+      // velocities, masses, loads, the scratch (starts, cluster velocities, piece motion, chunk sums), the pieces' lists
+      iv * sizeof(Vec3f), iv * 4, iv * sizeof(Vec3f),
+      (iv + 3 * ic + 3 * ip + (then ? 5 * uint64_t(m_chunkCount) : 0)) * 16, (then ? m_pieceList.size() : 0) * 4};
   for (uint32_t b = 0; b < kBindingCount; ++b)
     if (m_compute.reserve(Binding(b), std::max<uint64_t>(need[b], 16))) forget(b);
   m_traffic.growths = m_compute.growths;

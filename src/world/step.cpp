@@ -5,10 +5,10 @@
 //              the step that starts inside its window)
 //   sweeps     shape matching over all clusters (Gauss-Seidel, Jacobi or
 //              coloured Gauss-Seidel; the last two on the GPU with
-//              solver.backend "vulkan", and after the Jacobi sweeps there
-//              the momentum and integrate stages too, in the same
-//              submit, except in a step that relaxes a cut or starts
-//              force loads in the solve), rigid or, with a Young's modulus,
+//              solver.backend "vulkan", and after them there the momentum
+//              and integrate stages too, in the same submit, except in a
+//              step that relaxes a cut or starts force loads in the
+//              solve), rigid or, with a Young's modulus,
 //              compliant (then force loads start in the solve); each
 //              cluster's stretch analysis is stored by one more fit of
 //              every cluster to the sweeps' result
@@ -106,7 +106,7 @@ void World::State::applyLoadsToSolve() {
 }
 
 // The momentum and integrate stages' inputs, for the GPU to run them after
-// its Jacobi sweeps (gpu::Integration): the same as the CPU's below.
+// its sweeps (gpu::Integration): the same as the CPU's below.
 gpu::Integration World::State::gpuIntegration(const StepContext& ctx) {
   gpu::Integration in;
   in.pos = &sim.mesh.pos;

@@ -295,8 +295,8 @@ void expectClustersAsIfRebuilt(const World& world, WeightMode mode, const std::s
     EXPECT_EQ(full.invTotalWeight[k], local.invTotalWeight[l]) << label << ": vertex " << v;
     if (::testing::Test::HasFailure()) return;
   }
-  if (mode != WeightMode::MassOverClusterCount) return;
-  // The gather: per vertex, the clusters (by centre) whose slots it reads, in order.
+  // The gather (Jacobi's; the GPU's damping after either sweep): per
+  // vertex, the clusters (by centre) whose slots it reads, in order.
   for (uint32_t v = 0; v < mesh.vertexCount(); ++v) {
     std::vector<uint32_t> a, b;
     for (const uint32_t* s = full.vertexSlots.begin(v); s != full.vertexSlots.end(v); ++s)

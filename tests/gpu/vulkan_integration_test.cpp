@@ -1,5 +1,5 @@
 // The integration on the GPU (gpu::Integration, docs/gpu.md): after its
-// Jacobi sweeps the GPU projects each piece's momentum, integrates, damps
+// sweeps the GPU projects each piece's momentum, integrates, damps
 // and moves the vertices, keeps positions and velocities between steps and
 // uploads only what the CPU changed. Each scene runs on both backends and
 // is compared: positions and velocities, step by step.
@@ -85,6 +85,23 @@ TEST(GpuIntegration, ADroppedSpinningCubeAgreesWithTheCpu) {
   EXPECT_LT(a.velocity, 2e-2);
 }
 
+// Velocity damping (solver.damping) on, and the internal damping off (its
+// fits are not dispatched then: one dispatch fewer a step).
+TEST(GpuIntegration, GlobalDampingAndNoInternalDampingAgreeWithTheCpu) {
+  SKIP_WITHOUT_VULKAN();
+  const Agreement global = runBoth(test::shippedScenePath("cube_drop"), 30, {"solver.damping=3"});
+  EXPECT_LT(global.flight, 2e-5);
+  const Agreement none = runBoth(test::shippedScenePath("cube_drop"), 30, {"material.damping=0"});
+  EXPECT_LT(none.flight, 2e-5);
+  World damped = sceneOn(test::shippedScenePath("cube_drop"), "vulkan");
+  World undamped = sceneOn(test::shippedScenePath("cube_drop"), "vulkan", {"material.damping=0"});
+  for (int i = 0; i < 3; ++i) {
+    damped.step();
+    undamped.step();
+  }
+  EXPECT_EQ(damped.backendReport().dispatches, undamped.backendReport().dispatches + 3u);
+}
+
 // The same after the coloured sweep, whose Gauss-Seidel order leaves a net
 // torque for the momentum projection to take out.
 TEST(GpuIntegration, TheColoredSweepsDroppedCubeAgreesWithTheCpu) {
@@ -126,9 +143,13 @@ TEST(GpuIntegration, APieceSummedInChunksMovesAsOneSummedWhole) {
   // exactly, so the projection has work to do.
   const std::vector<std::string> more = {"material.youngs_modulus=1e6"};
   World whole = sceneOn(test::shippedScenePath("cube_drop"), "vulkan", more);
+  // 71 work groups in rows of 3 (the rows in y of a dispatch past the
+  // device's count).
   gpu::setMomentumChunkForTests(7);
+  gpu::setDispatchLimitForTests(3);
   World chunked = sceneOn(test::shippedScenePath("cube_drop"), "vulkan", more);
   gpu::setMomentumChunkForTests(0);
+  gpu::setDispatchLimitForTests(0);
   World cpu = sceneOn(test::shippedScenePath("cube_drop"), "cpu", more);
   double apart = 0.0, fromCpu = 0.0;
   for (int frame = 0; frame < 12; ++frame) {  // in flight

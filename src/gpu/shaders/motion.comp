@@ -21,6 +21,12 @@
 layout(local_size_x = 64) in;
 #include "shape_match.glsl"
 
+// The scratch (shape_match.glsl, Motion): the vertices' starts, then the
+// clusters' velocity fields (three vec4 each), then the pieces' motion
+// (three vec4 each) and the momentum chunks' partial sums.
+uint clusterVelocityBase() { return pc.vertexCount; }
+uint pieceMotionBase() { return pc.vertexCount + 3u * pc.clusterCount; }
+
 vec3 loadTriple(uint at) { return vec3(velocities[at], velocities[at + 1u], velocities[at + 2u]); }
 vec3 loadVel(uint v) { return loadTriple(3u * v); }
 void storeVel(uint v, vec3 u) {
@@ -35,7 +41,7 @@ void prepare(uint v) {
   vec3 x = loadPos(v);
   vec3 start = (flagsOf(v) & 1u) != 0u ? x - loadVel(v) * pc.dt : x;
   uint count = rows[2u * v + 1u] - rows[2u * v];
-  starts[v] = vec4(start, count > 0u ? masses[v] / float(count) : 0.0);
+  motion[v] = vec4(start, count > 0u ? masses[v] / float(count) : 0.0);
 }
 
 // Momentum, in two phases. Phase 2: one work group per chunk of a piece's
@@ -54,8 +60,8 @@ uint vertexPieceBase() { return itemsBase() + pieceList[pc.pieceCount]; }
 uint chunkOffsetsBase() { return vertexPieceBase() + pc.vertexCount; }
 uint chunksBase() { return chunkOffsetsBase() + pc.pieceCount + 1u; }
 uint chunkCount() { return pieceList[chunkOffsetsBase() + pc.pieceCount]; }
-vec3 pieceOrigin(uint piece) { return starts[pieceList[itemsBase() + pieceList[piece]]].xyz; }
-uint partialsBase() { return 3u * pc.pieceCount; }  // in pieceMotion, five vec4 a chunk
+vec3 pieceOrigin(uint piece) { return motion[pieceList[itemsBase() + pieceList[piece]]].xyz; }
+uint partialsBase() { return 3u * pc.pieceCount; }  // after the pieces' motion, five vec4 a chunk
 
 void momentumChunk() {
   uint chunk = invocationIndex() / 64u, t = gl_LocalInvocationID.x;
@@ -71,7 +77,7 @@ void momentumChunk() {
     uint v = pieceList[itemsBase() + k];
     held |= flagsOf(v) & 1u;
     float m = masses[v];
-    vec3 x = starts[v].xyz;
+    vec3 x = motion[v].xyz;
     vec3 r = x - origin, d = loadPos(pc.posIn + v) - x;
     vec3 rd = cross(r, d);
     sums[0] += m;
@@ -93,9 +99,10 @@ void momentumChunk() {
   }
   if (t != 0u || !inRange) return;
   uint dst = partialsBase() + 5u * chunk;
+  dst += pieceMotionBase();
   for (uint j = 0u; j < 4u; ++j)
-    pieceMotion[dst + j] = vec4(partial[0][4u * j], partial[0][4u * j + 1u], partial[0][4u * j + 2u], partial[0][4u * j + 3u]);
-  pieceMotion[dst + 4u] = vec4(float(heldBy[0]), 0.0, 0.0, 0.0);
+    motion[dst + j] = vec4(partial[0][4u * j], partial[0][4u * j + 1u], partial[0][4u * j + 2u], partial[0][4u * j + 3u]);
+  motion[dst + 4u] = vec4(float(heldBy[0]), 0.0, 0.0, 0.0);
 }
 
 void momentumSolve(uint piece) {
@@ -104,18 +111,19 @@ void momentumSolve(uint piece) {
   bool held = false;
   uint chunks = chunkOffsetsBase();
   for (uint k = pieceList[chunks + piece]; k < pieceList[chunks + piece + 1u]; ++k) {
-    uint at = partialsBase() + 5u * k;
+    uint at = pieceMotionBase() + partialsBase() + 5u * k;
     for (uint j = 0u; j < 4u; ++j) {
-      vec4 q = pieceMotion[at + j];
+      vec4 q = motion[at + j];
       s[4u * j] += q.x; s[4u * j + 1u] += q.y; s[4u * j + 2u] += q.z; s[4u * j + 3u] += q.w;
     }
-    held = held || pieceMotion[at + 4u].x != 0.0;
+    held = held || motion[at + 4u].x != 0.0;
   }
   vec3 origin = pieceList[piece] < pieceList[piece + 1u] ? pieceOrigin(piece) : vec3(0.0);
   float mass = s[0];
-  pieceMotion[3u * piece] = vec4(origin, 0.0);
-  pieceMotion[3u * piece + 1u] = vec4(0.0);
-  pieceMotion[3u * piece + 2u] = vec4(0.0);
+  uint own = pieceMotionBase() + 3u * piece;
+  motion[own] = vec4(origin, 0.0);
+  motion[own + 1u] = vec4(0.0);
+  motion[own + 2u] = vec4(0.0);
   if (held || !(mass > 0.0)) return;
   vec3 mean = vec3(s[1], s[2], s[3]) / mass;
   vec3 impulse = vec3(s[4], s[5], s[6]);
@@ -129,17 +137,18 @@ void momentumSolve(uint piece) {
   mat3 inertia = mat3(vec3(tr - xx, -xy, -xz), vec3(-xy, tr - yy, -yz), vec3(-xz, -yz, tr - zz));
   mat3 inv;
   if (!invert3(inertia, inv)) return;
-  pieceMotion[3u * piece] = vec4(origin + mean, 1.0);
-  pieceMotion[3u * piece + 1u] = vec4(impulse / mass, 0.0);
-  pieceMotion[3u * piece + 2u] = vec4(inv * torque, 0.0);
+  motion[own] = vec4(origin + mean, 1.0);
+  motion[own + 1u] = vec4(impulse / mass, 0.0);
+  motion[own + 2u] = vec4(inv * torque, 0.0);
 }
 
 void velocity(uint v) {
   if (flagsOf(v) != 0u) return;
-  vec3 x = starts[v].xyz, g = loadPos(pc.posIn + v);
+  vec3 x = motion[v].xyz, g = loadPos(pc.posIn + v);
   uint p = pieceList[vertexPieceBase() + v];
-  if (p < pc.pieceCount && pieceMotion[3u * p].w != 0.0)
-    g = g - pieceMotion[3u * p + 1u].xyz - cross(pieceMotion[3u * p + 2u].xyz, x - pieceMotion[3u * p].xyz);
+  uint at = pieceMotionBase() + 3u * p;
+  if (p < pc.pieceCount && motion[at].w != 0.0)
+    g = g - motion[at + 1u].xyz - cross(motion[at + 2u].xyz, x - motion[at].xyz);
   vec3 gravity = vec3(pc.gravityX, pc.gravityY, pc.gravityZ);
   storeVel(v, loadVel(v) + (g - x) * pc.alphaOverDt + (gravity + loadAccel(v)) * pc.dt);
 }
@@ -147,13 +156,13 @@ void velocity(uint v) {
 void dampFit(uint c) {
   if (byteOf(validBytes[c >> 2], c) == 0u) return;
   uint begin = offsets[c], end = offsets[c + 1u];
-  vec3 origin = starts[memberVertex[begin]].xyz;
+  vec3 origin = motion[memberVertex[begin]].xyz;
   float total = 0.0;
   vec3 d = vec3(0.0), u = vec3(0.0), dxv = vec3(0.0);
   float xx = 0.0, yy = 0.0, zz = 0.0, xy = 0.0, xz = 0.0, yz = 0.0;
   for (uint s = begin; s < end; ++s) {
     uint i = memberVertex[s];
-    vec4 start = starts[i];
+    vec4 start = motion[i];
     float w = start.w;
     vec3 r = start.xyz - origin, vel = loadVel(i);
     total += w;
@@ -163,9 +172,10 @@ void dampFit(uint c) {
     xx += w * r.x * r.x; yy += w * r.y * r.y; zz += w * r.z * r.z;
     xy += w * r.x * r.y; xz += w * r.x * r.z; yz += w * r.y * r.z;
   }
-  clusterVelocity[3u * c] = vec4(origin, 0.0);
-  clusterVelocity[3u * c + 1u] = vec4(0.0);
-  clusterVelocity[3u * c + 2u] = vec4(0.0);
+  uint at = clusterVelocityBase() + 3u * c;
+  motion[at] = vec4(origin, 0.0);
+  motion[at + 1u] = vec4(0.0);
+  motion[at + 2u] = vec4(0.0);
   if (!(total > 0.0)) return;
   vec3 mean = d / total, linear = u / total;
   vec3 momentum = dxv - cross(mean, linear) * total;
@@ -181,21 +191,21 @@ void dampFit(uint c) {
     float reg = 1e-6 * (2.0 * tr);  // a cluster squashed onto a line
     if (invert3(inertia + mat3(reg), inv)) omega = inv * momentum;
   }
-  clusterVelocity[3u * c] = vec4(origin + mean, 0.0);
-  clusterVelocity[3u * c + 1u] = vec4(linear, 0.0);
-  clusterVelocity[3u * c + 2u] = vec4(omega, 0.0);
+  motion[at] = vec4(origin + mean, 0.0);
+  motion[at + 1u] = vec4(linear, 0.0);
+  motion[at + 2u] = vec4(omega, 0.0);
 }
 
 void advance(uint v) {
   if (flagsOf(v) != 0u) return;
-  vec4 start = starts[v];
+  vec4 start = motion[v];
   vec3 vel = loadVel(v);
   uint first = rows[2u * v], end = rows[2u * v + 1u];
   if (pc.share > 0.0 && end > first) {
     vec3 delta = vec3(0.0);
     for (uint k = first; k < end; ++k) {
-      uint c = memberCluster[slotItems[k]];
-      vec3 rigid = clusterVelocity[3u * c + 1u].xyz + cross(clusterVelocity[3u * c + 2u].xyz, start.xyz - clusterVelocity[3u * c].xyz);
+      uint at = clusterVelocityBase() + 3u * memberCluster[slotItems[k]];
+      vec3 rigid = motion[at + 1u].xyz + cross(motion[at + 2u].xyz, start.xyz - motion[at].xyz);
       delta += rigid - vel;
     }
     vel = vel + delta * (pc.share / float(end - first));

@@ -41,20 +41,19 @@ layout(std430, binding = 22) readonly buffer MemberCluster { uint memberCluster[
 layout(std430, binding = 23) buffer Lambda { float lambdas[]; };
 // The rest of the step after the sweeps (motion.comp), with pc.phase set:
 // the velocities, masses and loads acting after the solve (a triple per
-// vertex); where each vertex starts the step for the damping's fits, with
-// its fit weight (vec4); the pieces' vertex lists, as offsets (pieceCount
-// + 1), the vertices piece after piece, every vertex's piece, each piece's
-// range of chunks (pieceCount + 1) and the chunks (piece, first, end in
-// the vertices); each piece's momentum correction (centre, apply flag;
-// shift; spin), then each chunk's partial sums (five vec4); and each
-// cluster's rigid velocity field (centre; linear; angular).
+// vertex); the GPU's scratch, in vec4: where each vertex starts the step
+// for the damping's fits with its fit weight, each cluster's rigid
+// velocity field (centre; linear; angular), each piece's momentum
+// correction (centre, apply flag; shift; spin), then each momentum chunk's
+// partial sums (five); and the pieces' vertex lists, as offsets
+// (pieceCount + 1), the vertices piece after piece, every vertex's piece,
+// each piece's range of chunks (pieceCount + 1) and the chunks (piece,
+// first, end in the vertices).
 layout(std430, binding = 24) buffer Velocity { float velocities[]; };
 layout(std430, binding = 25) readonly buffer Mass { float masses[]; };
 layout(std430, binding = 26) readonly buffer Accel { float accels[]; };
-layout(std430, binding = 27) buffer Start { vec4 starts[]; };
-layout(std430, binding = 28) readonly buffer PieceList { uint pieceList[]; };
-layout(std430, binding = 29) buffer PieceMotion { vec4 pieceMotion[]; };
-layout(std430, binding = 30) buffer ClusterVelocity { vec4 clusterVelocity[]; };  // three per cluster
+layout(std430, binding = 27) buffer Motion { vec4 motion[]; };
+layout(std430, binding = 28) readonly buffer PieceList { uint pieceList[]; };  // three per cluster
 
 layout(push_constant) uniform Push {
   uint clusterCount;
