@@ -448,6 +448,8 @@ PYBIND11_MODULE(csmfrac, m) {
             d["cluster_bytes"] = r.clusterBytes;
             d["cluster_uploads"] = r.clusterUploads;
             d["integrated_steps"] = r.integratedSteps;
+            d["analysis_steps"] = r.analysisSteps;
+            d["analysis_submits"] = r.analysisSubmits;
             d["full_cluster_bytes"] = r.fullClusterBytes;
             d["dispatches"] = r.dispatches;
             d["submits"] = r.submits;

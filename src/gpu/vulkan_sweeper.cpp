@@ -230,18 +230,73 @@ void VulkanSweeper::readBack(ClusterSet& cs, std::vector<Vec3f>& p, const SweepP
   if (fitted)
     for (std::size_t c = 0; c < nc; ++c)
       if (cs.valid[c]) cs.rotationWarm[c] = m_shadow[kWarm][c] = 1;
+  m_analysisPending = false;
   if (analyze) {
     const float* a = reinterpret_cast<const float*>(data);
-    for (std::size_t c = 0; c < nc; ++c, a += 13) {
-      if (!cs.valid[c]) continue;
-      cs.lambdaMax[c] = a[0];
-      cs.crackNormalRest[c] = {a[1], a[2], a[3]};
-      cs.stretch[c] = {a[4], a[5], a[6], a[7], a[8], a[9]};
-      cs.centroid[c] = {a[10], a[11], a[12]};
+    for (std::size_t c = 0; c < nc; ++c)
+      if (cs.valid[c]) cs.lambdaMax[c] = a[c];
+    data += nc * 4;
+    if (m_fullAnalysis) {
+      unpackAnalysis(cs, reinterpret_cast<const float*>(data), nc);
+      data += nc * 12 * 4;
+    } else {
+      m_analysisPending = true;
+      m_analysisBuild = cs.buildId;
+      m_analysisClusters = nc;
     }
-    data += nc * 13 * 4;
   }
   if (params.beta && colored) std::memcpy(params.lambda, data, cs.memberCount() * sizeof(Vec3f));
+}
+
+// The analysis beyond lambdaMax of the first `count` clusters, twelve floats
+// a cluster (fit.comp).
+void VulkanSweeper::unpackAnalysis(ClusterSet& cs, const float* a, std::size_t count) {
+  ++m_traffic.analysisSteps;
+  for (std::size_t c = 0; c < count; ++c, a += 12) {
+    if (!cs.valid[c]) continue;
+    cs.crackNormalRest[c] = {a[0], a[1], a[2]};
+    cs.stretch[c] = {a[3], a[4], a[5], a[6], a[7], a[8]};
+    cs.centroid[c] = {a[9], a[10], a[11]};
+  }
+}
+
+// The rest of the last step's analysis, in one more submit. Not for a set
+// rebuilt since (a compaction renumbered it); a set a cut appended to gets
+// the rows of the clusters the step had, where they are still valid.
+void VulkanSweeper::fetchAnalysis(ClusterSet& cs) {
+  if (!m_analysisPending) return;
+  m_analysisPending = false;
+  if (cs.buildId != m_analysisBuild || cs.size() < m_analysisClusters) return;
+  const uint64_t nc = m_analysisClusters, bytes = nc * 12 * 4;
+  if (bytes == 0) return;
+  try {
+    m_compute.readback(bytes);
+    VkCommandBuffer cb = m_device.begin();
+    const VkBufferCopy rest{nc * 4, 0, bytes};
+    vkCmdCopyBuffer(cb, m_compute.buffer(kAnalysis), m_compute.readbackBuffer(), 1, &rest);
+    barrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_HOST_BIT,
+            VK_ACCESS_HOST_READ_BIT);
+    m_device.submitAndWait();
+  } catch (...) {
+    forgetAll();
+    throw;
+  }
+  ++m_traffic.submits;
+  ++m_traffic.analysisSubmits;
+  m_traffic.downloadBytes += bytes;
+  unpackAnalysis(cs, static_cast<const float*>(m_compute.readback(0)), nc);
+}
+
+// What the GPU holds is unknown after a failure (a buffer may have failed to
+// grow, a submit may have failed): the next step uploads it all again.
+void VulkanSweeper::forgetAll() {
+  for (uint32_t b = 0; b < kBindingCount; ++b) forget(b);
+  m_key = TopologyKey{};
+  m_rows.clear();
+  m_items.clear();
+  m_pieceVersion = 0;
+  m_analysisPending = false;
+  m_lastAbove = false;
 }
 
 // The bytes of this step's plan, and of its cluster data against a full
@@ -287,18 +342,19 @@ void VulkanSweeper::sweep(ClusterSet& cs, std::vector<Vec3f>& p, const std::vect
     chebyshevOmegas(params.chebyshevRho, params.iterations, m_omega);
     record(cs, nv, params, coloring != nullptr, resultSlot, then);
   } catch (...) {
-    // What the GPU holds is unknown now (a buffer may have failed to grow
-    // or the submit may have failed): the next step uploads it all again.
-    for (uint32_t b = 0; b < kBindingCount; ++b) forget(b);
-    m_key = TopologyKey{};
-    m_rows.clear();
-    m_items.clear();
-    m_pieceVersion = 0;
+    forgetAll();
     throw;
   }
   countTraffic(cs, coloring != nullptr, compliant);
   if (then) ++m_traffic.integratedSteps;
   readBack(cs, p, params, coloring != nullptr, then);
+  // A cluster past analysisAbove is one fracture reads: its neighbourhood's
+  // analysis comes back now, inside the step, if it did not with it.
+  m_lastAbove = false;
+  if (!params.analyze) return;
+  for (std::size_t c = 0; c < cs.size() && !m_lastAbove; ++c)
+    m_lastAbove = cs.valid[c] && cs.lambdaMax[c] > params.analysisAbove;
+  if (m_lastAbove) fetchAnalysis(cs);
 }
 
 std::unique_ptr<Sweeper> makeSweeper(int index) { return std::make_unique<VulkanSweeper>(index); }

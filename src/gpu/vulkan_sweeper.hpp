@@ -60,6 +60,8 @@ class VulkanSweeper final : public Sweeper {
                     const Integration* then = nullptr) override {
     sweep(cs, p, pinned, params, &coloring, then);
   }
+  void fetchAnalysis(ClusterSet& cs) override;
+  bool analysisPending() const override { return m_analysisPending; }
   const Traffic& traffic() const override { return m_traffic; }
   const DeviceInfo& device() const override { return m_device.info(); }
 
@@ -90,6 +92,8 @@ class VulkanSweeper final : public Sweeper {
   void dispatch(VkCommandBuffer cb, Pipeline pipeline, const PushConstants& push, uint32_t items);
   void readBack(ClusterSet& cs, std::vector<Vec3f>& p, const SweepParams& params, bool colored,
                 const Integration* then);
+  void unpackAnalysis(ClusterSet& cs, const float* rest, std::size_t count);
+  void forgetAll();
 
   VulkanDevice m_device;
   ComputeResources m_compute;
@@ -104,6 +108,11 @@ class VulkanSweeper final : public Sweeper {
   std::vector<uint32_t> m_pieceList;  // the pieces' vertex lists (shape_match.glsl, PieceList)
   uint64_t m_pieceVersion = 0;        // Integration::pieceVersion of m_pieceList (0: none)
   bool m_piecesChanged = false;       // m_pieceList was made again this step
+  bool m_analysisPending = false;     // the last step's analysis beyond lambdaMax is on the GPU only
+  bool m_fullAnalysis = false;        // this step's came back whole
+  bool m_lastAbove = false;           // the last step had a cluster past SweepParams::analysisAbove
+  uint64_t m_analysisBuild = 0;       // the cluster set (buildId) and its size at that step
+  std::size_t m_analysisClusters = 0;
   std::size_t m_pieceVertices = 0;    // the vertex count and pieces it was made for
   uint32_t m_pieceCount = 0, m_chunkCount = 0;
   uint32_t m_chunk = kMomentumChunk;

@@ -164,7 +164,11 @@ void VulkanSweeper::record(const ClusterSet& cs, std::size_t nv, const SweepPara
   // sweeps' result.
   const uint64_t posBytes = nv * sizeof(Vec3f), velBytes = then ? posBytes : 0;
   const uint64_t rotBytes = cs.size() * sizeof(RestQuat);
-  const uint64_t analysisBytes = params.analyze ? cs.size() * 13 * 4 : 0;
+  // Every cluster's lambdaMax, and the rest of the analysis when asked or
+  // when the last step had a cluster past analysisAbove (stretch lasts:
+  // this one likely has too); else fetchAnalysis brings it when needed.
+  m_fullAnalysis = params.fullAnalysis || m_lastAbove;
+  const uint64_t analysisBytes = params.analyze ? cs.size() * (m_fullAnalysis ? 13 : 1) * 4 : 0;
   // The coloured sweep's corrections L go on into the contact solve's
   // Gauss-Seidel (contact_stage.cpp), so they come back too.
   const uint64_t lambdaBytes = compliant && colored ? cs.memberCount() * sizeof(Vec3f) : 0;

@@ -97,6 +97,8 @@ nlohmann::json backendJson(const BackendReport& b) {
   j["download_bytes_per_step"] = double(b.downloadBytes) / steps;
   j["cluster_upload_steps"] = b.clusterUploads;
   j["integrated_steps"] = b.integratedSteps;
+  j["analysis_steps"] = b.analysisSteps;
+  j["analysis_submits"] = b.analysisSubmits;
   j["cluster_upload_bytes"] = b.clusterBytes;
   j["cluster_full_upload_bytes"] = b.fullClusterBytes;
   j["dispatches_per_step"] = double(b.dispatches) / steps;

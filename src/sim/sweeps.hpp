@@ -63,6 +63,12 @@ struct SweepParams {
   // Changes whenever the arrays above are recomputed (ClusterCompliance::
   // version): the GPU sweeper uploads them only then.
   uint64_t complianceVersion = 0;
+  // GPU only: every cluster's lambdaMax comes back each step; the rest of
+  // the analysis (normal, stretch, centroid) only when fullAnalysis is set
+  // or some valid cluster's lambdaMax passes analysisAbove. Otherwise it
+  // stays on the GPU until Sweeper::fetchAnalysis asks for it.
+  bool fullAnalysis = true;
+  float analysisAbove = 0.0f;
 };
 
 // Throws Error(Usage) for a compliant SweepParams (beta set) that lacks the

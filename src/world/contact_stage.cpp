@@ -67,6 +67,7 @@ void World::State::stageContact(const StepContext& ctx) {
   cs.touching.resize(mesh.vertexCount(), 0);
   for (VertexContact& c : sim.contact.contacts)
     if (cs.touching[c.vertex]) c.approach = 0.0f;
+  syncAnalysis();  // (sent with the step when contact may run): the solve analyses what it touches
   markContactPieces();
   solveContactPositions();
   // The velocities from where the vertices end (the push-out and friction

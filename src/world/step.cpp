@@ -138,6 +138,13 @@ void World::State::stageSweeps(const StepContext& ctx) {
   // Below 1 in float too (at 1 the weight would stay at 2, undamped).
   params.chebyshevRho = float(std::clamp(settings.solver.chebyshevRho, 0.0, 0.99999));
   useCompliance(params, sim.compliance);
+  // On the GPU, the analysis beyond lambdaMax comes back only where this
+  // step may read it: a cluster past the lowest threshold (fracture reads
+  // its neighbourhood), the contact solve (it analyses what it touches), a
+  // crack front to continue. Else it waits there (syncAnalysis).
+  params.fullAnalysis = !sim.colliders.empty() || (settings.contact.enabled && sim.pieces.count >= 2) ||
+                        !fracture.priorityVertices.empty();
+  params.analysisAbove = lowestThreshold();
   const std::vector<uint8_t>& pinned = sim.vertices.pinned;
   // On the GPU where the backend opened one: the Jacobi and coloured
   // sweeps, rigid or compliant (the sequential sweep, switched on live,
@@ -166,6 +173,18 @@ void World::State::stageSweeps(const StepContext& ctx) {
       }
       break;
   }
+}
+
+float World::State::lowestThreshold() const {
+  double lowest = settings.fracture.threshold;
+  for (const ObjectMotion& object : settings.objectMotions)
+    if (object.material.breakable && object.material.threshold >= 0.0)
+      lowest = std::min(lowest, object.material.threshold);
+  return float(std::min(lowest, 1.0 + settings.fracture.runFraction * (lowest - 1.0)));
+}
+
+void World::State::syncAnalysis() {
+  if (sim.gpu && sim.gpu->analysisPending()) sim.gpu->fetchAnalysis(sim.clusters);
 }
 
 void World::State::stageMomentum() {
@@ -241,9 +260,12 @@ void World::State::stageDetect() {
   const float threshold = float(settings.fracture.threshold);
   for (uint32_t c = 0; c < clusters.size(); ++c) {
     if (!clusters.valid[c] || clusters.cooldown[c] > 0) continue;
-    if (clusters.lambdaMax[c] > (own ? float(clusterThreshold(c)) : threshold))
-      candidates.push_back({c, clusters.lambdaMax[c], crackNormal(c), clusters.restCentroid[c], clusters.centroid[c]});
+    if (clusters.lambdaMax[c] > (own ? float(clusterThreshold(c)) : threshold)) candidates.push_back({c});
   }
+  if (!candidates.empty()) syncAnalysis();  // (the GPU sent it with the step: past analysisAbove)
+  for (FractureCandidate& k : candidates)
+    k = {k.cluster, clusters.lambdaMax[k.cluster], crackNormal(k.cluster), clusters.restCentroid[k.cluster],
+         clusters.centroid[k.cluster]};
   std::sort(candidates.begin(), candidates.end(), [](const FractureCandidate& a, const FractureCandidate& b) {
     return a.lambdaMax != b.lambdaMax ? a.lambdaMax > b.lambdaMax : a.cluster < b.cluster;
   });

@@ -88,8 +88,14 @@ World& World::operator=(World&&) noexcept = default;
 
 const WorldSettings& World::settings() const { return m_state->settings; }
 const TetMesh& World::mesh() const { return m_state->sim.mesh; }
-ClusterView World::clusters() const { return ClusterView(m_state->sim.clusters); }
-const ClusterSet& clusterSetOf(const World& world) { return world.m_state->sim.clusters; }
+// Where the analysis beyond lambdaMax stayed on the GPU, the view's first
+// centroid() brings it back.
+ClusterView World::clusters() const { return ClusterView(m_state->sim.clusters, *this); }
+void World::syncAnalysis() const { m_state->syncAnalysis(); }
+const ClusterSet& clusterSetOf(const World& world) {
+  world.m_state->syncAnalysis();
+  return world.m_state->sim.clusters;
+}
 std::span<const Vec3f> World::positions() const { return m_state->sim.mesh.pos; }
 std::span<const Vec3f> World::velocities() const { return m_state->sim.mesh.vel; }
 std::span<const Vec3f> World::restPositions() const { return m_state->sim.mesh.restPos; }
@@ -291,7 +297,10 @@ uint32_t ClusterView::centerVertex(uint32_t c) const { return m_set->centerVerte
 std::span<const uint32_t> ClusterView::members(uint32_t c) const {
   return {m_set->memberVertex.data() + m_set->offsets[c], m_set->memberVertex.data() + m_set->offsets[c + 1]};
 }
-Vec3f ClusterView::centroid(uint32_t c) const { return m_set->centroid[c]; }
+Vec3f ClusterView::centroid(uint32_t c) const {
+  m_world->syncAnalysis();
+  return m_set->centroid[c];
+}
 float ClusterView::lambdaMax(uint32_t c) const { return m_set->lambdaMax[c]; }
 int ClusterView::cooldown(uint32_t c) const { return m_set->cooldown[c]; }
 

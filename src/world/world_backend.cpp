@@ -79,6 +79,8 @@ BackendReport World::backendReport() const {
   r.clusterBytes = t.clusterBytes;
   r.clusterUploads = t.clusterUploads;
   r.integratedSteps = t.integratedSteps;
+  r.analysisSteps = t.analysisSteps;
+  r.analysisSubmits = t.analysisSubmits;
   r.fullClusterBytes = t.fullClusterBytes;
   r.dispatches = t.dispatches;
   r.submits = t.submits;

@@ -196,6 +196,8 @@ struct World::State {
   void stageHandles(const StepContext& ctx);
   void applyLoadsToSolve();
   void stageSweeps(const StepContext& ctx);
+  float lowestThreshold() const;  // the least stretch detection or a running crack acts on
+  void syncAnalysis();            // the GPU's analysis beyond lambdaMax, where it stayed there
   gpu::Integration gpuIntegration(const StepContext& ctx);
   void stageMomentum();
   void stageIntegrate(const StepContext& ctx);

@@ -184,5 +184,43 @@ TEST(GpuIntegration, AFreeFallUploadsNothingAfterTheFirstStep) {
   EXPECT_EQ(later.downloadBytes - first.downloadBytes, 5u * (2u * nv * 12u + nc * (16u + 13u * 4u)));
 }
 
+// Where nothing is stretched near a threshold and no contact can run, only
+// every cluster's lambdaMax comes back with a step; the rest of the
+// analysis waits on the GPU until a ClusterView's centroid() asks, and is
+// then the CPU's within rounding.
+TEST(GpuIntegration, AnUnstretchedStepBringsBackOnlyLambdaMax) {
+  SKIP_WITHOUT_VULKAN();
+  World cpu = sceneOn(test::shippedScenePath("cube_pull"), "cpu");
+  World gpu = sceneOn(test::shippedScenePath("cube_pull"), "vulkan");
+  cpu.step();
+  gpu.step();
+  const BackendReport first = gpu.backendReport();
+  for (int i = 0; i < 3; ++i) {
+    cpu.step();
+    gpu.step();
+  }
+  const BackendReport later = gpu.backendReport();
+  const uint64_t nv = gpu.mesh().vertexCount(), nc = cpu.clusters().size();  // (the CPU world's: the same set)
+  EXPECT_EQ(later.analysisSteps, 0u);
+  EXPECT_EQ(later.submits, 4u);
+  // positions and velocities, rotations, lambdaMax
+  EXPECT_EQ(later.downloadBytes - first.downloadBytes, 3u * (2u * nv * 12u + nc * (16u + 4u)));
+  const ClusterView onGpu = gpu.clusters(), onCpu = cpu.clusters();
+  EXPECT_EQ(onGpu.validCount(), onCpu.validCount());
+  EXPECT_EQ(gpu.backendReport().analysisSubmits, 0u);  // a count needs none of it
+  double centroid = 0.0, lambda = 0.0;
+  for (uint32_t c = 0; c < onCpu.size(); ++c) {
+    if (!onCpu.valid(c)) continue;
+    centroid = std::max(centroid, double(norm(onCpu.centroid(c) - onGpu.centroid(c))));
+    lambda = std::max(lambda, double(std::abs(onCpu.lambdaMax(c) - onGpu.lambdaMax(c))));
+  }
+  EXPECT_EQ(gpu.backendReport().analysisSubmits, 1u);  // the first centroid() brought it back
+  EXPECT_LT(centroid, 1e-5);
+  EXPECT_LT(lambda, 1e-5);
+  EXPECT_GT(onGpu.centroid(0).y, 0.0f);  // not left at zero
+  gpu.clusters();  // nothing more to fetch
+  EXPECT_EQ(gpu.backendReport().analysisSubmits, 1u);
+}
+
 }  // namespace
 }  // namespace csmfrac

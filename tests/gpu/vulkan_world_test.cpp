@@ -67,7 +67,12 @@ void expectCubePullAgrees(const char* sweep, uint64_t dispatchesPerStep, std::ve
   EXPECT_EQ(cpu.mesh().tetCount(), gpu.mesh().tetCount());
   const BackendReport r = gpu.backendReport();
   EXPECT_EQ(r.steps, uint64_t(frames));
-  EXPECT_EQ(r.submits, uint64_t(frames));  // one per step
+  // One per step, and one more in the steps whose analysis beyond lambdaMax
+  // fracture reads (a cluster past the running crack's threshold) but which
+  // did not bring it back already (no contact could run: before the cut).
+  EXPECT_EQ(r.submits, uint64_t(frames) + r.analysisSubmits);
+  EXPECT_GE(r.analysisSubmits, 1u);             // the step of the first cut
+  EXPECT_LT(r.analysisSubmits, uint64_t(frames));  // not the first steps, unstretched
   // The GPU integrates after its sweeps too (six more dispatches: the
   // starts, the momentum's chunks and pieces, the velocities, the
   // damping's fits, the positions), in all steps but those after a cut.

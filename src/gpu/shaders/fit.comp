@@ -34,18 +34,19 @@ void main() {
   mat3 rtf = transpose(rm) * (apq * inv);
   vec3 normal;
   vec3 values = symmetricEigen(rtf, normal);
-  uint at = 13u * c;
-  analysis[at] = values.x;
-  analysis[at + 1u] = normal.x;
-  analysis[at + 2u] = normal.y;
-  analysis[at + 3u] = normal.z;
-  analysis[at + 4u] = rtf[0][0];
-  analysis[at + 5u] = rtf[1][1];
-  analysis[at + 6u] = rtf[2][2];
-  analysis[at + 7u] = 0.5 * (rtf[1][0] + rtf[0][1]);
-  analysis[at + 8u] = 0.5 * (rtf[2][0] + rtf[0][2]);
-  analysis[at + 9u] = 0.5 * (rtf[2][1] + rtf[1][2]);
-  analysis[at + 10u] = center.x;
-  analysis[at + 11u] = center.y;
-  analysis[at + 12u] = center.z;
+  // lambdaMax first, for every cluster, then the rest, twelve a cluster.
+  analysis[c] = values.x;
+  uint at = pc.clusterCount + 12u * c;
+  analysis[at] = normal.x;
+  analysis[at + 1u] = normal.y;
+  analysis[at + 2u] = normal.z;
+  analysis[at + 3u] = rtf[0][0];
+  analysis[at + 4u] = rtf[1][1];
+  analysis[at + 5u] = rtf[2][2];
+  analysis[at + 6u] = 0.5 * (rtf[1][0] + rtf[0][1]);
+  analysis[at + 7u] = 0.5 * (rtf[2][0] + rtf[0][2]);
+  analysis[at + 8u] = 0.5 * (rtf[2][1] + rtf[1][2]);
+  analysis[at + 9u] = center.x;
+  analysis[at + 10u] = center.y;
+  analysis[at + 11u] = center.z;
 }

@@ -21,7 +21,8 @@ layout(std430, binding = 10) buffer Warm { uint warmBytes[]; };  // a byte per c
 layout(std430, binding = 11) buffer Goals { float goals[]; };  // a triple per member slot
 layout(std430, binding = 12) readonly buffer Rows { uint rows[]; };  // per vertex: first and end in slotItems
 layout(std430, binding = 13) readonly buffer SlotItems { uint slotItems[]; };
-// Per cluster: lambdaMax, crack normal (3), stretch (6), centroid (3).
+// Every cluster's lambdaMax, then per cluster: crack normal (3), stretch
+// (6), centroid (3).
 layout(std430, binding = 14) buffer Analysis { float analysis[]; };
 // The coloured sweep's clusters, colour after colour, then the overflow.
 layout(std430, binding = 15) readonly buffer GroupClusters { uint groupClusters[]; };
