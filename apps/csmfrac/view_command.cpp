@@ -514,7 +514,7 @@ class Viewer {
         ImGui::Text("  %-10s %8.3f ms", World::fracturePartNames()[i], profile.fractureMs[i]);
       const TetMesh& mesh = m_world->mesh();
       ImGui::Text("%zu vertices, %zu tets, %zu clusters", mesh.validVertexCount(), mesh.validTetCount(),
-                  m_world->clusters().validCount());
+                  m_world->validClusterCount());
       ImGui::Text("%u pieces, %llu fracture events", m_world->pieceCount(),
                   static_cast<unsigned long long>(m_world->fractureEvents()));
     }

@@ -87,7 +87,6 @@ struct StepProfile {
 };
 
 struct ClusterSet;  // internal (src/sim/clusters.hpp)
-class World;
 
 // A read-only look at the world's clusters (the viewer's overlay, tests).
 // Cluster ids are stable between cuts; a cut invalidates the clusters it
@@ -99,15 +98,14 @@ class ClusterView {
   bool valid(uint32_t c) const;
   uint32_t centerVertex(uint32_t c) const;
   std::span<const uint32_t> members(uint32_t c) const;  // vertex ids, ascending
-  Vec3f centroid(uint32_t c) const;                      // current, on the sweeps' result (on the GPU: fetched on first use)
+  Vec3f centroid(uint32_t c) const;                      // current, on the sweeps' result
   float lambdaMax(uint32_t c) const;                     // largest principal stretch, on the sweeps' result
   int cooldown(uint32_t c) const;                        // steps before it may break again
 
  private:
   friend class World;
-  ClusterView(const ClusterSet& set, const World& world) : m_set(&set), m_world(&world) {}
+  explicit ClusterView(const ClusterSet& set) : m_set(&set) {}
   const ClusterSet* m_set;
-  const World* m_world;
 };
 
 // The vertices `handle` selects on `mesh` (in the rest frame, sorted), as
@@ -150,7 +148,7 @@ struct BackendReport {
   uint64_t steps = 0;           // steps the GPU swept
   uint64_t integratedSteps = 0;  // of those, steps it integrated too (docs/gpu.md: all but after a separating cut or with compliant force loads)
   uint64_t analysisSteps = 0;    // steps whose whole analysis came back (else only lambdaMax did)
-  uint64_t analysisSubmits = 0;  // of those, by one more submit (a stretched cluster; World::clusters())
+  uint64_t analysisSubmits = 0;  // of those, by one more submit (a stretched cluster; World::clusters(), internal readers)
   uint64_t uploadBytes = 0, downloadBytes = 0;
   uint64_t clusterBytes = 0;      // uploads of cluster data (after cuts), part of uploadBytes
   uint64_t clusterUploads = 0;    // steps that uploaded cluster data
@@ -176,7 +174,10 @@ class World {
 
   const WorldSettings& settings() const;
   const TetMesh& mesh() const;
+  // On the GPU, the first call after a step whose analysis beyond lambdaMax
+  // stayed there brings it back (one more submit; it may throw Error(Gpu)).
   ClusterView clusters() const;
+  std::size_t validClusterCount() const;  // clusters().validCount(), without that
   std::span<const Vec3f> positions() const;
   std::span<const Vec3f> velocities() const;
   std::span<const Vec3f> restPositions() const;
@@ -310,9 +311,7 @@ class World {
  private:
   struct State;
   friend const ClusterSet& clusterSetOf(const World& world);
-  friend class ClusterView;
-  // The GPU's analysis beyond lambdaMax, where it stayed there (docs/gpu.md).
-  void syncAnalysis() const;
+
   std::unique_ptr<State> m_state;
 };
 

@@ -239,6 +239,8 @@ void VulkanSweeper::readBack(ClusterSet& cs, std::vector<Vec3f>& p, const SweepP
     if (m_fullAnalysis) {
       unpackAnalysis(cs, reinterpret_cast<const float*>(data), nc);
       data += nc * 12 * 4;
+    } else if (m_restInStep) {
+      unpackAnalysis(cs, reinterpret_cast<const float*>(static_cast<const uint8_t*>(m_compute.readback(0)) + m_mainBytes), nc);
     } else {
       m_analysisPending = true;
       m_analysisBuild = cs.buildId;
@@ -266,25 +268,44 @@ void VulkanSweeper::unpackAnalysis(ClusterSet& cs, const float* a, std::size_t c
 void VulkanSweeper::fetchAnalysis(ClusterSet& cs) {
   if (!m_analysisPending) return;
   m_analysisPending = false;
-  if (cs.buildId != m_analysisBuild || cs.size() < m_analysisClusters) return;
-  const uint64_t nc = m_analysisClusters, bytes = nc * 12 * 4;
-  if (bytes == 0) return;
+  if (cs.buildId != m_analysisBuild || cs.size() < m_analysisClusters || m_analysisClusters == 0) return;
+  const uint64_t nc = m_analysisClusters;
   try {
-    m_compute.readback(bytes);
-    VkCommandBuffer cb = m_device.begin();
-    const VkBufferCopy rest{nc * 4, 0, bytes};
-    vkCmdCopyBuffer(cb, m_compute.buffer(kAnalysis), m_compute.readbackBuffer(), 1, &rest);
-    barrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_HOST_BIT,
-            VK_ACCESS_HOST_READ_BIT);
-    m_device.submitAndWait();
+    copyAnalysisRest(nc, 0);
   } catch (...) {
     forgetAll();
     throw;
   }
+  countAnalysisSubmit(nc);
+  unpackAnalysis(cs, static_cast<const float*>(m_compute.readback(0)), nc);
+}
+
+// The analysis beyond lambdaMax of `nc` clusters into the readback buffer at
+// `at`, in a submit of its own.
+void VulkanSweeper::copyAnalysisRest(uint64_t nc, uint64_t at) {
+  const uint64_t bytes = nc * 12 * 4;
+  m_compute.readback(at + bytes);
+  VkCommandBuffer cb = m_device.begin();
+  const VkBufferCopy rest{nc * 4, at, bytes};
+  vkCmdCopyBuffer(cb, m_compute.buffer(kAnalysis), m_compute.readbackBuffer(), 1, &rest);
+  barrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_HOST_BIT,
+          VK_ACCESS_HOST_READ_BIT);
+  m_device.submitAndWait();
+}
+
+void VulkanSweeper::countAnalysisSubmit(uint64_t nc) {
   ++m_traffic.submits;
   ++m_traffic.analysisSubmits;
-  m_traffic.downloadBytes += bytes;
-  unpackAnalysis(cs, static_cast<const float*>(m_compute.readback(0)), nc);
+  m_traffic.downloadBytes += nc * 12 * 4;
+}
+
+// Whether a valid cluster's lambdaMax, as the step's readback holds it,
+// passes the threshold fracture reads the analysis above.
+bool VulkanSweeper::anyPast(const ClusterSet& cs, float above) {
+  const float* lambda = reinterpret_cast<const float*>(static_cast<const uint8_t*>(m_compute.readback(0)) + m_lambdaAt);
+  for (std::size_t c = 0; c < cs.size(); ++c)
+    if (cs.valid[c] && lambda[c] > above) return true;
+  return false;
 }
 
 // What the GPU holds is unknown after a failure (a buffer may have failed to
@@ -341,20 +362,20 @@ void VulkanSweeper::sweep(ClusterSet& cs, std::vector<Vec3f>& p, const std::vect
     planUploads(cs, p, pinned, topo, coloring != nullptr, params, then);
     chebyshevOmegas(params.chebyshevRho, params.iterations, m_omega);
     record(cs, nv, params, coloring != nullptr, resultSlot, then);
+    // A cluster past analysisAbove is one fracture reads: the rest of the
+    // analysis comes back in this step, if it did not with it, before the
+    // step's results are taken (a failure leaves nothing half taken).
+    m_lastAbove = params.analyze && anyPast(cs, params.analysisAbove);
+    m_restInStep = m_lastAbove && !m_fullAnalysis;
+    if (m_restInStep) copyAnalysisRest(cs.size(), m_mainBytes);
   } catch (...) {
     forgetAll();
     throw;
   }
   countTraffic(cs, coloring != nullptr, compliant);
+  if (m_restInStep) countAnalysisSubmit(cs.size());
   if (then) ++m_traffic.integratedSteps;
   readBack(cs, p, params, coloring != nullptr, then);
-  // A cluster past analysisAbove is one fracture reads: its neighbourhood's
-  // analysis comes back now, inside the step, if it did not with it.
-  m_lastAbove = false;
-  if (!params.analyze) return;
-  for (std::size_t c = 0; c < cs.size() && !m_lastAbove; ++c)
-    m_lastAbove = cs.valid[c] && cs.lambdaMax[c] > params.analysisAbove;
-  if (m_lastAbove) fetchAnalysis(cs);
 }
 
 std::unique_ptr<Sweeper> makeSweeper(int index) { return std::make_unique<VulkanSweeper>(index); }

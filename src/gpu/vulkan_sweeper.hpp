@@ -94,6 +94,9 @@ class VulkanSweeper final : public Sweeper {
                 const Integration* then);
   void unpackAnalysis(ClusterSet& cs, const float* rest, std::size_t count);
   void forgetAll();
+  void copyAnalysisRest(uint64_t clusters, uint64_t at);
+  void countAnalysisSubmit(uint64_t clusters);
+  bool anyPast(const ClusterSet& cs, float above);
 
   VulkanDevice m_device;
   ComputeResources m_compute;
@@ -111,6 +114,8 @@ class VulkanSweeper final : public Sweeper {
   bool m_analysisPending = false;     // the last step's analysis beyond lambdaMax is on the GPU only
   bool m_fullAnalysis = false;        // this step's came back whole
   bool m_lastAbove = false;           // the last step had a cluster past SweepParams::analysisAbove
+  bool m_restInStep = false;          // this step's rest of the analysis came in its own submit
+  uint64_t m_lambdaAt = 0, m_mainBytes = 0;  // the step's readback: where its lambdaMax are, its size
   uint64_t m_analysisBuild = 0;       // the cluster set (buildId) and its size at that step
   std::size_t m_analysisClusters = 0;
   std::size_t m_pieceVertices = 0;    // the vertex count and pieces it was made for

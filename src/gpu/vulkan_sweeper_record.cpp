@@ -173,7 +173,12 @@ void VulkanSweeper::record(const ClusterSet& cs, std::size_t nv, const SweepPara
   // Gauss-Seidel (contact_stage.cpp), so they come back too.
   const uint64_t lambdaBytes = compliant && colored ? cs.memberCount() * sizeof(Vec3f) : 0;
   const uint64_t vectors = posBytes + velBytes;
-  m_compute.readback(std::max<uint64_t>(16, vectors + rotBytes + analysisBytes + lambdaBytes));
+  // Room past the step's own data for the rest of the analysis, should the
+  // step need it (sweep() then copies it there before anything is taken).
+  m_lambdaAt = vectors + rotBytes;
+  m_mainBytes = vectors + rotBytes + analysisBytes + lambdaBytes;
+  const uint64_t rest = params.analyze && !m_fullAnalysis ? cs.size() * 12 * 4 : 0;
+  m_compute.readback(std::max<uint64_t>(16, m_mainBytes + rest));
   const VkBufferCopy pos{then ? 0 : resultSlot * posBytes, 0, posBytes};
   const VkBufferCopy vel{0, posBytes, velBytes};
   const VkBufferCopy rot{0, vectors, rotBytes};

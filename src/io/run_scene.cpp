@@ -224,7 +224,7 @@ void summarizeWorld(const World& world, RunSummary& summary) {
   summary.steps = world.stepCount();
   summary.vertices = mesh.validVertexCount();
   summary.tets = mesh.validTetCount();
-  summary.clusters = world.clusters().validCount();
+  summary.clusters = world.validClusterCount();
   summary.pieces = world.pieceCount();
   summary.pieceHistory.assign(world.pieceHistory().begin(), world.pieceHistory().end());
   summary.finalPieces = world.pieces();

@@ -183,8 +183,9 @@ float World::State::lowestThreshold() const {
   return float(std::min(lowest, 1.0 + settings.fracture.runFraction * (lowest - 1.0)));
 }
 
+// Only after a step the GPU swept: a step on the CPU wrote its own analysis.
 void World::State::syncAnalysis() {
-  if (sim.gpu && sim.gpu->analysisPending()) sim.gpu->fetchAnalysis(sim.clusters);
+  if (sim.gpu && sim.sweptOnGpu && sim.gpu->analysisPending()) sim.gpu->fetchAnalysis(sim.clusters);
 }
 
 void World::State::stageMomentum() {

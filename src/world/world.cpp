@@ -88,10 +88,12 @@ World& World::operator=(World&&) noexcept = default;
 
 const WorldSettings& World::settings() const { return m_state->settings; }
 const TetMesh& World::mesh() const { return m_state->sim.mesh; }
-// Where the analysis beyond lambdaMax stayed on the GPU, the view's first
-// centroid() brings it back.
-ClusterView World::clusters() const { return ClusterView(m_state->sim.clusters, *this); }
-void World::syncAnalysis() const { m_state->syncAnalysis(); }
+// Where the analysis beyond lambdaMax stayed on the GPU, it comes back first.
+ClusterView World::clusters() const {
+  m_state->syncAnalysis();
+  return ClusterView(m_state->sim.clusters);
+}
+std::size_t World::validClusterCount() const { return m_state->sim.clusters.validCount(); }
 const ClusterSet& clusterSetOf(const World& world) {
   world.m_state->syncAnalysis();
   return world.m_state->sim.clusters;
@@ -180,6 +182,7 @@ void World::setLiveSettings(const LiveSettings& live) {
 }
 
 void World::State::rebuildAllClusters() {
+  syncAnalysis();  // the new set keeps the old one's analysis: all of it
   sim.clusters = rebuildKeepingState(sim.clusters, sim.mesh, sim.vertexTets, weightModeFor(settings.solver.sweep));
 }
 
@@ -297,10 +300,7 @@ uint32_t ClusterView::centerVertex(uint32_t c) const { return m_set->centerVerte
 std::span<const uint32_t> ClusterView::members(uint32_t c) const {
   return {m_set->memberVertex.data() + m_set->offsets[c], m_set->memberVertex.data() + m_set->offsets[c + 1]};
 }
-Vec3f ClusterView::centroid(uint32_t c) const {
-  m_world->syncAnalysis();
-  return m_set->centroid[c];
-}
+Vec3f ClusterView::centroid(uint32_t c) const { return m_set->centroid[c]; }
 float ClusterView::lambdaMax(uint32_t c) const { return m_set->lambdaMax[c]; }
 int ClusterView::cooldown(uint32_t c) const { return m_set->cooldown[c]; }
 

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "csmfrac/error.hpp"
 #include "csmfrac/run.hpp"
 #include "csmfrac/scene.hpp"
 #include "csmfrac/world.hpp"
@@ -186,8 +187,9 @@ TEST(GpuIntegration, AFreeFallUploadsNothingAfterTheFirstStep) {
 
 // Where nothing is stretched near a threshold and no contact can run, only
 // every cluster's lambdaMax comes back with a step; the rest of the
-// analysis waits on the GPU until a ClusterView's centroid() asks, and is
-// then the CPU's within rounding.
+// analysis waits on the GPU until World::clusters() asks, and is then the
+// CPU's within rounding (its grips move 1.25e-2 m a step, so a stale
+// centroid next to them would be off by about that).
 TEST(GpuIntegration, AnUnstretchedStepBringsBackOnlyLambdaMax) {
   SKIP_WITHOUT_VULKAN();
   World cpu = sceneOn(test::shippedScenePath("cube_pull"), "cpu");
@@ -205,21 +207,81 @@ TEST(GpuIntegration, AnUnstretchedStepBringsBackOnlyLambdaMax) {
   EXPECT_EQ(later.submits, 4u);
   // positions and velocities, rotations, lambdaMax
   EXPECT_EQ(later.downloadBytes - first.downloadBytes, 3u * (2u * nv * 12u + nc * (16u + 4u)));
-  const ClusterView onGpu = gpu.clusters(), onCpu = cpu.clusters();
-  EXPECT_EQ(onGpu.validCount(), onCpu.validCount());
+  EXPECT_EQ(gpu.validClusterCount(), cpu.validClusterCount());
   EXPECT_EQ(gpu.backendReport().analysisSubmits, 0u);  // a count needs none of it
+  const ClusterView onGpu = gpu.clusters(), onCpu = cpu.clusters();
+  EXPECT_EQ(gpu.backendReport().analysisSubmits, 1u);  // clusters() brought it back
   double centroid = 0.0, lambda = 0.0;
   for (uint32_t c = 0; c < onCpu.size(); ++c) {
     if (!onCpu.valid(c)) continue;
     centroid = std::max(centroid, double(norm(onCpu.centroid(c) - onGpu.centroid(c))));
     lambda = std::max(lambda, double(std::abs(onCpu.lambdaMax(c) - onGpu.lambdaMax(c))));
   }
-  EXPECT_EQ(gpu.backendReport().analysisSubmits, 1u);  // the first centroid() brought it back
   EXPECT_LT(centroid, 1e-5);
   EXPECT_LT(lambda, 1e-5);
-  EXPECT_GT(onGpu.centroid(0).y, 0.0f);  // not left at zero
   gpu.clusters();  // nothing more to fetch
   EXPECT_EQ(gpu.backendReport().analysisSubmits, 1u);
+}
+
+// The largest centroid difference between two worlds' clusters.
+double centroidsApart(const World& a, const World& b) {
+  const ClusterView x = a.clusters(), y = b.clusters();
+  double most = 0.0;
+  for (uint32_t c = 0; c < x.size(); ++c)
+    if (x.valid(c)) most = std::max(most, double(norm(x.centroid(c) - y.centroid(c))));
+  return most;
+}
+
+void switchSweep(World& w, SweepType sweep) {
+  LiveSettings live = w.liveSettings();
+  live.sweep = sweep;
+  w.setLiveSettings(live);
+}
+
+// An analysis left on the GPU is not brought back over a newer one: after a
+// live switch to the sequential sweep (on the CPU, the same cluster set),
+// and across a live switch that rebuilds the set (Jacobi to coloured).
+TEST(GpuIntegration, ALiveSweepSwitchKeepsTheNewestAnalysis) {
+  SKIP_WITHOUT_VULKAN();
+  const std::string pull = test::shippedScenePath("cube_pull");
+  {
+    World cpu = sceneOn(pull, "cpu", {"solver.sweep=gauss_seidel_colored"});
+    World gpu = sceneOn(pull, "vulkan", {"solver.sweep=gauss_seidel_colored"});
+    for (int i = 0; i < 3; ++i) cpu.step(), gpu.step();
+    switchSweep(cpu, SweepType::GaussSeidel);
+    switchSweep(gpu, SweepType::GaussSeidel);
+    cpu.step();
+    gpu.step();
+    EXPECT_LT(centroidsApart(cpu, gpu), 1e-5);  // the stale GPU one: 7.7e-3 m
+  }
+  World cpu = sceneOn(pull, "cpu"), gpu = sceneOn(pull, "vulkan");
+  for (int i = 0; i < 3; ++i) cpu.step(), gpu.step();
+  switchSweep(cpu, SweepType::ColoredGaussSeidel);
+  switchSweep(gpu, SweepType::ColoredGaussSeidel);
+  EXPECT_LT(centroidsApart(cpu, gpu), 1e-5);  // lost in the rebuild: 2e-2 m
+}
+
+// A GPU failure in the step's own fetch of the analysis (its second
+// submit) leaves the world as it was before the step, as one in the first.
+TEST(GpuIntegration, AFailedAnalysisFetchLeavesTheWorldAsItWas) {
+  SKIP_WITHOUT_VULKAN();
+  struct Disarm {
+    ~Disarm() { gpu::injectFaultForTests(gpu::Fault::None); }
+  } disarm;
+  const std::string pull = test::shippedScenePath("cube_pull");
+  World ahead = sceneOn(pull, "vulkan");
+  int k = 0;  // the first step that fetches it
+  while (ahead.backendReport().analysisSubmits == 0 && k < 100) ahead.step(), ++k;
+  ASSERT_LT(k, 100);
+  World failing = sceneOn(pull, "vulkan"), unfailed = sceneOn(pull, "vulkan");
+  for (int i = 0; i + 1 < k; ++i) failing.step(), unfailed.step();
+  gpu::injectFaultForTests(gpu::Fault::DeviceLost, 2);  // the step's main submit, then the fetch
+  EXPECT_THROW(failing.step(), Error);
+  EXPECT_EQ(failing.backendReport().steps, uint64_t(k - 1));
+  EXPECT_EQ(failing.stateHash(), unfailed.stateHash());
+  failing.step();
+  unfailed.step();
+  EXPECT_EQ(failing.stateHash(), unfailed.stateHash());
 }
 
 }  // namespace

@@ -71,7 +71,7 @@ void expectCubePullAgrees(const char* sweep, uint64_t dispatchesPerStep, std::ve
   // fracture reads (a cluster past the running crack's threshold) but which
   // did not bring it back already (no contact could run: before the cut).
   EXPECT_EQ(r.submits, uint64_t(frames) + r.analysisSubmits);
-  EXPECT_GE(r.analysisSubmits, 1u);             // the step of the first cut
+  EXPECT_GE(r.analysisSubmits, 1u);             // the first step past the running crack's threshold
   EXPECT_LT(r.analysisSubmits, uint64_t(frames));  // not the first steps, unstretched
   // The GPU integrates after its sweeps too (six more dispatches: the
   // starts, the momentum's chunks and pieces, the velocities, the
