@@ -31,11 +31,7 @@ World sceneOn(const std::string& path, const char* backend, std::vector<std::str
   return makeSceneWorld(loadScene(path, sets));
 }
 
-double largestDifference(std::span<const Vec3f> a, std::span<const Vec3f> b) {
-  double most = 0.0;
-  for (std::size_t v = 0; v < a.size(); ++v) most = std::max(most, double(norm(a[v] - b[v])));
-  return most;
-}
+using test::largestDifference;
 
 struct Agreement {
   double position = 0.0, velocity = 0.0;

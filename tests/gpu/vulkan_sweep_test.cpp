@@ -27,11 +27,7 @@ namespace {
 using Problem = test::SweepProblem;
 Problem makeProblem() { return test::makeSweepProblem(); }
 
-double largestDifference(const std::vector<Vec3f>& a, const std::vector<Vec3f>& b) {
-  double most = 0.0;
-  for (std::size_t v = 0; v < a.size(); ++v) most = std::max(most, double(norm(a[v] - b[v])));
-  return most;
-}
+using test::largestDifference;
 
 double largestLambdaMaxDifference(const ClusterSet& a, const ClusterSet& b) {
   double most = 0.0;

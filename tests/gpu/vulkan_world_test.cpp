@@ -29,11 +29,7 @@ World cubePull(const char* backend, std::vector<std::string> more = {}, const ch
   return makeSceneWorld(loadScene(test::shippedScenePath("cube_pull"), sets));
 }
 
-double largestDifference(std::span<const Vec3f> a, std::span<const Vec3f> b) {
-  double most = 0.0;
-  for (std::size_t v = 0; v < a.size(); ++v) most = std::max(most, double(norm(a[v] - b[v])));
-  return most;
-}
+using test::largestDifference;
 
 #define SKIP_WITHOUT_VULKAN() \
   if (!gpuBackendBuilt()) GTEST_SKIP() << "this build has no Vulkan backend"
