@@ -23,6 +23,7 @@
 // the steps here are local to the cut too, with results bit-identical to
 // rebuilding everything (tests check it).
 #include <algorithm>
+#include <tuple>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -207,7 +208,7 @@ World::State::CutReport World::State::applyFracture(const StepContext& ctx, uint
     return {CutOutcome::Refined, change.compaction.has_value()};
   }
   markReleased(touched);
-  updatePriorityList(touched, plane, reach);
+  updatePriorityList(touched, plane, uint32_t(fracture.crackPlanes.size()), reach);  // logEvent adds the plane
   logEvent(ctx, change, centerVertex, lambdaMax, plane, touched, std::move(pieces));
   compactIfDue(change);
   return {CutOutcome::Cut, change.compaction.has_value()};
@@ -300,19 +301,32 @@ std::pair<uint32_t, std::vector<uint32_t>> World::State::updatePieces(const Step
   return {id, pieces.renameParts(piece, before, ctx.step, ctx.tNext)};
 }
 
-void World::State::updatePriorityList(const std::vector<uint32_t>& touched, const CutPlane& plane, float reach) {
+void World::State::updatePriorityList(const std::vector<uint32_t>& touched, const CutPlane& plane,
+                                      uint32_t planeIndex, float reach) {
   // Thesis §4.3 step 6: vertices next to the region, near the plane, whose
-  // clusters the crack would run into next.
-  std::vector<uint32_t>& priority = fracture.priorityVertices;
-  priority.clear();
+  // clusters the crack would run into next. With fracture.run=false every
+  // crack keeps its front (the thesis keeps the last one's): the front is
+  // how such a crack grows, and a crack whose front was dropped when
+  // another started stayed in the piece as a slit. A running crack has
+  // gone through every front cluster past the running threshold already
+  // and keeps only the last crack's front (docs/fracture-quality.md).
+  std::vector<uint32_t>& vertices = fracture.priorityVertices;
+  std::vector<uint32_t>& planes = fracture.priorityPlanes;
+  std::vector<std::pair<uint32_t, uint32_t>> entries;
+  if (!settings.fracture.run)  // the other fronts, less the vertices this cut went through
+    for (std::size_t i = 0; i < vertices.size(); ++i)
+      if (!std::binary_search(touched.begin(), touched.end(), vertices[i])) entries.emplace_back(vertices[i], planes[i]);
   for (uint32_t v : touched)
     for (const uint32_t* t = sim.vertexTets.begin(v); t != sim.vertexTets.end(v); ++t)
       for (uint32_t u : sim.mesh.tets[*t]) {
         if (std::binary_search(touched.begin(), touched.end(), u)) continue;
-        if (std::abs(plane.distance(sim.mesh.restPos[u].cast<double>())) <= reach) priority.push_back(u);
+        if (std::abs(plane.distance(sim.mesh.restPos[u].cast<double>())) <= reach) entries.emplace_back(u, planeIndex);
       }
-  std::sort(priority.begin(), priority.end());
-  priority.erase(std::unique(priority.begin(), priority.end()), priority.end());
+  std::sort(entries.begin(), entries.end());
+  entries.erase(std::unique(entries.begin(), entries.end()), entries.end());
+  vertices.resize(entries.size());
+  planes.resize(entries.size());
+  for (std::size_t i = 0; i < entries.size(); ++i) std::tie(vertices[i], planes[i]) = entries[i];
 }
 
 void World::State::logEvent(const StepContext& ctx, const TopologyChange& change, uint32_t centerVertex,
@@ -356,12 +370,22 @@ CompactionMap World::State::compact() {
   sim.deadTets = 0;
   sim.vertices.remap(map.vertex, sim.mesh.vertexCount());
   sim.work = sim.mesh.pos;
-  for (std::vector<uint32_t>* list : {&fracture.priorityVertices, &sim.releaseSeeds}) {
-    std::size_t n = 0;
-    for (uint32_t v : *list)
-      if (map.vertex[v] != kInvalidIndex) (*list)[n++] = map.vertex[v];
-    list->resize(n);
+  // The lists keep their order (compaction keeps the vertices'), so the
+  // fronts stay sorted; a front entry keeps its crack.
+  std::vector<uint32_t>& front = fracture.priorityVertices;
+  std::vector<uint32_t>& frontCrack = fracture.priorityPlanes;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < front.size(); ++i) {
+    if (map.vertex[front[i]] == kInvalidIndex) continue;
+    front[n] = map.vertex[front[i]];
+    frontCrack[n++] = frontCrack[i];
   }
+  front.resize(n);
+  frontCrack.resize(n);
+  n = 0;
+  for (uint32_t v : sim.releaseSeeds)
+    if (map.vertex[v] != kInvalidIndex) sim.releaseSeeds[n++] = map.vertex[v];
+  sim.releaseSeeds.resize(n);
   // Clusters are rebuilt from the compacted mesh, as after a cut; warm
   // starts and cooldowns follow their centre vertex.
   sim.vertexTets = buildVertexTets(sim.mesh);

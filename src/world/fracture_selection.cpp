@@ -5,10 +5,11 @@
 // waits cooldown_steps steps before it may break again.
 //
 // Thesis mode: one cut per step, the candidate with the largest stretch,
-// except that a cluster ahead of the last crack (the priority list of
-// §4.3 step 6) goes first while it is stretched across that crack past
-// the front's threshold and at least priority_ratio times as much as the
-// largest candidate (selectThesis). A pick that cuts nothing is not the
+// except that a cluster ahead of a crack (the priority list of §4.3 step
+// 6: the last crack's, or with fracture.run=false every crack's) goes
+// first while it is stretched across that crack past the front's threshold
+// and at least priority_ratio times as much as the largest candidate
+// (selectThesis). A pick that cuts nothing is not the
 // end of the step: the next one is tried, kThesisAttempts at most. Multi mode: up to
 // max_per_step clusters, largest first, each at least a cluster radius from
 // the cracks made earlier in the step, with its stretch and direction
@@ -103,11 +104,13 @@ void World::State::pushOutAfterCuts(const StepContext& ctx) {
 }
 
 void World::State::selectThesis(const StepContext& ctx) {
-  // A front cluster continues the last crack on the same plane, so one
-  // crack grows into one flat surface instead of a staircase of facets
-  // (the thesis reuses the broken cluster's direction for its neighbours).
-  // The front is the priority list (thesis §4.3 step 6); a front cluster
-  // breaks once it is stretched across the crack's plane past the
+  // A front cluster continues its crack on the same plane, so one crack
+  // grows into one flat surface instead of a staircase of facets (the
+  // thesis reuses the broken cluster's direction for its neighbours).
+  // The front is the priority list (thesis §4.3 step 6, which keeps the
+  // last crack's; with fracture.run=false every crack keeps its own here:
+  // updatePriorityList). A front cluster breaks once it is stretched
+  // across its crack's plane past the
   // threshold, and with fracture.run=false (no running crack to carry the
   // front) already past the running crack's threshold, 1 + run_fraction
   // (threshold - 1), not only past the threshold: the stress at a crack's tip is far above what the coarse
@@ -126,47 +129,54 @@ void World::State::selectThesis(const StepContext& ctx) {
   struct Pick {
     uint32_t cluster;
     float stretch;
-    bool continuesCrack;
-    Vec3f normal;  // a candidate's crack normal (a front pick takes the crack's plane)
+    uint32_t crack;  // the crack a front pick continues (its plane's index); kInvalidIndex: a candidate
+    Vec3f normal;    // a candidate's crack normal (a front pick takes the crack's plane)
   };
   std::vector<Pick> order;
-  if (!priority.empty() && !fracture.crackPlanes.empty()) {
+  const std::vector<uint32_t>& priorityPlane = fracture.priorityPlanes;
+  {
     const ClusterSet& clusters = sim.clusters;
-    const Vec3d& normal = fracture.crackPlanes.back().normal;
-    for (uint32_t v : priority) {
+    for (std::size_t i = 0; i < priority.size(); ++i) {
+      const uint32_t v = priority[i];
       const uint32_t k = v < clusters.clusterOfVertex.size() ? clusters.clusterOfVertex[v] : kInvalidIndex;
       if (k == kInvalidIndex || clusters.cooldown[k] > 0) continue;
       const float front = fs.run ? float(clusterThreshold(k)) : runThreshold(k);
       const float across = std::max(front, float(fs.priorityRatio) * strongest);
-      const float stretch = normalStretch(clusters, k, normal);
-      if (stretch >= across) order.push_back({k, stretch, true, Vec3f{}});
+      const float stretch = normalStretch(clusters, k, fracture.crackPlanes[priorityPlane[i]].normal);
+      if (stretch >= across) order.push_back({k, stretch, priorityPlane[i], Vec3f{}});
     }
     std::sort(order.begin(), order.end(), [](const Pick& a, const Pick& b) {
-      return a.stretch != b.stretch ? a.stretch > b.stretch : a.cluster < b.cluster;
+      if (a.stretch != b.stretch) return a.stretch > b.stretch;
+      return a.cluster != b.cluster ? a.cluster < b.cluster : a.crack < b.crack;
     });
   }
-  for (const FractureCandidate& c : candidates) order.push_back({c.cluster, c.lambdaMax, false, c.restNormal});
+  for (const FractureCandidate& c : candidates) order.push_back({c.cluster, c.lambdaMax, kInvalidIndex, c.restNormal});
   const std::size_t tries = std::min(order.size(), std::size_t(kThesisAttempts));
   for (std::size_t i = 0; i < tries; ++i) {
     const Pick& pick = order[i];
+    const bool continuesCrack = pick.crack != kInvalidIndex;
     const uint32_t center = sim.clusters.centerVertex[pick.cluster];
     const CutPlane plane =
-        pick.continuesCrack ? fracture.crackPlanes.back() : crackPlaneFor(pick.cluster, pick.normal);
+        continuesCrack ? fracture.crackPlanes[pick.crack] : crackPlaneFor(pick.cluster, pick.normal);
     const CutOutcome outcome =
         applyFracture(ctx, pick.cluster, sim.clusters.lambdaMax[pick.cluster], plane,
-                      pick.continuesCrack ? FaceFallback::Never : FaceFallback::Follow)
+                      continuesCrack ? FaceFallback::Never : FaceFallback::Follow)
             .outcome;
     const bool stopped = outcome == CutOutcome::Stopped;
-    if (outcome != CutOutcome::Nothing && !stopped) return;  // cut, or cluster ids changed
-    // Cut nothing, or made a crack that cannot open: a front pick leaves the
-    // priority list; any other cools down (a stopped one's region already
-    // has). A stopped pick ends the step's tries, as a cut does.
-    if (pick.continuesCrack) {
-      auto it = std::lower_bound(priority.begin(), priority.end(), center);
-      if (it != priority.end() && *it == center) priority.erase(it);
-    } else if (!stopped) {
-      sim.clusters.cooldown[pick.cluster] = fs.cooldownSteps;
+    // Cut nothing, or made a crack that cannot open: a front pick leaves its
+    // front; any other cools down (a stopped one's region already has). A
+    // stopped pick ends the step's tries, as a cut does.
+    if (continuesCrack && (outcome == CutOutcome::Nothing || stopped)) {
+      std::vector<uint32_t>& planes = fracture.priorityPlanes;
+      std::size_t at = std::lower_bound(priority.begin(), priority.end(), center) - priority.begin();
+      while (at < priority.size() && priority[at] == center && planes[at] != pick.crack) ++at;
+      if (at < priority.size() && priority[at] == center) {
+        priority.erase(priority.begin() + std::ptrdiff_t(at));
+        planes.erase(planes.begin() + std::ptrdiff_t(at));
+      }
     }
+    if (outcome != CutOutcome::Nothing && !stopped) return;  // cut, or cluster ids changed
+    if (!continuesCrack && !stopped) sim.clusters.cooldown[pick.cluster] = fs.cooldownSteps;
     if (stopped) return;
   }
 }

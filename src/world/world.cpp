@@ -285,6 +285,7 @@ uint64_t World::stateHash() const {
   add(&m_state->time, sizeof(double));
   const FractureState& fs = m_state->fracture;
   add(fs.priorityVertices.data(), fs.priorityVertices.size() * sizeof(uint32_t));
+  add(fs.priorityPlanes.data(), fs.priorityPlanes.size() * sizeof(uint32_t));
   add(m_state->sim.releaseSeeds.data(), m_state->sim.releaseSeeds.size() * sizeof(uint32_t));
   for (const CutPlane& p : fs.crackPlanes) {
     add(&p.point, sizeof(Vec3d));

@@ -139,8 +139,12 @@ struct SimState {
 
 struct FractureState {
   std::vector<FractureCandidate> candidates;  // this step's, largest stretch first
-  std::vector<uint32_t> priorityVertices;     // thesis §4.3 step 6: centres of clusters ahead of the last crack
-  std::vector<CutPlane> crackPlanes;          // planes cut so far; the last is continued by priority clusters
+  // Thesis §4.3 step 6: centres of clusters ahead of a crack (the last
+  // crack, or with fracture.run=false every crack), and the crack each
+  // continues (its index in crackPlanes); sorted by (vertex, plane).
+  std::vector<uint32_t> priorityVertices;
+  std::vector<uint32_t> priorityPlanes;
+  std::vector<CutPlane> crackPlanes;          // planes cut so far, one per event
   std::vector<std::array<Vec3f, 2>> crackExtents;  // per plane: rest bounding box (min, max) of its cut's region
   std::vector<FractureEvent> log;
   std::function<void(const FractureEvent&)> listener;  // World::setFractureListener
@@ -239,7 +243,8 @@ struct World::State {
                                                           uint32_t centerVertex);
   void coolDownAt(const std::vector<uint32_t>& vertices);  // the clusters centred there wait cooldown_steps
   void markReleased(const std::vector<uint32_t>& touched);  // SimState::releaseSeeds, for the next step
-  void updatePriorityList(const std::vector<uint32_t>& touched, const CutPlane& plane, float reach);
+  void updatePriorityList(const std::vector<uint32_t>& touched, const CutPlane& plane, uint32_t planeIndex,
+                          float reach);
   void logEvent(const StepContext& ctx, const TopologyChange& change, uint32_t centerVertex, float lambdaMax,
                 const CutPlane& plane, const std::vector<uint32_t>& touched,
                 std::pair<uint32_t, std::vector<uint32_t>> pieces);

@@ -107,15 +107,16 @@ void expectSlabAndTwoHalves(const World& world) {
 
 // The thesis's path (one cluster per step, no running crack) separates
 // too: its front breaks once stretched across the crack past the running
-// threshold, so the tear and the sideways split finish, in 34 cuts, with
+// threshold, so the tear and the sideways split finish, in 38 cuts, with
 // the same three pieces as the running crack. (Before: 145+ cuts, one
 // piece, vertices at 1800 m/s; 34 cuts before seating, 45 before the
 // Gauss-Seidel stretch was measured on the sweeps' result, 35 before a
-// crack that opens nothing stopped counting as a cut.)
+// crack that opens nothing stopped counting as a cut, 34 before every
+// crack kept its front.)
 TEST(FractureWorld, ThesisPathSeparatesTheSamePieces) {
   if (!test::hasCube494()) GTEST_SKIP() << "data/cube494.node missing";
   World world = sceneWorld("cube_pull", 300, {"fracture.run=false"});
-  EXPECT_EQ(world.fractureEvents(), 34u);
+  EXPECT_EQ(world.fractureEvents(), 38u);
   expectSlabAndTwoHalves(world);
   EXPECT_LT(fastestSpeed(world), 10.0f);  // measured 3.9 m/s
 }

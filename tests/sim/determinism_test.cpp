@@ -148,10 +148,12 @@ TEST(WorldDeterminism, FracturingSceneSameBitsOnOneAndTwoThreadsEveryStep) {
 // and 2 pieces by frame 180 (the lower piece splits later; 3 cuts and 3
 // pieces by frame 300). The seat-0 and recoil-1 variants below are pinned
 // too, so that the paths they take stay deterministic; they no longer
-// reproduce an earlier engine.
-constexpr uint64_t kCubePull180FramesHash = 0x99a78ef8b7273b8bull;
-constexpr uint64_t kCubePull180FramesUnseatedHash = 0x94e581f9cb05083aull;
-constexpr uint64_t kCubePull180FramesFullRecoilHash = 0x2eab81efb9cbdf94ull;  // with seat 0
+// reproduce an earlier engine. Then, with every result the same (the three
+// runs' frames byte for byte), by hashing the crack each front vertex
+// continues (with fracture.run=false every crack keeps its front).
+constexpr uint64_t kCubePull180FramesHash = 0x8a1c06cd838a31ebull;
+constexpr uint64_t kCubePull180FramesUnseatedHash = 0x5b153a632bc3a82bull;
+constexpr uint64_t kCubePull180FramesFullRecoilHash = 0x29c67cd594c7031dull;  // with seat 0
 
 TEST(WorldDeterminism, CubePullStateHashIsPinned) {
   if (!test::hasCube494()) GTEST_SKIP() << test::cube494Path() << " not present";

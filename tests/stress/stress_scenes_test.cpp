@@ -231,6 +231,29 @@ TEST(StressJacobi, FineTetGenBarBreaksOnceAsGaussSeidelDoes) {
   EXPECT_GT(plain.events, accelerated.events);  // the held end cracks too
 }
 
+// The thesis's path (fracture.run=false: one cluster per cut) keeps the
+// front of every crack, not only the last one's. With one front, a second
+// crack that started while the first was still growing took the front
+// away from the first, which then stayed inside a piece as a slit: crack
+// area 2.02 (oblique_bar, held-out set 1) and 1.56 (hollow_tube, held-out
+// set 6) times the cross-section, in 9 and 14 cuts. The full scenes.
+TEST(StressThesis, EveryCrackKeepsItsFrontAndOneCrackSeparates) {
+  for (const char* scene : {"heldout/oblique_bar", "heldout6/hollow_tube"}) {
+    SCOPED_TRACE(scene);
+    const Outcome o = runStressScene(scene, {"fracture.run=false"});
+    RecordProperty(std::string(scene) + "_events", int(o.events));
+    RecordProperty(std::string(scene) + "_crack_over_ideal", std::to_string(o.crackArea / 0.16));
+    EXPECT_EQ(o.bigPieces, 2);
+    EXPECT_EQ(o.crumbs, 0);
+    EXPECT_LE(o.crackArea / 0.16, 1.3);  // both are 0.16 m2 in section
+    EXPECT_LE(o.events, 10u);
+    EXPECT_EQ(o.emptyEvents, 0);
+    EXPECT_EQ(o.health.unstableFrame, 0) << o.health.unstable;
+    EXPECT_EQ(o.health.escapedVertices, 0u);
+    EXPECT_EQ(o.insideOut, 0);
+  }
+}
+
 // With a Young's modulus (material.youngs_modulus, 4 MPa), the force-loaded
 // cantilever's load enters the solve and strains the material: it breaks
 // at its root in one flat cut and the force no longer drags its vertices
