@@ -304,12 +304,12 @@ std::pair<uint32_t, std::vector<uint32_t>> World::State::updatePieces(const Step
 void World::State::updatePriorityList(const std::vector<uint32_t>& touched, const CutPlane& plane,
                                       uint32_t planeIndex, float reach) {
   // Thesis §4.3 step 6: vertices next to the region, near the plane, whose
-  // clusters the crack would run into next. With fracture.run=false every
-  // crack keeps its front (the thesis keeps the last one's): the front is
-  // how such a crack grows, and a crack whose front was dropped when
-  // another started stayed in the piece as a slit. A running crack has
-  // gone through every front cluster past the running threshold already
-  // and keeps only the last crack's front (docs/fracture-quality.md).
+  // clusters the crack would run into next. With fracture.run=false the
+  // fronts of earlier cuts stay (the thesis keeps the last cut's): with
+  // that one only, the rest of the crack's edge was forgotten, and where
+  // that spot stalled the crack stayed in the piece as a slit. A running
+  // crack has gone through every front cluster past the running threshold
+  // already and keeps the last cut's front (docs/fracture-quality.md).
   std::vector<uint32_t>& vertices = fracture.priorityVertices;
   std::vector<uint32_t>& planes = fracture.priorityPlanes;
   std::vector<std::pair<uint32_t, uint32_t>> entries;

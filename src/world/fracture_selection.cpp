@@ -6,7 +6,7 @@
 //
 // Thesis mode: one cut per step, the candidate with the largest stretch,
 // except that a cluster ahead of a crack (the priority list of §4.3 step
-// 6: the last crack's, or with fracture.run=false every crack's) goes
+// 6: the last cut's, or with fracture.run=false every cut's) goes
 // first while it is stretched across that crack past the front's threshold
 // and at least priority_ratio times as much as the largest candidate
 // (selectThesis). A pick that cuts nothing is not the
@@ -108,7 +108,7 @@ void World::State::selectThesis(const StepContext& ctx) {
   // grows into one flat surface instead of a staircase of facets (the
   // thesis reuses the broken cluster's direction for its neighbours).
   // The front is the priority list (thesis §4.3 step 6, which keeps the
-  // last crack's; with fracture.run=false every crack keeps its own here:
+  // last cut's; with fracture.run=false every cut's here:
   // updatePriorityList). A front cluster breaks once it is stretched
   // across its crack's plane past the
   // threshold, and with fracture.run=false (no running crack to carry the

@@ -139,9 +139,9 @@ struct SimState {
 
 struct FractureState {
   std::vector<FractureCandidate> candidates;  // this step's, largest stretch first
-  // Thesis §4.3 step 6: centres of clusters ahead of a crack (the last
-  // crack, or with fracture.run=false every crack), and the crack each
-  // continues (its index in crackPlanes); sorted by (vertex, plane).
+  // Thesis §4.3 step 6: centres of clusters ahead of a crack (of the last
+  // cut, or with fracture.run=false of every cut), and the crack each
+  // continues (its plane's index in crackPlanes); sorted by (vertex, plane).
   std::vector<uint32_t> priorityVertices;
   std::vector<uint32_t> priorityPlanes;
   std::vector<CutPlane> crackPlanes;          // planes cut so far, one per event

@@ -232,11 +232,12 @@ TEST(StressJacobi, FineTetGenBarBreaksOnceAsGaussSeidelDoes) {
 }
 
 // The thesis's path (fracture.run=false: one cluster per cut) keeps the
-// front of every crack, not only the last one's. With one front, a second
-// crack that started while the first was still growing took the front
-// away from the first, which then stayed inside a piece as a slit: crack
-// area 2.02 (oblique_bar, held-out set 1) and 1.56 (hollow_tube, held-out
-// set 6) times the cross-section, in 9 and 14 cuts. The full scenes.
+// front of every cut, not only the last one's. With the last cut's front
+// only, the rest of the crack's edge was forgotten: where that spot
+// stalled, a second crack started and separated the piece, and the first
+// stayed inside a piece as a slit: crack area 2.02 (oblique_bar, held-out
+// set 1) and 1.56 (hollow_tube, held-out set 6) times the cross-section,
+// in 9 and 14 cuts. The full scenes.
 TEST(StressThesis, EveryCrackKeepsItsFrontAndOneCrackSeparates) {
   for (const char* scene : {"heldout/oblique_bar", "heldout6/hollow_tube"}) {
     SCOPED_TRACE(scene);
