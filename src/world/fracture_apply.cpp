@@ -304,16 +304,16 @@ std::pair<uint32_t, std::vector<uint32_t>> World::State::updatePieces(const Step
 void World::State::updatePriorityList(const std::vector<uint32_t>& touched, const CutPlane& plane,
                                       uint32_t planeIndex, float reach) {
   // Thesis §4.3 step 6: vertices next to the region, near the plane, whose
-  // clusters the crack would run into next. With fracture.run=false the
-  // fronts of earlier cuts stay (the thesis keeps the last cut's): with
-  // that one only, the rest of the crack's edge was forgotten, and where
-  // that spot stalled the crack stayed in the piece as a slit. A running
-  // crack has gone through every front cluster past the running threshold
-  // already and keeps the last cut's front (docs/fracture-quality.md).
+  // clusters the crack would run into next. In thesis mode with
+  // fracture.run=false the fronts of earlier cuts stay (the thesis keeps
+  // the last cut's): with that one only, the rest of the crack's edge was
+  // forgotten, and where that spot stalled the crack stayed in the piece
+  // as a slit. A running crack keeps the last cut's front: kept, they made
+  // the default setting worse (docs/fracture-quality.md).
   std::vector<uint32_t>& vertices = fracture.priorityVertices;
   std::vector<uint32_t>& planes = fracture.priorityPlanes;
   std::vector<std::pair<uint32_t, uint32_t>> entries;
-  if (!settings.fracture.run)  // the other fronts, less the vertices this cut went through
+  if (!settings.fracture.run && settings.fracture.mode == FractureMode::Thesis)  // the others, less this cut's
     for (std::size_t i = 0; i < vertices.size(); ++i)
       if (!std::binary_search(touched.begin(), touched.end(), vertices[i])) entries.emplace_back(vertices[i], planes[i]);
   for (uint32_t v : touched)

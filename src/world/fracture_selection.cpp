@@ -62,6 +62,28 @@ const double kSameCrackCos = std::cos(25.0 * kPi / 180.0);
 // not across it.
 const double kRunCos = std::cos(45.0 * kPi / 180.0);
 
+// Continuing a crack logs its plane again, so two front entries can name
+// one plane under two event indices.
+bool samePlane(const CutPlane& a, const CutPlane& b) {
+  return a.point.x == b.point.x && a.point.y == b.point.y && a.point.z == b.point.z && a.normal.x == b.normal.x &&
+         a.normal.y == b.normal.y && a.normal.z == b.normal.z;
+}
+
+// Vertex v leaves the front of `plane` (every entry that names it).
+void leaveFront(FractureState& fracture, uint32_t v, const CutPlane& plane) {
+  std::vector<uint32_t>& vertices = fracture.priorityVertices;
+  std::vector<uint32_t>& planes = fracture.priorityPlanes;
+  std::size_t at = std::lower_bound(vertices.begin(), vertices.end(), v) - vertices.begin();
+  while (at < vertices.size() && vertices[at] == v) {
+    if (!samePlane(fracture.crackPlanes[planes[at]], plane)) {
+      ++at;
+      continue;
+    }
+    vertices.erase(vertices.begin() + std::ptrdiff_t(at));
+    planes.erase(planes.begin() + std::ptrdiff_t(at));
+  }
+}
+
 // The stretch of cluster c across a plane of unit rest normal n: n^T S n.
 float normalStretch(const ClusterSet& clusters, uint32_t c, const Vec3d& n) {
   const std::array<float, 6>& s = clusters.stretch[c];
@@ -120,8 +142,8 @@ void World::State::selectThesis(const StepContext& ctx) {
   // priority_ratio times the largest candidate's; past that the largest
   // goes first (the thesis's §7.1.2 clusters that stretch on while the
   // front is served). A front pick that cuts nothing has stopped there, so
-  // its vertex leaves the priority list; any other pick that cuts nothing
-  // cools down.
+  // its vertex leaves the front of that plane; any other pick that cuts
+  // nothing cools down.
   const FractureSettings& fs = settings.fracture;
   const std::vector<FractureCandidate>& candidates = fracture.candidates;
   std::vector<uint32_t>& priority = fracture.priorityVertices;
@@ -149,6 +171,14 @@ void World::State::selectThesis(const StepContext& ctx) {
       if (a.stretch != b.stretch) return a.stretch > b.stretch;
       return a.cluster != b.cluster ? a.cluster < b.cluster : a.crack < b.crack;
     });
+    // One try per cluster and plane (the same plane gives the same stretch,
+    // so its entries are next to each other).
+    const std::vector<CutPlane>& planes = fracture.crackPlanes;
+    order.erase(std::unique(order.begin(), order.end(),
+                            [&](const Pick& a, const Pick& b) {
+                              return a.cluster == b.cluster && samePlane(planes[a.crack], planes[b.crack]);
+                            }),
+                order.end());
   }
   for (const FractureCandidate& c : candidates) order.push_back({c.cluster, c.lambdaMax, kInvalidIndex, c.restNormal});
   const std::size_t tries = std::min(order.size(), std::size_t(kThesisAttempts));
@@ -166,15 +196,7 @@ void World::State::selectThesis(const StepContext& ctx) {
     // Cut nothing, or made a crack that cannot open: a front pick leaves its
     // front; any other cools down (a stopped one's region already has). A
     // stopped pick ends the step's tries, as a cut does.
-    if (continuesCrack && (outcome == CutOutcome::Nothing || stopped)) {
-      std::vector<uint32_t>& planes = fracture.priorityPlanes;
-      std::size_t at = std::lower_bound(priority.begin(), priority.end(), center) - priority.begin();
-      while (at < priority.size() && priority[at] == center && planes[at] != pick.crack) ++at;
-      if (at < priority.size() && priority[at] == center) {
-        priority.erase(priority.begin() + std::ptrdiff_t(at));
-        planes.erase(planes.begin() + std::ptrdiff_t(at));
-      }
-    }
+    if (continuesCrack && (outcome == CutOutcome::Nothing || stopped)) leaveFront(fracture, center, plane);
     if (outcome != CutOutcome::Nothing && !stopped) return;  // cut, or cluster ids changed
     if (!continuesCrack && !stopped) sim.clusters.cooldown[pick.cluster] = fs.cooldownSteps;
     if (stopped) return;
