@@ -208,7 +208,7 @@ World::State::CutReport World::State::applyFracture(const StepContext& ctx, uint
     return {CutOutcome::Refined, change.compaction.has_value()};
   }
   markReleased(touched);
-  updatePriorityList(touched, plane, uint32_t(fracture.crackPlanes.size()), reach);  // logEvent adds the plane
+  updatePriorityList(touched, plane, reach);
   logEvent(ctx, change, centerVertex, lambdaMax, plane, touched, std::move(pieces));
   compactIfDue(change);
   return {CutOutcome::Cut, change.compaction.has_value()};
@@ -301,8 +301,7 @@ std::pair<uint32_t, std::vector<uint32_t>> World::State::updatePieces(const Step
   return {id, pieces.renameParts(piece, before, ctx.step, ctx.tNext)};
 }
 
-void World::State::updatePriorityList(const std::vector<uint32_t>& touched, const CutPlane& plane,
-                                      uint32_t planeIndex, float reach) {
+void World::State::updatePriorityList(const std::vector<uint32_t>& touched, const CutPlane& plane, float reach) {
   // Thesis §4.3 step 6: vertices next to the region, near the plane, whose
   // clusters the crack would run into next. In thesis mode with
   // fracture.run=false the fronts of earlier cuts stay (the thesis keeps
@@ -312,6 +311,7 @@ void World::State::updatePriorityList(const std::vector<uint32_t>& touched, cons
   // the default setting worse (docs/fracture-quality.md).
   std::vector<uint32_t>& vertices = fracture.priorityVertices;
   std::vector<uint32_t>& planes = fracture.priorityPlanes;
+  const uint32_t planeIndex = uint32_t(fracture.crackPlanes.size());  // logEvent adds the plane next
   std::vector<std::pair<uint32_t, uint32_t>> entries;
   if (!settings.fracture.run && settings.fracture.mode == FractureMode::Thesis)  // the others, less this cut's
     for (std::size_t i = 0; i < vertices.size(); ++i)

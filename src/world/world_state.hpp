@@ -243,8 +243,7 @@ struct World::State {
                                                           uint32_t centerVertex);
   void coolDownAt(const std::vector<uint32_t>& vertices);  // the clusters centred there wait cooldown_steps
   void markReleased(const std::vector<uint32_t>& touched);  // SimState::releaseSeeds, for the next step
-  void updatePriorityList(const std::vector<uint32_t>& touched, const CutPlane& plane, uint32_t planeIndex,
-                          float reach);
+  void updatePriorityList(const std::vector<uint32_t>& touched, const CutPlane& plane, float reach);
   void logEvent(const StepContext& ctx, const TopologyChange& change, uint32_t centerVertex, float lambdaMax,
                 const CutPlane& plane, const std::vector<uint32_t>& touched,
                 std::pair<uint32_t, std::vector<uint32_t>> pieces);
