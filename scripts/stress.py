@@ -19,7 +19,15 @@ Measured per run (from summary.json and the last frame's OBJs):
   stretch (worst tet principal stretch), taffy (surface edges over 3x, per
   mille), speed (top vertex speed over the health limit), escapes (escaped
   plus non-finite vertices, and pieces whose surface encloses no volume),
-  tets (growth through the run), ms/frame. Exit status 1 when a run fails."""
+  tets (growth through the run), ms/frame. Exit status 1 when a run fails.
+
+Then the issue's two limits that compare runs (cross_checks):
+  break spread: per setting, the break positions (break x/L) of the scenes
+    of one "family" in the suite file (the bars in tension, on two kinds of
+    mesh at three resolutions) may differ by at most 10% of the length;
+  sweeps agree: Gauss-Seidel ("default") and Jacobi ("jacobi") end in the
+    same piece count, scene by scene, where both ran.
+A limit broken there makes the exit status 1 too."""
 import argparse
 import json
 import os
@@ -35,6 +43,7 @@ TAFFY_PER_MILLE = 1.0       # at most 0.1% of surface edges longer than 3x
 CRUMB_SHARE = 0.01          # a piece under 1% of the volume is a crumb
 MAX_CRUMBS = 1
 MAX_TET_GROWTH = 1.5
+BREAK_SPREAD = 0.10         # break positions of one family within 10% of the length
 
 
 def read_obj(path):
@@ -146,6 +155,65 @@ def judge(entry, r):
     return fails
 
 
+def cross_checks(entries, report):
+    """The limits that compare runs: per setting, the spread of the break
+    positions (x/L) within each family of scenes, which fails where a
+    member did not break in two big pieces (or did not run), and, per
+    scene, whether Gauss-Seidel and Jacobi end in the same piece count.
+    Returns (rows, failed)."""
+    by = {(r['scene'], r['setting']): r for r in report if 'error' not in r}
+    family = {}
+    for e in entries:
+        if 'family' in e:
+            family.setdefault(e['family'], []).append(e)
+    rows, failed = [], 0
+    settings = sorted({r['setting'] for r in report})
+    for name, members in family.items():
+        for setting in settings:
+            xs, ran = {}, 0
+            for e in members:
+                scene = e['scene'].removesuffix('.json')
+                ran += any(r['scene'] == scene and r['setting'] == setting for r in report)
+                r = by.get((scene, setting))
+                broke = r is not None and r.get('big_pieces', r['pieces']) >= 2  # a slit alone is no break
+                if broke and r['crack_x'] is not None and 'length' in e:
+                    xs[scene] = r['crack_x'] / e['length']
+            if ran < 2:
+                continue
+            spread = max(xs.values()) - min(xs.values()) if xs else 0.0
+            ok = spread <= BREAK_SPREAD and len(xs) == len(members)
+            failed += not ok
+            rows.append({"check": "break spread", "family": name, "setting": setting, "spread": spread,
+                         "positions": xs, "runs": len(members), "pass": ok})
+    for e in entries:
+        scene = e['scene'].removesuffix('.json')
+        gs, jac = by.get((scene, 'default')), by.get((scene, 'jacobi'))
+        if gs is None or jac is None:
+            continue
+        ok = gs['pieces'] == jac['pieces']
+        failed += not ok
+        rows.append({"check": "sweeps agree", "scene": scene, "gauss_seidel": gs['pieces'], "jacobi": jac['pieces'],
+                     "pass": ok})
+    return rows, failed
+
+
+def print_cross_checks(rows):
+    if not rows:
+        return
+    print('\n| check | what | setting | measured | limit | result |')
+    print('|' + '---|' * 6)
+    for c in rows:
+        verdict = 'pass' if c['pass'] else '**FAIL**'
+        if c['check'] == 'break spread':
+            where = ', '.join(f'{x:.2f}' for x in c['positions'].values())
+            missing = '' if len(c['positions']) == c['runs'] else f' ({c["runs"] - len(c["positions"])} without a break)'
+            print(f'| break spread | {c["family"]} (x/L: {where}){missing} | {c["setting"]} | {c["spread"]:.2f} '
+                  f'| {BREAK_SPREAD:.2f} | {verdict} |')
+        else:
+            print(f'| sweeps agree | {c["scene"]} | default vs jacobi | {c["gauss_seidel"]} vs {c["jacobi"]} pieces '
+                  f'| equal | {verdict} |')
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split('\n')[0])
     ap.add_argument('--csmfrac', default=str(ROOT / 'build' / 'csmfrac'))
@@ -203,10 +271,16 @@ def main():
                   f'| {r["escapes"] + r["inside_out"]} | {r["tet_growth"]:.2f} | {r["ms_per_frame"]:.1f} '
                   f'| {"pass" if not fails else "**FAIL** (" + ", ".join(fails) + ")"} |', flush=True)
     print(f'\n{total - failed} passed, {failed} failed')
+    rows, cross_failed = cross_checks(entries, report)
+    print_cross_checks(rows)
+    if rows:
+        print(f'\n{len(rows) - cross_failed} cross-run checks passed, {cross_failed} failed')
     if args.json:
         Path(args.json).parent.mkdir(parents=True, exist_ok=True)
         Path(args.json).write_text(json.dumps(report, indent=2) + '\n')
-    return 1 if failed else 0
+        cross = Path(args.json).with_suffix('.cross.json')
+        cross.write_text(json.dumps(rows, indent=2) + '\n')
+    return 1 if failed or cross_failed else 0
 
 
 if __name__ == '__main__':
