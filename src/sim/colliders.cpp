@@ -17,6 +17,9 @@ constexpr double kSkinUlps = 4.0;
 // A vertex pushed out of one collider may end inside another (a wedge
 // between two boxes): the colliders are tried again, this many times.
 constexpr int kContactPasses = 4;
+// A path that comes nearer a sphere's centre than this share of its radius
+// went through it (a vertex sliding over it dips less: spherePenetration).
+constexpr double kThroughSphere = 0.75;
 
 bool planePenetration(const ColliderShape& c, const Vec3d& offset, const Vec3d& x, double& depth, Vec3d& normal) {
   const double side = dot(x - c.point - offset, c.normal);
@@ -26,20 +29,73 @@ bool planePenetration(const ColliderShape& c, const Vec3d& offset, const Vec3d& 
   return true;
 }
 
-bool spherePenetration(const ColliderShape& c, const Vec3d& offset, const Vec3d& x, double& depth, Vec3d& normal) {
+// Inside the sphere; or, when the vertex came from outside (`from`, where it
+// was relative to the sphere then), a path that went through it within the
+// step (a sphere smaller than the step): in by the point where the path
+// met it, the end pulled back onto the tangent plane there. Through means
+// deeper than a quarter of the radius (kThroughSphere): a vertex sliding
+// over the ball cuts a chord a hair under its surface every step (a step
+// of s along it dips s^2 / 8r), and is not caught.
+bool spherePenetration(const ColliderShape& c, const Vec3d& offset, const Vec3d& x, const Vec3d* from, double& depth,
+                       Vec3d& normal) {
   const Vec3d r = x - c.center - offset;
   const double distance = norm(r);
-  if (!(distance < c.radius)) return false;
-  depth = c.radius - distance;
-  // At the very centre any direction is nearest; up is as good as another.
-  normal = distance > 0.0 ? r / distance : Vec3d{0.0, 1.0, 0.0};
+  if (distance < c.radius) {
+    depth = c.radius - distance;
+    // At the very centre any direction is nearest; up is as good as another.
+    normal = distance > 0.0 ? r / distance : Vec3d{0.0, 1.0, 0.0};
+    return true;
+  }
+  if (!from) return false;
+  // |f + s d| = radius for s in (0, 1), f outside: the first meeting.
+  const Vec3d f = *from - c.center, d = r - f;
+  const double a = dot(d, d), b = dot(f, d), k = dot(f, f) - c.radius * c.radius;
+  if (!(k > 0.0) || !(b < 0.0) || !(a > 0.0)) return false;  // started inside, or not coming closer
+  const double disc = b * b - a * k;
+  if (!(disc > 0.0)) return false;
+  const double s = (-b - std::sqrt(disc)) / a;
+  if (!(s > 0.0 && s < 1.0)) return false;
+  const double nearest = std::clamp(-b / a, 0.0, 1.0);  // the path's point nearest the centre
+  if (!(norm(f + d * nearest) < kThroughSphere * c.radius)) return false;
+  const Vec3d meet = f + d * s;
+  normal = meet / c.radius;
+  depth = dot(meet - r, normal);
+  return depth > 0.0;
+}
+
+// Whether a straight path from `a` to `b` (box coordinates, both outside the
+// box of half sizes `half`) goes through the box: in by one face and out by
+// the opposite one (a box thinner than the step). Its entry face: `axis`
+// and `side`. A path that only cuts a corner or an edge (in by one face,
+// out by a neighbouring one) is not caught: a vertex sliding over a ridge
+// does that every step by a hair.
+bool pathGoesThroughBox(const Vec3d& a, const Vec3d& b, const Vec3d& half, int& axis, double& side) {
+  double enter = 0.0, leave = 1.0;
+  int out = -1;
+  axis = -1;
+  for (int i = 0; i < 3; ++i) {
+    const double d = b[i] - a[i];
+    if (std::abs(d) < 1e-300) {
+      if (!(std::abs(a[i]) < half[i])) return false;  // beside the slab, never in it
+      continue;
+    }
+    double s0 = (-half[i] - a[i]) / d, s1 = (half[i] - a[i]) / d;
+    if (s0 > s1) std::swap(s0, s1);
+    if (s0 > enter) enter = s0, axis = i;
+    if (s1 < leave) leave = s1, out = i;
+    if (!(enter < leave)) return false;
+  }
+  if (axis < 0 || out != axis) return false;
+  side = b[axis] > a[axis] ? -1.0 : 1.0;
   return true;
 }
 
 // Out through the face nearest x, or, when the vertex came from outside
 // (`from`, where it was, relative to the box then), through the face it
 // came in by: a vertex driven deep in (by a handle, by the solve's goals)
-// goes back the way it came instead of out of the far side.
+// goes back the way it came instead of out of the far side. A vertex
+// outside at the end whose path went through the box within the step (a
+// box thinner than the step) goes back onto the face it entered by.
 bool boxPenetration(const ColliderShape& c, const Vec3d& offset, const Vec3d& x, const Vec3d* from, double& depth,
                     Vec3d& normal) {
   auto local = [&](const Vec3d& at) {  // at relative to the box's offset
@@ -57,7 +113,15 @@ bool boxPenetration(const ColliderShape& c, const Vec3d& offset, const Vec3d& x,
   };
   int nearest = 0;
   const double gap = largestGap(here, nearest);
-  if (!(gap < 0.0)) return false;
+  if (!(gap < 0.0)) {
+    if (!from) return false;
+    int entry = 0;
+    double side = 1.0;
+    if (!pathGoesThroughBox(local(*from), here, c.half, entry, side)) return false;
+    depth = c.half[entry] - side * here[entry];
+    normal = c.turn.col(entry) * side;
+    return depth > 0.0;
+  }
   double side = here[nearest] < 0.0 ? -1.0 : 1.0;
   depth = -gap;
   if (from) {
@@ -144,7 +208,7 @@ bool colliderPenetration(const ColliderShape& c, const Vec3d& offset, const Vec3
   switch (c.shape) {
     case ColliderSpec::Shape::Plane: return planePenetration(c, offset, x, depth, normal);
     case ColliderSpec::Shape::Box: return boxPenetration(c, offset, x, from, depth, normal);
-    case ColliderSpec::Shape::Sphere: return spherePenetration(c, offset, x, depth, normal);
+    case ColliderSpec::Shape::Sphere: return spherePenetration(c, offset, x, from, depth, normal);
   }
   return false;
 }

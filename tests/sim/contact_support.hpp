@@ -91,4 +91,38 @@ inline double deepestInOthers(const World& w, const Vec3d& p, uint32_t own) {
   return deepest;
 }
 
+// How far inside the shape x is (> 0 inside), written out from the
+// definitions in docs/scenes.md, independently of src/sim/colliders.cpp.
+inline double depthInside(const ColliderSpec& c, const Vec3d& offset, const Vec3d& x) {
+  switch (c.shape) {
+    case ColliderSpec::Shape::Plane: return -dot(x - c.point - offset, c.normal / norm(c.normal));
+    case ColliderSpec::Shape::Sphere: return c.radius - norm(x - c.center - offset);
+    case ColliderSpec::Shape::Box: {
+      // Turn x back about the box's centre by -degrees (Rodrigues).
+      const Vec3d k = c.rotate.axis / norm(c.rotate.axis);
+      const double a = -c.rotate.degrees * kRadiansPerDegree;
+      const Vec3d center = (c.boxMin + c.boxMax) * 0.5 + offset;
+      const Vec3d r = x - center;
+      const Vec3d local = r * std::cos(a) + cross(k, r) * std::sin(a) + k * (dot(k, r) * (1.0 - std::cos(a)));
+      const Vec3d half = (c.boxMax - c.boxMin) * 0.5;
+      double inside = 1e300;
+      for (int i = 0; i < 3; ++i) inside = std::min(inside, half[i] - std::abs(local[i]));
+      return inside;
+    }
+  }
+  return 0.0;
+}
+
+inline Vec3d offsetAt(const ColliderSpec& c, double t) {
+  if (c.keyframes.empty()) return {};
+  if (t <= c.keyframes.front().timeSeconds) return c.keyframes.front().offset;
+  for (std::size_t i = 1; i < c.keyframes.size(); ++i)
+    if (t < c.keyframes[i].timeSeconds) {
+      const Keyframe& a = c.keyframes[i - 1];
+      const Keyframe& b = c.keyframes[i];
+      return a.offset + (b.offset - a.offset) * ((t - a.timeSeconds) / (b.timeSeconds - a.timeSeconds));
+    }
+  return c.keyframes.back().offset;
+}
+
 }  // namespace csmfrac::test
