@@ -26,6 +26,8 @@ def profile(scene, frames, axis=0, bins=20, overrides=()):
         world.step_frame()
     clusters = world.clusters()
     lam = np.asarray(clusters['lambda_max'], dtype=float)
+    if lam.size == 0:
+        raise ValueError(f'{scene}: no valid cluster to profile')
     rest = np.asarray(world.rest_positions, dtype=float)
     at = rest[np.asarray(clusters['center']), axis]
     lo, hi = float(rest[:, axis].min()), float(rest[:, axis].max())
@@ -55,7 +57,7 @@ def main():
         sys.exit('strain-profile.py: --frames must be >= 0 and --bins >= 1')
     try:
         p = profile(args.scene, args.frames, 'xyz'.index(args.axis), args.bins, args.set)
-    except csmfrac.Error as e:
+    except (csmfrac.Error, ValueError) as e:
         sys.exit(f'strain-profile.py: {e}')
     print(' '.join('-' if v is None else f'{v:.3f}' for v in p['per_bin_max']))
     print(f"median {p['median']:.3f}  p99 {p['p99']:.3f}  max {p['max']:.3f} at {p['axis']}/L {p['max_at']:.2f}"

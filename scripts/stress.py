@@ -158,8 +158,9 @@ def judge(entry, r):
 def cross_checks(entries, report):
     """The limits that compare runs: per setting, the spread of the break
     positions (x/L) within each family of scenes, which fails where a
-    member did not break in two big pieces (or did not run), and, per
-    scene, whether Gauss-Seidel and Jacobi end in the same piece count.
+    member did not end in exactly two big pieces (or did not run), and,
+    per scene, whether Gauss-Seidel and Jacobi end in the same piece count
+    (every piece counted, crumbs too: the issue's "same piece count").
     Returns (rows, failed)."""
     by = {(r['scene'], r['setting']): r for r in report if 'error' not in r}
     family = {}
@@ -175,7 +176,9 @@ def cross_checks(entries, report):
                 scene = e['scene'].removesuffix('.json')
                 ran += any(r['scene'] == scene and r['setting'] == setting for r in report)
                 r = by.get((scene, setting))
-                broke = r is not None and r.get('big_pieces', r['pieces']) >= 2  # a slit alone is no break
+                # Two big pieces: one break (a slit alone is none, and two
+                # breaks' mean x is no break's position).
+                broke = r is not None and r.get('big_pieces', r['pieces']) == 2
                 if broke and r['crack_x'] is not None and 'length' in e:
                     xs[scene] = r['crack_x'] / e['length']
             if ran < 2:
@@ -206,7 +209,8 @@ def print_cross_checks(rows):
         verdict = 'pass' if c['pass'] else '**FAIL**'
         if c['check'] == 'break spread':
             where = ', '.join(f'{x:.2f}' for x in c['positions'].values())
-            missing = '' if len(c['positions']) == c['runs'] else f' ({c["runs"] - len(c["positions"])} without a break)'
+            missing = ('' if len(c['positions']) == c['runs'] else
+                       f' ({c["runs"] - len(c["positions"])} without one break position)')
             print(f'| break spread | {c["family"]} (x/L: {where}){missing} | {c["setting"]} | {c["spread"]:.2f} '
                   f'| {BREAK_SPREAD:.2f} | {verdict} |')
         else:

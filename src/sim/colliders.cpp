@@ -17,9 +17,10 @@ constexpr double kSkinUlps = 4.0;
 // A vertex pushed out of one collider may end inside another (a wedge
 // between two boxes): the colliders are tried again, this many times.
 constexpr int kContactPasses = 4;
-// A path that comes nearer a sphere's centre than this share of its radius
-// went through it (a vertex sliding over it dips less: spherePenetration).
-constexpr double kThroughSphere = 0.75;
+// A path that went deeper into a collider than this share of its thinnest
+// half size (a sphere's radius) went through it; a vertex sliding over one
+// dips less (spherePenetration, pathGoesThroughBox).
+constexpr double kThroughShare = 0.25;
 
 bool planePenetration(const ColliderShape& c, const Vec3d& offset, const Vec3d& x, double& depth, Vec3d& normal) {
   const double side = dot(x - c.point - offset, c.normal);
@@ -33,7 +34,7 @@ bool planePenetration(const ColliderShape& c, const Vec3d& offset, const Vec3d& 
 // was relative to the sphere then), a path that went through it within the
 // step (a sphere smaller than the step): in by the point where the path
 // met it, the end pulled back onto the tangent plane there. Through means
-// deeper than a quarter of the radius (kThroughSphere): a vertex sliding
+// deeper than a quarter of the radius (kThroughShare): a vertex sliding
 // over the ball cuts a chord a hair under its surface every step (a step
 // of s along it dips s^2 / 8r), and is not caught.
 bool spherePenetration(const ColliderShape& c, const Vec3d& offset, const Vec3d& x, const Vec3d* from, double& depth,
@@ -56,22 +57,27 @@ bool spherePenetration(const ColliderShape& c, const Vec3d& offset, const Vec3d&
   const double s = (-b - std::sqrt(disc)) / a;
   if (!(s > 0.0 && s < 1.0)) return false;
   const double nearest = std::clamp(-b / a, 0.0, 1.0);  // the path's point nearest the centre
-  if (!(norm(f + d * nearest) < kThroughSphere * c.radius)) return false;
+  if (!(norm(f + d * nearest) < (1.0 - kThroughShare) * c.radius)) return false;
   const Vec3d meet = f + d * s;
   normal = meet / c.radius;
   depth = dot(meet - r, normal);
   return depth > 0.0;
 }
 
+// How deep inside a box of half sizes `half` the point `p` is (> 0 inside).
+double boxDepth(const Vec3d& p, const Vec3d& half) {
+  return std::min({half.x - std::abs(p.x), half.y - std::abs(p.y), half.z - std::abs(p.z)});
+}
+
 // Whether a straight path from `a` to `b` (box coordinates, both outside the
-// box of half sizes `half`) goes through the box: in by one face and out by
-// the opposite one (a box thinner than the step). Its entry face: `axis`
-// and `side`. A path that only cuts a corner or an edge (in by one face,
-// out by a neighbouring one) is not caught: a vertex sliding over a ridge
-// does that every step by a hair.
+// box of half sizes `half`) went through the box: inside it somewhere
+// deeper than kThroughShare of its thinnest half size (a box thinner than
+// the step, crossed, or a post passed through). Its entry face: `axis` and
+// `side`. A path that only cuts a corner, an edge or a rim (a vertex
+// sliding over a ridge or skimming a fence's top by a hair every step) is
+// not caught: pulled back, it would be held there.
 bool pathGoesThroughBox(const Vec3d& a, const Vec3d& b, const Vec3d& half, int& axis, double& side) {
   double enter = 0.0, leave = 1.0;
-  int out = -1;
   axis = -1;
   for (int i = 0; i < 3; ++i) {
     const double d = b[i] - a[i];
@@ -82,10 +88,22 @@ bool pathGoesThroughBox(const Vec3d& a, const Vec3d& b, const Vec3d& half, int& 
     double s0 = (-half[i] - a[i]) / d, s1 = (half[i] - a[i]) / d;
     if (s0 > s1) std::swap(s0, s1);
     if (s0 > enter) enter = s0, axis = i;
-    if (s1 < leave) leave = s1, out = i;
+    leave = std::min(leave, s1);
     if (!(enter < leave)) return false;
   }
-  if (axis < 0 || out != axis) return false;
+  if (axis < 0) return false;  // a was inside
+  // The depth along the path is concave (a minimum of linear pieces), so a
+  // ternary search finds its deepest point.
+  double lo = enter, hi = leave;
+  for (int it = 0; it < 48; ++it) {
+    const double m1 = lo + (hi - lo) / 3.0, m2 = hi - (hi - lo) / 3.0;
+    if (boxDepth(a + (b - a) * m1, half) < boxDepth(a + (b - a) * m2, half))
+      lo = m1;
+    else
+      hi = m2;
+  }
+  const double thinnest = std::min({half.x, half.y, half.z});
+  if (!(boxDepth(a + (b - a) * (0.5 * (lo + hi)), half) > kThroughShare * thinnest)) return false;
   side = b[axis] > a[axis] ? -1.0 : 1.0;
   return true;
 }
@@ -95,9 +113,10 @@ bool pathGoesThroughBox(const Vec3d& a, const Vec3d& b, const Vec3d& half, int& 
 // came in by: a vertex driven deep in (by a handle, by the solve's goals)
 // goes back the way it came instead of out of the far side. A vertex
 // outside at the end whose path went through the box within the step (a
-// box thinner than the step) goes back onto the face it entered by.
-bool boxPenetration(const ColliderShape& c, const Vec3d& offset, const Vec3d& x, const Vec3d* from, double& depth,
-                    Vec3d& normal) {
+// box thinner than the step) goes back onto the plane of the face it
+// entered by.
+bool boxPenetration(const ColliderShape& c, const Vec3d& offset, const Vec3d& x, const Vec3d* from, const Vec3d* path,
+                    double& depth, Vec3d& normal) {
   auto local = [&](const Vec3d& at) {  // at relative to the box's offset
     const Vec3d r = at - c.center;
     return Vec3d{dot(r, c.turn.c0), dot(r, c.turn.c1), dot(r, c.turn.c2)};
@@ -114,10 +133,10 @@ bool boxPenetration(const ColliderShape& c, const Vec3d& offset, const Vec3d& x,
   int nearest = 0;
   const double gap = largestGap(here, nearest);
   if (!(gap < 0.0)) {
-    if (!from) return false;
+    if (!path) return false;
     int entry = 0;
     double side = 1.0;
-    if (!pathGoesThroughBox(local(*from), here, c.half, entry, side)) return false;
+    if (!pathGoesThroughBox(local(*path), here, c.half, entry, side)) return false;
     depth = c.half[entry] - side * here[entry];
     normal = c.turn.col(entry) * side;
     return depth > 0.0;
@@ -145,10 +164,11 @@ double skin(const Vec3d& x) {
 // Moves x out of every collider it is in (a few passes: out of one may be
 // into another); calls hit(collider, depth, normal) for each. True if moved.
 // `from`: where the vertex was at the start of the step, and the colliders
-// then (`then`), for a box's entry face.
+// then (`then`), for a box's entry face and, with `paths`, for a path that
+// went through a collider.
 template <typename Hit>
 bool moveOut(std::span<const ColliderShape> colliders, std::span<const Vec3d> offsets, std::span<const Vec3d> then,
-             const Vec3f& from, Vec3f& x, Hit&& hit) {
+             const Vec3f& from, bool paths, Vec3f& x, Hit&& hit) {
   bool touched = false;
   for (int pass = 0; pass < kContactPasses; ++pass) {
     bool moved = false;
@@ -157,7 +177,7 @@ bool moveOut(std::span<const ColliderShape> colliders, std::span<const Vec3d> of
       const Vec3d before = from.cast<double>() - then[i];
       double depth = 0.0;
       Vec3d n{};
-      if (!colliderPenetration(colliders[i], offsets[i], at, depth, n, &before)) continue;
+      if (!colliderPenetration(colliders[i], offsets[i], at, depth, n, &before, paths)) continue;
       // Out along the normal, and Coulomb friction on how far the vertex
       // slid along the surface since the step began (relative to the
       // collider): a slide under friction times the depth pushed out is
@@ -204,11 +224,12 @@ ColliderShape prepareCollider(const ColliderSpec& spec) {
 }
 
 bool colliderPenetration(const ColliderShape& c, const Vec3d& offset, const Vec3d& x, double& depth, Vec3d& normal,
-                         const Vec3d* from) {
+                         const Vec3d* from, bool paths) {
+  const Vec3d* path = paths ? from : nullptr;
   switch (c.shape) {
     case ColliderSpec::Shape::Plane: return planePenetration(c, offset, x, depth, normal);
-    case ColliderSpec::Shape::Box: return boxPenetration(c, offset, x, from, depth, normal);
-    case ColliderSpec::Shape::Sphere: return spherePenetration(c, offset, x, from, depth, normal);
+    case ColliderSpec::Shape::Box: return boxPenetration(c, offset, x, from, path, depth, normal);
+    case ColliderSpec::Shape::Sphere: return spherePenetration(c, offset, x, path, depth, normal);
   }
   return false;
 }
@@ -252,13 +273,14 @@ void collideVertices(std::span<const ColliderShape> colliders, std::span<const V
       contact.normal = n.cast<float>();
       contact.approach = std::max(contact.approach, float(crossing));
     };
-    if (moveOut(colliders, offsets, then, start[v], mesh.pos[v], hit)) stats.contacts.push_back(contact);
+    if (moveOut(colliders, offsets, then, start[v], true, mesh.pos[v], hit)) stats.contacts.push_back(contact);
   }
 }
 
 void pushOut(std::span<const ColliderShape> colliders, std::span<const Vec3d> offsets, std::span<const Vec3d> then,
-             std::span<const uint32_t> vertices, std::span<const Vec3f> start, std::vector<Vec3f>& p) {
-  for (uint32_t v : vertices) moveOut(colliders, offsets, then, start[v], p[v], [](std::size_t, double, const Vec3d&) {});
+             std::span<const uint32_t> vertices, std::span<const Vec3f> start, std::vector<Vec3f>& p, bool paths) {
+  for (uint32_t v : vertices)
+    moveOut(colliders, offsets, then, start[v], paths, p[v], [](std::size_t, double, const Vec3d&) {});
 }
 
 }  // namespace csmfrac

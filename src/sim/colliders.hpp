@@ -46,9 +46,13 @@ ColliderShape prepareCollider(const ColliderSpec& spec);
 // depth > 0), and the unit normal of the surface point it leaves by,
 // pointing out: the nearest, or for a box, when `from` (where the vertex
 // was, relative to the collider's offset then) is outside it, the face it
-// came in through. False when x is not inside.
+// came in through. With `paths` and `from`, also an x outside whose
+// straight path from `from` went through a box or a sphere (deeper than a
+// quarter of its thinnest half size): then the depth behind the plane of
+// the face it entered by (a sphere's tangent plane where the path met it).
+// False otherwise.
 bool colliderPenetration(const ColliderShape& c, const Vec3d& offset, const Vec3d& x, double& depth, Vec3d& normal,
-                         const Vec3d* from = nullptr);
+                         const Vec3d* from = nullptr, bool paths = false);
 
 // Whether x is within `margin` of collider c moved by `offset`, or inside
 // it (a bounding test: a box's is its box grown by the margin).
@@ -76,7 +80,8 @@ struct ContactStats {
 // The contact stage's first part. `offsets` are the colliders' at the end
 // of the step, `then` at its start, `velocities` over it; `start` where
 // each vertex was at its start. Every valid vertex not pinned that is
-// inside a collider moves out (a float rounding past the surface); its
+// inside a collider, or whose path from `start` went through one (see
+// colliderPenetration), moves out (a float rounding past the surface); its
 // velocity is left as it is (the stage makes the velocities from where the
 // vertices end).
 void collideVertices(std::span<const ColliderShape> colliders, std::span<const Vec3d> offsets,
@@ -85,8 +90,10 @@ void collideVertices(std::span<const ColliderShape> colliders, std::span<const V
                      ContactStats& stats);
 
 // Positions only: every listed vertex inside a collider moves out (the
-// iterations of the contact solve).
+// iterations of the contact solve), and with `paths` one whose path from
+// `start` went through one; only where `start` is where the vertex really
+// began the step (not a guess from a velocity the contact impulses changed).
 void pushOut(std::span<const ColliderShape> colliders, std::span<const Vec3d> offsets, std::span<const Vec3d> then,
-             std::span<const uint32_t> vertices, std::span<const Vec3f> start, std::vector<Vec3f>& p);
+             std::span<const uint32_t> vertices, std::span<const Vec3f> start, std::vector<Vec3f>& p, bool paths);
 
 }  // namespace csmfrac

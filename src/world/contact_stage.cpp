@@ -84,7 +84,7 @@ void World::State::stageContact(const StepContext& ctx) {
     findPiecePairs(mesh, sim.pieces.vertexPiece, sim.pieces.count, currentSurface(), cs.cell, cs.tolerance, cs.pieces);
     cs.work = mesh.pos;
     projectPiecePairs(cs.pieces.pairs, cs.tolerance, float(settings.contact.friction), mesh.mass, cs.mask, cs.start, cs.work);
-    pushOut(sim.colliders, sim.colliderEnd, sim.colliderStart, cs.near, cs.start, cs.work);
+    pushOut(sim.colliders, sim.colliderEnd, sim.colliderStart, cs.near, cs.start, cs.work, true);
     for (uint32_t v : cs.members) {
       mesh.vel[v] += (cs.work[v] - mesh.pos[v]) * invDt;
       mesh.pos[v] = cs.work[v];
@@ -187,7 +187,7 @@ void World::State::solveContactPositions() {
       for (std::size_t i = 0; i < cs.members.size(); ++i) cs.previous[i] = cs.work[cs.members[i]];
     sweepGaussSeidelClusters(sim.clusters, cs.work, cs.mask, params, cs.clusters);
     projectPiecePairs(cs.pieces.pairs, cs.tolerance, friction, sim.mesh.mass, cs.mask, cs.start, cs.work);
-    pushOut(sim.colliders, sim.colliderEnd, sim.colliderStart, cs.near, cs.start, cs.work);
+    pushOut(sim.colliders, sim.colliderEnd, sim.colliderStart, cs.near, cs.start, cs.work, true);
     ++cs.iterations;
     if (!settles) continue;
     float moved = 0.0f;

@@ -111,7 +111,10 @@ void World::State::stageFracture(const StepContext& ctx) {
 // bent around a collider's corner runs inside it (measured: a vertex 4.6
 // cm inside a post a slab folded over). Every free vertex goes back out as
 // the contact stage put them (from where it would have been at the step's
-// start), so no vertex ends a step inside a collider.
+// start), so no vertex ends a step inside a collider. Not by its path: a
+// start guessed from a velocity the contact impulses turned round (a
+// bounce) lies inside or past what it bounced off, and a path from there
+// would carry the vertex through a thin collider.
 void World::State::pushOutAfterCuts(const StepContext& ctx) {
   TetMesh& mesh = sim.mesh;
   if (sim.colliders.empty()) return;
@@ -122,7 +125,7 @@ void World::State::pushOutAfterCuts(const StepContext& ctx) {
     cs.start[v] = mesh.pos[v] - mesh.vel[v] * ctx.dt;
     if (mesh.vertexValid[v] && !sim.vertices.pinned[v]) cs.near.push_back(uint32_t(v));
   }
-  pushOut(sim.colliders, sim.colliderEnd, sim.colliderStart, cs.near, cs.start, mesh.pos);
+  pushOut(sim.colliders, sim.colliderEnd, sim.colliderStart, cs.near, cs.start, mesh.pos, false);
 }
 
 void World::State::selectThesis(const StepContext& ctx) {

@@ -42,6 +42,13 @@ def test_a_bar_without_a_crack_fails_its_family():
     assert rows[0]["setting"] == "no_run" and len(rows[0]["positions"]) == 2
 
 
+def test_a_bar_broken_twice_has_no_break_position():
+    # Three big pieces: the mean x of two cracks is not where either is.
+    report = [run("bar_0", "default", 0.10), run("bar_1", "default", 0.12), run("bar_2", "default", 1.0, pieces=3)]
+    rows, failed = stress.cross_checks(BARS, report)
+    assert failed == 1 and "bar_2" not in rows[0]["positions"]
+
+
 def test_gauss_seidel_and_jacobi_must_end_in_the_same_piece_count():
     entries = [{"scene": "cube.json", "kind": "pull"}, {"scene": "sphere.json", "kind": "pull"}]
     report = [run("cube", "default", None, 2), run("cube", "jacobi", None, 2),

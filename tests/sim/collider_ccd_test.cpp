@@ -7,9 +7,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "csmfrac/world.hpp"
+#include "sim/colliders.hpp"
 #include "sim/contact_support.hpp"
 #include "test_meshes.hpp"
 
@@ -20,6 +22,79 @@ using test::depthInside;
 using test::offsetAt;
 
 constexpr double kDensity = 1000.0;
+
+// Where pushOut leaves a vertex that went from `a` to `b` in a step past
+// one collider at rest.
+Vec3f pushed(const ColliderSpec& spec, const Vec3f& a, const Vec3f& b, bool paths = true) {
+  const std::vector<ColliderShape> shapes{prepareCollider(spec)};
+  const std::vector<Vec3d> still{Vec3d{}};
+  const std::vector<Vec3f> start{a};
+  const std::vector<uint32_t> vertex{0};
+  std::vector<Vec3f> p{b};
+  pushOut(shapes, still, still, vertex, start, p, paths);
+  return p[0];
+}
+
+ColliderSpec box(const Vec3d& lo, const Vec3d& hi, double degreesAboutZ = 0.0) {
+  ColliderSpec c;
+  c.name = "box";
+  c.shape = ColliderSpec::Shape::Box;
+  c.boxMin = lo;
+  c.boxMax = hi;
+  c.rotate = {{0.0, 0.0, 1.0}, degreesAboutZ};
+  return c;
+}
+
+ColliderSpec ballOf(double radius) {
+  ColliderSpec c;
+  c.name = "ball";
+  c.shape = ColliderSpec::Shape::Sphere;
+  c.radius = radius;
+  return c;
+}
+
+bool same(const Vec3f& a, const Vec3f& b) { return a.x == b.x && a.y == b.y && a.z == b.z; }
+
+// What a sliding or skimming vertex does every step is left alone: it
+// dips a hair into a ridge, a fence's top, a ball or a plate it rests on.
+TEST(ColliderPaths, GrazingPathsAreLeftAlone) {
+  // Over the ridge of a box turned 45 degrees (the knife of
+  // scenes/knife_edge.json): in 1.3 mm of 0.25 m.
+  const double ridge = 0.25 * std::sqrt(2.0);
+  const Vec3f left{-0.002f, float(ridge - 0.0019), 0.0f}, right{0.002f, float(ridge - 0.0019), 0.0f};
+  EXPECT_TRUE(same(pushed(box({-0.25, -0.25, -1}, {0.25, 0.25, 1}, 45.0), left, right), right));
+  // Over the top of a fence 2 cm thick, 0.1 mm down (in by one face, out
+  // by the opposite one, but by a hair).
+  const ColliderSpec fence = box({-0.01, -1, -1}, {0.01, 0.5, 1});
+  EXPECT_TRUE(same(pushed(fence, {-0.03f, 0.50001f, 0.0f}, {0.03f, 0.4999f, 0.0f}), {0.03f, 0.4999f, 0.0f}));
+  // Along a thin plate it rests on.
+  const ColliderSpec plate = box({-1, -0.01, -1}, {1, 0.01, 1});
+  EXPECT_TRUE(same(pushed(plate, {0.0f, 0.0100001f, 0.0f}, {0.05f, 0.0100001f, 0.0f}), {0.05f, 0.0100001f, 0.0f}));
+  // Past a ball of radius 0.1, 2 cm under its surface (a fifth of it).
+  EXPECT_TRUE(same(pushed(ballOf(0.1), {-0.2f, 0.08f, 0.0f}, {0.2f, 0.08f, 0.0f}), {0.2f, 0.08f, 0.0f}));
+}
+
+// A path deeper than a quarter of the thinnest half size is caught, by
+// opposite faces or not: through a post 2 cm square in by its -x face and
+// out by its +z one, and past a ball 3 cm under its surface.
+TEST(ColliderPaths, DeepPathsAreCaughtWhicheverFaceTheyLeaveBy) {
+  const ColliderSpec post = box({-0.01, -1, -0.01}, {0.01, 1, 0.01});
+  const Vec3f out = pushed(post, {-0.015f, 0.0f, -0.004f}, {0.004f, 0.0f, 0.015f});
+  EXPECT_LE(out.x, -0.01f);  // back on the plane of the face it came in by
+  const Vec3f back = pushed(ballOf(0.1), {-0.2f, 0.07f, 0.0f}, {0.2f, 0.07f, 0.0f});
+  EXPECT_LT(back.x, 0.0f);  // on the near side
+  EXPECT_GE(norm(back.cast<double>()), 0.1 - 1e-6);
+}
+
+// Without `paths` (after a cut, where the start is guessed from a velocity
+// a bounce turned round) a start past a thin wall does not carry the
+// vertex through it: with the path test it would be put on the far face.
+TEST(ColliderPaths, AGuessedStartIsNotAPath) {
+  const ColliderSpec wall = box({0.5, -1, -1}, {0.52, 1, 1});
+  const Vec3f start{0.6f, 0.0f, 0.0f}, end{0.45f, 0.0f, 0.0f};
+  EXPECT_TRUE(same(pushed(wall, start, end, false), end));
+  EXPECT_GE(pushed(wall, start, end, true).x, 0.52f);
+}
 
 // How deep any vertex's straight path of the last step went inside any
 // collider (sampled at 64 points, the collider moving along with it), and
@@ -62,7 +137,7 @@ ColliderSpec thinWall(double x0, double thickness) {
 // thick, with no gravity: each step its front face would jump 25 wall
 // thicknesses. Without the path test it flew through the wall in one step
 // and on beyond it (every vertex past x = 0.52 within 4 steps).
-TEST(ColliderPaths, ACubeFasterThanAThinWallIsThickStopsAtIt) {
+TEST(ColliderPaths, ACubeThrownFasterThanAWallIsThickStopsAtIt) {
   WorldSettings s;
   s.solver.gravity = {0.0, 0.0, 0.0};
   s.fracture.enabled = false;
@@ -79,11 +154,10 @@ TEST(ColliderPaths, ACubeFasterThanAThinWallIsThickStopsAtIt) {
 }
 
 // The same for a sphere smaller than a step: a cube thrown at 30 m/s at a
-// ball of radius 6 cm set in the path of one column of its vertices. The
-// paths that meet the ball end on its near side; a path that only grazes
-// it (under a quarter of its radius deep, as a vertex sliding over a ball
-// does by a hair every step) is let be. Without the path test the
-// column's vertex went straight through its centre (6 cm deep).
+// ball of radius 6 cm set in the path of one column of its vertices. No
+// path goes deeper than a quarter of the radius (a graze that shallow is
+// let be, above). Without the path test the column's vertex went straight
+// through its centre (6 cm deep).
 TEST(ColliderPaths, NoVertexPathPassesThroughASmallSphere) {
   WorldSettings s;
   s.solver.gravity = {0.0, 0.0, 0.0};

@@ -1,6 +1,7 @@
 // What the contact tests share: a floor, the heights of a world's valid
-// vertices, and a check of how deep a vertex is inside another piece that
-// is independent of the solver's.
+// vertices, a check of how deep a vertex is inside another piece, and how
+// deep a point is inside a collider (with the collider's offset at a
+// time), both independent of the solver's.
 #pragma once
 
 #include <algorithm>

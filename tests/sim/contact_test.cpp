@@ -22,8 +22,8 @@ namespace {
 
 using test::depthInside;
 using test::floorPlane;
-using test::offsetAt;
 using test::lowestY;
+using test::offsetAt;
 
 constexpr double kDensity = 1000.0;
 constexpr double kSide = 0.5;
