@@ -51,11 +51,11 @@ bool spherePenetration(const ColliderShape& c, const Vec3d& offset, const Vec3d&
   // |f + s d| = radius for s in (0, 1), f outside: the first meeting.
   const Vec3d f = *from - c.center, d = r - f;
   const double a = dot(d, d), b = dot(f, d), k = dot(f, f) - c.radius * c.radius;
-  if (!(k > 0.0) || !(b < 0.0) || !(a > 0.0)) return false;  // started inside, or not coming closer
+  if (!(k >= 0.0) || !(b < 0.0) || !(a > 0.0)) return false;  // started inside, or not coming closer
   const double disc = b * b - a * k;
   if (!(disc > 0.0)) return false;
   const double s = (-b - std::sqrt(disc)) / a;
-  if (!(s > 0.0 && s < 1.0)) return false;
+  if (!(s >= 0.0 && s < 1.0)) return false;
   const double nearest = std::clamp(-b / a, 0.0, 1.0);  // the path's point nearest the centre
   if (!(norm(f + d * nearest) < (1.0 - kThroughShare) * c.radius)) return false;
   const Vec3d meet = f + d * s;
@@ -77,7 +77,8 @@ double boxDepth(const Vec3d& p, const Vec3d& half) {
 // sliding over a ridge or skimming a fence's top by a hair every step) is
 // not caught: pulled back, it would be held there.
 bool pathGoesThroughBox(const Vec3d& a, const Vec3d& b, const Vec3d& half, int& axis, double& side) {
-  double enter = 0.0, leave = 1.0;
+  if (boxDepth(a, half) > 0.0) return false;  // it began inside: not a path through
+  double enter = -1e300, leave = 1e300;
   axis = -1;
   for (int i = 0; i < 3; ++i) {
     const double d = b[i] - a[i];
@@ -87,11 +88,12 @@ bool pathGoesThroughBox(const Vec3d& a, const Vec3d& b, const Vec3d& half, int& 
     }
     double s0 = (-half[i] - a[i]) / d, s1 = (half[i] - a[i]) / d;
     if (s0 > s1) std::swap(s0, s1);
-    if (s0 > enter) enter = s0, axis = i;
+    if (s0 > enter) enter = s0, axis = i;  // (a start on a face enters at 0)
     leave = std::min(leave, s1);
-    if (!(enter < leave)) return false;
   }
-  if (axis < 0) return false;  // a was inside
+  enter = std::max(enter, 0.0);
+  leave = std::min(leave, 1.0);
+  if (axis < 0 || !(enter < leave)) return false;
   // The depth along the path is concave (a minimum of linear pieces), so a
   // ternary search finds its deepest point.
   double lo = enter, hi = leave;
@@ -115,8 +117,8 @@ bool pathGoesThroughBox(const Vec3d& a, const Vec3d& b, const Vec3d& half, int& 
 // outside at the end whose path went through the box within the step (a
 // box thinner than the step) goes back onto the plane of the face it
 // entered by.
-bool boxPenetration(const ColliderShape& c, const Vec3d& offset, const Vec3d& x, const Vec3d* from, const Vec3d* path,
-                    double& depth, Vec3d& normal) {
+bool boxPenetration(const ColliderShape& c, const Vec3d& offset, const Vec3d& x, const Vec3d* from, double& depth,
+                    Vec3d& normal) {
   auto local = [&](const Vec3d& at) {  // at relative to the box's offset
     const Vec3d r = at - c.center;
     return Vec3d{dot(r, c.turn.c0), dot(r, c.turn.c1), dot(r, c.turn.c2)};
@@ -133,10 +135,10 @@ bool boxPenetration(const ColliderShape& c, const Vec3d& offset, const Vec3d& x,
   int nearest = 0;
   const double gap = largestGap(here, nearest);
   if (!(gap < 0.0)) {
-    if (!path) return false;
+    if (!from) return false;
     int entry = 0;
     double side = 1.0;
-    if (!pathGoesThroughBox(local(*path), here, c.half, entry, side)) return false;
+    if (!pathGoesThroughBox(local(*from), here, c.half, entry, side)) return false;
     depth = c.half[entry] - side * here[entry];
     normal = c.turn.col(entry) * side;
     return depth > 0.0;
@@ -164,8 +166,9 @@ double skin(const Vec3d& x) {
 // Moves x out of every collider it is in (a few passes: out of one may be
 // into another); calls hit(collider, depth, normal) for each. True if moved.
 // `from`: where the vertex was at the start of the step, and the colliders
-// then (`then`), for a box's entry face and, with `paths`, for a path that
-// went through a collider.
+// then (`then`), for a box's entry face and for a path that went through a
+// collider; without `paths` (`from` only guessed) neither, and a vertex
+// inside leaves by the nearest face.
 template <typename Hit>
 bool moveOut(std::span<const ColliderShape> colliders, std::span<const Vec3d> offsets, std::span<const Vec3d> then,
              const Vec3f& from, bool paths, Vec3f& x, Hit&& hit) {
@@ -177,7 +180,7 @@ bool moveOut(std::span<const ColliderShape> colliders, std::span<const Vec3d> of
       const Vec3d before = from.cast<double>() - then[i];
       double depth = 0.0;
       Vec3d n{};
-      if (!colliderPenetration(colliders[i], offsets[i], at, depth, n, &before, paths)) continue;
+      if (!colliderPenetration(colliders[i], offsets[i], at, depth, n, paths ? &before : nullptr)) continue;
       // Out along the normal, and Coulomb friction on how far the vertex
       // slid along the surface since the step began (relative to the
       // collider): a slide under friction times the depth pushed out is
@@ -224,12 +227,11 @@ ColliderShape prepareCollider(const ColliderSpec& spec) {
 }
 
 bool colliderPenetration(const ColliderShape& c, const Vec3d& offset, const Vec3d& x, double& depth, Vec3d& normal,
-                         const Vec3d* from, bool paths) {
-  const Vec3d* path = paths ? from : nullptr;
+                         const Vec3d* from) {
   switch (c.shape) {
     case ColliderSpec::Shape::Plane: return planePenetration(c, offset, x, depth, normal);
-    case ColliderSpec::Shape::Box: return boxPenetration(c, offset, x, from, path, depth, normal);
-    case ColliderSpec::Shape::Sphere: return spherePenetration(c, offset, x, path, depth, normal);
+    case ColliderSpec::Shape::Box: return boxPenetration(c, offset, x, from, depth, normal);
+    case ColliderSpec::Shape::Sphere: return spherePenetration(c, offset, x, from, depth, normal);
   }
   return false;
 }

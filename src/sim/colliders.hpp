@@ -1,6 +1,7 @@
 // Colliders (scene "colliders", docs/contact.md): rigid obstacles placed
 // in the world, and the contact stage that puts the vertices that ended a
-// step inside one back on its surface.
+// step inside one, or whose path of the step went through one, back on its
+// surface.
 //
 // Why after the integration, per vertex: a step moves every free vertex
 // by x += dt v after the sweeps, so a test made anywhere before that
@@ -46,13 +47,13 @@ ColliderShape prepareCollider(const ColliderSpec& spec);
 // depth > 0), and the unit normal of the surface point it leaves by,
 // pointing out: the nearest, or for a box, when `from` (where the vertex
 // was, relative to the collider's offset then) is outside it, the face it
-// came in through. With `paths` and `from`, also an x outside whose
-// straight path from `from` went through a box or a sphere (deeper than a
-// quarter of its thinnest half size): then the depth behind the plane of
-// the face it entered by (a sphere's tangent plane where the path met it).
-// False otherwise.
+// came in through; and with `from`, also an x outside whose straight path
+// from `from` went through a box or a sphere (deeper than a quarter of its
+// thinnest half size): then the depth behind the plane of the face it
+// entered by (a sphere's tangent plane where the path met it). False
+// otherwise.
 bool colliderPenetration(const ColliderShape& c, const Vec3d& offset, const Vec3d& x, double& depth, Vec3d& normal,
-                         const Vec3d* from = nullptr, bool paths = false);
+                         const Vec3d* from = nullptr);
 
 // Whether x is within `margin` of collider c moved by `offset`, or inside
 // it (a bounding test: a box's is its box grown by the margin).
@@ -90,9 +91,12 @@ void collideVertices(std::span<const ColliderShape> colliders, std::span<const V
                      ContactStats& stats);
 
 // Positions only: every listed vertex inside a collider moves out (the
-// iterations of the contact solve), and with `paths` one whose path from
-// `start` went through one; only where `start` is where the vertex really
-// began the step (not a guess from a velocity the contact impulses changed).
+// iterations of the contact solve). With `paths`, `start` is where each
+// vertex began the step: a box is left by the face it came in by, and a
+// vertex whose path went through a collider moves out too. Without (a
+// start guessed from a velocity the contact impulses may have turned
+// round), a vertex inside leaves by the nearest face and paths are not
+// tested.
 void pushOut(std::span<const ColliderShape> colliders, std::span<const Vec3d> offsets, std::span<const Vec3d> then,
              std::span<const uint32_t> vertices, std::span<const Vec3f> start, std::vector<Vec3f>& p, bool paths);
 

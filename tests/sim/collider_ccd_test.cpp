@@ -45,11 +45,12 @@ ColliderSpec box(const Vec3d& lo, const Vec3d& hi, double degreesAboutZ = 0.0) {
   return c;
 }
 
-ColliderSpec ballOf(double radius) {
+ColliderSpec ballOf(double radius, double friction = 0.0) {
   ColliderSpec c;
   c.name = "ball";
   c.shape = ColliderSpec::Shape::Sphere;
   c.radius = radius;
+  c.friction = friction;
   return c;
 }
 
@@ -67,33 +68,41 @@ TEST(ColliderPaths, GrazingPathsAreLeftAlone) {
   // by the opposite one, but by a hair).
   const ColliderSpec fence = box({-0.01, -1, -1}, {0.01, 0.5, 1});
   EXPECT_TRUE(same(pushed(fence, {-0.03f, 0.50001f, 0.0f}, {0.03f, 0.4999f, 0.0f}), {0.03f, 0.4999f, 0.0f}));
-  // Along a thin plate it rests on.
+  // Off the edge of a thin plate it slides along, dipping 0.1 mm into its
+  // top on the way (in by the top face, out by the side).
   const ColliderSpec plate = box({-1, -0.01, -1}, {1, 0.01, 1});
-  EXPECT_TRUE(same(pushed(plate, {0.0f, 0.0100001f, 0.0f}, {0.05f, 0.0100001f, 0.0f}), {0.05f, 0.0100001f, 0.0f}));
+  EXPECT_TRUE(same(pushed(plate, {0.99f, 0.0101f, 0.0f}, {1.01f, 0.0099f, 0.0f}), {1.01f, 0.0099f, 0.0f}));
   // Past a ball of radius 0.1, 2 cm under its surface (a fifth of it).
   EXPECT_TRUE(same(pushed(ballOf(0.1), {-0.2f, 0.08f, 0.0f}, {0.2f, 0.08f, 0.0f}), {0.2f, 0.08f, 0.0f}));
 }
 
 // A path deeper than a quarter of the thinnest half size is caught, by
 // opposite faces or not: through a post 2 cm square in by its -x face and
-// out by its +z one, and past a ball 3 cm under its surface.
+// out by its +z one, past a ball 3 cm under its surface, and through a
+// wall from a start exactly on its face (an object set on a box at t = 0).
 TEST(ColliderPaths, DeepPathsAreCaughtWhicheverFaceTheyLeaveBy) {
   const ColliderSpec post = box({-0.01, -1, -0.01}, {0.01, 1, 0.01});
   const Vec3f out = pushed(post, {-0.015f, 0.0f, -0.004f}, {0.004f, 0.0f, 0.015f});
   EXPECT_LE(out.x, -0.01f);  // back on the plane of the face it came in by
+  // Frictionless, onto the tangent plane where the path met the ball.
+  const Vec3d meet{-std::sqrt(0.01 - 0.07 * 0.07), 0.07, 0.0};
   const Vec3f back = pushed(ballOf(0.1), {-0.2f, 0.07f, 0.0f}, {0.2f, 0.07f, 0.0f});
-  EXPECT_LT(back.x, 0.0f);  // on the near side
-  EXPECT_GE(norm(back.cast<double>()), 0.1 - 1e-6);
+  EXPECT_GE(dot(back.cast<double>(), meet / 0.1), 0.1 - 1e-6);
+  const ColliderSpec wall = box({0.5, -1, -1}, {0.52, 1, 1});
+  EXPECT_LE(pushed(wall, {0.5f, 0.0f, 0.0f}, {0.7f, 0.0f, 0.0f}).x, 0.5f);
 }
 
 // Without `paths` (after a cut, where the start is guessed from a velocity
 // a bounce turned round) a start past a thin wall does not carry the
-// vertex through it: with the path test it would be put on the far face.
+// vertex through it: with a real start it would be put on the far face,
+// both when the vertex ends beside the wall and when it ends inside it.
 TEST(ColliderPaths, AGuessedStartIsNotAPath) {
   const ColliderSpec wall = box({0.5, -1, -1}, {0.52, 1, 1});
-  const Vec3f start{0.6f, 0.0f, 0.0f}, end{0.45f, 0.0f, 0.0f};
-  EXPECT_TRUE(same(pushed(wall, start, end, false), end));
-  EXPECT_GE(pushed(wall, start, end, true).x, 0.52f);
+  const Vec3f start{0.6f, 0.0f, 0.0f}, beside{0.45f, 0.0f, 0.0f}, inside{0.505f, 0.0f, 0.0f};
+  EXPECT_TRUE(same(pushed(wall, start, beside, false), beside));
+  EXPECT_GE(pushed(wall, start, beside, true).x, 0.52f);
+  EXPECT_LE(pushed(wall, start, inside, false).x, 0.5f);  // out by the nearest face
+  EXPECT_GE(pushed(wall, start, inside, true).x, 0.52f);
 }
 
 // How deep any vertex's straight path of the last step went inside any
