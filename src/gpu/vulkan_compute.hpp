@@ -33,6 +33,7 @@ struct PushConstants {
   uint32_t phase = 0, pieceCount = 0;
   float gravityX = 0.0f, gravityY = 0.0f, gravityZ = 0.0f;
   float dt = 0.0f, alphaOverDt = 0.0f, keep = 1.0f, share = 0.0f;
+  float above = 0.0f;  // fit.comp's analysis: count the valid clusters whose lambdaMax passes it
 };
 static_assert(sizeof(PushConstants) <= 128, "Vulkan guarantees 128 bytes of push constants");
 

@@ -120,7 +120,7 @@ void VulkanSweeper::reserveAll(const ClusterSet& cs, std::size_t nv, bool compli
   const uint64_t iv = then ? nv : 0, ic = then ? nc : 0, ip = then ? then->pieceCount : 0;  // integrating
   const std::array<uint64_t, kBindingCount> need = {
       3 * nv * sizeof(Vec3f), nv, (nc + 1) * 4, nm * 4, nm * 4, nm * sizeof(Vec3f), nc * 4, nc * 36,
-      nc * sizeof(RestQuat), nc, nc, nm * sizeof(Vec3f), 2 * nv * 4, m_items.size() * 4, nc * 13 * 4,
+      nc * sizeof(RestQuat), nc, nc, nm * sizeof(Vec3f), 2 * nv * 4, m_items.size() * 4, nc * 13 * 4 + 4,
       m_colors.clusters.size() * 4,
       // beta, shape rest, shape moment, metric, gain, step, slot cluster, three rings of L
       cc * 4, cm * sizeof(Vec3f), cm * sizeof(Vec3f), cc * 36, cm * 4, cm * 4, (then ? nm : cm) * 4,
@@ -232,37 +232,43 @@ void VulkanSweeper::readBack(ClusterSet& cs, std::vector<Vec3f>& p, const SweepP
       if (cs.valid[c]) cs.rotationWarm[c] = m_shadow[kWarm][c] = 1;
   m_analysisPending = false;
   if (analyze) {
-    const float* a = reinterpret_cast<const float*>(data);
-    for (std::size_t c = 0; c < nc; ++c)
-      if (cs.valid[c]) cs.lambdaMax[c] = a[c];
-    data += nc * 4;
     if (m_fullAnalysis) {
       unpackAnalysis(cs, reinterpret_cast<const float*>(data), nc);
-      data += nc * 12 * 4;
+      data += nc * 13 * 4;
     } else if (m_restInStep) {
       unpackAnalysis(cs, reinterpret_cast<const float*>(static_cast<const uint8_t*>(m_compute.readback(0)) + m_mainBytes), nc);
     } else {
+      // No valid cluster passed analysisAbove: fracture has nothing to read
+      // this step, and the analysis waits on the GPU (fetchAnalysis). The
+      // CPU's lambdaMax say "not past" meanwhile (detection's thresholds
+      // are at least analysisAbove).
+      const float quiet = std::min(1.0f, params.analysisAbove);
+      for (std::size_t c = 0; c < nc; ++c)
+        if (cs.valid[c]) cs.lambdaMax[c] = quiet;
       m_analysisPending = true;
       m_analysisBuild = cs.buildId;
       m_analysisClusters = nc;
     }
+    data += 4;  // the count past analysisAbove (anyPast)
   }
   if (params.beta && colored) std::memcpy(params.lambda, data, cs.memberCount() * sizeof(Vec3f));
 }
 
-// The analysis beyond lambdaMax of the first `count` clusters, twelve floats
-// a cluster (fit.comp).
-void VulkanSweeper::unpackAnalysis(ClusterSet& cs, const float* a, std::size_t count) {
+// The analysis of the first `count` clusters as fit.comp lays it out: every
+// lambdaMax, then twelve floats a cluster.
+void VulkanSweeper::unpackAnalysis(ClusterSet& cs, const float* analysis, std::size_t count) {
   ++m_traffic.analysisSteps;
+  const float* a = analysis + count;
   for (std::size_t c = 0; c < count; ++c, a += 12) {
     if (!cs.valid[c]) continue;
+    cs.lambdaMax[c] = analysis[c];
     cs.crackNormalRest[c] = {a[0], a[1], a[2]};
     cs.stretch[c] = {a[3], a[4], a[5], a[6], a[7], a[8]};
     cs.centroid[c] = {a[9], a[10], a[11]};
   }
 }
 
-// The rest of the last step's analysis, in one more submit. Not for a set
+// The last step's analysis, in one more submit. Not for a set
 // rebuilt since (a compaction renumbered it); a set a cut appended to gets
 // the rows of the clusters the step had, where they are still valid.
 void VulkanSweeper::fetchAnalysis(ClusterSet& cs) {
@@ -280,14 +286,14 @@ void VulkanSweeper::fetchAnalysis(ClusterSet& cs) {
   unpackAnalysis(cs, static_cast<const float*>(m_compute.readback(0)), nc);
 }
 
-// The analysis beyond lambdaMax of `nc` clusters into the readback buffer at
-// `at`, in a submit of its own.
+// The analysis of `nc` clusters into the readback buffer at `at`, in a
+// submit of its own.
 void VulkanSweeper::copyAnalysisRest(uint64_t nc, uint64_t at) {
-  const uint64_t bytes = nc * 12 * 4;
+  const uint64_t bytes = nc * 13 * 4;
   m_compute.readback(at + bytes);
   VkCommandBuffer cb = m_device.begin();
-  const VkBufferCopy rest{nc * 4, at, bytes};
-  vkCmdCopyBuffer(cb, m_compute.buffer(kAnalysis), m_compute.readbackBuffer(), 1, &rest);
+  const VkBufferCopy all{0, at, bytes};
+  vkCmdCopyBuffer(cb, m_compute.buffer(kAnalysis), m_compute.readbackBuffer(), 1, &all);
   barrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_HOST_BIT,
           VK_ACCESS_HOST_READ_BIT);
   m_device.submitAndWait();
@@ -296,16 +302,15 @@ void VulkanSweeper::copyAnalysisRest(uint64_t nc, uint64_t at) {
 void VulkanSweeper::countAnalysisSubmit(uint64_t nc) {
   ++m_traffic.submits;
   ++m_traffic.analysisSubmits;
-  m_traffic.downloadBytes += nc * 12 * 4;
+  m_traffic.downloadBytes += nc * 13 * 4;
 }
 
-// Whether a valid cluster's lambdaMax, as the step's readback holds it,
-// passes the threshold fracture reads the analysis above.
-bool VulkanSweeper::anyPast(const ClusterSet& cs, float above) {
-  const float* lambda = reinterpret_cast<const float*>(static_cast<const uint8_t*>(m_compute.readback(0)) + m_lambdaAt);
-  for (std::size_t c = 0; c < cs.size(); ++c)
-    if (cs.valid[c] && lambda[c] > above) return true;
-  return false;
+// Whether a valid cluster's lambdaMax passed analysisAbove in the step just
+// run: fit.comp's count, in the step's readback.
+bool VulkanSweeper::anyPast() {
+  uint32_t count = 0;
+  std::memcpy(&count, static_cast<const uint8_t*>(m_compute.readback(0)) + m_countAt, 4);
+  return count > 0;
 }
 
 // What the GPU holds is unknown after a failure (a buffer may have failed to
@@ -365,7 +370,7 @@ void VulkanSweeper::sweep(ClusterSet& cs, std::vector<Vec3f>& p, const std::vect
     // A cluster past analysisAbove is one fracture reads: the rest of the
     // analysis comes back in this step, if it did not with it, before the
     // step's results are taken (a failure leaves nothing half taken).
-    m_lastAbove = params.analyze && anyPast(cs, params.analysisAbove);
+    m_lastAbove = params.analyze && anyPast();
     m_restInStep = m_lastAbove && !m_fullAnalysis;
     if (m_restInStep) copyAnalysisRest(cs.size(), m_mainBytes);
   } catch (...) {

@@ -92,11 +92,11 @@ class VulkanSweeper final : public Sweeper {
   void dispatch(VkCommandBuffer cb, Pipeline pipeline, const PushConstants& push, uint32_t items);
   void readBack(ClusterSet& cs, std::vector<Vec3f>& p, const SweepParams& params, bool colored,
                 const Integration* then);
-  void unpackAnalysis(ClusterSet& cs, const float* rest, std::size_t count);
+  void unpackAnalysis(ClusterSet& cs, const float* analysis, std::size_t count);
   void forgetAll();
   void copyAnalysisRest(uint64_t clusters, uint64_t at);
   void countAnalysisSubmit(uint64_t clusters);
-  bool anyPast(const ClusterSet& cs, float above);
+  bool anyPast();
 
   VulkanDevice m_device;
   ComputeResources m_compute;
@@ -111,11 +111,11 @@ class VulkanSweeper final : public Sweeper {
   std::vector<uint32_t> m_pieceList;  // the pieces' vertex lists (shape_match.glsl, PieceList)
   uint64_t m_pieceVersion = 0;        // Integration::pieceVersion of m_pieceList (0: none)
   bool m_piecesChanged = false;       // m_pieceList was made again this step
-  bool m_analysisPending = false;     // the last step's analysis beyond lambdaMax is on the GPU only
+  bool m_analysisPending = false;     // the last step's analysis is on the GPU only
   bool m_fullAnalysis = false;        // this step's came back whole
   bool m_lastAbove = false;           // the last step had a cluster past SweepParams::analysisAbove
   bool m_restInStep = false;          // this step's rest of the analysis came in its own submit
-  uint64_t m_lambdaAt = 0, m_mainBytes = 0;  // the step's readback: where its lambdaMax are, its size
+  uint64_t m_countAt = 0, m_mainBytes = 0;  // the step's readback: where its count past analysisAbove is, its size
   uint64_t m_analysisBuild = 0;       // the cluster set (buildId) and its size at that step
   std::size_t m_analysisClusters = 0;
   std::size_t m_pieceVertices = 0;    // the vertex count and pieces it was made for

@@ -126,6 +126,8 @@ void VulkanSweeper::record(const ClusterSet& cs, std::size_t nv, const SweepPara
   const bool compliant = params.beta != nullptr;
   if (compliant && cs.memberCount() > 0)
     vkCmdFillBuffer(cb, m_compute.buffer(kLambda), 0, cs.memberCount() * sizeof(Vec3f), 0);
+  // The analysis counts the clusters past analysisAbove from 0 (fit.comp).
+  if (params.analyze) vkCmdFillBuffer(cb, m_compute.buffer(kAnalysis), cs.size() * 13 * 4, 4, 0);
   barrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, kCompute, kReadWrite);
   PushConstants push;
   push.clusterCount = uint32_t(cs.size());
@@ -134,6 +136,7 @@ void VulkanSweeper::record(const ClusterSet& cs, std::size_t nv, const SweepPara
   push.coldIterations = params.coldRotationIterations;
   push.slotCount = uint32_t(cs.memberCount());
   push.compliant = compliant ? 1 : 0;
+  push.above = params.analysisAbove;
   if (then) {
     push.pieceCount = then->pieceCount;
     push.gravityX = then->gravity.x;
@@ -164,37 +167,41 @@ void VulkanSweeper::record(const ClusterSet& cs, std::size_t nv, const SweepPara
   // sweeps' result.
   const uint64_t posBytes = nv * sizeof(Vec3f), velBytes = then ? posBytes : 0;
   const uint64_t rotBytes = cs.size() * sizeof(RestQuat);
-  // Every cluster's lambdaMax, and the rest of the analysis when asked or
-  // when the last step had a cluster past analysisAbove (stretch lasts:
-  // this one likely has too); else fetchAnalysis brings it when needed.
+  // The whole analysis when asked or when the last step had a cluster past
+  // analysisAbove (stretch lasts: this one likely has too); else only the
+  // count of clusters past it (4 bytes), and fetchAnalysis brings the rest
+  // when something reads it.
   m_fullAnalysis = params.fullAnalysis || m_lastAbove;
-  const uint64_t analysisBytes = params.analyze ? cs.size() * (m_fullAnalysis ? 13 : 1) * 4 : 0;
+  const uint64_t analysisBytes = params.analyze && m_fullAnalysis ? cs.size() * 13 * 4 : 0;
+  const uint64_t countBytes = params.analyze ? 4 : 0;
   // The coloured sweep's corrections L go on into the contact solve's
   // Gauss-Seidel (contact_stage.cpp), so they come back too.
   const uint64_t lambdaBytes = compliant && colored ? cs.memberCount() * sizeof(Vec3f) : 0;
   const uint64_t vectors = posBytes + velBytes;
-  // Room past the step's own data for the rest of the analysis, should the
-  // step need it (sweep() then copies it there before anything is taken).
-  m_lambdaAt = vectors + rotBytes;
-  m_mainBytes = vectors + rotBytes + analysisBytes + lambdaBytes;
-  const uint64_t rest = params.analyze && !m_fullAnalysis ? cs.size() * 12 * 4 : 0;
+  // Room past the step's own data for the whole analysis, should the step
+  // need it (sweep() then copies it there before anything is taken).
+  m_countAt = vectors + rotBytes + analysisBytes;
+  m_mainBytes = m_countAt + countBytes + lambdaBytes;
+  const uint64_t rest = params.analyze && !m_fullAnalysis ? cs.size() * 13 * 4 : 0;
   m_compute.readback(std::max<uint64_t>(16, m_mainBytes + rest));
   const VkBufferCopy pos{then ? 0 : resultSlot * posBytes, 0, posBytes};
   const VkBufferCopy vel{0, posBytes, velBytes};
   const VkBufferCopy rot{0, vectors, rotBytes};
   const VkBufferCopy ana{0, vectors + rotBytes, analysisBytes};
-  const VkBufferCopy lam{0, vectors + rotBytes + analysisBytes, lambdaBytes};
+  const VkBufferCopy count{cs.size() * 13 * 4, m_countAt, countBytes};
+  const VkBufferCopy lam{0, m_countAt + countBytes, lambdaBytes};
   if (posBytes) vkCmdCopyBuffer(cb, m_compute.buffer(kPositions), m_compute.readbackBuffer(), 1, &pos);
   if (velBytes) vkCmdCopyBuffer(cb, m_compute.buffer(kVelocity), m_compute.readbackBuffer(), 1, &vel);
   if (rotBytes) vkCmdCopyBuffer(cb, m_compute.buffer(kRotations), m_compute.readbackBuffer(), 1, &rot);
   if (analysisBytes) vkCmdCopyBuffer(cb, m_compute.buffer(kAnalysis), m_compute.readbackBuffer(), 1, &ana);
+  if (countBytes) vkCmdCopyBuffer(cb, m_compute.buffer(kAnalysis), m_compute.readbackBuffer(), 1, &count);
   if (lambdaBytes) vkCmdCopyBuffer(cb, m_compute.buffer(kLambda), m_compute.readbackBuffer(), 1, &lam);
   barrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_HOST_BIT,
           VK_ACCESS_HOST_READ_BIT);
   m_device.submitAndWait();
   ++m_traffic.submits;
   m_traffic.dispatches += m_recorded;
-  m_traffic.downloadBytes += vectors + rotBytes + analysisBytes + lambdaBytes;
+  m_traffic.downloadBytes += m_mainBytes;
 }
 
 }  // namespace csmfrac::gpu

@@ -164,7 +164,7 @@ TEST(GpuIntegration, APieceSummedInChunksMovesAsOneSummedWhole) {
 
 // In free fall the CPU changes nothing the GPU holds: after the first
 // step, a step uploads no byte. What comes back is the step's end, the
-// rotations and the analysis.
+// rotations and the analysis (with the count past analysisAbove).
 TEST(GpuIntegration, AFreeFallUploadsNothingAfterTheFirstStep) {
   SKIP_WITHOUT_VULKAN();
   World w = sceneOn(test::shippedScenePath("cube_drop"), "vulkan");
@@ -178,15 +178,15 @@ TEST(GpuIntegration, AFreeFallUploadsNothingAfterTheFirstStep) {
   EXPECT_EQ(later.integratedSteps, 6u);
   EXPECT_EQ(later.uploadBytes, first.uploadBytes);
   const uint64_t nv = w.mesh().vertexCount(), nc = w.clusters().size();
-  EXPECT_EQ(later.downloadBytes - first.downloadBytes, 5u * (2u * nv * 12u + nc * (16u + 13u * 4u)));
+  EXPECT_EQ(later.downloadBytes - first.downloadBytes, 5u * (2u * nv * 12u + nc * (16u + 13u * 4u) + 4u));
 }
 
-// Where nothing is stretched near a threshold and no contact can run, only
-// every cluster's lambdaMax comes back with a step; the rest of the
-// analysis waits on the GPU until World::clusters() asks, and is then the
-// CPU's within rounding (its grips move 1.25e-2 m a step, so a stale
+// Where nothing is stretched near a threshold and no contact can run, none
+// of the analysis comes back with a step, only the GPU's count of the
+// clusters past analysisAbove (4 bytes, 0); the analysis waits on the GPU
+// until World::clusters() asks, and is then the CPU's within rounding (its grips move 1.25e-2 m a step, so a stale
 // centroid next to them would be off by about that).
-TEST(GpuIntegration, AnUnstretchedStepBringsBackOnlyLambdaMax) {
+TEST(GpuIntegration, AnUnstretchedStepBringsBackNoAnalysis) {
   SKIP_WITHOUT_VULKAN();
   World cpu = sceneOn(test::shippedScenePath("cube_pull"), "cpu");
   World gpu = sceneOn(test::shippedScenePath("cube_pull"), "vulkan");
@@ -201,12 +201,13 @@ TEST(GpuIntegration, AnUnstretchedStepBringsBackOnlyLambdaMax) {
   const uint64_t nv = gpu.mesh().vertexCount(), nc = cpu.clusters().size();  // (the CPU world's: the same set)
   EXPECT_EQ(later.analysisSteps, 0u);
   EXPECT_EQ(later.submits, 4u);
-  // positions and velocities, rotations, lambdaMax
-  EXPECT_EQ(later.downloadBytes - first.downloadBytes, 3u * (2u * nv * 12u + nc * (16u + 4u)));
+  // positions and velocities, rotations, the count
+  EXPECT_EQ(later.downloadBytes - first.downloadBytes, 3u * (2u * nv * 12u + nc * 16u + 4u));
   EXPECT_EQ(gpu.validClusterCount(), cpu.validClusterCount());
   EXPECT_EQ(gpu.backendReport().analysisSubmits, 0u);  // a count needs none of it
   const ClusterView onGpu = gpu.clusters(), onCpu = cpu.clusters();
   EXPECT_EQ(gpu.backendReport().analysisSubmits, 1u);  // clusters() brought it back
+  EXPECT_EQ(gpu.backendReport().downloadBytes - later.downloadBytes, nc * 13u * 4u);
   double centroid = 0.0, lambda = 0.0;
   for (uint32_t c = 0; c < onCpu.size(); ++c) {
     if (!onCpu.valid(c)) continue;

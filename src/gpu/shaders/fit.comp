@@ -4,11 +4,17 @@
 // warm-started rotation) and writes its members' goals R q + c, one triple
 // per member slot (compliant: MemberGoals). With pc.analyze set, it fits
 // the sweeps' result instead and writes the stretch analysis
-// (shape_match.hpp, analyzeStretch).
+// (shape_match.hpp, analyzeStretch), and counts the clusters whose
+// lambdaMax passes pc.above: a step with none brings back that count alone
+// (vulkan_sweeper_record.cpp).
 #extension GL_GOOGLE_include_directive : require
 layout(local_size_x = 64) in;
 #include "shape_match.glsl"
 #include "fit_cluster.glsl"
+
+// The analysis buffer's words, for the count after its 13 floats a cluster
+// (zeroed by the step's command buffer before this dispatch).
+layout(std430, binding = 14) buffer AnalysisCount { uint analysisWords[]; };
 
 void main() {
   uint c = invocationIndex();
@@ -36,6 +42,7 @@ void main() {
   vec3 values = symmetricEigen(rtf, normal);
   // lambdaMax first, for every cluster, then the rest, twelve a cluster.
   analysis[c] = values.x;
+  if (values.x > pc.above) atomicAdd(analysisWords[13u * pc.clusterCount], 1u);
   uint at = pc.clusterCount + 12u * c;
   analysis[at] = normal.x;
   analysis[at + 1u] = normal.y;

@@ -22,7 +22,8 @@ layout(std430, binding = 11) buffer Goals { float goals[]; };  // a triple per m
 layout(std430, binding = 12) readonly buffer Rows { uint rows[]; };  // per vertex: first and end in slotItems
 layout(std430, binding = 13) readonly buffer SlotItems { uint slotItems[]; };
 // Every cluster's lambdaMax, then per cluster: crack normal (3), stretch
-// (6), centroid (3).
+// (6), centroid (3); then one word, the count of valid clusters whose
+// lambdaMax passed pc.above (fit.comp's AnalysisCount, the same buffer).
 layout(std430, binding = 14) buffer Analysis { float analysis[]; };
 // The coloured sweep's clusters, colour after colour, then the overflow.
 layout(std430, binding = 15) readonly buffer GroupClusters { uint groupClusters[]; };
@@ -83,6 +84,7 @@ layout(push_constant) uniform Push {
   float alphaOverDt;
   float keep;       // 1 - solver.damping dt
   float share;      // the internal damping's share of non-rigid velocity removed
+  float above;      // fit.comp's analysis: lambdaMax past this is counted (AnalysisCount)
 } pc;
 
 // The invocation's item: dispatches wider than the device's work-group
