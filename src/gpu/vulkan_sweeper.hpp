@@ -87,6 +87,8 @@ class VulkanSweeper final : public Sweeper {
               const Integration* then);
   void recordIntegration(VkCommandBuffer cb, const Integration& in, PushConstants& push, int resultSlot);
   void recordUploads(VkCommandBuffer cb);
+  void recordReadback(VkCommandBuffer cb, const ClusterSet& cs, std::size_t nv, const SweepParams& params, bool colored,
+                      int resultSlot, const Integration* then);
   void recordJacobi(VkCommandBuffer cb, const SweepParams& params, PushConstants& push);
   void recordColored(VkCommandBuffer cb, const SweepParams& params, PushConstants& push);
   void dispatch(VkCommandBuffer cb, Pipeline pipeline, const PushConstants& push, uint32_t items);

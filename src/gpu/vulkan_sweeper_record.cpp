@@ -116,6 +116,44 @@ void VulkanSweeper::recordIntegration(VkCommandBuffer cb, const Integration& in,
   push.phase = 0;
 }
 
+// The copies back of a step: its end (integrating: the new positions, slot
+// 0, and velocities; else the sweeps' result), the rotations, the
+// analysis or its count, and the coloured sweep's corrections L.
+void VulkanSweeper::recordReadback(VkCommandBuffer cb, const ClusterSet& cs, std::size_t nv, const SweepParams& params,
+                                   bool colored, int resultSlot, const Integration* then) {
+  const uint64_t posBytes = nv * sizeof(Vec3f), velBytes = then ? posBytes : 0;
+  const uint64_t rotBytes = cs.size() * sizeof(RestQuat);
+  // The whole analysis when asked or when the last step had a cluster past
+  // analysisAbove (stretch lasts: this one likely has too); else only the
+  // count of clusters past it (4 bytes), and fetchAnalysis brings the rest
+  // when something reads it.
+  m_fullAnalysis = params.fullAnalysis || m_lastAbove;
+  const uint64_t analysisBytes = params.analyze && m_fullAnalysis ? cs.size() * 13 * 4 : 0;
+  const uint64_t countBytes = params.analyze ? 4 : 0;
+  // The coloured sweep's corrections L go on into the contact solve's
+  // Gauss-Seidel (contact_stage.cpp), so they come back too.
+  const uint64_t lambdaBytes = params.beta != nullptr && colored ? cs.memberCount() * sizeof(Vec3f) : 0;
+  const uint64_t vectors = posBytes + velBytes;
+  // Room past the step's own data for the whole analysis, should the step
+  // need it (sweep() then copies it there before anything is taken).
+  m_countAt = vectors + rotBytes + analysisBytes;
+  m_mainBytes = m_countAt + countBytes + lambdaBytes;
+  const uint64_t rest = params.analyze && !m_fullAnalysis ? cs.size() * 13 * 4 : 0;
+  m_compute.readback(std::max<uint64_t>(16, m_mainBytes + rest));
+  const VkBufferCopy pos{then ? 0 : resultSlot * posBytes, 0, posBytes};
+  const VkBufferCopy vel{0, posBytes, velBytes};
+  const VkBufferCopy rot{0, vectors, rotBytes};
+  const VkBufferCopy ana{0, vectors + rotBytes, analysisBytes};
+  const VkBufferCopy count{cs.size() * 13 * 4, m_countAt, countBytes};
+  const VkBufferCopy lam{0, m_countAt + countBytes, lambdaBytes};
+  if (posBytes) vkCmdCopyBuffer(cb, m_compute.buffer(kPositions), m_compute.readbackBuffer(), 1, &pos);
+  if (velBytes) vkCmdCopyBuffer(cb, m_compute.buffer(kVelocity), m_compute.readbackBuffer(), 1, &vel);
+  if (rotBytes) vkCmdCopyBuffer(cb, m_compute.buffer(kRotations), m_compute.readbackBuffer(), 1, &rot);
+  if (analysisBytes) vkCmdCopyBuffer(cb, m_compute.buffer(kAnalysis), m_compute.readbackBuffer(), 1, &ana);
+  if (countBytes) vkCmdCopyBuffer(cb, m_compute.buffer(kAnalysis), m_compute.readbackBuffer(), 1, &count);
+  if (lambdaBytes) vkCmdCopyBuffer(cb, m_compute.buffer(kLambda), m_compute.readbackBuffer(), 1, &lam);
+}
+
 void VulkanSweeper::record(const ClusterSet& cs, std::size_t nv, const SweepParams& params, bool colored,
                            int resultSlot, const Integration* then) {
   VkCommandBuffer cb = m_device.begin();
@@ -163,39 +201,7 @@ void VulkanSweeper::record(const ClusterSet& cs, std::size_t nv, const SweepPara
   }
   if (then) recordIntegration(cb, *then, push, resultSlot);
   barrier(cb, kCompute, VK_ACCESS_SHADER_WRITE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_READ_BIT);
-  // Integrating: the new positions (slot 0) and velocities; else the
-  // sweeps' result.
-  const uint64_t posBytes = nv * sizeof(Vec3f), velBytes = then ? posBytes : 0;
-  const uint64_t rotBytes = cs.size() * sizeof(RestQuat);
-  // The whole analysis when asked or when the last step had a cluster past
-  // analysisAbove (stretch lasts: this one likely has too); else only the
-  // count of clusters past it (4 bytes), and fetchAnalysis brings the rest
-  // when something reads it.
-  m_fullAnalysis = params.fullAnalysis || m_lastAbove;
-  const uint64_t analysisBytes = params.analyze && m_fullAnalysis ? cs.size() * 13 * 4 : 0;
-  const uint64_t countBytes = params.analyze ? 4 : 0;
-  // The coloured sweep's corrections L go on into the contact solve's
-  // Gauss-Seidel (contact_stage.cpp), so they come back too.
-  const uint64_t lambdaBytes = compliant && colored ? cs.memberCount() * sizeof(Vec3f) : 0;
-  const uint64_t vectors = posBytes + velBytes;
-  // Room past the step's own data for the whole analysis, should the step
-  // need it (sweep() then copies it there before anything is taken).
-  m_countAt = vectors + rotBytes + analysisBytes;
-  m_mainBytes = m_countAt + countBytes + lambdaBytes;
-  const uint64_t rest = params.analyze && !m_fullAnalysis ? cs.size() * 13 * 4 : 0;
-  m_compute.readback(std::max<uint64_t>(16, m_mainBytes + rest));
-  const VkBufferCopy pos{then ? 0 : resultSlot * posBytes, 0, posBytes};
-  const VkBufferCopy vel{0, posBytes, velBytes};
-  const VkBufferCopy rot{0, vectors, rotBytes};
-  const VkBufferCopy ana{0, vectors + rotBytes, analysisBytes};
-  const VkBufferCopy count{cs.size() * 13 * 4, m_countAt, countBytes};
-  const VkBufferCopy lam{0, m_countAt + countBytes, lambdaBytes};
-  if (posBytes) vkCmdCopyBuffer(cb, m_compute.buffer(kPositions), m_compute.readbackBuffer(), 1, &pos);
-  if (velBytes) vkCmdCopyBuffer(cb, m_compute.buffer(kVelocity), m_compute.readbackBuffer(), 1, &vel);
-  if (rotBytes) vkCmdCopyBuffer(cb, m_compute.buffer(kRotations), m_compute.readbackBuffer(), 1, &rot);
-  if (analysisBytes) vkCmdCopyBuffer(cb, m_compute.buffer(kAnalysis), m_compute.readbackBuffer(), 1, &ana);
-  if (countBytes) vkCmdCopyBuffer(cb, m_compute.buffer(kAnalysis), m_compute.readbackBuffer(), 1, &count);
-  if (lambdaBytes) vkCmdCopyBuffer(cb, m_compute.buffer(kLambda), m_compute.readbackBuffer(), 1, &lam);
+  recordReadback(cb, cs, nv, params, colored, resultSlot, then);
   barrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_HOST_BIT,
           VK_ACCESS_HOST_READ_BIT);
   m_device.submitAndWait();
