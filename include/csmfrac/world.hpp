@@ -147,7 +147,7 @@ struct BackendReport {
   std::string fallback;
   uint64_t steps = 0;           // steps the GPU swept
   uint64_t integratedSteps = 0;  // of those, steps it integrated too (docs/gpu.md: all but after a separating cut or with compliant force loads)
-  uint64_t analysisSteps = 0;    // steps whose whole analysis came back (else only lambdaMax did)
+  uint64_t analysisSteps = 0;    // steps whose analysis came back (else only a count of the clusters past the lowest threshold did)
   uint64_t analysisSubmits = 0;  // of those, by one more submit (a stretched cluster; World::clusters(), internal readers)
   uint64_t uploadBytes = 0, downloadBytes = 0;
   uint64_t clusterBytes = 0;      // uploads of cluster data (after cuts), part of uploadBytes
@@ -174,7 +174,7 @@ class World {
 
   const WorldSettings& settings() const;
   const TetMesh& mesh() const;
-  // On the GPU, the first call after a step whose analysis beyond lambdaMax
+  // On the GPU, the first call after a step whose analysis
   // stayed there brings it back (one more submit; it may throw Error(Gpu)).
   ClusterView clusters() const;
   std::size_t validClusterCount() const;  // clusters().validCount(), without that

@@ -30,7 +30,7 @@ using DeviceInfo = GpuDevice;
 struct Traffic {
   uint64_t steps = 0;
   uint64_t integratedSteps = 0;  // steps the GPU integrated after its sweeps (Integration)
-  uint64_t analysisSteps = 0;    // steps whose analysis beyond lambdaMax came back (else only lambdaMax did)
+  uint64_t analysisSteps = 0;    // steps whose analysis came back (else only the count past analysisAbove did)
   uint64_t analysisSubmits = 0;  // of those, by a submit of its own (fetchAnalysis)
   uint64_t uploadBytes = 0;     // everything host -> device
   uint64_t downloadBytes = 0;   // everything device -> host
@@ -80,7 +80,7 @@ class Sweeper {
   virtual void sweepColored(ClusterSet& cs, std::vector<Vec3f>& p, const std::vector<uint8_t>& pinned,
                             const SweepParams& params, const ClusterColoring& coloring,
                             const Integration* then = nullptr) = 0;
-  // The rest of the last step's analysis, where it stayed on the GPU
+  // The last step's analysis, where it stayed on the GPU
   // (SweepParams::fullAnalysis false and no lambdaMax past analysisAbove):
   // one more copy back, into cs. Nothing when it came back already.
   virtual void fetchAnalysis(ClusterSet& cs) = 0;

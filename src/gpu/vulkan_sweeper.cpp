@@ -277,7 +277,7 @@ void VulkanSweeper::fetchAnalysis(ClusterSet& cs) {
   if (cs.buildId != m_analysisBuild || cs.size() < m_analysisClusters || m_analysisClusters == 0) return;
   const uint64_t nc = m_analysisClusters;
   try {
-    copyAnalysisRest(nc, 0);
+    copyAnalysis(nc, 0);
   } catch (...) {
     forgetAll();
     throw;
@@ -288,7 +288,7 @@ void VulkanSweeper::fetchAnalysis(ClusterSet& cs) {
 
 // The analysis of `nc` clusters into the readback buffer at `at`, in a
 // submit of its own.
-void VulkanSweeper::copyAnalysisRest(uint64_t nc, uint64_t at) {
+void VulkanSweeper::copyAnalysis(uint64_t nc, uint64_t at) {
   const uint64_t bytes = nc * 13 * 4;
   m_compute.readback(at + bytes);
   VkCommandBuffer cb = m_device.begin();
@@ -372,7 +372,7 @@ void VulkanSweeper::sweep(ClusterSet& cs, std::vector<Vec3f>& p, const std::vect
     // step's results are taken (a failure leaves nothing half taken).
     m_lastAbove = params.analyze && anyPast();
     m_restInStep = m_lastAbove && !m_fullAnalysis;
-    if (m_restInStep) copyAnalysisRest(cs.size(), m_mainBytes);
+    if (m_restInStep) copyAnalysis(cs.size(), m_mainBytes);
   } catch (...) {
     forgetAll();
     throw;

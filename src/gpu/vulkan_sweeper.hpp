@@ -96,7 +96,7 @@ class VulkanSweeper final : public Sweeper {
                 const Integration* then);
   void unpackAnalysis(ClusterSet& cs, const float* analysis, std::size_t count);
   void forgetAll();
-  void copyAnalysisRest(uint64_t clusters, uint64_t at);
+  void copyAnalysis(uint64_t clusters, uint64_t at);
   void countAnalysisSubmit(uint64_t clusters);
   bool anyPast();
 

@@ -63,10 +63,11 @@ struct SweepParams {
   // Changes whenever the arrays above are recomputed (ClusterCompliance::
   // version): the GPU sweeper uploads them only then.
   uint64_t complianceVersion = 0;
-  // GPU only: every cluster's lambdaMax comes back each step; the rest of
-  // the analysis (normal, stretch, centroid) only when fullAnalysis is set
-  // or some valid cluster's lambdaMax passes analysisAbove. Otherwise it
-  // stays on the GPU until Sweeper::fetchAnalysis asks for it.
+  // GPU only: the analysis (lambdaMax, normal, stretch, centroid) comes
+  // back with a step only when fullAnalysis is set or some valid cluster's
+  // lambdaMax passes analysisAbove (the GPU counts them). Otherwise it stays
+  // on the GPU until Sweeper::fetchAnalysis asks for it, and the CPU's
+  // lambdaMax read min(1, analysisAbove) meanwhile.
   bool fullAnalysis = true;
   float analysisAbove = 0.0f;
 };

@@ -138,7 +138,7 @@ void World::State::stageSweeps(const StepContext& ctx) {
   // Below 1 in float too (at 1 the weight would stay at 2, undamped).
   params.chebyshevRho = float(std::clamp(settings.solver.chebyshevRho, 0.0, 0.99999));
   useCompliance(params, sim.compliance);
-  // On the GPU, the analysis beyond lambdaMax comes back only where this
+  // On the GPU, the analysis comes back only where this
   // step may read it: a cluster past the lowest threshold (fracture reads
   // its neighbourhood), the contact solve (it analyses what it touches), a
   // crack front to continue. Else it waits there (syncAnalysis).

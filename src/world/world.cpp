@@ -88,7 +88,7 @@ World& World::operator=(World&&) noexcept = default;
 
 const WorldSettings& World::settings() const { return m_state->settings; }
 const TetMesh& World::mesh() const { return m_state->sim.mesh; }
-// Where the analysis beyond lambdaMax stayed on the GPU, it comes back first.
+// Where the analysis stayed on the GPU, it comes back first.
 ClusterView World::clusters() const {
   m_state->syncAnalysis();
   return ClusterView(m_state->sim.clusters);

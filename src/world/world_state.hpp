@@ -201,7 +201,7 @@ struct World::State {
   void applyLoadsToSolve();
   void stageSweeps(const StepContext& ctx);
   float lowestThreshold() const;  // the least stretch detection or a running crack acts on
-  void syncAnalysis();            // the GPU's analysis beyond lambdaMax, where it stayed there
+  void syncAnalysis();            // the GPU's analysis, where it stayed there
   gpu::Integration gpuIntegration(const StepContext& ctx);
   void stageMomentum();
   void stageIntegrate(const StepContext& ctx);

@@ -63,7 +63,7 @@ void expectCubePullAgrees(const char* sweep, uint64_t dispatchesPerStep, std::ve
   EXPECT_EQ(cpu.mesh().tetCount(), gpu.mesh().tetCount());
   const BackendReport r = gpu.backendReport();
   EXPECT_EQ(r.steps, uint64_t(frames));
-  // One per step, and one more in the steps whose analysis beyond lambdaMax
+  // One per step, and one more in the steps whose analysis
   // fracture reads (a cluster past the running crack's threshold) but which
   // did not bring it back already (no contact could run: before the cut).
   EXPECT_EQ(r.submits, uint64_t(frames) + r.analysisSubmits);
