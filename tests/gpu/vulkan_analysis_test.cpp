@@ -19,21 +19,19 @@
 namespace csmfrac {
 namespace {
 
-// The largest lambdaMax, crack normal and centroid differences over the
-// valid clusters.
-struct AnalysisGap {
+// The GPU's analysis against the CPU's, over the valid clusters: lambdaMax,
+// crack normal and centroid within float rounding.
+void expectSameAnalysis(const ClusterSet& cpu, const ClusterSet& gpu) {
   double lambda = 0.0, normal = 0.0, centroid = 0.0;
-};
-
-AnalysisGap gapBetween(const ClusterSet& a, const ClusterSet& b) {
-  AnalysisGap g;
-  for (std::size_t c = 0; c < a.size(); ++c) {
-    if (!a.valid[c]) continue;
-    g.lambda = std::max(g.lambda, double(std::abs(a.lambdaMax[c] - b.lambdaMax[c])));
-    g.normal = std::max(g.normal, 1.0 - std::abs(double(dot(a.crackNormalRest[c], b.crackNormalRest[c]))));
-    g.centroid = std::max(g.centroid, double(norm(a.centroid[c] - b.centroid[c])));
+  for (std::size_t c = 0; c < cpu.size(); ++c) {
+    if (!cpu.valid[c]) continue;
+    lambda = std::max(lambda, double(std::abs(cpu.lambdaMax[c] - gpu.lambdaMax[c])));
+    normal = std::max(normal, 1.0 - std::abs(double(dot(cpu.crackNormalRest[c], gpu.crackNormalRest[c]))));
+    centroid = std::max(centroid, double(norm(cpu.centroid[c] - gpu.centroid[c])));
   }
-  return g;
+  EXPECT_LT(lambda, 2e-5);
+  EXPECT_LT(normal, 1e-3);
+  EXPECT_LT(centroid, 2e-5);
 }
 
 TEST(GpuAnalysis, ComesBackInTheStepWhereAClusterPassesTheThresholdAndWaitsWhereNone) {
@@ -65,10 +63,7 @@ TEST(GpuAnalysis, ComesBackInTheStepWhereAClusterPassesTheThresholdAndWaitsWhere
     EXPECT_EQ(gpu->traffic().analysisSteps, 1u);
     EXPECT_EQ(gpu->traffic().analysisSubmits, 1u);
     EXPECT_EQ(gpu->traffic().downloadBytes, nv * 12u + nc * 16u + 4u + nc * 13u * 4u);
-    const AnalysisGap g = gapBetween(reference, cs);
-    EXPECT_LT(g.lambda, 2e-5);
-    EXPECT_LT(g.normal, 1e-3);
-    EXPECT_LT(g.centroid, 2e-5);
+    expectSameAnalysis(reference, cs);
   }
 
   // None past it: the count comes back alone, the CPU's lambdaMax read
@@ -88,10 +83,7 @@ TEST(GpuAnalysis, ComesBackInTheStepWhereAClusterPassesTheThresholdAndWaitsWhere
   EXPECT_FALSE(gpu->analysisPending());
   EXPECT_EQ(gpu->traffic().analysisSubmits, 1u);
   EXPECT_EQ(gpu->traffic().downloadBytes, nv * 12u + nc * 16u + 4u + nc * 13u * 4u);
-  const AnalysisGap g = gapBetween(reference, cs);
-  EXPECT_LT(g.lambda, 2e-5);
-  EXPECT_LT(g.normal, 1e-3);
-  EXPECT_LT(g.centroid, 2e-5);
+  expectSameAnalysis(reference, cs);
 }
 
 }  // namespace
