@@ -41,6 +41,7 @@
 #include <unordered_set>
 
 #include "core/sym_eigen3.hpp"
+#include "fracture/weakest_section.hpp"
 #include "sim/colliders.hpp"
 #include "sim/shape_match.hpp"
 #include "world/world_state.hpp"
@@ -274,10 +275,7 @@ CutPlane World::State::crackPlaneFor(uint32_t c, const Vec3f& restNormal) const 
     const CutPlane& p = fracture.crackPlanes[i];
     // Only a crack near the cluster (its cut's region, grown by the
     // cluster's radius): a plane is not a crack beyond where it was cut.
-    const std::array<Vec3f, 2>& box = fracture.crackExtents[i];
-    if (point.x < box[0].x - radius || point.y < box[0].y - radius || point.z < box[0].z - radius ||
-        point.x > box[1].x + radius || point.y > box[1].y + radius || point.z > box[1].z + radius)
-      continue;
+    if (!nearCrack(i, point, radius)) continue;
     const bool sameDirection = std::abs(dot(p.normal, normal)) >= kSameCrackCos;
     if (!sameDirection && !(normalStretch(clusters, c, p.normal) > across)) continue;
     const double d = std::abs(dot(point - p.point, p.normal));
@@ -286,7 +284,34 @@ CutPlane World::State::crackPlaneFor(uint32_t c, const Vec3f& restNormal) const 
       best = &p;
     }
   }
-  return best ? *best : CutPlane{point, normal};
+  if (best) return *best;
+  // A new crack, through the neck nearest the cluster within its radius
+  // (fracture/weakest_section.hpp): the cluster that reads the most is
+  // often on a notch's flank, not at its root. Not beside another crack:
+  // a section there stops at that crack, and shrinks as it nears it as if
+  // the material necked (a second crack 2 cm from the first, measured on
+  // clamped_beam_side_pull).
+  const double reach = settings.fracture.neck * radius;
+  if (!(reach > 0.0)) return CutPlane{point, normal};
+  for (std::size_t i = 0; i < fracture.crackPlanes.size(); ++i)
+    if (nearCrack(i, point, 2.0 * radius)) return CutPlane{point, normal};
+  std::vector<uint32_t> seeds;
+  for (uint32_t s = clusters.offsets[c]; s < clusters.offsets[c + 1]; ++s) {
+    const uint32_t v = clusters.memberVertex[s];
+    seeds.insert(seeds.end(), sim.vertexTets.begin(v), sim.vertexTets.end(v));
+  }
+  std::sort(seeds.begin(), seeds.end());
+  seeds.erase(std::unique(seeds.begin(), seeds.end()), seeds.end());
+  // Four tries per cluster radius each way: a quarter radius apart, finer
+  // than a notch's flank is long on the meshes measured.
+  const int steps = std::max(1, int(std::ceil(4.0 * settings.fracture.neck)));
+  return weakestSection(sim.mesh, sim.vertexTets, seeds, CutPlane{point, normal}, reach, steps);
+}
+
+bool World::State::nearCrack(std::size_t crack, const Vec3d& point, double margin) const {
+  const std::array<Vec3f, 2>& box = fracture.crackExtents[crack];
+  return point.x >= box[0].x - margin && point.y >= box[0].y - margin && point.z >= box[0].z - margin &&
+         point.x <= box[1].x + margin && point.y <= box[1].y + margin && point.z <= box[1].z + margin;
 }
 
 float World::State::runThreshold(uint32_t c) const {

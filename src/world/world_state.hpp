@@ -217,6 +217,9 @@ struct World::State {
   void selectThesis(const StepContext& ctx);
   void selectMulti(const StepContext& ctx);
   CutPlane crackPlaneFor(uint32_t c, const Vec3f& restNormal) const;
+  // Whether `point` is within `margin` of crack `crack`'s extent (the box
+  // of the region its cuts cut, FractureState::crackExtents).
+  bool nearCrack(std::size_t crack, const Vec3d& point, double margin) const;
   Vec3f crackNormal(uint32_t c) const;
   float runThreshold(uint32_t c) const;  // 1 + run_fraction (cluster c's threshold - 1)
   std::vector<uint32_t> crackRun(uint32_t c, const CutPlane& plane) const;

@@ -417,6 +417,8 @@ TEST(SceneErrors, OutOfRangeNamesPathValueAndRange) {
       {"fracture.run_fraction", "2", "[0, 1]"},
       {"fracture.recoil", "-0.5", "[0, 1]"},
       {"fracture.recoil", "1.01", "[0, 1]"},
+      {"fracture.neck", "-0.1", "[0, 2]"},
+      {"fracture.neck", "2.5", "[0, 2]"},
       {"fracture.min_piece", "-1", "[0, 1000]"},
       {"fracture.min_piece", "1001", "[0, 1000]"},
   };

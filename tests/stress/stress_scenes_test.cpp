@@ -294,5 +294,24 @@ TEST(StressCompliant, AcceleratedJacobiLeavesNoStrandsBesideACrack) {
   EXPECT_EQ(o.health.escapedVertices, 0u);
 }
 
+// A new crack goes through the neck (fracture.neck): the V groove's flank
+// clusters read more than its root's, and a crack through the breaking
+// cluster's centroid crossed the bar 5 cm up the flank (x = 0.95, through
+// 0.154 m2, where the root's section is 0.0898). Moved into the neck, it
+// crosses at the root (x = 0.90) in one cut. Held-out set 7's scene, at its
+// own resolution (2485 tets).
+TEST(StressNeck, AGroovedBarBreaksAtTheRootOfItsGroove) {
+  const Outcome neck = runStressScene("heldout7/grooved_cylinder", {});
+  EXPECT_EQ(neck.bigPieces, 2);
+  EXPECT_EQ(neck.crumbs, 0);
+  EXPECT_EQ(neck.events, 1u);
+  EXPECT_NEAR(neck.crackX, 0.90, 0.02);
+  EXPECT_LE(neck.crackArea / 0.0898, 1.3);
+  const Outcome centroid = runStressScene("heldout7/grooved_cylinder", {"fracture.neck=0"});
+  EXPECT_EQ(centroid.bigPieces, 2);
+  EXPECT_GT(centroid.crackX, 0.93);
+  EXPECT_GT(centroid.crackArea / 0.0898, 1.5);
+}
+
 }  // namespace
 }  // namespace csmfrac
