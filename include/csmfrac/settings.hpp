@@ -121,9 +121,9 @@ struct FractureSettings {
   double priorityRatio = 0.5;  // thesis mode: a crack-front candidate wins while its stretch is at least this times the largest
   double recoil = 0.0;         // share of the strain a cut releases that becomes speed (1: the thesis, all of it)
   // How far a new crack's plane may move along its normal, in radii of the
-  // cluster that starts it, into the neck nearest it (the smallest section;
-  // fracture/weakest_section.hpp). 0: through the cluster's centroid, as
-  // the thesis.
+  // cluster that starts it ([0, 1]), into the neck nearest it (the smallest
+  // section; fracture/weakest_section.hpp). 0: through the cluster's
+  // centroid, as the thesis.
   double neck = 1.0;
 };
 

@@ -63,13 +63,18 @@ double tetSectionArea(const std::array<Vec3d, 4>& x, const std::array<double, 4>
 
 // Whether a tet other than t has the face of t's vertices that lie in the
 // plane (d == 0): the material goes on across it. A surface face, or a crack
-// face (its vertices copied apart), has no such tet.
+// face (its vertices copied apart), has no such tet; a crack face whose
+// vertices were not copied (a slit's rim) has one, and its tag says so.
 bool faceJoined(const TetMesh& mesh, const Csr& vertexTets, uint32_t t, const std::array<double, 4>& d) {
   std::array<uint32_t, 3> face{};
-  int n = 0;
+  int n = 0, off = -1;
   for (int i = 0; i < 4; ++i)
-    if (d[i] == 0.0 && n < 3) face[n++] = mesh.tets[t][i];
-  if (n != 3) return false;
+    if (d[i] == 0.0 && n < 3)
+      face[n++] = mesh.tets[t][i];
+    else
+      off = i;
+  if (n != 3 || off < 0) return false;
+  if (t < mesh.faceTag.size() && mesh.faceTag[t][off] == FaceTag::Crack) return false;
   for (const uint32_t* it = vertexTets.begin(face[0]); it != vertexTets.end(face[0]); ++it) {
     if (*it == t) continue;
     const Tet& o = mesh.tets[*it];
@@ -85,7 +90,7 @@ double sectionArea(const TetMesh& mesh, const Csr& vertexTets, std::span<const u
   if (mark.size() < mesh.tetCount()) mark.resize(mesh.tetCount(), 0);
   std::vector<uint32_t> section, marked;
   auto visit = [&](uint32_t t) {
-    if (mark[t]) return;
+    if (mark[t] || !mesh.tetValid[t]) return;
     mark[t] = 1;
     marked.push_back(t);
     std::array<double, 4> d;
@@ -93,7 +98,7 @@ double sectionArea(const TetMesh& mesh, const Csr& vertexTets, std::span<const u
     if (inSection(d)) section.push_back(t);
   };
   for (uint32_t t : seeds)
-    if (t < mesh.tetCount() && mesh.tetValid[t]) visit(t);
+    if (t < mesh.tetCount()) visit(t);
   if (section.empty()) {
     for (uint32_t t : marked) mark[t] = 0;
     return std::numeric_limits<double>::infinity();
@@ -120,33 +125,45 @@ double sectionArea(const TetMesh& mesh, const Csr& vertexTets, std::span<const u
 
 CutPlane weakestSection(const TetMesh& mesh, const Csr& vertexTets, std::span<const uint32_t> seeds,
                         const CutPlane& plane, double reach, int steps) {
+  steps = std::max(steps, 1);
+  // Tries at k reach / steps for |k| <= steps, and one more on each side,
+  // past reach, that only shows whether the section widens again there.
+  const int outer = steps + 1;
+  auto moved = [&](int k) {
+    return CutPlane{plane.point + plane.normal * (reach * double(k) / double(steps)), plane.normal};
+  };
   std::vector<uint8_t> mark;
-  std::vector<double> area;  // per tried move, -steps .. steps
-  for (int k = -steps; k <= steps; ++k) {
-    const double move = steps > 0 ? reach * double(k) / double(steps) : 0.0;
-    area.push_back(sectionArea(mesh, vertexTets, seeds, {plane.point + plane.normal * move, plane.normal}, mark));
+  std::vector<double> area;  // at k + outer
+  for (int k = -outer; k <= outer; ++k) area.push_back(sectionArea(mesh, vertexTets, seeds, moved(k), mark));
+  auto at = [&](int k) { return area[std::size_t(k + outer)]; };
+  const double unmoved = at(0);
+  double smallest = std::numeric_limits<double>::infinity();
+  for (int k = -steps; k <= steps; ++k) smallest = std::min(smallest, at(k));
+  const double tie = smallest * (1.0 + kSectionTie), smaller = unmoved * (1.0 - kSectionTie);
+  if (!std::isfinite(smallest) || !(smallest < smaller)) return plane;
+  // The moves to the smallest sections that are themselves smaller than
+  // the unmoved one: nearest first, then the smaller section, then the
+  // side against the normal (a fixed order; the normal's sign is the
+  // eigenvector's).
+  std::vector<int> candidates;
+  for (int k = -steps; k <= steps; ++k)
+    if (at(k) <= tie && at(k) < smaller) candidates.push_back(k);
+  std::sort(candidates.begin(), candidates.end(), [&](int a, int b) {
+    if (std::abs(a) != std::abs(b)) return std::abs(a) < std::abs(b);
+    return at(a) != at(b) ? at(a) < at(b) : a < b;
+  });
+  // The first in a neck: beyond the run of smallest sections round it, a
+  // wider one on both sides. A body's sections also shrink towards its
+  // ends and corners (a bar's end face met by a tilted plane, a sphere's
+  // poles, a cube's corner), and a plane moved there would clip the end
+  // instead of crossing what carries the load.
+  for (int k : candidates) {
+    int lo = k, hi = k;
+    while (lo > -outer && at(lo - 1) <= tie) --lo;
+    while (hi < outer && at(hi + 1) <= tie) ++hi;
+    if (lo > -outer && hi < outer && std::isfinite(at(lo - 1)) && std::isfinite(at(hi + 1))) return moved(k);
   }
-  const int n = int(area.size());
-  const double unmoved = area[std::size_t(steps)];
-  const double smallest = *std::min_element(area.begin(), area.end());
-  if (!std::isfinite(smallest) || !(smallest < unmoved * (1.0 - kSectionTie))) return plane;
-  // The shortest move to a section within the tie of the smallest, and the
-  // run of such sections around it.
-  int best = -1;
-  for (int i = 0; i < n; ++i)
-    if (area[std::size_t(i)] <= smallest * (1.0 + kSectionTie) && (best < 0 || std::abs(i - steps) < std::abs(best - steps)))
-      best = i;
-  int lo = best, hi = best;
-  while (lo > 0 && area[std::size_t(lo - 1)] <= smallest * (1.0 + kSectionTie)) --lo;
-  while (hi + 1 < n && area[std::size_t(hi + 1)] <= smallest * (1.0 + kSectionTie)) ++hi;
-  // Only a neck: a section that widens again beyond it. A body's sections
-  // also shrink towards its ends and corners (a bar's end face met by a
-  // tilted plane, a sphere's poles, a cube's corner), and a plane moved
-  // there would clip the end instead of crossing what carries the load.
-  const bool neck = lo > 0 && hi + 1 < n && std::isfinite(area[std::size_t(lo - 1)]) && std::isfinite(area[std::size_t(hi + 1)]);
-  if (!neck) return plane;
-  const double move = reach * double(best - steps) / double(steps);
-  return {plane.point + plane.normal * move, plane.normal};
+  return plane;
 }
 
 }  // namespace csmfrac

@@ -17,19 +17,21 @@ namespace csmfrac {
 // face in the plane counts half that face where a tet on its other side
 // has it too (that tet counts the other half), and none of a surface or
 // crack face. Infinite where no seed crosses the plane, or where nothing
-// but surface lies in it. `mark` is scratch,
-// one entry per tet (grown as needed), left all zero.
+// but surface lies in it. Invalid tets are no part of it. `mark` is
+// scratch, one entry per tet (grown as needed), left all zero.
 double sectionArea(const TetMesh& mesh, const Csr& vertexTets, std::span<const uint32_t> seeds, const CutPlane& plane,
                    std::vector<uint8_t>& mark);
 
 // `plane` moved along its normal into the neck nearest it: to where the
-// section through `seeds` is smallest, trying `steps` even moves each way
-// up to `reach`. A move is taken only where it makes the section smaller
-// than the unmoved one by more than kSectionTie, and only into a neck:
-// beyond the smallest sections (those within kSectionTie of the smallest
-// around the chosen one), the section widens again on both sides within
-// reach. Among the smallest sections, the shortest move wins, so a uniform
-// bar keeps its plane, and no plane moves towards a body's end or corner.
+// section through `seeds` is smallest, trying `steps` (at least 1) even
+// moves each way up to `reach`. A move is taken only to a section within
+// kSectionTie of the smallest tried and more than kSectionTie smaller than
+// the unmoved one, and only into a neck: beyond the run of such smallest
+// sections round it, the section is wider on both sides (one more try past
+// reach shows whether it widens there). The shortest such move wins, so a
+// uniform bar keeps its plane, and no plane moves towards a body's end or
+// corner. Sections stop where the plane crosses no seed, which bounds the
+// move too.
 CutPlane weakestSection(const TetMesh& mesh, const Csr& vertexTets, std::span<const uint32_t> seeds,
                         const CutPlane& plane, double reach, int steps);
 

@@ -33,7 +33,7 @@ constexpr RealRange kYoungsRange{1.0, 1e12, false, false};  // Pa: 0 (rigid) or 
 constexpr RealRange kSnapRange{0.0, 0.45, false, false};    // snap, seat: [0, 0.45]
 constexpr RealRange kUnitRange{0.0, 1.0, false, false};     // priority_ratio, run_fraction, recoil: [0, 1]
 constexpr RealRange kMinPieceRange{0.0, 1000.0, false, false};  // min_piece: [0, 1000] median tet volumes
-constexpr RealRange kNeckRange{0.0, 2.0, false, false};         // neck: [0, 2] cluster radii
+constexpr RealRange kNeckRange{0.0, 1.0, false, false};         // neck: [0, 1] cluster radii
 constexpr std::int64_t kIntMax = std::numeric_limits<int>::max();
 // A run keeps a few bytes of timing per frame; ten million frames (46 hours at 60 fps) stay under a gigabyte.
 constexpr std::int64_t kMaxFrames = 10'000'000;

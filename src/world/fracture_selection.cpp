@@ -290,11 +290,12 @@ CutPlane World::State::crackPlaneFor(uint32_t c, const Vec3f& restNormal) const 
   // often on a notch's flank, not at its root. Not beside another crack:
   // a section there stops at that crack, and shrinks as it nears it as if
   // the material necked (a second crack 2 cm from the first, measured on
-  // clamped_beam_side_pull).
+  // clamped_beam_side_pull). Nearer than the cluster's radius plus the
+  // reach, a moved plane could land against it.
   const double reach = settings.fracture.neck * radius;
   if (!(reach > 0.0)) return CutPlane{point, normal};
   for (std::size_t i = 0; i < fracture.crackPlanes.size(); ++i)
-    if (nearCrack(i, point, 2.0 * radius)) return CutPlane{point, normal};
+    if (nearCrack(i, point, radius + reach)) return CutPlane{point, normal};
   std::vector<uint32_t> seeds;
   for (uint32_t s = clusters.offsets[c]; s < clusters.offsets[c + 1]; ++s) {
     const uint32_t v = clusters.memberVertex[s];

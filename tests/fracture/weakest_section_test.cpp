@@ -40,12 +40,12 @@ TEST(Section, AcrossABarIsItsCrossSectionWhereverAndHoweverItCuts) {
   // Tilted 30 degrees about z: the section is 0.4 / cos 30 by 0.3.
   const double c = std::sqrt(3.0) / 2.0;
   EXPECT_NEAR(sectionArea(mesh, vertexTets, seeds, {{1.0, 0.2, 0.15}, {c, 0.5, 0}}, mark), 0.12 / c, 1e-6);
-  for (uint8_t m : mark) ASSERT_EQ(m, 0);  // scratch left clean
   // Off the mesh, or through none of the seeds: no section.
   EXPECT_TRUE(std::isinf(sectionArea(mesh, vertexTets, seeds, {{2.5, 0, 0}, {1, 0, 0}}, mark)));
   EXPECT_TRUE(std::isinf(sectionArea(mesh, vertexTets, std::vector<uint32_t>{0}, {{1.5, 0, 0}, {1, 0, 0}}, mark)));
   // In the end face: its tets touch the plane, and nothing crosses it.
   EXPECT_TRUE(std::isinf(sectionArea(mesh, vertexTets, seeds, {{2.0, 0, 0}, {1, 0, 0}}, mark)));
+  for (uint8_t m : mark) ASSERT_EQ(m, 0);  // scratch left clean, on every return
 }
 
 // A gap through the whole height (no tet there joins the two sides) splits
@@ -70,7 +70,8 @@ TEST(Section, StopsWhereNoTetJoinsTheMaterial) {
 // reach), and one starting at 1.7 stays where it is (the notch is out of
 // reach, and the end face at x = 2 is no neck). A uniform bar keeps every
 // plane, a tilted one by its end too (its sections shrink towards the end
-// face, but widen nowhere beyond).
+// face, but widen nowhere beyond). A notch section barely smaller than the
+// unmoved one (under kSectionTie) is not worth a move.
 TEST(Section, APlaneMovesIntoANeckWithinReachAndNowhereElse) {
   TetMesh mesh = test::gridBox({0, 0, 0}, {2, 0.4, 0.3}, 20, 4, 3);
   const Csr uniformTets = buildVertexTets(mesh);
@@ -88,11 +89,22 @@ TEST(Section, APlaneMovesIntoANeckWithinReachAndNowhereElse) {
   const CutPlane moved = weakestSection(mesh, vertexTets, seeds, start, 0.4, 8);
   EXPECT_NEAR(moved.point.x, 1.18, 1e-9);
   EXPECT_EQ(moved.normal.x, 1.0);
-  // The same reach in fewer, longer moves: the neck's one sample, 1.18, is
-  // the last tried, so nothing beyond it shows the section widening again.
+  // The same reach in fewer, longer moves: the neck's one move, to 1.18, is
+  // the longest, and the try past reach (1.13) is in the notch too, so
+  // nothing tried shows the section widening again beyond it.
   EXPECT_EQ(weakestSection(mesh, vertexTets, seeds, start, 0.2, 4).point.x, 1.38);
   const CutPlane far{{1.7, 0.3, 0.15}, {1, 0, 0}};
   EXPECT_EQ(weakestSection(mesh, vertexTets, seeds, far, 0.4, 8).point.x, 1.7);
+
+  // Two small dents in the top edge, 0.01 wide across z: at x = 1.2-1.3
+  // 0.83% of the section, at 1.0-1.1 twice that. The nearer is within the
+  // tie of the deeper but not over kSectionTie smaller than the unmoved
+  // section, so the plane goes on to the deeper one.
+  TetMesh dented = test::gridBox({0, 0, 0}, {2, 0.4, 0.3}, 20, 4, 30);
+  carve(dented, {1.2, 0.3, -1}, {1.3, 1, 0.01});
+  carve(dented, {1.0, 0.3, -1}, {1.1, 1, 0.02});
+  const Csr dentedTets = buildVertexTets(dented);
+  EXPECT_NEAR(weakestSection(dented, dentedTets, allTets(dented), start, 0.4, 8).point.x, 1.08, 1e-9);
 }
 
 }  // namespace

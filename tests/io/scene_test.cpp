@@ -417,8 +417,8 @@ TEST(SceneErrors, OutOfRangeNamesPathValueAndRange) {
       {"fracture.run_fraction", "2", "[0, 1]"},
       {"fracture.recoil", "-0.5", "[0, 1]"},
       {"fracture.recoil", "1.01", "[0, 1]"},
-      {"fracture.neck", "-0.1", "[0, 2]"},
-      {"fracture.neck", "2.5", "[0, 2]"},
+      {"fracture.neck", "-0.1", "[0, 1]"},
+      {"fracture.neck", "1.5", "[0, 1]"},
       {"fracture.min_piece", "-1", "[0, 1000]"},
       {"fracture.min_piece", "1001", "[0, 1000]"},
   };
@@ -457,6 +457,8 @@ TEST(SceneErrors, ValuesAtTheEdgeOfTheirRangeAreAccepted) {
   EXPECT_EQ(scene.world.fracture.threshold, 1.000001);
   EXPECT_EQ(scene.frames, 10000000);
   EXPECT_EQ(scene.world.solver.substeps, 1000);
+  EXPECT_EQ(parseScene(kMinimal, kSource, "", {"fracture.neck=0"}).world.fracture.neck, 0.0);
+  EXPECT_EQ(parseScene(kMinimal, kSource, "", {"fracture.neck=1"}).world.fracture.neck, 1.0);
 }
 
 TEST(SceneErrors, WrongTypesNamePathAndType) {
