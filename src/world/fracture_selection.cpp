@@ -34,7 +34,9 @@
 // is past 1), not of the cluster alone, whose direction depends on how
 // the mesh lies around its centre (crackNormal). A cluster near a crack it
 // is pulled across continues that crack's plane (crackPlaneFor): cracks
-// grow flat instead of turning with every cut.
+// grow flat instead of turning with every cut. Any other crack starts
+// through the cluster's rest centroid, moved along its normal into the
+// neck nearest it within fracture.neck cluster radii (weakestSection).
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -285,7 +287,7 @@ CutPlane World::State::crackPlaneFor(uint32_t c, const Vec3f& restNormal) const 
     }
   }
   if (best) return *best;
-  // A new crack, through the neck nearest the cluster within its radius
+  // A new crack, through the neck nearest the cluster within neck radii
   // (fracture/weakest_section.hpp): the cluster that reads the most is
   // often on a notch's flank, not at its root. Not beside another crack:
   // a section there stops at that crack, and shrinks as it nears it as if
@@ -303,8 +305,8 @@ CutPlane World::State::crackPlaneFor(uint32_t c, const Vec3f& restNormal) const 
   }
   std::sort(seeds.begin(), seeds.end());
   seeds.erase(std::unique(seeds.begin(), seeds.end()), seeds.end());
-  // Four tries per cluster radius each way: a quarter radius apart, finer
-  // than a notch's flank is long on the meshes measured.
+  // Four tries per cluster radius each way, at most a quarter radius apart:
+  // finer than a notch's flank is long on the meshes measured.
   const int steps = std::max(1, int(std::ceil(4.0 * settings.fracture.neck)));
   return weakestSection(sim.mesh, sim.vertexTets, seeds, CutPlane{point, normal}, reach, steps);
 }
