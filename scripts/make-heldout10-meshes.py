@@ -43,7 +43,7 @@ meshgen.loft_faces, and the surfaces checked with
 meshgen.check_closed_oriented, as the other mesh scripts do."""
 import math
 
-from meshgen import loft_faces, place, prism, union_layer, write_meshes
+from meshgen import place, prism, revolve, union_layer, write_meshes
 
 SIDES = 24                   # sides of the stud, the flange and the pin hole
 END_SEGMENTS = 6             # segments of each quarter of the lug's round end (15 degrees)
@@ -87,16 +87,8 @@ def flanged_stud():
     # top and the stud's root share x = 0.2, joined by a flat annulus),
     # and a fan to a centre point on each end.
     profile = [(0.0, 0.4), (0.2, 0.4), (0.2, 0.15), (1.0, 0.15)]
-    m = len(profile)
-    vertices = []
-    for x, r in profile:
-        for k in range(SIDES):
-            t = 2 * math.pi * k / SIDES
-            vertices.append((x, r * math.cos(t), r * math.sin(t)))
-    c0, c1 = len(vertices), len(vertices) + 1
-    vertices += [(profile[0][0], 0.0, 0.0), (profile[-1][0], 0.0, 0.0)]
     # (x, y, z) -> (y, x, z): the axis along y, a corner on +x.
-    return place(vertices, loft_faces(m, SIDES, c0, c1), lambda p: (p[1], p[0], p[2]))
+    return revolve(profile, SIDES, lambda p: (p[1], p[0], p[2]))
 
 
 def lap_joint():

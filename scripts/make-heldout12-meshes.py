@@ -44,7 +44,7 @@ the rod lofted with meshgen.loft_faces, and the surfaces checked with
 meshgen.check_closed_oriented, as the other mesh scripts do."""
 import math
 
-from meshgen import loft_faces, place, prism, union_layer, write_meshes
+from meshgen import place, prism, revolve, union_layer, write_meshes
 
 ROD_SIDES = 16               # sides of the rod's sections
 HOLE_HALF_STEPS = 12         # segments of each half of a plate hole (24-gons)
@@ -74,14 +74,7 @@ def threaded_rod():
         g = 0.3 + 0.15 * k
         profile += [(g - half_width, radius), (g, root), (g + half_width, radius)]
     profile.append((length, radius))
-    vertices = []
-    for x, r in profile:
-        for k in range(ROD_SIDES):
-            t = 2 * math.pi * k / ROD_SIDES
-            vertices.append((x, r * math.cos(t), r * math.sin(t)))
-    c0, c1 = len(vertices), len(vertices) + 1
-    vertices += [(0.0, 0.0, 0.0), (length, 0.0, 0.0)]
-    return place(vertices, loft_faces(len(profile), ROD_SIDES, c0, c1), lambda p: p)
+    return revolve(profile, ROD_SIDES)
 
 
 def perforated_plate():

@@ -31,9 +31,8 @@ Every surface is closed (each edge used once in each direction), wound
 outward and encloses a positive volume; this is checked before writing.
 The outlines are triangulated with meshgen.ear_clip and the surfaces
 checked with meshgen.check_closed_oriented, as the other mesh scripts do."""
-import math
 
-from meshgen import ear_clip, loft_faces, place, prism, write_meshes
+from meshgen import ear_clip, place, prism, revolve, write_meshes
 
 SIDES = 24                   # segments round the grooved cylinder
 
@@ -43,15 +42,7 @@ def grooved_cylinder():
     # each (x, r) of the profile, joined by triangle strips, and a fan to
     # a centre point on each end.
     profile = [(0.0, 0.25), (0.82, 0.25), (0.9, 0.17), (0.98, 0.25), (1.8, 0.25)]
-    m = len(profile)
-    vertices = []
-    for x, r in profile:
-        for k in range(SIDES):
-            t = 2 * math.pi * k / SIDES
-            vertices.append((x, r * math.cos(t), r * math.sin(t)))
-    c0, c1 = len(vertices), len(vertices) + 1
-    vertices += [(profile[0][0], 0.0, 0.0), (profile[-1][0], 0.0, 0.0)]
-    return place(vertices, loft_faces(m, SIDES, c0, c1), lambda p: p)
+    return revolve(profile, SIDES)
 
 
 def stepped_bar():

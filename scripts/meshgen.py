@@ -1,8 +1,9 @@
 """Shared by the mesh scripts (make-stress-meshes.py and the
 make-heldout*-meshes.py): the closed-surface check, triangulation of a
-simple polygon, extruding a layer, placing a solid, and writing checked
-OBJs. Plain Python."""
+simple polygon, extruding a layer, revolving a profile, placing a solid,
+and writing checked OBJs. Plain Python."""
 
+import math
 from pathlib import Path
 
 
@@ -89,6 +90,22 @@ def loft_faces(rings, per_ring, cap0, cap1):
         faces.append((cap0, at(0, k), at(0, k + 1)))
         faces.append((cap1, at(rings - 1, k + 1), at(rings - 1, k)))
     return faces
+
+
+def revolve(profile, sides, transform=lambda p: p):
+    """A closed surface of revolution about the x axis: a ring of `sides`
+    points (the first on +y) at each (x, r) of `profile` (x rising; two
+    rings at one x make a flat annulus), joined by strips, and a fan to a
+    centre point on each end (at the first and last x), then `transform`
+    (place)."""
+    vertices = []
+    for x, r in profile:
+        for k in range(sides):
+            t = 2 * math.pi * k / sides
+            vertices.append((x, r * math.cos(t), r * math.sin(t)))
+    c0, c1 = len(vertices), len(vertices) + 1
+    vertices += [(profile[0][0], 0.0, 0.0), (profile[-1][0], 0.0, 0.0)]
+    return place(vertices, loft_faces(len(profile), sides, c0, c1), transform)
 
 
 def place(vertices, faces, transform):

@@ -48,7 +48,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[3]
 sys.path.insert(0, str(ROOT / 'scripts'))
-from meshgen import area_2d, ear_clip, loft_faces, place, prism, write_meshes  # noqa: E402
+from meshgen import area_2d, ear_clip, place, prism, revolve, write_meshes  # noqa: E402
 
 
 class Solid:
@@ -129,14 +129,7 @@ def square_groove_rod():
     # annuli between two rings at the same x.
     sides = 24
     profile = [(0.0, 0.2), (0.5, 0.2), (0.5, 0.14), (0.58, 0.14), (0.58, 0.2), (1.6, 0.2)]
-    vertices = []
-    for x, r in profile:
-        for k in range(sides):
-            a = 2 * math.pi * k / sides
-            vertices.append((x, r * math.cos(a), r * math.sin(a)))
-    c0, c1 = len(vertices), len(vertices) + 1
-    vertices += [(0.0, 0.0, 0.0), (1.6, 0.0, 0.0)]
-    return place(vertices, loft_faces(len(profile), sides, c0, c1), lambda p: p)
+    return revolve(profile, sides)
 
 
 def u_notch_plate():

@@ -58,25 +58,10 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[3]
 sys.path.insert(0, str(ROOT / 'scripts'))
-from meshgen import ear_clip, loft_faces, place, prism, union_layer, write_meshes  # noqa: E402
+from meshgen import ear_clip, place, prism, revolve, union_layer, write_meshes  # noqa: E402
 
 SIDES = 24                   # segments round the rod and the cone
 HOLE_SIDES = 16              # segments round the bar's hole
-
-
-def revolve(profile):
-    """A surface of revolution about the x axis, as the grooved rods of
-    heldout7 and heldout14: rings of SIDES points at each (x, r) of the
-    profile (x rising), joined by strips, a fan to a centre point on each
-    end."""
-    vertices = []
-    for x, r in profile:
-        for k in range(SIDES):
-            a = 2 * math.pi * k / SIDES
-            vertices.append((x, r * math.cos(a), r * math.sin(a)))
-    c0, c1 = len(vertices), len(vertices) + 1
-    vertices += [(profile[0][0], 0.0, 0.0), (profile[-1][0], 0.0, 0.0)]
-    return place(vertices, loft_faces(len(profile), SIDES, c0, c1), lambda p: p)
 
 
 def u_groove_rod():
@@ -84,7 +69,7 @@ def u_groove_rod():
     groove = [(xc - rho * math.cos(math.pi * k / segments), radius - rho * math.sin(math.pi * k / segments))
               for k in range(segments + 1)]
     groove[0], groove[-1] = (xc - rho, radius), (xc + rho, radius)   # exact shoulders
-    return revolve([(0.0, radius)] + groove + [(1.6, radius)])
+    return revolve([(0.0, radius)] + groove + [(1.6, radius)], SIDES)
 
 
 def dent_plate():
@@ -122,7 +107,7 @@ def root_notch_cantilever():
 
 
 def cone_bar():
-    return revolve([(0.1 * i, 0.24 - 0.01 * i) for i in range(13)])
+    return revolve([(0.1 * i, 0.24 - 0.01 * i) for i in range(13)], SIDES)
 
 
 def main():
