@@ -33,8 +33,8 @@ tetrahedralize with TetGen at load:
                     (rhombus) hole right through it along y about
                     (0.65, 0): sharp corners at (0.65, -0.16) and
                     (0.65, 0.16), across the pull, each opening at
-                    2 atan(0.07 / 0.16) = 47.2 degrees, and blunt ones
-                    (132.8 degrees) at (0.58, 0) and (0.72, 0), along it;
+                    2 atan(0.07 / 0.16) = 47.3 degrees, and blunt ones
+                    (132.7 degrees) at (0.58, 0) and (0.72, 0), along it;
                     the plane x = 0.65 through the sharp corners keeps
                     (0.24 + 0.24) x 0.25 = 0.12 of the 0.2 section
   face_groove_bar.obj
