@@ -105,6 +105,28 @@ TEST(ColliderPaths, AGuessedStartIsNotAPath) {
   EXPECT_GE(pushed(wall, start, inside, true).x, 0.52f);
 }
 
+// A vertex that ends inside a box leaves by the face its start lay
+// farthest outside of, not by the face its straight path crossed last.
+// On slab_drop's post (0.2 m square, 0.8 m high) a vertex of the slab's
+// underside falling past the top edge while the slab folds inward starts
+// 5 cm above the top and 2 cm beside a side face, and its path goes in
+// through that side face. Put back out through the side, it would leave
+// its neighbours on the top and the post's corner would go through the
+// slab: both other rules tried (the path's entry face, the nearest face
+// of those its start was outside of) made slab_drop unstable from frame
+// 47, with 7 pieces instead of 4 (docs/contact.md, "Still wrong").
+TEST(ColliderPaths, AVertexEndingInsideLeavesByTheFaceItsStartWasFarthestOutside) {
+  ColliderSpec post = box({-0.1, 0.0, -0.1}, {0.1, 0.8, 0.1});
+  post.friction = 0.0;  // (with friction the slide along the top is partly undone)
+  const Vec3f start{0.12f, 0.85f, 0.0f}, end{0.09f, 0.75f, 0.0f};
+  // The straight path crosses the top plane at s = 0.5 (x = 0.105, beside
+  // the post) and the side plane at s = 0.67: it came in by the side.
+  const Vec3f out = pushed(post, start, end);
+  EXPECT_GE(out.y, 0.8f);                   // on the top
+  EXPECT_NEAR(out.x, 0.09f, 1e-6f);         // not moved sideways
+  EXPECT_LT(out.y, 0.8f + 1e-5f);           // onto the top, not above it
+}
+
 // How deep any vertex's straight path of the last step went inside any
 // collider (sampled at 64 points, the collider moving along with it), and
 // the largest x any valid vertex reached.
