@@ -450,6 +450,7 @@ PYBIND11_MODULE(csmfrac, m) {
             d["integrated_steps"] = r.integratedSteps;
             d["analysis_steps"] = r.analysisSteps;
             d["analysis_submits"] = r.analysisSubmits;
+            d["analysis_rows"] = r.analysisRows;
             d["full_cluster_bytes"] = r.fullClusterBytes;
             d["dispatches"] = r.dispatches;
             d["submits"] = r.submits;

@@ -149,6 +149,7 @@ struct BackendReport {
   uint64_t integratedSteps = 0;  // of those, steps it integrated too (docs/gpu.md: all but after a separating cut or with compliant force loads)
   uint64_t analysisSteps = 0;    // steps whose analysis came back (else only a count of the clusters past the lowest threshold did)
   uint64_t analysisSubmits = 0;  // of those, by one more submit (a stretched cluster; World::clusters(), internal readers)
+  uint64_t analysisRows = 0;     // clusters' rows of the analysis brought back (docs/gpu.md: fracture reads few)
   uint64_t uploadBytes = 0, downloadBytes = 0;
   uint64_t clusterBytes = 0;      // uploads of cluster data (after cuts), part of uploadBytes
   uint64_t clusterUploads = 0;    // steps that uploaded cluster data

@@ -13,6 +13,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,7 @@ struct Traffic {
   uint64_t integratedSteps = 0;  // steps the GPU integrated after its sweeps (Integration)
   uint64_t analysisSteps = 0;    // steps whose analysis came back (else only the count past analysisAbove did)
   uint64_t analysisSubmits = 0;  // of those, by a submit of its own (fetchAnalysis)
+  uint64_t analysisRows = 0;     // rows of the analysis (a cluster's lambdaMax, normal, stretch, centroid) brought back
   uint64_t uploadBytes = 0;     // everything host -> device
   uint64_t downloadBytes = 0;   // everything device -> host
   uint64_t clusterBytes = 0;    // the part of uploadBytes that was cluster data (after cuts, rebuilds)
@@ -84,6 +86,9 @@ class Sweeper {
   // (SweepParams::fullAnalysis false and no lambdaMax past analysisAbove):
   // one more copy back, into cs. Nothing when it came back already.
   virtual void fetchAnalysis(ClusterSet& cs) = 0;
+  // The CPU analysed these clusters since the step (the contact solve): a
+  // later fetchAnalysis leaves their rows as the CPU wrote them.
+  virtual void keepRows(std::span<const uint32_t> clusters) = 0;
   virtual bool analysisPending() const = 0;
   virtual const Traffic& traffic() const = 0;
   virtual const DeviceInfo& device() const = 0;

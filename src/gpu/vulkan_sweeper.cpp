@@ -231,86 +231,16 @@ void VulkanSweeper::readBack(ClusterSet& cs, std::vector<Vec3f>& p, const SweepP
     for (std::size_t c = 0; c < nc; ++c)
       if (cs.valid[c]) cs.rotationWarm[c] = m_shadow[kWarm][c] = 1;
   m_analysisPending = false;
+  const uint8_t* base = static_cast<const uint8_t*>(m_compute.readback(0));
   if (analyze) {
-    if (m_fullAnalysis) {
-      unpackAnalysis(cs, reinterpret_cast<const float*>(data), nc);
-      data += nc * 13 * 4;
-    } else if (m_restInStep) {
-      unpackAnalysis(cs, reinterpret_cast<const float*>(static_cast<const uint8_t*>(m_compute.readback(0)) + m_mainBytes), nc);
+    if (m_fullAnalysis || m_restInStep) {  // the whole analysis came back
+      m_fresh.assign(nc, 0);
+      unpackAnalysis(cs, reinterpret_cast<const float*>(m_fullAnalysis ? data : base + m_mainBytes), nc);
     } else {
-      // No valid cluster passed analysisAbove: fracture has nothing to read
-      // this step, and the analysis waits on the GPU (fetchAnalysis). The
-      // CPU's lambdaMax say "not past" meanwhile (detection's thresholds
-      // are at least analysisAbove).
-      const float quiet = std::min(1.0f, params.analysisAbove);
-      for (std::size_t c = 0; c < nc; ++c)
-        if (cs.valid[c]) cs.lambdaMax[c] = quiet;
-      m_analysisPending = true;
-      m_analysisBuild = cs.buildId;
-      m_analysisClusters = nc;
+      unpackRows(cs, params, base);
     }
-    data += 4;  // the count past analysisAbove (anyPast)
   }
-  if (params.beta && colored) std::memcpy(params.lambda, data, cs.memberCount() * sizeof(Vec3f));
-}
-
-// The analysis of the first `count` clusters as fit.comp lays it out: every
-// lambdaMax, then twelve floats a cluster.
-void VulkanSweeper::unpackAnalysis(ClusterSet& cs, const float* analysis, std::size_t count) {
-  ++m_traffic.analysisSteps;
-  const float* a = analysis + count;
-  for (std::size_t c = 0; c < count; ++c, a += 12) {
-    if (!cs.valid[c]) continue;
-    cs.lambdaMax[c] = analysis[c];
-    cs.crackNormalRest[c] = {a[0], a[1], a[2]};
-    cs.stretch[c] = {a[3], a[4], a[5], a[6], a[7], a[8]};
-    cs.centroid[c] = {a[9], a[10], a[11]};
-  }
-}
-
-// The last step's analysis, in one more submit. Not for a set
-// rebuilt since (a compaction renumbered it); a set a cut appended to gets
-// the rows of the clusters the step had, where they are still valid.
-void VulkanSweeper::fetchAnalysis(ClusterSet& cs) {
-  if (!m_analysisPending) return;
-  m_analysisPending = false;
-  if (cs.buildId != m_analysisBuild || cs.size() < m_analysisClusters || m_analysisClusters == 0) return;
-  const uint64_t nc = m_analysisClusters;
-  try {
-    copyAnalysis(nc, 0);
-  } catch (...) {
-    forgetAll();
-    throw;
-  }
-  countAnalysisSubmit(nc);
-  unpackAnalysis(cs, static_cast<const float*>(m_compute.readback(0)), nc);
-}
-
-// The analysis of `nc` clusters into the readback buffer at `at`, in a
-// submit of its own.
-void VulkanSweeper::copyAnalysis(uint64_t nc, uint64_t at) {
-  const uint64_t bytes = nc * 13 * 4;
-  m_compute.readback(at + bytes);
-  VkCommandBuffer cb = m_device.begin();
-  const VkBufferCopy all{0, at, bytes};
-  vkCmdCopyBuffer(cb, m_compute.buffer(kAnalysis), m_compute.readbackBuffer(), 1, &all);
-  barrier(cb, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_HOST_BIT,
-          VK_ACCESS_HOST_READ_BIT);
-  m_device.submitAndWait();
-}
-
-void VulkanSweeper::countAnalysisSubmit(uint64_t nc) {
-  ++m_traffic.submits;
-  ++m_traffic.analysisSubmits;
-  m_traffic.downloadBytes += nc * 13 * 4;
-}
-
-// Whether a valid cluster's lambdaMax passed analysisAbove in the step just
-// run: fit.comp's count, in the step's readback.
-bool VulkanSweeper::anyPast() {
-  uint32_t count = 0;
-  std::memcpy(&count, static_cast<const uint8_t*>(m_compute.readback(0)) + m_countAt, 4);
-  return count > 0;
+  if (params.beta && colored) std::memcpy(params.lambda, base + m_lamAt, cs.memberCount() * sizeof(Vec3f));
 }
 
 // What the GPU holds is unknown after a failure (a buffer may have failed to
@@ -323,6 +253,8 @@ void VulkanSweeper::forgetAll() {
   m_pieceVersion = 0;
   m_analysisPending = false;
   m_lastAbove = false;
+  m_lastRows.clear();
+  m_fresh.clear();
 }
 
 // The bytes of this step's plan, and of its cluster data against a full
@@ -370,15 +302,30 @@ void VulkanSweeper::sweep(ClusterSet& cs, std::vector<Vec3f>& p, const std::vect
     // A cluster past analysisAbove is one fracture reads: the rest of the
     // analysis comes back in this step, if it did not with it, before the
     // step's results are taken (a failure leaves nothing half taken).
-    m_lastAbove = params.analyze && anyPast();
-    m_restInStep = m_lastAbove && !m_fullAnalysis;
+    // With every lambdaMax copied, only the rows fracture needs and the
+    // step lacks (vulkan_analysis.cpp); else the whole analysis, which also
+    // tells the next step which rows to copy.
+    const bool above = params.analyze && anyPast();
+    m_restInStep = above && !m_fullAnalysis && !m_lambdasInStep;
+    m_lastAbove = above;
     if (m_restInStep) copyAnalysis(cs.size(), m_mainBytes);
+    if (above && !m_fullAnalysis && params.analysisRows) {
+      if (m_restInStep) m_lambdaAt = m_mainBytes;  // the next step's guess, from these lambdaMax
+      fetchMissingRows(cs, params);
+    } else {
+      m_lastRows.clear();
+    }
   } catch (...) {
     forgetAll();
     throw;
   }
   countTraffic(cs, coloring != nullptr, compliant);
   if (m_restInStep) countAnalysisSubmit(cs.size());
+  if (!m_missing.empty()) {
+    ++m_traffic.submits;
+    ++m_traffic.analysisSubmits;
+    m_traffic.downloadBytes += m_missing.size() * 12 * 4;
+  }
   if (then) ++m_traffic.integratedSteps;
   readBack(cs, p, params, coloring != nullptr, then);
 }

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <span>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -61,6 +62,7 @@ class VulkanSweeper final : public Sweeper {
     sweep(cs, p, pinned, params, &coloring, then);
   }
   void fetchAnalysis(ClusterSet& cs) override;
+  void keepRows(std::span<const uint32_t> clusters) override;
   bool analysisPending() const override { return m_analysisPending; }
   const Traffic& traffic() const override { return m_traffic; }
   const DeviceInfo& device() const override { return m_device.info(); }
@@ -94,11 +96,16 @@ class VulkanSweeper final : public Sweeper {
   void dispatch(VkCommandBuffer cb, Pipeline pipeline, const PushConstants& push, uint32_t items);
   void readBack(ClusterSet& cs, std::vector<Vec3f>& p, const SweepParams& params, bool colored,
                 const Integration* then);
+  // The analysis's readback (vulkan_analysis.cpp).
   void unpackAnalysis(ClusterSet& cs, const float* analysis, std::size_t count);
+  void unpackRows(ClusterSet& cs, const SweepParams& params, const uint8_t* data);
   void forgetAll();
   void copyAnalysis(uint64_t clusters, uint64_t at);
   void countAnalysisSubmit(uint64_t clusters);
   bool anyPast();
+  void planRows(const ClusterSet& cs, const SweepParams& params);
+  uint64_t recordRows(VkCommandBuffer cb, const ClusterSet& cs, uint64_t at);
+  void fetchMissingRows(const ClusterSet& cs, const SweepParams& params);
 
   VulkanDevice m_device;
   ComputeResources m_compute;
@@ -117,6 +124,16 @@ class VulkanSweeper final : public Sweeper {
   bool m_fullAnalysis = false;        // this step's came back whole
   bool m_lastAbove = false;           // the last step had a cluster past SweepParams::analysisAbove
   bool m_restInStep = false;          // this step's rest of the analysis came in its own submit
+  // The rows of the analysis fracture reads (docs/gpu.md, "One step"):
+  // those a step's readback copies (m_rowsIn, sorted), those the step then
+  // found it needs and lacked (m_missing, one more submit), those it
+  // needed (m_lastRows: the next step copies them ahead), and per cluster
+  // of the step whether the CPU holds its row (m_fresh).
+  std::vector<uint32_t> m_rowsIn, m_missing, m_lastRows;
+  std::vector<uint8_t> m_fresh;
+  bool m_lambdasInStep = false;       // the step's readback has every lambdaMax
+  uint64_t m_lambdaAt = 0, m_rowsAt = 0;  // where they and the rows are in it
+  uint64_t m_lamAt = 0;               // where the coloured sweep's corrections L are in it
   uint64_t m_countAt = 0, m_mainBytes = 0;  // the step's readback: where its count past analysisAbove is, its size
   uint64_t m_analysisBuild = 0;       // the cluster set (buildId) and its size at that step
   std::size_t m_analysisClusters = 0;

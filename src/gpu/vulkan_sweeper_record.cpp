@@ -123,33 +123,39 @@ void VulkanSweeper::recordReadback(VkCommandBuffer cb, const ClusterSet& cs, std
                                    bool colored, int resultSlot, const Integration* then) {
   const uint64_t posBytes = nv * sizeof(Vec3f), velBytes = then ? posBytes : 0;
   const uint64_t rotBytes = cs.size() * sizeof(RestQuat);
-  // The whole analysis when asked or when the last step had a cluster past
-  // analysisAbove (stretch lasts: this one likely has too); else only the
-  // count of clusters past it (4 bytes), and fetchAnalysis brings the rest
-  // when something reads it.
-  m_fullAnalysis = params.fullAnalysis || m_lastAbove;
-  const uint64_t analysisBytes = params.analyze && m_fullAnalysis ? cs.size() * 13 * 4 : 0;
+  // The whole analysis when asked, or (analysisRows false) when the last
+  // step had a cluster past analysisAbove (stretch lasts: this one likely
+  // has too); else the count of clusters past it (4 bytes) and the rows
+  // planned (vulkan_analysis.cpp).
+  m_fullAnalysis = params.fullAnalysis || (!params.analysisRows && m_lastAbove);
+  planRows(cs, params);
+  const uint64_t nc = cs.size();
+  const uint64_t analysisBytes = params.analyze && m_fullAnalysis ? nc * 13 * 4 : 0;
+  const uint64_t rowBytes = (m_lambdasInStep ? nc : m_rowsIn.size()) * 4 + m_rowsIn.size() * 12 * 4;
   const uint64_t countBytes = params.analyze ? 4 : 0;
   // The coloured sweep's corrections L go on into the contact solve's
   // Gauss-Seidel (contact_stage.cpp), so they come back too.
   const uint64_t lambdaBytes = params.beta != nullptr && colored ? cs.memberCount() * sizeof(Vec3f) : 0;
   const uint64_t vectors = posBytes + velBytes;
+  m_countAt = vectors + rotBytes + analysisBytes + rowBytes;
+  m_lamAt = m_countAt + countBytes;
+  m_mainBytes = m_lamAt + lambdaBytes;
   // Room past the step's own data for the whole analysis, should the step
-  // need it (sweep() then copies it there before anything is taken).
-  m_countAt = vectors + rotBytes + analysisBytes;
-  m_mainBytes = m_countAt + countBytes + lambdaBytes;
-  const uint64_t rest = params.analyze && !m_fullAnalysis ? cs.size() * 13 * 4 : 0;
+  // need it (sweep() then copies it, or the rows it lacks, there before
+  // anything is taken).
+  const uint64_t rest = params.analyze && !m_fullAnalysis ? nc * 13 * 4 : 0;
   m_compute.readback(std::max<uint64_t>(16, m_mainBytes + rest));
   const VkBufferCopy pos{then ? 0 : resultSlot * posBytes, 0, posBytes};
   const VkBufferCopy vel{0, posBytes, velBytes};
   const VkBufferCopy rot{0, vectors, rotBytes};
   const VkBufferCopy ana{0, vectors + rotBytes, analysisBytes};
-  const VkBufferCopy count{cs.size() * 13 * 4, m_countAt, countBytes};
-  const VkBufferCopy lam{0, m_countAt + countBytes, lambdaBytes};
+  const VkBufferCopy count{nc * 13 * 4, m_countAt, countBytes};
+  const VkBufferCopy lam{0, m_lamAt, lambdaBytes};
   if (posBytes) vkCmdCopyBuffer(cb, m_compute.buffer(kPositions), m_compute.readbackBuffer(), 1, &pos);
   if (velBytes) vkCmdCopyBuffer(cb, m_compute.buffer(kVelocity), m_compute.readbackBuffer(), 1, &vel);
   if (rotBytes) vkCmdCopyBuffer(cb, m_compute.buffer(kRotations), m_compute.readbackBuffer(), 1, &rot);
   if (analysisBytes) vkCmdCopyBuffer(cb, m_compute.buffer(kAnalysis), m_compute.readbackBuffer(), 1, &ana);
+  if (rowBytes) recordRows(cb, cs, vectors + rotBytes);
   if (countBytes) vkCmdCopyBuffer(cb, m_compute.buffer(kAnalysis), m_compute.readbackBuffer(), 1, &count);
   if (lambdaBytes) vkCmdCopyBuffer(cb, m_compute.buffer(kLambda), m_compute.readbackBuffer(), 1, &lam);
 }

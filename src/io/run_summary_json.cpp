@@ -99,6 +99,7 @@ nlohmann::json backendJson(const BackendReport& b) {
   j["integrated_steps"] = b.integratedSteps;
   j["analysis_steps"] = b.analysisSteps;
   j["analysis_submits"] = b.analysisSubmits;
+  j["analysis_rows_per_step"] = double(b.analysisRows) / steps;
   j["cluster_upload_bytes"] = b.clusterBytes;
   j["cluster_full_upload_bytes"] = b.fullClusterBytes;
   j["dispatches_per_step"] = double(b.dispatches) / steps;

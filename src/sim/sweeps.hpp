@@ -63,13 +63,21 @@ struct SweepParams {
   // Changes whenever the arrays above are recomputed (ClusterCompliance::
   // version): the GPU sweeper uploads them only then.
   uint64_t complianceVersion = 0;
-  // GPU only: the analysis (lambdaMax, normal, stretch, centroid) comes
-  // back with a step only when fullAnalysis is set or some valid cluster's
-  // lambdaMax passes analysisAbove (the GPU counts them). Otherwise it stays
-  // on the GPU until Sweeper::fetchAnalysis asks for it, and the CPU's
-  // lambdaMax read min(1, analysisAbove) meanwhile.
+  // GPU only: which rows of the analysis (a cluster's lambdaMax, normal,
+  // stretch, centroid) come back with a step. All of them with
+  // fullAnalysis. Else the rows of wantedRows, and where some valid
+  // cluster's lambdaMax passes analysisAbove (the GPU counts them), every
+  // lambdaMax and the rows of those clusters and of the clusters centred at
+  // their members: what fracture reads (docs/gpu.md, "One step"). The rest
+  // stays on the GPU until Sweeper::fetchAnalysis asks for it, and where
+  // none passed, the CPU's lambdaMax read min(1, analysisAbove) meanwhile.
+  // analysisRows false: where some cluster passes, the whole analysis
+  // instead of those rows (multi mode measures its candidates'
+  // neighbourhoods again after each cut of the step).
   bool fullAnalysis = true;
+  bool analysisRows = true;
   float analysisAbove = 0.0f;
+  std::span<const uint32_t> wantedRows;  // sorted cluster ids
 };
 
 // Throws Error(Usage) for a compliant SweepParams (beta set) that lacks the

@@ -67,9 +67,11 @@ void World::State::stageContact(const StepContext& ctx) {
   cs.touching.resize(mesh.vertexCount(), 0);
   for (VertexContact& c : sim.contact.contacts)
     if (cs.touching[c.vertex]) c.approach = 0.0f;
-  syncAnalysis();  // (sent with the step when contact may run): the solve analyses what it touches
   markContactPieces();
   solveContactPositions();
+  // The solve analysed the clusters it swept: a later fetch of the rows
+  // that stayed on the GPU (World::clusters()) leaves theirs.
+  if (sim.gpu && sim.sweptOnGpu) sim.gpu->keepRows(cs.clusters);
   // The velocities from where the vertices end (the push-out and friction
   // included), then the contact impulses on them (the bounce).
   const float invDt = 1.0f / ctx.dt;

@@ -138,12 +138,23 @@ void World::State::stageSweeps(const StepContext& ctx) {
   // Below 1 in float too (at 1 the weight would stay at 2, undamped).
   params.chebyshevRho = float(std::clamp(settings.solver.chebyshevRho, 0.0, 0.99999));
   useCompliance(params, sim.compliance);
-  // On the GPU, the analysis comes back only where this
-  // step may read it: a cluster past the lowest threshold (fracture reads
-  // its neighbourhood), the contact solve (it analyses what it touches), a
-  // crack front to continue. Else it waits there (syncAnalysis).
-  params.fullAnalysis = !sim.colliders.empty() || (settings.contact.enabled && sim.pieces.count >= 2) ||
-                        !fracture.priorityVertices.empty();
+  // On the GPU, only the rows of the analysis this step may read come back
+  // (SweepParams::fullAnalysis): those round a cluster past the lowest
+  // threshold, and the crack front's clusters; the contact solve analyses
+  // the pieces it touches itself. Multi mode measures its candidates'
+  // neighbourhoods again after each cut of the step: all of it where a
+  // cluster is past.
+  params.fullAnalysis = false;
+  params.analysisRows = settings.fracture.mode != FractureMode::Multi;
+  std::vector<uint32_t>& front = fracture.frontClusters;
+  front.clear();
+  for (uint32_t v : fracture.priorityVertices) {
+    const uint32_t k = v < sim.clusters.clusterOfVertex.size() ? sim.clusters.clusterOfVertex[v] : kInvalidIndex;
+    if (k != kInvalidIndex) front.push_back(k);
+  }
+  std::sort(front.begin(), front.end());
+  front.erase(std::unique(front.begin(), front.end()), front.end());
+  params.wantedRows = front;
   params.analysisAbove = lowestThreshold();
   const std::vector<uint8_t>& pinned = sim.vertices.pinned;
   // On the GPU where the backend opened one: the Jacobi and coloured
@@ -263,7 +274,6 @@ void World::State::stageDetect() {
     if (!clusters.valid[c] || clusters.cooldown[c] > 0) continue;
     if (clusters.lambdaMax[c] > (own ? float(clusterThreshold(c)) : threshold)) candidates.push_back({c});
   }
-  if (!candidates.empty()) syncAnalysis();  // (the GPU sent it with the step: past analysisAbove)
   for (FractureCandidate& k : candidates)
     k = {k.cluster, clusters.lambdaMax[k.cluster], crackNormal(k.cluster), clusters.restCentroid[k.cluster],
          clusters.centroid[k.cluster]};

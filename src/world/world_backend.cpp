@@ -81,6 +81,7 @@ BackendReport World::backendReport() const {
   r.integratedSteps = t.integratedSteps;
   r.analysisSteps = t.analysisSteps;
   r.analysisSubmits = t.analysisSubmits;
+  r.analysisRows = t.analysisRows;
   r.fullClusterBytes = t.fullClusterBytes;
   r.dispatches = t.dispatches;
   r.submits = t.submits;

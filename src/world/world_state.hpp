@@ -144,6 +144,7 @@ struct FractureState {
   // continues (its plane's index in crackPlanes); sorted by (vertex, plane).
   std::vector<uint32_t> priorityVertices;
   std::vector<uint32_t> priorityPlanes;
+  std::vector<uint32_t> frontClusters;  // the step's clusters centred at priorityVertices (sorted; the GPU's wanted rows)
   std::vector<CutPlane> crackPlanes;          // planes cut so far, one per event
   std::vector<std::array<Vec3f, 2>> crackExtents;  // per plane: rest bounding box (min, max) of its cut's region
   std::vector<FractureEvent> log;

@@ -1,12 +1,14 @@
 // The GPU's stretch analysis comes back only where a step reads it
 // (docs/gpu.md, "One step"): fit.comp counts the valid clusters whose
 // lambdaMax passes SweepParams::analysisAbove, and a step with none brings
-// back that count alone (4 bytes); a step with some brings the whole
-// analysis back before it ends.
+// back that count alone (4 bytes); the first step with some brings the whole
+// analysis back before it ends, and the steps after it the rows fracture
+// reads.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 #include <vector>
 
 #include "gpu/gpu.hpp"
@@ -32,6 +34,18 @@ void expectSameAnalysis(const ClusterSet& cpu, const ClusterSet& gpu) {
   EXPECT_LT(lambda, 2e-5);
   EXPECT_LT(normal, 1e-3);
   EXPECT_LT(centroid, 2e-5);
+}
+
+// The rows fracture reads (src/gpu/vulkan_analysis.cpp): the valid clusters
+// past `above`, the clusters centred at their members, and `wanted`.
+std::set<uint32_t> rowsRead(const ClusterSet& cs, float above, const std::vector<uint32_t>& wanted) {
+  std::set<uint32_t> rows(wanted.begin(), wanted.end());
+  for (uint32_t c = 0; c < cs.size(); ++c) {
+    if (!cs.valid[c] || !(cs.lambdaMax[c] > above)) continue;
+    rows.insert(c);
+    for (uint32_t s = cs.offsets[c]; s < cs.offsets[c + 1]; ++s) rows.insert(cs.clusterOfVertex[cs.memberVertex[s]]);
+  }
+  return rows;
 }
 
 TEST(GpuAnalysis, ComesBackInTheStepWhereAClusterPassesTheThresholdAndWaitsWhereNone) {
@@ -83,6 +97,91 @@ TEST(GpuAnalysis, ComesBackInTheStepWhereAClusterPassesTheThresholdAndWaitsWhere
   EXPECT_FALSE(gpu->analysisPending());
   EXPECT_EQ(gpu->traffic().analysisSubmits, 1u);
   EXPECT_EQ(gpu->traffic().downloadBytes, nv * 12u + nc * 16u + 4u + nc * 13u * 4u);
+  expectSameAnalysis(reference, cs);
+}
+
+// A step after one with a cluster past the threshold brings back, in its
+// own submit, every lambdaMax and the rows the last step read and the ring
+// round them: the rows fracture reads come back, the others wait on the
+// GPU, and a fetch of those leaves the rows the CPU analysed itself.
+TEST(GpuAnalysis, AStepAfterOnePastBringsBackEveryLambdaMaxAndOnlyTheRowsFractureReads) {
+  if (!gpuBackendBuilt()) GTEST_SKIP() << "this build has no Vulkan backend";
+  const test::SweepProblem pr = test::makeSweepProblem();
+  SweepParams params;
+  params.iterations = 13;
+  params.fullAnalysis = false;
+  // Two steps on the CPU from the same start, as the GPU takes them (the
+  // second one warm).
+  ClusterSet reference = test::clustersOf(pr.mesh, WeightMode::MassOverClusterCount);
+  JacobiScratch scratch;
+  std::vector<Vec3f> p = pr.p;
+  sweepJacobi(reference, p, pr.pinned, params, scratch);
+  const ClusterSet first = reference;
+  p = pr.p;
+  sweepJacobi(reference, p, pr.pinned, params, scratch);
+  // The threshold in the widest gap of the upper half of lambdaMax in both
+  // steps, so that rounding moves no cluster across it.
+  std::vector<float> lambdas;
+  for (std::size_t c = 0; c < reference.size(); ++c)
+    if (reference.valid[c]) lambdas.push_back(reference.lambdaMax[c]), lambdas.push_back(first.lambdaMax[c]);
+  std::sort(lambdas.begin(), lambdas.end());
+  std::size_t gap = lambdas.size() / 2;
+  for (std::size_t i = gap; i + 2 < lambdas.size(); ++i)
+    if (lambdas[i + 1] - lambdas[i] > lambdas[gap + 1] - lambdas[gap]) gap = i;
+  ASSERT_GT(lambdas[gap + 1] - lambdas[gap], 1e-4f);
+  params.analysisAbove = 0.5f * (lambdas[gap] + lambdas[gap + 1]);
+  // A crack front's cluster, not past it: its row comes whatever the count.
+  uint32_t front = 0;
+  for (uint32_t c = 0; c < reference.size(); ++c)
+    if (reference.valid[c] && reference.lambdaMax[c] < reference.lambdaMax[front]) front = c;
+  const std::vector<uint32_t> wanted{front};
+  params.wantedRows = wanted;
+  const std::set<uint32_t> read = rowsRead(reference, params.analysisAbove, wanted);
+  std::set<uint32_t> guess;  // the first step's rows and their ring
+  for (uint32_t c : rowsRead(first, params.analysisAbove, wanted)) {
+    guess.insert(c);
+    for (uint32_t s = first.offsets[c]; s < first.offsets[c + 1]; ++s)
+      guess.insert(first.clusterOfVertex[first.memberVertex[s]]);
+  }
+  ASSERT_TRUE(std::includes(guess.begin(), guess.end(), read.begin(), read.end()));
+  ASSERT_LT(guess.size(), reference.validCount()) << "some rows must stay on the GPU";
+  uint32_t kept = 0;  // a row that stays there
+  while (guess.count(kept) || !reference.valid[kept]) ++kept;
+
+  auto gpu = gpu::makeSweeper(test::testGpu());
+  ClusterSet cs = test::clustersOf(pr.mesh, WeightMode::MassOverClusterCount);
+  std::vector<Vec3f> q = pr.p;
+  gpu->sweepJacobi(cs, q, pr.pinned, params);  // the first step past: all of it, in one more submit
+  EXPECT_EQ(gpu->traffic().analysisSubmits, 1u);
+  const uint64_t before = gpu->traffic().downloadBytes;
+  q = pr.p;
+  gpu->sweepJacobi(cs, q, pr.pinned, params);
+  const std::size_t nc = cs.size(), nv = pr.p.size();
+  EXPECT_EQ(gpu->traffic().submits, 3u);
+  EXPECT_EQ(gpu->traffic().analysisSubmits, 1u);
+  EXPECT_EQ(gpu->traffic().downloadBytes - before, nv * 12u + nc * 16u + 4u + nc * 4u + guess.size() * 12u * 4u);
+  EXPECT_TRUE(gpu->analysisPending());
+  double lambda = 0.0, normal = 0.0, centroid = 0.0;
+  for (std::size_t c = 0; c < nc; ++c)
+    if (cs.valid[c]) lambda = std::max(lambda, double(std::abs(cs.lambdaMax[c] - reference.lambdaMax[c])));
+  for (uint32_t c : read) {
+    normal = std::max(normal, 1.0 - std::abs(double(dot(cs.crackNormalRest[c], reference.crackNormalRest[c]))));
+    centroid = std::max(centroid, double(norm(cs.centroid[c] - reference.centroid[c])));
+  }
+  EXPECT_LT(lambda, 2e-5);
+  EXPECT_LT(normal, 1e-3);
+  EXPECT_LT(centroid, 2e-5);
+  // The CPU analysed `kept` itself since (the contact solve's rows): the
+  // fetch of the rest leaves it.
+  const Vec3f mine{9.0f, 9.0f, 9.0f};
+  cs.centroid[kept] = mine;
+  const std::vector<uint32_t> keep{kept};
+  gpu->keepRows(keep);
+  gpu->fetchAnalysis(cs);
+  EXPECT_FALSE(gpu->analysisPending());
+  EXPECT_EQ(gpu->traffic().analysisSubmits, 2u);
+  EXPECT_EQ(cs.centroid[kept].x, mine.x);
+  cs.centroid[kept] = reference.centroid[kept];
   expectSameAnalysis(reference, cs);
 }
 

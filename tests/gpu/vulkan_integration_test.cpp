@@ -164,7 +164,8 @@ TEST(GpuIntegration, APieceSummedInChunksMovesAsOneSummedWhole) {
 
 // In free fall the CPU changes nothing the GPU holds: after the first
 // step, a step uploads no byte. What comes back is the step's end, the
-// rotations and the analysis (with the count past analysisAbove).
+// rotations and the count past analysisAbove: none of the analysis, though
+// a collider is there (the contact solve analyses what it touches).
 TEST(GpuIntegration, AFreeFallUploadsNothingAfterTheFirstStep) {
   SKIP_WITHOUT_VULKAN();
   World w = sceneOn(test::shippedScenePath("cube_drop"), "vulkan");
@@ -178,7 +179,8 @@ TEST(GpuIntegration, AFreeFallUploadsNothingAfterTheFirstStep) {
   EXPECT_EQ(later.integratedSteps, 6u);
   EXPECT_EQ(later.uploadBytes, first.uploadBytes);
   const uint64_t nv = w.mesh().vertexCount(), nc = w.clusters().size();
-  EXPECT_EQ(later.downloadBytes - first.downloadBytes, 5u * (2u * nv * 12u + nc * (16u + 13u * 4u) + 4u));
+  EXPECT_EQ(later.downloadBytes - first.downloadBytes, 5u * (2u * nv * 12u + nc * 16u + 4u));
+  EXPECT_EQ(later.analysisSteps, 0u);
 }
 
 // Where nothing is stretched near a threshold and no contact can run, none
