@@ -85,6 +85,8 @@ class Sweeper {
   // The last step's analysis, where it stayed on the GPU
   // (SweepParams::fullAnalysis false and no lambdaMax past analysisAbove):
   // one more copy back, into cs. Nothing when it came back already.
+  // A cluster a cut made since takes the row of the one it copied its
+  // state from (ClusterSet::analysisRow).
   virtual void fetchAnalysis(ClusterSet& cs) = 0;
   // The CPU analysed these clusters since the step (the contact solve): a
   // later fetchAnalysis leaves their rows as the CPU wrote them.

@@ -167,7 +167,8 @@ void VulkanSweeper::unpackRows(ClusterSet& cs, const SweepParams& params, const 
   for (std::size_t i = 0; i < m_missing.size(); ++i)
     if (cs.valid[m_missing[i]]) unpackRow(cs, m_missing[i], fetched + 12 * i), m_fresh[m_missing[i]] = 1;
   m_traffic.analysisRows += m_rowsIn.size() + m_missing.size();
-  if (m_lastAbove) ++m_traffic.analysisSteps;
+  m_stepCounted = m_lastAbove;
+  if (m_stepCounted) ++m_traffic.analysisSteps;
   m_analysisPending = false;
   for (std::size_t c = 0; c < nc && !m_analysisPending; ++c) m_analysisPending = cs.valid[c] && !m_fresh[c];
   m_analysisBuild = cs.buildId;
@@ -178,7 +179,8 @@ void VulkanSweeper::unpackRows(ClusterSet& cs, const SweepParams& params, const 
 // the rows the CPU does not hold yet (all after a step that brought it
 // whole, which resets m_fresh first).
 void VulkanSweeper::unpackAnalysis(ClusterSet& cs, const float* analysis, std::size_t count) {
-  ++m_traffic.analysisSteps;
+  if (!m_stepCounted) ++m_traffic.analysisSteps;  // a step counts once, its rows and a fetch of the rest
+  m_stepCounted = true;
   m_fresh.resize(std::max(m_fresh.size(), count), 0);
   const float* a = analysis + count;
   for (std::size_t c = 0; c < count; ++c, a += 12) {
@@ -190,14 +192,16 @@ void VulkanSweeper::unpackAnalysis(ClusterSet& cs, const float* analysis, std::s
   m_traffic.analysisRows += count;
 }
 
-// The last step's analysis, in one more submit. Not for a set
-// rebuilt since (a compaction renumbered it); a set a cut appended to gets
-// the rows of the clusters the step had, where they are still valid.
+// The rows the CPU does not hold of the last step's analysis, in one more
+// submit. A cluster takes the row its state came from (analysisRow: its
+// own, or through a cut or a rebuild its parent's, which the GPU holds
+// until the next step), unless that row was on the CPU already, as its
+// copy then is.
 void VulkanSweeper::fetchAnalysis(ClusterSet& cs) {
   if (!m_analysisPending) return;
   m_analysisPending = false;
-  if (cs.buildId != m_analysisBuild || cs.size() < m_analysisClusters || m_analysisClusters == 0) return;
   const uint64_t nc = m_analysisClusters;
+  if (nc == 0) return;
   try {
     copyAnalysis(nc, 0);
   } catch (...) {
@@ -205,7 +209,18 @@ void VulkanSweeper::fetchAnalysis(ClusterSet& cs) {
     throw;
   }
   countAnalysisSubmit(nc);
-  unpackAnalysis(cs, static_cast<const float*>(m_compute.readback(0)), nc);
+  if (!m_stepCounted) ++m_traffic.analysisSteps;
+  m_stepCounted = true;
+  m_traffic.analysisRows += nc;
+  const float* analysis = static_cast<const float*>(m_compute.readback(0));
+  m_fresh.resize(nc, 0);
+  for (std::size_t n = 0; n < cs.size() && n < cs.analysisRow.size(); ++n) {
+    const uint32_t k = cs.analysisRow[n];
+    if (!cs.valid[n] || k >= nc || m_fresh[k]) continue;
+    cs.lambdaMax[n] = analysis[k];
+    unpackRow(cs, uint32_t(n), analysis + nc + 12 * uint64_t(k));
+  }
+  std::fill(m_fresh.begin(), m_fresh.end(), 1);
 }
 
 void VulkanSweeper::keepRows(std::span<const uint32_t> clusters) {

@@ -232,9 +232,12 @@ void VulkanSweeper::readBack(ClusterSet& cs, std::vector<Vec3f>& p, const SweepP
       if (cs.valid[c]) cs.rotationWarm[c] = m_shadow[kWarm][c] = 1;
   m_analysisPending = false;
   const uint8_t* base = static_cast<const uint8_t*>(m_compute.readback(0));
+  if (analyze)
+    for (std::size_t c = 0; c < nc; ++c) cs.analysisRow[c] = uint32_t(c);
   if (analyze) {
     if (m_fullAnalysis || m_restInStep) {  // the whole analysis came back
       m_fresh.assign(nc, 0);
+      m_stepCounted = false;
       unpackAnalysis(cs, reinterpret_cast<const float*>(m_fullAnalysis ? data : base + m_mainBytes), nc);
     } else {
       unpackRows(cs, params, base);

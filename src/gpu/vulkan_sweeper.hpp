@@ -132,6 +132,7 @@ class VulkanSweeper final : public Sweeper {
   std::vector<uint32_t> m_rowsIn, m_missing, m_lastRows;
   std::vector<uint8_t> m_fresh;
   bool m_lambdasInStep = false;       // the step's readback has every lambdaMax
+  bool m_stepCounted = false;         // the step is in Traffic::analysisSteps already
   uint64_t m_lambdaAt = 0, m_rowsAt = 0;  // where they and the rows are in it
   uint64_t m_lamAt = 0;               // where the coloured sweep's corrections L are in it
   uint64_t m_countAt = 0, m_mainBytes = 0;  // the step's readback: where its count past analysisAbove is, its size

@@ -19,6 +19,7 @@ void copyClusterState(ClusterSet& to, uint32_t n, const ClusterSet& from, uint32
   to.crackNormalRest[n] = from.crackNormalRest[k];
   to.stretch[n] = from.stretch[k];
   to.centroid[n] = from.centroid[k];
+  to.analysisRow[n] = from.analysisRow[k];
 }
 
 std::size_t ClusterSet::validCount() const {
@@ -60,6 +61,7 @@ uint32_t appendCluster(ClusterSet& cs, const TetMesh& mesh, uint32_t center, std
   cs.crackNormalRest.push_back(Vec3f{1, 0, 0});
   cs.stretch.push_back({1, 1, 1, 0, 0, 0});
   cs.centroid.push_back(c0.cast<float>());
+  cs.analysisRow.push_back(kInvalidIndex);
   return c;
 }
 

@@ -195,6 +195,7 @@ float World::State::lowestThreshold() const {
 }
 
 // Only after a step the GPU swept: a step on the CPU wrote its own analysis.
+// Not inside a step: the step itself reads only the rows that came back.
 void World::State::syncAnalysis() {
   if (sim.gpu && sim.sweptOnGpu && sim.gpu->analysisPending()) sim.gpu->fetchAnalysis(sim.clusters);
 }

@@ -181,8 +181,8 @@ void World::setLiveSettings(const LiveSettings& live) {
   if (reweigh) s.rebuildAllClusters();
 }
 
-void World::State::rebuildAllClusters() {
-  syncAnalysis();  // the new set keeps the old one's analysis: all of it
+void World::State::rebuildAllClusters(bool keepAnalysis) {
+  if (keepAnalysis) syncAnalysis();  // the new set keeps the old one's analysis: all of it
   sim.clusters = rebuildKeepingState(sim.clusters, sim.mesh, sim.vertexTets, weightModeFor(settings.solver.sweep));
 }
 

@@ -255,7 +255,7 @@ struct World::State {
 
   // Builds every cluster again (weights changed, or too many dead ones),
   // each keeping the state of its centre vertex's cluster.
-  void rebuildAllClusters();
+  void rebuildAllClusters(bool keepAnalysis = true);  // keepAnalysis: fetch the GPU's first (not in a step)
   // Drops invalid tets and vertices and renumbers everything that holds a
   // vertex index; returns the map.
   CompactionMap compact();

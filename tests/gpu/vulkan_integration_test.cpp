@@ -260,6 +260,35 @@ TEST(GpuIntegration, ALiveSweepSwitchKeepsTheNewestAnalysis) {
   EXPECT_LT(centroidsApart(cpu, gpu), 1e-5);  // lost in the rebuild: 2e-2 m
 }
 
+// A step brings back only the rows fracture reads, and a cut changes the
+// set those rows belong to (cube_pull's first cut rebuilds it whole):
+// after the cut step, World::clusters() shows every cluster the row its
+// state came from, the GPU's, as the CPU's shows its own (rows left over
+// from earlier steps were 0.14 m off here), and looking changes nothing
+// the simulation goes on from.
+TEST(GpuIntegration, AfterACutTheClustersShowTheRowsTheirStateCameFrom) {
+  SKIP_WITHOUT_VULKAN();
+  const std::string pull = test::shippedScenePath("cube_pull");
+  World cpu = sceneOn(pull, "cpu"), gpu = sceneOn(pull, "vulkan"), unlooked = sceneOn(pull, "vulkan");
+  int k = 0;
+  while (gpu.fractureLog().empty() && k < 150) cpu.step(), gpu.step(), unlooked.step(), ++k;
+  ASSERT_LT(k, 150) << "cube_pull must cut";
+  ASSERT_EQ(cpu.fractureLog().size(), gpu.fractureLog().size()) << "the same first cut, in the same step";
+  ASSERT_EQ(cpu.clusters().size(), gpu.clusters().size());
+  const ClusterView x = cpu.clusters(), y = gpu.clusters();
+  double centroid = 0.0, lambda = 0.0;
+  for (uint32_t c = 0; c < x.size(); ++c) {
+    if (!x.valid(c)) continue;
+    centroid = std::max(centroid, double(norm(x.centroid(c) - y.centroid(c))));
+    lambda = std::max(lambda, double(std::abs(x.lambdaMax(c) - y.lambdaMax(c))));
+  }
+  EXPECT_LT(centroid, 1e-4);
+  EXPECT_LT(lambda, 1e-4);
+  EXPECT_EQ(gpu.stateHash(), unlooked.stateHash());
+  for (int i = 0; i < 3; ++i) gpu.step(), unlooked.step();
+  EXPECT_EQ(gpu.stateHash(), unlooked.stateHash());
+}
+
 // A GPU failure in the step's own fetch of the analysis (its second
 // submit) leaves the world as it was before the step, as one in the first.
 TEST(GpuIntegration, AFailedAnalysisFetchLeavesTheWorldAsItWas) {
