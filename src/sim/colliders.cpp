@@ -78,6 +78,10 @@ double boxDepth(const Vec3d& p, const Vec3d& half) {
 // not caught: pulled back, it would be held there.
 bool pathGoesThroughBox(const Vec3d& a, const Vec3d& b, const Vec3d& half, int& axis, double& side) {
   if (boxDepth(a, half) > 0.0) return false;  // it began inside: not a path through
+  // Both ends beyond one face: never inside (what the slabs below would
+  // find too, without their divisions: most paths tested are such).
+  for (int i = 0; i < 3; ++i)
+    if ((a[i] >= half[i] && b[i] >= half[i]) || (a[i] <= -half[i] && b[i] <= -half[i])) return false;
   double enter = -1e300, leave = 1e300;
   axis = -1;
   for (int i = 0; i < 3; ++i) {
@@ -171,11 +175,12 @@ double skin(const Vec3d& x) {
 // inside leaves by the nearest face.
 template <typename Hit>
 bool moveOut(std::span<const ColliderShape> colliders, std::span<const Vec3d> offsets, std::span<const Vec3d> then,
-             const Vec3f& from, bool paths, Vec3f& x, Hit&& hit) {
+             const Vec3f& from, bool paths, Vec3f& x, Hit&& hit, uint64_t near = ~uint64_t(0)) {
   bool touched = false;
   for (int pass = 0; pass < kContactPasses; ++pass) {
     bool moved = false;
     for (std::size_t i = 0; i < colliders.size(); ++i) {
+      if (i < 64 && !(near >> i & 1u)) continue;
       const Vec3d at = x.cast<double>();
       const Vec3d before = from.cast<double>() - then[i];
       double depth = 0.0;
@@ -280,9 +285,13 @@ void collideVertices(std::span<const ColliderShape> colliders, std::span<const V
 }
 
 void pushOut(std::span<const ColliderShape> colliders, std::span<const Vec3d> offsets, std::span<const Vec3d> then,
-             std::span<const uint32_t> vertices, std::span<const Vec3f> start, std::vector<Vec3f>& p, bool paths) {
-  for (uint32_t v : vertices)
-    moveOut(colliders, offsets, then, start[v], paths, p[v], [](std::size_t, double, const Vec3d&) {});
+             std::span<const uint32_t> vertices, std::span<const Vec3f> start, std::vector<Vec3f>& p, bool paths,
+             std::span<const uint64_t> near) {
+  for (std::size_t j = 0; j < vertices.size(); ++j) {
+    const uint32_t v = vertices[j];
+    moveOut(colliders, offsets, then, start[v], paths, p[v], [](std::size_t, double, const Vec3d&) {},
+            near.empty() ? ~uint64_t(0) : near[j]);
+  }
 }
 
 }  // namespace csmfrac

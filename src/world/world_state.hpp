@@ -79,6 +79,7 @@ struct ContactSolve {
   std::vector<uint32_t> members;               // free vertices of the pieces in contact
   std::vector<uint32_t> clusters;              // their clusters, in the Gauss-Seidel order
   std::vector<uint32_t> near;                  // members near a collider (the solve's push-out)
+  std::vector<uint64_t> nearColliders;         // per entry of near: the colliders it is near (bit i: collider i)
   std::vector<Vec3f> previous;                 // per member: where the solve's last iteration left it
   uint64_t iterations = 0;                     // the solve's iterations run, over the run (it stops once settled)
   std::vector<uint8_t> touching;               // per vertex: a collider put it back the step before
