@@ -49,9 +49,11 @@ struct ClusterSet {
   // The whole stretch S = sym(R^T F), rest frame: xx, yy, zz, xy, xz, yz.
   std::vector<std::array<float, 6>> stretch;
   std::vector<Vec3f> centroid;         // current centroid c
-  // The row of the GPU's last analysis these four came from (src/gpu/):
-  // the cluster's own id after a GPU step, its parent's through a cut or a
-  // rebuild (copyClusterState); kInvalidIndex for a new cluster.
+  // Where the last step was swept on the GPU: the row of its analysis
+  // these four came from (src/gpu/), the cluster's own id, or its parent's
+  // through a cut or a rebuild since (copyClusterState); kInvalidIndex for
+  // a new cluster. Not kept after a step on the CPU (nothing is fetched
+  // then).
   std::vector<uint32_t> analysisRow;
 
   // vertex -> member slots of valid clusters that hold it, in the order of

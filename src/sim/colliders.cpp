@@ -175,12 +175,11 @@ double skin(const Vec3d& x) {
 // inside leaves by the nearest face.
 template <typename Hit>
 bool moveOut(std::span<const ColliderShape> colliders, std::span<const Vec3d> offsets, std::span<const Vec3d> then,
-             const Vec3f& from, bool paths, Vec3f& x, Hit&& hit, uint64_t near = ~uint64_t(0)) {
+             const Vec3f& from, bool paths, Vec3f& x, Hit&& hit) {
   bool touched = false;
   for (int pass = 0; pass < kContactPasses; ++pass) {
     bool moved = false;
     for (std::size_t i = 0; i < colliders.size(); ++i) {
-      if (i < 64 && !(near >> i & 1u)) continue;
       const Vec3d at = x.cast<double>();
       const Vec3d before = from.cast<double>() - then[i];
       double depth = 0.0;
@@ -285,13 +284,9 @@ void collideVertices(std::span<const ColliderShape> colliders, std::span<const V
 }
 
 void pushOut(std::span<const ColliderShape> colliders, std::span<const Vec3d> offsets, std::span<const Vec3d> then,
-             std::span<const uint32_t> vertices, std::span<const Vec3f> start, std::vector<Vec3f>& p, bool paths,
-             std::span<const uint64_t> near) {
-  for (std::size_t j = 0; j < vertices.size(); ++j) {
-    const uint32_t v = vertices[j];
-    moveOut(colliders, offsets, then, start[v], paths, p[v], [](std::size_t, double, const Vec3d&) {},
-            near.empty() ? ~uint64_t(0) : near[j]);
-  }
+             std::span<const uint32_t> vertices, std::span<const Vec3f> start, std::vector<Vec3f>& p, bool paths) {
+  for (uint32_t v : vertices)
+    moveOut(colliders, offsets, then, start[v], paths, p[v], [](std::size_t, double, const Vec3d&) {});
 }
 
 }  // namespace csmfrac

@@ -96,11 +96,8 @@ void collideVertices(std::span<const ColliderShape> colliders, std::span<const V
 // vertex whose path went through a collider moves out too. Without (a
 // start guessed from a velocity the contact impulses may have turned
 // round), a vertex inside leaves by the nearest face and paths are not
-// tested. With `near` (one per listed vertex), a vertex is tested only
-// against the colliders of its bits (bit i: collider i; from the 65th on,
-// every vertex against each).
+// tested.
 void pushOut(std::span<const ColliderShape> colliders, std::span<const Vec3d> offsets, std::span<const Vec3d> then,
-             std::span<const uint32_t> vertices, std::span<const Vec3f> start, std::vector<Vec3f>& p, bool paths,
-             std::span<const uint64_t> near = {});
+             std::span<const uint32_t> vertices, std::span<const Vec3f> start, std::vector<Vec3f>& p, bool paths);
 
 }  // namespace csmfrac

@@ -166,23 +166,14 @@ void World::State::solveContactPositions() {
   // contact solve is the rigid one (docs/contact.md).
   if (settings.solver.sweep != SweepType::Jacobi) useCompliance(params, sim.compliance);
   // Only vertices near a collider can end an iteration inside one: within
-  // a hash cell (two edges) of one where the step put them. Each is tested
-  // against those it is near only (a vertex on the floor, not the post on
-  // it: slab_drop's contact 49.9 → 47.5% of its frame, bit for bit).
+  // a hash cell (two edges) of one where the step put them.
   cs.near.clear();
-  cs.nearColliders.clear();
-  for (uint32_t v : cs.members) {
-    uint64_t near = 0;
-    bool any = false;
+  for (uint32_t v : cs.members)
     for (std::size_t i = 0; i < sim.colliders.size(); ++i)
       if (colliderNear(sim.colliders[i], sim.colliderEnd[i], cs.work[v].cast<double>(), cs.cell)) {
-        any = true;
-        if (i < 64) near |= uint64_t(1) << i;
+        cs.near.push_back(v);
+        break;
       }
-    if (!any) continue;
-    cs.near.push_back(v);
-    cs.nearColliders.push_back(near);
-  }
   // The solve stops once settled: when an iteration moved no vertex by
   // more than contact.settle of the tolerance (2%: 50 um at the default
   // 1 cm thickness). A resting pile settles in a part of them
@@ -198,7 +189,7 @@ void World::State::solveContactPositions() {
       for (std::size_t i = 0; i < cs.members.size(); ++i) cs.previous[i] = cs.work[cs.members[i]];
     sweepGaussSeidelClusters(sim.clusters, cs.work, cs.mask, params, cs.clusters);
     projectPiecePairs(cs.pieces.pairs, cs.tolerance, friction, sim.mesh.mass, cs.mask, cs.start, cs.work);
-    pushOut(sim.colliders, sim.colliderEnd, sim.colliderStart, cs.near, cs.start, cs.work, true, cs.nearColliders);
+    pushOut(sim.colliders, sim.colliderEnd, sim.colliderStart, cs.near, cs.start, cs.work, true);
     ++cs.iterations;
     if (!settles) continue;
     float moved = 0.0f;

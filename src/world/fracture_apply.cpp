@@ -274,7 +274,7 @@ void World::State::rebuildClustersAround(const TopologyChange& change, const std
     }
   }
   coolDownAt(touched);
-  if (deadClusterFraction(clusters) > kCompactDeadFraction) rebuildAllClusters(false);
+  if (deadClusterFraction(clusters) > kCompactDeadFraction) rebuildAllClusters();
 }
 
 void World::State::coolDownAt(const std::vector<uint32_t>& vertices) {

@@ -181,8 +181,10 @@ void World::setLiveSettings(const LiveSettings& live) {
   if (reweigh) s.rebuildAllClusters();
 }
 
-void World::State::rebuildAllClusters(bool keepAnalysis) {
-  if (keepAnalysis) syncAnalysis();  // the new set keeps the old one's analysis: all of it
+// The new set keeps the old one's state, its analysis included: the rows
+// still on the GPU follow through ClusterSet::analysisRow, so nothing is
+// fetched here (a GPU error cannot leave the live settings half applied).
+void World::State::rebuildAllClusters() {
   sim.clusters = rebuildKeepingState(sim.clusters, sim.mesh, sim.vertexTets, weightModeFor(settings.solver.sweep));
 }
 

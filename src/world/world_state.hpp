@@ -79,7 +79,6 @@ struct ContactSolve {
   std::vector<uint32_t> members;               // free vertices of the pieces in contact
   std::vector<uint32_t> clusters;              // their clusters, in the Gauss-Seidel order
   std::vector<uint32_t> near;                  // members near a collider (the solve's push-out)
-  std::vector<uint64_t> nearColliders;         // per entry of near: the colliders it is near (bit i: collider i)
   std::vector<Vec3f> previous;                 // per member: where the solve's last iteration left it
   uint64_t iterations = 0;                     // the solve's iterations run, over the run (it stops once settled)
   std::vector<uint8_t> touching;               // per vertex: a collider put it back the step before
@@ -256,7 +255,7 @@ struct World::State {
 
   // Builds every cluster again (weights changed, or too many dead ones),
   // each keeping the state of its centre vertex's cluster.
-  void rebuildAllClusters(bool keepAnalysis = true);  // keepAnalysis: fetch the GPU's first (not in a step)
+  void rebuildAllClusters();
   // Drops invalid tets and vertices and renumbers everything that holds a
   // vertex index; returns the map.
   CompactionMap compact();

@@ -214,11 +214,12 @@ TEST(GpuAnalysis, RowsTheGuessMissedComeInOneMoreSubmitAndAQuietStepBringsTheWan
   std::vector<Vec3f> q = cpu.pr.p;
   // Thresholds between two lambdaMax at least 1e-4 apart, so that rounding
   // moves no cluster across them.
-  auto between = [&](std::size_t i) {
-    while (lambdas[i + 1] - lambdas[i] < 1e-4f) ++i;
-    return 0.5f * (lambdas[i] + lambdas[i + 1]);
+  auto between = [](const std::vector<float>& sorted, std::size_t i) {
+    while (i + 2 < sorted.size() && sorted[i + 1] - sorted[i] < 1e-4f) ++i;
+    EXPECT_GE(sorted[i + 1] - sorted[i], 1e-4f);
+    return 0.5f * (sorted[i] + sorted[i + 1]);
   };
-  cpu.params.analysisAbove = between(lambdas.size() - 4);  // a few past
+  cpu.params.analysisAbove = between(lambdas, lambdas.size() - 4);  // a few past
   gpu->sweepJacobi(cs, q, cpu.pr.pinned, cpu.params);
   ASSERT_EQ(gpu->traffic().analysisSubmits, 1u);  // the first step past: all of it
   // The second step from a start pulled 5% further along x, so that its
@@ -226,7 +227,11 @@ TEST(GpuAnalysis, RowsTheGuessMissedComeInOneMoreSubmitAndAQuietStepBringsTheWan
   std::vector<Vec3f> further = cpu.pr.p;
   for (Vec3f& x : further) x.x *= 1.05f;
   cpu.step(further);
-  cpu.params.analysisAbove = between(lambdas.size() / 4);  // about three quarters past
+  std::vector<float> second;  // the second step's, which the threshold is applied to
+  for (std::size_t c = 0; c < cpu.cs.size(); ++c)
+    if (cpu.cs.valid[c]) second.push_back(cpu.cs.lambdaMax[c]);
+  std::sort(second.begin(), second.end());
+  cpu.params.analysisAbove = between(second, second.size() / 4);  // about three quarters past
   const std::set<uint32_t> read = rowsRead(cpu.cs, cpu.params.analysisAbove, {});
   ASSERT_GT(read.size(), 20u);
   const uint64_t before = gpu->traffic().downloadBytes;
