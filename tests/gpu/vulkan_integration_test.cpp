@@ -183,6 +183,21 @@ TEST(GpuIntegration, AFreeFallUploadsNothingAfterTheFirstStep) {
   EXPECT_EQ(later.analysisSteps, 0u);
 }
 
+// The largest differences between two views of one cluster set (x's valid
+// clusters): centroid and lambdaMax.
+struct RowsApart {
+  double centroid = 0.0, lambda = 0.0;
+};
+RowsApart rowsApart(const ClusterView& x, const ClusterView& y) {
+  RowsApart most;
+  for (uint32_t c = 0; c < x.size(); ++c) {
+    if (!x.valid(c)) continue;
+    most.centroid = std::max(most.centroid, double(norm(x.centroid(c) - y.centroid(c))));
+    most.lambda = std::max(most.lambda, double(std::abs(x.lambdaMax(c) - y.lambdaMax(c))));
+  }
+  return most;
+}
+
 // Where nothing is stretched near a threshold and no contact can run, none
 // of the analysis comes back with a step, only the GPU's count of the
 // clusters past analysisAbove (4 bytes, 0); the analysis waits on the GPU
@@ -210,14 +225,9 @@ TEST(GpuIntegration, AnUnstretchedStepBringsBackNoAnalysis) {
   const ClusterView onGpu = gpu.clusters(), onCpu = cpu.clusters();
   EXPECT_EQ(gpu.backendReport().analysisSubmits, 1u);  // clusters() brought it back
   EXPECT_EQ(gpu.backendReport().downloadBytes - later.downloadBytes, nc * 13u * 4u);
-  double centroid = 0.0, lambda = 0.0;
-  for (uint32_t c = 0; c < onCpu.size(); ++c) {
-    if (!onCpu.valid(c)) continue;
-    centroid = std::max(centroid, double(norm(onCpu.centroid(c) - onGpu.centroid(c))));
-    lambda = std::max(lambda, double(std::abs(onCpu.lambdaMax(c) - onGpu.lambdaMax(c))));
-  }
-  EXPECT_LT(centroid, 1e-5);
-  EXPECT_LT(lambda, 1e-5);
+  const RowsApart apart = rowsApart(onCpu, onGpu);
+  EXPECT_LT(apart.centroid, 1e-5);
+  EXPECT_LT(apart.lambda, 1e-5);
   gpu.clusters();  // nothing more to fetch
   EXPECT_EQ(gpu.backendReport().analysisSubmits, 1u);
 }
@@ -276,14 +286,9 @@ TEST(GpuIntegration, AfterACutTheClustersShowTheRowsTheirStateCameFrom) {
   ASSERT_EQ(cpu.fractureLog().size(), gpu.fractureLog().size()) << "the same first cut, in the same step";
   ASSERT_EQ(cpu.clusters().size(), gpu.clusters().size());
   const ClusterView x = cpu.clusters(), y = gpu.clusters();
-  double centroid = 0.0, lambda = 0.0;
-  for (uint32_t c = 0; c < x.size(); ++c) {
-    if (!x.valid(c)) continue;
-    centroid = std::max(centroid, double(norm(x.centroid(c) - y.centroid(c))));
-    lambda = std::max(lambda, double(std::abs(x.lambdaMax(c) - y.lambdaMax(c))));
-  }
-  EXPECT_LT(centroid, 1e-4);
-  EXPECT_LT(lambda, 1e-4);
+  const RowsApart apart = rowsApart(x, y);
+  EXPECT_LT(apart.centroid, 1e-4);
+  EXPECT_LT(apart.lambda, 1e-4);
   EXPECT_EQ(gpu.stateHash(), unlooked.stateHash());
   for (int i = 0; i < 3; ++i) gpu.step(), unlooked.step();
   EXPECT_EQ(gpu.stateHash(), unlooked.stateHash());
