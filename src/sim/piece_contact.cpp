@@ -291,9 +291,25 @@ bool inOverlap(const PieceContactScratch& s, uint32_t p, const Vec3f& lo, const 
   return true;
 }
 
+namespace {
+
+// Whether a pair found inside, but within the tolerance, is the resting
+// contact of the last step: the same vertex and triangle, which moved
+// less than resting.move against each other in the step.
+bool stillResting(const TetMesh& mesh, std::span<const Vec3f> start, const RestingPairs& resting,
+                  const PiecePair& pair) {
+  if (start.empty() || pair.vertex >= resting.triangle.size() || resting.triangle[pair.vertex] != pair.triangle)
+    return false;
+  Vec3f moved = mesh.pos[pair.vertex] - start[pair.vertex];
+  for (int i = 0; i < 3; ++i) moved -= (mesh.pos[pair.triangle[i]] - start[pair.triangle[i]]) * pair.weight[i];
+  return norm(moved) < resting.move;
+}
+
+}  // namespace
+
 void findPiecePairs(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, uint32_t pieces,
                     const BoundarySurface& surface, float cell, float tolerance, PieceContactScratch& s,
-                    std::span<const Vec3f> start) {
+                    std::span<const Vec3f> start, const RestingPairs& resting) {
   s.pairs.clear();
   overlapBoxes(mesh, vertexPiece, pieces, start, s);
   bool any = false;
@@ -358,7 +374,8 @@ void findPiecePairs(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiec
     Vec3d q{};
     for (int i = 0; i < 3; ++i) q += mesh.pos[pair.triangle[i]].cast<double>() * double(pair.weight[i]);
     pair.depth = float(-dot(p - q, n));
-    if (pair.depth > tolerance) s.pairs.push_back(pair);
+    if (pair.depth > tolerance || (pair.depth > 0.0f && stillResting(mesh, start, resting, pair)))
+      s.pairs.push_back(pair);
   }
 }
 

@@ -54,10 +54,25 @@ struct PieceContactScratch {
   std::vector<PiecePair> pairs;
 };
 
+// A resting contact's memory (docs/contact.md, "Pairs between pieces"):
+// per vertex, the triangle it was paired with at the end of the last step
+// ({kInvalidIndex, ...}: none), and how far a vertex may move against its
+// triangle in a step and still be resting (what gravity moves it in one
+// step, |g| dt^2).
+struct RestingPairs {
+  std::span<const std::array<uint32_t, 3>> triangle;
+  float move = 0.0f;
+};
+
 // The pairs of this step: every valid surface vertex of `surface` (pinned
 // ones too: a held piece pushes what it enters) inside a valid tet of
 // another piece by more than `tolerance`,
 // paired with that piece's nearest surface triangle within two hash cells.
+// With `resting`, a vertex paired with the same triangle at the end of the
+// last step stays paired while it is inside at all, if it moved against
+// that triangle by less than `resting.move` in the step: the solve puts a
+// pair back at the tolerance, so a resting vertex would otherwise be on
+// the edge of being found, and a stack would rock (docs/contact.md).
 // With `start` (where every vertex began the step), a vertex that moved
 // more than `tolerance` and whose path entered another piece through one
 // of its surface triangles is paired with that triangle instead, inside
@@ -68,7 +83,7 @@ struct PieceContactScratch {
 // on x) are not looked at further.
 void findPiecePairs(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, uint32_t pieces,
                     const BoundarySurface& surface, float cell, float tolerance, PieceContactScratch& s,
-                    std::span<const Vec3f> start = {});
+                    std::span<const Vec3f> start = {}, const RestingPairs& resting = {});
 
 // (These two: src/sim/piece_pairs.cpp.)
 // One pass over the pairs on positions p: each vertex more than `allowed`

@@ -51,12 +51,10 @@ void World::State::stageContact(const StepContext& ctx) {
   for (std::size_t v = 0; v < mesh.vertexCount(); ++v) cs.start[v] = cs.predicted[v] - cs.before[v] * ctx.dt;
   collideVertices(sim.colliders, sim.colliderEnd, sim.colliderStart, sim.colliderVelocity, settings.solver.gravity,
                   sim.vertices.pinned, cs.start, mesh, sim.contact);
-  cs.pieces.pairs.clear();
-  if (betweenPieces)
-    findPiecePairs(mesh, sim.pieces.vertexPiece, sim.pieces.count, currentSurface(), cs.cell, cs.tolerance, cs.pieces,
-                   cs.start);
-  if (sim.contact.contacts.empty() && cs.pieces.pairs.empty()) {
+  const bool deepPair = findStepPairs(ctx, betweenPieces);
+  if (sim.contact.contacts.empty() && !deepPair) {
     std::fill(cs.touching.begin(), cs.touching.end(), 0);
+    rememberRestingPairs(cs.pieces.pairs, {});
     return;
   }
   // A bounce needs an impact: a vertex a collider put back the step before
@@ -68,6 +66,7 @@ void World::State::stageContact(const StepContext& ctx) {
   for (VertexContact& c : sim.contact.contacts)
     if (cs.touching[c.vertex]) c.approach = 0.0f;
   markContactPieces();
+  cs.solvePairs = cs.pieces.pairs;
   solveContactPositions();
   // The solve analysed the clusters it swept: a later fetch of the rows
   // that stayed on the GPU (World::clusters()) leaves theirs.
@@ -103,6 +102,35 @@ void World::State::stageContact(const StepContext& ctx) {
   std::fill(cs.touching.begin(), cs.touching.end(), 0);
   for (const VertexContact& c : sim.contact.contacts) cs.touching[c.vertex] = 1;
   cs.touchingVersion = topologyVersion;
+  rememberRestingPairs(cs.solvePairs, cs.pieces.pairs);
+}
+
+// The pairs the step ends with, for the next step's RestingPairs: the
+// solve's, then those found after it (a vertex's later pair wins).
+void World::State::rememberRestingPairs(std::span<const PiecePair> solved, std::span<const PiecePair> after) {
+  ContactSolve& cs = sim.contactSolve;
+  cs.restingTriangle.assign(sim.mesh.vertexCount(), {kInvalidIndex, kInvalidIndex, kInvalidIndex});
+  for (std::span<const PiecePair> pairs : {solved, after})
+    for (const PiecePair& c : pairs) cs.restingTriangle[c.vertex] = c.triangle;
+  cs.restingVersion = topologyVersion;
+}
+
+// The step's pairs between pieces (none with one piece, or contact off):
+// whether one is past the tolerance. Only such a pair puts a piece in the
+// solve; a resting pair within it holds its vertex when the solve moves it.
+bool World::State::findStepPairs(const StepContext& ctx, bool betweenPieces) {
+  ContactSolve& cs = sim.contactSolve;
+  cs.pieces.pairs.clear();
+  if (!betweenPieces) return false;
+  // A resting pair lasts while its vertex stays inside (the memory is only
+  // of the same topology: a cut or a compaction renumbers).
+  RestingPairs resting;
+  if (cs.restingVersion == topologyVersion) resting.triangle = cs.restingTriangle;
+  resting.move = float(norm(settings.solver.gravity)) * ctx.dt * ctx.dt;
+  findPiecePairs(sim.mesh, sim.pieces.vertexPiece, sim.pieces.count, currentSurface(), cs.cell, cs.tolerance,
+                 cs.pieces, cs.start, resting);
+  return std::any_of(cs.pieces.pairs.begin(), cs.pieces.pairs.end(),
+                     [&](const PiecePair& c) { return c.depth > cs.tolerance; });
 }
 
 // The pieces in contact, what they hit, and their free vertices (the rest
@@ -125,6 +153,7 @@ void World::State::markContactPieces() {
       cs.pieceRestitution[p] = std::max(cs.pieceRestitution[p], sim.colliders[c.collider].restitution);
   }
   for (const PiecePair& pair : cs.pieces.pairs) {
+    if (!(pair.depth > cs.tolerance)) continue;  // a resting pair within the tolerance
     cs.pieceTouched[piece[pair.vertex]] = 1;
     cs.pieceTouched[piece[pair.triangle[0]]] = 1;
   }

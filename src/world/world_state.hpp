@@ -83,6 +83,11 @@ struct ContactSolve {
   uint64_t iterations = 0;                     // the solve's iterations run, over the run (it stops once settled)
   std::vector<uint8_t> touching;               // per vertex: a collider put it back the step before
   uint64_t touchingVersion = 0;                // the topology `touching` was made on
+  // Per vertex: the triangle it was paired with at the end of the last
+  // step (RestingPairs; {kInvalidIndex, ...}: none), on topology restingVersion.
+  std::vector<std::array<uint32_t, 3>> restingTriangle;
+  uint64_t restingVersion = 0;
+  std::vector<PiecePair> solvePairs;  // the pairs the solve ran with (the step's first)
   std::vector<uint8_t> pieceTouched, pieceMoved;  // per piece: in contact; pushed by a moving collider
   std::vector<double> pieceRestitution;        // per piece: the bounce it gets (0 below kRestitutionSpeed)
   std::vector<double> lifted, came, leaves;    // per piece: energies (see the stage)
@@ -207,7 +212,9 @@ struct World::State {
   void stageMomentum();
   void stageIntegrate(const StepContext& ctx);
   void stageContact(const StepContext& ctx);  // src/world/contact_stage.cpp
+  bool findStepPairs(const StepContext& ctx, bool betweenPieces);
   void markContactPieces();
+  void rememberRestingPairs(std::span<const PiecePair> solved, std::span<const PiecePair> after);
   void solveContactPositions();
   void capBounceEnergy();
   void stageDetect();

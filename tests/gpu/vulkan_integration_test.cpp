@@ -118,7 +118,12 @@ TEST(GpuIntegration, AKnockedWallOfSeveralObjectsAgreesWithTheCpu) {
   // Ten pieces on a floor, hit by a ball: contact on every step amplifies
   // the float differences (with the CPU's integration 1.4e-4 m, with the
   // GPU's 1.0e-3 m over these 30 frames; both start at 2e-7 to 9e-7 m).
-  EXPECT_LT(a.position, 3e-3);
+  // Since resting pairs last (docs/contact.md), whether a pair lasts is one
+  // more decision a float's difference can turn: 5.2e-3 m over 30 frames,
+  // 1.1e-4 m over the first 20 (before: 1.0e-3 and 5.0e-5; by frame 40
+  // 1.3e-2 m, and 5.2e-2 m before). A wrong momentum projection moves a
+  // brick by centimetres in a frame.
+  EXPECT_LT(a.position, 1e-2);
 }
 
 // A force load acting after the solve (the rigid model): its accelerations

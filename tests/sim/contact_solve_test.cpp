@@ -257,6 +257,39 @@ TEST(ContactSolve, APieceRestsOnAnotherInsteadOfFallingThrough) {
   }
 }
 
+TEST(ContactSolve, ASlabStackedOnAnotherComesToRest) {
+  // Two soft TetGen slabs on the floor, the top one 0.8 x 0.12 x 0.5 m,
+  // turned 10 degrees and 0.15 m off the bottom one's middle, dropped 5 mm
+  // onto it. Before resting pairs lasted (docs/contact.md, "Pairs between
+  // pieces"), the set of pairs flickered at the tolerance and the top slab
+  // rocked at 3.6 cm/s from 2 s to 4 s; now it moves at under 4 mm/s.
+  const char* kStack = R"({
+    "frames": 240,
+    "objects": [
+      {"name": "bottom", "material": {"youngs_modulus": 200000},
+       "mesh": {"generator": "tetgen_box", "origin": [-0.5, 0, -0.3], "size": [1.0, 0.12, 0.6],
+                "switches": "pq1.414a0.0005"}},
+      {"name": "top", "material": {"youngs_modulus": 200000},
+       "mesh": {"generator": "tetgen_box", "origin": [-0.25, 0.125, -0.25], "size": [0.8, 0.12, 0.5],
+                "switches": "pq1.414a0.0005"},
+       "transform": {"rotate": {"axis": [0, 1, 0], "degrees": 10}}}],
+    "colliders": [{"name": "floor", "type": "plane"}],
+    "fracture": {"enabled": false}})";
+  const Scene scene = parseScene(kStack, "stack.json", "");
+  World w = makeSceneWorld(scene);
+  ASSERT_EQ(w.pieceCount(), 2u);
+  double fastest = 0.0;  // the top vertex speed over the last two seconds
+  for (int frame = 1; frame <= scene.frames; ++frame) {
+    w.stepFrame();
+    if (frame <= 120) continue;
+    for (uint32_t v = 0; v < w.mesh().vertexCount(); ++v)
+      fastest = std::max(fastest, double(norm(w.velocities()[v])));
+  }
+  test::measured("slab_stack_top_speed_after_2s", fastest);
+  EXPECT_LT(fastest, 0.01);  // (3.6e-2 before)
+  EXPECT_GT(test::lowestY(w), -1e-3);  // on the floor, not in it
+}
+
 TEST(ContactSolve, TheWallSceneKnocksDownWithoutPiecesInsideEachOther) {
   const Scene scene = loadScene(std::string(CSMFRAC_SOURCE_DIR) + "/scenes/wall_knockdown.json");
   World w = makeSceneWorld(scene);
