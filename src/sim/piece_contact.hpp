@@ -68,8 +68,8 @@ struct RestingPairs {
 // ones too: a held piece pushes what it enters) inside a valid tet of
 // another piece by more than `tolerance`,
 // paired with that piece's nearest surface triangle within two hash cells.
-// With `resting`, a vertex paired with the same triangle at the end of the
-// last step stays paired while it is inside at all, if it moved against
+// With `resting` (and `start`), a vertex paired with the same triangle at
+// the end of the last step stays paired while it is inside at all, if it moved against
 // that triangle by less than `resting.move` in the step: the solve puts a
 // pair back at the tolerance, so a resting vertex would otherwise be on
 // the edge of being found, and a stack would rock (docs/contact.md).

@@ -109,15 +109,20 @@ void World::State::stageContact(const StepContext& ctx) {
 // solve's, then those found after it (a vertex's later pair wins).
 void World::State::rememberRestingPairs(std::span<const PiecePair> solved, std::span<const PiecePair> after) {
   ContactSolve& cs = sim.contactSolve;
+  cs.restingVersion = topologyVersion;
+  if (solved.empty() && after.empty()) {  // (a collider's contacts only: nothing to remember)
+    cs.restingTriangle.clear();
+    return;
+  }
   cs.restingTriangle.assign(sim.mesh.vertexCount(), {kInvalidIndex, kInvalidIndex, kInvalidIndex});
   for (std::span<const PiecePair> pairs : {solved, after})
     for (const PiecePair& c : pairs) cs.restingTriangle[c.vertex] = c.triangle;
-  cs.restingVersion = topologyVersion;
 }
 
 // The step's pairs between pieces (none with one piece, or contact off):
 // whether one is past the tolerance. Only such a pair puts a piece in the
-// solve; a resting pair within it holds its vertex when the solve moves it.
+// solve; a resting pair within it holds apart what the solve moves (a
+// piece outside the solve is held fixed, as in the push-out after it).
 bool World::State::findStepPairs(const StepContext& ctx, bool betweenPieces) {
   ContactSolve& cs = sim.contactSolve;
   cs.pieces.pairs.clear();

@@ -262,7 +262,7 @@ TEST(ContactSolve, ASlabStackedOnAnotherComesToRest) {
   // turned 10 degrees and 0.15 m off the bottom one's middle, dropped 5 mm
   // onto it. Before resting pairs lasted (docs/contact.md, "Pairs between
   // pieces"), the set of pairs flickered at the tolerance and the top slab
-  // rocked at 3.6 cm/s from 2 s to 4 s; now it moves at under 4 mm/s.
+  // rocked at up to 3.9 cm/s from 2 s to 4 s; now at under 4 mm/s.
   const char* kStack = R"({
     "frames": 240,
     "objects": [
@@ -278,7 +278,7 @@ TEST(ContactSolve, ASlabStackedOnAnotherComesToRest) {
   const Scene scene = parseScene(kStack, "stack.json", "");
   World w = makeSceneWorld(scene);
   ASSERT_EQ(w.pieceCount(), 2u);
-  double fastest = 0.0;  // the top vertex speed over the last two seconds
+  double fastest = 0.0;  // the fastest vertex of either slab over the last two seconds
   for (int frame = 1; frame <= scene.frames; ++frame) {
     w.stepFrame();
     if (frame <= 120) continue;
@@ -286,7 +286,7 @@ TEST(ContactSolve, ASlabStackedOnAnotherComesToRest) {
       fastest = std::max(fastest, double(norm(w.velocities()[v])));
   }
   test::measured("slab_stack_top_speed_after_2s", fastest);
-  EXPECT_LT(fastest, 0.01);  // (3.6e-2 before)
+  EXPECT_LT(fastest, 0.01);  // (3.9e-2 before, 3.6e-3 now)
   EXPECT_GT(test::lowestY(w), -1e-3);  // on the floor, not in it
 }
 
