@@ -54,7 +54,7 @@ void World::State::stageContact(const StepContext& ctx) {
   const bool deepPair = findStepPairs(ctx, betweenPieces);
   if (sim.contact.contacts.empty() && !deepPair) {
     std::fill(cs.touching.begin(), cs.touching.end(), 0);
-    rememberRestingPairs(cs.pieces.pairs, {});
+    rememberRestingPairs(cs.pieces.pairs, true);
     return;
   }
   // A bounce needs an impact: a vertex a collider put back the step before
@@ -66,7 +66,7 @@ void World::State::stageContact(const StepContext& ctx) {
   for (VertexContact& c : sim.contact.contacts)
     if (cs.touching[c.vertex]) c.approach = 0.0f;
   markContactPieces();
-  cs.solvePairs = cs.pieces.pairs;
+  rememberRestingPairs(cs.pieces.pairs, true);  // the solve's pairs (those found after it come over them)
   solveContactPositions();
   // The solve analysed the clusters it swept: a later fetch of the rows
   // that stayed on the GPU (World::clusters()) leaves theirs.
@@ -102,21 +102,22 @@ void World::State::stageContact(const StepContext& ctx) {
   std::fill(cs.touching.begin(), cs.touching.end(), 0);
   for (const VertexContact& c : sim.contact.contacts) cs.touching[c.vertex] = 1;
   cs.touchingVersion = topologyVersion;
-  rememberRestingPairs(cs.solvePairs, cs.pieces.pairs);
+  rememberRestingPairs(cs.pieces.pairs, false);
 }
 
-// The pairs the step ends with, for the next step's RestingPairs: the
-// solve's, then those found after it (a vertex's later pair wins).
-void World::State::rememberRestingPairs(std::span<const PiecePair> solved, std::span<const PiecePair> after) {
+// The pairs the step ends with, for the next step's RestingPairs: `pairs`
+// afresh, or over what the step remembered already (a vertex's later pair
+// wins). Nothing is stored where there is nothing to remember.
+void World::State::rememberRestingPairs(std::span<const PiecePair> pairs, bool afresh) {
   ContactSolve& cs = sim.contactSolve;
-  cs.restingVersion = topologyVersion;
-  if (solved.empty() && after.empty()) {  // (a collider's contacts only: nothing to remember)
+  if (afresh) {
+    cs.restingVersion = topologyVersion;
     cs.restingTriangle.clear();
-    return;
   }
-  cs.restingTriangle.assign(sim.mesh.vertexCount(), {kInvalidIndex, kInvalidIndex, kInvalidIndex});
-  for (std::span<const PiecePair> pairs : {solved, after})
-    for (const PiecePair& c : pairs) cs.restingTriangle[c.vertex] = c.triangle;
+  if (pairs.empty()) return;
+  if (cs.restingTriangle.empty())
+    cs.restingTriangle.assign(sim.mesh.vertexCount(), {kInvalidIndex, kInvalidIndex, kInvalidIndex});
+  for (const PiecePair& c : pairs) cs.restingTriangle[c.vertex] = c.triangle;
 }
 
 // The step's pairs between pieces (none with one piece, or contact off):

@@ -87,7 +87,6 @@ struct ContactSolve {
   // step (RestingPairs; {kInvalidIndex, ...}: none), on topology restingVersion.
   std::vector<std::array<uint32_t, 3>> restingTriangle;
   uint64_t restingVersion = 0;
-  std::vector<PiecePair> solvePairs;  // the pairs the solve ran with (the step's first)
   std::vector<uint8_t> pieceTouched, pieceMoved;  // per piece: in contact; pushed by a moving collider
   std::vector<double> pieceRestitution;        // per piece: the bounce it gets (0 below kRestitutionSpeed)
   std::vector<double> lifted, came, leaves;    // per piece: energies (see the stage)
@@ -214,7 +213,7 @@ struct World::State {
   void stageContact(const StepContext& ctx);  // src/world/contact_stage.cpp
   bool findStepPairs(const StepContext& ctx, bool betweenPieces);
   void markContactPieces();
-  void rememberRestingPairs(std::span<const PiecePair> solved, std::span<const PiecePair> after);
+  void rememberRestingPairs(std::span<const PiecePair> pairs, bool afresh);
   void solveContactPositions();
   void capBounceEnergy();
   void stageDetect();
