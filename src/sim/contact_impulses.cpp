@@ -6,9 +6,12 @@
 
 namespace csmfrac {
 
-void sumRigidPieces(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, std::span<const uint32_t> members,
-                    std::size_t pieces, ImpulseScratch& s) {
-  s.mass.assign(pieces, 0.0);
+namespace {
+
+// Mass, centre of mass and inertia about it of every touched piece.
+void sumPieces(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, std::span<const uint32_t> members,
+               ImpulseScratch& s) {
+  const std::size_t pieces = s.mass.size();
   s.center.assign(pieces, Vec3d{});
   s.inertia.assign(pieces, Mat3d::zero());
   for (uint32_t v : members) {
@@ -34,8 +37,6 @@ void sumRigidPieces(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiec
     if (s.mass[p] > 0.0 && !invert(s.inertia[p], s.inverse[p])) s.inverse[p] = Mat3d::zero();  // a line of vertices
 }
 
-namespace {
-
 // 1 / (what a unit impulse along d at r changes the velocity there by, along d).
 double effectiveMass(const ImpulseScratch& s, uint32_t p, const Vec3d& r, const Vec3d& d) {
   const Vec3d rd = cross(r, d);
@@ -55,9 +56,10 @@ void solveContactImpulses(const TetMesh& mesh, const std::vector<uint32_t>& vert
                           std::span<const VertexContact> contacts, std::span<const ColliderShape> colliders,
                           std::span<const Vec3d> colliderVelocity, std::vector<Vec3f>& vel, ImpulseScratch& s) {
   const std::size_t pieces = touched.size();
+  s.mass.assign(pieces, 0.0);
   s.linear.assign(pieces, Vec3d{});
   s.angular.assign(pieces, Vec3d{});
-  sumRigidPieces(mesh, vertexPiece, members, pieces, s);
+  sumPieces(mesh, vertexPiece, members, s);
   s.normalImpulse.assign(contacts.size(), 0.0);
   s.target.resize(contacts.size());
   for (std::size_t k = 0; k < contacts.size(); ++k) {

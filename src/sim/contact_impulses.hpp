@@ -34,11 +34,6 @@ struct ImpulseScratch {
   std::vector<float> target;           // per contact: the normal speed it leaves with
 };
 
-// Mass, centre of mass (mesh.pos) and inertia about it, and its inverse,
-// of each of `pieces` pieces over its vertices in `members` (0 mass: none).
-void sumRigidPieces(const TetMesh& mesh, const std::vector<uint32_t>& vertexPiece, std::span<const uint32_t> members,
-                    std::size_t pieces, ImpulseScratch& scratch);
-
 // For the pieces flagged in `touched` (per piece), with `members` their
 // free vertices and `contacts` the vertices the colliders put back this
 // step: each contact ends leaving its collider at restitution times its

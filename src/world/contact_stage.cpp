@@ -30,7 +30,6 @@
 #include <cmath>
 
 #include "sim/contact_impulses.hpp"
-#include "sim/contact_rest.hpp"
 #include "sim/sweeps.hpp"
 #include "world/world_state.hpp"
 
@@ -68,10 +67,10 @@ void World::State::stageContact(const StepContext& ctx) {
     if (cs.touching[c.vertex]) c.approach = 0.0f;
   markContactPieces();
   rememberRestingPairs(cs.pieces.pairs, true);  // the solve's pairs (those found after it come over them)
-  solveContactPositions(ctx);
-  // The solve analysed the clusters of the pieces it hit: a later fetch of
-  // the rows that stayed on the GPU (World::clusters()) leaves theirs.
-  if (sim.gpu && sim.sweptOnGpu) sim.gpu->keepRows(cs.analysed);
+  solveContactPositions();
+  // The solve analysed the clusters it swept: a later fetch of the rows
+  // that stayed on the GPU (World::clusters()) leaves theirs.
+  if (sim.gpu && sim.sweptOnGpu) sim.gpu->keepRows(cs.clusters);
   // The velocities from where the vertices end (the push-out and friction
   // included), then the contact impulses on them (the bounce).
   const float invDt = 1.0f / ctx.dt;
@@ -184,16 +183,9 @@ void World::State::markContactPieces() {
 }
 
 // The solve: the material's iterations with the colliders in them, on
-// where the step put the vertices (into cs.work), and the stretch it left
-// in the pieces it hit.
-void World::State::solveContactPositions(const StepContext& ctx) {
+// where the step put the vertices (into cs.work).
+void World::State::solveContactPositions() {
   ContactSolve& cs = sim.contactSolve;
-  // Which pieces are hit, before the solve moves them (their stretch is
-  // analysed after it): a piece at rest keeps the sweeps' (sim/contact_rest.hpp).
-  const ContactRestInput rest{sim.mesh,        sim.pieces.vertexPiece, sim.pieces.count, cs.members, cs.pieces.pairs,
-                              sim.contact.contacts, cs.pieceMoved,   cs.before,        cs.tolerance,
-                              float(norm(settings.solver.gravity)) * ctx.dt};
-  markHitPieces(rest, cs.rest, cs.pieceHit);
   cs.work = sim.mesh.pos;
   SweepParams params;
   params.iterations = 1;
@@ -240,12 +232,9 @@ void World::State::solveContactPositions(const StepContext& ctx) {
       moved = std::max(moved, squaredNorm(cs.work[cs.members[i]] - cs.previous[i]));
     if (moved < settled * settled) break;
   }
-  // The stretch the contact left is what fracture reads for the pieces it
-  // hit (an impact breaks them); the others keep the sweeps' analysis.
-  cs.analysed.clear();
-  for (uint32_t c : cs.clusters)
-    if (cs.pieceHit[sim.pieces.vertexPiece[sim.clusters.centerVertex[c]]]) cs.analysed.push_back(c);
-  analyzeClusterList(sim.clusters, cs.work, params, cs.analysed);
+  // The stretch the contact left is what fracture reads for these pieces
+  // (an impact breaks them); the others keep the sweeps' analysis.
+  analyzeClusterList(sim.clusters, cs.work, params, cs.clusters);
 }
 
 // A bouncing piece leaves with at most the kinetic energy it came with less

@@ -23,7 +23,6 @@
 #include "sim/clusters.hpp"
 #include "sim/colliders.hpp"
 #include "sim/contact_impulses.hpp"
-#include "sim/contact_rest.hpp"
 #include "sim/compliance.hpp"
 #include "sim/deformation_damping.hpp"
 #include "sim/momentum_projection.hpp"
@@ -79,7 +78,6 @@ struct ContactSolve {
   std::vector<uint8_t> mask;                   // what the solve's sweeps leave: pinned, or of a piece not in contact
   std::vector<uint32_t> members;               // free vertices of the pieces in contact
   std::vector<uint32_t> clusters;              // their clusters, in the Gauss-Seidel order
-  std::vector<uint32_t> analysed;              // those of the pieces hit, analysed after the solve
   std::vector<uint32_t> near;                  // members near a collider (the solve's push-out)
   std::vector<Vec3f> previous;                 // per member: where the solve's last iteration left it
   uint64_t iterations = 0;                     // the solve's iterations run, over the run (it stops once settled)
@@ -90,8 +88,6 @@ struct ContactSolve {
   std::vector<std::array<uint32_t, 3>> restingTriangle;
   uint64_t restingVersion = 0;
   std::vector<uint8_t> pieceTouched, pieceMoved;  // per piece: in contact; pushed by a moving collider
-  std::vector<uint8_t> pieceHit;               // per piece: hit (not at rest: sim/contact_rest.hpp)
-  ContactRestScratch rest;
   std::vector<double> pieceRestitution;        // per piece: the bounce it gets (0 below kRestitutionSpeed)
   std::vector<double> lifted, came, leaves;    // per piece: energies (see the stage)
   ImpulseScratch impulses;
@@ -218,7 +214,7 @@ struct World::State {
   bool findStepPairs(const StepContext& ctx, bool betweenPieces);
   void markContactPieces();
   void rememberRestingPairs(std::span<const PiecePair> pairs, bool afresh);
-  void solveContactPositions(const StepContext& ctx);
+  void solveContactPositions();
   void capBounceEnergy();
   void stageDetect();
   void stageFracture(const StepContext& ctx);  // src/world/fracture_selection.cpp

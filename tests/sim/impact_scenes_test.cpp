@@ -50,7 +50,6 @@ struct ImpactOutcome {
   uint32_t bigPieces = 0;        // pieces of over 0.003 m3 rest volume
   double ballVolume = 0.0;       // m3: the rest volume of the piece nearest a 0.2 m ball's
   double ballTop = 0.0;          // m: that piece's highest vertex
-  double lastCut = -1.0;         // s: when the last cut was (-1: none)
 };
 
 constexpr double kBallVolume = 4.0 / 3.0 * 3.14159265358979323846 * 0.001;  // a 0.2 m ball
@@ -62,8 +61,8 @@ double topSpeed(const World& w) {
   return s;
 }
 
-ImpactOutcome runImpactScene(const std::string& name, const std::vector<std::string>& overrides = {}) {
-  const Scene scene = loadScene(std::string(CSMFRAC_SOURCE_DIR) + "/scenes/" + name + ".json", overrides);
+ImpactOutcome runImpactScene(const std::string& name) {
+  const Scene scene = loadScene(std::string(CSMFRAC_SOURCE_DIR) + "/scenes/" + name + ".json");
   World w = makeSceneWorld(scene);
   HealthWatch watch(w);
   ImpactOutcome out;
@@ -145,7 +144,6 @@ ImpactOutcome runImpactScene(const std::string& name, const std::vector<std::str
     }
   }
   out.unstable = watch.warning();
-  if (!w.fractureLog().empty()) out.lastCut = w.fractureLog().back().timeSeconds;
   test::measured(name + "_pieces", out.pieces);
   test::measured(name + "_deepest_in_collider", out.deepestCollider);
   test::measured(name + "_deepest_in_piece", out.deepestPiece);
@@ -189,21 +187,6 @@ TEST(ImpactScenes, TheBoardHitByTheBallBreaksUnderItAndTheBallGoesThrough) {
   // The ball went through the board: it ends below where the board was.
   EXPECT_LT(o.ballTop, 1.0);
   EXPECT_LT(o.finalTopSpeed, 0.1);
-}
-
-TEST(ImpactScenes, TheBoardsPiecesLyingOnEachOtherDoNotBreakFromThePushBetweenThem) {
-  // With fracture.run_fraction 0 (a crack runs through any tension across
-  // it: docs/fracture-quality.md), two board pieces end lying 6 mm in each
-  // other under the ball. Before only a hit piece read the contact solve's
-  // stretch (sim/contact_rest.hpp), the solve's push between them, 1.15
-  // where the sweeps saw 1.005, cut one at 1.86 s and left it at 0.41 m/s.
-  const ImpactOutcome o = runImpactScene("plate_hit", {"fracture.run_fraction=0"});
-  test::measured("plate_hit_run_fraction0_last_cut_s", o.lastCut);
-  test::measured("plate_hit_run_fraction0_final_top_speed", o.finalTopSpeed);
-  EXPECT_LT(o.lastCut, 1.5);  // (1.86 before; 0.95 now, the last chunk landing)
-  EXPECT_LT(o.finalTopSpeed, 0.1);
-  EXPECT_GE(o.pieces, 4u);
-  EXPECT_LE(o.pieces, 12u);
 }
 
 TEST(ImpactScenes, TheSlabDroppedOnThePostBreaksAndItsPiecesLand) {
